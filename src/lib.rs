@@ -1,0 +1,7 @@
+//! rotordrop: rotor-drop simulation on catcher bearings with an elastic buffer, and the
+//! design optimisation of that buffer.
+#![warn(missing_docs)]
+
+pub mod error;
+
+pub use error::{Error, Result};
