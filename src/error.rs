@@ -56,11 +56,12 @@ pub enum Error {
 }
 
 impl Error {
-    /// Process exit code for this error: 2 for bad input, 1 for a failed run.
+    /// Process exit code for this error: 2 for bad input (files, keys, options), 1 for a run
+    /// that failed or results that cannot be used.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Parse { .. } | Error::Invalid { .. } => 2,
-            Error::Io { .. } | Error::Simulation { .. } | Error::Results { .. } => 1,
+            Error::Io { .. } | Error::Parse { .. } | Error::Invalid { .. } => 2,
+            Error::Simulation { .. } | Error::Results { .. } => 1,
         }
     }
 
