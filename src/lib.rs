@@ -5,3 +5,8 @@
 pub mod error;
 
 pub use error::{Error, Result};
+pub mod integrator;
+pub mod metrics;
+pub mod model;
+pub mod problem;
+pub mod simulation;

@@ -1,0 +1,337 @@
+//! Adaptive explicit Runge-Kutta integration: Dormand-Prince 5(4) with PI step control and
+//! dense output, on fixed-size stack vectors (no allocation per step).
+
+mod controller;
+mod tableau;
+
+use nalgebra::SVector;
+
+use controller::PiController;
+
+/// A first-order system `y' = f(t, y)` of fixed size `N`.
+pub trait OdeSystem<const N: usize> {
+    /// The right-hand side at `(t, y)`.
+    fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+/// Step-size limits and the step budget.
+#[derive(Debug, Clone, Copy)]
+pub struct StepLimits {
+    /// First trial step (s).
+    pub initial: f64,
+    /// Largest step (s).
+    pub max: f64,
+    /// A step that must shrink below this has collapsed (s).
+    pub min: f64,
+    /// Accepted plus rejected steps before giving up.
+    pub max_steps: u64,
+}
+
+/// Mixed error tolerances: component `i` is held to `atol[i] + rtol |y_i|`.
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerances<const N: usize> {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance per component.
+    pub atol: SVector<f64, N>,
+}
+
+/// Counters of one integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    /// Steps accepted.
+    pub accepted: u64,
+    /// Steps rejected by the error test.
+    pub rejected: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+}
+
+/// Why an integration stopped early.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Time reached (s).
+    pub time: f64,
+    /// What went wrong.
+    pub cause: String,
+}
+
+/// One accepted step, with its continuous extension for output between its ends.
+pub struct Step<'a, const N: usize> {
+    /// Start of the step.
+    pub t0: f64,
+    /// End of the step.
+    pub t1: f64,
+    /// State at the end of the step.
+    pub y1: &'a SVector<f64, N>,
+    dense: &'a [SVector<f64, N>; 5],
+}
+
+impl<const N: usize> Step<'_, N> {
+    /// The state at `t` within `[t0, t1]` by the order-4 continuous extension (Hairer's
+    /// `contd5`), so output times are independent of the step sizes.
+    pub fn interpolate(&self, t: f64) -> SVector<f64, N> {
+        let s = (t - self.t0) / (self.t1 - self.t0);
+        let s1 = 1.0 - s;
+        let [r1, r2, r3, r4, r5] = self.dense;
+        r1 + (r2 + (r3 + (r4 + r5 * s1) * s) * s1) * s
+    }
+}
+
+/// Integrates `system` from `(t0, y0)` to `t_end`, calling `observe` after every accepted
+/// step; `observe` may stop the run by returning an error message.
+pub fn integrate<const N: usize, S, O>(
+    system: &S,
+    t0: f64,
+    y0: SVector<f64, N>,
+    t_end: f64,
+    limits: StepLimits,
+    tolerances: &Tolerances<N>,
+    mut observe: O,
+) -> Result<(SVector<f64, N>, Stats), Failure>
+where
+    S: OdeSystem<N>,
+    O: FnMut(&Step<'_, N>) -> Result<(), String>,
+{
+    use tableau::{A, B, C, D, E};
+
+    let mut stats = Stats::default();
+    let mut controller = PiController::default();
+    let mut t = t0;
+    let mut y = y0;
+    let mut h = limits.initial.min(limits.max).min(t_end - t0);
+    let mut k = [SVector::<f64, N>::zeros(); 7];
+    k[0] = system.rhs(t, &y);
+    stats.rhs_evaluations += 1;
+    let mut dense = [SVector::<f64, N>::zeros(); 5];
+
+    while t < t_end {
+        if stats.accepted + stats.rejected >= limits.max_steps {
+            return Err(Failure {
+                time: t,
+                cause: format!(
+                    "step budget of {} steps exceeded (simulation.max_steps); last step {h:.3e} s",
+                    limits.max_steps
+                ),
+            });
+        }
+        let last = t + h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        for i in 1..7 {
+            let mut yi = y;
+            for (j, kj) in k.iter().enumerate().take(i) {
+                if A[i][j] != 0.0 {
+                    yi += kj * (h * A[i][j]);
+                }
+            }
+            k[i] = system.rhs(t + C[i] * h, &yi);
+        }
+        stats.rhs_evaluations += 6;
+        // Row 7 of A is B: the last stage's argument is the new solution.
+        let mut y_new = y;
+        let mut err = SVector::<f64, N>::zeros();
+        for i in 0..7 {
+            if B[i] != 0.0 {
+                y_new += k[i] * (h * B[i]);
+            }
+            if E[i] != 0.0 {
+                err += k[i] * (h * E[i]);
+            }
+        }
+        let mut sum = 0.0;
+        for i in 0..N {
+            let scale = tolerances.atol[i] + tolerances.rtol * y[i].abs().max(y_new[i].abs());
+            let r = err[i] / scale;
+            sum += r * r;
+        }
+        let error = (sum / N as f64).sqrt();
+        let (accept, h_next) = controller.propose(error, h);
+        if accept {
+            let ydiff = y_new - y;
+            let bspl = k[0] * h - ydiff;
+            dense[0] = y;
+            dense[1] = ydiff;
+            dense[2] = bspl;
+            dense[3] = ydiff - k[6] * h - bspl;
+            let mut r5 = SVector::<f64, N>::zeros();
+            for i in 0..7 {
+                if D[i] != 0.0 {
+                    r5 += k[i] * (h * D[i]);
+                }
+            }
+            dense[4] = r5;
+            let t_new = if last { t_end } else { t + h };
+            stats.accepted += 1;
+            observe(&Step {
+                t0: t,
+                t1: t_new,
+                y1: &y_new,
+                dense: &dense,
+            })
+            .map_err(|cause| Failure { time: t_new, cause })?;
+            t = t_new;
+            y = y_new;
+            k[0] = k[6];
+        } else {
+            stats.rejected += 1;
+        }
+        h = h_next.min(limits.max);
+        if h < limits.min {
+            let cause = if error.is_finite() {
+                format!(
+                    "step size collapsed to {h:.3e} s, below simulation.min_step_s = {:.3e} s \
+                     (error norm {error:.3e})",
+                    limits.min
+                )
+            } else {
+                "the state became non-finite (NaN or infinity) and the step size collapsed"
+                    .to_string()
+            };
+            return Err(Failure { time: t, cause });
+        }
+    }
+    Ok((y, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// `y'' = -y`: solution `(cos t, -sin t)` from `(1, 0)`.
+    struct Harmonic;
+
+    impl OdeSystem<2> for Harmonic {
+        fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+            Vector2::new(y[1], -y[0])
+        }
+    }
+
+    fn limits(initial: f64) -> StepLimits {
+        StepLimits {
+            initial,
+            max: 1.0,
+            min: 1e-14,
+            max_steps: 1_000_000,
+        }
+    }
+
+    fn tolerances(tol: f64) -> Tolerances<2> {
+        Tolerances {
+            rtol: tol,
+            atol: Vector2::repeat(tol),
+        }
+    }
+
+    #[test]
+    fn fixed_steps_converge_at_fifth_order() {
+        // With a tolerance that accepts every step and a step cap, the step is fixed: halving
+        // it must divide the global error by about 2^5.
+        let error_at = |h: f64| {
+            let lim = StepLimits {
+                max: h,
+                ..limits(h)
+            };
+            let (y, _) = integrate(
+                &Harmonic,
+                0.0,
+                Vector2::new(1.0, 0.0),
+                2.0,
+                lim,
+                &tolerances(1.0),
+                |_| Ok(()),
+            )
+            .unwrap();
+            (y - Vector2::new(2.0f64.cos(), -(2.0f64.sin()))).norm()
+        };
+        let e1 = error_at(0.1);
+        let e2 = error_at(0.05);
+        let order = (e1 / e2).log2();
+        assert!((4.6..5.6).contains(&order), "observed order {order}");
+    }
+
+    #[test]
+    fn adaptive_error_follows_the_tolerance() {
+        for tol in [1e-6, 1e-9, 1e-12] {
+            let (y, _) = integrate(
+                &Harmonic,
+                0.0,
+                Vector2::new(1.0, 0.0),
+                10.0,
+                limits(1e-3),
+                &tolerances(tol),
+                |_| Ok(()),
+            )
+            .unwrap();
+            let err = (y - Vector2::new(10.0f64.cos(), -(10.0f64.sin()))).norm();
+            assert!(err < 100.0 * tol, "tol {tol}: error {err}");
+        }
+    }
+
+    #[test]
+    fn dense_output_is_fourth_order_accurate_between_steps() {
+        let mut worst: f64 = 0.0;
+        integrate(
+            &Harmonic,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            5.0,
+            limits(1e-3),
+            &tolerances(1e-10),
+            |step| {
+                for j in 1..4 {
+                    let t = step.t0 + (step.t1 - step.t0) * j as f64 / 4.0;
+                    let y = step.interpolate(t);
+                    worst = worst.max((y - Vector2::new(t.cos(), -t.sin())).norm());
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert!(worst < 1e-8, "dense output error {worst}");
+    }
+
+    #[test]
+    fn collapse_is_reported_with_its_time() {
+        /// `y' = y^2` blows up at `t = 1` from `y = 1`.
+        struct BlowUp;
+        impl OdeSystem<2> for BlowUp {
+            fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+                Vector2::new(y[0] * y[0], 0.0)
+            }
+        }
+        let failure = integrate(
+            &BlowUp,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            2.0,
+            limits(1e-3),
+            &tolerances(1e-8),
+            |_| Ok(()),
+        )
+        .unwrap_err();
+        assert!((0.99..1.01).contains(&failure.time), "{failure:?}");
+        assert!(failure.cause.contains("collapsed"), "{}", failure.cause);
+    }
+
+    #[test]
+    fn step_budget_is_enforced() {
+        let lim = StepLimits {
+            max_steps: 10,
+            ..limits(1e-3)
+        };
+        let failure = integrate(
+            &Harmonic,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            100.0,
+            lim,
+            &tolerances(1e-12),
+            |_| Ok(()),
+        )
+        .unwrap_err();
+        assert!(failure.cause.contains("budget"), "{}", failure.cause);
+    }
+}

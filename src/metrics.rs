@@ -1,0 +1,436 @@
+//! Metrics of one drop (MODEL.md section 7), accumulated from every accepted step so that no
+//! peak falls between output samples.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{idx, Observables, State};
+use crate::problem::Problem;
+
+/// How the sleeve moves in the race over the classification window (MODEL.md 7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WhirlClass {
+    /// Repeated flights and impacts.
+    Bouncing,
+    /// Settled at the bottom, rocking back and forth.
+    Rocking,
+    /// Whirling around the race in the spin sense.
+    ForwardWhirl,
+    /// Whirling against the spin sense: the destructive case.
+    BackwardWhirl,
+}
+
+impl WhirlClass {
+    /// The class's name as written in JSON and CSV.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            WhirlClass::Bouncing => "bouncing",
+            WhirlClass::Rocking => "rocking",
+            WhirlClass::ForwardWhirl => "forward_whirl",
+            WhirlClass::BackwardWhirl => "backward_whirl",
+        }
+    }
+}
+
+/// The figures of one drop, SI units throughout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Peak sleeve - inner race normal force `F_n` (N), all bearings together.
+    pub peak_contact_force_n: f64,
+    /// Time of that peak after the drop (s).
+    pub peak_contact_force_time_s: f64,
+    /// Largest `F_n` within the first-impact window after `F_n` first reaches the weight (N).
+    pub first_impact_peak_n: f64,
+    /// Peak rotor - sleeve contact force (N); 0 when they never touch.
+    pub peak_rotor_sleeve_force_n: f64,
+    /// Rotor - sleeve contact episodes (merged like impacts).
+    pub rotor_sleeve_collisions: u32,
+    /// Largest distance of the rotor centre from the bearing centre (m).
+    pub max_rotor_radius_m: f64,
+    /// Largest distance of the sleeve centre from the bearing centre (m).
+    pub max_sleeve_radius_m: f64,
+    /// `max_rotor_radius_m` over the AMB air gap (1 = the rotor reaches the stator).
+    pub rotor_radius_over_air_gap: f64,
+    /// Fraction of the drop with the sleeve in contact with the race.
+    pub contact_fraction: f64,
+    /// Sleeve - race impacts (contact episodes closer than the merge window count once).
+    pub impacts: u32,
+    /// Deepest sleeve - race penetration (m).
+    pub max_penetration_m: f64,
+    /// Deepest rotor - sleeve penetration (m).
+    pub max_rotor_sleeve_penetration_m: f64,
+    /// A penetration exceeded `contact.penetration_limit_m`: the contact law is out of range.
+    pub contact_out_of_range: bool,
+    /// Whirl class over the trailing window.
+    pub whirl_class: WhirlClass,
+    /// Whirl rate over mean spin rate in the window (negative: backward).
+    pub whirl_ratio: f64,
+    /// Net whirl revolutions in the window, in the spin sense.
+    pub whirl_revolutions: f64,
+    /// Contact fraction within the whirl window.
+    pub whirl_window_contact_fraction: f64,
+    /// Largest load per bearing (N): peak `F_n / n_cb`.
+    pub peak_load_per_bearing_n: f64,
+    /// The load per bearing exceeded the static load rating `C_0`.
+    pub cb_overloaded: bool,
+    /// The levitated orbit already reached a contact (MODEL.md 2).
+    pub pre_drop_contact: bool,
+    /// Rotor spin speed at the end (rad/s).
+    pub final_rotor_speed_rad_per_s: f64,
+    /// Inner-race spin speed at the end (rad/s).
+    pub final_race_speed_rad_per_s: f64,
+    /// Simulated duration (s).
+    pub duration_s: f64,
+    /// Accepted integration steps.
+    pub steps_accepted: u64,
+    /// Rejected integration steps.
+    pub steps_rejected: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// Wall-clock time of the integration (s); the only figure that varies between runs.
+    pub wall_time_s: f64,
+}
+
+/// Running totals over the accepted steps of one drop.
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    weight: f64,
+    bearings: f64,
+    load_rating: f64,
+    air_gap: f64,
+    penetration_limit: f64,
+    first_impact_window: f64,
+    merge_window: f64,
+    window_start: f64,
+    rocking_gap: f64,
+    spin_sign: f64,
+
+    peak: f64,
+    peak_time: f64,
+    first_full_load: Option<f64>,
+    first_impact_peak: f64,
+    peak_buffer: f64,
+    max_rotor_radius: f64,
+    max_sleeve_radius: f64,
+    max_penetration: f64,
+    max_buffer_penetration: f64,
+    contact_time: f64,
+    race: Episodes,
+    buffer: Episodes,
+
+    window_time: f64,
+    window_contact_time: f64,
+    window_max_flight: f64,
+    window_angle: Option<(f64, f64)>,
+    window_whirl: f64,
+    window_spin_start: Option<f64>,
+    last_spin_angle: f64,
+    elapsed: f64,
+}
+
+/// Counts contact episodes, merging those separated by less than the merge window.
+#[derive(Debug, Clone, Default)]
+struct Episodes {
+    count: u32,
+    in_contact: bool,
+    last_end: f64,
+}
+
+impl Episodes {
+    fn update(&mut self, t0: f64, t1: f64, touching: bool, merge_window: f64) {
+        if touching && !self.in_contact && (self.count == 0 || t0 - self.last_end >= merge_window) {
+            self.count += 1;
+        }
+        if touching {
+            self.last_end = t1;
+        }
+        self.in_contact = touching;
+    }
+}
+
+impl Accumulator {
+    /// An empty accumulator for a drop of `problem`.
+    pub fn new(problem: &Problem) -> Self {
+        let duration = problem.simulation.duration_s;
+        Accumulator {
+            weight: (problem.rotor.mass_kg + problem.sleeve.mass_kg)
+                * problem.model.gravity_m_per_s2,
+            bearings: f64::from(problem.catcher_bearing.count),
+            load_rating: problem.catcher_bearing.static_load_rating_n,
+            air_gap: problem.amb.air_gap_m,
+            penetration_limit: problem.contact.penetration_limit_m,
+            first_impact_window: problem.metrics.first_impact_window_s,
+            merge_window: problem.metrics.impact_merge_window_s,
+            window_start: duration * (1.0 - problem.metrics.whirl_window_fraction),
+            rocking_gap: 0.05 * problem.sleeve.race_clearance_m,
+            spin_sign: if problem.rotor.speed_rpm < 0.0 {
+                -1.0
+            } else {
+                1.0
+            },
+            peak: 0.0,
+            peak_time: 0.0,
+            first_full_load: None,
+            first_impact_peak: 0.0,
+            peak_buffer: 0.0,
+            max_rotor_radius: 0.0,
+            max_sleeve_radius: 0.0,
+            max_penetration: 0.0,
+            max_buffer_penetration: 0.0,
+            contact_time: 0.0,
+            race: Episodes::default(),
+            buffer: Episodes::default(),
+            window_time: 0.0,
+            window_contact_time: 0.0,
+            window_max_flight: f64::NEG_INFINITY,
+            window_angle: None,
+            window_whirl: 0.0,
+            window_spin_start: None,
+            last_spin_angle: 0.0,
+            elapsed: 0.0,
+        }
+    }
+
+    /// Takes in the accepted step `[t0, t1]` ending in state `y` with forces `obs`.
+    pub fn step(&mut self, t0: f64, t1: f64, y: &State, obs: &Observables) {
+        let dt = t1 - t0;
+        let f_n = obs.race_force;
+        let touching = f_n > 0.0;
+        if f_n > self.peak {
+            self.peak = f_n;
+            self.peak_time = t1;
+        }
+        if self.first_full_load.is_none() && f_n >= self.weight {
+            self.first_full_load = Some(t1);
+        }
+        if let Some(start) = self.first_full_load {
+            if t1 <= start + self.first_impact_window {
+                self.first_impact_peak = self.first_impact_peak.max(f_n);
+            }
+        }
+        self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
+        let radius = |i: usize| y[i].hypot(y[i + 1]);
+        self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
+        self.max_sleeve_radius = self.max_sleeve_radius.max(radius(idx::SLEEVE));
+        self.max_penetration = self.max_penetration.max(obs.race_gap.penetration);
+        if let Some(gap) = obs.buffer_gap {
+            self.max_buffer_penetration = self.max_buffer_penetration.max(gap.penetration);
+        }
+        if touching {
+            self.contact_time += dt;
+        }
+        self.race.update(t0, t1, touching, self.merge_window);
+        self.buffer
+            .update(t0, t1, obs.buffer_contact_force > 0.0, self.merge_window);
+
+        if t0 >= self.window_start {
+            self.window_time += dt;
+            if touching {
+                self.window_contact_time += dt;
+            }
+            self.window_max_flight = self.window_max_flight.max(-obs.race_gap.penetration);
+            let angle = self.spin_sign * obs.race_gap.normal.y.atan2(obs.race_gap.normal.x);
+            if let Some((_, last)) = self.window_angle {
+                let mut change = angle - last;
+                change -= std::f64::consts::TAU * (change / std::f64::consts::TAU).round();
+                self.window_whirl += change;
+            }
+            self.window_angle = Some((t1, angle));
+            if self.window_spin_start.is_none() {
+                self.window_spin_start = Some(self.last_spin_angle);
+            }
+        }
+        self.last_spin_angle = y[idx::ROTOR_ANGLE];
+        self.elapsed = t1;
+    }
+
+    /// The metrics once the drop has ended in state `y`.
+    pub fn finish(&self, y: &State, pre_drop_contact: bool, duration: f64) -> Metrics {
+        let window = self.window_time.max(f64::MIN_POSITIVE);
+        let window_contact = self.window_contact_time / window;
+        let revolutions = self.window_whirl / std::f64::consts::TAU;
+        let mean_spin = self.spin_sign
+            * (self.last_spin_angle - self.window_spin_start.unwrap_or(self.last_spin_angle))
+            / window;
+        let whirl_rate = self.window_whirl / window;
+        let whirl_ratio = if mean_spin.abs() > 1e-9 {
+            whirl_rate / mean_spin
+        } else {
+            0.0
+        };
+        let whirl_class = if window_contact >= 0.5 && revolutions.abs() >= 1.0 {
+            if revolutions > 0.0 {
+                WhirlClass::ForwardWhirl
+            } else {
+                WhirlClass::BackwardWhirl
+            }
+        } else if window_contact >= 0.9 || self.window_max_flight <= self.rocking_gap {
+            WhirlClass::Rocking
+        } else {
+            WhirlClass::Bouncing
+        };
+        let peak_load = self.peak / self.bearings;
+        Metrics {
+            peak_contact_force_n: self.peak,
+            peak_contact_force_time_s: self.peak_time,
+            first_impact_peak_n: if self.first_full_load.is_some() {
+                self.first_impact_peak
+            } else {
+                self.peak
+            },
+            peak_rotor_sleeve_force_n: self.peak_buffer,
+            rotor_sleeve_collisions: self.buffer.count,
+            max_rotor_radius_m: self.max_rotor_radius,
+            max_sleeve_radius_m: self.max_sleeve_radius,
+            rotor_radius_over_air_gap: self.max_rotor_radius / self.air_gap,
+            contact_fraction: self.contact_time / self.elapsed.max(f64::MIN_POSITIVE),
+            impacts: self.race.count,
+            max_penetration_m: self.max_penetration.max(0.0),
+            max_rotor_sleeve_penetration_m: self.max_buffer_penetration.max(0.0),
+            contact_out_of_range: self.max_penetration.max(self.max_buffer_penetration)
+                > self.penetration_limit,
+            whirl_class,
+            whirl_ratio,
+            whirl_revolutions: revolutions,
+            whirl_window_contact_fraction: window_contact,
+            peak_load_per_bearing_n: peak_load,
+            cb_overloaded: peak_load > self.load_rating,
+            pre_drop_contact,
+            final_rotor_speed_rad_per_s: y[idx::ROTOR_SPIN],
+            final_race_speed_rad_per_s: y[idx::RACE_SPIN],
+            duration_s: duration,
+            steps_accepted: 0,
+            steps_rejected: 0,
+            rhs_evaluations: 0,
+            wall_time_s: 0.0,
+        }
+    }
+}
+
+/// A short human-readable table of a drop's metrics, with units.
+pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
+    let yes_no = |b: bool| if b { "YES" } else { "no" };
+    let rows: Vec<(String, String)> = vec![
+        (
+            "buffer K_f / C_f".into(),
+            format!(
+                "{:.4e} N/m / {:.1} N s/m ({:?})",
+                problem.buffer.stiffness_n_per_m,
+                problem.buffer.damping_n_s_per_m,
+                problem.model.buffer
+            ),
+        ),
+        (
+            "initial speed".into(),
+            format!("{:.0} rpm", problem.rotor.speed_rpm),
+        ),
+        (
+            "peak CB contact force".into(),
+            format!(
+                "{:.1} N at {:.2} ms",
+                m.peak_contact_force_n,
+                m.peak_contact_force_time_s * 1e3
+            ),
+        ),
+        (
+            "first-impact peak".into(),
+            format!("{:.1} N", m.first_impact_peak_n),
+        ),
+        (
+            "peak load per bearing".into(),
+            format!(
+                "{:.1} N (C_0 {:.0} N, overloaded: {})",
+                m.peak_load_per_bearing_n,
+                problem.catcher_bearing.static_load_rating_n,
+                yes_no(m.cb_overloaded)
+            ),
+        ),
+        (
+            "rotor-sleeve collisions".into(),
+            format!(
+                "{} (peak {:.1} N)",
+                m.rotor_sleeve_collisions, m.peak_rotor_sleeve_force_n
+            ),
+        ),
+        (
+            "max rotor / sleeve radius".into(),
+            format!(
+                "{:.1} / {:.1} um",
+                m.max_rotor_radius_m * 1e6,
+                m.max_sleeve_radius_m * 1e6
+            ),
+        ),
+        (
+            "rotor radius / AMB gap".into(),
+            format!("{:.3}", m.rotor_radius_over_air_gap),
+        ),
+        (
+            "impacts, contact fraction".into(),
+            format!("{}, {:.3}", m.impacts, m.contact_fraction),
+        ),
+        (
+            "max penetration race / buffer".into(),
+            format!(
+                "{:.2} / {:.2} um (out of range: {})",
+                m.max_penetration_m * 1e6,
+                m.max_rotor_sleeve_penetration_m * 1e6,
+                yes_no(m.contact_out_of_range)
+            ),
+        ),
+        (
+            "whirl".into(),
+            format!(
+                "{} (ratio {:.3}, {:.2} rev)",
+                m.whirl_class.as_str(),
+                m.whirl_ratio,
+                m.whirl_revolutions
+            ),
+        ),
+        ("pre-drop contact".into(), yes_no(m.pre_drop_contact).into()),
+        (
+            "final spin rotor / race".into(),
+            format!(
+                "{:.0} / {:.0} rpm",
+                m.final_rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+                m.final_race_speed_rad_per_s * 30.0 / std::f64::consts::PI
+            ),
+        ),
+        (
+            "integration".into(),
+            format!(
+                "{} accepted, {} rejected, {} RHS, {:.1} ms",
+                m.steps_accepted,
+                m.steps_rejected,
+                m.rhs_evaluations,
+                m.wall_time_s * 1e3
+            ),
+        ),
+    ];
+    let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let mut out = format!("drop of {:.3} s\n", m.duration_s);
+    for (k, v) in rows {
+        out.push_str(&format!("  {k:<width$}  {v}\n"));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn episodes_closer_than_the_window_merge() {
+        let mut e = Episodes::default();
+        let pattern = [
+            (0.0, true),
+            (0.1e-3, false),
+            (0.5e-3, true),
+            (0.6e-3, false),
+            (3e-3, true),
+        ];
+        for (t, touching) in pattern {
+            e.update(t, t + 0.1e-3, touching, 1e-3);
+        }
+        assert_eq!(e.count, 2);
+    }
+}

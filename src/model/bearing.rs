@@ -1,0 +1,213 @@
+//! The catcher bearing: ball-race stiffness from Hertz theory, the ball force on the inner
+//! race (paper eqs. 7-9, or the Hertz law they linearise) and Palmgren's drag torque (eqs.
+//! 5-6). MODEL.md section 5.
+
+use std::f64::consts::PI;
+
+use nalgebra::Vector2;
+
+use crate::problem::{BearingForm, CatcherBearing};
+
+/// Most balls a bearing may have (the problem validation enforces it).
+pub const MAX_BALLS: usize = 64;
+
+/// Hertz point-contact stiffness (N/m^1.5) of one ball-race contact by the Hamrock-Brewe
+/// approximations; `inner` selects the inner-race curvature.
+fn race_contact_stiffness(cb: &CatcherBearing, inner: bool) -> f64 {
+    let (d_b, d_m) = (cb.ball_diameter_m, cb.pitch_diameter_m);
+    let sign = if inner { -1.0 } else { 1.0 };
+    let r_x = d_b * (d_m + sign * d_b) / (2.0 * d_m);
+    let r_y = cb.conformity * d_b / (2.0 * cb.conformity - 1.0);
+    let ratio = r_y / r_x;
+    let k = 1.0339 * ratio.powf(0.636);
+    let e_int = 1.0003 + 0.5968 / ratio;
+    let f_int = 1.5277 + 0.6023 * ratio.ln();
+    let r = 1.0 / (1.0 / r_x + 1.0 / r_y);
+    let e_eff = cb.youngs_modulus_pa / (1.0 - cb.poisson_ratio * cb.poisson_ratio);
+    PI * k * e_eff * (2.0 * e_int * r / (9.0 * f_int.powi(3))).sqrt()
+}
+
+/// `K_n` (N/m^1.5): inner and outer contacts in series, or the problem's override.
+pub fn ball_stiffness(cb: &CatcherBearing) -> f64 {
+    cb.ball_stiffness_n_per_m1_5.unwrap_or_else(|| {
+        let k_i = race_contact_stiffness(cb, true);
+        let k_o = race_contact_stiffness(cb, false);
+        (k_i.powf(-2.0 / 3.0) + k_o.powf(-2.0 / 3.0)).powf(-1.5)
+    })
+}
+
+/// The ball set's reaction on the inner race.
+#[derive(Debug, Clone, Copy)]
+pub struct BallReaction {
+    /// Force the balls exert on the race is `-force` (N); `force` is what the race pushes
+    /// into the balls.
+    pub force: Vector2<f64>,
+    /// Support stiffness along X and Y (N/m): eq. 7, or the tangent stiffness of the Hertz law.
+    pub stiffness: Vector2<f64>,
+}
+
+/// The balls of the `n_cb` lumped bearings.
+#[derive(Debug, Clone)]
+pub struct BallSet {
+    form: BearingForm,
+    /// `n_cb K_n` (N/m^1.5).
+    k_total: f64,
+    clearance: f64,
+    count: usize,
+    sin_psi: [f64; MAX_BALLS],
+    cos_psi: [f64; MAX_BALLS],
+    /// Cage angle per race angle: `(1 - D_b / d_m) / 2` with the outer race fixed.
+    cage_ratio: f64,
+}
+
+impl BallSet {
+    /// The ball set of a problem's catcher bearing.
+    pub fn new(cb: &CatcherBearing, form: BearingForm) -> Self {
+        let count = cb.ball_count as usize;
+        let mut sin_psi = [0.0; MAX_BALLS];
+        let mut cos_psi = [0.0; MAX_BALLS];
+        for i in 0..count {
+            // eq. 9, plus the offset of the first ball.
+            let psi = 2.0 * PI * i as f64 / count as f64 + cb.ball_offset_deg.to_radians();
+            sin_psi[i] = psi.sin();
+            cos_psi[i] = psi.cos();
+        }
+        BallSet {
+            form,
+            k_total: f64::from(cb.count) * ball_stiffness(cb),
+            clearance: cb.radial_clearance_m,
+            count,
+            sin_psi,
+            cos_psi,
+            cage_ratio: 0.5 * (1.0 - cb.ball_diameter_m / cb.pitch_diameter_m),
+        }
+    }
+
+    /// The reaction at race displacement `p_b`, with `n` the sleeve's direction in the race
+    /// (the paper's `phi`: `n = (sin phi, cos phi)`) and `theta_b` the race's spin angle.
+    #[inline]
+    pub fn reaction(&self, p_b: Vector2<f64>, n: Vector2<f64>, theta_b: f64) -> BallReaction {
+        match self.form {
+            BearingForm::PaperLinearised => self.paper_linearised(p_b, n),
+            BearingForm::Hertz => self.hertz(p_b, theta_b),
+        }
+    }
+
+    /// Eqs. 7-8: `K_bx = n_cb 3/2 K_n sum zeta_i^(1/2) sin^2(psi_i + phi)`, likewise `K_by`
+    /// with `cos^2`, and the force `(K_bx X_b, K_by Y_b)`.
+    fn paper_linearised(&self, p_b: Vector2<f64>, n: Vector2<f64>) -> BallReaction {
+        let (sin_phi, cos_phi) = (n.x, n.y);
+        let mut k = Vector2::zeros();
+        for i in 0..self.count {
+            let s = self.sin_psi[i] * cos_phi + self.cos_psi[i] * sin_phi;
+            let c = self.cos_psi[i] * cos_phi - self.sin_psi[i] * sin_phi;
+            let zeta = p_b.x * s + p_b.y * c - self.clearance;
+            if zeta > 0.0 {
+                let k_ball = 1.5 * self.k_total * zeta.sqrt();
+                k.x += k_ball * s * s;
+                k.y += k_ball * c * c;
+            }
+        }
+        BallReaction {
+            force: p_b.component_mul(&k),
+            stiffness: k,
+        }
+    }
+
+    /// The Hertz law: ball `i`, on the line at angle `beta_i` from `Y` towards `X`, pushes
+    /// with `n_cb K_n zeta_i^(3/2)`; the set turns with the cage.
+    fn hertz(&self, p_b: Vector2<f64>, theta_b: f64) -> BallReaction {
+        // Ball 1 sits at the bottom (+X, beta = pi/2) before the race turns; a cage turn in
+        // the spin sense (X towards Y) lowers beta.
+        let beta0 = PI / 2.0 - self.cage_ratio * theta_b;
+        let (sb, cb) = beta0.sin_cos();
+        let mut force = Vector2::zeros();
+        let mut k = Vector2::zeros();
+        for i in 0..self.count {
+            let s = self.sin_psi[i] * cb + self.cos_psi[i] * sb;
+            let c = self.cos_psi[i] * cb - self.sin_psi[i] * sb;
+            let zeta = p_b.x * s + p_b.y * c - self.clearance;
+            if zeta > 0.0 {
+                let root = zeta.sqrt();
+                let f = self.k_total * zeta * root;
+                force.x += f * s;
+                force.y += f * c;
+                let k_ball = 1.5 * self.k_total * root;
+                k.x += k_ball * s * s;
+                k.y += k_ball * c * c;
+            }
+        }
+        BallReaction {
+            force,
+            stiffness: k,
+        }
+    }
+
+    /// Elastic energy in the balls (J) under the Hertz law; the paper-linearised force has no
+    /// potential (MODEL.md 5).
+    pub fn hertz_potential(&self, p_b: Vector2<f64>, theta_b: f64) -> f64 {
+        let beta0 = PI / 2.0 - self.cage_ratio * theta_b;
+        (0..self.count)
+            .map(|i| {
+                let beta_i = (self.sin_psi[i].atan2(self.cos_psi[i])) + beta0;
+                let zeta = p_b.x * beta_i.sin() + p_b.y * beta_i.cos() - self.clearance;
+                if zeta > 0.0 {
+                    0.4 * self.k_total * zeta.powf(2.5)
+                } else {
+                    0.0
+                }
+            })
+            .sum()
+    }
+}
+
+/// Palmgren's drag torque of the `n_cb` bearings (eqs. 5-6, corrected as in MODEL.md 5).
+#[derive(Debug, Clone, Copy)]
+pub struct Drag {
+    f_l_d_m: f64,
+    /// Viscous torque coefficient (N m) before the speed factor: `n_cb 1e-7 f_0 d_m^3 / 1000`.
+    viscous: f64,
+    nu0: f64,
+    sign_speed: f64,
+}
+
+/// `nu_0 n` (cSt rpm) below which the viscous torque takes its floor value.
+const VISCOUS_FLOOR_PRODUCT: f64 = 2000.0;
+
+impl Drag {
+    /// The drag of a problem's catcher bearings.
+    pub fn new(cb: &CatcherBearing) -> Self {
+        let d_m_mm = cb.pitch_diameter_m * 1e3;
+        Drag {
+            f_l_d_m: cb.palmgren_f_l * cb.pitch_diameter_m,
+            viscous: f64::from(cb.count) * 1e-7 * cb.palmgren_f_0 * d_m_mm.powi(3) / 1000.0,
+            nu0: cb.oil_viscosity_cst,
+            sign_speed: cb.drag_sign_speed_rad_per_s,
+        }
+    }
+
+    /// Magnitude of `T_b` (N m) at normal force `f_n` (N, all bearings) and race speed
+    /// `omega_b` (rad/s).
+    #[inline]
+    pub fn magnitude(&self, f_n: f64, omega_b: f64) -> f64 {
+        // T_l = n_cb f_l (F_n / n_cb) d_m: the bearing count cancels.
+        let load = self.f_l_d_m * f_n;
+        let product = self.nu0 * omega_b.abs() * 30.0 / PI;
+        let viscous = if product >= VISCOUS_FLOOR_PRODUCT {
+            // (nu_0 n)^(2/3) by a cube root: cheaper than powf and as exact.
+            let c = product.cbrt();
+            self.viscous * c * c
+        } else {
+            // 160e-7 = 1e-7 x 160 (MODEL.md 5; the paper's 320e-7 already holds n_cb = 2).
+            self.viscous * 160.0
+        };
+        load + viscous
+    }
+
+    /// Signed `T_b sgn(theta_b')` (N m), the sign ramped over `drag_sign_speed` so the torque
+    /// vanishes at rest.
+    #[inline]
+    pub fn torque(&self, f_n: f64, omega_b: f64) -> f64 {
+        self.magnitude(f_n, omega_b) * (omega_b / self.sign_speed).clamp(-1.0, 1.0)
+    }
+}

@@ -1,0 +1,63 @@
+//! The equations of the rotor-drop model (MODEL.md): contacts, friction, the catcher
+//! bearing, the levitated phase and the drop phase.
+
+pub mod bearing;
+pub mod contact;
+mod drop;
+pub mod friction;
+pub mod levitated;
+
+pub use drop::{DropModel, Observables};
+
+/// Number of first-order states of the drop phase.
+pub const N: usize = 16;
+
+/// The drop-phase state: positions, spin angles, velocities, spin speeds (SI).
+pub type State = nalgebra::SVector<f64, N>;
+
+/// Positions of the entries of [`State`]; vectors take two entries (X then Y).
+pub mod idx {
+    /// Rotor centre `p_r` (m).
+    pub const ROTOR: usize = 0;
+    /// Sleeve centre `p_s` (m).
+    pub const SLEEVE: usize = 2;
+    /// Inner-race centre `p_b` (m).
+    pub const RACE: usize = 4;
+    /// Rotor spin angle `theta_r` (rad).
+    pub const ROTOR_ANGLE: usize = 6;
+    /// Race spin angle `theta_b` (rad).
+    pub const RACE_ANGLE: usize = 7;
+    /// Rotor velocity (m/s).
+    pub const ROTOR_V: usize = 8;
+    /// Sleeve velocity (m/s).
+    pub const SLEEVE_V: usize = 10;
+    /// Race velocity (m/s).
+    pub const RACE_V: usize = 12;
+    /// Rotor spin speed `theta_r'` (rad/s).
+    pub const ROTOR_SPIN: usize = 14;
+    /// Race spin speed `theta_b'` (rad/s).
+    pub const RACE_SPIN: usize = 15;
+}
+
+/// The kind of each state entry, for per-kind absolute tolerances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StateKind {
+    /// A position (m).
+    Position,
+    /// A spin angle (rad).
+    Angle,
+    /// A velocity (m/s).
+    Velocity,
+    /// A spin speed (rad/s).
+    Spin,
+}
+
+/// The kind of state entry `i`.
+pub fn state_kind(i: usize) -> StateKind {
+    match i {
+        0..=5 => StateKind::Position,
+        6 | 7 => StateKind::Angle,
+        8..=13 => StateKind::Velocity,
+        _ => StateKind::Spin,
+    }
+}

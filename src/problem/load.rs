@@ -1,0 +1,368 @@
+//! Reading problem files, applying overrides by dotted key, and turning parser errors into
+//! messages that name the file, the line, the key and what is allowed.
+
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use toml::{Table, Value};
+
+use super::Problem;
+use crate::{Error, Result};
+
+/// Longest chain of `extends` followed before the files are taken to loop.
+const MAX_EXTENDS_DEPTH: usize = 8;
+
+/// A problem as written: the merged TOML table, where it came from, and the overrides applied.
+#[derive(Debug, Clone)]
+pub struct ProblemDoc {
+    origin: String,
+    text: String,
+    table: Table,
+    overrides: Vec<(String, String)>,
+}
+
+impl ProblemDoc {
+    /// Reads a problem file (and the files it `extends`).
+    pub fn load(path: &Path) -> Result<Self> {
+        let (text, table) = read_table(path, 0)?;
+        Ok(ProblemDoc {
+            origin: path.display().to_string(),
+            text,
+            table,
+            overrides: Vec::new(),
+        })
+    }
+
+    /// Builds a problem from TOML text; `origin` names it in messages. `extends` is not
+    /// followed (there is no directory to resolve it against).
+    pub fn from_text(text: &str, origin: &str) -> Result<Self> {
+        let table = parse_table(text, origin)?;
+        Ok(ProblemDoc {
+            origin: origin.to_string(),
+            text: text.to_string(),
+            table,
+            overrides: Vec::new(),
+        })
+    }
+
+    /// Where the problem came from (its path), for messages.
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// The merged table, overrides included.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+
+    /// Sets `section.key` (any depth) to `value`; `origin` (e.g. `--set`) is named in any error
+    /// the value later causes. The key must exist in the schema: that is checked by [`resolve`].
+    ///
+    /// [`resolve`]: ProblemDoc::resolve
+    pub fn set(&mut self, key: &str, value: Value, origin: &str) -> Result<()> {
+        let parts: Vec<&str> = key.split('.').collect();
+        if parts.iter().any(|p| p.is_empty()) {
+            return Err(Error::invalid(
+                origin,
+                key,
+                format_value(&value),
+                "a key is written `section.key`, e.g. `buffer.stiffness_n_per_m`",
+            ));
+        }
+        let (last, sections) = parts.split_last().expect("split yields one part at least");
+        let mut table = &mut self.table;
+        for section in sections {
+            let entry = table
+                .entry(section.to_string())
+                .or_insert_with(|| Value::Table(Table::new()));
+            table = match entry {
+                Value::Table(t) => t,
+                other => {
+                    return Err(Error::invalid(
+                        origin,
+                        key,
+                        format_value(other),
+                        format!("`{section}` is a value, not a section"),
+                    ))
+                }
+            };
+        }
+        table.insert(last.to_string(), value);
+        self.overrides.retain(|(k, _)| k != key);
+        self.overrides.push((key.to_string(), origin.to_string()));
+        Ok(())
+    }
+
+    /// Sets a numeric key: the form design variables, sweeps and scenarios use.
+    pub fn set_f64(&mut self, key: &str, value: f64, origin: &str) -> Result<()> {
+        self.set(key, Value::Float(value), origin)
+    }
+
+    /// Applies one `--set section.key=value` option; the value is read as a TOML value, or as
+    /// a string when it is not one (so `--set model.friction=regularised` works unquoted).
+    pub fn set_assignment(&mut self, assignment: &str) -> Result<()> {
+        let Some((key, raw)) = assignment.split_once('=') else {
+            return Err(Error::invalid(
+                "--set",
+                assignment,
+                "(no `=`)",
+                "write `--set section.key=value`, e.g. `--set buffer.damping_n_s_per_m=3000`",
+            ));
+        };
+        let key = key.trim();
+        let raw = raw.trim();
+        let value = format!("v = {raw}")
+            .parse::<Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| Value::String(raw.to_string()));
+        self.set(key, value, "--set")
+    }
+
+    /// The typed problem, every value validated.
+    pub fn resolve(&self) -> Result<Problem> {
+        let problem: Problem = self.deserialize_part(None)?;
+        problem.validate(self)?;
+        Ok(problem)
+    }
+
+    /// Deserialises one top-level section (or the whole table when `section` is `None`) into
+    /// `T`, with errors that name file, key and value. Other modules use it for the sections
+    /// they own.
+    pub fn deserialize_part<T: DeserializeOwned>(&self, section: Option<&str>) -> Result<T> {
+        let value = match section {
+            None => Value::Table(self.table.clone()),
+            Some(name) => self
+                .table
+                .get(name)
+                .cloned()
+                .unwrap_or_else(|| Value::Table(Table::new())),
+        };
+        serde_path_to_error::deserialize(value).map_err(|e| {
+            let path = e.path().to_string();
+            let key = match section {
+                Some(s) if path == "." => s.to_string(),
+                Some(s) => format!("{s}.{path}"),
+                None => path,
+            };
+            self.schema_error(&key, &e.inner().to_string())
+        })
+    }
+
+    /// The origin to name for `key`: the option that overrode it, or the file and line.
+    pub fn origin_of(&self, key: &str) -> String {
+        if let Some((_, origin)) = self.overrides.iter().rev().find(|(k, _)| k == key) {
+            return origin.clone();
+        }
+        match locate_key(&self.text, key) {
+            Some(line) => format!("{}, line {line}", self.origin),
+            None => self.origin.clone(),
+        }
+    }
+
+    /// The value at `key` as written, for messages (`(missing)` when absent).
+    pub fn value_text(&self, key: &str) -> String {
+        let mut current: Option<&Value> = None;
+        let mut table = Some(&self.table);
+        for part in key.split('.') {
+            current = table.and_then(|t| t.get(part));
+            table = current.and_then(Value::as_table);
+        }
+        current.map_or_else(|| "(missing)".to_string(), format_value)
+    }
+
+    /// An [`Error::Invalid`] for `key`, naming where it came from and its value.
+    pub fn invalid(&self, key: &str, allowed: impl Into<String>) -> Error {
+        Error::invalid(self.origin_of(key), key, self.value_text(key), allowed)
+    }
+
+    fn schema_error(&self, key: &str, message: &str) -> Error {
+        if let Some(rest) = message.strip_prefix("unknown field `") {
+            let (field, expected) = rest.split_once('`').unwrap_or((rest, ""));
+            let allowed: Vec<&str> = expected
+                .split('`')
+                .skip(1)
+                .step_by(2)
+                .filter(|s| !s.is_empty())
+                .collect();
+            let full_key = if key.ends_with(field) {
+                key.to_string()
+            } else {
+                format!("{key}.{field}")
+            };
+            let hint = match closest(field, &allowed) {
+                Some(best) => format!("unknown key; did you mean `{best}`?"),
+                None => "unknown key".to_string(),
+            };
+            return self.invalid(
+                &full_key,
+                format!("{hint} (allowed here: {})", allowed.join(", ")),
+            );
+        }
+        if let Some(rest) = message.strip_prefix("missing field `") {
+            let field = rest.split('`').next().unwrap_or(rest);
+            let full_key = if key.is_empty() || key == "." {
+                field.to_string()
+            } else {
+                format!("{key}.{field}")
+            };
+            return Error::invalid(
+                self.origin.clone(),
+                &full_key,
+                "(missing)",
+                "this key is required: add it to the problem file",
+            );
+        }
+        self.invalid(key, message.trim().to_string())
+    }
+}
+
+fn read_table(path: &Path, depth: usize) -> Result<(String, Table)> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut table = parse_table(&text, &origin)?;
+    let Some(base) = table.remove("extends") else {
+        return Ok((text, table));
+    };
+    let Value::String(base) = base else {
+        return Err(Error::invalid(
+            origin,
+            "extends",
+            format_value(&base),
+            "a path (string) to the problem file this one extends",
+        ));
+    };
+    if depth >= MAX_EXTENDS_DEPTH {
+        return Err(Error::invalid(
+            origin,
+            "extends",
+            format!("{base:?}"),
+            format!("at most {MAX_EXTENDS_DEPTH} files may extend each other (is there a loop?)"),
+        ));
+    }
+    let base_path: PathBuf = path.parent().unwrap_or(Path::new(".")).join(&base);
+    let (_, mut merged) = read_table(&base_path, depth + 1)?;
+    merge_into(&mut merged, table);
+    Ok((text, merged))
+}
+
+fn merge_into(base: &mut Table, top: Table) {
+    for (key, value) in top {
+        match (base.get_mut(&key), value) {
+            (Some(Value::Table(b)), Value::Table(t)) => merge_into(b, t),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
+
+fn parse_table(text: &str, origin: &str) -> Result<Table> {
+    text.parse::<Table>().map_err(|e| {
+        let position = e
+            .span()
+            .map(|span| {
+                let before = &text[..span.start.min(text.len())];
+                let line = before.matches('\n').count() + 1;
+                let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!("line {line}, column {column}: ")
+            })
+            .unwrap_or_default();
+        Error::Parse {
+            origin: origin.to_string(),
+            message: format!("TOML syntax error at {position}{}", e.message().trim()),
+        }
+    })
+}
+
+/// The 1-based line where `section.key` is written in `text`, if it can be found.
+fn locate_key(text: &str, key: &str) -> Option<usize> {
+    let (section, field) = key.rsplit_once('.').unwrap_or(("", key));
+    let mut in_section = section.is_empty();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if let Some(header) = line.strip_prefix('[') {
+            in_section = header.trim_end_matches(']').trim() == section;
+            continue;
+        }
+        if in_section
+            && line
+                .split_once('=')
+                .is_some_and(|(k, _)| k.trim().trim_matches('"') == field)
+        {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
+fn format_value(value: &Value) -> String {
+    match value {
+        Value::String(s) => format!("{s:?}"),
+        Value::Table(_) => "(a table)".to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// The candidate nearest to `word` by edit distance, when it is near enough to be a typo.
+fn closest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    candidates
+        .iter()
+        .map(|c| (edit_distance(word, c), *c))
+        .filter(|(d, c)| *d <= (c.len().max(word.len()) / 2).max(2) || c.contains(word))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = diagonal + usize::from(ca != *cb);
+            diagonal = row[j + 1];
+            row[j + 1] = substitution.min(row[j] + 1).min(diagonal + 1);
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edit_distance_counts_single_edits() {
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("same", "same"), 0);
+    }
+
+    #[test]
+    fn closest_suggests_a_near_key_only() {
+        let keys = [
+            "stiffness_n_per_m",
+            "damping_n_s_per_m",
+            "rotor_clearance_m",
+        ];
+        assert_eq!(
+            closest("stifness_n_per_m", &keys),
+            Some("stiffness_n_per_m")
+        );
+        assert_eq!(closest("stiffness", &keys), Some("stiffness_n_per_m"));
+        assert_eq!(closest("zzzz", &keys), None);
+    }
+
+    #[test]
+    fn keys_are_located_in_their_section() {
+        let text = "[a]\nx = 1\n[b]\ny = 2\nx = 3\n";
+        assert_eq!(locate_key(text, "b.x"), Some(5));
+        assert_eq!(locate_key(text, "a.x"), Some(2));
+        assert_eq!(locate_key(text, "a.z"), None);
+    }
+}

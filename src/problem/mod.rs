@@ -1,0 +1,64 @@
+//! Problem files: TOML text -> overrides -> typed, validated [`Problem`].
+//!
+//! A problem is kept in two forms: the TOML table as written (so that any numeric key can be
+//! overridden by `--set`, a design variable or a scenario, by its dotted name) and the typed
+//! struct the model reads. [`ProblemDoc::resolve`] turns the first into the second and
+//! validates every value.
+
+mod load;
+mod schema;
+mod validate;
+
+pub use load::ProblemDoc;
+pub use schema::*;
+
+use serde::{Deserialize, Serialize};
+
+/// A complete, validated problem: the machine, the model options and the run settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Problem {
+    /// Optional problem file this one extends (path relative to this file); merged key by key.
+    #[serde(default, skip_serializing)]
+    pub extends: Option<String>,
+    /// Free-text description.
+    #[serde(default)]
+    pub description: String,
+    /// The rotor assembly.
+    pub rotor: Rotor,
+    /// The sleeve.
+    pub sleeve: Sleeve,
+    /// The elastic buffer.
+    pub buffer: Buffer,
+    /// The AMB.
+    pub amb: Amb,
+    /// The catcher bearings.
+    pub catcher_bearing: CatcherBearing,
+    /// Contact and friction constants.
+    pub contact: Contact,
+    /// Model options.
+    pub model: ModelOptions,
+    /// Integration settings.
+    pub simulation: Simulation,
+    /// Metric windows.
+    pub metrics: MetricsOptions,
+}
+
+impl Problem {
+    /// Spin speed at the drop (rad/s).
+    pub fn spin_speed_rad_per_s(&self) -> f64 {
+        self.rotor.speed_rpm * std::f64::consts::PI / 30.0
+    }
+}
+
+/// A stable 64-bit FNV-1a hash (hex) of anything serialisable, used to tie result files to
+/// the problem that made them. Not cryptographic: it guards against mix-ups, not forgery.
+pub fn content_hash(value: &impl Serialize) -> String {
+    let text = serde_json::to_string(value).expect("problem values serialise to JSON");
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for byte in text.bytes() {
+        hash ^= u64::from(byte);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}

@@ -1,0 +1,239 @@
+//! One rotor drop end to end: levitated steady state, drop instant, integration of the drop
+//! phase with metrics from every accepted step and an optional sampled time history.
+
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+use nalgebra::Vector2;
+
+use crate::integrator::{integrate, StepLimits, Tolerances};
+use crate::metrics::{Accumulator, Metrics};
+use crate::model::levitated::SteadyState;
+use crate::model::{idx, state_kind, DropModel, State, StateKind, N};
+use crate::problem::Problem;
+use crate::{Error, Result};
+
+/// A penetration this many clearances deep means the run has left any physical meaning.
+const DIVERGED_PENETRATION_CLEARANCES: f64 = 10.0;
+
+/// One sample of the time history.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample {
+    /// Time after the drop (s).
+    pub t: f64,
+    /// The full state.
+    pub y: State,
+    /// `F_n` (N).
+    pub race_force: f64,
+    /// `F_nr` (N).
+    pub rotor_sleeve_force: f64,
+    /// `F_t` (N).
+    pub friction_force: f64,
+    /// Slip velocity (m/s).
+    pub slip_velocity: f64,
+    /// Rolling without slip.
+    pub stick: bool,
+    /// CB stiffness along X and Y (N/m).
+    pub bearing_stiffness: Vector2<f64>,
+}
+
+/// The result of one drop.
+#[derive(Debug, Clone)]
+pub struct DropResult {
+    /// The drop's metrics.
+    pub metrics: Metrics,
+    /// The levitated steady state it started from.
+    pub steady: SteadyState,
+    /// Samples at the output interval (empty unless asked for).
+    pub trace: Vec<Sample>,
+}
+
+/// The drop's initial state (MODEL.md 2): rotor and sleeve at the drop instant, spinning at
+/// the levitated speed; the race at rest at the origin.
+pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
+    let instant = steady.drop_instant();
+    let mut y = State::zeros();
+    for (i, v) in [
+        (idx::ROTOR, instant.rotor_position),
+        (idx::SLEEVE, instant.sleeve_position),
+        (idx::ROTOR_V, instant.rotor_velocity),
+        (idx::SLEEVE_V, instant.sleeve_velocity),
+    ] {
+        y[i] = v.x;
+        y[i + 1] = v.y;
+    }
+    y[idx::ROTOR_ANGLE] = instant.spin_angle;
+    y[idx::ROTOR_SPIN] = problem.spin_speed_rad_per_s();
+    y
+}
+
+/// Simulates the drop of `problem` from its levitated steady state.
+pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
+    let steady = SteadyState::of(problem);
+    let y0 = initial_state(problem, &steady);
+    simulate_from(problem, y0, steady.touches(problem), record_trace)
+}
+
+/// Simulates the drop phase of `problem` from an arbitrary state `y0` (for studies that
+/// start elsewhere than the levitated orbit); `pre_drop_contact` is reported as given.
+pub fn simulate_from(
+    problem: &Problem,
+    y0: State,
+    pre_drop_contact: bool,
+    record_trace: bool,
+) -> Result<DropResult> {
+    let model = DropModel::new(problem);
+    let sim = &problem.simulation;
+    let duration = sim.duration_s;
+    let tolerances = Tolerances {
+        rtol: sim.rtol,
+        atol: State::from_fn(|i, _| match state_kind(i) {
+            StateKind::Position => sim.atol_position_m,
+            StateKind::Angle => sim.atol_angle_rad,
+            StateKind::Velocity => sim.atol_velocity_m_per_s,
+            StateKind::Spin => sim.atol_spin_rad_per_s,
+        }),
+    };
+    let limits = StepLimits {
+        initial: sim.max_step_s.min(1e-7),
+        max: sim.max_step_s,
+        min: sim.min_step_s,
+        max_steps: sim.max_steps,
+    };
+    let diverged_race = DIVERGED_PENETRATION_CLEARANCES * problem.sleeve.race_clearance_m;
+    let diverged_buffer = DIVERGED_PENETRATION_CLEARANCES * problem.buffer.rotor_clearance_m;
+
+    let mut acc = Accumulator::new(problem);
+    let mut trace = Vec::new();
+    let sample = |t: f64, y: &State| {
+        let obs = model.evaluate(y).1;
+        Sample {
+            t,
+            y: *y,
+            race_force: obs.race_force,
+            rotor_sleeve_force: obs.buffer_contact_force,
+            friction_force: obs.friction_force,
+            slip_velocity: obs.slip_velocity,
+            stick: obs.stick,
+            bearing_stiffness: obs.bearing_stiffness,
+        }
+    };
+    let mut next_sample = 0usize;
+    if record_trace {
+        trace.push(sample(0.0, &y0));
+        next_sample = 1;
+    }
+    let started = Instant::now();
+    let outcome = integrate(&model, 0.0, y0, duration, limits, &tolerances, |step| {
+        let obs = model.evaluate(step.y1).1;
+        if obs.race_gap.penetration > diverged_race
+            || obs
+                .buffer_gap
+                .is_some_and(|g| g.penetration > diverged_buffer)
+        {
+            return Err(format!(
+                "diverged: contact penetration {:.3e} m exceeds {DIVERGED_PENETRATION_CLEARANCES} \
+                 clearances",
+                obs.race_gap
+                    .penetration
+                    .max(obs.buffer_gap.map_or(0.0, |g| g.penetration))
+            ));
+        }
+        if record_trace {
+            loop {
+                let t = next_sample as f64 * sim.output_interval_s;
+                if t > step.t1 || t > duration {
+                    break;
+                }
+                trace.push(sample(t, &step.interpolate(t)));
+                next_sample += 1;
+            }
+        }
+        acc.step(step.t0, step.t1, step.y1, &obs);
+        Ok(())
+    });
+    let wall = started.elapsed().as_secs_f64();
+    let (y_end, stats) = outcome.map_err(|f| Error::Simulation {
+        time_s: f.time,
+        cause: f.cause,
+    })?;
+    let mut metrics = acc.finish(&y_end, pre_drop_contact, duration);
+    metrics.steps_accepted = stats.accepted;
+    metrics.steps_rejected = stats.rejected;
+    metrics.rhs_evaluations = stats.rhs_evaluations;
+    metrics.wall_time_s = wall;
+    Ok(DropResult {
+        metrics,
+        steady: SteadyState::of(problem),
+        trace,
+    })
+}
+
+/// Column names of the trace CSV, units in each name.
+pub const TRACE_HEADER: [&str; 25] = [
+    "t_s",
+    "rotor_x_m",
+    "rotor_y_m",
+    "sleeve_x_m",
+    "sleeve_y_m",
+    "race_x_m",
+    "race_y_m",
+    "rotor_angle_rad",
+    "race_angle_rad",
+    "rotor_vx_m_per_s",
+    "rotor_vy_m_per_s",
+    "sleeve_vx_m_per_s",
+    "sleeve_vy_m_per_s",
+    "race_vx_m_per_s",
+    "race_vy_m_per_s",
+    "rotor_spin_rad_per_s",
+    "race_spin_rad_per_s",
+    "race_force_n",
+    "rotor_sleeve_force_n",
+    "friction_force_n",
+    "slip_velocity_m_per_s",
+    "stick",
+    "cb_stiffness_x_n_per_m",
+    "cb_stiffness_y_n_per_m",
+    "sleeve_angle_rad",
+];
+
+/// Writes the trace as CSV; the file appears complete or not at all (written beside, then
+/// renamed).
+pub fn write_trace(path: &Path, trace: &[Sample]) -> Result<()> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let partial = path.with_extension("csv.partial");
+    let file = std::fs::File::create(&partial).map_err(io)?;
+    let mut out = std::io::BufWriter::new(file);
+    writeln!(out, "{}", TRACE_HEADER.join(",")).map_err(io)?;
+    for s in trace {
+        let mut row = String::with_capacity(400);
+        row.push_str(&format!("{:.9e}", s.t));
+        for i in 0..N {
+            row.push_str(&format!(",{:.9e}", s.y[i]));
+        }
+        let d = Vector2::new(
+            s.y[idx::SLEEVE] - s.y[idx::RACE],
+            s.y[idx::SLEEVE + 1] - s.y[idx::RACE + 1],
+        );
+        row.push_str(&format!(
+            ",{:.9e},{:.9e},{:.9e},{:.9e},{},{:.9e},{:.9e},{:.9e}",
+            s.race_force,
+            s.rotor_sleeve_force,
+            s.friction_force,
+            s.slip_velocity,
+            u8::from(s.stick),
+            s.bearing_stiffness.x,
+            s.bearing_stiffness.y,
+            d.y.atan2(d.x),
+        ));
+        writeln!(out, "{row}").map_err(io)?;
+    }
+    out.flush().map_err(io)?;
+    drop(out);
+    std::fs::rename(&partial, path).map_err(io)
+}
