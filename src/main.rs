@@ -32,16 +32,16 @@ struct ProblemArgs {
     /// Problem file (TOML).
     problem: PathBuf,
     /// Buffer stiffness K_f (N/m); overrides buffer.stiffness_n_per_m.
-    #[arg(long = "kf", value_name = "N_PER_M")]
+    #[arg(long = "kf", value_name = "N_PER_M", allow_negative_numbers = true)]
     kf: Option<f64>,
     /// Buffer damping C_f (N s/m); overrides buffer.damping_n_s_per_m.
-    #[arg(long = "cf", value_name = "NS_PER_M")]
+    #[arg(long = "cf", value_name = "NS_PER_M", allow_negative_numbers = true)]
     cf: Option<f64>,
     /// Initial spin speed (rpm); overrides rotor.speed_rpm.
-    #[arg(long, value_name = "RPM")]
+    #[arg(long, value_name = "RPM", allow_negative_numbers = true)]
     rpm: Option<f64>,
     /// Simulated time after the drop (s); overrides simulation.duration_s.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Override any problem key: `--set section.key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]

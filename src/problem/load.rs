@@ -145,7 +145,10 @@ impl ProblemDoc {
                 Some(s) => format!("{s}.{path}"),
                 None => path,
             };
-            self.schema_error(&key, &e.inner().to_string())
+            // The parser appends its own `in <key>` line; the key is named already.
+            let message = e.inner().to_string();
+            let message: Vec<&str> = message.lines().filter(|l| !l.starts_with("in `")).collect();
+            self.schema_error(&key, &message.join(" "))
         })
     }
 

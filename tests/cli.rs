@@ -1,0 +1,275 @@
+//! The command line's contract: exit codes, messages that name the file, key and value, and
+//! the `simulate` outputs.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn rotordrop(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("binary runs")
+}
+
+/// Writes `problems/paper.toml` with `edit` applied to its text into a temp dir.
+fn edited_paper(dir: &Path, edit: impl Fn(String) -> String) -> String {
+    let text = std::fs::read_to_string(common::problem_path("paper.toml")).unwrap();
+    let path = dir.join("edited.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    path.display().to_string()
+}
+
+/// Runs `simulate` and checks it fails with exit code 2, without a panic, and with a
+/// message containing every `needle`.
+fn assert_input_error(args: &[&str], needles: &[&str]) {
+    let out = rotordrop(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "output on failure: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: `{needle}` not in: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn missing_problem_file_is_named() {
+    assert_input_error(
+        &["simulate", "no/such/problem.toml"],
+        &["no/such/problem.toml", "No such file"],
+    );
+}
+
+#[test]
+fn toml_syntax_error_gives_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_paper(dir.path(), |t| {
+        t.replace("mass_kg = 5.0", "mass_kg = = 5.0")
+    });
+    assert_input_error(&["simulate", &path], &[&path, "line 6, column", "syntax"]);
+}
+
+#[test]
+fn wrong_type_names_the_key_and_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_paper(dir.path(), |t| {
+        t.replace("mass_kg = 5.0", "mass_kg = \"heavy\"")
+    });
+    assert_input_error(
+        &["simulate", &path],
+        &[&path, "line 6", "rotor.mass_kg", "\"heavy\"", "f64"],
+    );
+}
+
+#[test]
+fn out_of_range_value_says_what_is_allowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_paper(dir.path(), |t| t.replace("mass_kg = 0.5", "mass_kg = -0.5"));
+    assert_input_error(
+        &["simulate", &path],
+        &["sleeve.mass_kg", "-0.5", "> 0", "kg"],
+    );
+}
+
+#[test]
+fn static_friction_below_dynamic_is_rejected() {
+    assert_input_error(
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--set",
+            "contact.friction_static=0.1",
+        ],
+        &["--set", "contact.friction_static", "0.1", "mu_s >= mu_d"],
+    );
+}
+
+#[test]
+fn unknown_key_gets_a_suggestion() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_paper(dir.path(), |t| {
+        t.replace("stiffness_n_per_m = 1.0e6", "stifness_n_per_m = 1.0e6")
+    });
+    assert_input_error(
+        &["simulate", &path],
+        &[
+            &path,
+            "buffer.stifness_n_per_m",
+            "did you mean `stiffness_n_per_m`",
+        ],
+    );
+    assert_input_error(
+        &["simulate", "problems/paper.toml", "--set", "rotor.speed=3"],
+        &["--set", "rotor.speed", "did you mean `speed_rpm`"],
+    );
+}
+
+#[test]
+fn missing_key_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_paper(dir.path(), |t| t.replace("ball_count = 12", ""));
+    assert_input_error(
+        &["simulate", &path],
+        &["catcher_bearing.ball_count", "required"],
+    );
+}
+
+#[test]
+fn bad_enum_value_lists_the_variants() {
+    assert_input_error(
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--set",
+            "model.friction=sticky",
+        ],
+        &["model.friction", "sticky", "stick_slip", "regularised"],
+    );
+}
+
+#[test]
+fn bad_command_line_options_exit_with_code_2() {
+    assert_input_error(
+        &["simulate", "problems/paper.toml", "--kf", "-1e6"],
+        &["--kf", "buffer.stiffness_n_per_m", "-1000000"],
+    );
+    assert_input_error(
+        &["simulate", "problems/paper.toml", "--rpm", "fast"],
+        &["--rpm", "fast"],
+    );
+    assert_input_error(
+        &["simulate", "problems/paper.toml", "--duration", "0"],
+        &["--duration", "simulation.duration_s"],
+    );
+    assert_input_error(
+        &["simulate", "problems/paper.toml", "--set", "novalue"],
+        &["--set", "section.key=value"],
+    );
+    assert_input_error(
+        &["simulate", "problems/paper.toml", "--no-such-option"],
+        &["--no-such-option"],
+    );
+}
+
+#[test]
+fn collapsed_step_size_is_a_clear_error() {
+    let out = rotordrop(&[
+        "simulate",
+        "problems/paper.toml",
+        "--set",
+        "simulation.max_steps=50",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("simulation stopped at t = ") && stderr.contains("simulation.max_steps"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn json_output_has_the_contract_keys() {
+    let out = rotordrop(&[
+        "simulate",
+        "problems/paper.toml",
+        "--duration",
+        "0.02",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    for key in [
+        "peak_contact_force_n",
+        "peak_contact_force_time_s",
+        "first_impact_peak_n",
+        "peak_rotor_sleeve_force_n",
+        "rotor_sleeve_collisions",
+        "max_rotor_radius_m",
+        "max_sleeve_radius_m",
+        "contact_fraction",
+        "impacts",
+        "max_penetration_m",
+        "whirl_class",
+        "whirl_ratio",
+        "whirl_revolutions",
+        "cb_overloaded",
+        "pre_drop_contact",
+        "contact_out_of_range",
+        "steps_accepted",
+        "steps_rejected",
+        "rhs_evaluations",
+        "wall_time_s",
+    ] {
+        assert!(json.get(key).is_some(), "missing `{key}` in {json}");
+    }
+    assert!(json["peak_contact_force_n"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn trace_is_sampled_at_the_output_interval_with_units_in_the_header() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = dir.path().join("trace.csv");
+    let out = rotordrop(&[
+        "simulate",
+        "problems/paper.toml",
+        "--duration",
+        "0.01",
+        "--set",
+        "simulation.output_interval_s=1e-4",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    for column in [
+        "t_s",
+        "rotor_x_m",
+        "race_spin_rad_per_s",
+        "race_force_n",
+        "friction_force_n",
+        "slip_velocity_m_per_s",
+        "stick",
+        "cb_stiffness_x_n_per_m",
+    ] {
+        assert!(
+            header.split(',').any(|c| c == column),
+            "{column} not in {header}"
+        );
+    }
+    let times: Vec<f64> = lines
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(times.len(), 101);
+    for (i, t) in times.iter().enumerate() {
+        assert!((t - i as f64 * 1e-4).abs() < 1e-12, "sample {i} at {t}");
+    }
+    let human = rotordrop(&["simulate", "problems/paper.toml", "--duration", "0.01"]);
+    let table = String::from_utf8_lossy(&human.stdout);
+    assert!(
+        table.contains("peak CB contact force") && table.contains(" N at "),
+        "{table}"
+    );
+}
