@@ -1,0 +1,352 @@
+//! The `[sweep]` section of a problem file and the ordered list of cases it expands to.
+
+use std::collections::HashSet;
+use std::fmt;
+
+use serde::Deserialize;
+
+use crate::{Error, Result};
+
+/// Column names the results file uses itself, so no axis key may take them.
+pub(crate) const RESERVED_COLUMNS: [&str; 2] = ["case_id", "scenario"];
+
+/// How the points of an axis are spaced between its bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// Equal differences between neighbouring points.
+    #[default]
+    Linear,
+    /// Equal ratios between neighbouring points (both bounds must be positive).
+    Log,
+}
+
+/// One swept problem key: `[[sweep.axis]]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// The numeric problem key this axis sets, e.g. `buffer.stiffness_n_per_m`.
+    pub key: String,
+    /// First point of the axis.
+    pub min: f64,
+    /// Last point of the axis.
+    pub max: f64,
+    /// Number of points, both bounds included.
+    pub points: usize,
+    /// Spacing of the points.
+    #[serde(default)]
+    pub scale: Scale,
+}
+
+impl Axis {
+    /// The points of this axis, `min` and `max` exactly at the ends.
+    pub fn values(&self) -> Vec<f64> {
+        let last = self.points.saturating_sub(1);
+        (0..self.points)
+            .map(|i| {
+                // Forcing the ends makes `max` reachable exactly, whatever the rounding in between.
+                if i == 0 {
+                    return self.min;
+                }
+                if i == last {
+                    return self.max;
+                }
+                let t = i as f64 / last as f64;
+                match self.scale {
+                    Scale::Linear => self.min * (1.0 - t) + self.max * t,
+                    // Base 10 rather than e keeps decades exact (1e4, 1e5, ...) on decade ranges.
+                    Scale::Log => 10f64.powf(self.min.log10() * (1.0 - t) + self.max.log10() * t),
+                }
+            })
+            .collect()
+    }
+
+    fn validate(&self, origin: &str, position: usize) -> Result<()> {
+        let key = |field: &str| format!("sweep.axis[{position}].{field}");
+        check_label(origin, &key("key"), &self.key)?;
+        if RESERVED_COLUMNS.contains(&self.key.as_str()) {
+            return Err(Error::invalid(
+                origin,
+                key("key"),
+                &self.key,
+                "a problem key (`case_id` and `scenario` name results columns)",
+            ));
+        }
+        for (field, value) in [("min", self.min), ("max", self.max)] {
+            if !value.is_finite() {
+                return Err(Error::invalid(origin, key(field), value, "a finite number"));
+            }
+        }
+        if self.min >= self.max {
+            return Err(Error::invalid(
+                origin,
+                key("min"),
+                self.min,
+                format!("a number less than max = {}", self.max),
+            ));
+        }
+        if self.scale == Scale::Log && self.min <= 0.0 {
+            return Err(Error::invalid(
+                origin,
+                key("min"),
+                self.min,
+                "a positive number on a log axis",
+            ));
+        }
+        if self.points < 2 {
+            return Err(Error::invalid(
+                origin,
+                key("points"),
+                self.points,
+                "at least 2 (min and max)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The `[sweep]` section of a problem file: the grid of swept keys.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// The swept keys; the grid is their Cartesian product, first axis varying slowest.
+    // Defaulted so that a `[sweep]` without axes reaches `validate`, whose message names the key.
+    #[serde(default)]
+    pub axis: Vec<Axis>,
+}
+
+/// Just enough of a problem file to reach its `[sweep]` section, other sections ignored.
+#[derive(Deserialize)]
+struct ProblemWithSweep {
+    sweep: SweepSpec,
+}
+
+impl SweepSpec {
+    /// Parses and validates the `[sweep]` section of a whole TOML problem file.
+    pub fn from_toml(text: &str, origin: &str) -> Result<SweepSpec> {
+        let problem: ProblemWithSweep = toml::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        problem.sweep.validate(origin)?;
+        Ok(problem.sweep)
+    }
+
+    /// Checks every axis (keys `sweep.axis[i].field`, `i` counted from 0) and that keys are distinct.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        if self.axis.is_empty() {
+            return Err(Error::invalid(
+                origin,
+                "sweep.axis",
+                "[]",
+                "at least one [[sweep.axis]] table",
+            ));
+        }
+        for (position, axis) in self.axis.iter().enumerate() {
+            axis.validate(origin, position)?;
+            if let Some(first) = self.axis[..position].iter().position(|a| a.key == axis.key) {
+                return Err(Error::invalid(
+                    origin,
+                    format!("sweep.axis[{position}].key"),
+                    &axis.key,
+                    format!("a key not already swept by sweep.axis[{first}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The swept keys, in axis order: the value columns of a results file.
+    pub fn keys(&self) -> Vec<String> {
+        self.axis.iter().map(|a| a.key.clone()).collect()
+    }
+
+    /// Number of grid points (product of the axis point counts), or `None` on overflow.
+    pub fn grid_len(&self) -> Option<usize> {
+        self.axis
+            .iter()
+            .try_fold(1usize, |n, axis| n.checked_mul(axis.points))
+    }
+
+    /// Every grid point under every scenario, validated, in a fixed order.
+    ///
+    /// Scenarios vary fastest, then the last axis, ..., the first axis slowest; a case's index is
+    /// its position in this list.
+    pub fn cases(&self, origin: &str, scenarios: &[Scenario]) -> Result<Vec<Case>> {
+        self.validate(origin)?;
+        validate_scenarios(origin, &self.axis, scenarios)?;
+        let total = self
+            .grid_len()
+            .and_then(|n| n.checked_mul(scenarios.len()))
+            .ok_or_else(|| {
+                Error::invalid(
+                    origin,
+                    "sweep.axis",
+                    "points",
+                    "a grid whose case count fits in memory",
+                )
+            })?;
+        let axis_values: Vec<Vec<f64>> = self.axis.iter().map(Axis::values).collect();
+        let mut cases = Vec::with_capacity(total);
+        for index in 0..total {
+            let scenario = &scenarios[index % scenarios.len()];
+            let mut rest = index / scenarios.len();
+            let mut values = vec![(String::new(), 0.0); self.axis.len()];
+            for (slot, (axis, points)) in values
+                .iter_mut()
+                .zip(self.axis.iter().zip(&axis_values))
+                .rev()
+            {
+                *slot = (axis.key.clone(), points[rest % points.len()]);
+                rest /= points.len();
+            }
+            cases.push(Case::new(index, values, scenario));
+        }
+        Ok(cases)
+    }
+}
+
+/// A named set of fixed problem settings every grid point is run under (e.g. a load case).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Name written in the `scenario` column of results.
+    pub label: String,
+    /// Problem keys this scenario sets, applied together with the grid values.
+    pub overrides: Vec<(String, f64)>,
+}
+
+impl Scenario {
+    /// A scenario that changes nothing, for problems that define none.
+    pub fn nominal() -> Scenario {
+        Scenario {
+            label: "nominal".to_string(),
+            overrides: Vec::new(),
+        }
+    }
+}
+
+fn validate_scenarios(origin: &str, axes: &[Axis], scenarios: &[Scenario]) -> Result<()> {
+    if scenarios.is_empty() {
+        return Err(Error::invalid(
+            origin,
+            "scenario",
+            "none",
+            "at least one scenario (use the nominal one)",
+        ));
+    }
+    let mut labels = HashSet::new();
+    for scenario in scenarios {
+        check_label(origin, "scenario", &scenario.label)?;
+        if !labels.insert(scenario.label.as_str()) {
+            return Err(Error::invalid(
+                origin,
+                "scenario",
+                &scenario.label,
+                "a label not used by another scenario",
+            ));
+        }
+        if let Some((key, _)) = scenario
+            .overrides
+            .iter()
+            .find(|(key, _)| axes.iter().any(|a| &a.key == key))
+        {
+            return Err(Error::invalid(
+                origin,
+                key,
+                format!("(set by scenario `{}`)", scenario.label),
+                "a key that [sweep] does not sweep: a case cannot take two values for it",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Labels end up as CSV cells and header names; line breaks there would defeat the
+/// line-based recovery of interrupted results files.
+pub(crate) fn check_label(origin: &str, key: &str, label: &str) -> Result<()> {
+    if label.is_empty() || label.contains(['\n', '\r']) {
+        return Err(Error::invalid(
+            origin,
+            key,
+            format!("{label:?}"),
+            "a non-empty name on one line",
+        ));
+    }
+    Ok(())
+}
+
+/// One evaluation of a sweep: a grid point under a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Position in the full case list: fixes sharding and the order of merged results.
+    pub index: usize,
+    /// Stable identifier `<index>-<hash of values and scenario>`, the key of resume and merge.
+    pub id: String,
+    /// The grid values, `(key, value)` in axis order.
+    pub values: Vec<(String, f64)>,
+    /// Label of the scenario.
+    pub scenario: String,
+    /// The scenario's settings.
+    pub overrides: Vec<(String, f64)>,
+}
+
+impl Case {
+    fn new(index: usize, values: Vec<(String, f64)>, scenario: &Scenario) -> Case {
+        // The hash makes an id from an edited grid differ from the old one at the same index,
+        // so stale rows can never pass for results of the new grid.
+        let mut hash = Fnv1a::new();
+        for (key, value) in values.iter().chain(&scenario.overrides) {
+            hash.write(key.as_bytes());
+            hash.write(&value.to_bits().to_le_bytes());
+        }
+        hash.write(scenario.label.as_bytes());
+        Case {
+            index,
+            id: format!("{index}-{:016x}", hash.0),
+            values,
+            scenario: scenario.label.clone(),
+            overrides: scenario.overrides.clone(),
+        }
+    }
+
+    /// The grid value of `key`, if this sweep has such an axis.
+    pub fn value(&self, key: &str) -> Option<f64> {
+        self.values.iter().find(|(k, _)| k == key).map(|&(_, v)| v)
+    }
+
+    /// Every problem setting of this case: scenario overrides, then grid values (keys never clash).
+    pub fn assignments(&self) -> impl Iterator<Item = (&str, f64)> {
+        self.overrides
+            .iter()
+            .chain(&self.values)
+            .map(|(k, v)| (k.as_str(), *v))
+    }
+}
+
+impl fmt::Display for Case {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "case {} (", self.id)?;
+        for (key, value) in &self.values {
+            write!(f, "{key} = {value}, ")?;
+        }
+        write!(f, "scenario {})", self.scenario)
+    }
+}
+
+/// FNV-1a: tiny, and fixed by specification, so ids stay equal across builds and platforms
+/// (std's hashers promise neither).
+struct Fnv1a(u64);
+
+impl Fnv1a {
+    fn new() -> Fnv1a {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        // The trailing 0xff (never in UTF-8) keeps `("ab", "c")` and `("a", "bc")` apart.
+        for &b in bytes.iter().chain(&[0xff]) {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}

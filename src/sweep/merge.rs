@@ -1,0 +1,96 @@
+//! Joining the results files of the shards of one sweep into one file.
+
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+
+use super::grid::Case;
+use super::store::{load, write_table, StoredRow};
+use crate::{Error, Result};
+
+/// What a merge found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MergeSummary {
+    /// Rows written to the output.
+    pub rows: usize,
+    /// Rows dropped because an earlier input already held their case id.
+    pub duplicates: usize,
+    /// Of those, rows whose cells differed from the kept row (the first input wins).
+    pub conflicts: usize,
+    /// Expected cases no input holds, in case order (empty when no case list was given).
+    pub missing: Vec<Case>,
+}
+
+/// Merges shard files into `output`, rows sorted by case index.
+///
+/// All inputs must share problem hash and columns. With `expected_cases`, rows of cases not in
+/// that list are refused and the cases without a row are reported. The output may be one of
+/// the inputs: it is replaced in one step after every input has been read.
+pub fn merge<P: AsRef<Path>>(
+    inputs: &[P],
+    output: &Path,
+    expected_cases: Option<&[Case]>,
+) -> Result<MergeSummary> {
+    let Some((first, others)) = inputs.split_first() else {
+        return Err(Error::Results {
+            origin: output.display().to_string(),
+            message: "no results files to merge".to_string(),
+        });
+    };
+    let first = first.as_ref();
+    let header = load(first)?.header;
+    let expected: Option<HashSet<&str>> =
+        expected_cases.map(|cases| cases.iter().map(|c| c.id.as_str()).collect());
+
+    let mut rows: Vec<StoredRow> = Vec::new();
+    let mut position: HashMap<String, usize> = HashMap::new();
+    let (mut duplicates, mut conflicts) = (0, 0);
+    for input in std::iter::once(first).chain(others.iter().map(AsRef::as_ref)) {
+        let table = load(input)?;
+        let results = |message: String| Error::Results {
+            origin: input.display().to_string(),
+            message,
+        };
+        let (name, other_name) = (first.display().to_string(), input.display().to_string());
+        if let Some(why) = header.mismatch(&name, &table.header, &other_name) {
+            return Err(results(format!("cannot be merged: {why}")));
+        }
+        for row in table.rows {
+            if expected
+                .as_ref()
+                .is_some_and(|ids| !ids.contains(row.case_id.as_str()))
+            {
+                return Err(results(format!(
+                    "case {} is not a case of the problem's sweep",
+                    row.case_id
+                )));
+            }
+            match position.get(&row.case_id) {
+                Some(&kept) => {
+                    duplicates += 1;
+                    if rows[kept] != row {
+                        conflicts += 1;
+                    }
+                }
+                None => {
+                    position.insert(row.case_id.clone(), rows.len());
+                    rows.push(row);
+                }
+            }
+        }
+    }
+    rows.sort_by_key(|row| row.index);
+    write_table(output, &header, &rows)?;
+
+    let missing = expected_cases
+        .unwrap_or_default()
+        .iter()
+        .filter(|case| !position.contains_key(&case.id))
+        .cloned()
+        .collect();
+    Ok(MergeSummary {
+        rows: rows.len(),
+        duplicates,
+        conflicts,
+        missing,
+    })
+}

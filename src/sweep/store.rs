@@ -1,0 +1,458 @@
+//! The results file of a sweep: a CSV that grows one flushed row per finished case and that a
+//! re-run of the same command resumes.
+//!
+//! Layout: a comment line `# rotordrop sweep format=1 problem_hash=<hash> problem=<label>`, a CSV
+//! header `case_id,<axis keys>,scenario,<columns>`, then one row per case in completion order.
+
+use std::collections::HashSet;
+use std::fs::{self, File, OpenOptions};
+use std::io::{ErrorKind, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use super::grid::{check_label, Case, RESERVED_COLUMNS};
+use crate::{Error, Result};
+
+/// What the caller computed for one case: one cell per column, in column order.
+///
+/// Numbers should be written with `f64`'s `Display`, which reads back to the same value.
+pub type Row = Vec<String>;
+
+const MAGIC: &str = "# rotordrop sweep format=1 ";
+
+/// The identity and columns of a results file; files agreeing on all but `problem` can be merged.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TableHeader {
+    /// Hash of the problem the results belong to, as given by the caller.
+    pub problem_hash: String,
+    /// Where the problem came from (informative only: paths differ between machines).
+    pub problem: String,
+    /// The swept keys, in axis order.
+    pub axis_keys: Vec<String>,
+    /// The caller's result columns, in order.
+    pub columns: Vec<String>,
+}
+
+impl TableHeader {
+    /// A checked header: one-line names, a hash without blanks, no column named twice.
+    pub fn new(
+        problem_hash: &str,
+        problem: &str,
+        axis_keys: Vec<String>,
+        columns: Vec<String>,
+    ) -> Result<TableHeader> {
+        if problem_hash.is_empty() || problem_hash.contains(char::is_whitespace) {
+            return Err(Error::invalid(
+                problem,
+                "problem_hash",
+                format!("{problem_hash:?}"),
+                "a non-empty string without blanks",
+            ));
+        }
+        if problem.contains(['\n', '\r']) {
+            return Err(Error::invalid(
+                "results header",
+                "problem",
+                format!("{problem:?}"),
+                "a name on one line",
+            ));
+        }
+        let mut seen: HashSet<&str> = RESERVED_COLUMNS.into_iter().collect();
+        for name in axis_keys.iter().chain(&columns) {
+            check_label(problem, "results column", name)?;
+            if !seen.insert(name) {
+                return Err(Error::invalid(
+                    problem,
+                    "results column",
+                    name,
+                    "a name not already used by case_id, scenario, an axis key or another column",
+                ));
+            }
+        }
+        Ok(TableHeader {
+            problem_hash: problem_hash.to_string(),
+            problem: problem.to_string(),
+            axis_keys,
+            columns,
+        })
+    }
+
+    fn comment_line(&self) -> String {
+        format!(
+            "{MAGIC}problem_hash={} problem={}\n",
+            self.problem_hash, self.problem
+        )
+    }
+
+    fn csv_fields(&self) -> Vec<&str> {
+        let mut fields = vec!["case_id"];
+        fields.extend(self.axis_keys.iter().map(String::as_str));
+        fields.push("scenario");
+        fields.extend(self.columns.iter().map(String::as_str));
+        fields
+    }
+
+    /// Why rows of `other` cannot stand beside rows of `self`, if they cannot, naming each by
+    /// the given words.
+    pub(crate) fn mismatch(
+        &self,
+        name: &str,
+        other: &TableHeader,
+        other_name: &str,
+    ) -> Option<String> {
+        if self.problem_hash != other.problem_hash {
+            return Some(format!(
+                "problem hash {} of {name} differs from problem hash {} of {other_name}",
+                self.problem_hash, other.problem_hash
+            ));
+        }
+        if self.csv_fields() != other.csv_fields() {
+            return Some(format!(
+                "columns `{}` of {name} differ from columns `{}` of {other_name}",
+                self.csv_fields().join(","),
+                other.csv_fields().join(",")
+            ));
+        }
+        None
+    }
+}
+
+/// One row of a results file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredRow {
+    /// The case's index in the full case list.
+    pub index: usize,
+    /// The case's stable id.
+    pub case_id: String,
+    /// The grid values, in axis order.
+    pub values: Vec<f64>,
+    /// The scenario label.
+    pub scenario: String,
+    /// The caller's cells, in column order.
+    pub cells: Row,
+}
+
+impl StoredRow {
+    fn record(&self) -> Vec<String> {
+        let mut record = Vec::with_capacity(self.values.len() + self.cells.len() + 2);
+        record.push(self.case_id.clone());
+        record.extend(self.values.iter().map(f64::to_string));
+        record.push(self.scenario.clone());
+        record.extend(self.cells.iter().cloned());
+        record
+    }
+}
+
+/// A whole results file, rows sorted by case index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepTable {
+    /// The file's identity and columns.
+    pub header: TableHeader,
+    /// Its rows, sorted by case index (the file holds them in completion order).
+    pub rows: Vec<StoredRow>,
+}
+
+/// Reads a results file; a final line cut short by an interrupted write is left out.
+pub fn load(path: &Path) -> Result<SweepTable> {
+    let bytes = fs::read(path).map_err(|source| io_error(path, source))?;
+    let mut parsed = parse(path, &bytes)?;
+    parsed.table.rows.sort_by_key(|row| row.index);
+    Ok(parsed.table)
+}
+
+struct Parsed {
+    table: SweepTable,
+    /// Length of the part of the file made of whole lines.
+    complete_len: usize,
+}
+
+fn parse(path: &Path, bytes: &[u8]) -> Result<Parsed> {
+    let origin = path.display().to_string();
+    let results = |message: String| Error::Results {
+        origin: origin.clone(),
+        message,
+    };
+    // Every cell is on one line (see `check_label` and `Store::append`), so whatever follows the
+    // last newline can only be a row whose writing was interrupted.
+    let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let text = std::str::from_utf8(&bytes[..complete_len]).map_err(|e| Error::Parse {
+        origin: origin.clone(),
+        message: format!("not UTF-8 text: {e}"),
+    })?;
+    let (comment, body) = text.split_once('\n').unwrap_or((text, ""));
+    let meta = comment.strip_prefix(MAGIC).ok_or_else(|| {
+        results(format!(
+            "not a rotordrop sweep results file (its first line is not `{}...`)",
+            MAGIC.trim_end()
+        ))
+    })?;
+    let (problem_hash, problem) = meta
+        .strip_prefix("problem_hash=")
+        .and_then(|m| m.split_once(" problem="))
+        .ok_or_else(|| results(format!("unreadable first line `{comment}`")))?;
+
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(body.as_bytes());
+    let mut records = reader.records();
+    let csv_error = |e: csv::Error| Error::Parse {
+        origin: origin.clone(),
+        message: e.to_string(),
+    };
+    let names = records
+        .next()
+        .ok_or_else(|| results("no CSV header after the first line".to_string()))?
+        .map_err(csv_error)?;
+    let names: Vec<&str> = names.iter().collect();
+    let scenario_at = names.iter().position(|&n| n == "scenario");
+    let (axis_keys, columns) = match (names.first(), scenario_at) {
+        (Some(&"case_id"), Some(at)) => (&names[1..at], &names[at + 1..]),
+        _ => {
+            return Err(results(format!(
+                "header `{}` is not `case_id,<axis keys>,scenario,<columns>`",
+                names.join(",")
+            )))
+        }
+    };
+    let header = TableHeader {
+        problem_hash: problem_hash.to_string(),
+        problem: problem.to_string(),
+        axis_keys: axis_keys.iter().map(|s| s.to_string()).collect(),
+        columns: columns.iter().map(|s| s.to_string()).collect(),
+    };
+
+    let mut rows = Vec::new();
+    for record in records {
+        let record = record.map_err(csv_error)?;
+        // +1 for the comment line the CSV reader never saw.
+        let line = record.position().map_or(0, |p| p.line() + 1);
+        let bad = |what: String| results(format!("line {line}: {what}"));
+        if record.len() != names.len() {
+            return Err(bad(format!(
+                "{} fields where the header has {}",
+                record.len(),
+                names.len()
+            )));
+        }
+        let case_id = &record[0];
+        let index = case_id
+            .split_once('-')
+            .and_then(|(index, _)| index.parse().ok())
+            .ok_or_else(|| bad(format!("case id `{case_id}` is not `<index>-<hash>`")))?;
+        let values = (1..=axis_keys.len())
+            .map(|i| {
+                record[i]
+                    .parse()
+                    .map_err(|_| bad(format!("`{}` = `{}` is not a number", names[i], &record[i])))
+            })
+            .collect::<Result<_>>()?;
+        rows.push(StoredRow {
+            index,
+            case_id: case_id.to_string(),
+            values,
+            scenario: record[axis_keys.len() + 1].to_string(),
+            cells: record
+                .iter()
+                .skip(axis_keys.len() + 2)
+                .map(str::to_string)
+                .collect(),
+        });
+    }
+    Ok(Parsed {
+        table: SweepTable { header, rows },
+        complete_len,
+    })
+}
+
+/// Writes a complete results file in one step: readers see the old file or the new one, never
+/// a part.
+pub(crate) fn write_table(path: &Path, header: &TableHeader, rows: &[StoredRow]) -> Result<()> {
+    let file_name = path.file_name().map_or_else(
+        || "results".into(),
+        |name| name.to_string_lossy().into_owned(),
+    );
+    let partial = path.with_file_name(format!(".{file_name}.partial"));
+    let mut file = File::create(&partial).map_err(|source| io_error(&partial, source))?;
+    file.write_all(header.comment_line().as_bytes())
+        .map_err(|source| io_error(&partial, source))?;
+    let mut writer = csv_writer(file);
+    writer
+        .write_record(header.csv_fields())
+        .map_err(|e| csv_write_error(&partial, e))?;
+    for row in rows {
+        writer
+            .write_record(row.record())
+            .map_err(|e| csv_write_error(&partial, e))?;
+    }
+    let file = writer
+        .into_inner()
+        .map_err(|e| io_error(&partial, e.into_error()))?;
+    file.sync_all()
+        .map_err(|source| io_error(&partial, source))?;
+    fs::rename(&partial, path).map_err(|source| io_error(path, source))
+}
+
+fn csv_writer(file: File) -> csv::Writer<File> {
+    csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(file)
+}
+
+fn io_error(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn csv_write_error(path: &Path, error: csv::Error) -> Error {
+    match error.into_kind() {
+        csv::ErrorKind::Io(source) => io_error(path, source),
+        other => io_error(path, std::io::Error::other(format!("{other:?}"))),
+    }
+}
+
+/// An open results file that rows are appended to, safe to share between threads.
+pub struct Store {
+    path: PathBuf,
+    header: TableHeader,
+    inner: Mutex<Appender>,
+}
+
+struct Appender {
+    writer: csv::Writer<File>,
+    done: HashSet<String>,
+}
+
+impl Store {
+    /// Opens `path` to resume it if it holds results of the same problem, or creates it.
+    ///
+    /// Refuses a file of another problem hash or other columns; drops an interrupted last row.
+    pub fn open(path: &Path, header: TableHeader) -> Result<Store> {
+        let existing = match fs::read(path) {
+            Ok(bytes) => bytes,
+            Err(e) if e.kind() == ErrorKind::NotFound => Vec::new(),
+            Err(source) => return Err(io_error(path, source)),
+        };
+        let done = if existing.is_empty() {
+            write_table(path, &header, &[])?;
+            HashSet::new()
+        } else {
+            let parsed = parse(path, &existing)?;
+            if let Some(why) =
+                parsed
+                    .table
+                    .header
+                    .mismatch("this file", &header, "the problem being run")
+            {
+                return Err(Error::Results {
+                    origin: path.display().to_string(),
+                    message: format!(
+                        "holds other results: {why}; choose another output file or remove this one"
+                    ),
+                });
+            }
+            if parsed.complete_len < existing.len() {
+                OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .and_then(|file| file.set_len(parsed.complete_len as u64))
+                    .map_err(|source| io_error(path, source))?;
+            }
+            parsed
+                .table
+                .rows
+                .into_iter()
+                .map(|row| row.case_id)
+                .collect()
+        };
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|source| io_error(path, source))?;
+        Ok(Store {
+            path: path.to_path_buf(),
+            header,
+            inner: Mutex::new(Appender {
+                writer: csv_writer(file),
+                done,
+            }),
+        })
+    }
+
+    /// The file this store writes.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The header rows are checked against.
+    pub fn header(&self) -> &TableHeader {
+        &self.header
+    }
+
+    /// Whether a row for the case `case_id` is already in the file.
+    pub fn is_done(&self, case_id: &str) -> Result<bool> {
+        Ok(self.lock()?.done.contains(case_id))
+    }
+
+    /// Number of rows in the file.
+    pub fn done_count(&self) -> Result<usize> {
+        Ok(self.lock()?.done.len())
+    }
+
+    /// Appends the row of `case` and flushes it to the file.
+    pub fn append(&self, case: &Case, cells: Row) -> Result<()> {
+        let results = |message: String| Error::Results {
+            origin: self.path.display().to_string(),
+            message,
+        };
+        if !case
+            .values
+            .iter()
+            .map(|(key, _)| key)
+            .eq(&self.header.axis_keys)
+        {
+            return Err(results(format!(
+                "{case} does not sweep the file's keys {:?}",
+                self.header.axis_keys
+            )));
+        }
+        if cells.len() != self.header.columns.len() {
+            return Err(results(format!(
+                "{case} has {} cells for {} columns",
+                cells.len(),
+                self.header.columns.len()
+            )));
+        }
+        if let Some(cell) = cells.iter().find(|c| c.contains(['\n', '\r'])) {
+            return Err(results(format!(
+                "{case} has a cell with a line break: {cell:?}"
+            )));
+        }
+        let row = StoredRow {
+            index: case.index,
+            case_id: case.id.clone(),
+            values: case.values.iter().map(|&(_, v)| v).collect(),
+            scenario: case.scenario.clone(),
+            cells,
+        };
+        let mut appender = self.lock()?;
+        if !appender.done.insert(row.case_id.clone()) {
+            return Err(results(format!("{case} is already stored")));
+        }
+        appender
+            .writer
+            .write_record(row.record())
+            .and_then(|()| appender.writer.flush().map_err(csv::Error::from))
+            .map_err(|e| csv_write_error(&self.path, e))
+    }
+
+    fn lock(&self) -> Result<std::sync::MutexGuard<'_, Appender>> {
+        // Poisoned only if a write panicked half-way; appending after it could break the CSV.
+        self.inner.lock().map_err(|_| Error::Results {
+            origin: self.path.display().to_string(),
+            message: "an earlier write to this file failed; re-run to resume".to_string(),
+        })
+    }
+}
