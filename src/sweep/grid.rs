@@ -350,3 +350,226 @@ impl Fnv1a {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_AXES: &str = r#"
+        [buffer]
+        stiffness_n_per_m = 1e6
+
+        [sweep]
+        [[sweep.axis]]
+        key = "buffer.stiffness_n_per_m"
+        min = 1e4
+        max = 1e8
+        points = 13
+        scale = "log"
+        [[sweep.axis]]
+        key = "buffer.damping_n_s_per_m"
+        min = 0.0
+        max = 10000.0
+        points = 9
+    "#;
+
+    fn axis(min: f64, max: f64, points: usize, scale: Scale) -> Axis {
+        Axis {
+            key: "k".to_string(),
+            min,
+            max,
+            points,
+            scale,
+        }
+    }
+
+    fn invalid_key(error: Error) -> String {
+        match error {
+            Error::Invalid { key, .. } => key,
+            other => panic!("expected Error::Invalid, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn log_axis_has_exact_ends_and_a_constant_ratio() {
+        let values = axis(1e4, 1e8, 13, Scale::Log).values();
+        assert_eq!(values.len(), 13);
+        assert_eq!(values[0], 1e4);
+        assert_eq!(values[12], 1e8);
+        let ratio = 10f64.powf(1.0 / 3.0);
+        for pair in values.windows(2) {
+            assert!((pair[1] / pair[0] / ratio - 1.0).abs() < 1e-12, "{pair:?}");
+        }
+    }
+
+    #[test]
+    fn linear_axis_has_exact_ends_and_equal_steps() {
+        let values = axis(0.0, 10_000.0, 9, Scale::Linear).values();
+        assert_eq!(
+            values,
+            [0.0, 1250.0, 2500.0, 3750.0, 5000.0, 6250.0, 7500.0, 8750.0, 10_000.0]
+        );
+        let odd = axis(-1.0, 0.3, 7, Scale::Linear).values();
+        assert_eq!((odd[0], odd[6]), (-1.0, 0.3));
+        for pair in odd.windows(2) {
+            assert!((pair[1] - pair[0] - 1.3 / 6.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn toml_section_parses_with_linear_default() {
+        let spec = SweepSpec::from_toml(TWO_AXES, "p.toml").unwrap();
+        assert_eq!(
+            spec.keys(),
+            ["buffer.stiffness_n_per_m", "buffer.damping_n_s_per_m"]
+        );
+        assert_eq!(spec.axis[0].scale, Scale::Log);
+        assert_eq!(spec.axis[1].scale, Scale::Linear);
+        assert_eq!(spec.grid_len(), Some(13 * 9));
+    }
+
+    #[test]
+    fn cases_are_the_product_times_scenarios_in_a_fixed_order() {
+        let spec = SweepSpec::from_toml(TWO_AXES, "p.toml").unwrap();
+        let scenarios = [
+            Scenario::nominal(),
+            Scenario {
+                label: "hot".to_string(),
+                overrides: vec![("rotor.temperature_k".to_string(), 400.0)],
+            },
+        ];
+        let cases = spec.cases("p.toml", &scenarios).unwrap();
+        assert_eq!(cases.len(), 13 * 9 * 2);
+        assert!(cases.iter().enumerate().all(|(i, c)| c.index == i));
+        assert_eq!(
+            cases[0].values,
+            [
+                ("buffer.stiffness_n_per_m".to_string(), 1e4),
+                ("buffer.damping_n_s_per_m".to_string(), 0.0)
+            ]
+        );
+        // Scenarios fastest, then the last axis.
+        assert_eq!(cases[1].scenario, "hot");
+        assert_eq!(cases[1].value("buffer.damping_n_s_per_m"), Some(0.0));
+        assert_eq!(cases[2].value("buffer.damping_n_s_per_m"), Some(1250.0));
+        let last = cases.last().unwrap();
+        assert_eq!(
+            (
+                last.value("buffer.stiffness_n_per_m"),
+                last.value("buffer.damping_n_s_per_m")
+            ),
+            (Some(1e8), Some(10_000.0))
+        );
+        assert_eq!(last.assignments().count(), 3);
+        let ids: HashSet<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(ids.len(), cases.len());
+        assert_eq!(spec.cases("p.toml", &scenarios).unwrap(), cases);
+    }
+
+    #[test]
+    fn case_id_changes_with_the_values_at_the_same_index() {
+        let mut spec = SweepSpec::from_toml(TWO_AXES, "p.toml").unwrap();
+        let before = spec.cases("p.toml", &[Scenario::nominal()]).unwrap();
+        spec.axis[1].max = 20_000.0;
+        let after = spec.cases("p.toml", &[Scenario::nominal()]).unwrap();
+        assert_eq!(before[0].id, after[0].id, "same values, same id");
+        assert_ne!(before[1].id, after[1].id);
+        assert!(before[1].id.starts_with("1-"));
+    }
+
+    #[test]
+    fn bad_axes_are_rejected_naming_the_key() {
+        let bad = |a: Axis| {
+            let spec = SweepSpec {
+                axis: vec![
+                    Axis {
+                        key: "first".to_string(),
+                        ..axis(0.0, 1.0, 2, Scale::Linear)
+                    },
+                    a,
+                ],
+            };
+            invalid_key(spec.validate("p.toml").unwrap_err())
+        };
+        assert_eq!(bad(axis(2.0, 1.0, 5, Scale::Linear)), "sweep.axis[1].min");
+        assert_eq!(bad(axis(1.0, 1.0, 5, Scale::Linear)), "sweep.axis[1].min");
+        assert_eq!(bad(axis(0.0, 1.0, 5, Scale::Log)), "sweep.axis[1].min");
+        assert_eq!(bad(axis(-1.0, 1.0, 5, Scale::Log)), "sweep.axis[1].min");
+        assert_eq!(
+            bad(axis(0.0, 1.0, 1, Scale::Linear)),
+            "sweep.axis[1].points"
+        );
+        assert_eq!(
+            bad(axis(0.0, f64::INFINITY, 3, Scale::Linear)),
+            "sweep.axis[1].max"
+        );
+        assert_eq!(
+            bad(axis(f64::NAN, 1.0, 3, Scale::Linear)),
+            "sweep.axis[1].min"
+        );
+        assert_eq!(
+            bad(Axis {
+                key: "first".to_string(),
+                ..axis(0.0, 1.0, 2, Scale::Linear)
+            }),
+            "sweep.axis[1].key"
+        );
+        assert_eq!(
+            bad(Axis {
+                key: "scenario".to_string(),
+                ..axis(0.0, 1.0, 2, Scale::Linear)
+            }),
+            "sweep.axis[1].key"
+        );
+        assert_eq!(
+            invalid_key(SweepSpec { axis: vec![] }.validate("p.toml").unwrap_err()),
+            "sweep.axis"
+        );
+        assert_eq!(
+            invalid_key(SweepSpec::from_toml("[sweep]\n", "p.toml").unwrap_err()),
+            "sweep.axis"
+        );
+    }
+
+    #[test]
+    fn duplicate_key_is_rejected_by_from_toml() {
+        let text = TWO_AXES.replace("buffer.damping_n_s_per_m", "buffer.stiffness_n_per_m");
+        let error = SweepSpec::from_toml(&text, "p.toml").unwrap_err();
+        assert!(error.to_string().contains("sweep.axis[1].key"), "{error}");
+        assert!(error.to_string().contains("sweep.axis[0]"), "{error}");
+    }
+
+    #[test]
+    fn unknown_axis_field_is_a_parse_error_naming_it() {
+        let text = TWO_AXES.replace("points = 9", "points = 9\nstep = 2");
+        match SweepSpec::from_toml(&text, "p.toml").unwrap_err() {
+            Error::Parse { origin, message } => {
+                assert_eq!(origin, "p.toml");
+                assert!(message.contains("unknown field `step`"), "{message}");
+            }
+            other => panic!("expected Error::Parse, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_scenarios_are_rejected() {
+        let spec = SweepSpec::from_toml(TWO_AXES, "p.toml").unwrap();
+        let clash = Scenario {
+            label: "clash".to_string(),
+            overrides: vec![("buffer.damping_n_s_per_m".to_string(), 1.0)],
+        };
+        assert_eq!(
+            invalid_key(spec.cases("p.toml", &[clash]).unwrap_err()),
+            "buffer.damping_n_s_per_m"
+        );
+        assert_eq!(
+            invalid_key(spec.cases("p.toml", &[]).unwrap_err()),
+            "scenario"
+        );
+        let twice = [Scenario::nominal(), Scenario::nominal()];
+        assert_eq!(
+            invalid_key(spec.cases("p.toml", &twice).unwrap_err()),
+            "scenario"
+        );
+    }
+}

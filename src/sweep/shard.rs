@@ -186,3 +186,144 @@ fn number(name: &str, text: &str) -> Result<usize> {
         .parse()
         .map_err(|_| Error::invalid(ENV_ORIGIN, name, text, "a non-negative integer"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::{Scenario, SweepSpec};
+
+    fn slurm(id: &str, count: &str, min: Option<&str>) -> ShardEnv {
+        ShardEnv {
+            slurm_task_id: Some(id.to_string()),
+            slurm_task_count: Some(count.to_string()),
+            slurm_task_min: min.map(str::to_string),
+            ..ShardEnv::default()
+        }
+    }
+
+    #[test]
+    fn shards_partition_the_cases() {
+        let text = "[sweep]\n[[sweep.axis]]\nkey = \"a\"\nmin = 0\nmax = 1\npoints = 7\n\
+                    [[sweep.axis]]\nkey = \"b\"\nmin = 1\nmax = 2\npoints = 5\n";
+        let spec = SweepSpec::from_toml(text, "p.toml").unwrap();
+        let cases = spec.cases("p.toml", &[Scenario::nominal()]).unwrap();
+        for count in [1, 2, 3, 4, 16, 40] {
+            let mut seen = vec![0; cases.len()];
+            for index in 1..=count {
+                let shard = Shard::new(index, count, "test").unwrap();
+                let mine = shard.select(&cases);
+                // Balanced: sizes differ by at most one.
+                assert!(
+                    mine.len() == cases.len() / count || mine.len() == cases.len().div_ceil(count)
+                );
+                for case in mine {
+                    seen[case.index] += 1;
+                }
+            }
+            assert!(seen.iter().all(|&n| n == 1), "count {count}: {seen:?}");
+        }
+    }
+
+    #[test]
+    fn shard_strings_parse_and_bad_ones_are_rejected() {
+        assert_eq!(
+            "3/16".parse::<Shard>().unwrap(),
+            Shard::new(3, 16, "t").unwrap()
+        );
+        assert_eq!(Shard::parse("1/1", "t").unwrap(), Shard::ALL);
+        assert_eq!(Shard::parse("16/16", "t").unwrap().to_string(), "16/16");
+        for bad in ["0/4", "5/4", "a/b", "3", "1/0", "-1/4", "", "2/4/8"] {
+            match Shard::parse(bad, "--shard") {
+                Err(Error::Invalid { origin, .. }) => assert_eq!(origin, "--shard"),
+                other => panic!("{bad:?} gave {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn slurm_ids_are_normalised_by_task_min() {
+        let shard = |env: ShardEnv| env.shard(None).unwrap().unwrap();
+        assert_eq!(
+            shard(slurm("1", "16", None)),
+            Shard::new(1, 16, "t").unwrap()
+        );
+        assert_eq!(
+            shard(slurm("16", "16", None)),
+            Shard::new(16, 16, "t").unwrap()
+        );
+        assert_eq!(
+            shard(slurm("0", "16", Some("0"))),
+            Shard::new(1, 16, "t").unwrap()
+        );
+        assert_eq!(
+            shard(slurm("15", "16", Some("0"))),
+            Shard::new(16, 16, "t").unwrap()
+        );
+        assert_eq!(
+            shard(slurm("7", "4", Some("5"))),
+            Shard::new(3, 4, "t").unwrap()
+        );
+        let stepped = ShardEnv {
+            slurm_task_step: Some("2".to_string()),
+            ..slurm("5", "16", Some("1"))
+        };
+        assert_eq!(shard(stepped), Shard::new(3, 16, "t").unwrap());
+        assert!(
+            slurm("0", "16", None).shard(None).is_err(),
+            "0 with ids from 1"
+        );
+        assert!(slurm("16", "16", Some("0")).shard(None).is_err());
+        assert!(slurm("x", "16", None).shard(None).is_err());
+        let without_count = ShardEnv {
+            slurm_task_count: None,
+            ..slurm("2", "", None)
+        };
+        assert!(without_count.shard(None).is_err());
+        assert_eq!(
+            without_count.shard(Some(4)).unwrap(),
+            Some(Shard::new(2, 4, "t").unwrap())
+        );
+    }
+
+    #[test]
+    fn job_completion_index_is_zero_based_and_needs_a_count() {
+        let env = ShardEnv {
+            job_completion_index: Some("0".to_string()),
+            ..ShardEnv::default()
+        };
+        assert_eq!(
+            env.shard(Some(8)).unwrap(),
+            Some(Shard::new(1, 8, "t").unwrap())
+        );
+        let last = ShardEnv {
+            job_completion_index: Some("7".to_string()),
+            ..ShardEnv::default()
+        };
+        assert_eq!(
+            last.shard(Some(8)).unwrap(),
+            Some(Shard::new(8, 8, "t").unwrap())
+        );
+        assert!(last.shard(Some(7)).is_err());
+        match env.shard(None).unwrap_err() {
+            Error::Invalid { key, .. } => assert_eq!(key, "JOB_COMPLETION_INDEX"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn flag_wins_over_environment_which_wins_over_all() {
+        let env = slurm("2", "4", None);
+        assert_eq!(
+            Shard::resolve(Some("1/2"), None, &env).unwrap(),
+            Shard::new(1, 2, "t").unwrap()
+        );
+        assert_eq!(
+            Shard::resolve(None, None, &env).unwrap(),
+            Shard::new(2, 4, "t").unwrap()
+        );
+        assert_eq!(
+            Shard::resolve(None, None, &ShardEnv::default()).unwrap(),
+            Shard::ALL
+        );
+    }
+}
