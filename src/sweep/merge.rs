@@ -30,22 +30,24 @@ pub fn merge<P: AsRef<Path>>(
     output: &Path,
     expected_cases: Option<&[Case]>,
 ) -> Result<MergeSummary> {
-    let Some((first, others)) = inputs.split_first() else {
+    let tables = inputs
+        .iter()
+        .map(|input| load(input.as_ref()).map(|table| (input.as_ref(), table)))
+        .collect::<Result<Vec<_>>>()?;
+    let Some((first, first_table)) = tables.first() else {
         return Err(Error::Results {
             origin: output.display().to_string(),
             message: "no results files to merge".to_string(),
         });
     };
-    let first = first.as_ref();
-    let header = load(first)?.header;
+    let header = first_table.header.clone();
     let expected: Option<HashSet<&str>> =
         expected_cases.map(|cases| cases.iter().map(|c| c.id.as_str()).collect());
 
     let mut rows: Vec<StoredRow> = Vec::new();
     let mut position: HashMap<String, usize> = HashMap::new();
     let (mut duplicates, mut conflicts) = (0, 0);
-    for input in std::iter::once(first).chain(others.iter().map(AsRef::as_ref)) {
-        let table = load(input)?;
+    for (input, table) in &tables {
         let results = |message: String| Error::Results {
             origin: input.display().to_string(),
             message,
@@ -54,7 +56,7 @@ pub fn merge<P: AsRef<Path>>(
         if let Some(why) = header.mismatch(&name, &table.header, &other_name) {
             return Err(results(format!("cannot be merged: {why}")));
         }
-        for row in table.rows {
+        for row in &table.rows {
             if expected
                 .as_ref()
                 .is_some_and(|ids| !ids.contains(row.case_id.as_str()))
@@ -67,13 +69,13 @@ pub fn merge<P: AsRef<Path>>(
             match position.get(&row.case_id) {
                 Some(&kept) => {
                     duplicates += 1;
-                    if rows[kept] != row {
+                    if rows[kept] != *row {
                         conflicts += 1;
                     }
                 }
                 None => {
                     position.insert(row.case_id.clone(), rows.len());
-                    rows.push(row);
+                    rows.push(row.clone());
                 }
             }
         }
