@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod sweep;
 
 pub use error::{Error, Result};
 pub mod integrator;
