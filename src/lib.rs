@@ -1,13 +1,17 @@
 //! rotordrop: rotor-drop simulation on catcher bearings with an elastic buffer, and the
 //! design optimisation of that buffer.
+//!
+//! The modules follow the flow: [`problem`] (file, overrides, validation) -> [`model`] (the
+//! equations) -> [`integrator`] -> [`simulation`] (levitated state, drop, trace) ->
+//! [`metrics`] -> objective -> optimise / [`sweep`] -> report.
 #![warn(missing_docs)]
 
 pub mod error;
-pub mod sweep;
-
-pub use error::{Error, Result};
 pub mod integrator;
 pub mod metrics;
 pub mod model;
 pub mod problem;
 pub mod simulation;
+pub mod sweep;
+
+pub use error::{Error, Result};
