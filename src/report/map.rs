@@ -1,0 +1,512 @@
+//! Design maps over the buffer's stiffness and damping (the paper's Figs. 3 and 4): a colour
+//! field with a colour bar, the feasible region outlined, the optimum and a reference window.
+
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use serde::{Deserialize, Serialize};
+
+use super::colour::{viridis, ColourScale, MISSING_COLOUR, MISSING_HATCH, ZERO_COLOUR};
+use super::draw::{
+    draw_dot, draw_legend, draw_star, format_number, invalid, legend_height, log_ticks, nice_ticks,
+    svg, Area, Axis, AxisMap, Drawn, LegendEntry, Swatch, FONT, LABEL_SIZE, TITLE_SIZE,
+};
+
+/// A colour map of one quantity over a grid of buffer designs at one rotor speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapFigure {
+    /// Figure title, e.g. "Peak catcher-bearing contact force".
+    pub title: String,
+    /// Operating point shown after the title, e.g. "20000 rpm".
+    pub speed_label: String,
+    /// Buffer stiffness of each grid column (N/m): positive, strictly increasing; drawn on a log axis.
+    pub k_f: Vec<f64>,
+    /// Buffer damping of each grid row (N s/m): strictly increasing; drawn on a linear axis.
+    pub c_f: Vec<f64>,
+    /// The mapped quantity, `values[row][column]` for `c_f[row]`, `k_f[column]`, in the unit of
+    /// `colour_label` (e.g. N). NaN marks a design with no result (drawn grey and hatched).
+    pub values: Vec<Vec<f64>>,
+    /// Linear or logarithmic colour scale.
+    pub scale: ColourScale,
+    /// Colour-bar label with unit, e.g. "peak CB contact force (N)".
+    pub colour_label: String,
+    /// When set, cells whose value is exactly 0 get their own colour outside the colour bar,
+    /// with this legend text (e.g. "0: no rotor-sleeve contact"). On a log scale, values ≤ 0 are
+    /// drawn in that colour whether or not this is set.
+    pub zero_label: Option<String>,
+    /// Which designs meet the requirements, same shape as `values`; the boundary between feasible
+    /// and infeasible cells is outlined and infeasible cells carry a dot.
+    pub feasible: Option<Vec<Vec<bool>>>,
+    /// The optimum found, marked with a star.
+    pub optimum: Option<MapMarker>,
+    /// A reference design window, drawn as a dashed rectangle.
+    pub reference: Option<MapWindow>,
+}
+
+/// A single design marked on a map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapMarker {
+    /// Buffer stiffness (N/m).
+    pub k_f: f64,
+    /// Buffer damping (N s/m).
+    pub c_f: f64,
+    /// Legend text, e.g. "optimum (Nelder–Mead)".
+    pub label: String,
+}
+
+/// A rectangular window of designs drawn on a map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapWindow {
+    /// Stiffness bounds `[low, high]` (N/m).
+    pub k_f: [f64; 2],
+    /// Damping bounds `[low, high]` (N s/m).
+    pub c_f: [f64; 2],
+    /// Legend text.
+    pub label: String,
+}
+
+impl MapWindow {
+    /// The paper's recommended window: K_f 7×10⁵ to 5×10⁶ N/m, C_f 2000 to 8000 N s/m.
+    pub fn paper() -> Self {
+        MapWindow {
+            k_f: [7e5, 5e6],
+            c_f: [2000.0, 8000.0],
+            label: "paper's window (K_f 7×10⁵–5×10⁶ N/m, C_f 2000–8000 N s/m)".into(),
+        }
+    }
+}
+
+const WIDTH: u32 = 860;
+const CHART_H: u32 = 500;
+const TITLE_H: u32 = 44;
+const BAR_W: u32 = 190;
+const X_LABELS: u32 = 58;
+const MARGIN: u32 = 12;
+
+/// How one cell is painted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Fill {
+    Missing,
+    Zero,
+    Colour(RGBColor),
+}
+
+/// Renders a design map as SVG text.
+pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
+    validate(fig)?;
+    let range = colour_range(fig);
+    let (lo, hi) = range.unwrap_or((1.0, 1.0));
+    let fill = |v: f64| -> Fill {
+        if v.is_nan() {
+            Fill::Missing
+        } else if fig.zero_label.is_some() && v == 0.0 {
+            Fill::Zero
+        } else {
+            fig.scale
+                .position(v, lo, hi)
+                .map_or(Fill::Zero, |t| Fill::Colour(viridis(t)))
+        }
+    };
+    let fills: Vec<Vec<Fill>> = fig
+        .values
+        .iter()
+        .map(|row| row.iter().map(|v| fill(*v)).collect())
+        .collect();
+    let legend = legend_entries(fig, &fills);
+    let legend_h = legend_height(&legend, WIDTH);
+    let xe = edges(&fig.k_f.iter().map(|k| k.log10()).collect::<Vec<_>>());
+    let ye = edges(&fig.c_f);
+    let x = Axis::new(
+        AxisMap::Log10,
+        10f64.powf(xe[0]),
+        10f64.powf(xe[xe.len() - 1]),
+    );
+    let y = Axis::new(AxisMap::Linear, ye[0], ye[ye.len() - 1]);
+
+    svg(&fig.title, (WIDTH, TITLE_H + CHART_H + legend_h), |root| {
+        let title = format!("{} — {}", fig.title, fig.speed_label);
+        root.draw(&Text::new(
+            title,
+            (WIDTH as i32 / 2, 14),
+            (FONT, TITLE_SIZE)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+        let (_, rest) = root.split_vertically(TITLE_H);
+        let (row, legend_area) = rest.split_vertically(CHART_H);
+        let (chart_area, bar_area) = row.split_horizontally(WIDTH - BAR_W);
+        let mut chart = ChartBuilder::on(&chart_area)
+            .margin(MARGIN)
+            .x_label_area_size(X_LABELS)
+            .y_label_area_size(82)
+            .build_cartesian_2d(x.clone(), y.clone())?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("buffer stiffness K_f (N/m, log scale)")
+            .y_desc("buffer damping C_f (N s/m)")
+            .x_label_formatter(&|v| x.label(*v))
+            .y_label_formatter(&|v| y.label(*v))
+            .label_style((FONT, LABEL_SIZE))
+            .axis_desc_style((FONT, LABEL_SIZE + 1.0))
+            .draw()?;
+
+        for (j, row) in fills.iter().enumerate() {
+            for (i, f) in row.iter().enumerate() {
+                let (x0, x1, y0, y1) = (xe[i], xe[i + 1], ye[j], ye[j + 1]);
+                let colour = match f {
+                    Fill::Missing => MISSING_COLOUR,
+                    Fill::Zero => ZERO_COLOUR,
+                    Fill::Colour(c) => *c,
+                };
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(x0, y0), (x1, y1)],
+                    colour.filled(),
+                )))?;
+                if *f == Fill::Missing {
+                    // Three parallel diagonals u + v = s across the cell, clipped to it.
+                    let at = |u: f64, v: f64| (x0 + u * (x1 - x0), y0 + v * (y1 - y0));
+                    for s in [0.5, 1.0, 1.5] {
+                        let ends = if s <= 1.0 {
+                            [at(s, 0.0), at(0.0, s)]
+                        } else {
+                            [at(1.0, s - 1.0), at(s - 1.0, 1.0)]
+                        };
+                        chart.draw_series(std::iter::once(PathElement::new(
+                            ends,
+                            MISSING_HATCH.stroke_width(1),
+                        )))?;
+                    }
+                }
+            }
+        }
+
+        if let Some(feasible) = &fig.feasible {
+            let segments = boundary(feasible, &xe, &ye);
+            for (colour, width) in [(WHITE, 5), (BLACK, 2)] {
+                chart.draw_series(
+                    segments
+                        .iter()
+                        .map(|s| PathElement::new(s.to_vec(), colour.stroke_width(width))),
+                )?;
+            }
+            for (j, row) in feasible.iter().enumerate() {
+                for (i, ok) in row.iter().enumerate() {
+                    if !ok {
+                        let centre = ((xe[i] + xe[i + 1]) / 2.0, (ye[j] + ye[j + 1]) / 2.0);
+                        draw_dot(root, chart.backend_coord(&centre))?;
+                    }
+                }
+            }
+        }
+
+        let (xr, yr) = (chart.x_range(), chart.y_range());
+        let clip = |p: (f64, f64)| (p.0.clamp(xr.start, xr.end), p.1.clamp(yr.start, yr.end));
+        if let Some(w) = &fig.reference {
+            let (a, b) = (
+                clip((x.to_plot(w.k_f[0]), w.c_f[0])),
+                clip((x.to_plot(w.k_f[1]), w.c_f[1])),
+            );
+            let corners = vec![a, (b.0, a.1), b, (a.0, b.1), a];
+            chart.draw_series(std::iter::once(PathElement::new(
+                corners.clone(),
+                WHITE.stroke_width(4),
+            )))?;
+            chart.draw_series(std::iter::once(DashedPathElement::new(
+                corners,
+                9,
+                6,
+                BLACK.stroke_width(2),
+            )))?;
+        }
+        if let Some(m) = &fig.optimum {
+            let p = (x.to_plot(m.k_f), m.c_f);
+            if clip(p) == p {
+                draw_star(root, chart.backend_coord(&p))?;
+            }
+        }
+
+        let (_, plot_y) = chart.plotting_area().get_pixel_range();
+        let base = bar_area.get_base_pixel().1;
+        draw_colour_bar(
+            &bar_area,
+            fig,
+            range,
+            (plot_y.start - base, plot_y.end - base),
+        )?;
+        draw_legend(&legend_area, &legend)
+    })
+}
+
+/// Draws the colour bar between pixel rows `top..bottom` of `area`, with ticks, the colour
+/// label, and the data's minimum and maximum written out at the ends.
+fn draw_colour_bar(
+    area: &Area,
+    fig: &MapFigure,
+    range: Option<(f64, f64)>,
+    (top, bottom): (i32, i32),
+) -> Drawn {
+    let (x0, x1) = (14, 40);
+    let font = (FONT, LABEL_SIZE).into_font().color(&BLACK);
+    let Some((lo, hi)) = range else {
+        return area.draw(&Text::new("no values", (x0, (top + bottom) / 2), font));
+    };
+    let steps = 128;
+    let height = f64::from(bottom - top);
+    for s in 0..steps {
+        let ya = bottom - (height * s as f64 / steps as f64).round() as i32;
+        let yb = bottom - (height * (s + 1) as f64 / steps as f64).round() as i32;
+        area.draw(&Rectangle::new(
+            [(x0, yb), (x1, ya)],
+            viridis((s as f64 + 0.5) / steps as f64).filled(),
+        ))?;
+    }
+    area.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    let ticks = match fig.scale {
+        ColourScale::Log => log_ticks(lo, hi),
+        ColourScale::Linear => nice_ticks(lo, hi, 6),
+    };
+    for t in ticks.into_iter().filter(|t| *t >= lo && *t <= hi) {
+        let Some(pos) = fig.scale.position(t, lo, hi) else {
+            continue;
+        };
+        let y = bottom - (pos * height).round() as i32;
+        area.draw(&PathElement::new(
+            [(x1, y), (x1 + 5, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        area.draw(&Text::new(
+            format_number(t),
+            (x1 + 8, y),
+            font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+    }
+    let ends = font.clone().pos(Pos::new(HPos::Left, VPos::Bottom));
+    area.draw(&Text::new(
+        format!("max {}", format_number(hi)),
+        (x0 - 6, top - 6),
+        ends.clone(),
+    ))?;
+    area.draw(&Text::new(
+        format!("min {}", format_number(lo)),
+        (x0 - 6, bottom + 22),
+        ends,
+    ))?;
+    let (w, _) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        fig.colour_label.clone(),
+        (w as i32 - 22, (top + bottom) / 2),
+        (FONT, LABEL_SIZE + 1.0)
+            .into_font()
+            .color(&BLACK)
+            .transform(FontTransform::Rotate90)
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+    ))
+}
+
+fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>]) -> Vec<LegendEntry> {
+    let any = |f: Fill| fills.iter().flatten().any(|g| *g == f);
+    let mut out = Vec::new();
+    let mut push = |swatch, label: String| out.push(LegendEntry { swatch, label });
+    if any(Fill::Missing) {
+        push(Swatch::Hatched, "no result".into());
+    }
+    if any(Fill::Zero) {
+        let label = fig
+            .zero_label
+            .clone()
+            .unwrap_or_else(|| "≤ 0 (off the log scale)".into());
+        push(Swatch::Fill(ZERO_COLOUR), label);
+    }
+    if let Some(feasible) = &fig.feasible {
+        let (some_in, some_out) = (
+            feasible.iter().flatten().any(|b| *b),
+            feasible.iter().flatten().any(|b| !b),
+        );
+        if some_in && some_out {
+            push(Swatch::Boundary, "feasible-region boundary".into());
+        }
+        if some_out {
+            push(Swatch::Dot, "infeasible design".into());
+        }
+    }
+    if let Some(w) = &fig.reference {
+        push(Swatch::Dashed(BLACK), w.label.clone());
+    }
+    if let Some(m) = &fig.optimum {
+        let inside = fig.k_f.first().is_some_and(|k| m.k_f >= *k)
+            && fig.k_f.last().is_some_and(|k| m.k_f <= *k)
+            && fig.c_f.first().is_some_and(|c| m.c_f >= *c)
+            && fig.c_f.last().is_some_and(|c| m.c_f <= *c);
+        let at = format!(
+            "K_f {} N/m, C_f {} N s/m",
+            format_number(m.k_f),
+            format_number(m.c_f)
+        );
+        let label = if inside {
+            format!("{}: {at}", m.label)
+        } else {
+            format!("{}: {at} (outside the map)", m.label)
+        };
+        push(Swatch::Star, label);
+    }
+    out
+}
+
+/// Minimum and maximum of the values that take a colour from the bar.
+fn colour_range(fig: &MapFigure) -> Option<(f64, f64)> {
+    fig.values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .filter(|v| !(fig.zero_label.is_some() && *v == 0.0))
+        .filter(|v| fig.scale == ColourScale::Linear || *v > 0.0)
+        .fold(None, |acc, v| {
+            Some(acc.map_or((v, v), |(a, b): (f64, f64)| (a.min(v), b.max(v))))
+        })
+}
+
+/// Cell edges around centres `c` (plot coordinates): midpoints inside, half a step beyond the
+/// ends; a single centre gets a cell of width 1 (a decade on the log axis).
+fn edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        let h = if c[0] == 0.0 {
+            0.5
+        } else {
+            (c[0].abs() * 0.1).min(0.5)
+        };
+        return vec![c[0] - h, c[0] + h];
+    }
+    let n = c.len();
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(c[0] - (c[1] - c[0]) / 2.0);
+    e.extend(c.windows(2).map(|w| (w[0] + w[1]) / 2.0));
+    e.push(c[n - 1] + (c[n - 1] - c[n - 2]) / 2.0);
+    e
+}
+
+/// Segments (plot coordinates) along every cell edge that separates a feasible from an
+/// infeasible cell.
+fn boundary(feasible: &[Vec<bool>], xe: &[f64], ye: &[f64]) -> Vec<[(f64, f64); 2]> {
+    let mut out = Vec::new();
+    for (j, row) in feasible.iter().enumerate() {
+        for (i, ok) in row.iter().enumerate() {
+            if i + 1 < row.len() && row[i + 1] != *ok {
+                out.push([(xe[i + 1], ye[j]), (xe[i + 1], ye[j + 1])]);
+            }
+            if feasible.get(j + 1).is_some_and(|above| above[i] != *ok) {
+                out.push([(xe[i], ye[j + 1]), (xe[i + 1], ye[j + 1])]);
+            }
+        }
+    }
+    out
+}
+
+fn validate(fig: &MapFigure) -> crate::Result<()> {
+    let t = &fig.title;
+    let increasing =
+        |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]) && v.iter().all(|x| x.is_finite());
+    if fig.k_f.is_empty() || !increasing(&fig.k_f) || fig.k_f[0] <= 0.0 {
+        return Err(invalid(
+            t,
+            "k_f",
+            format!("{:?}", fig.k_f),
+            "positive, finite, strictly increasing, at least one value",
+        ));
+    }
+    if fig.c_f.is_empty() || !increasing(&fig.c_f) {
+        return Err(invalid(
+            t,
+            "c_f",
+            format!("{:?}", fig.c_f),
+            "finite, strictly increasing, at least one value",
+        ));
+    }
+    let shape = format!(
+        "{} rows (one per c_f) of {} values (one per k_f)",
+        fig.c_f.len(),
+        fig.k_f.len()
+    );
+    fn shaped<T>(rows: &[Vec<T>], fig: &MapFigure) -> bool {
+        rows.len() == fig.c_f.len() && rows.iter().all(|r| r.len() == fig.k_f.len())
+    }
+    if !shaped(&fig.values, fig) {
+        return Err(invalid(
+            t,
+            "values",
+            format!("{} rows", fig.values.len()),
+            &shape,
+        ));
+    }
+    if let Some(v) = fig.values.iter().flatten().find(|v| v.is_infinite()) {
+        return Err(invalid(
+            t,
+            "values",
+            v,
+            "finite numbers, or NaN for a missing result",
+        ));
+    }
+    if let Some(f) = &fig.feasible {
+        if !shaped(f, fig) {
+            return Err(invalid(t, "feasible", format!("{} rows", f.len()), &shape));
+        }
+    }
+    if let Some(m) = &fig.optimum {
+        if !(m.k_f > 0.0 && m.k_f.is_finite() && m.c_f.is_finite()) {
+            return Err(invalid(
+                t,
+                "optimum",
+                format!("({}, {})", m.k_f, m.c_f),
+                "finite, with K_f > 0",
+            ));
+        }
+    }
+    if let Some(w) = &fig.reference {
+        if !(w.k_f[0] > 0.0
+            && w.k_f[1] > w.k_f[0]
+            && w.c_f[1] > w.c_f[0]
+            && w.k_f[1].is_finite()
+            && w.c_f[0].is_finite())
+        {
+            return Err(invalid(
+                t,
+                "reference",
+                format!("{:?} × {:?}", w.k_f, w.c_f),
+                "finite bounds [low, high] with low < high and K_f > 0",
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_surround_centres() {
+        assert_eq!(edges(&[1.0, 2.0, 4.0]), vec![0.5, 1.5, 3.0, 5.0]);
+        assert_eq!(edges(&[6.0]).len(), 2);
+    }
+
+    #[test]
+    fn boundary_separates_feasible_cells() {
+        // A feasible 2×2 block in the lower left of a 3×3 grid: two vertical and two horizontal
+        // segments.
+        let f = vec![
+            vec![true, true, false],
+            vec![true, true, false],
+            vec![false, false, false],
+        ];
+        let e = [0.0, 1.0, 2.0, 3.0];
+        let segs = boundary(&f, &e, &e);
+        assert_eq!(segs.len(), 4);
+        assert!(segs.contains(&[(2.0, 0.0), (2.0, 1.0)]));
+        assert!(segs.contains(&[(0.0, 2.0), (1.0, 2.0)]));
+    }
+}
