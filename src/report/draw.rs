@@ -20,10 +20,11 @@ use crate::Error;
 
 /// The font family every label asks for; see the module comment.
 pub(crate) const FONT: &str = "sans-serif";
-/// Size of tick labels, legend entries and axis descriptions (px).
-pub(crate) const LABEL_SIZE: f64 = 15.0;
-/// Size of figure titles (px).
-pub(crate) const TITLE_SIZE: f64 = 21.0;
+/// Size of tick labels, legend entries and axis descriptions, in plotters' units (the SVG
+/// backend writes a font-size of this / 1.24 px).
+pub(crate) const LABEL_SIZE: f64 = 17.0;
+/// Size of figure titles, in the same units.
+pub(crate) const TITLE_SIZE: f64 = 23.0;
 
 /// A drawing area on the SVG string backend.
 pub(crate) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
@@ -47,7 +48,10 @@ pub(crate) fn svg(
                 message: format!("cannot draw: {e}"),
             })?;
     }
-    Ok(out)
+    // Heat-map cells and colour-bar steps are rectangles that share edges; anti-aliasing both
+    // edges of a shared pixel boundary shows faint seams, which crisp edges remove. Every
+    // rectangle drawn here is axis-aligned, so none loses anything by it.
+    Ok(out.replace("<rect ", "<rect shape-rendering=\"crispEdges\" "))
 }
 
 /// A figure-data error: the origin names the figure so the caller knows which input is wrong.
@@ -198,21 +202,31 @@ pub(crate) fn thin(points: &[(f64, f64)], (sx, sy): (f64, f64)) -> Vec<(f64, f64
 
 /// Round-number ticks covering `lo..hi`, about `target` of them, steps of 1, 2, 2.5 or 5 × 10^k.
 pub(crate) fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
-    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
+    if hi <= lo || !lo.is_finite() || !hi.is_finite() {
         return vec![lo];
     }
     let raw = (hi - lo) / target.max(1) as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
+    let k = raw.log10().floor() as i32;
+    let mantissa = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .into_iter()
+        .find(|m| m * 10f64.powi(k) >= raw)
+        .unwrap_or(10.0);
+    // A tick is (i × mantissa) × 10^k. With k < 0, dividing the exact product by the exact
+    // power of ten rounds once, so 3 × 0.1 comes out as 0.3, not 0.30000000000000004.
+    let scale = |units: f64| {
+        if k < 0 {
+            units / 10f64.powi(-k)
+        } else {
+            units * 10f64.powi(k)
+        }
+    };
+    let step = scale(mantissa);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step + 1e-9).floor() as i64;
-    // Multiplying an integer index (rather than accumulating) keeps 0.1 + 0.2-style drift out of
-    // the labels; `+ 0.0` turns -0 into 0.
-    (first..=last).map(|i| i as f64 * step + 0.0).collect()
+    // `+ 0.0` turns -0 into 0.
+    (first..=last)
+        .map(|i| scale(i as f64 * mantissa) + 0.0)
+        .collect()
 }
 
 /// Ticks for a log axis over `lo..hi` (both positive): 1-2-5 per decade when that gives a
@@ -222,7 +236,7 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let (d0, d1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
     let within = |mults: &[f64], every: usize| -> Vec<f64> {
         (d0..=d1)
-            .filter(|d| (d - d0) as usize % every == 0)
+            .filter(|d| ((d - d0) as usize).is_multiple_of(every))
             .flat_map(|d| mults.iter().map(move |m| m * 10f64.powi(d)))
             .filter(|v| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9))
             .collect()

@@ -63,7 +63,9 @@ pub struct TimeSeries {
     pub label: String,
     /// Sample times (s); drawn in ms.
     pub t_s: Vec<f64>,
-    /// Values at those times, in the unit of the panel's `y_label`; non-finite values are skipped.
+    /// Values at those times, in the unit of the panel's `y_label`; non-finite values (`null` in
+    /// JSON) break the curve.
+    #[serde(with = "super::nan::seq")]
     pub y: Vec<f64>,
 }
 
@@ -83,7 +85,9 @@ pub struct ConvergenceFigure {
 pub struct ConvergenceTrace {
     /// Legend text (method name).
     pub label: String,
-    /// `best[i]`: best objective after evaluation `i + 1`; NaN until a first valid evaluation.
+    /// `best[i]`: best objective after evaluation `i + 1`; NaN (`null` in JSON) until a first
+    /// valid evaluation.
+    #[serde(with = "super::nan::seq")]
     pub best: Vec<f64>,
     /// 1-based evaluation numbers at which a new stage of the method begins (e.g. global search
     /// hands over to local refinement); drawn as dashed vertical lines.
@@ -331,17 +335,20 @@ fn line_chart<'a, 'b>(
         .x_label_area_size(X_LABELS)
         .y_label_area_size(Y_LABELS)
         .build_cartesian_2d(x.clone(), y.clone())?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
+    let x_label = |v: &f64| x.label(*v);
+    let y_label = |v: &f64| y.label(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.light_line_style(TRANSPARENT)
         .bold_line_style(RGBColor(225, 225, 225))
-        .x_desc(x_desc)
         .y_desc(y_desc)
-        .x_label_formatter(&|v| x.label(*v))
-        .y_label_formatter(&|v| y.label(*v))
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&y_label)
         .label_style((FONT, LABEL_SIZE))
-        .axis_desc_style((FONT, LABEL_SIZE + 1.0))
-        .draw()?;
+        .axis_desc_style((FONT, LABEL_SIZE + 1.0));
+    if !x_desc.is_empty() {
+        mesh.x_desc(x_desc);
+    }
+    mesh.draw()?;
     Ok(chart)
 }
 

@@ -24,7 +24,9 @@ pub struct MapFigure {
     /// Buffer damping of each grid row (N s/m): strictly increasing; drawn on a linear axis.
     pub c_f: Vec<f64>,
     /// The mapped quantity, `values[row][column]` for `c_f[row]`, `k_f[column]`, in the unit of
-    /// `colour_label` (e.g. N). NaN marks a design with no result (drawn grey and hatched).
+    /// `colour_label` (e.g. N). NaN marks a design with no result (drawn grey and hatched;
+    /// `null` in JSON).
+    #[serde(with = "super::nan::grid")]
     pub values: Vec<Vec<f64>>,
     /// Linear or logarithmic colour scale.
     pub scale: ColourScale,
@@ -112,10 +114,15 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
         .iter()
         .map(|row| row.iter().map(|v| fill(*v)).collect())
         .collect();
-    let legend = legend_entries(fig, &fills);
-    let legend_h = legend_height(&legend, WIDTH);
     let xe = edges(&fig.k_f.iter().map(|k| k.log10()).collect::<Vec<_>>());
     let ye = edges(&fig.c_f);
+    let within = |v: f64, e: &[f64]| v >= e[0] && v <= e[e.len() - 1];
+    let optimum_inside = fig
+        .optimum
+        .as_ref()
+        .is_some_and(|m| within(m.k_f.log10(), &xe) && within(m.c_f, &ye));
+    let legend = legend_entries(fig, &fills, optimum_inside);
+    let legend_h = legend_height(&legend, WIDTH);
     let x = Axis::new(
         AxisMap::Log10,
         10f64.powf(xe[0]),
@@ -220,11 +227,8 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
                 BLACK.stroke_width(2),
             )))?;
         }
-        if let Some(m) = &fig.optimum {
-            let p = (x.to_plot(m.k_f), m.c_f);
-            if clip(p) == p {
-                draw_star(root, chart.backend_coord(&p))?;
-            }
+        if let Some(m) = fig.optimum.as_ref().filter(|_| optimum_inside) {
+            draw_star(root, chart.backend_coord(&(x.to_plot(m.k_f), m.c_f)))?;
         }
 
         let (_, plot_y) = chart.plotting_area().get_pixel_range();
@@ -308,7 +312,8 @@ fn draw_colour_bar(
     ))
 }
 
-fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>]) -> Vec<LegendEntry> {
+/// Legend entries for what the map shows; `optimum_inside` tells whether the star was drawn.
+fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>], optimum_inside: bool) -> Vec<LegendEntry> {
     let any = |f: Fill| fills.iter().flatten().any(|g| *g == f);
     let mut out = Vec::new();
     let mut push = |swatch, label: String| out.push(LegendEntry { swatch, label });
@@ -338,16 +343,12 @@ fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>]) -> Vec<LegendEntry> {
         push(Swatch::Dashed(BLACK), w.label.clone());
     }
     if let Some(m) = &fig.optimum {
-        let inside = fig.k_f.first().is_some_and(|k| m.k_f >= *k)
-            && fig.k_f.last().is_some_and(|k| m.k_f <= *k)
-            && fig.c_f.first().is_some_and(|c| m.c_f >= *c)
-            && fig.c_f.last().is_some_and(|c| m.c_f <= *c);
         let at = format!(
             "K_f {} N/m, C_f {} N s/m",
             format_number(m.k_f),
             format_number(m.c_f)
         );
-        let label = if inside {
+        let label = if optimum_inside {
             format!("{}: {at}", m.label)
         } else {
             format!("{}: {at} (outside the map)", m.label)

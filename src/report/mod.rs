@@ -2,13 +2,15 @@
 //! puts figures, tables and text into `index.html` and `report.md`.
 //!
 //! Everything here takes data the caller filled from simulation results and returns SVG strings
-//! or files; nothing here runs a simulation. Fonts: see [`draw`]'s module comment (no font file
-//! is needed; the viewer's browser lays out the text).
+//! or files; nothing here runs a simulation. Fonts: no font file is needed. plotters is built
+//! without `ttf` and `ab_glyph`, labels are SVG `<text>` elements naming `sans-serif`, and the
+//! browser that opens the report lays them out (details in `draw.rs`).
 
 mod colour;
 mod draw;
 mod figures;
 mod map;
+mod nan;
 mod page;
 
 pub use colour::ColourScale;

@@ -174,7 +174,7 @@ pub fn render_html(report: &Report) -> crate::Result<String> {
                     h,
                     "<figure id=\"fig-{id}\">\n{svg}\n<figcaption><strong>Figure {n}.</strong> {caption}</figcaption>\n</figure>\n",
                     id = f.id,
-                    svg = svg_body(&f.svg),
+                    svg = inline_svg(&f.svg),
                     caption = escape(&f.caption)
                 );
             }
@@ -222,8 +222,8 @@ fn html_table(h: &mut String, t: &Table) {
     h.push_str("</tbody>\n</table>\n");
 }
 
-/// Figures are wide and the tables narrow: they share a row on a wide screen and stack on a
-/// narrow one or in print.
+/// Figures keep their drawn size (shrinking only to fit the window, so labels stay legible) and
+/// the tables take the rest of the row beside them, or go below on a narrow window.
 const CSS: &str = "
 body { font-family: system-ui, 'Segoe UI', 'DejaVu Sans', 'Liberation Sans', Arial, sans-serif;
   margin: 0 auto; padding: 1.5rem 2rem; max-width: 1600px; color: #1a1a1a; line-height: 1.45; }
@@ -233,8 +233,8 @@ nav ol { margin: 0; padding-left: 1.4rem; }
 p { max-width: 75ch; }
 .warning { background: #fff4e0; border-left: 5px solid #d97a00; padding: 0.5rem 0.8rem; max-width: none; }
 .content { display: flex; flex-wrap: wrap; gap: 1.5rem; align-items: flex-start; }
-.figures { flex: 3 1 640px; min-width: 0; }
-.tables { flex: 1 1 320px; min-width: 0; }
+.figures { flex: 0 1 auto; min-width: 0; }
+.tables { flex: 1 1 300px; min-width: 0; }
 figure { margin: 0 0 1.5rem; }
 figure svg { display: block; max-width: 100%; height: auto; }
 figcaption { font-size: 0.95rem; margin-top: 0.3rem; }
@@ -251,6 +251,13 @@ tbody tr:nth-child(even) { background: #fafafa; }
 /// placed inline in HTML.
 fn svg_body(svg: &str) -> &str {
     svg.find("<svg").map_or(svg, |i| &svg[i..]).trim_end()
+}
+
+/// An SVG for inline use: HTML places an inline `<svg>` in the SVG namespace by itself, so the
+/// namespace declaration is dropped and the page names no `http` address at all, which keeps
+/// "fetches nothing" easy to check.
+fn inline_svg(svg: &str) -> String {
+    svg_body(svg).replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1)
 }
 
 fn validate(report: &Report) -> crate::Result<()> {
