@@ -11,6 +11,7 @@ pub mod integrator;
 pub mod metrics;
 pub mod model;
 pub mod problem;
+pub mod report;
 pub mod simulation;
 pub mod sweep;
 
