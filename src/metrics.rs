@@ -59,6 +59,9 @@ pub struct Metrics {
     pub max_penetration_m: f64,
     /// Deepest rotor - sleeve penetration (m).
     pub max_rotor_sleeve_penetration_m: f64,
+    /// Smallest rotor - sleeve gap left over the drop (m; negative in contact); `None` without
+    /// a buffer. A continuous margin for the no-collision constraint.
+    pub min_rotor_sleeve_gap_m: Option<f64>,
     /// A penetration exceeded `contact.penetration_limit_m`: the contact law is out of range.
     pub contact_out_of_range: bool,
     /// Whirl class over the trailing window.
@@ -75,6 +78,9 @@ pub struct Metrics {
     pub cb_overloaded: bool,
     /// The levitated orbit already reached a contact (MODEL.md 2).
     pub pre_drop_contact: bool,
+    /// Smallest fraction of a clearance (`c`, or `s` with a buffer) the levitated orbit
+    /// leaves free; negative when it reaches a contact.
+    pub pre_drop_clearance_margin: f64,
     /// Rotor spin speed at the end (rad/s).
     pub final_rotor_speed_rad_per_s: f64,
     /// Inner-race spin speed at the end (rad/s).
@@ -89,6 +95,15 @@ pub struct Metrics {
     pub rhs_evaluations: u64,
     /// Wall-clock time of the integration (s); the only figure that varies between runs.
     pub wall_time_s: f64,
+}
+
+/// What the levitated orbit says about contacts before the drop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreDrop {
+    /// The orbit reaches a contact.
+    pub contact: bool,
+    /// Smallest free fraction of a clearance.
+    pub margin: f64,
 }
 
 /// Running totals over the accepted steps of one drop.
@@ -176,7 +191,7 @@ impl Accumulator {
             max_rotor_radius: 0.0,
             max_sleeve_radius: 0.0,
             max_penetration: 0.0,
-            max_buffer_penetration: 0.0,
+            max_buffer_penetration: f64::NEG_INFINITY,
             contact_time: 0.0,
             race: Episodes::default(),
             buffer: Episodes::default(),
@@ -245,7 +260,7 @@ impl Accumulator {
     }
 
     /// The metrics once the drop has ended in state `y`.
-    pub fn finish(&self, y: &State, pre_drop_contact: bool, duration: f64) -> Metrics {
+    pub fn finish(&self, y: &State, steady: &PreDrop, duration: f64) -> Metrics {
         let window = self.window_time.max(f64::MIN_POSITIVE);
         let window_contact = self.window_contact_time / window;
         let revolutions = self.window_whirl / std::f64::consts::TAU;
@@ -287,6 +302,10 @@ impl Accumulator {
             impacts: self.race.count,
             max_penetration_m: self.max_penetration.max(0.0),
             max_rotor_sleeve_penetration_m: self.max_buffer_penetration.max(0.0),
+            min_rotor_sleeve_gap_m: self
+                .max_buffer_penetration
+                .is_finite()
+                .then(|| -self.max_buffer_penetration),
             contact_out_of_range: self.max_penetration.max(self.max_buffer_penetration)
                 > self.penetration_limit,
             whirl_class,
@@ -295,7 +314,8 @@ impl Accumulator {
             whirl_window_contact_fraction: window_contact,
             peak_load_per_bearing_n: peak_load,
             cb_overloaded: peak_load > self.load_rating,
-            pre_drop_contact,
+            pre_drop_contact: steady.contact,
+            pre_drop_clearance_margin: steady.margin,
             final_rotor_speed_rad_per_s: y[idx::ROTOR_SPIN],
             final_race_speed_rad_per_s: y[idx::RACE_SPIN],
             duration_s: duration,

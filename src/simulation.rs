@@ -71,18 +71,14 @@ pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
 /// Simulates the drop of `problem` from its levitated steady state.
 pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
     let steady = SteadyState::of(problem);
-    let y0 = initial_state(problem, &steady);
-    simulate_from(problem, y0, steady.touches(problem), record_trace)
+    simulate_from(problem, initial_state(problem, &steady), record_trace)
 }
 
 /// Simulates the drop phase of `problem` from an arbitrary state `y0` (for studies that
-/// start elsewhere than the levitated orbit); `pre_drop_contact` is reported as given.
-pub fn simulate_from(
-    problem: &Problem,
-    y0: State,
-    pre_drop_contact: bool,
-    record_trace: bool,
-) -> Result<DropResult> {
+/// start elsewhere than the levitated orbit); the pre-drop flags describe the problem's
+/// levitated orbit.
+pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result<DropResult> {
+    let steady = SteadyState::of(problem);
     let model = DropModel::new(problem);
     let sim = &problem.simulation;
     let duration = sim.duration_s;
@@ -158,14 +154,14 @@ pub fn simulate_from(
         time_s: f.time,
         cause: f.cause,
     })?;
-    let mut metrics = acc.finish(&y_end, pre_drop_contact, duration);
+    let mut metrics = acc.finish(&y_end, &steady.pre_drop(problem), duration);
     metrics.steps_accepted = stats.accepted;
     metrics.steps_rejected = stats.rejected;
     metrics.rhs_evaluations = stats.rhs_evaluations;
     metrics.wall_time_s = wall;
     Ok(DropResult {
         metrics,
-        steady: SteadyState::of(problem),
+        steady,
         trace,
     })
 }

@@ -200,7 +200,7 @@ fn energy_drift(rtol: f64, atol_position: f64) -> (f64, u32) {
         * (0.04f64.powi(2) + 0.09f64.powi(2));
     let model = DropModel::new(&problem);
     let e0 = model.mechanical_energy(&y0);
-    let result = simulate_from(&problem, y0, false, true).unwrap();
+    let result = simulate_from(&problem, y0, true).unwrap();
     let drift = result
         .trace
         .iter()
@@ -234,7 +234,7 @@ fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
     ]);
     assert_eq!(problem.catcher_bearing, problem_rest.catcher_bearing);
     y[idx::ROTOR_SPIN] = problem.spin_speed_rad_per_s();
-    let result = simulate_from(&problem, y, false, true).unwrap();
+    let result = simulate_from(&problem, y, true).unwrap();
 
     let cb = &problem.catcher_bearing;
     let (mu_d, j_b, j_r) = (

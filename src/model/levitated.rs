@@ -4,6 +4,7 @@
 use nalgebra::{Complex, SVector, Vector2};
 
 use crate::integrator::OdeSystem;
+use crate::metrics::PreDrop;
 use crate::problem::{BufferKind, Problem};
 
 /// The synchronous steady state of eq. 1: static sag plus a circular unbalance response.
@@ -120,12 +121,21 @@ impl SteadyState {
     }
 
     /// Whether the levitated orbit already reaches a contact (MODEL.md 2): the sleeve beyond
-    /// the CB clearance, or the rotor beyond the buffer's hard stop.
-    pub fn touches(&self, problem: &Problem) -> bool {
-        let sleeve = self.sleeve_reach_m() >= problem.sleeve.race_clearance_m;
-        let buffer = problem.model.buffer == BufferKind::Elastic
-            && self.rotor_sleeve_reach_m() >= problem.buffer.rotor_clearance_m;
-        sleeve || buffer
+    /// the CB clearance, or the rotor beyond the buffer's hard stop; and by how much it
+    /// misses them.
+    pub fn pre_drop(&self, problem: &Problem) -> PreDrop {
+        let sleeve = 1.0 - self.sleeve_reach_m() / problem.sleeve.race_clearance_m;
+        let buffer = match problem.model.buffer {
+            BufferKind::Elastic => {
+                1.0 - self.rotor_sleeve_reach_m() / problem.buffer.rotor_clearance_m
+            }
+            BufferKind::None => f64::INFINITY,
+        };
+        let margin = sleeve.min(buffer);
+        PreDrop {
+            contact: margin <= 0.0,
+            margin,
+        }
     }
 }
 
