@@ -1,0 +1,504 @@
+//! Evaluation of design points for the optimisers: a cache so that no point is evaluated twice,
+//! parallel batches whose results do not depend on the number of threads, an append-only log to
+//! resume from, and the running best.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::{Mutex, MutexGuard, PoisonError};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::log::EvaluationLog;
+use crate::{Error, Result};
+
+/// Objective given to an evaluation whose objective is not finite, unless the caller sets another.
+pub const DEFAULT_PENALTY: f64 = 1e12;
+
+/// The result of evaluating one design point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Value to minimise; always finite (a failed evaluation carries a large penalty).
+    pub objective: f64,
+    /// Whatever the caller wants logged with the point (components, constraints, metrics).
+    pub record: serde_json::Value,
+    /// Why the evaluation failed, if it did.
+    pub failed: Option<String>,
+}
+
+impl Evaluation {
+    /// A successful evaluation.
+    pub fn success(objective: f64, record: serde_json::Value) -> Self {
+        Evaluation {
+            objective,
+            record,
+            failed: None,
+        }
+    }
+
+    /// A failed evaluation, carrying the caller's penalty as its objective.
+    pub fn failure(penalty: f64, reason: impl Into<String>, record: serde_json::Value) -> Self {
+        Evaluation {
+            objective: penalty,
+            record,
+            failed: Some(reason.into()),
+        }
+    }
+}
+
+/// What a progress callback is told after each batch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Distinct points requested so far (the budget used).
+    pub requested: usize,
+    /// Points evaluated by calling the function in this run.
+    pub fresh: usize,
+    /// Best objective so far.
+    pub best: f64,
+}
+
+/// A progress callback.
+type ProgressFn = Box<dyn Fn(&Progress) + Send + Sync>;
+
+/// Cache key: the exact bit patterns of a point, so that only truly identical points are shared.
+type Key = Vec<u64>;
+
+/// A cached evaluation.
+struct Entry {
+    evaluation: Evaluation,
+    /// Whether an optimiser has asked for this point; loaded points start unrequested, so that
+    /// replaying them on resume counts against the budget exactly as in the original run.
+    requested: bool,
+}
+
+/// Everything that changes as points are evaluated.
+#[derive(Default)]
+struct State {
+    cache: HashMap<Key, Entry>,
+    loaded: usize,
+    fresh: usize,
+    next_seq: u64,
+    history: Vec<f64>,
+    best: Option<(Vec<f64>, Evaluation)>,
+}
+
+/// Wraps an expensive, possibly failing objective function `Fn(&[f64]) -> Evaluation`.
+///
+/// Every distinct point (by bit pattern) is evaluated at most once; batches are evaluated in
+/// parallel with rayon, yet the evaluations, their order in the history and every result are the
+/// same with one thread or many. One evaluator serves one optimisation run: its history and best
+/// span every point requested through it.
+pub struct Evaluator<F> {
+    function: F,
+    penalty: f64,
+    /// Held for a whole batch, which keeps concurrent batches from evaluating a point twice.
+    state: Mutex<State>,
+    log: Option<Mutex<EvaluationLog>>,
+    progress: Option<ProgressFn>,
+}
+
+impl<F> std::fmt::Debug for Evaluator<F> {
+    /// The counters only: the cache may hold thousands of records.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let state = lock(&self.state);
+        f.debug_struct("Evaluator")
+            .field("penalty", &self.penalty)
+            .field("requested", &state.history.len())
+            .field("fresh", &state.fresh)
+            .field("loaded", &state.loaded)
+            .field("log", &self.log)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<F> Evaluator<F>
+where
+    F: Fn(&[f64]) -> Evaluation + Sync,
+{
+    /// An evaluator without log or progress report, with the [`DEFAULT_PENALTY`].
+    pub fn new(function: F) -> Self {
+        Evaluator {
+            function,
+            penalty: DEFAULT_PENALTY,
+            state: Mutex::new(State::default()),
+            log: None,
+            progress: None,
+        }
+    }
+
+    /// Sets the objective that replaces a non-finite one.
+    pub fn with_penalty(mut self, penalty: f64) -> Result<Self> {
+        if !penalty.is_finite() {
+            return Err(Error::invalid(
+                "optimise",
+                "optimise.penalty",
+                penalty,
+                "a finite number, larger than any objective of a working design",
+            ));
+        }
+        self.penalty = penalty;
+        Ok(self)
+    }
+
+    /// Appends every evaluation to the JSON Lines log at `path`, first loading the evaluations
+    /// it already holds into the cache; `identity` names the problem and must match the log's.
+    pub fn with_log(mut self, path: impl AsRef<Path>, identity: &str) -> Result<Self> {
+        let (log, logged) = EvaluationLog::open(path.as_ref(), identity)?;
+        let state = self.state.get_mut().unwrap_or_else(PoisonError::into_inner);
+        for entry in logged {
+            state.next_seq = state.next_seq.max(entry.seq + 1);
+            let fresh = state
+                .cache
+                .insert(
+                    key(&entry.x),
+                    Entry {
+                        evaluation: entry.evaluation,
+                        requested: false,
+                    },
+                )
+                .is_none();
+            state.loaded += usize::from(fresh);
+        }
+        self.log = Some(Mutex::new(log));
+        Ok(self)
+    }
+
+    /// Calls `callback` after each batch, e.g. with [`progress_bar`].
+    pub fn with_progress(mut self, callback: impl Fn(&Progress) + Send + Sync + 'static) -> Self {
+        self.progress = Some(Box::new(callback));
+        self
+    }
+
+    /// Evaluates `points` (in parallel, each distinct point at most once ever), in their order.
+    pub fn evaluate_batch(&self, points: &[Vec<f64>]) -> Result<Vec<Evaluation>> {
+        // Without a limit every point is admitted, so nothing is dropped by the flatten.
+        Ok(self
+            .evaluate_within(points, usize::MAX)?
+            .into_iter()
+            .flatten()
+            .collect())
+    }
+
+    /// Like [`Evaluator::evaluate_batch`], but stops requesting new points once `limit` distinct
+    /// points have been requested in all: those beyond it come back as `None`, unevaluated.
+    ///
+    /// Points are admitted in order of first appearance, so the cut falls at the same place
+    /// whatever the number of threads.
+    pub(crate) fn evaluate_within(
+        &self,
+        points: &[Vec<f64>],
+        limit: usize,
+    ) -> Result<Vec<Option<Evaluation>>> {
+        let mut guard = lock(&self.state);
+        let state = &mut *guard;
+
+        let mut slot_of: HashMap<Key, usize> = HashMap::new();
+        let mut distinct: Vec<(Key, &[f64])> = Vec::new();
+        let slots: Vec<usize> = points
+            .iter()
+            .map(|point| {
+                let key = key(point);
+                *slot_of.entry(key.clone()).or_insert_with(|| {
+                    distinct.push((key, point));
+                    distinct.len() - 1
+                })
+            })
+            .collect();
+
+        let mut admitted = vec![false; distinct.len()];
+        let mut jobs = Vec::new();
+        let mut requested = state.history.len();
+        for (slot, (key, _)) in distinct.iter().enumerate() {
+            let known = state.cache.get(key).map(|entry| entry.requested);
+            if known != Some(true) {
+                if requested >= limit {
+                    continue;
+                }
+                requested += 1;
+                if known.is_none() {
+                    jobs.push((slot, state.next_seq));
+                    state.next_seq += 1;
+                }
+            }
+            admitted[slot] = true;
+        }
+
+        // Each result is logged as soon as it exists, so a kill loses at most the running ones.
+        let results: Vec<(usize, Evaluation, Result<()>)> = jobs
+            .par_iter()
+            .map(|&(slot, seq)| {
+                let x = distinct[slot].1;
+                let evaluation = self.sanitise((self.function)(x));
+                let logged = match &self.log {
+                    Some(log) => lock(log).append(seq, x, &evaluation),
+                    None => Ok(()),
+                };
+                (slot, evaluation, logged)
+            })
+            .collect();
+
+        let mut first_error = None;
+        for (slot, evaluation, logged) in results {
+            state.fresh += 1;
+            let entry = Entry {
+                evaluation,
+                requested: false,
+            };
+            state.cache.insert(distinct[slot].0.clone(), entry);
+            if let Err(error) = logged {
+                first_error.get_or_insert(error);
+            }
+        }
+
+        for ((key, x), _) in distinct.iter().zip(&admitted).filter(|(_, &a)| a) {
+            let Some(entry) = state.cache.get_mut(key) else {
+                continue;
+            };
+            if entry.requested {
+                continue;
+            }
+            entry.requested = true;
+            let improves = state
+                .best
+                .as_ref()
+                .is_none_or(|(_, best)| entry.evaluation.objective < best.objective);
+            if improves {
+                state.best = Some((x.to_vec(), entry.evaluation.clone()));
+            }
+            let best = state
+                .best
+                .as_ref()
+                .map_or(f64::INFINITY, |(_, b)| b.objective);
+            state.history.push(best);
+        }
+
+        if let (Some(callback), Some((_, best))) = (&self.progress, &state.best) {
+            callback(&Progress {
+                requested: state.history.len(),
+                fresh: state.fresh,
+                best: best.objective,
+            });
+        }
+
+        if let Some(error) = first_error {
+            return Err(error);
+        }
+        Ok(slots
+            .iter()
+            .map(|&slot| {
+                admitted[slot]
+                    .then(|| state.cache.get(&distinct[slot].0))
+                    .flatten()
+                    .map(|entry| entry.evaluation.clone())
+            })
+            .collect())
+    }
+
+    /// Makes the objective finite and the record exactly what a resumed run will read back.
+    fn sanitise(&self, mut evaluation: Evaluation) -> Evaluation {
+        if !evaluation.objective.is_finite() {
+            let reason = format!(
+                "objective was {}, replaced by the penalty {:e}",
+                evaluation.objective, self.penalty
+            );
+            evaluation.failed = Some(match evaluation.failed.take() {
+                Some(cause) => format!("{cause}; {reason}"),
+                None => reason,
+            });
+            evaluation.objective = self.penalty;
+        }
+        // serde_json may read a float back one ulp off: the run that evaluates a point must
+        // continue with the value a resumed run will load from the log.
+        if let Ok(reread) = serde_json::from_str(&evaluation.record.to_string()) {
+            evaluation.record = reread;
+        }
+        evaluation
+    }
+}
+
+impl<F> Evaluator<F> {
+    /// Distinct points evaluated in this run plus those loaded from the log.
+    pub fn evaluations(&self) -> usize {
+        let state = lock(&self.state);
+        state.fresh + state.loaded
+    }
+
+    /// Points evaluated by calling the function in this run.
+    pub fn fresh_evaluations(&self) -> usize {
+        lock(&self.state).fresh
+    }
+
+    /// Distinct points loaded from the log.
+    pub fn loaded(&self) -> usize {
+        lock(&self.state).loaded
+    }
+
+    /// Distinct points the optimisers have requested (from the cache or evaluated): the budget used.
+    pub fn requested(&self) -> usize {
+        lock(&self.state).history.len()
+    }
+
+    /// Best objective after each requested point, in request order.
+    pub fn history(&self) -> Vec<f64> {
+        lock(&self.state).history.clone()
+    }
+
+    /// The best requested point and its evaluation (the first one on ties).
+    pub fn best(&self) -> Option<(Vec<f64>, Evaluation)> {
+        lock(&self.state).best.clone()
+    }
+}
+
+/// A progress callback drawing an indicatif bar of `total` evaluations on stderr; it stays
+/// hidden when stderr is not a terminal.
+pub fn progress_bar(total: u64) -> impl Fn(&Progress) + Send + Sync + 'static {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(total),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} evaluations, best {msg}")
+    {
+        bar.set_style(style);
+    }
+    move |progress: &Progress| {
+        bar.set_position(progress.requested as u64);
+        bar.set_message(format!("{:.6e}", progress.best));
+    }
+}
+
+/// The cache key of a point.
+fn key(x: &[f64]) -> Key {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Locks `mutex`, carrying on after a panic elsewhere: the data stay consistent because every
+/// update completes before anything that can panic.
+fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
+    mutex.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    fn sphere(x: &[f64]) -> Evaluation {
+        Evaluation::success(x.iter().map(|v| v * v).sum(), json!({ "n": x.len() }))
+    }
+
+    #[test]
+    fn no_point_is_evaluated_twice() -> Result<()> {
+        let calls = AtomicUsize::new(0);
+        let evaluator = Evaluator::new(|x: &[f64]| {
+            calls.fetch_add(1, Ordering::SeqCst);
+            sphere(x)
+        });
+        let a = vec![1.0, 2.0];
+        let b = vec![0.5, -1.0];
+        let c = vec![-0.0, 0.0];
+        let first = evaluator.evaluate_batch(&[a.clone(), b.clone(), a.clone(), c.clone()])?;
+        let second = evaluator.evaluate_batch(&[b.clone(), a.clone(), vec![0.0, 0.0]])?;
+        assert_eq!(first.len(), 4);
+        assert_eq!(second.len(), 3);
+        assert_eq!(first[0], first[2]);
+        assert_eq!(first[1], second[0]);
+        assert_eq!(first[0].objective, 5.0);
+        // -0.0 and 0.0 differ in bits, so they are two points.
+        assert_eq!(calls.load(Ordering::SeqCst), 4);
+        assert_eq!(evaluator.evaluations(), 4);
+        assert_eq!(evaluator.requested(), 4);
+        assert_eq!(evaluator.history(), [5.0, 1.25, 0.0, 0.0]);
+        assert_eq!(evaluator.best().map(|(x, _)| x), Some(c));
+        Ok(())
+    }
+
+    #[test]
+    fn non_finite_objective_is_replaced_by_the_penalty() -> Result<()> {
+        let evaluator = Evaluator::new(|x: &[f64]| {
+            if x[0] < 0.0 {
+                Evaluation::failure(f64::NAN, "solver diverged", json!(null))
+            } else if x[0] > 1.0 {
+                Evaluation::success(f64::INFINITY, json!(null))
+            } else {
+                sphere(x)
+            }
+        })
+        .with_penalty(1e6)?;
+        let results = evaluator.evaluate_batch(&[vec![-1.0], vec![2.0], vec![0.5]])?;
+        assert_eq!(results[0].objective, 1e6);
+        assert_eq!(results[1].objective, 1e6);
+        let first = results[0].failed.as_deref().unwrap_or_default();
+        assert!(
+            first.starts_with("solver diverged; objective was NaN"),
+            "{first}"
+        );
+        let second = results[1].failed.as_deref().unwrap_or_default();
+        assert!(second.contains("objective was inf"), "{second}");
+        assert_eq!(results[2].failed, None);
+        assert_eq!(evaluator.best().map(|(x, _)| x), Some(vec![0.5]));
+        Ok(())
+    }
+
+    #[test]
+    fn infinite_penalty_is_refused() {
+        let err = Evaluator::new(sphere)
+            .with_penalty(f64::INFINITY)
+            .unwrap_err();
+        assert!(matches!(err, Error::Invalid { .. }), "{err:?}");
+    }
+
+    #[test]
+    fn limit_admits_points_in_order_of_first_appearance() -> Result<()> {
+        let evaluator = Evaluator::new(sphere);
+        evaluator.evaluate_batch(&[vec![3.0]])?;
+        let points = [vec![3.0], vec![2.0], vec![1.0], vec![2.0], vec![0.0]];
+        let results = evaluator.evaluate_within(&points, 2)?;
+        let objectives: Vec<Option<f64>> = results
+            .iter()
+            .map(|r| r.as_ref().map(|e| e.objective))
+            .collect();
+        assert_eq!(objectives, [Some(9.0), Some(4.0), None, Some(4.0), None]);
+        assert_eq!(evaluator.requested(), 2);
+        assert_eq!(evaluator.fresh_evaluations(), 2);
+        Ok(())
+    }
+
+    #[test]
+    fn batch_results_do_not_depend_on_thread_count() {
+        let points: Vec<Vec<f64>> = (0..40).map(|i| vec![f64::from(i % 13) - 6.0]).collect();
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let evaluator = Evaluator::new(sphere);
+                let results = evaluator.evaluate_batch(&points).unwrap();
+                (results, evaluator.history(), evaluator.evaluations())
+            })
+        };
+        let one = run(1);
+        assert_eq!(one.2, 13);
+        assert_eq!(one, run(2));
+    }
+
+    #[test]
+    fn progress_is_reported_after_each_batch() -> Result<()> {
+        let seen = std::sync::Arc::new(Mutex::new(Vec::new()));
+        let sink = seen.clone();
+        let evaluator = Evaluator::new(sphere).with_progress(move |p| lock(&sink).push(*p));
+        evaluator.evaluate_batch(&[vec![2.0], vec![1.0]])?;
+        evaluator.evaluate_batch(&[vec![1.0]])?;
+        let seen = lock(&seen).clone();
+        assert_eq!(seen.len(), 2);
+        assert_eq!(
+            (seen[1].requested, seen[1].fresh, seen[1].best),
+            (2, 2, 1.0)
+        );
+        // Under the test harness stderr is no terminal: the bar must simply stay quiet.
+        progress_bar(2)(&seen[1]);
+        Ok(())
+    }
+}
