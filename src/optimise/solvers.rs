@@ -1,0 +1,246 @@
+//! argmin's Particle Swarm and Nelder-Mead, driven through an [`Evaluator`] under an evaluation
+//! budget.
+//!
+//! argmin counts iterations, not evaluations, and has no notion of a budget; so the cost
+//! function given to argmin refuses, with an error that stops the executor, the first point
+//! beyond the budget. The evaluator keeps every point and the best, so nothing is lost by the
+//! abrupt stop.
+
+use std::borrow::Borrow;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use argmin::core::{CostFunction, Executor, SyncAlias};
+use argmin::solver::neldermead::NelderMead;
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use super::evaluator::{Evaluation, Evaluator};
+use super::Bounds;
+use crate::{Error, Result};
+
+/// How many consecutive requests of already-known points end a run: a swarm or simplex that has
+/// collapsed onto evaluated points would otherwise loop for ever without using its budget.
+const STALL_ROUNDS: usize = 10;
+
+/// The budget is spent.
+#[derive(Debug, thiserror::Error)]
+#[error("evaluation budget exhausted")]
+struct BudgetExhausted;
+
+/// The optimiser keeps asking for known points only.
+#[derive(Debug, thiserror::Error)]
+#[error("no new design point in {0} consecutive requests")]
+struct Stalled(usize);
+
+/// The cost function argmin sees.
+struct Objective<'a, F> {
+    evaluator: &'a Evaluator<F>,
+    /// Maximum of [`Evaluator::requested`] this run may reach.
+    limit: usize,
+    /// Maps solver coordinates into the box; `None` when the solver works in the box itself.
+    transform: Option<SinBox<'a>>,
+    /// Consecutive requested points that were all known already.
+    idle: AtomicUsize,
+    idle_limit: usize,
+}
+
+impl<'a, F> Objective<'a, F>
+where
+    F: Fn(&[f64]) -> Evaluation + Sync,
+{
+    fn new(
+        evaluator: &'a Evaluator<F>,
+        budget: usize,
+        transform: Option<SinBox<'a>>,
+        idle_limit: usize,
+    ) -> Self {
+        Objective {
+            limit: evaluator.requested().saturating_add(budget),
+            evaluator,
+            transform,
+            idle: AtomicUsize::new(0),
+            idle_limit,
+        }
+    }
+
+    fn costs(&self, params: &[&Vec<f64>]) -> Result<Vec<f64>, argmin::core::Error> {
+        let points: Vec<Vec<f64>> = params
+            .iter()
+            .map(|p| match &self.transform {
+                Some(transform) => transform.x_of(p),
+                None => p.to_vec(),
+            })
+            .collect();
+        let before = self.evaluator.requested();
+        let results = self
+            .evaluator
+            .evaluate_within(&points, self.limit)
+            .map_err(argmin::core::Error::new)?;
+        if self.evaluator.requested() == before {
+            let idle = self.idle.fetch_add(points.len(), Ordering::Relaxed) + points.len();
+            if idle >= self.idle_limit {
+                return Err(argmin::core::Error::new(Stalled(idle)));
+            }
+        } else {
+            self.idle.store(0, Ordering::Relaxed);
+        }
+        results
+            .into_iter()
+            .map(|r| {
+                r.map(|e| e.objective)
+                    .ok_or_else(|| argmin::core::Error::new(BudgetExhausted))
+            })
+            .collect()
+    }
+}
+
+impl<F> CostFunction for Objective<'_, F>
+where
+    F: Fn(&[f64]) -> Evaluation + Sync,
+{
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, param: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        Ok(self.costs(&[param])?[0])
+    }
+
+    /// One evaluator batch, so that the cache and the log see the whole swarm at once.
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, argmin::core::Error>
+    where
+        P: Borrow<Vec<f64>> + SyncAlias,
+        Self::Output: argmin::core::SendAlias,
+        Self: SyncAlias,
+    {
+        self.costs(&params.iter().map(Borrow::borrow).collect::<Vec<_>>())
+    }
+}
+
+/// Maps unbounded coordinates `z` onto the box: `x = l (1 - s) + u s` with `s = (1 + sin z) / 2`.
+///
+/// Chosen over clamping, which leaves flat regions outside the box where the simplex loses
+/// dimensions, and over reflection, which puts a kink at each bound: the sine is smooth, and
+/// since `sin z` rounds to exactly 1 near `z = π/2` (and the convex combination then gives `u`
+/// exactly), a minimum lying on a bound is reached exactly, as a smooth minimum in `z`.
+#[derive(Debug, Clone, Copy)]
+struct SinBox<'a> {
+    bounds: &'a Bounds,
+}
+
+impl SinBox<'_> {
+    fn x_of(&self, z: &[f64]) -> Vec<f64> {
+        z.iter()
+            .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
+            .map(|(z, (&l, &u))| {
+                let s = 0.5 * (1.0 + z.sin());
+                (l * (1.0 - s) + u * s).clamp(l, u)
+            })
+            .collect()
+    }
+
+    fn z_of(&self, x: &[f64]) -> Vec<f64> {
+        x.iter()
+            .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
+            .map(|(x, (&l, &u))| (2.0 * (x - l) / (u - l) - 1.0).clamp(-1.0, 1.0).asin())
+            .collect()
+    }
+}
+
+/// Turns the end of an argmin run into ours: a spent budget or a stall is a normal end.
+fn finish<T>(run: Result<T, argmin::core::Error>, solver: &str) -> Result<()> {
+    match run {
+        Ok(_) => Ok(()),
+        Err(e) if e.is::<BudgetExhausted>() || e.is::<Stalled>() => Ok(()),
+        Err(e) => match e.downcast::<Error>() {
+            Ok(ours) => Err(ours),
+            Err(other) => Err(Error::invalid(
+                "optimise",
+                "optimise.method",
+                solver,
+                format!("the solver stopped: {other}"),
+            )),
+        },
+    }
+}
+
+/// Runs argmin's Particle Swarm with `budget` evaluations at most.
+pub(crate) fn particle_swarm<F>(
+    evaluator: &Evaluator<F>,
+    bounds: &Bounds,
+    particles: usize,
+    seed: u64,
+    budget: usize,
+) -> Result<()>
+where
+    F: Fn(&[f64]) -> Evaluation + Sync,
+{
+    let objective = Objective::new(evaluator, budget, None, STALL_ROUNDS * particles);
+    let solver = ParticleSwarm::new(
+        (bounds.lower().to_vec(), bounds.upper().to_vec()),
+        particles,
+    )
+    .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(seed));
+    finish(Executor::new(objective, solver).run(), "pso")
+}
+
+/// Runs argmin's Nelder-Mead from `start` with `budget` evaluations at most.
+///
+/// The initial simplex steps each coordinate by `2 step` rad in the sine coordinates, which is
+/// `step` times the box width at the box centre, always towards the centre so that a vertex does
+/// not fold back onto the start.
+pub(crate) fn nelder_mead<F>(
+    evaluator: &Evaluator<F>,
+    bounds: &Bounds,
+    start: &[f64],
+    step: f64,
+    budget: usize,
+) -> Result<()>
+where
+    F: Fn(&[f64]) -> Evaluation + Sync,
+{
+    let transform = SinBox { bounds };
+    let z0 = transform.z_of(start);
+    let mut simplex = vec![z0.clone()];
+    for i in 0..z0.len() {
+        let mut z = z0.clone();
+        z[i] -= 2.0 * step * z0[i].signum();
+        simplex.push(z);
+    }
+    let vertices = simplex.len();
+    let objective = Objective::new(evaluator, budget, Some(transform), STALL_ROUNDS * vertices);
+    // argmin's init evaluates the vertices one at a time and panics on an error: evaluate them
+    // first as one parallel batch, which also tells whether the budget allows a start at all.
+    if let Err(e) = objective.bulk_cost(&simplex) {
+        return finish::<()>(Err(e), "nelder-mead");
+    }
+    finish(
+        Executor::new(objective, NelderMead::new(simplex)).run(),
+        "nelder-mead",
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn sine_transform_reaches_bounds_exactly_and_round_trips() -> Result<()> {
+        let bounds = Bounds::new(vec![-1.0, 0.1], vec![1.0, 0.7])?;
+        let t = SinBox { bounds: &bounds };
+        assert_eq!(t.x_of(&[FRAC_PI_2, -FRAC_PI_2]), [1.0, 0.1]);
+        assert_eq!(t.x_of(&[FRAC_PI_2 + 1e-9, 3.0 * FRAC_PI_2]), [1.0, 0.1]);
+        assert_eq!(t.x_of(&t.z_of(&[1.0, 0.7])), [1.0, 0.7]);
+        let x = t.x_of(&t.z_of(&[0.25, 0.4]));
+        assert!(
+            (x[0] - 0.25).abs() < 1e-15 && (x[1] - 0.4).abs() < 1e-15,
+            "{x:?}"
+        );
+        for z in [-10.0, -2.0, 0.3, 7.0] {
+            let x = t.x_of(&[z, z]);
+            assert!(bounds.contains(&x), "{x:?}");
+        }
+        Ok(())
+    }
+}
