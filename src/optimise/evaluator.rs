@@ -442,6 +442,19 @@ mod tests {
     }
 
     #[test]
+    fn record_is_kept_as_the_log_will_give_it_back() -> Result<()> {
+        // serde_json's default parser reads this number back one ulp off.
+        let tricky = 2.1406715801922348e-13;
+        let reread: serde_json::Value = serde_json::from_str(&json!(tricky).to_string()).unwrap();
+        let evaluator =
+            Evaluator::new(move |_: &[f64]| Evaluation::success(1.0, json!({ "v": tricky })));
+        let record = &evaluator.evaluate_batch(&[vec![0.0]])?[0].record;
+        let bits = |v: &serde_json::Value| v.as_f64().map(f64::to_bits);
+        assert_eq!(bits(&record["v"]), bits(&reread));
+        Ok(())
+    }
+
+    #[test]
     fn infinite_penalty_is_refused() {
         let err = Evaluator::new(sphere)
             .with_penalty(f64::INFINITY)
