@@ -123,26 +123,47 @@ where
 /// dimensions, and over reflection, which puts a kink at each bound: the sine is smooth, and
 /// since `sin z` rounds to exactly 1 near `z = π/2` (and the convex combination then gives `u`
 /// exactly), a minimum lying on a bound is reached exactly, as a smooth minimum in `z`.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct SinBox<'a> {
     bounds: &'a Bounds,
+    /// The start's preimage and the start, mapped onto each other exactly: the arcsine and sine
+    /// round, and the simplex's first vertex must be the already evaluated start, not a
+    /// neighbour one rounding error away that would cost an evaluation of its own.
+    anchor: (Vec<f64>, Vec<f64>),
 }
 
-impl SinBox<'_> {
+impl<'a> SinBox<'a> {
+    fn new(bounds: &'a Bounds, start: &[f64]) -> Self {
+        let z = start
+            .iter()
+            .zip(bounds.lower().iter().zip(bounds.upper()))
+            .map(|(x, (&l, &u))| (2.0 * (x - l) / (u - l) - 1.0).clamp(-1.0, 1.0).asin())
+            .collect();
+        SinBox {
+            bounds,
+            anchor: (z, start.to_vec()),
+        }
+    }
+
+    /// The preimage of the start.
+    fn start(&self) -> &[f64] {
+        &self.anchor.0
+    }
+
     fn x_of(&self, z: &[f64]) -> Vec<f64> {
+        let (z0, x0) = &self.anchor;
+        if z.iter()
+            .map(|v| v.to_bits())
+            .eq(z0.iter().map(|v| v.to_bits()))
+        {
+            return x0.clone();
+        }
         z.iter()
             .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
             .map(|(z, (&l, &u))| {
                 let s = 0.5 * (1.0 + z.sin());
                 (l * (1.0 - s) + u * s).clamp(l, u)
             })
-            .collect()
-    }
-
-    fn z_of(&self, x: &[f64]) -> Vec<f64> {
-        x.iter()
-            .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
-            .map(|(x, (&l, &u))| (2.0 * (x - l) / (u - l) - 1.0).clamp(-1.0, 1.0).asin())
             .collect()
     }
 }
@@ -199,8 +220,8 @@ pub(crate) fn nelder_mead<F>(
 where
     F: Fn(&[f64]) -> Evaluation + Sync,
 {
-    let transform = SinBox { bounds };
-    let z0 = transform.z_of(start);
+    let transform = SinBox::new(bounds, start);
+    let z0 = transform.start().to_vec();
     let mut simplex = vec![z0.clone()];
     for i in 0..z0.len() {
         let mut z = z0.clone();
@@ -226,21 +247,43 @@ mod tests {
     use std::f64::consts::FRAC_PI_2;
 
     #[test]
-    fn sine_transform_reaches_bounds_exactly_and_round_trips() -> Result<()> {
+    fn sine_transform_reaches_bounds_exactly_and_maps_the_start_onto_itself() -> Result<()> {
         let bounds = Bounds::new(vec![-1.0, 0.1], vec![1.0, 0.7])?;
-        let t = SinBox { bounds: &bounds };
+        let start = [0.1 + 0.2, 0.101_200_000_000_000_01];
+        let t = SinBox::new(&bounds, &start);
+        assert_eq!(t.x_of(t.start()), start);
         assert_eq!(t.x_of(&[FRAC_PI_2, -FRAC_PI_2]), [1.0, 0.1]);
         assert_eq!(t.x_of(&[FRAC_PI_2 + 1e-9, 3.0 * FRAC_PI_2]), [1.0, 0.1]);
-        assert_eq!(t.x_of(&t.z_of(&[1.0, 0.7])), [1.0, 0.7]);
-        let x = t.x_of(&t.z_of(&[0.25, 0.4]));
-        assert!(
-            (x[0] - 0.25).abs() < 1e-15 && (x[1] - 0.4).abs() < 1e-15,
-            "{x:?}"
-        );
+        let near = t.x_of(&[t.start()[0].next_up(), t.start()[1]]);
+        assert!((near[0] - start[0]).abs() < 1e-15, "{near:?}");
         for z in [-10.0, -2.0, 0.3, 7.0] {
             let x = t.x_of(&[z, z]);
             assert!(bounds.contains(&x), "{x:?}");
         }
+        Ok(())
+    }
+
+    #[test]
+    fn polish_from_an_evaluated_start_does_not_evaluate_it_again() -> Result<()> {
+        let seen = std::sync::Mutex::new(Vec::new());
+        let evaluator = Evaluator::new(|x: &[f64]| {
+            seen.lock().unwrap().push(x.to_vec());
+            Evaluation::success(x[0] * x[0] + x[1] * x[1], serde_json::json!(null))
+        });
+        let bounds = Bounds::new(vec![-1.0, 0.1], vec![1.0, 0.7])?;
+        let start = vec![0.1 + 0.2, 0.101_200_000_000_000_01];
+        evaluator.evaluate_batch(std::slice::from_ref(&start))?;
+        // The budget covers the two new vertices only, so the start must come from the cache.
+        nelder_mead(&evaluator, &bounds, &start, 0.1, 2)?;
+        drop(evaluator);
+        let seen = seen.into_inner().unwrap();
+        assert_eq!(seen.len(), 3, "{seen:?}");
+        assert!(
+            seen[1..]
+                .iter()
+                .all(|x| (x[0] - start[0]).abs() + (x[1] - start[1]).abs() > 1e-3),
+            "{seen:?}"
+        );
         Ok(())
     }
 }
