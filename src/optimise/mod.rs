@@ -3,7 +3,19 @@
 //!
 //! This layer knows nothing about rotors: the caller maps its design variables into the box
 //! (log scales included) and supplies an expensive, possibly failing `Fn(&[f64]) -> Evaluation`.
-//! Budgets count distinct evaluated points, never iterations.
+//!
+//! - **Budget**: `max_evals` counts distinct points requested (evaluated now or replayed from the
+//!   log), never iterations; the last swarm generation may be cut short to stay within it.
+//!   A swarm or simplex that only revisits known points for a while is stopped early.
+//! - **Bounds**: the swarm clamps its particles into the box; Nelder-Mead works in sine
+//!   coordinates `x = l (1 - s) + u s`, `s = (1 + sin z) / 2`, smooth and without flat regions,
+//!   which reach a bound exactly, so a minimum on a bound is found on it.
+//! - **Failures**: the caller's function reports failures with a large finite penalty; a
+//!   non-finite objective is replaced by the evaluator's penalty and the reason recorded.
+//! - **Determinism**: same options and seed, same outcome bit for bit, on any number of rayon
+//!   threads; every point is evaluated at most once.
+//! - **Resume**: with [`Evaluator::with_log`], a re-run with the same options replays the
+//!   interrupted run from the log and continues it, calling the function only for what is missing.
 
 mod evaluator;
 mod log;
