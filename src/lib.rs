@@ -10,6 +10,7 @@ pub mod error;
 pub mod integrator;
 pub mod metrics;
 pub mod model;
+pub mod optimise;
 pub mod problem;
 pub mod report;
 pub mod simulation;
