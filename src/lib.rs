@@ -6,10 +6,13 @@
 //! [`metrics`] -> objective -> optimise / [`sweep`] -> report.
 #![warn(missing_docs)]
 
+pub mod commands;
+pub mod design;
 pub mod error;
 pub mod integrator;
 pub mod metrics;
 pub mod model;
+pub mod objective;
 pub mod optimise;
 pub mod problem;
 pub mod report;

@@ -6,8 +6,10 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use rotordrop::design::Study;
 use rotordrop::problem::ProblemDoc;
-use rotordrop::{simulation, Result};
+use rotordrop::sweep::{Shard, ShardEnv};
+use rotordrop::{commands, simulation, Error, Result};
 
 #[derive(Parser)]
 #[command(
@@ -24,6 +26,12 @@ struct Cli {
 enum Command {
     /// Simulate one drop and print its metrics.
     Simulate(SimulateArgs),
+    /// Evaluate the problem's [sweep] grid under every scenario, in parallel and resumable.
+    Sweep(SweepArgs),
+    /// Join sweep shard files into one.
+    Merge(MergeArgs),
+    /// Search the [design] space for the best buffer over the [scenarios].
+    Optimize(OptimizeArgs),
 }
 
 /// Options that change a problem before it is resolved.
@@ -100,10 +108,159 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     Ok(())
 }
 
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Results file (CSV); default `results/<problem>-<hash>.sweep.csv`. An existing file of
+    /// the same problem is resumed.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    /// Run only shard I of N (1-based); default from SLURM_ARRAY_TASK_ID/COUNT or
+    /// JOB_COMPLETION_INDEX with --shard-count.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Number of shards when the index comes from JOB_COMPLETION_INDEX (or to override
+    /// SLURM_ARRAY_TASK_COUNT).
+    #[arg(long, value_name = "N")]
+    shard_count: Option<usize>,
+}
+
+fn sweep(args: &SweepArgs) -> Result<()> {
+    let study = Study::from_doc(args.problem.load()?)?;
+    let shard = Shard::resolve(
+        args.shard.as_deref(),
+        args.shard_count,
+        &ShardEnv::from_process(),
+    )?;
+    let outcome = commands::sweep(&study, args.out.as_deref(), shard, true)?;
+    println!(
+        "{}: {} of {} cases in shard {shard}: {} simulated, {} already done",
+        outcome.path.display(),
+        outcome.shard_cases,
+        outcome.cases,
+        outcome.evaluated,
+        outcome.skipped
+    );
+    Ok(())
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Shard files to join.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// The merged file.
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+    /// The problem the shards belong to: checks them against it and lists missing cases.
+    #[arg(long, value_name = "PROBLEM")]
+    problem: Option<PathBuf>,
+}
+
+fn merge(args: &MergeArgs) -> Result<()> {
+    let study = match &args.problem {
+        Some(path) => Some(Study::from_doc(ProblemDoc::load(path)?)?),
+        None => None,
+    };
+    let summary = commands::merge(&args.files, &args.out, study.as_ref())?;
+    println!(
+        "{}: {} rows ({} duplicates dropped)",
+        args.out.display(),
+        summary.rows,
+        summary.duplicates
+    );
+    if summary.missing.is_empty() {
+        return Ok(());
+    }
+    for case in &summary.missing {
+        eprintln!("missing: {case}");
+    }
+    Err(Error::Results {
+        origin: args.out.display().to_string(),
+        message: format!("{} cases are missing (listed above)", summary.missing.len()),
+    })
+}
+
+#[derive(Args)]
+struct OptimizeArgs {
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// pso, nelder-mead or global-local (default: the problem's [optimise] method).
+    #[arg(long)]
+    method: Option<String>,
+    /// Random seed of the swarm.
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Most designs to evaluate.
+    #[arg(long, value_name = "N")]
+    max_evals: Option<usize>,
+    /// Evaluation log (JSON Lines); default `results/<problem>-<hash>.evals.jsonl`. An
+    /// existing log of the same problem is replayed, so an interrupted run resumes.
+    #[arg(long, value_name = "FILE.jsonl")]
+    log: Option<PathBuf>,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+}
+
+fn optimize(args: &OptimizeArgs) -> Result<()> {
+    let study = Study::from_doc(args.problem.load()?)?;
+    let mut options = commands::optimise_options(&study)?;
+    if let Some(method) = &args.method {
+        options.method = method.parse().map_err(|_| {
+            Error::invalid(
+                "--method",
+                "method",
+                method,
+                "one of pso, nelder-mead, global-local",
+            )
+        })?;
+    }
+    if let Some(seed) = args.seed {
+        options.seed = seed;
+    }
+    if let Some(max_evals) = args.max_evals {
+        options.max_evals = max_evals;
+    }
+    options.validate("command line")?;
+    let report = commands::optimize(&study, &options, args.log.as_deref(), true)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).expect("report serialises")
+        );
+        return Ok(());
+    }
+    println!("best design ({}, seed {}):", options.method, options.seed);
+    for (key, value) in &report.best {
+        println!("  {key} = {value:.6e}");
+    }
+    println!(
+        "objective {:.6} ({}), {} designs, {} drops; log {}",
+        report.objective,
+        if report.feasible {
+            "feasible"
+        } else {
+            "INFEASIBLE"
+        },
+        report.evaluations,
+        report.simulations,
+        report.log.display()
+    );
+    for (name, margin) in &report.constraints {
+        println!("  margin {name:<22} {margin:+.4}");
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match &cli.command {
         Command::Simulate(args) => simulate(args),
+        Command::Sweep(args) => sweep(args),
+        Command::Merge(args) => merge(args),
+        Command::Optimize(args) => optimize(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -52,7 +52,7 @@ pub struct DropResult {
 /// The drop's initial state (MODEL.md 2): rotor and sleeve at the drop instant, spinning at
 /// the levitated speed; the race at rest at the origin.
 pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
-    let instant = steady.drop_instant();
+    let instant = steady.drop_instant(problem.amb.drop_phase_deg.to_radians());
     let mut y = State::zeros();
     for (i, v) in [
         (idx::ROTOR, instant.rotor_position),

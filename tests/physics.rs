@@ -59,9 +59,14 @@ fn levitated_closed_form_matches_integrated_eq1_after_transients() {
         );
     }
     // The drop instant is the orbit's lowest point: Y_r = 0 and X_r at its largest.
-    let instant = steady.drop_instant();
+    let instant = steady.drop_instant(0.0);
     assert!(instant.rotor_position.y.abs() < 1e-12 * scale);
     assert!(rel(instant.rotor_position.x, steady.rotor_sag_m + scale) < 1e-12);
+    // A quarter turn later the rotor is at the side of its orbit, moving up.
+    let later = steady.drop_instant(std::f64::consts::FRAC_PI_2);
+    assert!(rel(later.rotor_position.y, scale) < 1e-12);
+    assert!((later.rotor_position.x - steady.rotor_sag_m).abs() < 1e-12 * scale);
+    assert!(later.rotor_velocity.x < 0.0);
 }
 
 /// Settles rotor and sleeve, not spinning and balanced, in the bearing and returns the end

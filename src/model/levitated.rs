@@ -85,13 +85,15 @@ impl SteadyState {
         }
     }
 
-    /// State at the lowest point of the rotor's orbit (largest `X_r`, `Y_r = 0`): the drop
-    /// instant of MODEL.md 2. The spin phase there is `-arg Z_r`.
-    pub fn drop_instant(&self) -> DropInstant {
+    /// State at the drop instant of MODEL.md 2: the lowest point of the rotor's orbit
+    /// (largest `X_r`, `Y_r = 0`, spin phase `-arg Z_r`), or `phase_offset` (rad) further
+    /// along the orbit in the spin sense.
+    pub fn drop_instant(&self, phase_offset: f64) -> DropInstant {
+        let along = phase_offset * self.omega.signum();
         let phase = if self.rotor_orbit.norm() > 0.0 {
-            -self.rotor_orbit.arg()
+            along - self.rotor_orbit.arg()
         } else {
-            0.0
+            along
         };
         let rotation = Complex::from_polar(1.0, phase);
         let at = |sag: f64, orbit: Complex<f64>| {

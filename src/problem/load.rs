@@ -9,6 +9,17 @@ use toml::{Table, Value};
 use super::Problem;
 use crate::{Error, Result};
 
+/// Top-level sections that describe a study (objective, design space, scenarios, sweep grid,
+/// optimiser, report) rather than the machine: read by their own modules.
+pub const STUDY_SECTIONS: [&str; 6] = [
+    "objective",
+    "design",
+    "scenarios",
+    "sweep",
+    "optimise",
+    "report",
+];
+
 /// Longest chain of `extends` followed before the files are taken to loop.
 const MAX_EXTENDS_DEPTH: usize = 8;
 
@@ -119,9 +130,14 @@ impl ProblemDoc {
         self.set(key, value, "--set")
     }
 
-    /// The typed problem, every value validated.
+    /// The typed problem (the machine and the run, without the study sections), every value
+    /// validated.
     pub fn resolve(&self) -> Result<Problem> {
-        let problem: Problem = self.deserialize_part(None)?;
+        let mut machine = self.table.clone();
+        for section in STUDY_SECTIONS {
+            machine.remove(section);
+        }
+        let problem: Problem = self.deserialize_value(Value::Table(machine), None)?;
         problem.validate(self)?;
         Ok(problem)
     }
@@ -129,15 +145,20 @@ impl ProblemDoc {
     /// Deserialises one top-level section (or the whole table when `section` is `None`) into
     /// `T`, with errors that name file, key and value. Other modules use it for the sections
     /// they own.
-    pub fn deserialize_part<T: DeserializeOwned>(&self, section: Option<&str>) -> Result<T> {
-        let value = match section {
-            None => Value::Table(self.table.clone()),
-            Some(name) => self
-                .table
-                .get(name)
-                .cloned()
-                .unwrap_or_else(|| Value::Table(Table::new())),
-        };
+    pub fn deserialize_part<T: DeserializeOwned>(&self, section: &str) -> Result<T> {
+        let value = self
+            .table
+            .get(section)
+            .cloned()
+            .unwrap_or_else(|| Value::Table(Table::new()));
+        self.deserialize_value(value, Some(section))
+    }
+
+    fn deserialize_value<T: DeserializeOwned>(
+        &self,
+        value: Value,
+        section: Option<&str>,
+    ) -> Result<T> {
         serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             let key = match section {
@@ -182,12 +203,15 @@ impl ProblemDoc {
     fn schema_error(&self, key: &str, message: &str) -> Error {
         if let Some(rest) = message.strip_prefix("unknown field `") {
             let (field, expected) = rest.split_once('`').unwrap_or((rest, ""));
-            let allowed: Vec<&str> = expected
+            let mut allowed: Vec<&str> = expected
                 .split('`')
                 .skip(1)
                 .step_by(2)
                 .filter(|s| !s.is_empty())
                 .collect();
+            if key == field {
+                allowed.extend(STUDY_SECTIONS);
+            }
             let full_key = if key.ends_with(field) {
                 key.to_string()
             } else {

@@ -9,7 +9,7 @@ mod load;
 mod schema;
 mod validate;
 
-pub use load::ProblemDoc;
+pub use load::{ProblemDoc, STUDY_SECTIONS};
 pub use schema::*;
 
 use serde::{Deserialize, Serialize};

@@ -51,6 +51,10 @@ pub struct Amb {
     pub damping_n_s_per_m: f64,
     /// Radial air gap between rotor and AMB stator (m), for orbit checks. MODEL.md 6: 0.5 mm.
     pub air_gap_m: f64,
+    /// Angle of the rotor's orbit past its lowest point at which the AMBs are cut (deg, in the
+    /// spin sense). Default 0: the paper's drop at the lowest point. A robustness scenario.
+    #[serde(default)]
+    pub drop_phase_deg: f64,
 }
 
 /// The catcher bearings (deep-groove ball bearings, lumped into one plane).

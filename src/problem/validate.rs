@@ -116,6 +116,7 @@ impl Problem {
             "N s/m",
         )?;
         c.num("amb.air_gap_m", a.air_gap_m, Positive, "m")?;
+        c.num("amb.drop_phase_deg", a.drop_phase_deg, Finite, "deg")?;
         c.require(
             "amb.air_gap_m",
             a.air_gap_m > s.race_clearance_m,

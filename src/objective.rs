@@ -1,0 +1,402 @@
+//! The design objective: from one drop's metrics to a scalar, its named components, and the
+//! margin of every constraint (the problem file's `[objective]`).
+//!
+//! Every constraint has a continuous margin, positive when it holds and negative by how far
+//! it is violated, so that an optimiser is drawn back to the feasible region rather than
+//! seeing a cliff. A hard constraint that fails makes the design infeasible and adds
+//! `infeasible_penalty * (1 + violation)`; a soft one adds `weight * violation`.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::metrics::{Metrics, WhirlClass};
+use crate::problem::{Problem, ProblemDoc};
+use crate::Result;
+
+/// How a constraint enters the objective.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Violation makes the design infeasible.
+    Hard,
+    /// Violation adds a weighted penalty; the design stays feasible.
+    Soft,
+    /// Reported, never penalised.
+    Off,
+}
+
+/// Which force figure the force term uses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceMetric {
+    /// Peak `F_n` over the whole drop (the paper's Fig. 3).
+    #[default]
+    Peak,
+    /// Peak of the first impact: well conditioned where the 0.1 s peak is chaotic.
+    FirstImpact,
+}
+
+/// The `[objective]` section. Defaults: force by the CB load rating, no collision, no
+/// backward whirl, orbit inside the AMB gap, no pre-drop contact and contact law in range as
+/// hard constraints; CB overload reported only (the force term already carries it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObjectiveSpec {
+    /// Reference load per bearing (N) the peak load is divided by; default the static load
+    /// rating `C_0`.
+    pub reference_force_n: Option<f64>,
+    /// Which force figure.
+    pub force_metric: ForceMetric,
+    /// Weight of the force term.
+    pub force_weight: f64,
+    /// Rotor - sleeve collision (margin: smallest gap / `s`).
+    pub collision: Mode,
+    /// Weight of a soft collision violation.
+    pub collision_weight: f64,
+    /// Rotor orbit inside `orbit_limit_m` (margin: `1 - max radius / limit`).
+    pub orbit: Mode,
+    /// Orbit limit (m); default the AMB air gap.
+    pub orbit_limit_m: Option<f64>,
+    /// Weight of a soft orbit violation.
+    pub orbit_weight: f64,
+    /// No backward whirl (margin: 1 less the backward revolutions, negative in whirl).
+    pub backward_whirl: Mode,
+    /// Weight of a soft whirl violation.
+    pub backward_whirl_weight: f64,
+    /// No contact while levitated (margin: the orbit's free clearance fraction).
+    pub pre_drop_contact: Mode,
+    /// Weight of a soft pre-drop violation.
+    pub pre_drop_contact_weight: f64,
+    /// Penetrations inside the contact law's range (margin: `1 - max penetration / limit`).
+    pub contact_out_of_range: Mode,
+    /// Weight of a soft out-of-range violation.
+    pub contact_out_of_range_weight: f64,
+    /// Peak load per bearing below `C_0` (margin: `1 - load / C_0`).
+    pub cb_overload: Mode,
+    /// Weight of a soft overload violation.
+    pub cb_overload_weight: f64,
+    /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
+    /// design on the edge; 0.1 asks for 10 % to spare.
+    pub required_margin: f64,
+    /// Added per violated hard constraint, times `1 + violation`.
+    pub infeasible_penalty: f64,
+    /// The objective of a design whose simulation failed: large, finite.
+    pub failure_penalty: f64,
+}
+
+impl Default for ObjectiveSpec {
+    fn default() -> Self {
+        ObjectiveSpec {
+            reference_force_n: None,
+            force_metric: ForceMetric::Peak,
+            force_weight: 1.0,
+            collision: Mode::Hard,
+            collision_weight: 1.0,
+            orbit: Mode::Hard,
+            orbit_limit_m: None,
+            orbit_weight: 1.0,
+            backward_whirl: Mode::Hard,
+            backward_whirl_weight: 1.0,
+            pre_drop_contact: Mode::Hard,
+            pre_drop_contact_weight: 1.0,
+            contact_out_of_range: Mode::Hard,
+            contact_out_of_range_weight: 1.0,
+            cb_overload: Mode::Off,
+            cb_overload_weight: 1.0,
+            required_margin: 0.0,
+            infeasible_penalty: 10.0,
+            failure_penalty: 1e6,
+        }
+    }
+}
+
+/// The objective of one drop (or of a design over its scenarios).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectiveValue {
+    /// The scalar to minimise.
+    pub objective: f64,
+    /// Its parts by name (`force`, soft penalties, `infeasibility`); they add up to it.
+    pub components: BTreeMap<String, f64>,
+    /// Each constraint's margin (it holds when at least `required_margin`).
+    pub constraints: BTreeMap<String, f64>,
+    /// Every hard constraint holds.
+    pub feasible: bool,
+}
+
+impl ObjectiveSpec {
+    /// Reads and validates `[objective]` (all keys optional).
+    pub fn from_doc(doc: &ProblemDoc) -> Result<Self> {
+        let spec: ObjectiveSpec = doc.deserialize_part("objective")?;
+        let positive = |key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(doc.invalid(key, "must be a finite number > 0"))
+            }
+        };
+        let non_negative = |key: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(doc.invalid(key, "must be a finite number >= 0"))
+            }
+        };
+        if let Some(f) = spec.reference_force_n {
+            positive("objective.reference_force_n", f)?;
+        }
+        if let Some(l) = spec.orbit_limit_m {
+            positive("objective.orbit_limit_m", l)?;
+        }
+        for (key, w) in [
+            ("objective.force_weight", spec.force_weight),
+            ("objective.collision_weight", spec.collision_weight),
+            ("objective.orbit_weight", spec.orbit_weight),
+            (
+                "objective.backward_whirl_weight",
+                spec.backward_whirl_weight,
+            ),
+            (
+                "objective.pre_drop_contact_weight",
+                spec.pre_drop_contact_weight,
+            ),
+            (
+                "objective.contact_out_of_range_weight",
+                spec.contact_out_of_range_weight,
+            ),
+            ("objective.cb_overload_weight", spec.cb_overload_weight),
+            ("objective.infeasible_penalty", spec.infeasible_penalty),
+        ] {
+            non_negative(key, w)?;
+        }
+        positive("objective.failure_penalty", spec.failure_penalty)?;
+        if !(0.0..1.0).contains(&spec.required_margin) {
+            return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
+        }
+        Ok(spec)
+    }
+
+    /// The constraints' margins for a drop of `problem` with metrics `m`, in a fixed order.
+    pub fn margins(&self, problem: &Problem, m: &Metrics) -> Vec<(&'static str, Mode, f64, f64)> {
+        let orbit_limit = self.orbit_limit_m.unwrap_or(problem.amb.air_gap_m);
+        let collision = m
+            .min_rotor_sleeve_gap_m
+            .map_or(1.0, |gap| gap / problem.buffer.rotor_clearance_m);
+        let whirl = if m.whirl_class == WhirlClass::BackwardWhirl {
+            -m.whirl_revolutions.abs()
+        } else {
+            1.0 - (-m.whirl_revolutions).clamp(0.0, 1.0)
+        };
+        let penetration = m.max_penetration_m.max(m.max_rotor_sleeve_penetration_m);
+        vec![
+            (
+                "collision",
+                self.collision,
+                self.collision_weight,
+                collision,
+            ),
+            (
+                "orbit",
+                self.orbit,
+                self.orbit_weight,
+                1.0 - m.max_rotor_radius_m / orbit_limit,
+            ),
+            (
+                "backward_whirl",
+                self.backward_whirl,
+                self.backward_whirl_weight,
+                whirl,
+            ),
+            (
+                "pre_drop_contact",
+                self.pre_drop_contact,
+                self.pre_drop_contact_weight,
+                m.pre_drop_clearance_margin,
+            ),
+            (
+                "contact_out_of_range",
+                self.contact_out_of_range,
+                self.contact_out_of_range_weight,
+                1.0 - penetration / problem.contact.penetration_limit_m,
+            ),
+            (
+                "cb_overload",
+                self.cb_overload,
+                self.cb_overload_weight,
+                1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
+            ),
+        ]
+    }
+
+    /// The objective of one drop.
+    pub fn evaluate(&self, problem: &Problem, m: &Metrics) -> ObjectiveValue {
+        let reference = self
+            .reference_force_n
+            .unwrap_or(problem.catcher_bearing.static_load_rating_n);
+        let force = match self.force_metric {
+            ForceMetric::Peak => m.peak_contact_force_n,
+            ForceMetric::FirstImpact => m.first_impact_peak_n,
+        } / f64::from(problem.catcher_bearing.count);
+        let mut components = BTreeMap::new();
+        components.insert("force".to_string(), self.force_weight * force / reference);
+        let mut constraints = BTreeMap::new();
+        let mut feasible = true;
+        let mut infeasibility = 0.0;
+        for (name, mode, weight, margin) in self.margins(problem, m) {
+            constraints.insert(name.to_string(), margin);
+            let violation = (self.required_margin - margin).max(0.0);
+            match mode {
+                Mode::Hard if violation > 0.0 => {
+                    feasible = false;
+                    infeasibility += self.infeasible_penalty * (1.0 + violation);
+                }
+                Mode::Soft if violation > 0.0 => {
+                    components.insert(name.to_string(), weight * violation);
+                }
+                _ => {}
+            }
+        }
+        if infeasibility > 0.0 {
+            components.insert("infeasibility".to_string(), infeasibility);
+        }
+        ObjectiveValue {
+            objective: components.values().sum(),
+            components,
+            constraints,
+            feasible,
+        }
+    }
+
+    /// The objective of a design whose simulation failed.
+    pub fn failure(&self) -> ObjectiveValue {
+        ObjectiveValue {
+            objective: self.failure_penalty,
+            components: BTreeMap::from([("failure".to_string(), self.failure_penalty)]),
+            constraints: BTreeMap::new(),
+            feasible: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::ProblemDoc;
+
+    fn paper() -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        ProblemDoc::load(&path).unwrap().resolve().unwrap()
+    }
+
+    /// Metrics of a calm drop: 460 N peak (230 N per bearing), no contact beyond the race.
+    fn calm() -> Metrics {
+        Metrics {
+            peak_contact_force_n: 460.0,
+            peak_contact_force_time_s: 0.006,
+            first_impact_peak_n: 400.0,
+            peak_rotor_sleeve_force_n: 0.0,
+            rotor_sleeve_collisions: 0,
+            max_rotor_radius_m: 250e-6,
+            max_sleeve_radius_m: 130e-6,
+            rotor_radius_over_air_gap: 0.5,
+            contact_fraction: 0.9,
+            impacts: 1,
+            max_penetration_m: 4e-6,
+            max_rotor_sleeve_penetration_m: 0.0,
+            min_rotor_sleeve_gap_m: Some(100e-6),
+            contact_out_of_range: false,
+            whirl_class: WhirlClass::Rocking,
+            whirl_ratio: 0.0,
+            whirl_revolutions: 0.0,
+            whirl_window_contact_fraction: 1.0,
+            peak_load_per_bearing_n: 230.0,
+            cb_overloaded: false,
+            pre_drop_contact: false,
+            pre_drop_clearance_margin: 0.2,
+            final_rotor_speed_rad_per_s: 2000.0,
+            final_race_speed_rad_per_s: 1900.0,
+            duration_s: 0.1,
+            steps_accepted: 1,
+            steps_rejected: 0,
+            rhs_evaluations: 7,
+            wall_time_s: 0.0,
+        }
+    }
+
+    #[test]
+    fn calm_drop_scores_its_normalised_force_and_is_feasible() {
+        let v = ObjectiveSpec::default().evaluate(&paper(), &calm());
+        // 230 N per bearing over C_0 = 2300 N.
+        assert!((v.objective - 0.1).abs() < 1e-12, "{v:?}");
+        assert!(v.feasible);
+        assert!((v.constraints["collision"] - 0.5).abs() < 1e-12);
+        assert!((v.constraints["orbit"] - 0.5).abs() < 1e-12);
+        assert!((v.constraints["contact_out_of_range"] - 0.6).abs() < 1e-12);
+        assert!((v.constraints["cb_overload"] - 0.9).abs() < 1e-12);
+        assert_eq!(v.components.len(), 1);
+    }
+
+    #[test]
+    fn hard_violation_makes_the_design_infeasible_with_a_graded_penalty() {
+        let mut m = calm();
+        m.min_rotor_sleeve_gap_m = Some(-20e-6);
+        m.whirl_class = WhirlClass::BackwardWhirl;
+        m.whirl_revolutions = -3.0;
+        let v = ObjectiveSpec::default().evaluate(&paper(), &m);
+        assert!(!v.feasible);
+        // Collision: margin -0.1, penalty 10 (1 + 0.1); whirl: margin -3, penalty 10 (1 + 3).
+        assert!((v.components["infeasibility"] - 51.0).abs() < 1e-9, "{v:?}");
+        assert!((v.objective - 51.1).abs() < 1e-9);
+        let sum: f64 = v.components.values().sum();
+        assert_eq!(sum, v.objective);
+    }
+
+    #[test]
+    fn soft_violation_adds_its_weight_and_stays_feasible() {
+        let spec = ObjectiveSpec {
+            orbit: Mode::Soft,
+            orbit_weight: 4.0,
+            ..ObjectiveSpec::default()
+        };
+        let mut m = calm();
+        m.max_rotor_radius_m = 600e-6;
+        let v = spec.evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!((v.components["orbit"] - 4.0 * 0.2).abs() < 1e-12, "{v:?}");
+        let off = ObjectiveSpec {
+            orbit: Mode::Off,
+            ..spec
+        };
+        assert!((off.evaluate(&paper(), &m).objective - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn required_margin_rejects_designs_on_the_edge() {
+        let mut m = calm();
+        m.min_rotor_sleeve_gap_m = Some(10e-6);
+        let spec = ObjectiveSpec::default();
+        assert!(spec.evaluate(&paper(), &m).feasible);
+        let strict = ObjectiveSpec {
+            required_margin: 0.1,
+            ..spec
+        };
+        let v = strict.evaluate(&paper(), &m);
+        // Collision margin 0.05 against 0.1 required: violation 0.05.
+        assert!(!v.feasible);
+        assert!(
+            (v.components["infeasibility"] - 10.0 * 1.05).abs() < 1e-9,
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn first_impact_metric_and_reference_force_are_used() {
+        let spec = ObjectiveSpec {
+            force_metric: ForceMetric::FirstImpact,
+            reference_force_n: Some(100.0),
+            ..ObjectiveSpec::default()
+        };
+        let v = spec.evaluate(&paper(), &calm());
+        assert!((v.objective - 2.0).abs() < 1e-12, "{v:?}");
+    }
+}
