@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::design::{DesignEvaluation, ScenarioResult, Study};
-use crate::objective::ObjectiveValue;
+use crate::objective::{ObjectiveValue, CONSTRAINTS};
 use crate::optimise::{optimise, progress_bar, Bounds, Evaluation, Evaluator, OptimiseOptions};
 use crate::sweep::{self, Case, Row, Shard, Store, TableHeader};
 use crate::{Error, Result};
@@ -38,16 +38,6 @@ pub const METRIC_COLUMNS: [&str; 22] = [
     "rhs_evaluations",
 ];
 
-/// Constraint-margin columns (`margin_<name>`) of a sweep's results file.
-pub const MARGIN_COLUMNS: [&str; 6] = [
-    "collision",
-    "orbit",
-    "backward_whirl",
-    "pre_drop_contact",
-    "contact_out_of_range",
-    "cb_overload",
-];
-
 /// Where results of `study` go by default: `results/<stem>-<hash>.<kind>` beside the current
 /// directory, the hash tying the file to everything its numbers depend on.
 pub fn default_results_path(study: &Study, hash: &str, kind: &str) -> PathBuf {
@@ -65,7 +55,7 @@ pub fn sweep_columns() -> Vec<String> {
         "failure".to_string(),
     ];
     columns.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
-    columns.extend(MARGIN_COLUMNS.iter().map(|c| format!("margin_{c}")));
+    columns.extend(CONSTRAINTS.iter().map(|c| format!("margin_{c}")));
     columns
 }
 
@@ -90,7 +80,7 @@ fn row(result: &ScenarioResult) -> Row {
             Some(v) => v.to_string(),
         });
     }
-    for name in MARGIN_COLUMNS {
+    for name in CONSTRAINTS {
         cells.push(
             result
                 .value

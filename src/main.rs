@@ -32,6 +32,8 @@ enum Command {
     Merge(MergeArgs),
     /// Search the [design] space for the best buffer over the [scenarios].
     Optimize(OptimizeArgs),
+    /// Write the design report (HTML and Markdown), reusing existing results.
+    Report(ReportArgs),
 }
 
 /// Options that change a problem before it is resolved.
@@ -254,6 +256,28 @@ fn optimize(args: &OptimizeArgs) -> Result<()> {
     Ok(())
 }
 
+#[derive(Args)]
+struct ReportArgs {
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Directory for index.html, report.md and figures/.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+}
+
+fn report(args: &ReportArgs) -> Result<()> {
+    let study = Study::from_doc(args.problem.load()?)?;
+    let outcome = rotordrop::report::build_report(&study, &args.out, true)?;
+    println!("{}", outcome.html.display());
+    for (key, value) in &outcome.recommended {
+        println!("  recommended {key} = {value:.4e}");
+    }
+    for warning in &outcome.warnings {
+        println!("  warning: {warning}");
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match &cli.command {
@@ -261,6 +285,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep(args),
         Command::Merge(args) => merge(args),
         Command::Optimize(args) => optimize(args),
+        Command::Report(args) => report(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -14,6 +14,16 @@ use crate::metrics::{Metrics, WhirlClass};
 use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
+/// The constraints, by the names their margins are reported under.
+pub const CONSTRAINTS: [&str; 6] = [
+    "collision",
+    "orbit",
+    "backward_whirl",
+    "pre_drop_contact",
+    "contact_out_of_range",
+    "cb_overload",
+];
+
 /// How a constraint enters the objective.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -176,7 +186,32 @@ impl ObjectiveSpec {
         Ok(spec)
     }
 
-    /// The constraints' margins for a drop of `problem` with metrics `m`, in a fixed order.
+    /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 6] {
+        [
+            (CONSTRAINTS[0], self.collision, self.collision_weight),
+            (CONSTRAINTS[1], self.orbit, self.orbit_weight),
+            (
+                CONSTRAINTS[2],
+                self.backward_whirl,
+                self.backward_whirl_weight,
+            ),
+            (
+                CONSTRAINTS[3],
+                self.pre_drop_contact,
+                self.pre_drop_contact_weight,
+            ),
+            (
+                CONSTRAINTS[4],
+                self.contact_out_of_range,
+                self.contact_out_of_range_weight,
+            ),
+            (CONSTRAINTS[5], self.cb_overload, self.cb_overload_weight),
+        ]
+    }
+
+    /// The constraints' margins for a drop of `problem` with metrics `m`, with each one's mode
+    /// and weight, in the order of [`CONSTRAINTS`].
     pub fn margins(&self, problem: &Problem, m: &Metrics) -> Vec<(&'static str, Mode, f64, f64)> {
         let orbit_limit = self.orbit_limit_m.unwrap_or(problem.amb.air_gap_m);
         let collision = m
@@ -188,44 +223,19 @@ impl ObjectiveSpec {
             1.0 - (-m.whirl_revolutions).clamp(0.0, 1.0)
         };
         let penetration = m.max_penetration_m.max(m.max_rotor_sleeve_penetration_m);
-        vec![
-            (
-                "collision",
-                self.collision,
-                self.collision_weight,
-                collision,
-            ),
-            (
-                "orbit",
-                self.orbit,
-                self.orbit_weight,
-                1.0 - m.max_rotor_radius_m / orbit_limit,
-            ),
-            (
-                "backward_whirl",
-                self.backward_whirl,
-                self.backward_whirl_weight,
-                whirl,
-            ),
-            (
-                "pre_drop_contact",
-                self.pre_drop_contact,
-                self.pre_drop_contact_weight,
-                m.pre_drop_clearance_margin,
-            ),
-            (
-                "contact_out_of_range",
-                self.contact_out_of_range,
-                self.contact_out_of_range_weight,
-                1.0 - penetration / problem.contact.penetration_limit_m,
-            ),
-            (
-                "cb_overload",
-                self.cb_overload,
-                self.cb_overload_weight,
-                1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
-            ),
-        ]
+        let values = [
+            collision,
+            1.0 - m.max_rotor_radius_m / orbit_limit,
+            whirl,
+            m.pre_drop_clearance_margin,
+            1.0 - penetration / problem.contact.penetration_limit_m,
+            1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
+        ];
+        self.constraint_modes()
+            .into_iter()
+            .zip(values)
+            .map(|((name, mode, weight), margin)| (name, mode, weight, margin))
+            .collect()
     }
 
     /// The objective of one drop.

@@ -1,11 +1,12 @@
 //! The report's rendering layer: figures as SVG text from plain data, and the page writer that
 //! puts figures, tables and text into `index.html` and `report.md`.
 //!
-//! Everything here takes data the caller filled from simulation results and returns SVG strings
-//! or files; nothing here runs a simulation. Fonts: no font file is needed. plotters is built
+//! The figures and pages take plain data and return SVG strings or files; `build` is the one
+//! part that runs simulations: it completes a study's results and fills that data. Fonts: no font file is needed. plotters is built
 //! without `ttf` and `ab_glyph`, labels are SVG `<text>` elements naming `sans-serif`, and the
 //! browser that opens the report lays them out (details in `draw.rs`).
 
+mod build;
 mod colour;
 mod draw;
 mod figures;
@@ -13,6 +14,7 @@ mod map;
 mod nan;
 mod page;
 
+pub use build::{build_report, ListedDesign, ReportOutcome, ReportSpec};
 pub use colour::ColourScale;
 pub use draw::format_number;
 pub use figures::{
