@@ -38,13 +38,13 @@ pub const METRIC_COLUMNS: [&str; 22] = [
     "rhs_evaluations",
 ];
 
-/// Where results of `study` go by default: `results/<stem>-<hash>.<kind>` beside the current
-/// directory, the hash tying the file to everything its numbers depend on.
+/// Where results of `study` go by default: `<results_dir>/<stem>-<hash>.<kind>`, the hash
+/// tying the file to everything its numbers depend on.
 pub fn default_results_path(study: &Study, hash: &str, kind: &str) -> PathBuf {
     let stem = Path::new(study.doc.origin())
         .file_stem()
         .map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from("results").join(format!("{stem}-{hash}.{kind}"))
+    study.results_dir.join(format!("{stem}-{hash}.{kind}"))
 }
 
 /// The columns of a sweep file after the case id, axis values and scenario.

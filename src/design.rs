@@ -138,6 +138,8 @@ pub struct Study {
     pub weights: Vec<f64>,
     /// The sweep grid, when the file has one.
     pub sweep: Option<SweepSpec>,
+    /// Where results files go unless named (`results`, relative to the working directory).
+    pub results_dir: std::path::PathBuf,
 }
 
 /// One drop of a design under a scenario.
@@ -192,6 +194,7 @@ impl Study {
             weights,
             sweep,
             doc,
+            results_dir: "results".into(),
         };
         study.check_design()?;
         if let Some(sweep) = &study.sweep {

@@ -56,9 +56,18 @@ struct ProblemArgs {
     /// Override any problem key: `--set section.key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Directory of results files that are not named explicitly.
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    results: PathBuf,
 }
 
 impl ProblemArgs {
+    fn study(&self) -> Result<Study> {
+        let mut study = Study::from_doc(self.load()?)?;
+        study.results_dir = self.results.clone();
+        Ok(study)
+    }
+
     fn load(&self) -> Result<ProblemDoc> {
         let mut doc = ProblemDoc::load(&self.problem)?;
         for (value, key, option) in [
@@ -129,7 +138,7 @@ struct SweepArgs {
 }
 
 fn sweep(args: &SweepArgs) -> Result<()> {
-    let study = Study::from_doc(args.problem.load()?)?;
+    let study = args.problem.study()?;
     let shard = Shard::resolve(
         args.shard.as_deref(),
         args.shard_count,
@@ -207,7 +216,7 @@ struct OptimizeArgs {
 }
 
 fn optimize(args: &OptimizeArgs) -> Result<()> {
-    let study = Study::from_doc(args.problem.load()?)?;
+    let study = args.problem.study()?;
     let mut options = commands::optimise_options(&study)?;
     if let Some(method) = &args.method {
         options.method = method.parse().map_err(|_| {
@@ -266,7 +275,7 @@ struct ReportArgs {
 }
 
 fn report(args: &ReportArgs) -> Result<()> {
-    let study = Study::from_doc(args.problem.load()?)?;
+    let study = args.problem.study()?;
     let outcome = rotordrop::report::build_report(&study, &args.out, true)?;
     println!("{}", outcome.html.display());
     for (key, value) in &outcome.recommended {

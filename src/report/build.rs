@@ -77,6 +77,10 @@ pub struct ReportOutcome {
     pub recommended: BTreeMap<String, f64>,
     /// Every warning the report raises.
     pub warnings: Vec<String>,
+    /// Sweep cases simulated by this run (0 when the results were complete).
+    pub sweep_simulated: usize,
+    /// Designs the optimiser simulated by this run (0 when its log was complete).
+    pub designs_simulated: usize,
 }
 
 /// A drop's metrics and sampled history.
@@ -164,6 +168,8 @@ pub fn build_report(study: &Study, dir: &Path, progress: bool) -> Result<ReportO
         log: optimum.log.clone(),
         recommended: optimum.best.clone(),
         warnings,
+        sweep_simulated: swept.evaluated,
+        designs_simulated: optimum.fresh_evaluations,
     })
 }
 

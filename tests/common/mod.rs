@@ -2,6 +2,8 @@
 //! overrides, and states with known answers.
 #![allow(dead_code)]
 
+pub mod browser;
+
 use std::path::PathBuf;
 
 use rotordrop::problem::{Problem, ProblemDoc};

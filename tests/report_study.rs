@@ -1,0 +1,179 @@
+//! The design report built from a real study: every figure the issue asks for, numbers that
+//! come from the results files, reuse of those files, and a page Chromium draws cleanly.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::browser::{chromium, console_lines, pixels, CHROMIUM};
+use rotordrop::design::Study;
+use rotordrop::problem::ProblemDoc;
+use rotordrop::report::{build_report, format_number};
+
+/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations) with its
+/// results under `dir`.
+fn small_study(dir: &Path) -> Study {
+    let text = format!(
+        r#"extends = "{}"
+[simulation]
+duration_s = 0.05
+[optimise]
+max_evals = 12
+[sweep]
+[[sweep.axis]]
+key = "buffer.stiffness_n_per_m"
+min = 1.0e4
+max = 1.0e8
+points = 5
+scale = "log"
+[[sweep.axis]]
+key = "buffer.damping_n_s_per_m"
+min = 0.0
+max = 10000.0
+points = 3
+"#,
+        common::problem_path("paper.toml").display()
+    );
+    let path = dir.join("small.toml");
+    std::fs::write(&path, text).unwrap();
+    let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
+    study.results_dir = dir.join("results");
+    study
+}
+
+const FIGURES: [&str; 11] = [
+    "force-map-1",
+    "force-map-2",
+    "collision-map-1",
+    "collision-map-2",
+    "orbit-1",
+    "orbit-2",
+    "orbit-3",
+    "orbit-4",
+    "time-1",
+    "time-2",
+    "convergence",
+];
+
+#[test]
+fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path());
+    let out = dir.path().join("report");
+    let first = build_report(&study, &out, false).unwrap();
+    assert!(first.sweep_simulated > 0 && first.designs_simulated > 0);
+
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    for id in FIGURES {
+        assert!(
+            out.join("figures").join(format!("{id}.svg")).exists(),
+            "{id}.svg missing"
+        );
+        assert!(
+            md.contains(&format!("figures/{id}.svg")),
+            "{id} not in report.md"
+        );
+        assert!(html.contains(id), "{id} not in index.html");
+    }
+    // The recommendation is the optimiser's best, as its log holds it.
+    for value in first.recommended.values() {
+        assert!(
+            md.contains(&format_number(*value)),
+            "{value} not in the report"
+        );
+    }
+    for heading in [
+        "Recommendation",
+        "Design window",
+        "Sensitivity",
+        "Comparison with the paper",
+        "Numerical convergence",
+    ] {
+        assert!(md.contains(heading), "no {heading} section");
+    }
+    for legend in ["Fig. 5(a)", "Fig. 5(b)", "no buffer", "recommended"] {
+        assert!(html.contains(legend), "{legend} not drawn");
+    }
+
+    // A second report simulates no sweep case and no optimiser design again.
+    let second = build_report(&study, &out, false).unwrap();
+    assert_eq!((second.sweep_simulated, second.designs_simulated), (0, 0));
+    assert_eq!(second.recommended, first.recommended);
+}
+
+/// Sets `column` of the first row of `scenario` in the sweep file to `value`.
+fn edit_sweep(path: &Path, scenario: &str, column: &str, value: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let header: Vec<&str> = lines[1].split(',').collect();
+    let c = header.iter().position(|h| *h == column).unwrap();
+    let s = header.iter().position(|h| *h == "scenario").unwrap();
+    let row = (2..lines.len())
+        .find(|&i| lines[i].split(',').nth(s) == Some(scenario))
+        .unwrap();
+    let mut cells: Vec<String> = lines[row].split(',').map(String::from).collect();
+    cells[c] = value.to_string();
+    lines[row] = cells.join(",");
+    std::fs::write(path, lines.join("\n") + "\n").unwrap();
+}
+
+#[test]
+fn report_numbers_come_from_the_results_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path());
+    let out = dir.path().join("report");
+    let outcome = build_report(&study, &out, false).unwrap();
+    let map = || std::fs::read_to_string(out.join("figures/force-map-1.svg")).unwrap();
+    assert!(!map().contains("7.77×10⁷"));
+    edit_sweep(
+        &outcome.sweep,
+        "rotor.speed_rpm=20000",
+        "peak_contact_force_n",
+        "77700000",
+    );
+    build_report(&study, &out, false).unwrap();
+    assert!(
+        map().contains("max 7.77×10⁷"),
+        "the map does not show the edited peak"
+    );
+    // The other speed's map is untouched.
+    assert!(
+        !std::fs::read_to_string(out.join("figures/force-map-2.svg"))
+            .unwrap()
+            .contains("7.77×10⁷")
+    );
+}
+
+#[test]
+fn chromium_draws_the_design_report_cleanly() {
+    assert!(
+        Path::new(CHROMIUM).exists(),
+        "{CHROMIUM} is missing: install it with `apt-get update && apt-get install -y chromium` (CI's .ci/run does this)"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path());
+    let out: PathBuf = dir.path().join("report");
+    build_report(&study, &out, false).unwrap();
+    let index = out.join("index.html");
+    let log = chromium(&index, &["--dump-dom".into()]);
+    assert!(
+        console_lines(&log).is_empty(),
+        "console: {}",
+        console_lines(&log).join("\n")
+    );
+    let shot = dir.path().join("shot.png");
+    chromium(&index, &[format!("--screenshot={}", shot.display())]);
+    let (_, _, px) = pixels(&shot);
+    let white = px.iter().filter(|p| p.iter().all(|c| *c > 245)).count();
+    let coloured = px
+        .iter()
+        .filter(|p| p.iter().max().unwrap() - p.iter().min().unwrap() > 60)
+        .count();
+    assert!(
+        white < px.len() * 95 / 100,
+        "page is {}% white",
+        white * 100 / px.len()
+    );
+    assert!(coloured > 5_000, "only {coloured} coloured pixels");
+}
