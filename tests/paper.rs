@@ -86,6 +86,10 @@ fn peak_force_converges_as_the_tolerance_tightens() {
     for (rtol, within) in [(1e-6, 5e-3), (1e-7, 1e-3), (1e-8, 5e-4)] {
         let m = peak(rtol);
         let e = rel(m.peak_contact_force_n, reference.peak_contact_force_n);
+        eprintln!(
+            "rtol {rtol:e}: peak {} N ({e:e} from the 1e-9 reference {} N), {} steps",
+            m.peak_contact_force_n, reference.peak_contact_force_n, m.steps_accepted
+        );
         assert!(
             e < within,
             "rtol {rtol}: peak {} vs {} ({e:e})",

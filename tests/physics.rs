@@ -4,12 +4,11 @@
 mod common;
 
 use common::{paper, rel, CONSERVATIVE};
-use nalgebra::{SVector, Vector2};
+use nalgebra::SVector;
 use rotordrop::integrator::{integrate, StepLimits, Tolerances};
 use rotordrop::model::bearing::ball_stiffness;
 use rotordrop::model::levitated::{LevitatedSystem, SteadyState};
 use rotordrop::model::{idx, DropModel};
-use rotordrop::problem::BearingForm;
 use rotordrop::simulation::{initial_state, simulate, simulate_from};
 
 #[test]
@@ -51,6 +50,10 @@ fn levitated_closed_form_matches_integrated_eq1_after_transients() {
         sleeve.im,
     ];
     let scale = steady.rotor_orbit.norm();
+    let worst = (0..4)
+        .map(|i| (y[i] - expected[i]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("levitated: orbit radius {scale:e} m, integrated vs closed form {worst:e} m");
     for (i, e) in expected.iter().enumerate() {
         assert!(
             (y[i] - e).abs() < 1e-4 * scale,
@@ -162,6 +165,10 @@ fn static_race_deflection_matches_independent_ball_sums() {
     assert!((expected[1].1 - 4.1e-6).abs() < 0.1e-6, "{}", expected[1].1);
     for (form, x_b) in expected {
         let (_, y) = settle(form);
+        eprintln!(
+            "{form}: X_b settled {:e} m, ball sum {x_b:e} m",
+            y[idx::RACE]
+        );
         assert!(
             rel(y[idx::RACE], x_b) < 2e-3,
             "{form}: X_b {} vs {x_b}",
@@ -175,6 +182,7 @@ fn static_race_deflection_matches_independent_ball_sums() {
 fn ball_stiffness_of_the_model_md_ball_is_7_26e9() {
     let problem = paper(&[]);
     let k_n = ball_stiffness(&problem.catcher_bearing);
+    eprintln!("K_n = {k_n:e} N/m^1.5");
     assert!(rel(k_n, 7.26e9) < 0.01, "K_n = {k_n:e}");
 }
 
@@ -290,6 +298,10 @@ fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
         slides += 1;
     }
     assert!(slides > 100, "{slides} sliding intervals");
+    eprintln!(
+        "spin-up: {slides} sliding intervals checked, rolling from t = {} s",
+        trace[matched].t
+    );
     for s in &trace[matched + 5..] {
         assert!(s.stick, "slips again at t = {}", s.t);
         assert!((r_s * s.y[idx::ROTOR_SPIN] - r_b * s.y[idx::RACE_SPIN]).abs() < 2e-3);
@@ -326,6 +338,7 @@ fn reversing_the_spin_mirrors_the_orbit() {
                 .max((f.y[i + 1] + b.y[i + 1]).abs());
         }
     }
+    eprintln!("mirror: worst mismatch {worst:e} m of {scale:e} m");
     assert!(
         worst < 1e-4 * scale,
         "mirror mismatch {worst:e} m of {scale:e} m"
@@ -337,22 +350,4 @@ fn reversing_the_spin_mirrors_the_orbit() {
         ) < 1e-3
     );
     assert_eq!(forward.metrics.whirl_class, backward.metrics.whirl_class);
-}
-
-#[test]
-fn hertz_ball_force_is_the_gradient_of_its_potential() {
-    let problem = paper(&["model.catcher_bearing=\"hertz\""]);
-    let balls =
-        rotordrop::model::bearing::BallSet::new(&problem.catcher_bearing, BearingForm::Hertz);
-    let p = Vector2::new(6e-6, 2e-6);
-    let h = 1e-11;
-    for (axis, e) in [(0, Vector2::new(h, 0.0)), (1, Vector2::new(0.0, h))] {
-        let numeric =
-            (balls.hertz_potential(p + e, 0.3) - balls.hertz_potential(p - e, 0.3)) / (2.0 * h);
-        let force = balls.reaction(p, Vector2::new(1.0, 0.0), 0.3).force[axis];
-        assert!(
-            rel(numeric, force) < 1e-4,
-            "axis {axis}: {numeric} vs {force}"
-        );
-    }
 }

@@ -21,8 +21,9 @@ pub struct Problem {
     /// Optional problem file this one extends (path relative to this file); merged key by key.
     #[serde(default, skip_serializing)]
     pub extends: Option<String>,
-    /// Free-text description.
-    #[serde(default)]
+    /// Free-text description. Left out of the serialised form, so that rewording it does not
+    /// change the hash that ties results files to the problem.
+    #[serde(default, skip_serializing)]
     pub description: String,
     /// The rotor assembly.
     pub rotor: Rotor,
