@@ -46,3 +46,32 @@ pub const CONSERVATIVE: &[&str] = &[
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// Writes `name` into `dir`: a problem that extends `problems/paper.toml` (by absolute path)
+/// with `body` on top (tables merge key by key, arrays replace). Returns its path.
+pub fn extending_paper(dir: &std::path::Path, name: &str, body: &str) -> PathBuf {
+    let base = problem_path("paper.toml").display().to_string();
+    let path = dir.join(name);
+    std::fs::write(&path, format!("extends = {base:?}\n{body}")).expect("temp problem written");
+    path
+}
+
+/// A small `[sweep]` (3 K_f x 2 C_f points, inside the feasible region) on 0.02 s drops: with
+/// paper.toml's two speeds, 12 cheap cases.
+pub const SMALL_SWEEP: &str = r#"
+[simulation]
+duration_s = 0.02
+
+[sweep]
+[[sweep.axis]]
+key = "buffer.stiffness_n_per_m"
+min = 3.0e5
+max = 3.0e6
+points = 3
+scale = "log"
+[[sweep.axis]]
+key = "buffer.damping_n_s_per_m"
+min = 1000.0
+max = 5000.0
+points = 2
+"#;
