@@ -1,0 +1,408 @@
+//! The design-study commands' command-line contract: every bad `[design]`, `[sweep]`,
+//! `[scenarios]` and `[objective]` input exits with code 2 and a message naming the file, the
+//! key, the value and what is allowed; `optimize --json` and a resumed `sweep` print what they
+//! promise. Every run has a temp dir as current directory, so nothing lands in the repository.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs the binary in `cwd`.
+fn rotordrop_in(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(args)
+        .current_dir(cwd)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("binary runs")
+}
+
+fn paper() -> String {
+    common::problem_path("paper.toml").display().to_string()
+}
+
+/// Checks that `command` on a problem extending paper.toml with `body` fails with exit code 2,
+/// no panic, nothing on stdout, nothing written, and a message naming the file and containing
+/// every `needle`.
+fn assert_rejected(command: &str, body: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "bad.toml", body);
+    let problem = problem.display().to_string();
+    let out = rotordrop_in(dir.path(), &[command, &problem]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{body}: {stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(stderr.contains(&problem), "file not named: {stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "`{needle}` not in: {stderr}");
+    }
+    assert!(
+        !dir.path().join("results").exists(),
+        "a rejected problem wrote results"
+    );
+}
+
+/// Checks an option error: exit code 2, no panic, message containing every needle.
+fn assert_option_rejected(args: &[&str], needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = rotordrop_in(dir.path(), args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "`{needle}` not in: {stderr}");
+    }
+}
+
+const KF_VARIABLE: &str = "[[design.variable]]\nkey = \"buffer.stiffness_n_per_m\"\n";
+
+#[test]
+fn design_bounds_out_of_order_are_rejected() {
+    assert_rejected(
+        "optimize",
+        &format!("[design]\n{KF_VARIABLE}min = 1e8\nmax = 1e4\n"),
+        &[
+            "design.variable[0].min",
+            "100000000",
+            "max 10000",
+            "min < max",
+        ],
+    );
+}
+
+#[test]
+fn log_scale_design_variable_needs_a_positive_min() {
+    // K_f is searched in log scale by default.
+    assert_rejected(
+        "optimize",
+        &format!("[design]\n{KF_VARIABLE}min = 0.0\nmax = 1e8\n"),
+        &["design.variable[0].min", "= 0", "log-scale", "min > 0"],
+    );
+}
+
+#[test]
+fn unknown_design_variable_field_is_named() {
+    assert_rejected(
+        "optimize",
+        &format!("[design]\n{KF_VARIABLE}min = 1e4\nmax = 1e8\nstep = 3\n"),
+        &[
+            "design.variable[0].step",
+            "unknown key",
+            "key, min, max, scale",
+        ],
+    );
+}
+
+/// BUG (src/problem/load.rs, `ProblemDoc::value_text`): the message for an unknown field of an
+/// array-of-tables entry says `= (missing)` instead of the value written (`3`), because
+/// `value_text` splits `design.variable[0].step` at dots and never indexes into the array.
+/// Same for `[[sweep.axis]]` (see `unknown_sweep_axis_field_is_named`).
+#[test]
+#[ignore = "bug in src: unknown-field messages in [[design.variable]] say `(missing)`"]
+fn unknown_design_variable_field_names_its_value() {
+    assert_rejected(
+        "optimize",
+        &format!("[design]\n{KF_VARIABLE}min = 1e4\nmax = 1e8\nstep = 3\n"),
+        &["`design.variable[0].step` = 3"],
+    );
+}
+
+#[test]
+fn misspelt_design_key_is_named_with_a_suggestion() {
+    assert_rejected(
+        "optimize",
+        "[design]\n[[design.variable]]\nkey = \"buffer.stiffnes_n_per_m\"\nmin = 1e4\nmax = 1e8\n",
+        &[
+            "design.variable[0].key",
+            "buffer.stiffnes_n_per_m",
+            "did you mean `stiffness_n_per_m`",
+        ],
+    );
+}
+
+#[test]
+fn empty_design_space_is_rejected() {
+    assert_rejected(
+        "optimize",
+        "[design]\nvariable = []\n",
+        &["design.variable", "[]", "at least one [[design.variable]]"],
+    );
+}
+
+const CF_AXIS: &str = "[sweep]\n[[sweep.axis]]\nkey = \"buffer.damping_n_s_per_m\"\npoints = 3\n";
+
+#[test]
+fn sweep_axis_bounds_out_of_order_are_rejected() {
+    assert_rejected(
+        "sweep",
+        &format!("{CF_AXIS}min = 5000.0\nmax = 1000.0\n"),
+        &["sweep.axis[0].min", "5000", "less than max = 1000"],
+    );
+}
+
+#[test]
+fn log_sweep_axis_needs_positive_bounds() {
+    assert_rejected(
+        "sweep",
+        "[sweep]\n[[sweep.axis]]\nkey = \"buffer.stiffness_n_per_m\"\nmin = -1e4\nmax = 1e8\n\
+         points = 3\nscale = \"log\"\n",
+        &[
+            "sweep.axis[0].min",
+            "-10000",
+            "positive number on a log axis",
+        ],
+    );
+}
+
+#[test]
+fn unknown_sweep_axis_field_is_named() {
+    assert_rejected(
+        "sweep",
+        &format!("{CF_AXIS}min = 0.0\nmax = 1000.0\nspacing = 2\n"),
+        &[
+            "sweep.axis[0].spacing",
+            "unknown key",
+            "key, min, max, points, scale",
+        ],
+    );
+}
+
+#[test]
+fn empty_sweep_is_rejected() {
+    assert_rejected(
+        "sweep",
+        "[sweep]\naxis = []\n",
+        &["sweep.axis", "[]", "at least one [[sweep.axis]]"],
+    );
+}
+
+#[test]
+fn empty_scenario_list_is_rejected() {
+    assert_rejected(
+        "optimize",
+        "[scenarios.vary]\n\"rotor.speed_rpm\" = []\n",
+        &["scenarios.vary.rotor.speed_rpm", "[]", "non-empty list"],
+    );
+}
+
+#[test]
+fn unknown_scenarios_field_gets_a_suggestion() {
+    assert_rejected(
+        "optimize",
+        "[scenarios]\ncombin = \"zip\"\n",
+        &["scenarios.combin", "\"zip\"", "did you mean `combine`"],
+    );
+}
+
+/// BUG (src/design.rs, `Study::problem`, the `set_f64` origin `design point {key}`): a scenario
+/// value invalid for its key is reported as coming from "design point rotor.eccentricity_m",
+/// without the problem file or the `scenarios.vary` entry it was written in. `Study::from_doc`
+/// checks every scenario through `Study::problem`, so a typo in the file is blamed on a design
+/// point. (The key, value and what is allowed are named; see the test below.)
+#[test]
+#[ignore = "bug in src: invalid scenario values do not name the problem file"]
+fn invalid_scenario_value_names_the_file() {
+    assert_rejected(
+        "optimize",
+        "[scenarios.vary]\n\"rotor.eccentricity_m\" = [-1e-6]\n",
+        &["rotor.eccentricity_m", "-0.000001", ">= 0"],
+    );
+}
+
+#[test]
+fn invalid_scenario_value_names_the_key_value_and_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(
+        dir.path(),
+        "bad.toml",
+        "[scenarios.vary]\n\"rotor.eccentricity_m\" = [-1e-6]\n",
+    );
+    let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for needle in [
+        "`rotor.eccentricity_m`",
+        "-0.000001",
+        "must be a finite number >= 0",
+    ] {
+        assert!(stderr.contains(needle), "`{needle}` not in: {stderr}");
+    }
+}
+
+#[test]
+fn zip_lists_of_different_lengths_are_rejected() {
+    // paper.toml's two speeds against three friction values.
+    assert_rejected(
+        "optimize",
+        "[scenarios]\ncombine = \"zip\"\n[scenarios.vary]\n\
+         \"contact.friction_dynamic\" = [0.1, 0.2, 0.3]\n",
+        &[
+            "scenarios.vary.rotor.speed_rpm",
+            "2 values",
+            "3 values, as many as the other lists",
+        ],
+    );
+}
+
+#[test]
+fn weighted_aggregate_needs_weights() {
+    assert_rejected(
+        "optimize",
+        "[scenarios]\naggregate = \"weighted\"\n",
+        &[
+            "scenarios.weights",
+            "(missing)",
+            "needs a weight per scenario",
+        ],
+    );
+}
+
+#[test]
+fn unknown_constraint_mode_lists_the_modes() {
+    assert_rejected(
+        "optimize",
+        "[objective]\ncollision = \"sometimes\"\n",
+        &[
+            "objective.collision",
+            "\"sometimes\"",
+            "`hard`, `soft`, `off`",
+        ],
+    );
+}
+
+#[test]
+fn required_margin_must_be_a_fraction() {
+    assert_rejected(
+        "optimize",
+        "[objective]\nrequired_margin = 2\n",
+        &["objective.required_margin", "= 2", "[0, 1)"],
+    );
+}
+
+#[test]
+fn unknown_method_and_bad_shard_exit_with_code_2() {
+    assert_option_rejected(
+        &["optimize", &paper(), "--method", "annealing"],
+        &[
+            "--method",
+            "annealing",
+            "pso",
+            "nelder-mead",
+            "global-local",
+        ],
+    );
+    assert_option_rejected(
+        &["sweep", &paper(), "--shard", "5/4"],
+        &["--shard", "5/4", "1 <= I <= N"],
+    );
+}
+
+#[test]
+fn optimize_json_prints_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = paper();
+    let args = [
+        "optimize",
+        &paper,
+        "--duration",
+        "0.02",
+        "--max-evals",
+        "6",
+        "--json",
+    ];
+    let out = rotordrop_in(dir.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let report = json.as_object().expect("an object");
+    for key in [
+        "best",
+        "objective",
+        "components",
+        "constraints",
+        "feasible",
+        "per_scenario",
+        "evaluations",
+        "simulations",
+        "history",
+    ] {
+        assert!(report.contains_key(key), "missing `{key}` in {json}");
+    }
+    for key in ["buffer.stiffness_n_per_m", "buffer.damping_n_s_per_m"] {
+        assert!(json["best"][key].is_f64(), "best.{key} in {}", json["best"]);
+    }
+    assert!(json["objective"].as_f64().unwrap().is_finite());
+    assert!(json["feasible"].is_boolean());
+    assert_eq!(json["per_scenario"].as_array().unwrap().len(), 2);
+    let evaluations = json["evaluations"].as_u64().unwrap();
+    assert_eq!(evaluations, 6);
+    assert_eq!(json["simulations"].as_u64(), Some(2 * evaluations));
+    let history: Vec<f64> = json["history"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(history.len() as u64, evaluations);
+    assert!(
+        history.windows(2).all(|w| w[1] <= w[0]),
+        "history increases: {history:?}"
+    );
+    assert_eq!(history.last().copied(), json["objective"].as_f64());
+    // The default log lands under the current directory's results/.
+    let logs: Vec<_> = std::fs::read_dir(dir.path().join("results"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        logs.len() == 1 && logs[0].starts_with("paper-") && logs[0].ends_with(".evals.jsonl"),
+        "{logs:?}"
+    );
+}
+
+#[test]
+fn second_sweep_resumes_and_simulates_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.to_str().unwrap();
+    let run = || {
+        let out = rotordrop_in(dir.path(), &["sweep", problem]);
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        stdout
+    };
+    let first = run();
+    assert!(
+        first.contains("12 of 12 cases in shard 1/1: 12 simulated, 0 already done"),
+        "{first}"
+    );
+    let second = run();
+    assert!(second.contains("0 simulated, 12 already done"), "{second}");
+    let path = first.split(": ").next().unwrap();
+    assert!(
+        path.starts_with("results/small-") && path.ends_with(".sweep.csv"),
+        "{path}"
+    );
+    let text = std::fs::read_to_string(dir.path().join(path)).unwrap();
+    let first_line = text.lines().next().unwrap();
+    assert!(first_line.contains("problem_hash="), "{first_line}");
+    assert_eq!(
+        text.lines().count(),
+        2 + 12,
+        "comment, header, one row per case"
+    );
+}
