@@ -203,7 +203,12 @@ impl Study {
             }
         }
         for scenario in &study.scenarios {
-            study.problem(&scenario.overrides, scenario)?;
+            let mut doc = study.doc.clone();
+            for (key, value) in &scenario.overrides {
+                let origin = format!("{}, scenarios.vary", study.doc.origin());
+                doc.set_f64(key, *value, &origin)?;
+            }
+            doc.resolve()?;
         }
         Ok(study)
     }
@@ -267,8 +272,15 @@ impl Study {
     /// The problem with `assignments` (design values) under `scenario`.
     pub fn problem(&self, assignments: &[(String, f64)], scenario: &Scenario) -> Result<Problem> {
         let mut doc = self.doc.clone();
-        for (key, value) in scenario.overrides.iter().chain(assignments) {
-            doc.set_f64(key, *value, &format!("design point {key}"))?;
+        for (key, value) in &scenario.overrides {
+            doc.set_f64(
+                key,
+                *value,
+                &format!("{}, scenario `{}`", self.doc.origin(), scenario.label),
+            )?;
+        }
+        for (key, value) in assignments {
+            doc.set_f64(key, *value, &format!("{}, design point", self.doc.origin()))?;
         }
         doc.resolve()
     }

@@ -102,12 +102,8 @@ fn unknown_design_variable_field_is_named() {
     );
 }
 
-/// BUG (src/problem/load.rs, `ProblemDoc::value_text`): the message for an unknown field of an
-/// array-of-tables entry says `= (missing)` instead of the value written (`3`), because
-/// `value_text` splits `design.variable[0].step` at dots and never indexes into the array.
-/// Same for `[[sweep.axis]]` (see `unknown_sweep_axis_field_is_named`).
+/// An unknown field of an array-of-tables entry is reported with the value written there.
 #[test]
-#[ignore = "bug in src: unknown-field messages in [[design.variable]] say `(missing)`"]
 fn unknown_design_variable_field_names_its_value() {
     assert_rejected(
         "optimize",
@@ -203,18 +199,18 @@ fn unknown_scenarios_field_gets_a_suggestion() {
     );
 }
 
-/// BUG (src/design.rs, `Study::problem`, the `set_f64` origin `design point {key}`): a scenario
-/// value invalid for its key is reported as coming from "design point rotor.eccentricity_m",
-/// without the problem file or the `scenarios.vary` entry it was written in. `Study::from_doc`
-/// checks every scenario through `Study::problem`, so a typo in the file is blamed on a design
-/// point. (The key, value and what is allowed are named; see the test below.)
+/// A scenario value invalid for its key is blamed on the file's `[scenarios.vary]`.
 #[test]
-#[ignore = "bug in src: invalid scenario values do not name the problem file"]
 fn invalid_scenario_value_names_the_file() {
     assert_rejected(
         "optimize",
         "[scenarios.vary]\n\"rotor.eccentricity_m\" = [-1e-6]\n",
-        &["rotor.eccentricity_m", "-0.000001", ">= 0"],
+        &[
+            "scenarios.vary",
+            "rotor.eccentricity_m",
+            "-0.000001",
+            ">= 0",
+        ],
     );
 }
 

@@ -189,7 +189,11 @@ impl ProblemDoc {
         let mut current: Option<&Value> = None;
         let mut table = Some(&self.table);
         for part in key.split('.') {
-            current = table.and_then(|t| t.get(part));
+            let (name, index) = split_index(part);
+            current = table.and_then(|t| t.get(name));
+            if let Some(i) = index {
+                current = current.and_then(Value::as_array).and_then(|a| a.get(i));
+            }
             table = current.and_then(Value::as_table);
         }
         current.map_or_else(|| "(missing)".to_string(), format_value)
@@ -306,13 +310,22 @@ fn parse_table(text: &str, origin: &str) -> Result<Table> {
 }
 
 /// The 1-based line where `section.key` is written in `text`, if it can be found.
+/// Entries of an array of tables, `[[a.b]]`, are found by counting their headers.
 fn locate_key(text: &str, key: &str) -> Option<usize> {
     let (section, field) = key.rsplit_once('.').unwrap_or(("", key));
+    let (section, entry) = split_index(section);
     let mut in_section = section.is_empty();
+    let mut seen = 0;
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
         if let Some(header) = line.strip_prefix('[') {
-            in_section = header.trim_end_matches(']').trim() == section;
+            let array = header.starts_with('[');
+            let name = header.trim_start_matches('[').trim_end_matches(']').trim();
+            in_section = name == section && array == entry.is_some();
+            if in_section && array {
+                in_section = Some(seen) == entry;
+                seen += 1;
+            }
             continue;
         }
         if in_section
@@ -324,6 +337,17 @@ fn locate_key(text: &str, key: &str) -> Option<usize> {
         }
     }
     None
+}
+
+/// `name[3]` -> (`name`, `Some(3)`); a plain name has no index.
+fn split_index(part: &str) -> (&str, Option<usize>) {
+    match part.strip_suffix(']').and_then(|p| p.split_once('[')) {
+        Some((name, index)) => match index.parse() {
+            Ok(i) => (name, Some(i)),
+            Err(_) => (part, None),
+        },
+        None => (part, None),
+    }
 }
 
 fn format_value(value: &Value) -> String {
@@ -391,5 +415,16 @@ mod tests {
         assert_eq!(locate_key(text, "b.x"), Some(5));
         assert_eq!(locate_key(text, "a.x"), Some(2));
         assert_eq!(locate_key(text, "a.z"), None);
+    }
+
+    #[test]
+    fn array_of_tables_entries_are_located_and_read() {
+        let text = "[s]\n[[s.axis]]\nkey = \"a\"\n[[s.axis]]\nkey = \"b\"\nstep = 3\n";
+        assert_eq!(locate_key(text, "s.axis[1].step"), Some(6));
+        assert_eq!(locate_key(text, "s.axis[0].key"), Some(3));
+        let doc = ProblemDoc::from_text(text, "t.toml").unwrap();
+        assert_eq!(doc.value_text("s.axis[1].step"), "3");
+        assert_eq!(doc.value_text("s.axis[0].key"), "\"a\"");
+        assert_eq!(doc.value_text("s.axis[2].key"), "(missing)");
     }
 }
