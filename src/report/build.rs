@@ -146,10 +146,19 @@ pub fn build_report(study: &Study, dir: &Path, progress: bool) -> Result<ReportO
     if grid.is_none() {
         warnings.push("the sweep does not have exactly two axes: no maps are drawn".into());
     }
+    for (key, _, _, down_ok, _, up_ok) in &sensitivity.rows {
+        if !(down_ok & up_ok) {
+            warnings.push(format!(
+                "{key} within ±{} % of the recommendation misses a requirement (see Sensitivity and \
+                 the design window): hold its tolerance tighter, or pick a design deeper inside the window",
+                SENSITIVITY_STEP * 100.0
+            ));
+        }
+    }
     let report = Report {
         title: format!("Elastic-buffer design report: {}", study.doc.origin()),
         sections: vec![
-            recommendation_section(study, &optimum, &warnings),
+            recommendation_section(study, &optimum, &window, grid.as_ref(), &warnings),
             window_section(study, &optimum, &window, grid.as_ref(), spec.paper_window)?,
             collision_section(study, &optimum, grid.as_ref(), spec.paper_window)?,
             orbit_section(study, &shown)?,
@@ -442,13 +451,23 @@ impl Grid {
         all
     }
 
-    /// The grid point with the best worst-case objective among the feasible ones.
-    fn best(&self) -> Option<(f64, f64, f64)> {
+    /// The grid point with the best worst-case objective among the feasible ones; with
+    /// `robust`, among those whose grid neighbours (all eight) are feasible too, so that a
+    /// design error of one grid step in any variable still meets every requirement.
+    fn best(&self, robust: bool) -> Option<(f64, f64, f64)> {
         let all = self.feasible_everywhere();
+        let ok = |j: usize, i: usize| -> bool {
+            if !robust {
+                return all[j][i];
+            }
+            let rows = j.saturating_sub(1)..=(j + 1).min(self.ys.len() - 1);
+            rows.into_iter()
+                .all(|r| (i.saturating_sub(1)..=(i + 1).min(self.xs.len() - 1)).all(|c| all[r][c]))
+        };
         let mut best: Option<(f64, f64, f64)> = None;
         for (j, y) in self.ys.iter().enumerate() {
             for (i, x) in self.xs.iter().enumerate() {
-                if !all[j][i] {
+                if !ok(j, i) {
                     continue;
                 }
                 let worst = self
@@ -587,9 +606,13 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
     rows
 }
 
-fn design_text(design: &BTreeMap<String, f64>) -> String {
-    design
+/// The design in the order of the design variables.
+fn design_text(study: &Study, design: &BTreeMap<String, f64>) -> String {
+    study
+        .design
+        .variable
         .iter()
+        .filter_map(|v| design.get_key_value(&v.key))
         .map(|(k, v)| format!("{k} = {}", format_number(*v)))
         .collect::<Vec<_>>()
         .join(", ")
@@ -656,7 +679,42 @@ fn recommendation_warnings(
     w
 }
 
-fn recommendation_section(study: &Study, optimum: &OptimiseReport, warnings: &[String]) -> Section {
+fn recommendation_section(
+    study: &Study,
+    optimum: &OptimiseReport,
+    window: &[Edge],
+    grid: Option<&Grid>,
+    warnings: &[String],
+) -> Section {
+    let robust = grid.and_then(|g| g.best(true).map(|b| (g, b))).map(|(g, (obj, x, y))| {
+        format!(
+            "A more robust alternative from the sweep grid, whose neighbours one grid step away in \
+             every direction all meet every requirement too: {} = {}, {} = {} (objective {}, against {} \
+             at the recommendation).",
+            g.x_key,
+            format_number(x),
+            g.y_key,
+            format_number(y),
+            format_number(obj),
+            format_number(optimum.objective)
+        )
+    });
+    let room: Vec<String> = window
+        .iter()
+        .map(|e| {
+            let side = |edge: Option<f64>| {
+                edge.map_or("to its bound".to_string(), |x| {
+                    format!("{:.0} %", ((x / e.value) - 1.0).abs() * 100.0)
+                })
+            };
+            format!(
+                "{} may fall {} and rise {}",
+                e.key,
+                side(e.low),
+                side(e.high)
+            )
+        })
+        .collect();
     let mut header = vec!["metric".to_string()];
     header.extend(
         optimum
@@ -687,7 +745,16 @@ fn recommendation_section(study: &Study, optimum: &OptimiseReport, warnings: &[S
     Section {
         heading: "Recommendation".into(),
         paragraphs: vec![
-            format!("Build the buffer with {}.", design_text(&optimum.best)),
+            format!("Build the buffer with {}.", design_text(study, &optimum.best)),
+            format!(
+                "Before a requirement fails at some scenario (each with the others held): {}.",
+                room.join("; ")
+            ),
+            robust.unwrap_or_else(|| {
+                "No sweep-grid design has feasible neighbours all round: the feasible region is \
+                 thin at this grid's resolution."
+                    .into()
+            }),
             format!(
                 "Over the scenarios ({}), the design {} every requirement; its objective (worst-case peak load per bearing over the reference load, plus penalties) is {}.",
                 study.scenarios.iter().map(|s| speed_label(&s.label)).collect::<Vec<_>>().join("; "),
@@ -990,7 +1057,7 @@ fn optimisation_section(
             stage_starts: vec![],
         }],
     };
-    let grid_best = Grid::from_table(study, table).and_then(|g| g.best());
+    let grid_best = Grid::from_table(study, table).and_then(|g| g.best(false));
     let mut rows = vec![
         vec![
             "method, seed".into(),
