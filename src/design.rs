@@ -6,9 +6,10 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::hash::content_hash;
 use crate::metrics::Metrics;
 use crate::objective::{ObjectiveSpec, ObjectiveValue};
-use crate::problem::{content_hash, Problem, ProblemDoc};
+use crate::problem::{Problem, ProblemDoc};
 use crate::simulation::simulate;
 use crate::sweep::{Scale, Scenario, SweepSpec};
 use crate::Result;

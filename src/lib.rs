@@ -9,6 +9,7 @@
 pub mod commands;
 pub mod design;
 pub mod error;
+pub mod hash;
 pub mod integrator;
 pub mod metrics;
 pub mod model;

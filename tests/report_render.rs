@@ -6,7 +6,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::browser::{chromium, console_lines, pixels, CHROMIUM};
+use common::browser::{assert_drawn, chromium, console_lines, pixels, CHROMIUM};
 
 use rotordrop::report::{
     format_number, render_convergence, render_html, render_map, render_markdown, render_orbit,
@@ -643,22 +643,7 @@ fn chromium_draws_the_report_without_console_errors() {
         "console messages:\n{}",
         console_lines(&shot_log).join("\n")
     );
-    let (w, h, px) = pixels(&shot);
+    let (w, h, _) = pixels(&shot);
     assert_eq!((w, h), (1280, 2000));
-    // A blank or unstyled page is nearly all one colour; the figures bring dark text, colour
-    // maps and coloured lines.
-    let white = px.iter().filter(|p| p.iter().all(|c| *c > 245)).count();
-    let saturated = px
-        .iter()
-        .filter(|p| p.iter().max().unwrap() - p.iter().min().unwrap() > 60)
-        .count();
-    assert!(
-        white < px.len() * 95 / 100,
-        "page is {}% white",
-        white * 100 / px.len()
-    );
-    assert!(
-        saturated > 20_000,
-        "only {saturated} coloured pixels: the colour maps were not drawn"
-    );
+    assert_drawn(&shot, 20_000);
 }

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::browser::{chromium, console_lines, pixels, CHROMIUM};
+use common::browser::{assert_drawn, chromium, console_lines, CHROMIUM};
 use rotordrop::design::Study;
 use rotordrop::problem::ProblemDoc;
 use rotordrop::report::{build_report, format_number};
@@ -164,16 +164,5 @@ fn chromium_draws_the_design_report_cleanly() {
     );
     let shot = dir.path().join("shot.png");
     chromium(&index, &[format!("--screenshot={}", shot.display())]);
-    let (_, _, px) = pixels(&shot);
-    let white = px.iter().filter(|p| p.iter().all(|c| *c > 245)).count();
-    let coloured = px
-        .iter()
-        .filter(|p| p.iter().max().unwrap() - p.iter().min().unwrap() > 60)
-        .count();
-    assert!(
-        white < px.len() * 95 / 100,
-        "page is {}% white",
-        white * 100 / px.len()
-    );
-    assert!(coloured > 5_000, "only {coloured} coloured pixels");
+    assert_drawn(&shot, 5_000);
 }

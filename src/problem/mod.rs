@@ -51,15 +51,3 @@ impl Problem {
         self.rotor.speed_rpm * std::f64::consts::PI / 30.0
     }
 }
-
-/// A stable 64-bit FNV-1a hash (hex) of anything serialisable, used to tie result files to
-/// the problem that made them. Not cryptographic: it guards against mix-ups, not forgery.
-pub fn content_hash(value: &impl Serialize) -> String {
-    let text = serde_json::to_string(value).expect("problem values serialise to JSON");
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for byte in text.bytes() {
-        hash ^= u64::from(byte);
-        hash = hash.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{hash:016x}")
-}

@@ -5,6 +5,7 @@ use std::fmt;
 
 use serde::Deserialize;
 
+use crate::hash::Fnv1a;
 use crate::{Error, Result};
 
 /// Column names the results file uses itself, so no axis key may take them.
@@ -294,7 +295,7 @@ impl Case {
     fn new(index: usize, values: Vec<(String, f64)>, scenario: &Scenario) -> Case {
         // The hash makes an id from an edited grid differ from the old one at the same index,
         // so stale rows can never pass for results of the new grid.
-        let mut hash = Fnv1a::new();
+        let mut hash = Fnv1a::default();
         for (key, value) in values.iter().chain(&scenario.overrides) {
             hash.write(key.as_bytes());
             hash.write(&value.to_bits().to_le_bytes());
@@ -302,7 +303,7 @@ impl Case {
         hash.write(scenario.label.as_bytes());
         Case {
             index,
-            id: format!("{index}-{:016x}", hash.0),
+            id: format!("{index}-{}", hash.hex()),
             values,
             scenario: scenario.label.clone(),
             overrides: scenario.overrides.clone(),
@@ -330,24 +331,6 @@ impl fmt::Display for Case {
             write!(f, "{key} = {value}, ")?;
         }
         write!(f, "scenario {})", self.scenario)
-    }
-}
-
-/// FNV-1a: tiny, and fixed by specification, so ids stay equal across builds and platforms
-/// (std's hashers promise neither).
-struct Fnv1a(u64);
-
-impl Fnv1a {
-    fn new() -> Fnv1a {
-        Fnv1a(0xcbf2_9ce4_8422_2325)
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        // The trailing 0xff (never in UTF-8) keeps `("ab", "c")` and `("a", "bc")` apart.
-        for &b in bytes.iter().chain(&[0xff]) {
-            self.0 ^= u64::from(b);
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
     }
 }
 

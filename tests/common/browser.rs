@@ -84,3 +84,24 @@ pub fn pixels(png_file: &Path) -> (u32, u32, Vec<[u8; 3]>) {
         .collect();
     (info.width, info.height, px)
 }
+
+/// Asserts that a screenshot shows a drawn page: less than 95 % white and more than
+/// `min_coloured` saturated pixels (a blank or unstyled page is nearly all one colour; figures
+/// bring colour maps and coloured lines).
+pub fn assert_drawn(png_file: &Path, min_coloured: usize) {
+    let (_, _, px) = pixels(png_file);
+    let white = px.iter().filter(|p| p.iter().all(|c| *c > 245)).count();
+    let coloured = px
+        .iter()
+        .filter(|p| p.iter().max().unwrap() - p.iter().min().unwrap() > 60)
+        .count();
+    assert!(
+        white < px.len() * 95 / 100,
+        "page is {}% white",
+        white * 100 / px.len()
+    );
+    assert!(
+        coloured > min_coloured,
+        "only {coloured} coloured pixels: the figures were not drawn"
+    );
+}
