@@ -235,42 +235,60 @@ fn energy_is_conserved_without_damping_and_error_falls_with_tolerance() {
     );
 }
 
-#[test]
-fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
+/// Palmgren drag of the catcher bearings, eqs. 5-6 with the corrections of MODEL.md 5, written
+/// out afresh (N m).
+fn palmgren(cb: &rotordrop::problem::CatcherBearing, f_n: f64, omega: f64) -> f64 {
+    let n = omega.abs() * 60.0 / (2.0 * std::f64::consts::PI);
+    let d_m_mm = cb.pitch_diameter_m * 1000.0;
+    let t_v = if cb.oil_viscosity_cst * n >= 2000.0 {
+        2.0 * 1e-7 * cb.palmgren_f_0 * (cb.oil_viscosity_cst * n).powf(2.0 / 3.0) * d_m_mm.powi(3)
+    } else {
+        2.0 * 160e-7 * cb.palmgren_f_0 * d_m_mm.powi(3)
+    };
+    2.0 * cb.palmgren_f_l * (f_n / 2.0) * cb.pitch_diameter_m + t_v / 1000.0
+}
+
+/// The machine at rest in the bearing, then spinning at 3000 rpm on the race at rest, for
+/// 0.5 s; `extra` overrides select the friction variant.
+fn spin_up(
+    extra: &[&str],
+) -> (
+    rotordrop::problem::Problem,
+    rotordrop::simulation::DropResult,
+) {
     let (problem_rest, mut y) = settle("paper_linearised");
-    // The same machine, now spinning at 3000 rpm on the race at rest.
-    let problem = paper(&[
+    let mut overrides = vec![
         "rotor.speed_rpm=3000",
         "rotor.eccentricity_m=0",
         "simulation.duration_s=0.5",
         "simulation.output_interval_s=2e-6",
-    ]);
+    ];
+    overrides.extend(extra);
+    let problem = paper(&overrides);
     assert_eq!(problem.catcher_bearing, problem_rest.catcher_bearing);
     y[idx::ROTOR_SPIN] = problem.spin_speed_rad_per_s();
     let result = simulate_from(&problem, y, true).unwrap();
+    (problem, result)
+}
 
+/// Eq. 16's rolling force at a sample (N).
+fn eq16(problem: &rotordrop::problem::Problem, s: &rotordrop::simulation::Sample) -> f64 {
     let cb = &problem.catcher_bearing;
-    let (mu_d, j_b, j_r) = (
-        problem.contact.friction_dynamic,
-        cb.race_inertia_kg_m2,
-        problem.rotor.polar_inertia_kg_m2,
-    );
+    let (j_b, j_r) = (cb.race_inertia_kg_m2, problem.rotor.polar_inertia_kg_m2);
     let r_b = cb.bore_diameter_m / 2.0;
     let r_s = r_b - problem.sleeve.race_clearance_m;
-    // Palmgren drag, eqs. 5-6 with the corrections of MODEL.md 5, written out afresh.
-    let drag = |f_n: f64, omega: f64| {
-        let n = omega.abs() * 60.0 / (2.0 * std::f64::consts::PI);
-        let d_m_mm = cb.pitch_diameter_m * 1000.0;
-        let t_v = if cb.oil_viscosity_cst * n >= 2000.0 {
-            2.0 * 1e-7
-                * cb.palmgren_f_0
-                * (cb.oil_viscosity_cst * n).powf(2.0 / 3.0)
-                * d_m_mm.powi(3)
-        } else {
-            2.0 * 160e-7 * cb.palmgren_f_0 * d_m_mm.powi(3)
-        };
-        2.0 * cb.palmgren_f_l * (f_n / 2.0) * cb.pitch_diameter_m + t_v / 1000.0
-    };
+    let t_b = palmgren(cb, s.race_force, s.y[idx::RACE_SPIN]);
+    j_r * r_b * t_b / (j_r * r_b * r_b + j_b * r_s * r_s)
+}
+
+#[test]
+fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
+    let (problem, result) = spin_up(&[]);
+    let cb = &problem.catcher_bearing;
+    let (mu_d, j_b) = (problem.contact.friction_dynamic, cb.race_inertia_kg_m2);
+    let r_b = cb.bore_diameter_m / 2.0;
+    let r_s = r_b - problem.sleeve.race_clearance_m;
+    let drag = |f_n: f64, omega: f64| palmgren(cb, f_n, omega);
     let trace = &result.trace;
     let matched = trace
         .iter()
@@ -305,8 +323,7 @@ fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
     for s in &trace[matched + 5..] {
         assert!(s.stick, "slips again at t = {}", s.t);
         assert!((r_s * s.y[idx::ROTOR_SPIN] - r_b * s.y[idx::RACE_SPIN]).abs() < 2e-3);
-        let t_b = drag(s.race_force, s.y[idx::RACE_SPIN]);
-        let eq16 = j_r * r_b * t_b / (j_r * r_b * r_b + j_b * r_s * r_s);
+        let eq16 = eq16(&problem, s);
         assert!(
             rel(s.friction_force, eq16) < 1e-6,
             "t = {}: F_t {} vs eq. 16 {eq16}",
@@ -314,6 +331,52 @@ fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
             s.friction_force
         );
     }
+}
+
+#[test]
+fn friction_variants_reach_the_same_rolling_state() {
+    // The sleeve rests in the race, so the whirl terms of full slip are nearly zero, and the
+    // tanh law approaches Coulomb's: all three must roll at about the same time with eq. 16's
+    // force.
+    let (problem, base) = spin_up(&[]);
+    let rolls_at = |r: &rotordrop::simulation::DropResult, limit: f64| {
+        r.trace
+            .iter()
+            .find(|s| s.slip_velocity.abs() < limit)
+            .map(|s| s.t)
+            .expect("surface speeds match")
+    };
+    let window = problem.contact.stick_window_m_per_s;
+    let t_base = rolls_at(&base, window);
+    let (full_problem, full) = spin_up(&["model.slip=\"full\""]);
+    let (tanh_problem, tanh) = spin_up(&["model.friction=\"regularised\""]);
+    let t_full = rolls_at(&full, window);
+    let v_reg = tanh_problem.contact.regularisation_speed_m_per_s;
+    let t_tanh = rolls_at(&tanh, 3.0 * v_reg);
+    eprintln!("rolling from t = {t_base} s (spin-only), {t_full} s (full slip), {t_tanh} s (tanh, |v| < 3 v_reg)");
+    assert!(
+        rel(t_full, t_base) < 0.02,
+        "full slip rolls at {t_full} s, spin-only at {t_base} s"
+    );
+    assert!(
+        rel(t_tanh, t_base) < 0.05,
+        "tanh rolls at {t_tanh} s, stick-slip at {t_base} s"
+    );
+    let last = |r: &rotordrop::simulation::DropResult| *r.trace.last().unwrap();
+    let (f, t) = (last(&full), last(&tanh));
+    assert!(f.stick && f.slip_velocity.abs() <= window);
+    assert!(
+        rel(f.friction_force, eq16(&full_problem, &f)) < 0.02,
+        "full slip F_t {} vs eq. 16 {}",
+        f.friction_force,
+        eq16(&full_problem, &f)
+    );
+    assert!(
+        rel(t.friction_force, eq16(&tanh_problem, &t)) < 0.02,
+        "tanh F_t {} vs eq. 16 {}",
+        t.friction_force,
+        eq16(&tanh_problem, &t)
+    );
 }
 
 #[test]
