@@ -13,6 +13,7 @@ mod figures;
 mod map;
 mod nan;
 mod page;
+mod sections;
 
 pub use build::{build_report, ListedDesign, ReportOutcome, ReportSpec};
 pub use colour::ColourScale;
