@@ -273,3 +273,40 @@ fn trace_is_sampled_at_the_output_interval_with_units_in_the_header() {
         "{table}"
     );
 }
+
+#[test]
+fn divergence_and_step_collapse_stop_with_time_and_cause() {
+    // A contact a billion times too soft: the sleeve sinks through the race.
+    let out = rotordrop(&[
+        "simulate",
+        "problems/paper.toml",
+        "--duration",
+        "0.5",
+        "--set",
+        "contact.stiffness_n_per_m10_9=1",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("simulation stopped at t = ") && stderr.contains("diverged"),
+        "{stderr}"
+    );
+    // A step floor above what the first impact needs.
+    let out = rotordrop(&[
+        "simulate",
+        "problems/paper.toml",
+        "--set",
+        "simulation.min_step_s=5e-5",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("step size collapsed") && stderr.contains("simulation.min_step_s"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("t = 0.000000e0"),
+        "collapsed before the first impact: {stderr}"
+    );
+    assert!(out.stdout.is_empty());
+}

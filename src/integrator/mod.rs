@@ -99,7 +99,7 @@ where
     let mut controller = PiController::default();
     let mut t = t0;
     let mut y = y0;
-    let mut h = limits.initial.min(limits.max).min(t_end - t0);
+    let mut h = limits.initial.clamp(limits.min, limits.max).min(t_end - t0);
     let mut k = [SVector::<f64, N>::zeros(); 7];
     k[0] = system.rhs(t, &y);
     stats.rhs_evaluations += 1;
@@ -179,6 +179,12 @@ where
         }
         h = h_next.min(limits.max);
         if h < limits.min {
+            // Only a rejected step that must shrink below the floor has collapsed; an accepted
+            // one still growing from a small start just takes the floor.
+            if accept && error.is_finite() {
+                h = limits.min;
+                continue;
+            }
             let cause = if error.is_finite() {
                 format!(
                     "step size collapsed to {h:.3e} s, below simulation.min_step_s = {:.3e} s \
