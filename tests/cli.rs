@@ -4,14 +4,10 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn rotordrop(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordrop"))
-        .args(args)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("binary runs")
+    common::rotordrop_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
 }
 
 /// Writes `problems/paper.toml` with `edit` applied to its text into a temp dir.
@@ -22,27 +18,9 @@ fn edited_paper(dir: &Path, edit: impl Fn(String) -> String) -> String {
     path.display().to_string()
 }
 
-/// Runs `simulate` and checks it fails with exit code 2, without a panic, and with a
-/// message containing every `needle`.
+/// Runs `simulate` and checks it fails as bad input, with a message containing every `needle`.
 fn assert_input_error(args: &[&str], needles: &[&str]) {
-    let out = rotordrop(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-    assert!(
-        !stderr.contains("panicked") && !stderr.contains("backtrace"),
-        "{stderr}"
-    );
-    assert!(
-        out.stdout.is_empty(),
-        "output on failure: {}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    for needle in needles {
-        assert!(
-            stderr.contains(needle),
-            "{args:?}: `{needle}` not in: {stderr}"
-        );
-    }
+    common::assert_input_failure(&rotordrop(args), &format!("{args:?}"), needles);
 }
 
 #[test]

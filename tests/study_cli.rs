@@ -5,18 +5,7 @@
 
 mod common;
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-/// Runs the binary in `cwd`.
-fn rotordrop_in(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordrop"))
-        .args(args)
-        .current_dir(cwd)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("binary runs")
-}
+use common::{assert_input_failure, rotordrop_in};
 
 fn paper() -> String {
     common::problem_path("paper.toml").display().to_string()
@@ -30,21 +19,8 @@ fn assert_rejected(command: &str, body: &str, needles: &[&str]) {
     let problem = common::extending_paper(dir.path(), "bad.toml", body);
     let problem = problem.display().to_string();
     let out = rotordrop_in(dir.path(), &[command, &problem]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{body}: {stderr}");
-    assert!(
-        !stderr.contains("panicked") && !stderr.contains("backtrace"),
-        "{stderr}"
-    );
-    assert!(
-        out.stdout.is_empty(),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
+    let stderr = assert_input_failure(&out, body, needles);
     assert!(stderr.contains(&problem), "file not named: {stderr}");
-    for needle in needles {
-        assert!(stderr.contains(needle), "`{needle}` not in: {stderr}");
-    }
     assert!(
         !dir.path().join("results").exists(),
         "a rejected problem wrote results"
@@ -55,12 +31,7 @@ fn assert_rejected(command: &str, body: &str, needles: &[&str]) {
 fn assert_option_rejected(args: &[&str], needles: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
     let out = rotordrop_in(dir.path(), args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    for needle in needles {
-        assert!(stderr.contains(needle), "`{needle}` not in: {stderr}");
-    }
+    assert_input_failure(&out, &format!("{args:?}"), needles);
 }
 
 const KF_VARIABLE: &str = "[[design.variable]]\nkey = \"buffer.stiffness_n_per_m\"\n";

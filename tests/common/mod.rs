@@ -4,7 +4,8 @@
 
 pub mod browser;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use rotordrop::problem::{Problem, ProblemDoc};
 
@@ -77,3 +78,36 @@ min = 1000.0
 max = 5000.0
 points = 2
 "#;
+
+/// Runs the `rotordrop` binary in `cwd`, with backtraces on so that a panic would show.
+pub fn rotordrop_in(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(args)
+        .current_dir(cwd)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("binary runs")
+}
+
+/// Checks that a run failed as bad input does: exit code 2, no panic or backtrace, nothing on
+/// stdout, and a message containing every `needle`; returns the message.
+pub fn assert_input_failure(out: &Output, context: &str, needles: &[&str]) -> String {
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{context}: {stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{context}: {stderr}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "{context}: output on failure: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "{context}: `{needle}` not in: {stderr}"
+        );
+    }
+    stderr
+}
