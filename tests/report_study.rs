@@ -166,3 +166,28 @@ fn chromium_draws_the_design_report_cleanly() {
     chromium(&index, &[format!("--screenshot={}", shot.display())]);
     assert_drawn(&shot, 5_000);
 }
+
+#[test]
+fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    let text = format!(
+        "extends = \"{}\"\n[[report.design]]\nlabel = \"typo\"\n\"buffer.stifness_n_per_m\" = 1e6\n",
+        common::problem_path("paper.toml").display()
+    );
+    std::fs::write(&path, text).unwrap();
+    let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
+    study.results_dir = dir.path().join("results");
+    let err = build_report(&study, &dir.path().join("report"), false).unwrap_err();
+    let message = err.to_string();
+    assert_eq!(err.exit_code(), 2, "{message}");
+    assert!(
+        message.contains("buffer.stifness_n_per_m")
+            && message.contains("did you mean `stiffness_n_per_m`"),
+        "{message}"
+    );
+    assert!(
+        !dir.path().join("results").exists(),
+        "work was done before the check"
+    );
+}

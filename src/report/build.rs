@@ -108,6 +108,11 @@ pub(super) struct Grid {
 /// optimiser evaluations not already in its results files.
 pub fn build_report(study: &Study, dir: &Path, progress: bool) -> Result<ReportOutcome> {
     let spec: ReportSpec = study.doc.deserialize_part("report")?;
+    // A listed design with a bad key or value is an input error, found before any work.
+    for listed in &spec.design {
+        let values: Vec<(String, f64)> = listed.values.clone().into_iter().collect();
+        study.problem(&values, &study.scenarios[0])?;
+    }
     let say = |what: &str| {
         if progress {
             eprintln!("report: {what}");
