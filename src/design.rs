@@ -272,6 +272,12 @@ impl Study {
 
     /// The problem with `assignments` (design values) under `scenario`.
     pub fn problem(&self, assignments: &[(String, f64)], scenario: &Scenario) -> Result<Problem> {
+        self.doc_at(assignments, scenario)?.resolve()
+    }
+
+    /// The problem as written with `assignments` under `scenario`, not yet resolved, for
+    /// callers that change more keys first.
+    pub fn doc_at(&self, assignments: &[(String, f64)], scenario: &Scenario) -> Result<ProblemDoc> {
         let mut doc = self.doc.clone();
         for (key, value) in &scenario.overrides {
             doc.set_f64(
@@ -283,7 +289,7 @@ impl Study {
         for (key, value) in assignments {
             doc.set_f64(key, *value, &format!("{}, design point", self.doc.origin()))?;
         }
-        doc.resolve()
+        Ok(doc)
     }
 
     /// Simulates one drop of a design under one scenario and scores it; a failure becomes the

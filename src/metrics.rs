@@ -97,6 +97,13 @@ pub struct Metrics {
     pub wall_time_s: f64,
 }
 
+/// The turn from angle `from` to angle `to` (rad), taken the short way round: unwraps a
+/// sampled angle, provided it turns by less than half a revolution between samples.
+pub fn angle_change(from: f64, to: f64) -> f64 {
+    let change = to - from;
+    change - std::f64::consts::TAU * (change / std::f64::consts::TAU).round()
+}
+
 /// What the levitated orbit says about contacts before the drop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreDrop {
@@ -136,7 +143,7 @@ pub struct Accumulator {
     window_time: f64,
     window_contact_time: f64,
     window_max_flight: f64,
-    window_angle: Option<(f64, f64)>,
+    window_angle: Option<f64>,
     window_whirl: f64,
     window_spin_start: Option<f64>,
     last_spin_angle: f64,
@@ -245,12 +252,10 @@ impl Accumulator {
             }
             self.window_max_flight = self.window_max_flight.max(-obs.race_gap.penetration);
             let angle = self.spin_sign * obs.race_gap.normal.y.atan2(obs.race_gap.normal.x);
-            if let Some((_, last)) = self.window_angle {
-                let mut change = angle - last;
-                change -= std::f64::consts::TAU * (change / std::f64::consts::TAU).round();
-                self.window_whirl += change;
+            if let Some(last) = self.window_angle {
+                self.window_whirl += angle_change(last, angle);
             }
-            self.window_angle = Some((t1, angle));
+            self.window_angle = Some(angle);
             if self.window_spin_start.is_none() {
                 self.window_spin_start = Some(self.last_spin_angle);
             }

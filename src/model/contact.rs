@@ -74,11 +74,6 @@ impl ContactLaw {
             self.stiffness * penetration.powf(EXPONENT + 1.0) / (EXPONENT + 1.0)
         }
     }
-
-    /// Penetration (m) at which the undamped force equals `load` (N).
-    pub fn penetration_for(&self, load: f64) -> f64 {
-        (load / self.stiffness).powf(1.0 / EXPONENT)
-    }
 }
 
 #[cfg(test)]
@@ -101,7 +96,6 @@ mod tests {
         assert_eq!(law.force(&gap(1e-6, -100.0)), 0.0);
         let f = law.force(&gap(1e-5, 0.0));
         assert!((f - 5e8 * 1e-5f64.powf(10.0 / 9.0)).abs() < 1e-9 * f);
-        assert!((law.penetration_for(f) - 1e-5).abs() < 1e-15);
     }
 
     #[test]

@@ -103,11 +103,6 @@ impl DropModel {
         }
     }
 
-    /// The contact law shared by both contacts.
-    pub fn contact_law(&self) -> ContactLaw {
-        self.contact
-    }
-
     /// The state derivative and the forces behind it.
     pub fn evaluate(&self, y: &State) -> (State, Observables) {
         let p_r = vec(y, idx::ROTOR);

@@ -328,11 +328,6 @@ impl<F> Evaluator<F> {
         lock(&self.state).fresh
     }
 
-    /// Distinct points loaded from the log.
-    pub fn loaded(&self) -> usize {
-        lock(&self.state).loaded
-    }
-
     /// Distinct points the optimisers have requested (from the cache or evaluated): the budget used.
     pub fn requested(&self) -> usize {
         lock(&self.state).history.len()

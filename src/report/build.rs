@@ -17,7 +17,7 @@ use crate::commands;
 use crate::design::Study;
 use crate::metrics::Metrics;
 use crate::objective::Mode;
-use crate::problem::{Problem, ProblemDoc};
+use crate::problem::Problem;
 use crate::simulation::{simulate, Sample};
 use crate::sweep::{self, Scenario, Shard, SweepTable};
 use crate::Result;
@@ -169,7 +169,7 @@ pub fn build_report(study: &Study, dir: &Path, progress: bool) -> Result<ReportO
             orbit_section(study, &shown)?,
             time_section(study, &shown)?,
             sensitivity_section(&sensitivity),
-            optimisation_section(study, &optimum, &table)?,
+            optimisation_section(&optimum, grid.as_ref())?,
             convergence_section(&convergence),
             paper_section(&optimum, grid.as_ref(), spec.paper_window),
             provenance_section(study, &swept.path, &optimum.log),
@@ -193,10 +193,7 @@ pub(super) fn problem_of(
     scenario: &Scenario,
     buffer: Option<&str>,
 ) -> Result<Problem> {
-    let mut doc: ProblemDoc = study.doc.clone();
-    for (key, value) in scenario.overrides.iter().chain(design) {
-        doc.set_f64(key, *value, "report design")?;
-    }
+    let mut doc = study.doc_at(design, scenario)?;
     if let Some(kind) = buffer {
         doc.set("model.buffer", toml::Value::String(kind.into()), "report")?;
     }

@@ -14,10 +14,9 @@ use super::{
 };
 use crate::commands::OptimiseReport;
 use crate::design::{ScenarioResult, Study};
-use crate::metrics::{Metrics, WhirlClass};
+use crate::metrics::{angle_change, Metrics, WhirlClass};
 use crate::model::idx;
 use crate::simulation::Sample;
-use crate::sweep::SweepTable;
 use crate::Result;
 
 fn optimum_marker(optimum: &OptimiseReport, grid: &Grid) -> Option<MapMarker> {
@@ -474,9 +473,7 @@ fn whirl_revolutions(trace: &[Sample], spin_sign: f64) -> Vec<f64> {
             let angle = (s.y[idx::SLEEVE + 1] - s.y[idx::RACE + 1])
                 .atan2(s.y[idx::SLEEVE] - s.y[idx::RACE]);
             if let Some(prev) = last {
-                let mut d = angle - prev;
-                d -= std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
-                total += d;
+                total += angle_change(prev, angle);
             }
             last = Some(angle);
             spin_sign * total / std::f64::consts::TAU
@@ -573,9 +570,8 @@ pub(super) fn sensitivity_section(s: &Sensitivity) -> Section {
 }
 
 pub(super) fn optimisation_section(
-    study: &Study,
     optimum: &OptimiseReport,
-    table: &SweepTable,
+    grid: Option<&Grid>,
 ) -> Result<Section> {
     let fig = ConvergenceFigure {
         title: format!(
@@ -589,7 +585,7 @@ pub(super) fn optimisation_section(
             stage_starts: vec![],
         }],
     };
-    let grid_best = Grid::from_table(study, table).and_then(|g| g.best(false));
+    let grid_best = grid.and_then(|g| g.best(false));
     let mut rows = vec![
         vec![
             "method, seed".into(),
