@@ -100,7 +100,9 @@ struct SimulateArgs {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    let problem = args.problem.load()?.resolve()?;
+    let doc = args.problem.load()?;
+    doc.refuse_study_overrides("simulate")?;
+    let problem = doc.resolve()?;
     let result = simulation::simulate(&problem, args.trace.is_some())?;
     if let Some(path) = &args.trace {
         simulation::write_trace(path, &result.trace)?;

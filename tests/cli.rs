@@ -58,7 +58,7 @@ fn out_of_range_value_says_what_is_allowed() {
     let path = edited_paper(dir.path(), |t| t.replace("mass_kg = 0.5", "mass_kg = -0.5"));
     assert_input_error(
         &["simulate", &path],
-        &["sleeve.mass_kg", "-0.5", "> 0", "kg"],
+        &["sleeve.mass_kg", "-0.5", "in (0, ", "kg"],
     );
 }
 

@@ -176,12 +176,7 @@ fn invalid_scenario_value_names_the_file() {
     assert_rejected(
         "optimize",
         "[scenarios.vary]\n\"rotor.eccentricity_m\" = [-1e-6]\n",
-        &[
-            "scenarios.vary",
-            "rotor.eccentricity_m",
-            "-0.000001",
-            ">= 0",
-        ],
+        &["scenarios.vary", "rotor.eccentricity_m", "-1e-6", "in [0, "],
     );
 }
 
@@ -199,8 +194,8 @@ fn invalid_scenario_value_names_the_key_value_and_limit() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     for needle in [
         "`rotor.eccentricity_m`",
-        "-0.000001",
-        "must be a finite number >= 0",
+        "-1e-6",
+        "must be a finite number in [0, ",
     ] {
         assert!(stderr.contains(needle), "`{needle}` not in: {stderr}");
     }

@@ -20,6 +20,43 @@ pub const STUDY_SECTIONS: [&str; 6] = [
     "report",
 ];
 
+/// Top-level sections that describe the machine and the run: the only ones `simulate` reads.
+pub const MACHINE_SECTIONS: [&str; 9] = [
+    "rotor",
+    "sleeve",
+    "buffer",
+    "amb",
+    "catcher_bearing",
+    "contact",
+    "model",
+    "simulation",
+    "metrics",
+];
+
+/// Whether `key` (`section.key`) belongs to the machine or the run, i.e. can change a drop.
+pub fn is_machine_key(key: &str) -> bool {
+    key.split_once('.')
+        .is_some_and(|(section, _)| MACHINE_SECTIONS.contains(&section))
+}
+
+/// A number as short as it can be written: its shortest round-trip form to at most 12
+/// significant digits (so that a computed bound prints as `0.00125`, not
+/// `0.0012500000000000002`), plain for everyday magnitudes and with an exponent otherwise, so
+/// that a message never carries 300 digits.
+pub fn compact_number(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let rounded: f64 = format!("{v:.11e}").parse().unwrap_or(v);
+    let plain = rounded.to_string();
+    let exponent = format!("{rounded:e}");
+    if plain.len() <= exponent.len().max(8) {
+        plain
+    } else {
+        exponent
+    }
+}
+
 /// Longest chain of `extends` followed before the files are taken to loop.
 const MAX_EXTENDS_DEPTH: usize = 8;
 
@@ -27,7 +64,8 @@ const MAX_EXTENDS_DEPTH: usize = 8;
 #[derive(Debug, Clone)]
 pub struct ProblemDoc {
     origin: String,
-    text: String,
+    /// Every file read, as (path, text): the named file first, then the files it extends.
+    sources: Vec<(String, String)>,
     table: Table,
     overrides: Vec<(String, String)>,
 }
@@ -35,10 +73,11 @@ pub struct ProblemDoc {
 impl ProblemDoc {
     /// Reads a problem file (and the files it `extends`).
     pub fn load(path: &Path) -> Result<Self> {
-        let (text, table) = read_table(path, 0)?;
+        let mut sources = Vec::new();
+        let table = read_table(path, &mut sources)?;
         Ok(ProblemDoc {
             origin: path.display().to_string(),
-            text,
+            sources,
             table,
             overrides: Vec::new(),
         })
@@ -50,7 +89,7 @@ impl ProblemDoc {
         let table = parse_table(text, origin)?;
         Ok(ProblemDoc {
             origin: origin.to_string(),
-            text: text.to_string(),
+            sources: vec![(origin.to_string(), text.to_string())],
             table,
             overrides: Vec::new(),
         })
@@ -111,6 +150,8 @@ impl ProblemDoc {
 
     /// Applies one `--set section.key=value` option; the value is read as a TOML value, or as
     /// a string when it is not one (so `--set model.friction=regularised` works unquoted).
+    /// Only keys inside a known section can be set: a top-level key such as `extends` is read
+    /// before any option applies.
     pub fn set_assignment(&mut self, assignment: &str) -> Result<()> {
         let Some((key, raw)) = assignment.split_once('=') else {
             return Err(Error::invalid(
@@ -127,7 +168,50 @@ impl ProblemDoc {
             .ok()
             .and_then(|mut t| t.remove("v"))
             .unwrap_or_else(|| Value::String(raw.to_string()));
+        let section = key.split_once('.').map(|(section, _)| section);
+        if !section.is_some_and(|s| MACHINE_SECTIONS.contains(&s) || STUDY_SECTIONS.contains(&s)) {
+            let sections: Vec<&str> = MACHINE_SECTIONS.into_iter().chain(STUDY_SECTIONS).collect();
+            return Err(Error::invalid(
+                "--set",
+                key,
+                format_value(&value),
+                format!(
+                    "`--set` changes a key inside a section (`section.key`), one of: {}; \
+                     top-level keys such as `extends` can only be written in the file",
+                    sections.join(", ")
+                ),
+            ));
+        }
         self.set(key, value, "--set")
+    }
+
+    /// Refuses any override of a study key (objective, design, sweep, ...): for commands that
+    /// run one drop, where such a key would be silently ignored.
+    pub fn refuse_study_overrides(&self, command: &str) -> Result<()> {
+        match self.overrides.iter().find(|(key, _)| !is_machine_key(key)) {
+            Some((key, origin)) => Err(Error::invalid(
+                origin.clone(),
+                key,
+                self.value_text(key),
+                format!(
+                    "`{command}` runs one drop and reads only the sections {}; \
+                     a study key acts in sweep, optimize and report",
+                    MACHINE_SECTIONS.join(", ")
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Of `keys`, the one to blame when they are inconsistent with each other: the one
+    /// overridden last (the value just changed), else the first.
+    pub fn blame<'k>(&self, keys: &[&'k str]) -> &'k str {
+        self.overrides
+            .iter()
+            .rev()
+            .find_map(|(overridden, _)| keys.iter().find(|k| **k == overridden))
+            .copied()
+            .unwrap_or(keys[0])
     }
 
     /// The typed problem (the machine and the run, without the study sections), every value
@@ -178,10 +262,12 @@ impl ProblemDoc {
         if let Some((_, origin)) = self.overrides.iter().rev().find(|(k, _)| k == key) {
             return origin.clone();
         }
-        match locate_key(&self.text, key) {
-            Some(line) => format!("{}, line {line}", self.origin),
-            None => self.origin.clone(),
-        }
+        self.sources
+            .iter()
+            .find_map(|(origin, text)| {
+                locate_key(text, key).map(|line| format!("{origin}, line {line}"))
+            })
+            .unwrap_or_else(|| self.origin.clone())
     }
 
     /// The value at `key` as written, for messages (`(missing)` when absent).
@@ -248,15 +334,21 @@ impl ProblemDoc {
     }
 }
 
-fn read_table(path: &Path, depth: usize) -> Result<(String, Table)> {
+/// Reads `path` and the chain of files it extends, pushing each (path, text) on `sources`;
+/// returns the merged table.
+fn read_table(path: &Path, sources: &mut Vec<(String, String)>) -> Result<Table> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })?;
     let mut table = parse_table(&text, &origin)?;
+    let line = locate_key(&text, "extends").map_or(String::new(), |l| format!(", line {l}"));
+    let depth = sources.len();
+    sources.push((origin.clone(), text));
+    let origin = format!("{origin}{line}");
     let Some(base) = table.remove("extends") else {
-        return Ok((text, table));
+        return Ok(table);
     };
     let Value::String(base) = base else {
         return Err(Error::invalid(
@@ -266,6 +358,15 @@ fn read_table(path: &Path, depth: usize) -> Result<(String, Table)> {
             "a path (string) to the problem file this one extends",
         ));
     };
+    if base.trim().is_empty() {
+        return Err(Error::invalid(
+            origin,
+            "extends",
+            format!("{base:?}"),
+            "a path to the problem file this one extends, relative to this file; \
+             leave the key out to extend nothing",
+        ));
+    }
     if depth >= MAX_EXTENDS_DEPTH {
         return Err(Error::invalid(
             origin,
@@ -275,9 +376,20 @@ fn read_table(path: &Path, depth: usize) -> Result<(String, Table)> {
         ));
     }
     let base_path: PathBuf = path.parent().unwrap_or(Path::new(".")).join(&base);
-    let (_, mut merged) = read_table(&base_path, depth + 1)?;
+    if let Err(e) = std::fs::metadata(&base_path) {
+        return Err(Error::invalid(
+            origin,
+            "extends",
+            format!("{base:?}"),
+            format!(
+                "an existing problem file, relative to this file's directory; {}: {e}",
+                base_path.display()
+            ),
+        ));
+    }
+    let mut merged = read_table(&base_path, sources)?;
     merge_into(&mut merged, table);
-    Ok((text, merged))
+    Ok(merged)
 }
 
 fn merge_into(base: &mut Table, top: Table) {
@@ -354,6 +466,11 @@ fn format_value(value: &Value) -> String {
     match value {
         Value::String(s) => format!("{s:?}"),
         Value::Table(_) => "(a table)".to_string(),
+        Value::Float(v) => compact_number(*v),
+        Value::Array(items) => {
+            let items: Vec<String> = items.iter().map(format_value).collect();
+            format!("[{}]", items.join(", "))
+        }
         other => other.to_string(),
     }
 }
@@ -386,6 +503,19 @@ fn edit_distance(a: &str, b: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_are_compact_and_exact_to_twelve_digits() {
+        assert_eq!(compact_number(1e300), "1e300");
+        assert_eq!(compact_number(0.2), "0.2");
+        assert_eq!(compact_number(-0.5), "-0.5");
+        assert_eq!(compact_number(2e6), "2000000");
+        assert_eq!(compact_number(207e9), "2.07e11");
+        assert_eq!(compact_number(1.25e-5), "1.25e-5");
+        assert_eq!(compact_number(0.1 * 0.0125), "0.00125");
+        assert_eq!(compact_number(0.123456789012), "0.123456789012");
+        assert_eq!(compact_number(f64::NAN), "NaN");
+    }
 
     #[test]
     fn edit_distance_counts_single_edits() {

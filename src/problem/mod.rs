@@ -9,7 +9,7 @@ mod load;
 mod schema;
 mod validate;
 
-pub use load::{ProblemDoc, STUDY_SECTIONS};
+pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
 pub use schema::*;
 
 use serde::{Deserialize, Serialize};

@@ -1,16 +1,37 @@
-//! Range checks of every problem value: a bad value is reported with its key and what is
-//! allowed, before any simulation starts.
+//! Checks of every problem value, alone and against the others: a bad value is reported with
+//! its key, its value and what is allowed, before any simulation starts.
+//!
+//! Every bound is physical or a limit of the model; each says why where it is not obvious.
 
-use super::{Problem, ProblemDoc};
+use super::{compact_number, BufferKind, Problem, ProblemDoc};
 use crate::Result;
 
-/// What a number must satisfy.
+/// Largest clearance or gap as a fraction of the inner-race bore radius `R_b`. The contact
+/// geometry (MODEL.md 4: `R_s = R_b - c`, rolling at `R_b`) takes the sleeve, the rotor and the
+/// race as nearly equal circles, which only holds while the gaps are thin against the radii.
+const THIN_GAP: f64 = 0.1;
+
+/// Largest friction coefficient: clean, dry metal pairs reach about 1.2 - 1.4 in handbook
+/// tables; above that the contact adheres rather than slides, which no friction law here models.
+const FRICTION_MAX: f64 = 1.5;
+
+/// Young's modulus range (Pa): from engineering polymers (about 1 GPa) to diamond (1.2 TPa),
+/// which brackets every ball and race material.
+const YOUNGS_MODULUS_PA: (f64, f64) = (1e9, 1.2e12);
+
+/// Shortest drop (s): a single impact lasts about 0.1 ms, so a shorter run resolves nothing.
+const DURATION_MIN_S: f64 = 1e-4;
+
+/// What a number must satisfy; every variant is finite and bounded on both sides.
 #[derive(Clone, Copy)]
 enum Rule {
-    Positive,
-    NonNegative,
-    Finite,
-    /// Open on the left, closed on the right.
+    /// `(0, hi]`.
+    Positive(f64),
+    /// `[0, hi]`.
+    NonNegative(f64),
+    /// `(lo, hi]`.
+    Above(f64, f64),
+    /// `[lo, hi]`.
     Within(f64, f64),
 }
 
@@ -18,10 +39,10 @@ impl Rule {
     fn holds(self, v: f64) -> bool {
         v.is_finite()
             && match self {
-                Rule::Positive => v > 0.0,
-                Rule::NonNegative => v >= 0.0,
-                Rule::Finite => true,
-                Rule::Within(lo, hi) => v > lo && v <= hi,
+                Rule::Positive(hi) => v > 0.0 && v <= hi,
+                Rule::NonNegative(hi) => (0.0..=hi).contains(&v),
+                Rule::Above(lo, hi) => v > lo && v <= hi,
+                Rule::Within(lo, hi) => (lo..=hi).contains(&v),
             }
     }
 
@@ -31,14 +52,20 @@ impl Rule {
         } else {
             format!(" ({unit})")
         };
-        match self {
-            Rule::Positive => format!("must be a finite number > 0{unit}"),
-            Rule::NonNegative => format!("must be a finite number >= 0{unit}"),
-            Rule::Finite => format!("must be a finite number{unit}"),
-            Rule::Within(lo, hi) => format!("must be in ({lo:e}, {hi:e}]{unit}"),
-        }
+        let n = compact_number;
+        let range = match self {
+            Rule::Positive(hi) => format!("(0, {}]", n(hi)),
+            Rule::NonNegative(hi) => format!("[0, {}]", n(hi)),
+            Rule::Above(lo, hi) => format!("({}, {}]", n(lo), n(hi)),
+            Rule::Within(lo, hi) => format!("[{}, {}]", n(lo), n(hi)),
+        };
+        format!("must be a finite number in {range}{unit}")
     }
 }
+
+/// An angle (deg): within one turn either way. A larger angle is refused rather than reduced:
+/// far beyond a turn its remainder has lost its digits (1e300 deg has no meaningful remainder).
+const ANGLE: Rule = Rule::Within(-360.0, 360.0);
 
 struct Checker<'a> {
     doc: &'a ProblemDoc,
@@ -60,45 +87,81 @@ impl Checker<'_> {
             Err(self.doc.invalid(key, allowed))
         }
     }
+
+    /// A rule between several keys: the error blames the key that was changed last, and
+    /// `allowed` is given that key so it can name the others.
+    fn consistent(&self, keys: &[&str], ok: bool, allowed: impl Fn(&str) -> String) -> Result<()> {
+        if ok {
+            Ok(())
+        } else {
+            let key = self.doc.blame(keys);
+            Err(self.doc.invalid(key, allowed(key)))
+        }
+    }
+}
+
+/// `key = value unit`, for naming the other side of a cross-key rule.
+fn named(key: &str, value: f64, unit: &str) -> String {
+    format!("{key} = {} {unit}", compact_number(value))
+        .trim_end()
+        .to_string()
 }
 
 impl Problem {
-    /// Checks every value against its allowed range; the first violation is the error.
+    /// Checks every value against its allowed range, then against the other values; the
+    /// first violation is the error.
     pub(super) fn validate(&self, doc: &ProblemDoc) -> Result<()> {
+        self.check_ranges(doc)?;
+        self.check_geometry(doc)?;
+        self.check_run(doc)
+    }
+
+    fn check_ranges(&self, doc: &ProblemDoc) -> Result<()> {
         use Rule::*;
         let c = Checker { doc };
         let r = &self.rotor;
-        c.num("rotor.mass_kg", r.mass_kg, Positive, "kg")?;
+        // Masses and inertias up to those of the largest turbomachinery on AMBs.
+        c.num("rotor.mass_kg", r.mass_kg, Positive(1e5), "kg")?;
         c.num(
             "rotor.polar_inertia_kg_m2",
             r.polar_inertia_kg_m2,
-            Positive,
+            Positive(1e5),
             "kg m^2",
         )?;
-        c.num("rotor.eccentricity_m", r.eccentricity_m, NonNegative, "m")?;
+        c.num(
+            "rotor.eccentricity_m",
+            r.eccentricity_m,
+            NonNegative(1e-2),
+            "m",
+        )?;
         c.num("rotor.speed_rpm", r.speed_rpm, Within(-2e5, 2e5), "rpm")?;
 
         let s = &self.sleeve;
-        c.num("sleeve.mass_kg", s.mass_kg, Positive, "kg")?;
-        c.num("sleeve.race_clearance_m", s.race_clearance_m, Positive, "m")?;
+        c.num("sleeve.mass_kg", s.mass_kg, Positive(1e5), "kg")?;
+        c.num(
+            "sleeve.race_clearance_m",
+            s.race_clearance_m,
+            Positive(1.0),
+            "m",
+        )?;
 
         let b = &self.buffer;
         c.num(
             "buffer.stiffness_n_per_m",
             b.stiffness_n_per_m,
-            Positive,
+            Positive(1e12),
             "N/m",
         )?;
         c.num(
             "buffer.damping_n_s_per_m",
             b.damping_n_s_per_m,
-            NonNegative,
+            NonNegative(1e7),
             "N s/m",
         )?;
         c.num(
             "buffer.rotor_clearance_m",
             b.rotor_clearance_m,
-            Positive,
+            Positive(1.0),
             "m",
         )?;
 
@@ -106,26 +169,17 @@ impl Problem {
         c.num(
             "amb.stiffness_n_per_m",
             a.stiffness_n_per_m,
-            Positive,
+            Positive(1e10),
             "N/m",
         )?;
         c.num(
             "amb.damping_n_s_per_m",
             a.damping_n_s_per_m,
-            NonNegative,
+            NonNegative(1e7),
             "N s/m",
         )?;
-        c.num("amb.air_gap_m", a.air_gap_m, Positive, "m")?;
-        c.num("amb.drop_phase_deg", a.drop_phase_deg, Finite, "deg")?;
-        c.require(
-            "amb.air_gap_m",
-            a.air_gap_m > s.race_clearance_m,
-            format!(
-                "the AMB air gap must exceed the CB clearance sleeve.race_clearance_m = {:e} m, \
-                 or the rotor would touch the AMB before the catcher bearing",
-                s.race_clearance_m
-            ),
-        )?;
+        c.num("amb.air_gap_m", a.air_gap_m, Positive(1.0), "m")?;
+        c.num("amb.drop_phase_deg", a.drop_phase_deg, ANGLE, "deg")?;
 
         let cb = &self.catcher_bearing;
         c.require(
@@ -141,177 +195,170 @@ impl Problem {
         c.num(
             "catcher_bearing.bore_diameter_m",
             cb.bore_diameter_m,
-            Positive,
+            Positive(10.0),
             "m",
         )?;
-        c.num("catcher_bearing.width_m", cb.width_m, Positive, "m")?;
+        c.num(
+            "catcher_bearing.outer_diameter_m",
+            cb.outer_diameter_m,
+            Positive(10.0),
+            "m",
+        )?;
+        c.num(
+            "catcher_bearing.pitch_diameter_m",
+            cb.pitch_diameter_m,
+            Positive(10.0),
+            "m",
+        )?;
+        c.num("catcher_bearing.width_m", cb.width_m, Positive(10.0), "m")?;
         c.num(
             "catcher_bearing.ball_diameter_m",
             cb.ball_diameter_m,
-            Positive,
+            Positive(1.0),
             "m",
         )?;
-        c.require(
-            "catcher_bearing.outer_diameter_m",
-            cb.outer_diameter_m.is_finite() && cb.outer_diameter_m > cb.bore_diameter_m,
-            "must exceed catcher_bearing.bore_diameter_m (m)",
-        )?;
-        c.require(
-            "catcher_bearing.pitch_diameter_m",
-            cb.pitch_diameter_m.is_finite()
-                && cb.pitch_diameter_m > cb.bore_diameter_m
-                && cb.pitch_diameter_m < cb.outer_diameter_m
-                && cb.pitch_diameter_m > cb.ball_diameter_m,
-            "must lie between the bore and outer diameters and exceed the ball diameter (m)",
-        )?;
+        // Groove radius over ball diameter: above 0.5 (a ball fits its groove, and the Hertz
+        // curvature sum stays positive); deep-groove bearings use 0.51 - 0.54.
         c.num(
             "catcher_bearing.conformity",
             cb.conformity,
-            Within(0.5, 1.0),
+            Above(0.5, 1.0),
             "",
         )?;
         c.num(
             "catcher_bearing.radial_clearance_m",
             cb.radial_clearance_m,
-            NonNegative,
+            NonNegative(1e-2),
             "m",
         )?;
         c.num(
             "catcher_bearing.youngs_modulus_pa",
             cb.youngs_modulus_pa,
-            Positive,
-            "Pa",
+            Within(YOUNGS_MODULUS_PA.0, YOUNGS_MODULUS_PA.1),
+            "Pa, engineering polymers to diamond",
         )?;
         c.num(
             "catcher_bearing.poisson_ratio",
             cb.poisson_ratio,
-            Within(0.0, 0.5),
+            Above(0.0, 0.5),
             "",
         )?;
         if let Some(k_n) = cb.ball_stiffness_n_per_m1_5 {
             c.num(
                 "catcher_bearing.ball_stiffness_n_per_m1_5",
                 k_n,
-                Positive,
+                Positive(1e13),
                 "N/m^1.5",
             )?;
         }
         c.num(
             "catcher_bearing.ball_offset_deg",
             cb.ball_offset_deg,
-            Finite,
+            ANGLE,
             "deg",
         )?;
         c.num(
             "catcher_bearing.race_mass_kg",
             cb.race_mass_kg,
-            Positive,
+            Positive(1e4),
             "kg",
         )?;
         c.num(
             "catcher_bearing.race_inertia_kg_m2",
             cb.race_inertia_kg_m2,
-            Positive,
+            Positive(1e4),
             "kg m^2",
         )?;
         c.num(
             "catcher_bearing.damping_n_s_per_m",
             cb.damping_n_s_per_m,
-            NonNegative,
+            NonNegative(1e7),
             "N s/m",
         )?;
         c.num(
             "catcher_bearing.static_load_rating_n",
             cb.static_load_rating_n,
-            Positive,
+            Positive(1e8),
             "N",
         )?;
+        // Palmgren's factors: f_l is 0.0003 - 0.003 for ball bearings, f_0 1 - 12 by
+        // lubrication; the bounds leave an order of magnitude on top.
         c.num(
             "catcher_bearing.palmgren_f_l",
             cb.palmgren_f_l,
-            NonNegative,
+            NonNegative(0.1),
             "",
         )?;
         c.num(
             "catcher_bearing.palmgren_f_0",
             cb.palmgren_f_0,
-            NonNegative,
+            NonNegative(100.0),
             "",
         )?;
         c.num(
             "catcher_bearing.oil_viscosity_cst",
             cb.oil_viscosity_cst,
-            NonNegative,
+            NonNegative(1e5),
             "cSt",
         )?;
         c.num(
             "catcher_bearing.drag_sign_speed_rad_per_s",
             cb.drag_sign_speed_rad_per_s,
-            Positive,
+            Positive(100.0),
             "rad/s",
-        )?;
-        c.require(
-            "sleeve.race_clearance_m",
-            s.race_clearance_m < cb.bore_diameter_m / 2.0,
-            "must be smaller than the inner-race bore radius (m)",
         )?;
 
         let k = &self.contact;
         c.num(
             "contact.stiffness_n_per_m10_9",
             k.stiffness_n_per_m10_9,
-            Positive,
+            Positive(1e14),
             "N/m^(10/9)",
         )?;
+        // Hunt-Crossley's alpha is 0.08 - 0.5 s/m for metals; alpha times the impact speed
+        // stays below 1 for any speed a drop reaches up to 10 s/m.
         c.num(
             "contact.damping_alpha_s_per_m",
             k.damping_alpha_s_per_m,
-            NonNegative,
+            NonNegative(10.0),
             "s/m",
         )?;
         c.num(
             "contact.friction_dynamic",
             k.friction_dynamic,
-            NonNegative,
+            NonNegative(FRICTION_MAX),
             "",
         )?;
         c.num(
             "contact.friction_static",
             k.friction_static,
-            NonNegative,
+            NonNegative(FRICTION_MAX),
             "",
-        )?;
-        c.require(
-            "contact.friction_static",
-            k.friction_static >= k.friction_dynamic,
-            format!(
-                "must be >= contact.friction_dynamic = {} (mu_s >= mu_d)",
-                k.friction_dynamic
-            ),
         )?;
         c.num(
             "contact.stick_window_m_per_s",
             k.stick_window_m_per_s,
-            Positive,
+            Positive(1.0),
             "m/s",
         )?;
         c.num(
             "contact.regularisation_speed_m_per_s",
             k.regularisation_speed_m_per_s,
-            Positive,
+            Positive(10.0),
             "m/s",
         )?;
         c.num(
             "contact.penetration_limit_m",
             k.penetration_limit_m,
-            Positive,
+            Positive(1e-2),
             "m",
         )?;
 
+        // Up to 100 g: shock-test rigs and vehicles; 0 is a drop without weight.
         c.num(
             "model.gravity_m_per_s2",
             self.model.gravity_m_per_s2,
-            NonNegative,
+            NonNegative(1000.0),
             "m/s^2",
         )?;
 
@@ -319,76 +366,322 @@ impl Problem {
         c.num(
             "simulation.duration_s",
             sim.duration_s,
-            Within(0.0, 100.0),
-            "s",
+            Within(DURATION_MIN_S, 100.0),
+            "s; a shorter drop does not resolve even one impact",
         )?;
-        c.num("simulation.rtol", sim.rtol, Within(1e-14, 0.1), "")?;
+        c.num("simulation.rtol", sim.rtol, Above(1e-14, 0.1), "")?;
         c.num(
             "simulation.atol_position_m",
             sim.atol_position_m,
-            Within(0.0, 1e-3),
+            Positive(1e-3),
             "m",
         )?;
         c.num(
             "simulation.atol_angle_rad",
             sim.atol_angle_rad,
-            Within(0.0, 1.0),
+            Positive(1.0),
             "rad",
         )?;
         c.num(
             "simulation.atol_velocity_m_per_s",
             sim.atol_velocity_m_per_s,
-            Within(0.0, 1.0),
+            Positive(1.0),
             "m/s",
         )?;
         c.num(
             "simulation.atol_spin_rad_per_s",
             sim.atol_spin_rad_per_s,
-            Within(0.0, 10.0),
+            Positive(10.0),
             "rad/s",
         )?;
-        c.num("simulation.max_step_s", sim.max_step_s, Positive, "s")?;
-        c.num("simulation.min_step_s", sim.min_step_s, Positive, "s")?;
-        c.require(
-            "simulation.min_step_s",
-            sim.min_step_s < sim.max_step_s,
-            "must be smaller than simulation.max_step_s (s)",
-        )?;
+        c.num("simulation.max_step_s", sim.max_step_s, Positive(1.0), "s")?;
+        c.num("simulation.min_step_s", sim.min_step_s, Positive(1.0), "s")?;
         c.num(
             "simulation.output_interval_s",
             sim.output_interval_s,
-            Positive,
+            Positive(100.0),
             "s",
         )?;
         c.require(
-            "simulation.output_interval_s",
-            sim.duration_s / sim.output_interval_s <= 1e7,
-            "gives more than 1e7 samples: use a larger interval (s)",
-        )?;
-        c.require(
             "simulation.max_steps",
-            sim.max_steps >= 10,
-            "must be at least 10 steps",
+            (10..=10_000_000_000).contains(&sim.max_steps),
+            "must be a whole number of steps from 10 to 1e10",
         )?;
 
         let m = &self.metrics;
         c.num(
             "metrics.first_impact_window_s",
             m.first_impact_window_s,
-            Positive,
+            Positive(100.0),
             "s",
         )?;
         c.num(
             "metrics.impact_merge_window_s",
             m.impact_merge_window_s,
-            NonNegative,
+            NonNegative(100.0),
             "s",
         )?;
         c.num(
             "metrics.whirl_window_fraction",
             m.whirl_window_fraction,
-            Within(0.0, 1.0),
+            Above(0.0, 1.0),
             "",
+        )
+    }
+
+    /// The bearing, the clearances and the unbalance against each other.
+    fn check_geometry(&self, doc: &ProblemDoc) -> Result<()> {
+        let c = Checker { doc };
+        let cb = &self.catcher_bearing;
+        let (bore, outer, pitch, ball) = (
+            cb.bore_diameter_m,
+            cb.outer_diameter_m,
+            cb.pitch_diameter_m,
+            cb.ball_diameter_m,
+        );
+        let bore_key = "catcher_bearing.bore_diameter_m";
+        let outer_key = "catcher_bearing.outer_diameter_m";
+        let pitch_key = "catcher_bearing.pitch_diameter_m";
+        let ball_key = "catcher_bearing.ball_diameter_m";
+        c.consistent(&[outer_key, bore_key], outer > bore, |key| {
+            if key == outer_key {
+                format!("must exceed {}", named(bore_key, bore, "m"))
+            } else {
+                format!("must be smaller than {}", named(outer_key, outer, "m"))
+            }
+        })?;
+        // The inner race's groove bottom lies at (d_m - D_b) / 2 and the outer's at
+        // (d_m + D_b) / 2: both must leave ring material to the bore and outer diameters.
+        let others = |key: &str, keys: &[(&str, f64)]| -> String {
+            keys.iter()
+                .filter(|(k, _)| *k != key)
+                .map(|(k, v)| named(k, *v, "m"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let section = [(bore_key, bore), (pitch_key, pitch), (ball_key, ball)];
+        c.consistent(
+            &[pitch_key, ball_key, bore_key],
+            pitch - ball > bore,
+            |key| {
+                format!(
+                    "the ball set does not fit the ring section: the inner groove bottom, \
+                 (d_m - D_b) / 2, must lie outside the bore, d_m - D_b > d_i (with {})",
+                    others(key, &section)
+                )
+            },
+        )?;
+        let section = [(outer_key, outer), (pitch_key, pitch), (ball_key, ball)];
+        c.consistent(
+            &[pitch_key, ball_key, outer_key],
+            pitch + ball < outer,
+            |key| {
+                format!(
+                    "the ball set does not fit the ring section: the outer groove bottom, \
+                 (d_m + D_b) / 2, must lie inside the outer diameter, d_m + D_b < d_e (with {})",
+                    others(key, &section)
+                )
+            },
+        )?;
+        let width_key = "catcher_bearing.width_m";
+        c.consistent(&[ball_key, width_key], ball <= cb.width_m, |key| {
+            if key == ball_key {
+                format!(
+                    "a ball must fit within the bearing's width, D_b <= B = {} m",
+                    compact_number(cb.width_m)
+                )
+            } else {
+                format!(
+                    "the bearing must be as wide as its balls, B >= D_b = {} m",
+                    compact_number(ball)
+                )
+            }
+        })?;
+        // Neighbouring ball centres are a chord d_m sin(pi / Z) apart; the balls overlap when
+        // it is shorter than D_b.
+        let balls_fit = |z: u32| ball <= pitch * (std::f64::consts::PI / f64::from(z)).sin();
+        let most = (3..=cb.ball_count).rev().find(|&z| balls_fit(z));
+        let count_key = "catcher_bearing.ball_count";
+        c.consistent(
+            &[count_key, ball_key, pitch_key],
+            balls_fit(cb.ball_count),
+            |_| {
+                format!(
+                    "{} balls of D_b = {} m overlap on a pitch circle of d_m = {} m: neighbours \
+                     are d_m sin(pi / Z) apart, which must be >= D_b; {}",
+                    cb.ball_count,
+                    compact_number(ball),
+                    compact_number(pitch),
+                    match most {
+                        Some(z) => format!("at most {z} such balls fit"),
+                        None => "not even 3 such balls fit".to_string(),
+                    }
+                )
+            },
+        )?;
+        let gamma_key = "catcher_bearing.radial_clearance_m";
+        c.consistent(
+            &[gamma_key, ball_key],
+            cb.radial_clearance_m <= 0.05 * ball,
+            |_| {
+                format!(
+                    "a radial internal clearance is a few micrometres to tens of micrometres, \
+                     at most 5 % of the ball diameter D_b = {} m, i.e. {} m",
+                    compact_number(ball),
+                    compact_number(0.05 * ball)
+                )
+            },
+        )?;
+
+        let bore_radius = bore / 2.0;
+        let thin = THIN_GAP * bore_radius;
+        let gap = |key: &'static str, value: f64| -> Result<()> {
+            c.consistent(&[key, bore_key], value <= thin, |_| {
+                format!(
+                    "must be at most {} of the bore radius d_i / 2 = {} m, i.e. {} m: the \
+                     contact geometry takes sleeve, rotor and race as nearly equal circles",
+                    THIN_GAP,
+                    compact_number(bore_radius),
+                    compact_number(thin)
+                )
+            })
+        };
+        let race = self.sleeve.race_clearance_m;
+        let rotor = self.buffer.rotor_clearance_m;
+        let elastic = self.model.buffer == BufferKind::Elastic;
+        gap("sleeve.race_clearance_m", race)?;
+        if elastic {
+            gap("buffer.rotor_clearance_m", rotor)?;
+        }
+        gap("amb.air_gap_m", self.amb.air_gap_m)?;
+
+        // The catcher bearing must stop the rotor before it reaches the AMB stator: the rotor
+        // travels c to the race and, with a buffer, s more to the buffer's hard stop.
+        let race_key = "sleeve.race_clearance_m";
+        let rotor_key = "buffer.rotor_clearance_m";
+        let gap_key = "amb.air_gap_m";
+        let air_gap = self.amb.air_gap_m;
+        let (travel, travel_keys, travel_text) = if elastic {
+            (race + rotor, vec![gap_key, race_key, rotor_key], "c + s")
+        } else {
+            (race, vec![gap_key, race_key], "c")
+        };
+        c.consistent(&travel_keys, air_gap > travel, |_| {
+            format!(
+                "the AMB air gap must exceed the rotor's travel to the catcher bearing, \
+                 {travel_text} = {} m ({}{}), or the rotor would touch the AMB stator first",
+                compact_number(travel),
+                named(race_key, race, "m"),
+                if elastic {
+                    format!(", {}", named(rotor_key, rotor, "m"))
+                } else {
+                    String::new()
+                }
+            )
+        })?;
+
+        let e_key = "rotor.eccentricity_m";
+        let smallest = if elastic { race.min(rotor) } else { race };
+        let mut e_keys = vec![e_key, race_key];
+        if elastic {
+            e_keys.push(rotor_key);
+        }
+        c.consistent(&e_keys, self.rotor.eccentricity_m < smallest, |_| {
+            format!(
+                "the mass-centre offset must be smaller than every clearance ({}{}): a rotor \
+                 that far out of balance cannot be levitated inside them",
+                named(race_key, race, "m"),
+                if elastic {
+                    format!(", {}", named(rotor_key, rotor, "m"))
+                } else {
+                    String::new()
+                }
+            )
+        })?;
+
+        let limit_key = "contact.penetration_limit_m";
+        c.consistent(
+            &[limit_key, race_key],
+            self.contact.penetration_limit_m <= race,
+            |_| {
+                format!(
+                    "the contact law's range ends well before a penetration as deep as the \
+                     clearance {}",
+                    named(race_key, race, "m")
+                )
+            },
+        )?;
+
+        let k = &self.contact;
+        let mu_s = "contact.friction_static";
+        let mu_d = "contact.friction_dynamic";
+        c.consistent(
+            &[mu_s, mu_d],
+            k.friction_static >= k.friction_dynamic,
+            |key| {
+                if key == mu_s {
+                    format!(
+                        "must be >= {} (mu_s >= mu_d: sticking holds at least what sliding does)",
+                        named(mu_d, k.friction_dynamic, "")
+                    )
+                } else {
+                    format!(
+                        "must be <= {} (mu_s >= mu_d: sticking holds at least what sliding does)",
+                        named(mu_s, k.friction_static, "")
+                    )
+                }
+            },
+        )
+    }
+
+    /// The integration and metric settings against each other and the drop's length.
+    fn check_run(&self, doc: &ProblemDoc) -> Result<()> {
+        let c = Checker { doc };
+        let sim = &self.simulation;
+        let min_key = "simulation.min_step_s";
+        let max_key = "simulation.max_step_s";
+        c.consistent(
+            &[min_key, max_key],
+            sim.min_step_s < sim.max_step_s,
+            |key| {
+                if key == min_key {
+                    format!(
+                        "must be smaller than {}",
+                        named(max_key, sim.max_step_s, "s")
+                    )
+                } else {
+                    format!("must exceed {}", named(min_key, sim.min_step_s, "s"))
+                }
+            },
+        )?;
+        let interval_key = "simulation.output_interval_s";
+        let duration_key = "simulation.duration_s";
+        c.consistent(
+            &[interval_key, duration_key],
+            sim.output_interval_s <= sim.duration_s,
+            |key| {
+                if key == interval_key {
+                    format!(
+                        "must be at most {}: a trace needs a sample after the drop",
+                        named(duration_key, sim.duration_s, "s")
+                    )
+                } else {
+                    format!(
+                        "must be at least one output interval, {}",
+                        named(interval_key, sim.output_interval_s, "s")
+                    )
+                }
+            },
+        )?;
+        c.consistent(
+            &[interval_key, duration_key],
+            sim.duration_s / sim.output_interval_s <= 1e7,
+            |_| {
+                format!(
+                    "gives {} samples, more than 1e7: use a larger interval or a shorter drop",
+                    compact_number((sim.duration_s / sim.output_interval_s).floor())
+                )
+            },
         )
     }
 }
