@@ -45,6 +45,18 @@ pub enum Error {
         /// Why it stopped.
         cause: String,
     },
+    /// A results file is being written by another process.
+    #[error(
+        "{}: in use by {holder}; two processes must not write one results file: wait for it \
+         to finish, or give this run another output file",
+        path.display()
+    )]
+    Locked {
+        /// The results file.
+        path: PathBuf,
+        /// Who holds it, as the holder wrote it (PID and host).
+        holder: String,
+    },
     /// Stored results cannot be used as asked (other problem, missing cases, bad rows).
     #[error("{origin}: {message}")]
     Results {
@@ -60,7 +72,10 @@ impl Error {
     /// that failed or results that cannot be used.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Io { .. } | Error::Parse { .. } | Error::Invalid { .. } => 2,
+            Error::Io { .. }
+            | Error::Parse { .. }
+            | Error::Invalid { .. }
+            | Error::Locked { .. } => 2,
             Error::Simulation { .. } | Error::Results { .. } => 1,
         }
     }

@@ -11,6 +11,7 @@ pub mod design;
 pub mod error;
 pub mod hash;
 pub mod integrator;
+pub mod lock;
 pub mod metrics;
 pub mod model;
 pub mod objective;

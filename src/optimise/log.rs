@@ -51,6 +51,7 @@ pub(crate) struct Logged {
 pub(crate) struct EvaluationLog {
     path: PathBuf,
     file: File,
+    _lock: crate::lock::FileLock,
 }
 
 impl EvaluationLog {
@@ -60,6 +61,7 @@ impl EvaluationLog {
     /// A last line without its newline is what a run killed mid-write leaves: it is dropped from
     /// the file so that the next append starts on a fresh line.
     pub(crate) fn open(path: &Path, identity: &str) -> Result<(Self, Vec<Logged>)> {
+        let lock = crate::lock::FileLock::acquire(path)?;
         let io = |source| Error::Io {
             path: path.to_path_buf(),
             source,
@@ -98,6 +100,7 @@ impl EvaluationLog {
         let log = EvaluationLog {
             path: path.to_path_buf(),
             file,
+            _lock: lock,
         };
         Ok((log, logged))
     }

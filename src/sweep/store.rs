@@ -318,6 +318,7 @@ pub struct Store {
     path: PathBuf,
     header: TableHeader,
     inner: Mutex<Appender>,
+    _lock: crate::lock::FileLock,
 }
 
 struct Appender {
@@ -330,6 +331,7 @@ impl Store {
     ///
     /// Refuses a file of another problem hash or other columns; drops an interrupted last row.
     pub fn open(path: &Path, header: TableHeader) -> Result<Store> {
+        let lock = crate::lock::FileLock::acquire(path)?;
         let existing = match fs::read(path) {
             Ok(bytes) => bytes,
             Err(e) if e.kind() == ErrorKind::NotFound => Vec::new(),
@@ -378,6 +380,7 @@ impl Store {
                 writer: csv_writer(file),
                 done,
             }),
+            _lock: lock,
         })
     }
 

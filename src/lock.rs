@@ -1,0 +1,140 @@
+//! One writer per results file: an exclusive OS advisory lock (`flock`) on a lock file beside
+//! it, held for as long as the file is open for writing.
+//!
+//! The lock is on a separate `.<name>.lock` file because the results file itself is replaced
+//! by a rename when it is first written, and does not exist yet when the lock must be taken.
+//! The kernel drops the lock when its holder exits, however it exits (kill -9 included), so a
+//! lock is never stale. The holder removes the lock file before it lets go; one left by a
+//! killed process is simply locked again by the next writer.
+
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{Read, Seek, Write};
+use std::path::{Path, PathBuf};
+
+use crate::{Error, Result};
+
+/// A held lock on a results file; released when dropped or when the process ends.
+#[derive(Debug)]
+pub struct FileLock {
+    path: PathBuf,
+    _file: File,
+}
+
+/// Attempts at a lock file that its holder removed between our open and our lock.
+const RETRIES: usize = 10;
+
+/// The lock file that guards `path`: `.<name>.lock` in the same directory.
+pub fn lock_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "results".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.lock"))
+}
+
+impl FileLock {
+    /// Takes the lock on `path` without waiting: if another process holds it, the error names
+    /// the file and the holder (its PID and host, as it wrote them into the lock file).
+    pub fn acquire(path: &Path) -> Result<FileLock> {
+        let lock = lock_path(path);
+        let io = |source| Error::Io {
+            path: lock.clone(),
+            source,
+        };
+        for _ in 0..RETRIES {
+            let mut file = OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(&lock)
+                .map_err(io)?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(TryLockError::WouldBlock) => {
+                    let mut holder = String::new();
+                    // The holder writes its name just after locking: it may not be there yet.
+                    let _ = file.read_to_string(&mut holder);
+                    let holder = holder.trim();
+                    return Err(Error::Locked {
+                        path: path.to_path_buf(),
+                        holder: if holder.is_empty() {
+                            "another process".to_string()
+                        } else {
+                            holder.to_string()
+                        },
+                    });
+                }
+                Err(TryLockError::Error(source)) => return Err(io(source)),
+            }
+            // A holder that finished removed the file we opened: lock the one now at the path.
+            if !same_file(&file, &lock) {
+                continue;
+            }
+            let holder = format!("rotordrop pid {} on {}\n", std::process::id(), host_name());
+            file.set_len(0)
+                .and_then(|()| file.rewind())
+                .and_then(|()| file.write_all(holder.as_bytes()))
+                .and_then(|()| file.flush())
+                .map_err(io)?;
+            return Ok(FileLock {
+                path: lock,
+                _file: file,
+            });
+        }
+        Err(io(std::io::Error::other(
+            "the lock file keeps being replaced by other processes",
+        )))
+    }
+}
+
+impl Drop for FileLock {
+    fn drop(&mut self) {
+        // Removed while still locked, so that no process can lock this file in between; a
+        // failure only leaves the file behind, which the next writer reuses.
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// Whether `file` is still the file at `path` (same device and inode).
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), std::fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+/// This machine's name, so that a holder on a shared file system can be found.
+fn host_name() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().to_string())
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "this host".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_second_lock_is_refused_naming_file_and_holder_until_the_first_is_dropped() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sweep.csv");
+        let first = FileLock::acquire(&path).unwrap();
+        // flock conflicts between open file descriptions, so one process stands in for two.
+        let err = FileLock::acquire(&path).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        let message = err.to_string();
+        assert!(message.contains(&path.display().to_string()), "{message}");
+        assert!(
+            message.contains(&format!("pid {}", std::process::id())),
+            "{message}"
+        );
+        drop(first);
+        assert!(!lock_path(&path).exists(), "a released lock leaves no file");
+        let _again = FileLock::acquire(&path).unwrap();
+        assert!(lock_path(&path).exists());
+    }
+}
