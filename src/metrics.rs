@@ -32,6 +32,35 @@ impl WhirlClass {
     }
 }
 
+/// Which limit of the model a drop went beyond.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningKind {
+    /// The rotor's orbit reached the AMB air gap: it would touch the stator, which the model
+    /// does not contain.
+    OrbitBeyondAirGap,
+    /// A penetration beyond `contact.penetration_limit_m`, where the contact law is not valid.
+    ContactOutOfRange,
+    /// A load per bearing above its static rating `C_0`: the races dent permanently, which
+    /// the elastic ball law leaves out.
+    CbOverloaded,
+    /// The levitated orbit already reached a contact: the drop does not start free.
+    PreDropContact,
+    /// The drop ended before the sleeve first touched the race: there is no impact to judge.
+    NoImpact,
+    /// The drop ended inside the first-impact window: the first-impact peak may be cut short.
+    FirstImpactWindowCut,
+}
+
+/// A result outside the model's validity: what went beyond which limit, in words with numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValidityWarning {
+    /// Which limit.
+    pub kind: WarningKind,
+    /// The limit and the value that passed it, for people.
+    pub message: String,
+}
+
 /// The figures of one drop, SI units throughout.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
@@ -95,6 +124,9 @@ pub struct Metrics {
     pub rhs_evaluations: u64,
     /// Wall-clock time of the integration (s); the only figure that varies between runs.
     pub wall_time_s: f64,
+    /// Every way this result lies outside the model's validity; empty for a trustworthy drop.
+    #[serde(default)]
+    pub warnings: Vec<ValidityWarning>,
 }
 
 /// The turn from angle `from` to angle `to` (rad), taken the short way round: unwraps a
@@ -123,6 +155,7 @@ pub struct Accumulator {
     penetration_limit: f64,
     first_impact_window: f64,
     merge_window: f64,
+    free_fall: f64,
     window_start: f64,
     rocking_gap: f64,
     spin_sign: f64,
@@ -183,6 +216,8 @@ impl Accumulator {
             penetration_limit: problem.contact.penetration_limit_m,
             first_impact_window: problem.metrics.first_impact_window_s,
             merge_window: problem.metrics.impact_merge_window_s,
+            free_fall: (2.0 * problem.sleeve.race_clearance_m / problem.model.gravity_m_per_s2)
+                .sqrt(),
             window_start: duration * (1.0 - problem.metrics.whirl_window_fraction),
             rocking_gap: 0.05 * problem.sleeve.race_clearance_m,
             spin_sign: if problem.rotor.speed_rpm < 0.0 {
@@ -290,7 +325,7 @@ impl Accumulator {
             WhirlClass::Bouncing
         };
         let peak_load = self.peak / self.bearings;
-        Metrics {
+        let mut metrics = Metrics {
             peak_contact_force_n: self.peak,
             peak_contact_force_time_s: self.peak_time,
             first_impact_peak_n: if self.first_full_load.is_some() {
@@ -328,7 +363,87 @@ impl Accumulator {
             steps_rejected: 0,
             rhs_evaluations: 0,
             wall_time_s: 0.0,
+            warnings: Vec::new(),
+        };
+        metrics.warnings = self.warnings(&metrics, duration);
+        metrics
+    }
+
+    /// The validity warnings of finished metrics `m` of a drop of `duration` (s).
+    fn warnings(&self, m: &Metrics, duration: f64) -> Vec<ValidityWarning> {
+        let um = |v: f64| v * 1e6;
+        let mut out = Vec::new();
+        let mut warn = |kind, message: String| out.push(ValidityWarning { kind, message });
+        if m.rotor_radius_over_air_gap >= 1.0 {
+            warn(
+                WarningKind::OrbitBeyondAirGap,
+                format!(
+                    "rotor orbit {:.1} um reaches {:.2} x the AMB air gap {:.1} um: the rotor \
+                     would strike the AMB stator, which the model leaves out",
+                    um(m.max_rotor_radius_m),
+                    m.rotor_radius_over_air_gap,
+                    um(self.air_gap)
+                ),
+            );
         }
+        if m.contact_out_of_range {
+            warn(
+                WarningKind::ContactOutOfRange,
+                format!(
+                    "penetration {:.2} um (race) / {:.2} um (buffer) beyond the contact law's \
+                     range {:.2} um (contact.penetration_limit_m): forces there are not Hertzian",
+                    um(m.max_penetration_m),
+                    um(m.max_rotor_sleeve_penetration_m),
+                    um(self.penetration_limit)
+                ),
+            );
+        }
+        if m.cb_overloaded {
+            warn(
+                WarningKind::CbOverloaded,
+                format!(
+                    "load per bearing {:.0} N above the static rating C_0 = {:.0} N: the races \
+                     would dent, which the elastic ball law leaves out",
+                    m.peak_load_per_bearing_n, self.load_rating
+                ),
+            );
+        }
+        if m.pre_drop_contact {
+            warn(
+                WarningKind::PreDropContact,
+                format!(
+                    "the levitated orbit already touches (clearance margin {:.3}): the drop \
+                     does not start from a free rotor",
+                    m.pre_drop_clearance_margin
+                ),
+            );
+        }
+        if m.impacts == 0 {
+            warn(
+                WarningKind::NoImpact,
+                format!(
+                    "no sleeve - race contact in {:.2} ms: the drop is shorter than its first \
+                     impact (a free fall through the clearance takes {:.2} ms); lengthen \
+                     simulation.duration_s",
+                    duration * 1e3,
+                    self.free_fall * 1e3
+                ),
+            );
+        } else if let Some(start) = self
+            .first_full_load
+            .filter(|start| duration < start + self.first_impact_window)
+        {
+            warn(
+                WarningKind::FirstImpactWindowCut,
+                format!(
+                    "the drop ends {:.2} ms after the first full-weight contact, inside the \
+                     {:.2} ms first-impact window: the first-impact peak may be cut short",
+                    (duration - start) * 1e3,
+                    self.first_impact_window * 1e3
+                ),
+            );
+        }
+        out
     }
 }
 
@@ -435,6 +550,12 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
     let mut out = format!("drop of {:.3} s\n", m.duration_s);
     for (k, v) in rows {
         out.push_str(&format!("  {k:<width$}  {v}\n"));
+    }
+    if m.warnings.is_empty() {
+        out.push_str(&format!("  {:<width$}  none\n", "validity warnings"));
+    }
+    for w in &m.warnings {
+        out.push_str(&format!("  WARNING: {}\n", w.message));
     }
     out
 }

@@ -330,6 +330,7 @@ mod tests {
             steps_rejected: 0,
             rhs_evaluations: 7,
             wall_time_s: 0.0,
+            warnings: Vec::new(),
         }
     }
 
