@@ -204,14 +204,19 @@ impl ProblemDoc {
     }
 
     /// Of `keys`, the one to blame when they are inconsistent with each other: the one
-    /// overridden last (the value just changed), else the first.
+    /// changed last, i.e. overridden last, else written in the file that extends the others,
+    /// else the first.
     pub fn blame<'k>(&self, keys: &[&'k str]) -> &'k str {
-        self.overrides
+        let overridden = self
+            .overrides
             .iter()
             .rev()
-            .find_map(|(overridden, _)| keys.iter().find(|k| **k == overridden))
-            .copied()
-            .unwrap_or(keys[0])
+            .find_map(|(overridden, _)| keys.iter().find(|k| **k == overridden));
+        let in_top_file = || match self.sources.as_slice() {
+            [(_, top), _, ..] => keys.iter().find(|k| locate_key(top, k).is_some()),
+            _ => None,
+        };
+        overridden.or_else(in_top_file).copied().unwrap_or(keys[0])
     }
 
     /// The typed problem (the machine and the run, without the study sections), every value

@@ -1,0 +1,495 @@
+//! Inputs that are finite but meaningless, alone or together, are refused before any drop
+//! with exit code 2 and a message naming the file, the key, the value and what is allowed;
+//! `--set` refuses what it cannot apply; a result outside the model's validity carries a
+//! warning; and one results file has one writer at a time.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{assert_input_failure, extending_paper, rotordrop_in};
+
+/// Runs `simulate` on a problem extending paper.toml with `body`, and checks that it fails as
+/// bad input naming the file, the line and every needle.
+fn assert_simulate_rejected(body: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "bad.toml", body);
+    let problem = problem.display().to_string();
+    let out = rotordrop_in(dir.path(), &["simulate", &problem]);
+    let stderr = assert_input_failure(&out, body, needles);
+    assert!(
+        stderr.contains(&format!("{problem}, line ")),
+        "file and line not named: {stderr}"
+    );
+}
+
+/// Every rule, each as (the value written into a problem extending paper.toml, the key blamed,
+/// the value as printed, what the message says is allowed).
+const RULES: &[(&str, &str, &str, &str)] = &[
+    // Ranges: a physical bound on both sides.
+    (
+        "[rotor]\nmass_kg = 1e9",
+        "rotor.mass_kg",
+        "1e9",
+        "(0, 100000] (kg)",
+    ),
+    (
+        "[buffer]\nrotor_clearance_m = 10.0",
+        "buffer.rotor_clearance_m",
+        "10",
+        "(0, 1] (m)",
+    ),
+    (
+        "[contact]\nfriction_static = 50.0",
+        "contact.friction_static",
+        "50",
+        "[0, 1.5]",
+    ),
+    (
+        "[catcher_bearing]\nyoungs_modulus_pa = 1.0",
+        "catcher_bearing.youngs_modulus_pa",
+        "1",
+        "[1e9, 1.2e12] (Pa",
+    ),
+    (
+        "[catcher_bearing]\nconformity = 3.0",
+        "catcher_bearing.conformity",
+        "3",
+        "(0.5, 1]",
+    ),
+    (
+        "[simulation]\nduration_s = 1e-300",
+        "simulation.duration_s",
+        "1e-300",
+        "[0.0001, 100] (s",
+    ),
+    // Angles: within one turn, never reduced from far beyond it.
+    (
+        "[amb]\ndrop_phase_deg = 1e300",
+        "amb.drop_phase_deg",
+        "1e300",
+        "[-360, 360] (deg)",
+    ),
+    (
+        "[catcher_bearing]\nball_offset_deg = nan",
+        "catcher_bearing.ball_offset_deg",
+        "NaN",
+        "[-360, 360] (deg)",
+    ),
+    // The ball set against the pitch circle, the ring section and the width.
+    (
+        "[catcher_bearing]\nball_count = 64",
+        "catcher_bearing.ball_count",
+        "64",
+        "at most 22 such balls fit",
+    ),
+    (
+        "[catcher_bearing]\nball_diameter_m = 0.01",
+        "catcher_bearing.ball_diameter_m",
+        "0.01",
+        "d_m - D_b > d_i",
+    ),
+    (
+        "[catcher_bearing]\npitch_diameter_m = 0.039",
+        "catcher_bearing.pitch_diameter_m",
+        "0.039",
+        "d_m + D_b < d_e",
+    ),
+    (
+        "[catcher_bearing]\nwidth_m = 0.004",
+        "catcher_bearing.width_m",
+        "0.004",
+        "B >= D_b = 0.004762 m",
+    ),
+    (
+        "[catcher_bearing]\nradial_clearance_m = 1e-3",
+        "catcher_bearing.radial_clearance_m",
+        "0.001",
+        "5 % of the ball diameter",
+    ),
+    // Clearances against the radii and against each other.
+    (
+        "[sleeve]\nrace_clearance_m = 0.012",
+        "sleeve.race_clearance_m",
+        "0.012",
+        "at most 0.1 of the bore radius d_i / 2 = 0.0125 m, i.e. 0.00125 m",
+    ),
+    (
+        "[amb]\nair_gap_m = 1.0",
+        "amb.air_gap_m",
+        "1",
+        "bore radius",
+    ),
+    (
+        "[buffer]\nrotor_clearance_m = 0.4e-3",
+        "buffer.rotor_clearance_m",
+        "0.0004",
+        "c + s = 0.000525 m",
+    ),
+    (
+        "[model]\nbuffer = \"none\"\n[amb]\nair_gap_m = 0.1e-3",
+        "amb.air_gap_m",
+        "0.0001",
+        "rotor's travel to the catcher bearing, c = 0.000125 m",
+    ),
+    (
+        "[rotor]\neccentricity_m = 0.15e-3",
+        "rotor.eccentricity_m",
+        "0.00015",
+        "smaller than every clearance",
+    ),
+    (
+        "[contact]\npenetration_limit_m = 1e-3",
+        "contact.penetration_limit_m",
+        "0.001",
+        "clearance sleeve.race_clearance_m = 0.000125 m",
+    ),
+    // Friction: mu_s >= mu_d, blaming the coefficient that was written.
+    (
+        "[contact]\nfriction_dynamic = 0.5",
+        "contact.friction_dynamic",
+        "0.5",
+        "must be <= contact.friction_static = 0.3",
+    ),
+    (
+        "[contact]\nfriction_static = 0.1",
+        "contact.friction_static",
+        "0.1",
+        "must be >= contact.friction_dynamic = 0.2",
+    ),
+    // The run against the drop's length.
+    (
+        "[simulation]\noutput_interval_s = 1.0",
+        "simulation.output_interval_s",
+        "1",
+        "at most simulation.duration_s = 0.1 s",
+    ),
+];
+
+#[test]
+fn every_rule_names_file_line_key_value_and_what_is_allowed() {
+    for (body, key, value, allowed) in RULES {
+        assert_simulate_rejected(body, &[&format!("`{key}` = {value}:"), allowed]);
+    }
+}
+
+#[test]
+fn the_paper_problems_pass_every_rule() {
+    for name in ["paper.toml", "paper-sweep.toml", "no-buffer.toml"] {
+        let doc = rotordrop::problem::ProblemDoc::load(&common::problem_path(name)).unwrap();
+        doc.resolve().unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
+fn set_blames_the_key_it_changed_with_a_compact_number() {
+    let out = rotordrop_in(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--set",
+            "contact.friction_dynamic=1e300",
+        ],
+    );
+    let stderr = assert_input_failure(
+        &out,
+        "friction_dynamic=1e300",
+        &["--set", "`contact.friction_dynamic` = 1e300:", "[0, 1.5]"],
+    );
+    assert!(!stderr.contains("friction_static"), "{stderr}");
+    assert!(stderr.len() < 200, "message not compact: {stderr}");
+}
+
+#[test]
+fn a_bad_value_in_an_extended_file_names_that_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = std::fs::read_to_string(common::problem_path("paper.toml")).unwrap();
+    let base = dir.path().join("base.toml");
+    std::fs::write(&base, paper.replace("mass_kg = 5.0", "mass_kg = -5.0")).unwrap();
+    let top = dir.path().join("top.toml");
+    std::fs::write(&top, "extends = \"base.toml\"\n").unwrap();
+    let out = rotordrop_in(dir.path(), &["simulate", top.to_str().unwrap()]);
+    assert_input_failure(
+        &out,
+        "bad base",
+        &[
+            &format!("{}, line 6", base.display()),
+            "`rotor.mass_kg` = -5:",
+        ],
+    );
+}
+
+#[test]
+fn extends_errors_name_the_file_that_refers() {
+    let dir = tempfile::tempdir().unwrap();
+    for (target, needles) in [
+        ("\"\"", vec!["`extends` = \"\":", "leave the key out"]),
+        (
+            "\"no-such.toml\"",
+            vec![
+                "`extends` = \"no-such.toml\":",
+                "no-such.toml: No such file",
+            ],
+        ),
+    ] {
+        let top = dir.path().join("top.toml");
+        std::fs::write(&top, format!("# a comment\nextends = {target}\n")).unwrap();
+        let out = rotordrop_in(dir.path(), &["simulate", top.to_str().unwrap()]);
+        let stderr = assert_input_failure(&out, target, &needles);
+        assert!(
+            stderr.contains(&format!("{}, line 2", top.display())),
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
+fn set_refuses_keys_it_cannot_apply() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (command, assignment, needles) in [
+        (
+            "simulate",
+            "extends=other.toml",
+            vec!["`extends`", "top-level keys"],
+        ),
+        (
+            "simulate",
+            "description=x",
+            vec!["`description`", "top-level keys"],
+        ),
+        (
+            "sweep",
+            "bogus.key=1",
+            vec!["`bogus.key`", "one of: rotor, sleeve"],
+        ),
+        (
+            "simulate",
+            "objective.force_metric=bogus",
+            vec![
+                "`objective.force_metric` = \"bogus\"",
+                "`simulate` runs one drop",
+            ],
+        ),
+        (
+            "simulate",
+            "sweep.axis=1",
+            vec!["`sweep.axis`", "a study key acts in sweep"],
+        ),
+    ] {
+        let out = rotordrop_in(root, &[command, "problems/paper.toml", "--set", assignment]);
+        assert_input_failure(&out, assignment, &needles);
+    }
+}
+
+#[test]
+fn design_bounds_are_checked_against_the_other_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(
+        dir.path(),
+        "design.toml",
+        "[[design.variable]]\nkey = \"contact.friction_dynamic\"\nmin = 0.1\nmax = 0.5\n",
+    );
+    let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
+    assert_input_failure(
+        &out,
+        "friction design bound",
+        &[
+            "design.variable[0]",
+            "`contact.friction_dynamic` = 0.5:",
+            "contact.friction_static = 0.3",
+        ],
+    );
+    assert!(!dir.path().join("results").exists());
+}
+
+/// `simulate --json` of paper.toml with `args`, parsed.
+fn simulate_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["simulate", "problems/paper.toml", "--json"];
+    all.extend(args);
+    let out = rotordrop_in(Path::new(env!("CARGO_MANIFEST_DIR")), &all);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn warning_kinds(json: &serde_json::Value) -> Vec<String> {
+    json["warnings"]
+        .as_array()
+        .expect("warnings is a list")
+        .iter()
+        .map(|w| {
+            assert!(w["message"].as_str().is_some_and(|m| !m.is_empty()), "{w}");
+            w["kind"].as_str().unwrap().to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn a_calm_drop_has_no_validity_warning() {
+    let json = simulate_json(&["--duration", "0.03"]);
+    assert_eq!(warning_kinds(&json), Vec::<String>::new());
+    let out = rotordrop_in(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["simulate", "problems/paper.toml", "--duration", "0.03"],
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("validity warnings") && table.contains("none"),
+        "{table}"
+    );
+}
+
+#[test]
+fn a_drop_shorter_than_its_free_fall_warns_of_no_impact() {
+    // Free fall through c = 0.125 mm takes sqrt(2 c / g) = 5.05 ms: 3 ms cannot reach the race.
+    let json = simulate_json(&["--duration", "0.003"]);
+    assert_eq!(json["impacts"].as_u64(), Some(0));
+    assert_eq!(warning_kinds(&json), ["no_impact"]);
+    let out = rotordrop_in(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["simulate", "problems/paper.toml", "--duration", "0.003"],
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("WARNING: no sleeve - race contact in 3.00 ms") && table.contains("5.05 ms"),
+        "{table}"
+    );
+}
+
+#[test]
+fn a_soft_contact_warns_of_its_range_and_of_an_orbit_beyond_the_air_gap() {
+    // K_c 500 times softer than the paper's lets the sleeve sink ~0.1 mm into the race, which
+    // carries the rotor past the 0.5 mm air gap (measured: 1.13 x the gap).
+    let json = simulate_json(&[
+        "--duration",
+        "0.03",
+        "--set",
+        "contact.stiffness_n_per_m10_9=1e6",
+        "--set",
+        "contact.penetration_limit_m=1.25e-4",
+    ]);
+    let ratio = json["rotor_radius_over_air_gap"].as_f64().unwrap();
+    assert!(ratio > 1.0, "{ratio}");
+    let kinds = warning_kinds(&json);
+    assert!(
+        kinds.contains(&"orbit_beyond_air_gap".to_string()),
+        "{kinds:?}"
+    );
+    assert!(
+        kinds.contains(&"contact_out_of_range".to_string()),
+        "{kinds:?}"
+    );
+    assert_eq!(json["contact_out_of_range"].as_bool(), Some(true));
+}
+
+#[test]
+fn an_overloaded_bearing_is_flagged() {
+    // Any drop loads a bearing beyond a 10 N rating: the paper's peak is a few hundred newtons.
+    let json = simulate_json(&[
+        "--duration",
+        "0.02",
+        "--set",
+        "catcher_bearing.static_load_rating_n=10",
+    ]);
+    assert_eq!(json["cb_overloaded"].as_bool(), Some(true));
+    assert!(warning_kinds(&json).contains(&"cb_overloaded".to_string()));
+}
+
+/// A sweep long enough (about a second) for a second process to start while it runs.
+const SLOW_SWEEP: &str = r#"
+[simulation]
+duration_s = 0.05
+
+[sweep]
+[[sweep.axis]]
+key = "buffer.stiffness_n_per_m"
+min = 3.0e5
+max = 3.0e6
+points = 4
+scale = "log"
+[[sweep.axis]]
+key = "buffer.damping_n_s_per_m"
+min = 1000.0
+max = 5000.0
+points = 3
+"#;
+
+/// Data rows of a sweep CSV (after the comment and header lines), sorted.
+fn sorted_rows(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut rows: Vec<String> = text.lines().skip(2).map(str::to_string).collect();
+    rows.sort();
+    rows
+}
+
+/// Starts a sweep of `problem` into `out`, waits until it holds the lock, then runs a second
+/// sweep on the same file and checks it is refused; returns after the first has finished.
+fn second_writer_is_refused(dir: &Path, problem: &str, out: &Path) {
+    let lock = rotordrop::lock::lock_path(out);
+    let mut first = Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(["sweep", problem, "--out", out.to_str().unwrap()])
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while !std::fs::read_to_string(&lock).is_ok_and(|t| t.contains("pid")) {
+        assert!(start.elapsed() < Duration::from_secs(20), "no lock taken");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let second = rotordrop_in(dir, &["sweep", problem, "--out", out.to_str().unwrap()]);
+    assert!(first.wait().unwrap().success());
+    assert_input_failure(
+        &second,
+        "second writer",
+        &[
+            &out.display().to_string(),
+            &format!("in use by rotordrop pid {}", first.id()),
+        ],
+    );
+    assert!(!lock.exists(), "the finished sweep left its lock file");
+}
+
+#[test]
+fn two_sweeps_on_one_file_neither_double_nor_lose_a_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "slow.toml", SLOW_SWEEP);
+    let problem = problem.to_str().unwrap();
+    let reference = dir.path().join("reference.csv");
+    let run = rotordrop_in(
+        dir.path(),
+        &["sweep", problem, "--out", reference.to_str().unwrap()],
+    );
+    assert!(run.status.success());
+    let expected = sorted_rows(&reference);
+    assert_eq!(expected.len(), 24);
+
+    // A new file: the second process must not clobber the first one's header.
+    let fresh = dir.path().join("fresh.csv");
+    second_writer_is_refused(dir.path(), problem, &fresh);
+    assert_eq!(sorted_rows(&fresh), expected);
+
+    // An existing, half-done file: the second process must not append the same rows.
+    let resumed = dir.path().join("resumed.csv");
+    let half = rotordrop_in(
+        dir.path(),
+        &[
+            "sweep",
+            problem,
+            "--shard",
+            "1/2",
+            "--out",
+            resumed.to_str().unwrap(),
+        ],
+    );
+    assert!(half.status.success());
+    second_writer_is_refused(dir.path(), problem, &resumed);
+    assert_eq!(sorted_rows(&resumed), expected);
+}
