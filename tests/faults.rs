@@ -1,0 +1,195 @@
+//! Fault injection: `sweep` and `optimize` killed with SIGKILL at seeded random points, then
+//! resumed by running the same command again, give exactly the uninterrupted result.
+//!
+//! A kill point is a number of finished results (rows or log lines) to wait for, plus a random
+//! extra delay, so that kills land before the first result, between results and mid-write
+//! whatever the machine's speed.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use rand::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// Kill points per command (the issue asks for at least 10).
+const KILLS: usize = 12;
+
+/// 6 x 4 designs at two speeds, 48 cases of 0.05 s drops: about half a second in all.
+const SWEEP: &str = r#"
+[simulation]
+duration_s = 0.05
+
+[sweep]
+[[sweep.axis]]
+key = "buffer.stiffness_n_per_m"
+min = 3.0e5
+max = 3.0e6
+points = 6
+scale = "log"
+[[sweep.axis]]
+key = "buffer.damping_n_s_per_m"
+min = 1000.0
+max = 5000.0
+points = 4
+"#;
+const SWEEP_CASES: usize = 48;
+
+/// paper.toml's optimisation on 0.02 s drops, with a budget of `OPTIMIZE_EVALS` designs.
+const OPTIMIZE: &str = "[simulation]\nduration_s = 0.02\n";
+const OPTIMIZE_EVALS: usize = 30;
+
+fn rotordrop(dir: &Path, args: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_rotordrop"));
+    command
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null());
+    command
+}
+
+/// Runs to the end and returns stdout; the run must succeed.
+fn complete(dir: &Path, args: &[&str]) -> String {
+    let out = rotordrop(dir, args).output().unwrap();
+    assert!(out.status.success(), "{args:?} failed");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Lines of `path` after the first `skip`, or none if it does not exist yet.
+fn lines_after(path: &Path, skip: usize) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap_or_default()
+        .lines()
+        .skip(skip)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Starts `args`, waits until `path` holds `results` complete lines after its first `skip`,
+/// waits `extra` more and sends SIGKILL. Returns whether the run was still going when killed.
+fn kill_at(
+    dir: &Path,
+    args: &[&str],
+    path: &Path,
+    skip: usize,
+    results: usize,
+    extra: Duration,
+) -> bool {
+    let mut child = rotordrop(dir, args).stdout(Stdio::null()).spawn().unwrap();
+    let start = Instant::now();
+    while lines_after(path, skip).len() < results {
+        if child.try_wait().unwrap().is_some() || start.elapsed() > Duration::from_secs(30) {
+            break;
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    std::thread::sleep(extra);
+    let running = child.try_wait().unwrap().is_none();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    running
+}
+
+fn sorted(mut rows: Vec<String>) -> Vec<String> {
+    rows.sort();
+    rows
+}
+
+#[test]
+fn sweeps_killed_at_random_points_resume_to_the_uninterrupted_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "sweep.toml", SWEEP);
+    let problem = problem.to_str().unwrap();
+    let reference = dir.path().join("reference.csv");
+    complete(
+        dir.path(),
+        &["sweep", problem, "--out", reference.to_str().unwrap()],
+    );
+    let expected = sorted(lines_after(&reference, 2));
+    assert_eq!(expected.len(), SWEEP_CASES);
+
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(13);
+    let mut interrupted = 0;
+    for trial in 0..KILLS {
+        let out = dir.path().join(format!("killed-{trial}.csv"));
+        let args = ["sweep", problem, "--out", out.to_str().unwrap()];
+        let rows = rng.random_range(0..SWEEP_CASES);
+        let extra = Duration::from_micros(rng.random_range(0..3000));
+        if kill_at(dir.path(), &args, &out, 2, rows, extra) {
+            interrupted += 1;
+        }
+        complete(dir.path(), &args);
+        assert_eq!(
+            sorted(lines_after(&out, 2)),
+            expected,
+            "trial {trial}: killed after {rows} rows + {extra:?}"
+        );
+    }
+    // Most kills must land mid-run, or the test checks nothing.
+    assert!(
+        interrupted >= KILLS / 2,
+        "only {interrupted} runs interrupted"
+    );
+}
+
+/// The parts of `optimize --json` that a resumed run must reproduce.
+fn outcome(json: &str) -> (serde_json::Value, serde_json::Value, serde_json::Value) {
+    let v: serde_json::Value = serde_json::from_str(json).unwrap();
+    (
+        v["best"].clone(),
+        v["objective"].clone(),
+        v["evaluations"].clone(),
+    )
+}
+
+#[test]
+fn optimisations_killed_at_random_points_resume_to_the_uninterrupted_best() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "optimize.toml", OPTIMIZE);
+    let problem = problem.to_str().unwrap();
+    let evals = OPTIMIZE_EVALS.to_string();
+    let run = |log: &Path| {
+        [
+            "optimize".to_string(),
+            problem.to_string(),
+            "--max-evals".to_string(),
+            evals.clone(),
+            "--log".to_string(),
+            log.display().to_string(),
+            "--json".to_string(),
+        ]
+    };
+    let reference_log = dir.path().join("reference.jsonl");
+    let reference_args = run(&reference_log);
+    let reference_args: Vec<&str> = reference_args.iter().map(String::as_str).collect();
+    let expected = outcome(&complete(dir.path(), &reference_args));
+    assert!(
+        expected.1.as_f64().is_some_and(f64::is_finite),
+        "{expected:?}"
+    );
+
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(31);
+    let mut interrupted = 0;
+    for trial in 0..KILLS {
+        let log = dir.path().join(format!("killed-{trial}.jsonl"));
+        let args = run(&log);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let lines = rng.random_range(0..OPTIMIZE_EVALS);
+        let extra = Duration::from_micros(rng.random_range(0..3000));
+        if kill_at(dir.path(), &args, &log, 1, lines, extra) {
+            interrupted += 1;
+        }
+        let resumed = outcome(&complete(dir.path(), &args));
+        assert_eq!(
+            resumed, expected,
+            "trial {trial}: killed after {lines} evaluations + {extra:?}"
+        );
+    }
+    assert!(
+        interrupted >= KILLS / 2,
+        "only {interrupted} runs interrupted"
+    );
+}
