@@ -17,24 +17,14 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// Kill points per command (the issue asks for at least 10).
 const KILLS: usize = 12;
 
-/// 6 x 4 designs at two speeds, 48 cases of 0.05 s drops: about half a second in all.
-const SWEEP: &str = r#"
-[simulation]
-duration_s = 0.05
-
-[sweep]
-[[sweep.axis]]
-key = "buffer.stiffness_n_per_m"
-min = 3.0e5
-max = 3.0e6
-points = 6
-scale = "log"
-[[sweep.axis]]
-key = "buffer.damping_n_s_per_m"
-min = 1000.0
-max = 5000.0
-points = 4
-"#;
+/// The shared small sweep grown to 6 x 4 designs at two speeds, 48 cases of 0.05 s drops:
+/// about half a second in all.
+fn sweep_body() -> String {
+    common::SMALL_SWEEP
+        .replace("duration_s = 0.02", "duration_s = 0.05")
+        .replace("points = 3", "points = 6")
+        .replace("points = 2", "points = 4")
+}
 const SWEEP_CASES: usize = 48;
 
 /// paper.toml's optimisation on 0.02 s drops, with a budget of `OPTIMIZE_EVALS` designs.
@@ -101,7 +91,7 @@ fn sorted(mut rows: Vec<String>) -> Vec<String> {
 #[test]
 fn sweeps_killed_at_random_points_resume_to_the_uninterrupted_rows() {
     let dir = tempfile::tempdir().unwrap();
-    let problem = common::extending_paper(dir.path(), "sweep.toml", SWEEP);
+    let problem = common::extending_paper(dir.path(), "sweep.toml", &sweep_body());
     let problem = problem.to_str().unwrap();
     let reference = dir.path().join("reference.csv");
     complete(

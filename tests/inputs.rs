@@ -401,24 +401,14 @@ fn an_overloaded_bearing_is_flagged() {
     assert!(warning_kinds(&json).contains(&"cb_overloaded".to_string()));
 }
 
-/// A sweep long enough (about a second) for a second process to start while it runs.
-const SLOW_SWEEP: &str = r#"
-[simulation]
-duration_s = 0.05
-
-[sweep]
-[[sweep.axis]]
-key = "buffer.stiffness_n_per_m"
-min = 3.0e5
-max = 3.0e6
-points = 4
-scale = "log"
-[[sweep.axis]]
-key = "buffer.damping_n_s_per_m"
-min = 1000.0
-max = 5000.0
-points = 3
-"#;
+/// The shared small sweep on 0.05 s drops, 4 x 3 designs: long enough (about a quarter of a
+/// second) for a second process to start while it runs.
+fn slow_sweep() -> String {
+    common::SMALL_SWEEP
+        .replace("duration_s = 0.02", "duration_s = 0.05")
+        .replace("points = 3", "points = 4")
+        .replace("points = 2", "points = 3")
+}
 
 /// Data rows of a sweep CSV (after the comment and header lines), sorted.
 fn sorted_rows(path: &Path) -> Vec<String> {
@@ -460,7 +450,7 @@ fn second_writer_is_refused(dir: &Path, problem: &str, out: &Path) {
 #[test]
 fn two_sweeps_on_one_file_neither_double_nor_lose_a_row() {
     let dir = tempfile::tempdir().unwrap();
-    let problem = extending_paper(dir.path(), "slow.toml", SLOW_SWEEP);
+    let problem = extending_paper(dir.path(), "slow.toml", &slow_sweep());
     let problem = problem.to_str().unwrap();
     let reference = dir.path().join("reference.csv");
     let run = rotordrop_in(

@@ -555,49 +555,51 @@ impl Problem {
         }
         gap("amb.air_gap_m", self.amb.air_gap_m)?;
 
-        // The catcher bearing must stop the rotor before it reaches the AMB stator: the rotor
-        // travels c to the race and, with a buffer, s more to the buffer's hard stop.
         let race_key = "sleeve.race_clearance_m";
         let rotor_key = "buffer.rotor_clearance_m";
         let gap_key = "amb.air_gap_m";
-        let air_gap = self.amb.air_gap_m;
-        let (travel, travel_keys, travel_text) = if elastic {
-            (race + rotor, vec![gap_key, race_key, rotor_key], "c + s")
+        // The clearances in the rotor's way: c to the race and, with a buffer, s to its stop.
+        let (clearance_keys, clearances) = if elastic {
+            (vec![race_key, rotor_key], vec![race, rotor])
         } else {
-            (race, vec![gap_key, race_key], "c")
+            (vec![race_key], vec![race])
         };
-        c.consistent(&travel_keys, air_gap > travel, |_| {
+        let clearances_text = clearance_keys
+            .iter()
+            .zip(&clearances)
+            .map(|(k, v)| named(k, *v, "m"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let with = |first: &'static str| -> Vec<&str> {
+            std::iter::once(first)
+                .chain(clearance_keys.iter().copied())
+                .collect()
+        };
+
+        // The catcher bearing must stop the rotor before it reaches the AMB stator.
+        let travel: f64 = clearances.iter().sum();
+        let air_gap = self.amb.air_gap_m;
+        c.consistent(&with(gap_key), air_gap > travel, |_| {
             format!(
-                "the AMB air gap must exceed the rotor's travel to the catcher bearing, \
-                 {travel_text} = {} m ({}{}), or the rotor would touch the AMB stator first",
+                "the AMB air gap must exceed the rotor's travel to the catcher bearing, {} = {} m \
+                 ({clearances_text}), or the rotor would touch the AMB stator first",
+                if elastic { "c + s" } else { "c" },
                 compact_number(travel),
-                named(race_key, race, "m"),
-                if elastic {
-                    format!(", {}", named(rotor_key, rotor, "m"))
-                } else {
-                    String::new()
-                }
             )
         })?;
 
-        let e_key = "rotor.eccentricity_m";
-        let smallest = if elastic { race.min(rotor) } else { race };
-        let mut e_keys = vec![e_key, race_key];
-        if elastic {
-            e_keys.push(rotor_key);
-        }
-        c.consistent(&e_keys, self.rotor.eccentricity_m < smallest, |_| {
-            format!(
-                "the mass-centre offset must be smaller than every clearance ({}{}): a rotor \
-                 that far out of balance cannot be levitated inside them",
-                named(race_key, race, "m"),
-                if elastic {
-                    format!(", {}", named(rotor_key, rotor, "m"))
-                } else {
-                    String::new()
-                }
-            )
-        })?;
+        let smallest = clearances.iter().copied().fold(f64::INFINITY, f64::min);
+        c.consistent(
+            &with("rotor.eccentricity_m"),
+            self.rotor.eccentricity_m < smallest,
+            |_| {
+                format!(
+                    "the mass-centre offset must be smaller than every clearance \
+                     ({clearances_text}): a rotor that far out of balance cannot be levitated \
+                     inside them"
+                )
+            },
+        )?;
 
         let limit_key = "contact.penetration_limit_m";
         c.consistent(
