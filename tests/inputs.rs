@@ -80,6 +80,12 @@ const RULES: &[(&str, &str, &str, &str)] = &[
     ),
     // The ball set against the pitch circle, the ring section and the width.
     (
+        "[catcher_bearing]\nouter_diameter_m = 0.02",
+        "catcher_bearing.outer_diameter_m",
+        "0.02",
+        "must exceed catcher_bearing.bore_diameter_m = 0.025 m",
+    ),
+    (
         "[catcher_bearing]\nball_count = 64",
         "catcher_bearing.ball_count",
         "64",
@@ -115,6 +121,12 @@ const RULES: &[(&str, &str, &str, &str)] = &[
         "sleeve.race_clearance_m",
         "0.012",
         "at most 0.1 of the bore radius d_i / 2 = 0.0125 m, i.e. 0.00125 m",
+    ),
+    (
+        "[buffer]\nrotor_clearance_m = 2e-3",
+        "buffer.rotor_clearance_m",
+        "0.002",
+        "at most 0.1 of the bore radius",
     ),
     (
         "[amb]\nair_gap_m = 1.0",
@@ -172,6 +184,36 @@ const RULES: &[(&str, &str, &str, &str)] = &[
 fn every_rule_names_file_line_key_value_and_what_is_allowed() {
     for (body, key, value, allowed) in RULES {
         assert_simulate_rejected(body, &[&format!("`{key}` = {value}:"), allowed]);
+    }
+}
+
+#[test]
+fn every_number_of_the_machine_and_the_run_is_bounded_on_both_sides() {
+    let path = common::problem_path("paper.toml");
+    let doc = rotordrop::problem::ProblemDoc::load(&path).unwrap();
+    let mut keys = Vec::new();
+    for section in rotordrop::problem::MACHINE_SECTIONS {
+        for (key, value) in doc.table()[section].as_table().unwrap() {
+            if value.is_float() || value.is_integer() {
+                keys.push(format!("{section}.{key}"));
+            }
+        }
+    }
+    assert!(keys.len() > 50, "{keys:?}");
+    for key in &keys {
+        for value in ["1e300", "-1e300"] {
+            let mut doc = doc.clone();
+            doc.set_assignment(&format!("{key}={value}")).unwrap();
+            let err = doc
+                .resolve()
+                .expect_err(&format!("{key} = {value} accepted"));
+            assert_eq!(err.exit_code(), 2);
+            let message = err.to_string();
+            assert!(
+                message.contains(&format!("`{key}` = {value}")),
+                "{key} = {value} not blamed: {message}"
+            );
+        }
     }
 }
 
