@@ -52,6 +52,30 @@ pub enum WarningKind {
     FirstImpactWindowCut,
 }
 
+impl WarningKind {
+    /// Every kind, in the order the checks run.
+    pub const ALL: [WarningKind; 6] = [
+        WarningKind::OrbitBeyondAirGap,
+        WarningKind::ContactOutOfRange,
+        WarningKind::CbOverloaded,
+        WarningKind::PreDropContact,
+        WarningKind::NoImpact,
+        WarningKind::FirstImpactWindowCut,
+    ];
+
+    /// The kind's name as written in JSON, and for a CSV cell of kinds joined by `;`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            WarningKind::OrbitBeyondAirGap => "orbit_beyond_air_gap",
+            WarningKind::ContactOutOfRange => "contact_out_of_range",
+            WarningKind::CbOverloaded => "cb_overloaded",
+            WarningKind::PreDropContact => "pre_drop_contact",
+            WarningKind::NoImpact => "no_impact",
+            WarningKind::FirstImpactWindowCut => "first_impact_window_cut",
+        }
+    }
+}
+
 /// A result outside the model's validity: what went beyond which limit, in words with numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ValidityWarning {

@@ -373,6 +373,14 @@ fn warning_kinds(json: &serde_json::Value) -> Vec<String> {
 }
 
 #[test]
+fn warning_kinds_are_named_alike_in_json_and_as_text() {
+    use rotordrop::metrics::WarningKind;
+    for kind in WarningKind::ALL {
+        assert_eq!(serde_json::to_value(kind).unwrap(), kind.as_str());
+    }
+}
+
+#[test]
 fn a_calm_drop_has_no_validity_warning() {
     let json = simulate_json(&["--duration", "0.03"]);
     assert_eq!(warning_kinds(&json), Vec::<String>::new());
