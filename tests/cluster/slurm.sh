@@ -174,7 +174,7 @@ printf '%s\n' "$job_script" >sweep.sbatch
 # The doc's submission line, with the one option a 2-core node needs: the script asks for 8 CPUs
 # per task, and options given to sbatch override its #SBATCH lines.
 mkdir -p logs
-timeout 300 sbatch --wait --cpus-per-task=1 sweep.sbatch >"$scratch/sbatch.log" 2>&1 ||
+timeout 180 sbatch --wait --cpus-per-task=1 sweep.sbatch >"$scratch/sbatch.log" 2>&1 ||
   fail "the job array did not complete: $(cat "$scratch/sbatch.log")"
 shards=(results/shard-*.csv)
 [[ ${#shards[@]} -eq 16 ]] || fail "expected 16 shard files, found ${#shards[@]}"
