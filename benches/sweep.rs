@@ -11,10 +11,9 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use rayon::prelude::*;
-use rotordrop::commands;
-use rotordrop::design::{ScenarioResult, Study};
-use rotordrop::problem::ProblemDoc;
-use rotordrop::sweep::Scenario;
+use rotordrop::problem::{ProblemDoc, Scenario};
+use rotordrop::progress::Quiet;
+use rotordrop::study::{self, ScenarioResult, Study};
 
 fn paper_study() -> Study {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
@@ -95,9 +94,15 @@ fn sweep_benches(c: &mut Criterion) {
 
 fn optimise_bench(c: &mut Criterion) {
     let study = paper_study();
-    let options = commands::optimise_options(&study).unwrap();
+    let options = study::optimise_options(&study).unwrap();
     let optimise = |dir: &tempfile::TempDir| {
-        commands::optimize(&study, &options, Some(&dir.path().join("log.jsonl")), false).unwrap()
+        study::optimize(
+            &study,
+            &options,
+            Some(&dir.path().join("log.jsonl")),
+            &Quiet,
+        )
+        .unwrap()
     };
     let dir = tempfile::tempdir().unwrap();
     let start = Instant::now();

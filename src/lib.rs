@@ -3,11 +3,11 @@
 //!
 //! The modules follow the flow: [`problem`] (file, overrides, validation) -> [`model`] (the
 //! equations) -> [`integrator`] -> [`simulation`] (levitated state, drop, trace) ->
-//! [`metrics`] -> objective -> optimise / [`sweep`] -> report.
+//! [`metrics`] -> [`objective`] -> [`study`] (the design study and its analyses, driving the
+//! [`sweep`] and [`optimise`] engines) -> [`report`] (rendering) -> the command line.
+//! `docs/architecture.md` says which file owns what.
 #![warn(missing_docs)]
 
-pub mod commands;
-pub mod design;
 pub mod error;
 pub mod hash;
 pub mod integrator;
@@ -16,8 +16,10 @@ pub mod model;
 pub mod objective;
 pub mod optimise;
 pub mod problem;
+pub mod progress;
 pub mod report;
 pub mod simulation;
+pub mod study;
 pub mod sweep;
 
 pub use error::{Error, Result};

@@ -4,12 +4,16 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use std::sync::Mutex;
 
-use rotordrop::design::Study;
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
 use rotordrop::problem::ProblemDoc;
+use rotordrop::progress::{Event, Observer};
+use rotordrop::study::{self, OptimiseOverrides, Study};
 use rotordrop::sweep::{Shard, ShardEnv};
-use rotordrop::{commands, simulation, Error, Result};
+use rotordrop::{Error, Result};
 
 #[derive(Parser)]
 #[command(
@@ -100,11 +104,7 @@ struct SimulateArgs {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    let problem = args.problem.load()?.resolve()?;
-    let result = simulation::simulate(&problem, args.trace.is_some())?;
-    if let Some(path) = &args.trace {
-        simulation::write_trace(path, &result.trace)?;
-    }
+    let result = study::single_drop(&args.problem.load()?, args.trace.as_deref())?;
     if args.json {
         println!(
             "{}",
@@ -113,7 +113,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     } else {
         print!(
             "{}",
-            rotordrop::metrics::summary_table(&problem, &result.metrics)
+            rotordrop::metrics::summary_table(&result.problem, &result.metrics)
         );
     }
     Ok(())
@@ -144,7 +144,7 @@ fn sweep(args: &SweepArgs) -> Result<()> {
         args.shard_count,
         &ShardEnv::from_process(),
     )?;
-    let outcome = commands::sweep(&study, args.out.as_deref(), shard, true)?;
+    let outcome = study::sweep(&study, args.out.as_deref(), shard, &Bars::default())?;
     println!(
         "{}: {} of {} cases in shard {shard}: {} simulated, {} already done",
         outcome.path.display(),
@@ -174,7 +174,7 @@ fn merge(args: &MergeArgs) -> Result<()> {
         Some(path) => Some(Study::from_doc(ProblemDoc::load(path)?)?),
         None => None,
     };
-    let summary = commands::merge(&args.files, &args.out, study.as_ref())?;
+    let summary = study::merge(&args.files, &args.out, study.as_ref())?;
     println!(
         "{}: {} rows ({} duplicates dropped)",
         args.out.display(),
@@ -217,25 +217,13 @@ struct OptimizeArgs {
 
 fn optimize(args: &OptimizeArgs) -> Result<()> {
     let study = args.problem.study()?;
-    let mut options = commands::optimise_options(&study)?;
-    if let Some(method) = &args.method {
-        options.method = method.parse().map_err(|_| {
-            Error::invalid(
-                "--method",
-                "method",
-                method,
-                "one of pso, nelder-mead, global-local",
-            )
-        })?;
-    }
-    if let Some(seed) = args.seed {
-        options.seed = seed;
-    }
-    if let Some(max_evals) = args.max_evals {
-        options.max_evals = max_evals;
-    }
-    options.validate("command line")?;
-    let report = commands::optimize(&study, &options, args.log.as_deref(), true)?;
+    let overrides = OptimiseOverrides {
+        method: args.method.clone(),
+        seed: args.seed,
+        max_evals: args.max_evals,
+    };
+    let report = study::optimize_with(&study, &overrides, args.log.as_deref(), &Bars::default())?;
+    let options = &report.options;
     if args.json {
         println!(
             "{}",
@@ -276,7 +264,7 @@ struct ReportArgs {
 
 fn report(args: &ReportArgs) -> Result<()> {
     let study = args.problem.study()?;
-    let outcome = rotordrop::report::build_report(&study, &args.out, true)?;
+    let outcome = rotordrop::report::build_report(&study, &args.out, &Bars::default())?;
     println!("{}", outcome.html.display());
     for (key, value) in &outcome.recommended {
         println!("  recommended {key} = {value:.4e}");
@@ -285,6 +273,59 @@ fn report(args: &ReportArgs) -> Result<()> {
         println!("  warning: {warning}");
     }
     Ok(())
+}
+
+/// Progress on stderr: stage names as lines, sweeps and optimisations as indicatif bars, which
+/// stay hidden when stderr is not a terminal.
+#[derive(Default)]
+struct Bars {
+    bar: Mutex<Option<ProgressBar>>,
+}
+
+impl Bars {
+    /// The bar of the run under way, created with `template` on its first event.
+    fn update(&self, total: usize, template: &str, draw: impl FnOnce(&ProgressBar)) {
+        let mut bar = self.bar.lock().unwrap_or_else(|e| e.into_inner());
+        let bar = bar.get_or_insert_with(|| {
+            let bar =
+                ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+            if let Ok(style) = ProgressStyle::with_template(template) {
+                bar.set_style(style);
+            }
+            bar
+        });
+        draw(bar);
+    }
+}
+
+impl Observer for Bars {
+    fn observe(&self, event: &Event<'_>) {
+        match *event {
+            Event::Stage(name) => eprintln!("report: {name}"),
+            Event::Cases { done, total } => self.update(
+                total,
+                "{elapsed_precise} [{bar:40}] {pos}/{len} cases, {eta} left",
+                |bar| bar.set_position(done as u64),
+            ),
+            Event::Evaluations {
+                requested,
+                budget,
+                best,
+            } => self.update(
+                budget,
+                "{bar:40} {pos}/{len} evaluations, best {msg}",
+                |bar| {
+                    bar.set_position(requested as u64);
+                    bar.set_message(format!("{best:.6e}"));
+                },
+            ),
+            Event::Finished => {
+                if let Some(bar) = self.bar.lock().unwrap_or_else(|e| e.into_inner()).take() {
+                    bar.finish();
+                }
+            }
+        }
+    }
 }
 
 fn main() -> ExitCode {

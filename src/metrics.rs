@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::levitated::PreDrop;
 use crate::model::{idx, Observables, State};
 use crate::problem::Problem;
 
@@ -102,15 +103,6 @@ pub struct Metrics {
 pub fn angle_change(from: f64, to: f64) -> f64 {
     let change = to - from;
     change - std::f64::consts::TAU * (change / std::f64::consts::TAU).round()
-}
-
-/// What the levitated orbit says about contacts before the drop.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PreDrop {
-    /// The orbit reaches a contact.
-    pub contact: bool,
-    /// Smallest free fraction of a clearance.
-    pub margin: f64,
 }
 
 /// Running totals over the accepted steps of one drop.

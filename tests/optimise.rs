@@ -13,10 +13,13 @@ use rotordrop::optimise::{
 use rotordrop::{Error, Result};
 use serde_json::json;
 
+/// The record each test evaluation carries: free-form JSON.
+type Record = serde_json::Value;
+
 const METHODS: [Method; 3] = [Method::Pso, Method::NelderMead, Method::GlobalThenLocal];
 
 /// Wraps a plain objective as the caller's function.
-fn plain(f: fn(&[f64]) -> f64) -> impl Fn(&[f64]) -> Evaluation + Sync {
+fn plain(f: fn(&[f64]) -> f64) -> impl Fn(&[f64]) -> Evaluation<Record> + Sync {
     move |x| Evaluation::success(f(x), json!({ "x0": x[0] }))
 }
 
@@ -70,7 +73,11 @@ fn options(method: Method, max_evals: usize) -> OptimiseOptions {
     }
 }
 
-fn run(f: fn(&[f64]) -> f64, bounds: &Bounds, options: &OptimiseOptions) -> OptimiseOutcome {
+fn run(
+    f: fn(&[f64]) -> f64,
+    bounds: &Bounds,
+    options: &OptimiseOptions,
+) -> OptimiseOutcome<Record> {
     optimise(&Evaluator::new(plain(f)), bounds, options).unwrap()
 }
 
@@ -84,7 +91,7 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 
 /// Serialised text distinguishes every bit pattern (including -0.0), so equal text is bitwise
 /// equality of the outcomes.
-fn fingerprint(outcome: &OptimiseOutcome) -> String {
+fn fingerprint(outcome: &OptimiseOutcome<Record>) -> String {
     serde_json::to_string(outcome).unwrap()
 }
 
@@ -321,7 +328,7 @@ fn failures_on_part_of_the_domain_leave_a_finite_best_and_are_recorded() {
 }
 
 /// Runs global-then-local on Himmelblau with a log, counting the calls of the function.
-fn logged_run(path: &Path, panic_after: Option<usize>) -> (Result<OptimiseOutcome>, usize) {
+fn logged_run(path: &Path, panic_after: Option<usize>) -> (Result<OptimiseOutcome<Record>>, usize) {
     let calls = AtomicUsize::new(0);
     let f = |x: &[f64]| {
         let call = calls.fetch_add(1, Ordering::SeqCst);

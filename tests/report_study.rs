@@ -6,9 +6,10 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::browser::{assert_drawn, chromium, console_lines, CHROMIUM};
-use rotordrop::design::Study;
 use rotordrop::problem::ProblemDoc;
+use rotordrop::progress::Quiet;
 use rotordrop::report::{build_report, format_number};
+use rotordrop::study::Study;
 
 /// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations) with its
 /// results under `dir`.
@@ -60,7 +61,7 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_study(dir.path());
     let out = dir.path().join("report");
-    let first = build_report(&study, &out, false).unwrap();
+    let first = build_report(&study, &out, &Quiet).unwrap();
     assert!(first.sweep_simulated > 0 && first.designs_simulated > 0);
 
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -97,7 +98,7 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
     }
 
     // A second report simulates no sweep case and no optimiser design again.
-    let second = build_report(&study, &out, false).unwrap();
+    let second = build_report(&study, &out, &Quiet).unwrap();
     assert_eq!((second.sweep_simulated, second.designs_simulated), (0, 0));
     assert_eq!(second.recommended, first.recommended);
 }
@@ -123,7 +124,7 @@ fn report_numbers_come_from_the_results_files() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_study(dir.path());
     let out = dir.path().join("report");
-    let outcome = build_report(&study, &out, false).unwrap();
+    let outcome = build_report(&study, &out, &Quiet).unwrap();
     let map = || std::fs::read_to_string(out.join("figures/force-map-1.svg")).unwrap();
     assert!(!map().contains("7.77×10⁷"));
     edit_sweep(
@@ -132,7 +133,7 @@ fn report_numbers_come_from_the_results_files() {
         "peak_contact_force_n",
         "77700000",
     );
-    build_report(&study, &out, false).unwrap();
+    build_report(&study, &out, &Quiet).unwrap();
     assert!(
         map().contains("max 7.77×10⁷"),
         "the map does not show the edited peak"
@@ -154,7 +155,7 @@ fn chromium_draws_the_design_report_cleanly() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_study(dir.path());
     let out: PathBuf = dir.path().join("report");
-    build_report(&study, &out, false).unwrap();
+    build_report(&study, &out, &Quiet).unwrap();
     let index = out.join("index.html");
     let log = chromium(&index, &["--dump-dom".into()]);
     assert!(
@@ -178,7 +179,7 @@ fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
     std::fs::write(&path, text).unwrap();
     let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
     study.results_dir = dir.path().join("results");
-    let err = build_report(&study, &dir.path().join("report"), false).unwrap_err();
+    let err = build_report(&study, &dir.path().join("report"), &Quiet).unwrap_err();
     let message = err.to_string();
     assert_eq!(err.exit_code(), 2, "{message}");
     assert!(

@@ -7,10 +7,10 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use rotordrop::commands::{self, OptimiseReport};
-use rotordrop::design::Study;
 use rotordrop::optimise::{Method, OptimiseOptions};
 use rotordrop::problem::ProblemDoc;
+use rotordrop::progress::Quiet;
+use rotordrop::study::{self, OptimiseReport, Study};
 use rotordrop::sweep::{self, Shard, StoredRow};
 
 const KF: &str = "buffer.stiffness_n_per_m";
@@ -37,13 +37,13 @@ fn short_paper() -> Study {
 
 /// The study's own `[optimise]` options with another budget.
 fn options(study: &Study, max_evals: usize) -> OptimiseOptions {
-    let mut options = commands::optimise_options(study).expect("[optimise] is valid");
+    let mut options = study::optimise_options(study).expect("[optimise] is valid");
     options.max_evals = max_evals;
     options
 }
 
 fn optimize(study: &Study, options: &OptimiseOptions, log: &Path) -> OptimiseReport {
-    commands::optimize(study, options, Some(log), false).expect("optimisation runs")
+    study::optimize(study, options, Some(log), &Quiet).expect("optimisation runs")
 }
 
 fn in_pool<T: Send>(threads: usize, job: impl FnOnce() -> T + Send) -> T {
@@ -96,8 +96,8 @@ fn small_sweep(dir: &Path) -> Study {
     study_of(&path, &[])
 }
 
-fn sweep_into(study: &Study, out: &Path, shard: Shard) -> commands::SweepOutcome {
-    commands::sweep(study, Some(out), shard, false).expect("sweep runs")
+fn sweep_into(study: &Study, out: &Path, shard: Shard) -> study::SweepOutcome {
+    study::sweep(study, Some(out), shard, &Quiet).expect("sweep runs")
 }
 
 fn rows(path: &Path) -> Vec<StoredRow> {
@@ -268,15 +268,15 @@ fn three_shards_merge_into_the_unsharded_sweep_and_a_missing_shard_is_listed() {
         })
         .collect();
     let merged = dir.path().join("merged.csv");
-    let summary = commands::merge(&shards, &merged, Some(&study)).unwrap();
+    let summary = study::merge(&shards, &merged, Some(&study)).unwrap();
     assert_eq!((summary.rows, summary.duplicates), (12, 0));
     assert!(summary.missing.is_empty(), "{:?}", summary.missing);
     assert_eq!(rows(&merged), rows(&reference));
 
     let partial = dir.path().join("partial.csv");
-    let summary = commands::merge(&shards[..2], &partial, Some(&study)).unwrap();
+    let summary = study::merge(&shards[..2], &partial, Some(&study)).unwrap();
     let third: Vec<String> = shard(3, 3)
-        .select(&commands::sweep_cases(&study).unwrap())
+        .select(&study::sweep_cases(&study).unwrap())
         .iter()
         .map(|c| c.id.clone())
         .collect();
@@ -493,7 +493,7 @@ fn paper_optimisation_beats_the_best_feasible_grid_point() {
     let (grid_best, grid_point) = grid_best.expect("some grid point is feasible at both speeds");
     let grid_point: Vec<f64> = grid_point.into_iter().map(f64::from_bits).collect();
 
-    let options = commands::optimise_options(&study).unwrap();
+    let options = study::optimise_options(&study).unwrap();
     assert_eq!(
         (options.method, options.max_evals),
         (Method::GlobalThenLocal, 60)

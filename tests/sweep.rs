@@ -6,8 +6,10 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use rotordrop::problem::Scenario;
+use rotordrop::progress::Quiet;
 use rotordrop::sweep::{
-    load, merge, run_sweep, Case, Row, Scenario, Shard, Store, StoredRow, SweepSpec, TableHeader,
+    load, merge, run_sweep, Case, Row, Shard, Store, StoredRow, SweepSpec, TableHeader,
 };
 use rotordrop::Error;
 
@@ -65,8 +67,8 @@ fn evaluate(case: &Case) -> Row {
 }
 
 fn sweep_into(path: &Path, shard: Shard, eval: impl Fn(&Case) -> Row + Sync) -> usize {
-    let store = Store::open(path, header("abc123")).unwrap();
-    run_sweep(&cases(), shard, &store, eval, false)
+    let store = Store::open(path, header("abc123"), None).unwrap();
+    run_sweep(&cases(), shard, &store, eval, &Quiet)
         .unwrap()
         .evaluated
 }
@@ -94,8 +96,8 @@ fn a_sweep_stores_every_case_once_in_loadable_order() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
     let all = cases();
-    let store = Store::open(&path, header("abc123")).unwrap();
-    let summary = run_sweep(&all, Shard::ALL, &store, evaluate, false).unwrap();
+    let store = Store::open(&path, header("abc123"), None).unwrap();
+    let summary = run_sweep(&all, Shard::ALL, &store, evaluate, &Quiet).unwrap();
     assert_eq!(
         (summary.shard_cases, summary.skipped, summary.evaluated),
         (40, 0, 40)
@@ -192,7 +194,7 @@ fn resume_refuses_the_file_of_another_problem() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
     sweep_into(&path, Shard::ALL, evaluate);
-    let error = Store::open(&path, header("fff999")).err().unwrap();
+    let error = Store::open(&path, header("fff999"), None).err().unwrap();
     let (origin, message) = results_error(error);
     assert_eq!(origin, path.display().to_string());
     assert!(
@@ -204,7 +206,7 @@ fn resume_refuses_the_file_of_another_problem() {
         columns: vec!["peak_force_n".to_string()],
         ..header("abc123")
     };
-    let (_, message) = results_error(Store::open(&path, other_columns).err().unwrap());
+    let (_, message) = results_error(Store::open(&path, other_columns, None).err().unwrap());
     assert!(message.contains("columns"), "{message}");
 }
 
@@ -213,7 +215,7 @@ fn resume_refuses_a_file_that_is_not_a_sweep() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("data.csv");
     fs::write(&path, "a,b\n1,2\n").unwrap();
-    let (_, message) = results_error(Store::open(&path, header("abc123")).err().unwrap());
+    let (_, message) = results_error(Store::open(&path, header("abc123"), None).err().unwrap());
     assert!(message.contains("not a rotordrop sweep"), "{message}");
     assert_eq!(
         fs::read_to_string(&path).unwrap(),
@@ -226,7 +228,7 @@ fn resume_refuses_a_file_that_is_not_a_sweep() {
 fn append_refuses_rows_that_would_break_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
-    let store = Store::open(&path, header("abc123")).unwrap();
+    let store = Store::open(&path, header("abc123"), None).unwrap();
     let case = &cases()[0];
     let short = vec!["1".to_string()];
     assert!(matches!(
@@ -263,7 +265,7 @@ fn merged_shards_equal_the_unsharded_sweep() {
     let shards = shard_files(dir.path(), 3);
     let out = dir.path().join("sweep.csv");
     let all = cases();
-    let summary = merge(&shards, &out, Some(&all)).unwrap();
+    let summary = merge(&shards, &out, Some(&all), None).unwrap();
     assert_eq!(
         (summary.rows, summary.duplicates, summary.conflicts),
         (40, 0, 0)
@@ -288,7 +290,7 @@ fn merge_drops_duplicates_and_reports_missing_cases() {
     let inputs = [shards[0].clone(), shards[1].clone(), shards[0].clone()];
     let out = dir.path().join("sweep.csv");
     let all = cases();
-    let summary = merge(&inputs, &out, Some(&all)).unwrap();
+    let summary = merge(&inputs, &out, Some(&all), None).unwrap();
     let third = Shard::new(3, 3, "t").unwrap();
     assert_eq!(summary.duplicates, 14);
     assert_eq!(summary.conflicts, 0);
@@ -304,10 +306,10 @@ fn merge_refuses_files_of_different_problems() {
     let mine = dir.path().join("mine.csv");
     sweep_into(&mine, Shard::ALL, evaluate);
     let theirs = dir.path().join("theirs.csv");
-    let store = Store::open(&theirs, header("0ther")).unwrap();
-    run_sweep(&cases(), Shard::ALL, &store, evaluate, false).unwrap();
+    let store = Store::open(&theirs, header("0ther"), None).unwrap();
+    run_sweep(&cases(), Shard::ALL, &store, evaluate, &Quiet).unwrap();
     let out = dir.path().join("sweep.csv");
-    let (origin, message) = results_error(merge(&[&mine, &theirs], &out, None).unwrap_err());
+    let (origin, message) = results_error(merge(&[&mine, &theirs], &out, None, None).unwrap_err());
     assert_eq!(origin, theirs.display().to_string());
     assert!(message.contains(&mine.display().to_string()), "{message}");
     assert!(
@@ -325,7 +327,7 @@ fn merge_refuses_rows_of_another_grid() {
     let edited = SweepSpec::from_toml(&PROBLEM.replace("3000.0", "4000.0"), "p.toml").unwrap();
     let expected = edited.cases("p.toml", &[Scenario::nominal()]).unwrap();
     let out = dir.path().join("sweep.csv");
-    let (_, message) = results_error(merge(&[&path], &out, Some(&expected)).unwrap_err());
+    let (_, message) = results_error(merge(&[&path], &out, Some(&expected), None).unwrap_err());
     assert!(message.contains("not a case"), "{message}");
 }
 

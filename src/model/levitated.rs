@@ -4,8 +4,16 @@
 use nalgebra::{Complex, SVector, Vector2};
 
 use crate::integrator::OdeSystem;
-use crate::metrics::PreDrop;
 use crate::problem::{BufferKind, Problem};
+
+/// What the levitated orbit says about contacts before the drop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreDrop {
+    /// The orbit reaches a contact.
+    pub contact: bool,
+    /// Smallest free fraction of a clearance.
+    pub margin: f64,
+}
 
 /// The synchronous steady state of eq. 1: static sag plus a circular unbalance response.
 ///

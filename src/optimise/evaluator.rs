@@ -7,44 +7,15 @@ use std::path::Path;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
+use super::evaluation::Evaluation;
 use super::log::EvaluationLog;
 use crate::{Error, Result};
 
 /// Objective given to an evaluation whose objective is not finite, unless the caller sets another.
 pub const DEFAULT_PENALTY: f64 = 1e12;
-
-/// The result of evaluating one design point.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Evaluation {
-    /// Value to minimise; always finite (a failed evaluation carries a large penalty).
-    pub objective: f64,
-    /// Whatever the caller wants logged with the point (components, constraints, metrics).
-    pub record: serde_json::Value,
-    /// Why the evaluation failed, if it did.
-    pub failed: Option<String>,
-}
-
-impl Evaluation {
-    /// A successful evaluation.
-    pub fn success(objective: f64, record: serde_json::Value) -> Self {
-        Evaluation {
-            objective,
-            record,
-            failed: None,
-        }
-    }
-
-    /// A failed evaluation, carrying the caller's penalty as its objective.
-    pub fn failure(penalty: f64, reason: impl Into<String>, record: serde_json::Value) -> Self {
-        Evaluation {
-            objective: penalty,
-            record,
-            failed: Some(reason.into()),
-        }
-    }
-}
 
 /// What a progress callback is told after each batch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,46 +29,59 @@ pub struct Progress {
 }
 
 /// A progress callback.
-type ProgressFn = Box<dyn Fn(&Progress) + Send + Sync>;
+type ProgressFn<'a> = Box<dyn Fn(&Progress) + Send + Sync + 'a>;
 
 /// Cache key: the exact bit patterns of a point, so that only truly identical points are shared.
 type Key = Vec<u64>;
 
 /// A cached evaluation.
-struct Entry {
-    evaluation: Evaluation,
+struct Entry<R> {
+    evaluation: Evaluation<R>,
     /// Whether an optimiser has asked for this point; loaded points start unrequested, so that
     /// replaying them on resume counts against the budget exactly as in the original run.
     requested: bool,
 }
 
 /// Everything that changes as points are evaluated.
-#[derive(Default)]
-struct State {
-    cache: HashMap<Key, Entry>,
+struct State<R> {
+    cache: HashMap<Key, Entry<R>>,
     loaded: usize,
     fresh: usize,
     next_seq: u64,
     history: Vec<f64>,
-    best: Option<(Vec<f64>, Evaluation)>,
+    best: Option<(Vec<f64>, Evaluation<R>)>,
 }
 
-/// Wraps an expensive, possibly failing objective function `Fn(&[f64]) -> Evaluation`.
+impl<R> Default for State<R> {
+    fn default() -> Self {
+        State {
+            cache: HashMap::new(),
+            loaded: 0,
+            fresh: 0,
+            next_seq: 0,
+            history: Vec::new(),
+            best: None,
+        }
+    }
+}
+
+/// Wraps an expensive, possibly failing objective function `Fn(&[f64]) -> Evaluation<R>`,
+/// `R` being the caller's typed record of the point.
 ///
 /// Every distinct point (by bit pattern) is evaluated at most once; batches are evaluated in
 /// parallel with rayon, yet the evaluations, their order in the history and every result are the
 /// same with one thread or many. One evaluator serves one optimisation run: its history and best
 /// span every point requested through it.
-pub struct Evaluator<F> {
+pub struct Evaluator<'a, F, R> {
     function: F,
     penalty: f64,
     /// Held for a whole batch, which keeps concurrent batches from evaluating a point twice.
-    state: Mutex<State>,
+    state: Mutex<State<R>>,
     log: Option<Mutex<EvaluationLog>>,
-    progress: Option<ProgressFn>,
+    progress: Option<ProgressFn<'a>>,
 }
 
-impl<F> std::fmt::Debug for Evaluator<F> {
+impl<F, R> std::fmt::Debug for Evaluator<'_, F, R> {
     /// The counters only: the cache may hold thousands of records.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let state = lock(&self.state);
@@ -111,9 +95,10 @@ impl<F> std::fmt::Debug for Evaluator<F> {
     }
 }
 
-impl<F> Evaluator<F>
+impl<'a, F, R> Evaluator<'a, F, R>
 where
-    F: Fn(&[f64]) -> Evaluation + Sync,
+    F: Fn(&[f64]) -> Evaluation<R> + Sync,
+    R: Serialize + DeserializeOwned + Clone + Send + Sync,
 {
     /// An evaluator without log or progress report, with the [`DEFAULT_PENALTY`].
     pub fn new(function: F) -> Self {
@@ -163,14 +148,14 @@ where
         Ok(self)
     }
 
-    /// Calls `callback` after each batch, e.g. with [`progress_bar`].
-    pub fn with_progress(mut self, callback: impl Fn(&Progress) + Send + Sync + 'static) -> Self {
+    /// Calls `callback` after each batch: the caller's progress observer.
+    pub fn with_progress(mut self, callback: impl Fn(&Progress) + Send + Sync + 'a) -> Self {
         self.progress = Some(Box::new(callback));
         self
     }
 
     /// Evaluates `points` (in parallel, each distinct point at most once ever), in their order.
-    pub fn evaluate_batch(&self, points: &[Vec<f64>]) -> Result<Vec<Evaluation>> {
+    pub fn evaluate_batch(&self, points: &[Vec<f64>]) -> Result<Vec<Evaluation<R>>> {
         // Without a limit every point is admitted, so nothing is dropped by the flatten.
         Ok(self
             .evaluate_within(points, usize::MAX)?
@@ -188,7 +173,7 @@ where
         &self,
         points: &[Vec<f64>],
         limit: usize,
-    ) -> Result<Vec<Option<Evaluation>>> {
+    ) -> Result<Vec<Option<Evaluation<R>>>> {
         let mut guard = lock(&self.state);
         let state = &mut *guard;
 
@@ -224,7 +209,7 @@ where
         }
 
         // Each result is logged as soon as it exists, so a kill loses at most the running ones.
-        let results: Vec<(usize, Evaluation, Result<()>)> = jobs
+        let results: Vec<(usize, Evaluation<R>, Result<()>)> = jobs
             .par_iter()
             .map(|&(slot, seq)| {
                 let x = distinct[slot].1;
@@ -295,7 +280,7 @@ where
     }
 
     /// Makes the objective finite and the record exactly what a resumed run will read back.
-    fn sanitise(&self, mut evaluation: Evaluation) -> Evaluation {
+    fn sanitise(&self, mut evaluation: Evaluation<R>) -> Evaluation<R> {
         if !evaluation.objective.is_finite() {
             let reason = format!(
                 "objective was {}, replaced by the penalty {:e}",
@@ -309,14 +294,17 @@ where
         }
         // serde_json may read a float back one ulp off: the run that evaluates a point must
         // continue with the value a resumed run will load from the log.
-        if let Ok(reread) = serde_json::from_str(&evaluation.record.to_string()) {
+        let reread = serde_json::to_string(&evaluation.record)
+            .ok()
+            .and_then(|text| serde_json::from_str(&text).ok());
+        if let Some(reread) = reread {
             evaluation.record = reread;
         }
         evaluation
     }
 }
 
-impl<F> Evaluator<F> {
+impl<F, R: Clone> Evaluator<'_, F, R> {
     /// Distinct points evaluated in this run plus those loaded from the log.
     pub fn evaluations(&self) -> usize {
         let state = lock(&self.state);
@@ -339,26 +327,8 @@ impl<F> Evaluator<F> {
     }
 
     /// The best requested point and its evaluation (the first one on ties).
-    pub fn best(&self) -> Option<(Vec<f64>, Evaluation)> {
+    pub fn best(&self) -> Option<(Vec<f64>, Evaluation<R>)> {
         lock(&self.state).best.clone()
-    }
-}
-
-/// A progress callback drawing an indicatif bar of `total` evaluations on stderr; it stays
-/// hidden when stderr is not a terminal.
-pub fn progress_bar(total: u64) -> impl Fn(&Progress) + Send + Sync + 'static {
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(total),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} evaluations, best {msg}")
-    {
-        bar.set_style(style);
-    }
-    move |progress: &Progress| {
-        bar.set_position(progress.requested as u64);
-        bar.set_message(format!("{:.6e}", progress.best));
     }
 }
 
@@ -377,9 +347,11 @@ fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    type Record = serde_json::Value;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    fn sphere(x: &[f64]) -> Evaluation {
+    fn sphere(x: &[f64]) -> Evaluation<Record> {
         Evaluation::success(x.iter().map(|v| v * v).sum(), json!({ "n": x.len() }))
     }
 
@@ -443,7 +415,7 @@ mod tests {
         let reread: serde_json::Value = serde_json::from_str(&json!(tricky).to_string()).unwrap();
         let evaluator =
             Evaluator::new(move |_: &[f64]| Evaluation::success(1.0, json!({ "v": tricky })));
-        let record = &evaluator.evaluate_batch(&[vec![0.0]])?[0].record;
+        let record: &Record = &evaluator.evaluate_batch(&[vec![0.0]])?[0].record;
         let bits = |v: &serde_json::Value| v.as_f64().map(f64::to_bits);
         assert_eq!(bits(&record["v"]), bits(&reread));
         Ok(())
@@ -505,8 +477,6 @@ mod tests {
             (seen[1].requested, seen[1].fresh, seen[1].best),
             (2, 2, 1.0)
         );
-        // Under the test harness stderr is no terminal: the bar must simply stay quiet.
-        progress_bar(2)(&seen[1]);
         Ok(())
     }
 }

@@ -9,9 +9,10 @@ use std::fs::{File, OpenOptions};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::evaluator::Evaluation;
+use super::evaluation::Evaluation;
 use crate::{Error, Result};
 
 /// Format version written in the header, so that a later layout is refused instead of misread.
@@ -25,25 +26,25 @@ struct Header {
     identity: String,
 }
 
-/// One evaluated point.
+/// One evaluated point, with the caller's record `R`.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Line {
+struct Line<R> {
     seq: u64,
     x: Vec<f64>,
     x_bits: Vec<String>,
     objective: f64,
     objective_bits: String,
     failed: Option<String>,
-    record: serde_json::Value,
+    record: R,
 }
 
 /// An evaluation read back from a log.
 #[derive(Debug)]
-pub(crate) struct Logged {
+pub(crate) struct Logged<R> {
     pub(crate) seq: u64,
     pub(crate) x: Vec<f64>,
-    pub(crate) evaluation: Evaluation,
+    pub(crate) evaluation: Evaluation<R>,
 }
 
 /// An open log, positioned for appending.
@@ -59,7 +60,10 @@ impl EvaluationLog {
     ///
     /// A last line without its newline is what a run killed mid-write leaves: it is dropped from
     /// the file so that the next append starts on a fresh line.
-    pub(crate) fn open(path: &Path, identity: &str) -> Result<(Self, Vec<Logged>)> {
+    pub(crate) fn open<R: DeserializeOwned>(
+        path: &Path,
+        identity: &str,
+    ) -> Result<(Self, Vec<Logged<R>>)> {
         let io = |source| Error::Io {
             path: path.to_path_buf(),
             source,
@@ -103,7 +107,12 @@ impl EvaluationLog {
     }
 
     /// Appends one evaluation as a single write, so that a kill can only cut the last line.
-    pub(crate) fn append(&mut self, seq: u64, x: &[f64], evaluation: &Evaluation) -> Result<()> {
+    pub(crate) fn append<R: Serialize>(
+        &mut self,
+        seq: u64,
+        x: &[f64],
+        evaluation: &Evaluation<R>,
+    ) -> Result<()> {
         let line = Line {
             seq,
             x: x.to_vec(),
@@ -111,7 +120,7 @@ impl EvaluationLog {
             objective: evaluation.objective,
             objective_bits: bits_text(evaluation.objective),
             failed: evaluation.failed.clone(),
-            record: evaluation.record.clone(),
+            record: &evaluation.record,
         };
         let mut text = serde_json::to_string(&line).map_err(|e| Error::Parse {
             origin: self.path.display().to_string(),
@@ -141,7 +150,7 @@ fn header_line(identity: &str) -> String {
 }
 
 /// Reads the complete lines of a log: the header, checked against `identity`, then evaluations.
-fn parse(path: &Path, bytes: &[u8], identity: &str) -> Result<Vec<Logged>> {
+fn parse<R: DeserializeOwned>(path: &Path, bytes: &[u8], identity: &str) -> Result<Vec<Logged<R>>> {
     let origin = path.display().to_string();
     let text = std::str::from_utf8(bytes).map_err(|e| Error::Parse {
         origin: origin.clone(),
@@ -181,9 +190,12 @@ fn parse(path: &Path, bytes: &[u8], identity: &str) -> Result<Vec<Logged>> {
         .filter(|(_, line)| !line.trim().is_empty())
         .map(|(index, line)| {
             let at = || format!("{origin}:{}", index + 2);
-            let parsed: Line = serde_json::from_str(line).map_err(|e| Error::Parse {
+            let parsed: Line<R> = serde_json::from_str(line).map_err(|e| Error::Parse {
                 origin: at(),
-                message: e.to_string(),
+                message: format!(
+                    "{e}; this line was not written by this version of rotordrop: delete the \
+                     log (or pass another --log) to evaluate its designs again"
+                ),
             })?;
             let bad = |message: String| Error::Parse {
                 origin: at(),
@@ -224,7 +236,9 @@ fn bits_value(text: &str) -> Option<f64> {
 mod tests {
     use super::*;
 
-    fn evaluation(objective: f64) -> Evaluation {
+    type Record = serde_json::Value;
+
+    fn evaluation(objective: f64) -> Evaluation<Record> {
         Evaluation::success(objective, serde_json::json!({ "k": 0.30000000000000004 }))
     }
 
@@ -234,11 +248,11 @@ mod tests {
         let path = dir.path().join("log.jsonl");
         let x = [0.1 + 0.2, -0.0, 1e-300];
         {
-            let (mut log, logged) = EvaluationLog::open(&path, "p")?;
+            let (mut log, logged) = EvaluationLog::open::<Record>(&path, "p")?;
             assert!(logged.is_empty());
             log.append(7, &x, &evaluation(1.0 / 3.0))?;
         }
-        let (_, logged) = EvaluationLog::open(&path, "p")?;
+        let (_, logged) = EvaluationLog::open::<Record>(&path, "p")?;
         assert_eq!(logged.len(), 1);
         assert_eq!(logged[0].seq, 7);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -255,7 +269,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("log.jsonl");
         {
-            let (mut log, _) = EvaluationLog::open(&path, "p")?;
+            let (mut log, _) = EvaluationLog::open::<Record>(&path, "p")?;
             log.append(0, &[1.0], &evaluation(1.0))?;
             log.append(1, &[2.0], &evaluation(2.0))?;
         }
@@ -263,11 +277,11 @@ mod tests {
         let cut = text.len() - 20;
         std::fs::write(&path, &text[..cut]).unwrap();
         {
-            let (mut log, logged) = EvaluationLog::open(&path, "p")?;
+            let (mut log, logged) = EvaluationLog::open::<Record>(&path, "p")?;
             assert_eq!(logged.len(), 1);
             log.append(1, &[3.0], &evaluation(3.0))?;
         }
-        let (_, logged) = EvaluationLog::open(&path, "p")?;
+        let (_, logged) = EvaluationLog::open::<Record>(&path, "p")?;
         let xs: Vec<f64> = logged.iter().map(|l| l.x[0]).collect();
         assert_eq!(xs, [1.0, 3.0]);
         Ok(())
@@ -277,8 +291,8 @@ mod tests {
     fn log_of_another_problem_is_refused() -> Result<()> {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("log.jsonl");
-        EvaluationLog::open(&path, "problem-a")?;
-        let err = EvaluationLog::open(&path, "problem-b").unwrap_err();
+        EvaluationLog::open::<Record>(&path, "problem-a")?;
+        let err = EvaluationLog::open::<Record>(&path, "problem-b").unwrap_err();
         let text = err.to_string();
         assert!(matches!(err, Error::Results { .. }), "{err:?}");
         assert!(text.contains("log.jsonl"), "{text}");
@@ -294,10 +308,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("notes.txt");
         std::fs::write(&path, "my notes\nmore notes").unwrap();
-        let err = EvaluationLog::open(&path, "p").unwrap_err();
+        let err = EvaluationLog::open::<Record>(&path, "p").unwrap_err();
         assert!(matches!(err, Error::Results { .. }), "{err:?}");
         std::fs::write(dir.path().join("one-line.txt"), "no newline").unwrap();
-        let err = EvaluationLog::open(&dir.path().join("one-line.txt"), "p").unwrap_err();
+        let err = EvaluationLog::open::<Record>(&dir.path().join("one-line.txt"), "p").unwrap_err();
         assert!(matches!(err, Error::Results { .. }), "{err:?}");
         assert_eq!(
             std::fs::read_to_string(&path).unwrap(),
@@ -309,11 +323,11 @@ mod tests {
     fn corrupt_complete_line_is_a_parse_error_with_line_number() -> Result<()> {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("log.jsonl");
-        EvaluationLog::open(&path, "p")?;
+        EvaluationLog::open::<Record>(&path, "p")?;
         let mut text = std::fs::read_to_string(&path).unwrap();
         text.push_str("{\"seq\": oops}\n");
         std::fs::write(&path, text).unwrap();
-        let err = EvaluationLog::open(&path, "p").unwrap_err();
+        let err = EvaluationLog::open::<Record>(&path, "p").unwrap_err();
         assert!(matches!(err, Error::Parse { .. }), "{err:?}");
         assert!(err.to_string().contains("log.jsonl:2"), "{err}");
         Ok(())

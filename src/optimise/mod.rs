@@ -17,6 +17,7 @@
 //! - **Resume**: with [`Evaluator::with_log`], a re-run with the same options replays the
 //!   interrupted run from the log and continues it, calling the function only for what is missing.
 
+mod evaluation;
 mod evaluator;
 mod log;
 mod solvers;
@@ -24,9 +25,11 @@ mod solvers;
 use std::fmt;
 use std::str::FromStr;
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-pub use evaluator::{progress_bar, Evaluation, Evaluator, Progress, DEFAULT_PENALTY};
+pub use evaluation::Evaluation;
+pub use evaluator::{Evaluator, Progress, DEFAULT_PENALTY};
 
 use crate::{Error, Result};
 
@@ -252,11 +255,11 @@ impl Bounds {
 
 /// What an optimisation found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct OptimiseOutcome {
+pub struct OptimiseOutcome<R> {
     /// The best point, in box coordinates.
     pub best_x: Vec<f64>,
     /// Its evaluation.
-    pub best: Evaluation,
+    pub best: Evaluation<R>,
     /// Distinct points requested, whether evaluated now or replayed from the log.
     pub evaluations: usize,
     /// Best objective after each of those points, in request order.
@@ -268,13 +271,14 @@ pub struct OptimiseOutcome {
 /// At most `options.max_evals` distinct points are requested through `evaluator`; with a log
 /// that holds part of an earlier run with the same options, that run's path is replayed from the
 /// cache and continued, so the outcome is the one the uninterrupted run would have had.
-pub fn optimise<F>(
-    evaluator: &Evaluator<F>,
+pub fn optimise<F, R>(
+    evaluator: &Evaluator<'_, F, R>,
     bounds: &Bounds,
     options: &OptimiseOptions,
-) -> Result<OptimiseOutcome>
+) -> Result<OptimiseOutcome<R>>
 where
-    F: Fn(&[f64]) -> Evaluation + Sync,
+    F: Fn(&[f64]) -> Evaluation<R> + Sync,
+    R: Serialize + DeserializeOwned + Clone + Send + Sync,
 {
     options.validate_for(bounds, ORIGIN)?;
     let particles = options

@@ -14,8 +14,11 @@ use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
-use super::evaluator::{Evaluation, Evaluator};
+use super::evaluation::Evaluation;
+use super::evaluator::Evaluator;
 use super::Bounds;
 use crate::{Error, Result};
 
@@ -34,8 +37,8 @@ struct BudgetExhausted;
 struct Stalled(usize);
 
 /// The cost function argmin sees.
-struct Objective<'a, F> {
-    evaluator: &'a Evaluator<F>,
+struct Objective<'a, 'e, F, R> {
+    evaluator: &'a Evaluator<'e, F, R>,
     /// Maximum of [`Evaluator::requested`] this run may reach.
     limit: usize,
     /// Maps solver coordinates into the box; `None` when the solver works in the box itself.
@@ -45,12 +48,13 @@ struct Objective<'a, F> {
     idle_limit: usize,
 }
 
-impl<'a, F> Objective<'a, F>
+impl<'a, 'e, F, R> Objective<'a, 'e, F, R>
 where
-    F: Fn(&[f64]) -> Evaluation + Sync,
+    F: Fn(&[f64]) -> Evaluation<R> + Sync,
+    R: Serialize + DeserializeOwned + Clone + Send + Sync,
 {
     fn new(
-        evaluator: &'a Evaluator<F>,
+        evaluator: &'a Evaluator<'e, F, R>,
         budget: usize,
         transform: Option<SinBox<'a>>,
         idle_limit: usize,
@@ -95,9 +99,10 @@ where
     }
 }
 
-impl<F> CostFunction for Objective<'_, F>
+impl<F, R> CostFunction for Objective<'_, '_, F, R>
 where
-    F: Fn(&[f64]) -> Evaluation + Sync,
+    F: Fn(&[f64]) -> Evaluation<R> + Sync,
+    R: Serialize + DeserializeOwned + Clone + Send + Sync,
 {
     type Param = Vec<f64>;
     type Output = f64;
@@ -186,15 +191,16 @@ fn finish<T>(run: Result<T, argmin::core::Error>, solver: &str) -> Result<()> {
 }
 
 /// Runs argmin's Particle Swarm with `budget` evaluations at most.
-pub(crate) fn particle_swarm<F>(
-    evaluator: &Evaluator<F>,
+pub(crate) fn particle_swarm<F, R>(
+    evaluator: &Evaluator<'_, F, R>,
     bounds: &Bounds,
     particles: usize,
     seed: u64,
     budget: usize,
 ) -> Result<()>
 where
-    F: Fn(&[f64]) -> Evaluation + Sync,
+    F: Fn(&[f64]) -> Evaluation<R> + Sync,
+    R: Serialize + DeserializeOwned + Clone + Send + Sync,
 {
     let objective = Objective::new(evaluator, budget, None, STALL_ROUNDS * particles);
     let solver = ParticleSwarm::new(
@@ -210,15 +216,16 @@ where
 /// The initial simplex steps each coordinate by `2 step` rad in the sine coordinates, which is
 /// `step` times the box width at the box centre, always towards the centre so that a vertex does
 /// not fold back onto the start.
-pub(crate) fn nelder_mead<F>(
-    evaluator: &Evaluator<F>,
+pub(crate) fn nelder_mead<F, R>(
+    evaluator: &Evaluator<'_, F, R>,
     bounds: &Bounds,
     start: &[f64],
     step: f64,
     budget: usize,
 ) -> Result<()>
 where
-    F: Fn(&[f64]) -> Evaluation + Sync,
+    F: Fn(&[f64]) -> Evaluation<R> + Sync,
+    R: Serialize + DeserializeOwned + Clone + Send + Sync,
 {
     let transform = SinBox::new(bounds, start);
     let z0 = transform.start().to_vec();

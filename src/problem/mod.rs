@@ -6,10 +6,12 @@
 //! validates every value.
 
 mod load;
+mod scenario;
 mod schema;
 mod validate;
 
 pub use load::{ProblemDoc, STUDY_SECTIONS};
+pub use scenario::Scenario;
 pub use schema::*;
 
 use serde::{Deserialize, Serialize};

@@ -6,6 +6,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
+use crate::study::PAPER_WINDOW;
+
 use super::colour::{viridis, ColourScale, MISSING_COLOUR, MISSING_HATCH, ZERO_COLOUR};
 use super::draw::{
     draw_dot, draw_legend, draw_star, format_number, invalid, legend_height, log_ticks, nice_ticks,
@@ -70,10 +72,17 @@ pub struct MapWindow {
 impl MapWindow {
     /// The paper's recommended window: K_f 7×10⁵ to 5×10⁶ N/m, C_f 2000 to 8000 N s/m.
     pub fn paper() -> Self {
+        let w = PAPER_WINDOW;
         MapWindow {
-            k_f: [7e5, 5e6],
-            c_f: [2000.0, 8000.0],
-            label: "paper's window (K_f 7×10⁵–5×10⁶ N/m, C_f 2000–8000 N s/m)".into(),
+            k_f: w.stiffness_n_per_m,
+            c_f: w.damping_n_s_per_m,
+            label: format!(
+                "paper's window (K_f {}–{} N/m, C_f {}–{} N s/m)",
+                format_number(w.stiffness_n_per_m[0]),
+                format_number(w.stiffness_n_per_m[1]),
+                format_number(w.damping_n_s_per_m[0]),
+                format_number(w.damping_n_s_per_m[1])
+            ),
         }
     }
 }

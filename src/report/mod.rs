@@ -1,10 +1,10 @@
-//! The report's rendering layer: figures as SVG text from plain data, and the page writer that
-//! puts figures, tables and text into `index.html` and `report.md`.
+//! The report renders only: figures as SVG text from plain data, sections laid out from the
+//! results [`crate::study::gather`] computes, and the page writer that puts figures, tables
+//! and text into `index.html` and `report.md`. Nothing here simulates or analyses.
 //!
-//! The figures and pages take plain data and return SVG strings or files; `build` is the one
-//! part that runs simulations: it completes a study's results and fills that data. Fonts: no font file is needed. plotters is built
-//! without `ttf` and `ab_glyph`, labels are SVG `<text>` elements naming `sans-serif`, and the
-//! browser that opens the report lays them out (details in `draw.rs`).
+//! Fonts: no font file is needed. plotters is built without `ttf` and `ab_glyph`, labels are
+//! SVG `<text>` elements naming `sans-serif`, and the browser that opens the report lays them
+//! out (details in `draw.rs`).
 
 mod build;
 mod colour;
@@ -15,7 +15,7 @@ mod nan;
 mod page;
 mod sections;
 
-pub use build::{build_report, ListedDesign, ReportOutcome, ReportSpec};
+pub use build::{build_report, ReportOutcome};
 pub use colour::ColourScale;
 pub use draw::format_number;
 pub use figures::{

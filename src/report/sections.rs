@@ -3,26 +3,30 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::build::{
-    problem_of, Convergence, Edge, Grid, Sensitivity, Shown, CONVERGENCE_LIMIT, SENSITIVITY_STEP,
-    TIGHTENING,
-};
 use super::{
     format_number, render_convergence, render_map, render_orbit, render_time, ColourScale,
     ConvergenceFigure, ConvergenceTrace, Figure, MapFigure, MapMarker, MapWindow, OrbitFigure,
     OrbitSeries, Section, Table, TimeFigure, TimePanel, TimeSeries,
 };
-use crate::commands::OptimiseReport;
-use crate::design::{ScenarioResult, Study};
 use crate::metrics::{angle_change, Metrics, WhirlClass};
 use crate::model::idx;
 use crate::simulation::Sample;
+use crate::study::{
+    Convergence, OptimiseReport, ScenarioResult, Sensitivity, ShownDesign, Study, SweepGrid,
+    SweepRow, WindowEdge, CONVERGENCE_LIMIT, DAMPING_KEY, PAPER_WINDOW, SENSITIVITY_STEP,
+    STIFFNESS_KEY, TIGHTENING,
+};
 use crate::Result;
 
-fn optimum_marker(optimum: &OptimiseReport, grid: &Grid) -> Option<MapMarker> {
+/// Whether the grid's axes are the buffer's stiffness and damping, as in the paper's maps.
+fn is_buffer_grid(grid: &SweepGrid) -> bool {
+    grid.x.key == STIFFNESS_KEY && grid.y.key == DAMPING_KEY
+}
+
+fn optimum_marker(optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapMarker> {
     Some(MapMarker {
-        k_f: *optimum.best.get(&grid.x_key)?,
-        c_f: *optimum.best.get(&grid.y_key)?,
+        k_f: *optimum.best.get(&grid.x.key)?,
+        c_f: *optimum.best.get(&grid.y.key)?,
         label: "recommended design".into(),
     })
 }
@@ -39,8 +43,8 @@ fn speed_label(label: &str) -> String {
 fn maps(
     study: &Study,
     optimum: &OptimiseReport,
-    grid: &Grid,
-    column: &str,
+    grid: &SweepGrid,
+    quantity: fn(&SweepRow) -> Option<f64>,
     title: &str,
     colour_label: &str,
     zero_label: Option<&str>,
@@ -57,13 +61,13 @@ fn maps(
                 speed_label: speed_label(&s.label),
                 k_f: grid.xs.clone(),
                 c_f: grid.ys.clone(),
-                values: grid.cells[&s.label][column].clone(),
+                values: grid.values(&s.label, quantity),
                 scale: ColourScale::Log,
                 colour_label: colour_label.into(),
                 zero_label: zero_label.map(String::from),
-                feasible: Some(grid.feasible[&s.label].clone()),
+                feasible: Some(grid.feasible(&s.label)),
                 optimum: optimum_marker(optimum, grid),
-                reference: (paper_window && grid.is_kf_cf()).then(MapWindow::paper),
+                reference: (paper_window && is_buffer_grid(grid)).then(MapWindow::paper),
             };
             Ok(Figure {
                 id: format!("{id}-{}", n + 1),
@@ -213,20 +217,20 @@ pub(super) fn recommendation_warnings(
 pub(super) fn recommendation_section(
     study: &Study,
     optimum: &OptimiseReport,
-    window: &[Edge],
-    grid: Option<&Grid>,
+    window: &[WindowEdge],
+    grid: Option<&SweepGrid>,
     warnings: &[String],
 ) -> Section {
-    let robust = grid.and_then(|g| g.best(true).map(|b| (g, b))).map(|(g, (obj, x, y))| {
+    let robust = grid.and_then(|g| g.best(true).map(|b| (g, b))).map(|(g, b)| {
         format!(
             "A more robust alternative from the sweep grid, whose neighbours one grid step away in \
              every direction all meet every requirement too: {} = {}, {} = {} (objective {}, against {} \
              at the recommendation).",
-            g.x_key,
-            format_number(x),
-            g.y_key,
-            format_number(y),
-            format_number(obj),
+            g.x.key,
+            format_number(b.x),
+            g.y.key,
+            format_number(b.y),
+            format_number(b.objective),
             format_number(optimum.objective)
         )
     });
@@ -309,8 +313,8 @@ pub(super) fn recommendation_section(
 pub(super) fn window_section(
     study: &Study,
     optimum: &OptimiseReport,
-    window: &[Edge],
-    grid: Option<&Grid>,
+    window: &[WindowEdge],
+    grid: Option<&SweepGrid>,
     paper: bool,
 ) -> Result<Section> {
     let edge_text = |e: Option<f64>, bound: f64| {
@@ -327,8 +331,8 @@ pub(super) fn window_section(
             vec![
                 e.key.clone(),
                 format_number(e.value),
-                edge_text(e.low, e.bounds.0),
-                edge_text(e.high, e.bounds.1),
+                edge_text(e.low, e.min),
+                edge_text(e.high, e.max),
                 margin(e.low),
                 margin(e.high),
             ]
@@ -339,7 +343,7 @@ pub(super) fn window_section(
             study,
             optimum,
             g,
-            "peak_contact_force_n",
+            |r| r.peak_contact_force_n,
             "Peak catcher-bearing contact force",
             "peak CB contact force F_n (N)",
             None,
@@ -385,7 +389,7 @@ pub(super) fn window_section(
 pub(super) fn collision_section(
     study: &Study,
     optimum: &OptimiseReport,
-    grid: Option<&Grid>,
+    grid: Option<&SweepGrid>,
     paper: bool,
 ) -> Result<Section> {
     let figures = match grid {
@@ -393,7 +397,7 @@ pub(super) fn collision_section(
             study,
             optimum,
             g,
-            "peak_rotor_sleeve_force_n",
+            |r| r.peak_rotor_sleeve_force_n,
             "Rotor-sleeve collision force",
             "peak rotor-sleeve force F_nr (N)",
             Some("0: no rotor-sleeve contact"),
@@ -414,20 +418,20 @@ pub(super) fn collision_section(
     })
 }
 
-pub(super) fn orbit_section(study: &Study, shown: &[Shown]) -> Result<Section> {
+pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Section> {
     let mut figures = Vec::new();
     let mut warnings = Vec::new();
     for (n, design) in shown.iter().enumerate() {
         let mut series = Vec::new();
-        for (scenario, run) in &design.runs {
-            match run {
+        for run in &design.runs {
+            match &run.drop {
                 Ok((_, trace)) => series.push(OrbitSeries {
-                    label: speed_label(scenario),
+                    label: speed_label(&run.scenario),
                     rotor_m: trace
                         .iter()
                         .map(|s| [s.y[idx::ROTOR], s.y[idx::ROTOR + 1]])
                         .collect(),
-                    sleeve_m: if design.label == "no buffer" {
+                    sleeve_m: if design.without_buffer {
                         vec![]
                     } else {
                         trace
@@ -439,7 +443,7 @@ pub(super) fn orbit_section(study: &Study, shown: &[Shown]) -> Result<Section> {
                 Err(e) => warnings.push(format!(
                     "{} at {}: {e}",
                     design.label,
-                    speed_label(scenario)
+                    speed_label(&run.scenario)
                 )),
             }
         }
@@ -481,15 +485,20 @@ fn whirl_revolutions(trace: &[Sample], spin_sign: f64) -> Vec<f64> {
         .collect()
 }
 
-pub(super) fn time_section(study: &Study, shown: &[Shown]) -> Result<Section> {
+pub(super) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Section> {
     let mut figures = Vec::new();
     for (n, scenario) in study.scenarios.iter().enumerate() {
-        let spin_sign =
-            problem_of(study, &[], scenario, None).map_or(1.0, |p| p.rotor.speed_rpm.signum());
+        let spin_sign = study
+            .problem(&[], scenario)
+            .map_or(1.0, |p| p.rotor.speed_rpm.signum());
         let mut force = Vec::new();
         let mut whirl = Vec::new();
         for design in shown {
-            let Some((_, Ok((_, trace)))) = design.runs.iter().find(|(s, _)| *s == scenario.label)
+            let Some(Ok((_, trace))) = design
+                .runs
+                .iter()
+                .find(|r| r.scenario == scenario.label)
+                .map(|r| &r.drop)
             else {
                 continue;
             };
@@ -534,21 +543,21 @@ pub(super) fn time_section(study: &Study, shown: &[Shown]) -> Result<Section> {
 }
 
 pub(super) fn sensitivity_section(s: &Sensitivity) -> Section {
-    let pct = |x: f64| format!("{:+.1} %", (x / s.base - 1.0) * 100.0);
+    let pct = |x: f64| format!("{:+.1} %", (x / s.base.peak_n - 1.0) * 100.0);
     let ok = |f: bool| if f { "yes" } else { "NO" }.to_string();
     let rows = s
         .rows
         .iter()
-        .map(|(key, value, down, down_ok, up, up_ok)| {
+        .map(|r| {
             vec![
-                key.clone(),
-                format_number(*value),
-                format_number(*down),
-                pct(*down),
-                ok(*down_ok),
-                format_number(*up),
-                pct(*up),
-                ok(*up_ok),
+                r.key.clone(),
+                format_number(r.value),
+                format_number(r.down.peak_n),
+                pct(r.down.peak_n),
+                ok(r.down.feasible),
+                format_number(r.up.peak_n),
+                pct(r.up.peak_n),
+                ok(r.up.feasible),
             ]
         })
         .collect();
@@ -556,7 +565,7 @@ pub(super) fn sensitivity_section(s: &Sensitivity) -> Section {
         heading: "Sensitivity".into(),
         paragraphs: vec![format!(
             "Worst-case peak CB contact force over the scenarios at the recommended design: {} N. Each design variable moved by ±{} % with the others held.",
-            format_number(s.base),
+            format_number(s.base.peak_n),
             SENSITIVITY_STEP * 100.0
         )],
         tables: vec![Table {
@@ -571,7 +580,7 @@ pub(super) fn sensitivity_section(s: &Sensitivity) -> Section {
 
 pub(super) fn optimisation_section(
     optimum: &OptimiseReport,
-    grid: Option<&Grid>,
+    grid: Option<&SweepGrid>,
 ) -> Result<Section> {
     let fig = ConvergenceFigure {
         title: format!(
@@ -595,14 +604,14 @@ pub(super) fn optimisation_section(
         vec!["drops simulated".into(), optimum.simulations.to_string()],
         vec!["best objective".into(), format_number(optimum.objective)],
     ];
-    if let Some((obj, x, y)) = grid_best {
+    if let Some(b) = grid_best {
         rows.push(vec![
             "best feasible sweep-grid point".into(),
             format!(
                 "{} at ({}, {})",
-                format_number(obj),
-                format_number(x),
-                format_number(y)
+                format_number(b.objective),
+                format_number(b.x),
+                format_number(b.y)
             ),
         ]);
     }
@@ -630,14 +639,18 @@ pub(super) fn convergence_section(c: &Convergence) -> Section {
         tables: vec![Table {
             caption: "Peak forces at the bundled and at tightened tolerances.".into(),
             header: vec!["scenario".into(), "peak (N)".into(), "peak, tight (N)".into(), "first impact (N)".into(), "first impact, tight (N)".into()],
-            rows: c.rows.iter().map(|(s, a, b, d, e)| vec![speed_label(s), format_number(*a), format_number(*b), format_number(*d), format_number(*e)]).collect(),
+            rows: c.rows.iter().map(|r| vec![speed_label(&r.scenario), format_number(r.peak_n), format_number(r.peak_tight_n), format_number(r.first_impact_n), format_number(r.first_impact_tight_n)]).collect(),
         }],
         figures: vec![],
         warnings: vec![],
     }
 }
 
-pub(super) fn paper_section(optimum: &OptimiseReport, grid: Option<&Grid>, paper: bool) -> Section {
+pub(super) fn paper_section(
+    optimum: &OptimiseReport,
+    grid: Option<&SweepGrid>,
+    paper: bool,
+) -> Section {
     if !paper {
         return Section {
             heading: "Comparison with the paper".into(),
@@ -645,30 +658,29 @@ pub(super) fn paper_section(optimum: &OptimiseReport, grid: Option<&Grid>, paper
             ..Section::default()
         };
     }
-    let window = MapWindow::paper();
-    let k = optimum.best.get("buffer.stiffness_n_per_m").copied();
-    let c = optimum.best.get("buffer.damping_n_s_per_m").copied();
-    let inside = match (k, c) {
-        (Some(k), Some(c)) => {
-            k >= window.k_f[0] && k <= window.k_f[1] && c >= window.c_f[0] && c <= window.c_f[1]
-        }
+    let w = PAPER_WINDOW;
+    let inside = match (
+        optimum.best.get(STIFFNESS_KEY),
+        optimum.best.get(DAMPING_KEY),
+    ) {
+        (Some(k), Some(c)) => w.contains(*k, *c),
         _ => false,
     };
     let mut paragraphs = vec![format!(
-        "The paper recommends K_f 7e5 to 5e6 N/m with C_f 2000 to 8000 N s/m. The recommended design {} inside that window.",
+        "The paper recommends K_f {} to {} N/m with C_f {} to {} N s/m. The recommended design {} inside that window.",
+        format_number(w.stiffness_n_per_m[0]),
+        format_number(w.stiffness_n_per_m[1]),
+        format_number(w.damping_n_s_per_m[0]),
+        format_number(w.damping_n_s_per_m[1]),
         if inside { "lies" } else { "does not lie" }
     )];
-    if let Some(g) = grid.filter(|g| g.is_kf_cf()) {
+    if let Some(g) = grid.filter(|g| is_buffer_grid(g)) {
         let all = g.feasible_everywhere();
         let mut n = 0;
         let mut ok = 0;
         for (j, y) in g.ys.iter().enumerate() {
             for (i, x) in g.xs.iter().enumerate() {
-                if *x >= window.k_f[0]
-                    && *x <= window.k_f[1]
-                    && *y >= window.c_f[0]
-                    && *y <= window.c_f[1]
-                {
+                if w.contains(*x, *y) {
                     n += 1;
                     ok += usize::from(all[j][i]);
                 }

@@ -6,6 +6,7 @@ use std::fmt;
 use serde::Deserialize;
 
 use crate::hash::Fnv1a;
+use crate::problem::Scenario;
 use crate::{Error, Result};
 
 /// Column names the results file uses itself, so no axis key may take them.
@@ -204,25 +205,6 @@ impl SweepSpec {
             cases.push(Case::new(index, values, scenario));
         }
         Ok(cases)
-    }
-}
-
-/// A named set of fixed problem settings every grid point is run under (e.g. a load case).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Scenario {
-    /// Name written in the `scenario` column of results.
-    pub label: String,
-    /// Problem keys this scenario sets, applied together with the grid values.
-    pub overrides: Vec<(String, f64)>,
-}
-
-impl Scenario {
-    /// A scenario that changes nothing, for problems that define none.
-    pub fn nominal() -> Scenario {
-        Scenario {
-            label: "nominal".to_string(),
-            overrides: Vec::new(),
-        }
     }
 }
 

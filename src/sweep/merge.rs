@@ -4,7 +4,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::grid::Case;
-use super::store::{load, write_table, StoredRow};
+use super::store::{load_checked, write_table, CellCheck, StoredRow};
 use crate::{Error, Result};
 
 /// What a merge found.
@@ -23,16 +23,18 @@ pub struct MergeSummary {
 /// Merges shard files into `output`, rows sorted by case index.
 ///
 /// All inputs must share problem hash and columns. With `expected_cases`, rows of cases not in
-/// that list are refused and the cases without a row are reported. The output may be one of
-/// the inputs: it is replaced in one step after every input has been read.
+/// that list are refused and the cases without a row are reported; with `check`, every row's
+/// cells are checked as they are read. The output may be one of the inputs: it is replaced in
+/// one step after every input has been read.
 pub fn merge<P: AsRef<Path>>(
     inputs: &[P],
     output: &Path,
     expected_cases: Option<&[Case]>,
+    check: Option<CellCheck>,
 ) -> Result<MergeSummary> {
     let tables = inputs
         .iter()
-        .map(|input| load(input.as_ref()).map(|table| (input.as_ref(), table)))
+        .map(|input| load_checked(input.as_ref(), check).map(|table| (input.as_ref(), table)))
         .collect::<Result<Vec<_>>>()?;
     let Some((first, first_table)) = tables.first() else {
         return Err(Error::Results {

@@ -11,8 +11,8 @@ mod run;
 mod shard;
 mod store;
 
-pub use grid::{Axis, Case, Scale, Scenario, SweepSpec};
+pub use grid::{Axis, Case, Scale, SweepSpec};
 pub use merge::{merge, MergeSummary};
 pub use run::{run_sweep, RunSummary};
 pub use shard::{Shard, ShardEnv};
-pub use store::{load, Row, Store, StoredRow, SweepTable, TableHeader};
+pub use store::{load, load_checked, CellCheck, Row, Store, StoredRow, SweepTable, TableHeader};

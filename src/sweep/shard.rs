@@ -190,7 +190,8 @@ fn number(name: &str, text: &str) -> Result<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::{Scenario, SweepSpec};
+    use crate::problem::Scenario;
+    use crate::sweep::SweepSpec;
 
     fn slurm(id: &str, count: &str, min: Option<&str>) -> ShardEnv {
         ShardEnv {

@@ -18,6 +18,10 @@ use crate::{Error, Result};
 /// Numbers should be written with `f64`'s `Display`, which reads back to the same value.
 pub type Row = Vec<String>;
 
+/// The caller's check of a stored row's cells against its columns, run on every row read back
+/// on resume and merge: `Err` says what is wrong (which column, which value).
+pub type CellCheck = fn(columns: &[String], cells: &[String]) -> std::result::Result<(), String>;
+
 const MAGIC: &str = "# rotordrop sweep format=1 ";
 
 /// The identity and columns of a results file; files agreeing on all but `problem` can be merged.
@@ -154,8 +158,14 @@ pub struct SweepTable {
 
 /// Reads a results file; a final line cut short by an interrupted write is left out.
 pub fn load(path: &Path) -> Result<SweepTable> {
+    load_checked(path, None)
+}
+
+/// Reads a results file like [`load`], checking every row's cells with `check`; a row it
+/// refuses is a parse error naming the file and the line.
+pub fn load_checked(path: &Path, check: Option<CellCheck>) -> Result<SweepTable> {
     let bytes = fs::read(path).map_err(|source| io_error(path, source))?;
-    let mut parsed = parse(path, &bytes)?;
+    let mut parsed = parse(path, &bytes, check)?;
     parsed.table.rows.sort_by_key(|row| row.index);
     Ok(parsed.table)
 }
@@ -166,7 +176,7 @@ struct Parsed {
     complete_len: usize,
 }
 
-fn parse(path: &Path, bytes: &[u8]) -> Result<Parsed> {
+fn parse(path: &Path, bytes: &[u8], check: Option<CellCheck>) -> Result<Parsed> {
     let origin = path.display().to_string();
     let results = |message: String| Error::Results {
         origin: origin.clone(),
@@ -247,16 +257,26 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<Parsed> {
                     .map_err(|_| bad(format!("`{}` = `{}` is not a number", names[i], &record[i])))
             })
             .collect::<Result<_>>()?;
+        let cells: Row = record
+            .iter()
+            .skip(axis_keys.len() + 2)
+            .map(str::to_string)
+            .collect();
+        if let Some(check) = check {
+            check(&header.columns, &cells).map_err(|what| Error::Parse {
+                origin: origin.clone(),
+                message: format!(
+                    "line {line}: {what}; the file is left as it is: rerun the sweep into \
+                     another file (or remove this one) to regenerate its results"
+                ),
+            })?;
+        }
         rows.push(StoredRow {
             index,
             case_id: case_id.to_string(),
             values,
             scenario: record[axis_keys.len() + 1].to_string(),
-            cells: record
-                .iter()
-                .skip(axis_keys.len() + 2)
-                .map(str::to_string)
-                .collect(),
+            cells,
         });
     }
     Ok(Parsed {
@@ -328,8 +348,9 @@ struct Appender {
 impl Store {
     /// Opens `path` to resume it if it holds results of the same problem, or creates it.
     ///
-    /// Refuses a file of another problem hash or other columns; drops an interrupted last row.
-    pub fn open(path: &Path, header: TableHeader) -> Result<Store> {
+    /// Refuses a file of another problem hash or other columns, or with a row that `check`
+    /// refuses; drops an interrupted last row.
+    pub fn open(path: &Path, header: TableHeader, check: Option<CellCheck>) -> Result<Store> {
         let existing = match fs::read(path) {
             Ok(bytes) => bytes,
             Err(e) if e.kind() == ErrorKind::NotFound => Vec::new(),
@@ -339,7 +360,7 @@ impl Store {
             write_table(path, &header, &[])?;
             HashSet::new()
         } else {
-            let parsed = parse(path, &existing)?;
+            let parsed = parse(path, &existing, check)?;
             if let Some(why) =
                 parsed
                     .table

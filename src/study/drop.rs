@@ -1,0 +1,30 @@
+//! One drop of a problem file as written: what the `simulate` command does.
+
+use std::path::Path;
+
+use crate::metrics::Metrics;
+use crate::problem::{Problem, ProblemDoc};
+use crate::simulation::{simulate, write_trace};
+use crate::Result;
+
+/// The resolved problem and the metrics of its drop.
+#[derive(Debug, Clone)]
+pub struct SingleDrop {
+    /// The problem simulated.
+    pub problem: Problem,
+    /// Its drop's metrics.
+    pub metrics: Metrics,
+}
+
+/// Resolves `doc`, simulates its drop and, with `trace`, writes the sampled time history there.
+pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop> {
+    let problem = doc.resolve()?;
+    let result = simulate(&problem, trace.is_some())?;
+    if let Some(path) = trace {
+        write_trace(path, &result.trace)?;
+    }
+    Ok(SingleDrop {
+        problem,
+        metrics: result.metrics,
+    })
+}

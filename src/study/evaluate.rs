@@ -1,0 +1,97 @@
+//! One design evaluated: a drop per scenario, each scored, and the scores combined.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::scenarios::aggregate;
+use super::Study;
+use crate::metrics::Metrics;
+use crate::objective::ObjectiveValue;
+use crate::problem::Scenario;
+use crate::simulation::simulate;
+
+/// One drop of a design under a scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioResult {
+    /// The scenario's label.
+    pub scenario: String,
+    /// The drop's metrics (absent when the simulation failed).
+    pub metrics: Option<Metrics>,
+    /// Why the simulation failed.
+    pub failure: Option<String>,
+    /// The objective of this drop alone.
+    pub value: ObjectiveValue,
+}
+
+/// A design evaluated over every scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignEvaluation {
+    /// Design values by key (SI).
+    pub design: BTreeMap<String, f64>,
+    /// The aggregate objective, components and constraint margins (worst over scenarios).
+    pub value: ObjectiveValue,
+    /// Each scenario's drop.
+    pub per_scenario: Vec<ScenarioResult>,
+    /// Drops simulated.
+    pub simulations: usize,
+}
+
+impl ScenarioResult {
+    /// A result with no drop behind it: the shape of a row, for naming columns.
+    pub(super) fn blank() -> ScenarioResult {
+        ScenarioResult {
+            scenario: String::new(),
+            metrics: None,
+            failure: None,
+            value: ObjectiveValue {
+                objective: 0.0,
+                components: BTreeMap::new(),
+                constraints: BTreeMap::new(),
+                feasible: false,
+            },
+        }
+    }
+}
+
+impl Study {
+    /// Simulates one drop of a design under one scenario and scores it; a failure becomes the
+    /// failure penalty with its reason.
+    pub fn run(&self, assignments: &[(String, f64)], scenario: &Scenario) -> ScenarioResult {
+        let outcome = self
+            .problem(assignments, scenario)
+            .and_then(|p| simulate(&p, false).map(|r| (p, r.metrics)));
+        match outcome {
+            Ok((problem, metrics)) => ScenarioResult {
+                scenario: scenario.label.clone(),
+                value: self.objective.evaluate(&problem, &metrics),
+                metrics: Some(metrics),
+                failure: None,
+            },
+            Err(e) => ScenarioResult {
+                scenario: scenario.label.clone(),
+                metrics: None,
+                failure: Some(e.to_string()),
+                value: self.objective.failure(),
+            },
+        }
+    }
+
+    /// Evaluates a design (values by key) over every scenario, in parallel, and aggregates.
+    pub fn evaluate(&self, design: &[(String, f64)]) -> DesignEvaluation {
+        let per_scenario: Vec<ScenarioResult> = self
+            .scenarios
+            .par_iter()
+            .map(|s| self.run(design, s))
+            .collect();
+        let values: Vec<ObjectiveValue> = per_scenario.iter().map(|r| r.value.clone()).collect();
+        let value = aggregate(self.aggregate, &self.weights, &values);
+        DesignEvaluation {
+            design: design.iter().cloned().collect(),
+            value,
+            simulations: per_scenario.len(),
+            per_scenario,
+        }
+    }
+}

@@ -1,0 +1,159 @@
+//! The optimisation of a study: its `[design]` space searched by the optimise engine, every
+//! evaluation a typed record in a resumable log, and the summary `optimize --json` prints.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::evaluate::{DesignEvaluation, ScenarioResult};
+use super::setup::create_parent;
+use super::Study;
+use crate::objective::ObjectiveValue;
+use crate::optimise::{optimise, Bounds, Evaluation, Evaluator, Method, OptimiseOptions};
+use crate::progress::{Event, Observer};
+use crate::{Error, Result};
+
+/// The result of an optimisation, as `optimize --json` prints it.
+#[derive(Debug, Clone, Serialize)]
+pub struct OptimiseReport {
+    /// The best design, each variable by its key (SI).
+    pub best: BTreeMap<String, f64>,
+    /// Its aggregate objective.
+    pub objective: f64,
+    /// The objective's components.
+    pub components: BTreeMap<String, f64>,
+    /// Each constraint's worst margin over the scenarios.
+    pub constraints: BTreeMap<String, f64>,
+    /// Every hard constraint holds at every scenario.
+    pub feasible: bool,
+    /// The metrics of each scenario at the best design.
+    pub per_scenario: Vec<ScenarioResult>,
+    /// Designs simulated (including those replayed from the log).
+    pub evaluations: usize,
+    /// Drops behind those designs.
+    pub simulations: usize,
+    /// Designs simulated by this run (the rest came from the log).
+    pub fresh_evaluations: usize,
+    /// Best objective after each evaluation.
+    pub history: Vec<f64>,
+    /// The method, seed and budget used.
+    pub options: OptimiseOptions,
+    /// The evaluation log.
+    pub log: PathBuf,
+}
+
+/// Command-line changes to the `[optimise]` section.
+#[derive(Debug, Clone, Default)]
+pub struct OptimiseOverrides {
+    /// `pso`, `nelder-mead` or `global-local`, as typed.
+    pub method: Option<String>,
+    /// Random seed of the swarm.
+    pub seed: Option<u64>,
+    /// Most designs to evaluate.
+    pub max_evals: Option<usize>,
+}
+
+/// The `[optimise]` section of the study's problem file, validated.
+pub fn optimise_options(study: &Study) -> Result<OptimiseOptions> {
+    let options: OptimiseOptions = study.doc.deserialize_part("optimise")?;
+    options.validate(study.doc.origin())?;
+    Ok(options)
+}
+
+/// Optimises `study` with its `[optimise]` section changed by `overrides`: what the `optimize`
+/// command does.
+pub fn optimize_with(
+    study: &Study,
+    overrides: &OptimiseOverrides,
+    log: Option<&Path>,
+    observer: &dyn Observer,
+) -> Result<OptimiseReport> {
+    let mut options = optimise_options(study)?;
+    if let Some(method) = &overrides.method {
+        options.method = method.parse::<Method>().map_err(|_| {
+            Error::invalid(
+                "--method",
+                "method",
+                method,
+                "one of pso, nelder-mead, global-local",
+            )
+        })?;
+    }
+    if let Some(seed) = overrides.seed {
+        options.seed = seed;
+    }
+    if let Some(max_evals) = overrides.max_evals {
+        options.max_evals = max_evals;
+    }
+    options.validate("command line")?;
+    optimize(study, &options, log, observer)
+}
+
+/// Optimises the design of `study`, logging every evaluation to `log` (default under the
+/// results directory) so that an interrupted run resumes where it stopped, and telling
+/// `observer` of each batch of evaluations.
+pub fn optimize(
+    study: &Study,
+    options: &OptimiseOptions,
+    log: Option<&Path>,
+    observer: &dyn Observer,
+) -> Result<OptimiseReport> {
+    let hash = study.design_hash();
+    let log = log.map_or_else(
+        || study.results_path(&hash, "evals.jsonl"),
+        Path::to_path_buf,
+    );
+    create_parent(&log)?;
+    let design = &study.design;
+    let penalty = study.objective.failure_penalty;
+    let budget = options.max_evals;
+    let evaluator = Evaluator::new(|u: &[f64]| {
+        let evaluation = study.evaluate(&design.point(u));
+        let failures: Vec<String> = evaluation
+            .per_scenario
+            .iter()
+            .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", r.scenario)))
+            .collect();
+        if failures.is_empty() {
+            Evaluation::success(evaluation.value.objective, evaluation)
+        } else {
+            Evaluation::failure(penalty, failures.join("; "), evaluation)
+        }
+    })
+    .with_penalty(penalty)?
+    .with_log(&log, &hash)?
+    .with_progress(|p| {
+        observer.observe(&Event::Evaluations {
+            requested: p.requested,
+            budget,
+            best: p.best,
+        })
+    });
+    let dim = design.variable.len();
+    let bounds = Bounds::new(vec![0.0; dim], vec![1.0; dim])?;
+    let outcome = optimise(&evaluator, &bounds, options);
+    observer.observe(&Event::Finished);
+    let outcome = outcome?;
+    let best: DesignEvaluation = outcome.best.record;
+    let ObjectiveValue {
+        objective,
+        components,
+        constraints,
+        feasible,
+    } = best.value;
+    Ok(OptimiseReport {
+        best: best.design,
+        objective,
+        components,
+        constraints,
+        feasible,
+        per_scenario: best.per_scenario,
+        evaluations: outcome.evaluations,
+        simulations: outcome.evaluations * study.scenarios.len(),
+        fresh_evaluations: evaluator.fresh_evaluations(),
+        history: outcome.history,
+        options: options.clone(),
+        log,
+    })
+}

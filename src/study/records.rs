@@ -1,0 +1,290 @@
+//! The typed row of a sweep's results file: one struct, written and read by serde, whose
+//! fields are the file's columns after `case_id`, the axis values and `scenario`.
+//!
+//! The metric columns are built from [`Metrics`] field by field, so renaming a metric breaks
+//! the build here, and renaming a column breaks the test that pins the columns: no column can
+//! go silently empty.
+
+use serde::{Deserialize, Serialize};
+
+use super::evaluate::ScenarioResult;
+use crate::metrics::{Metrics, WhirlClass};
+use crate::objective::CONSTRAINTS;
+
+/// One sweep case's result: the drop's objective, its metrics (empty when the drop failed) and
+/// each constraint's margin. The field order is the column order of the file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepRow {
+    /// The drop's objective (the failure penalty when it failed).
+    pub objective: f64,
+    /// Every hard constraint holds.
+    pub feasible: bool,
+    /// Why the drop failed, on one line; empty when it did not.
+    pub failure: Option<String>,
+    /// See [`Metrics::peak_contact_force_n`] (N).
+    pub peak_contact_force_n: Option<f64>,
+    /// See [`Metrics::peak_contact_force_time_s`] (s).
+    pub peak_contact_force_time_s: Option<f64>,
+    /// See [`Metrics::first_impact_peak_n`] (N).
+    pub first_impact_peak_n: Option<f64>,
+    /// See [`Metrics::peak_rotor_sleeve_force_n`] (N).
+    pub peak_rotor_sleeve_force_n: Option<f64>,
+    /// See [`Metrics::rotor_sleeve_collisions`].
+    pub rotor_sleeve_collisions: Option<u32>,
+    /// See [`Metrics::max_rotor_radius_m`] (m).
+    pub max_rotor_radius_m: Option<f64>,
+    /// See [`Metrics::max_sleeve_radius_m`] (m).
+    pub max_sleeve_radius_m: Option<f64>,
+    /// See [`Metrics::rotor_radius_over_air_gap`].
+    pub rotor_radius_over_air_gap: Option<f64>,
+    /// See [`Metrics::contact_fraction`].
+    pub contact_fraction: Option<f64>,
+    /// See [`Metrics::impacts`].
+    pub impacts: Option<u32>,
+    /// See [`Metrics::max_penetration_m`] (m).
+    pub max_penetration_m: Option<f64>,
+    /// See [`Metrics::min_rotor_sleeve_gap_m`] (m); empty without a buffer.
+    pub min_rotor_sleeve_gap_m: Option<f64>,
+    /// See [`Metrics::contact_out_of_range`].
+    pub contact_out_of_range: Option<bool>,
+    /// See [`Metrics::whirl_class`].
+    pub whirl_class: Option<WhirlClass>,
+    /// See [`Metrics::whirl_ratio`].
+    pub whirl_ratio: Option<f64>,
+    /// See [`Metrics::whirl_revolutions`].
+    pub whirl_revolutions: Option<f64>,
+    /// See [`Metrics::peak_load_per_bearing_n`] (N).
+    pub peak_load_per_bearing_n: Option<f64>,
+    /// See [`Metrics::cb_overloaded`].
+    pub cb_overloaded: Option<bool>,
+    /// See [`Metrics::pre_drop_contact`].
+    pub pre_drop_contact: Option<bool>,
+    /// See [`Metrics::steps_accepted`].
+    pub steps_accepted: Option<u64>,
+    /// See [`Metrics::steps_rejected`].
+    pub steps_rejected: Option<u64>,
+    /// See [`Metrics::rhs_evaluations`].
+    pub rhs_evaluations: Option<u64>,
+    /// Margin of the `collision` constraint.
+    pub margin_collision: Option<f64>,
+    /// Margin of the `orbit` constraint.
+    pub margin_orbit: Option<f64>,
+    /// Margin of the `backward_whirl` constraint.
+    pub margin_backward_whirl: Option<f64>,
+    /// Margin of the `pre_drop_contact` constraint.
+    pub margin_pre_drop_contact: Option<f64>,
+    /// Margin of the `contact_out_of_range` constraint.
+    pub margin_contact_out_of_range: Option<f64>,
+    /// Margin of the `cb_overload` constraint.
+    pub margin_cb_overload: Option<f64>,
+}
+
+/// A float cell: empty when not finite (JSON and CSV have no NaN a reader can rely on).
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl SweepRow {
+    /// The row of one drop's result.
+    pub fn new(result: &ScenarioResult) -> SweepRow {
+        let m: Option<&Metrics> = result.metrics.as_ref();
+        let f = |get: fn(&Metrics) -> f64| m.map(get).and_then(finite);
+        let margin = |name: &str| result.value.constraints.get(name).copied().and_then(finite);
+        SweepRow {
+            objective: result.value.objective,
+            feasible: result.value.feasible,
+            failure: result
+                .failure
+                .as_ref()
+                .map(|f| f.replace(['\n', '\r'], " ")),
+            peak_contact_force_n: f(|m| m.peak_contact_force_n),
+            peak_contact_force_time_s: f(|m| m.peak_contact_force_time_s),
+            first_impact_peak_n: f(|m| m.first_impact_peak_n),
+            peak_rotor_sleeve_force_n: f(|m| m.peak_rotor_sleeve_force_n),
+            rotor_sleeve_collisions: m.map(|m| m.rotor_sleeve_collisions),
+            max_rotor_radius_m: f(|m| m.max_rotor_radius_m),
+            max_sleeve_radius_m: f(|m| m.max_sleeve_radius_m),
+            rotor_radius_over_air_gap: f(|m| m.rotor_radius_over_air_gap),
+            contact_fraction: f(|m| m.contact_fraction),
+            impacts: m.map(|m| m.impacts),
+            max_penetration_m: f(|m| m.max_penetration_m),
+            min_rotor_sleeve_gap_m: m.and_then(|m| m.min_rotor_sleeve_gap_m).and_then(finite),
+            contact_out_of_range: m.map(|m| m.contact_out_of_range),
+            whirl_class: m.map(|m| m.whirl_class),
+            whirl_ratio: f(|m| m.whirl_ratio),
+            whirl_revolutions: f(|m| m.whirl_revolutions),
+            peak_load_per_bearing_n: f(|m| m.peak_load_per_bearing_n),
+            cb_overloaded: m.map(|m| m.cb_overloaded),
+            pre_drop_contact: m.map(|m| m.pre_drop_contact),
+            steps_accepted: m.map(|m| m.steps_accepted),
+            steps_rejected: m.map(|m| m.steps_rejected),
+            rhs_evaluations: m.map(|m| m.rhs_evaluations),
+            margin_collision: margin(CONSTRAINTS[0]),
+            margin_orbit: margin(CONSTRAINTS[1]),
+            margin_backward_whirl: margin(CONSTRAINTS[2]),
+            margin_pre_drop_contact: margin(CONSTRAINTS[3]),
+            margin_contact_out_of_range: margin(CONSTRAINTS[4]),
+            margin_cb_overload: margin(CONSTRAINTS[5]),
+        }
+    }
+
+    /// The column names, in order, as serde writes them.
+    pub fn columns() -> Vec<String> {
+        let mut writer = csv::Writer::from_writer(Vec::new());
+        // A struct of plain fields always serialises; its header record is the field names.
+        let _ = writer.serialize(SweepRow::new(&ScenarioResult::blank()));
+        let text = writer.into_inner().unwrap_or_default();
+        let mut reader = csv::ReaderBuilder::new().from_reader(text.as_slice());
+        reader
+            .headers()
+            .map(|h| h.iter().map(str::to_string).collect())
+            .unwrap_or_default()
+    }
+
+    /// The row's cells, in column order.
+    pub fn cells(&self) -> Vec<String> {
+        let mut writer = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        let _ = writer.serialize(self);
+        let text = writer.into_inner().unwrap_or_default();
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(text.as_slice());
+        reader
+            .records()
+            .next()
+            .and_then(|r| r.ok())
+            .map(|r| r.iter().map(str::to_string).collect())
+            .unwrap_or_default()
+    }
+
+    /// Reads a row back from its cells under `columns` (the file's header), saying which column
+    /// holds what unreadable value when it cannot.
+    pub fn from_cells(columns: &[String], cells: &[String]) -> Result<SweepRow, String> {
+        let at = |i: usize| {
+            let name = columns.get(i).map_or("?", String::as_str);
+            let value = cells.get(i).map_or("", String::as_str);
+            format!("column `{name}` = `{value}`")
+        };
+        for (i, (name, cell)) in columns.iter().zip(cells).enumerate() {
+            if name != "failure" && cell.parse::<f64>().is_ok_and(|v| !v.is_finite()) {
+                return Err(format!("{}: not a finite number", at(i)));
+            }
+        }
+        let headers = csv::StringRecord::from(columns.to_vec());
+        let read = |cells: Vec<String>| {
+            csv::StringRecord::from(cells).deserialize::<SweepRow>(Some(&headers))
+        };
+        read(cells.to_vec()).map_err(|e| {
+            let csv::ErrorKind::Deserialize { err, .. } = e.kind() else {
+                return format!("{e}");
+            };
+            // serde does not say which field an unknown enum variant was in: the culprit is
+            // the cell without which the row reads.
+            let position = err.field().map(|f| f as usize).or_else(|| {
+                (0..cells.len()).find(|&i| {
+                    let mut blanked = cells.to_vec();
+                    blanked[i].clear();
+                    read(blanked).is_ok()
+                })
+            });
+            match position {
+                Some(i) => format!("{}: {}", at(i), err.kind()),
+                None => err.kind().to_string(),
+            }
+        })
+    }
+
+    /// The [`crate::sweep::CellCheck`] of sweep files: every row must read as a [`SweepRow`].
+    pub fn check(columns: &[String], cells: &[String]) -> Result<(), String> {
+        SweepRow::from_cells(columns, cells).map(|_| ())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The columns of today's results files, after the case id, axis values and scenario: a
+    /// contract with every file already written and every script that reads them.
+    const COLUMNS: &str = "objective,feasible,failure,peak_contact_force_n,\
+        peak_contact_force_time_s,first_impact_peak_n,peak_rotor_sleeve_force_n,\
+        rotor_sleeve_collisions,max_rotor_radius_m,max_sleeve_radius_m,rotor_radius_over_air_gap,\
+        contact_fraction,impacts,max_penetration_m,min_rotor_sleeve_gap_m,contact_out_of_range,\
+        whirl_class,whirl_ratio,whirl_revolutions,peak_load_per_bearing_n,cb_overloaded,\
+        pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,margin_collision,\
+        margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
+        margin_cb_overload";
+
+    #[test]
+    fn columns_are_the_files_columns_and_name_every_constraint() {
+        assert_eq!(SweepRow::columns().join(","), COLUMNS);
+        for name in CONSTRAINTS {
+            assert!(
+                SweepRow::columns().contains(&format!("margin_{name}")),
+                "{name}"
+            );
+        }
+    }
+
+    fn columns() -> Vec<String> {
+        SweepRow::columns()
+    }
+
+    fn failed_row() -> SweepRow {
+        SweepRow {
+            failure: Some("simulation stopped".into()),
+            ..SweepRow::new(&ScenarioResult::blank())
+        }
+    }
+
+    #[test]
+    fn a_row_reads_back_from_its_cells() {
+        let mut row = failed_row();
+        row.whirl_class = Some(WhirlClass::BackwardWhirl);
+        row.peak_contact_force_n = Some(0.1 + 0.2);
+        row.impacts = Some(3);
+        let cells = row.cells();
+        assert_eq!(cells.len(), columns().len());
+        assert_eq!(SweepRow::from_cells(&columns(), &cells), Ok(row));
+    }
+
+    #[test]
+    fn a_cell_written_by_an_older_version_still_reads() {
+        // Earlier versions wrote numbers with Display and serde_json: `1000000` and `1e-7`.
+        let mut cells = failed_row().cells();
+        cells[0] = "1000000".into();
+        cells[3] = "1e-7".into();
+        cells[1] = "true".into();
+        let row = SweepRow::from_cells(&columns(), &cells).unwrap();
+        assert_eq!((row.objective, row.peak_contact_force_n), (1e6, Some(1e-7)));
+        assert!(row.feasible);
+    }
+
+    #[test]
+    fn unreadable_cells_are_named_with_their_column() {
+        let bad = |i: usize, value: &str| {
+            let mut cells = failed_row().cells();
+            cells[i] = value.into();
+            SweepRow::from_cells(&columns(), &cells).unwrap_err()
+        };
+        let garbage = bad(3, "garbage");
+        assert!(
+            garbage.contains("peak_contact_force_n") && garbage.contains("garbage"),
+            "{garbage}"
+        );
+        let maybe = bad(1, "maybe");
+        assert!(
+            maybe.contains("feasible") && maybe.contains("maybe"),
+            "{maybe}"
+        );
+        let huge = bad(0, "1e999");
+        assert!(
+            huge.contains("objective") && huge.contains("finite"),
+            "{huge}"
+        );
+        let class = bad(16, "sideways");
+        assert!(class.contains("whirl_class"), "{class}");
+    }
+}

@@ -1,0 +1,179 @@
+//! The `[scenarios]` section: the conditions every design must survive, expanded into
+//! [`Scenario`]s, and how their objectives combine into one.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::objective::ObjectiveValue;
+use crate::problem::{ProblemDoc, Scenario};
+use crate::Result;
+
+/// How a design's scenarios combine into one objective.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// The worst scenario decides: the design must be safe at every one.
+    #[default]
+    Worst,
+    /// The mean over scenarios.
+    Mean,
+    /// The mean weighted by `scenarios.weights`.
+    Weighted,
+}
+
+/// How several varied quantities combine into scenarios.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Combine {
+    /// Every combination of the lists.
+    #[default]
+    Product,
+    /// The lists side by side (all of one length): scenario `i` takes entry `i` of each.
+    Zip,
+}
+
+/// The `[scenarios]` section: the conditions every design must survive.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Problem key -> the values it takes, e.g. `"rotor.speed_rpm" = [20000, 30000]`.
+    #[serde(default)]
+    pub vary: BTreeMap<String, Vec<f64>>,
+    /// How several lists combine.
+    #[serde(default)]
+    pub combine: Combine,
+    /// How the scenarios' objectives combine.
+    #[serde(default)]
+    pub aggregate: Aggregate,
+    /// Weights of the scenarios (with `aggregate = "weighted"`), in scenario order.
+    pub weights: Option<Vec<f64>>,
+}
+
+/// The scenarios of `spec`: every combination (or the zipped lists) of its varied keys, each
+/// labelled `key=value ...`; the nominal scenario alone when nothing varies.
+pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenario>> {
+    if spec.vary.is_empty() {
+        return Ok(vec![Scenario::nominal()]);
+    }
+    for (key, values) in &spec.vary {
+        if values.is_empty() {
+            return Err(crate::Error::invalid(
+                doc.origin(),
+                format!("scenarios.vary.{key}"),
+                "[]",
+                "a non-empty list of values",
+            ));
+        }
+    }
+    let lists: Vec<(&String, &Vec<f64>)> = spec.vary.iter().collect();
+    let combos: Vec<Vec<(String, f64)>> = match spec.combine {
+        Combine::Product => lists.iter().fold(vec![Vec::new()], |acc, (key, values)| {
+            acc.iter()
+                .flat_map(|prefix| {
+                    values.iter().map(move |v| {
+                        let mut next = prefix.clone();
+                        next.push(((*key).clone(), *v));
+                        next
+                    })
+                })
+                .collect()
+        }),
+        Combine::Zip => {
+            let n = lists[0].1.len();
+            if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n) {
+                return Err(crate::Error::invalid(
+                    doc.origin(),
+                    format!("scenarios.vary.{key}"),
+                    format!("{} values", values.len()),
+                    format!("{n} values, as many as the other lists (combine = \"zip\")"),
+                ));
+            }
+            (0..n)
+                .map(|i| lists.iter().map(|(k, v)| ((*k).clone(), v[i])).collect())
+                .collect()
+        }
+    };
+    Ok(combos
+        .into_iter()
+        .map(|overrides| Scenario {
+            label: overrides
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect::<Vec<_>>()
+                .join(" "),
+            overrides,
+        })
+        .collect())
+}
+
+/// The scenario weights of `spec`, normalised to sum to 1 (equal unless weighted).
+pub(super) fn weights(doc: &ProblemDoc, spec: &ScenarioSpec, count: usize) -> Result<Vec<f64>> {
+    match (spec.aggregate, &spec.weights) {
+        (Aggregate::Weighted, Some(w)) => {
+            if w.len() != count
+                || w.iter().any(|x| !x.is_finite() || *x < 0.0)
+                || w.iter().sum::<f64>() <= 0.0
+            {
+                return Err(doc.invalid(
+                    "scenarios.weights",
+                    format!("{count} finite weights >= 0 (one per scenario), not all zero"),
+                ));
+            }
+            let total: f64 = w.iter().sum();
+            Ok(w.iter().map(|x| x / total).collect())
+        }
+        (Aggregate::Weighted, None) => Err(doc.invalid(
+            "scenarios.weights",
+            "aggregate = \"weighted\" needs a weight per scenario",
+        )),
+        (_, Some(_)) => Err(doc.invalid(
+            "scenarios.weights",
+            "weights are used only with aggregate = \"weighted\"",
+        )),
+        (_, None) => Ok(vec![1.0 / count as f64; count]),
+    }
+}
+
+/// Combines the scenarios' objectives: worst, mean or weighted for the objective and its
+/// components; constraint margins are always the worst (smallest); feasible only if
+/// feasible everywhere.
+pub fn aggregate(
+    aggregate: Aggregate,
+    weights: &[f64],
+    results: &[ObjectiveValue],
+) -> ObjectiveValue {
+    let combine = |values: &[f64]| match aggregate {
+        Aggregate::Worst => values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        Aggregate::Mean | Aggregate::Weighted => {
+            values.iter().zip(weights).map(|(v, w)| v * w).sum()
+        }
+    };
+    let objectives: Vec<f64> = results.iter().map(|r| r.objective).collect();
+    let mut names: Vec<&String> = results.iter().flat_map(|r| r.components.keys()).collect();
+    names.sort();
+    names.dedup();
+    let components = names
+        .into_iter()
+        .map(|name| {
+            let values: Vec<f64> = results
+                .iter()
+                .map(|r| r.components.get(name).copied().unwrap_or(0.0))
+                .collect();
+            (name.clone(), combine(&values))
+        })
+        .collect();
+    let mut constraints: BTreeMap<String, f64> = BTreeMap::new();
+    for r in results {
+        for (name, &margin) in &r.constraints {
+            let entry = constraints.entry(name.clone()).or_insert(margin);
+            *entry = entry.min(margin);
+        }
+    }
+    ObjectiveValue {
+        objective: combine(&objectives),
+        components,
+        constraints,
+        feasible: results.iter().all(|r| r.feasible),
+    }
+}
