@@ -2,10 +2,12 @@
 
 use std::path::PathBuf;
 
+use serde::{Deserialize, Serialize};
+
 /// Every way a rotordrop command can fail.
 ///
-/// Input errors (files, keys, options) exit with code 2; a simulation or result-store failure
-/// exits with code 1.
+/// Input errors (files, keys, options) exit with code 2; a simulation, optimiser or
+/// result-store failure exits with code 1. [`Error::Invalid`] means bad input only.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -38,12 +40,15 @@ pub enum Error {
         allowed: String,
     },
     /// A drop simulation could not be carried to its end.
-    #[error("simulation stopped at t = {time_s:.6e} s: {cause}")]
-    Simulation {
-        /// Simulated time at which the integration stopped (s).
-        time_s: f64,
-        /// Why it stopped.
-        cause: String,
+    #[error("simulation stopped at t = {time:.6e} s: {0}", time = .0.time_s())]
+    Simulation(StopCause),
+    /// An optimiser stopped for a reason of its own, not for the budget or an input.
+    #[error("the {method} optimiser stopped: {message}")]
+    Optimiser {
+        /// The method that stopped.
+        method: String,
+        /// What it said.
+        message: String,
     },
     /// Stored results cannot be used as asked (other problem, missing cases, bad rows).
     #[error("{origin}: {message}")]
@@ -61,7 +66,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Io { .. } | Error::Parse { .. } | Error::Invalid { .. } => 2,
-            Error::Simulation { .. } | Error::Results { .. } => 1,
+            Error::Simulation(_) | Error::Optimiser { .. } | Error::Results { .. } => 1,
         }
     }
 
@@ -77,6 +82,74 @@ impl Error {
             key: key.into(),
             value: value.to_string(),
             allowed: allowed.into(),
+        }
+    }
+}
+
+/// Why a drop simulation stopped before its end, with the numbers that say so. Raised by the
+/// integrator (step control) and the simulation (divergence); never an input error.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum StopCause {
+    /// A rejected step had to shrink below the step floor.
+    #[error(
+        "step size collapsed to {h:.3e} s, below simulation.min_step_s = {h_min:.3e} s \
+         (error norm {error_norm:.3e})"
+    )]
+    StepCollapsed {
+        /// Time reached (s).
+        t: f64,
+        /// The step the controller asked for (s).
+        h: f64,
+        /// The step floor, `simulation.min_step_s` (s).
+        h_min: f64,
+        /// Scaled error norm of the rejected step (1 = at tolerance).
+        error_norm: f64,
+    },
+    /// A contact penetrated so deep that the run has left any physical meaning.
+    #[error(
+        "diverged: contact penetration {penetration_m:.3e} m exceeds the limit {limit_m:.3e} m"
+    )]
+    Diverged {
+        /// Time reached (s).
+        t: f64,
+        /// The penetration (m).
+        penetration_m: f64,
+        /// The deepest penetration allowed (m).
+        limit_m: f64,
+    },
+    /// The step budget ran out before the end of the drop.
+    #[error(
+        "step budget of {max_steps} steps exceeded (simulation.max_steps); last step {h:.3e} s"
+    )]
+    StepBudget {
+        /// Time reached (s).
+        t: f64,
+        /// Accepted plus rejected steps allowed, `simulation.max_steps`.
+        max_steps: u64,
+        /// The last step size (s).
+        h: f64,
+    },
+    /// The state became NaN or infinite, and no smaller step could cure it.
+    #[error(
+        "the state became non-finite (NaN or infinity) and the step size collapsed to {h:.3e} s"
+    )]
+    NonFinite {
+        /// Time reached (s).
+        t: f64,
+        /// The step size it collapsed to (s).
+        h: f64,
+    },
+}
+
+impl StopCause {
+    /// Simulated time at which the run stopped (s).
+    pub fn time_s(&self) -> f64 {
+        match *self {
+            StopCause::StepCollapsed { t, .. }
+            | StopCause::Diverged { t, .. }
+            | StopCause::StepBudget { t, .. }
+            | StopCause::NonFinite { t, .. } => t,
         }
     }
 }

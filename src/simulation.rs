@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use nalgebra::Vector2;
 
+use crate::error::StopCause;
 use crate::integrator::{integrate, StepLimits, Tolerances};
 use crate::metrics::{Accumulator, Metrics};
 use crate::model::levitated::SteadyState;
@@ -123,18 +124,18 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
     let started = Instant::now();
     let outcome = integrate(&model, 0.0, y0, duration, limits, &tolerances, |step| {
         let obs = model.evaluate(step.y1).1;
-        if obs.race_gap.penetration > diverged_race
-            || obs
-                .buffer_gap
-                .is_some_and(|g| g.penetration > diverged_buffer)
-        {
-            return Err(format!(
-                "diverged: contact penetration {:.3e} m exceeds {DIVERGED_PENETRATION_CLEARANCES} \
-                 clearances",
-                obs.race_gap
-                    .penetration
-                    .max(obs.buffer_gap.map_or(0.0, |g| g.penetration))
-            ));
+        let buffer_penetration = obs.buffer_gap.map_or(0.0, |g| g.penetration);
+        for (penetration_m, limit_m) in [
+            (obs.race_gap.penetration, diverged_race),
+            (buffer_penetration, diverged_buffer),
+        ] {
+            if penetration_m > limit_m {
+                return Err(StopCause::Diverged {
+                    t: step.t1,
+                    penetration_m,
+                    limit_m,
+                });
+            }
         }
         if record_trace {
             loop {
@@ -150,10 +151,7 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
         Ok(())
     });
     let wall = started.elapsed().as_secs_f64();
-    let (y_end, stats) = outcome.map_err(|f| Error::Simulation {
-        time_s: f.time,
-        cause: f.cause,
-    })?;
+    let (y_end, stats) = outcome.map_err(Error::Simulation)?;
     let mut metrics = acc.finish(&y_end, &steady.pre_drop(problem), duration);
     metrics.steps_accepted = stats.accepted;
     metrics.steps_rejected = stats.rejected;

@@ -7,6 +7,7 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use rotordrop::error::StopCause;
 use rotordrop::optimise::{Method, OptimiseOptions};
 use rotordrop::problem::ProblemDoc;
 use rotordrop::progress::Quiet;
@@ -305,6 +306,17 @@ fn failed_simulation_is_a_finite_penalty_not_an_abort() {
         );
         assert!(result.metrics.is_none());
         assert_eq!(result.value.objective, penalty);
+        // The cause travels with its numbers, and the sweep row carries its sentence.
+        match result.stop {
+            Some(StopCause::StepBudget { t, max_steps, h }) => {
+                assert_eq!(max_steps, 20);
+                assert!(t > 0.0 && h > 0.0, "{t} {h}");
+            }
+            other => panic!("expected a step-budget stop, got {other:?}"),
+        }
+        let row = study::SweepRow::new(result);
+        assert_eq!(row.failure.as_deref(), Some(failure));
+        assert!(row.peak_contact_force_n.is_none() && !row.feasible);
     }
 
     let report = optimize(&study, &options(&study, 6), &dir.path().join("log.jsonl"));

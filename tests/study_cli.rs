@@ -373,3 +373,80 @@ fn second_sweep_resumes_and_simulates_nothing() {
         "comment, header, one row per case"
     );
 }
+
+#[test]
+fn zero_shard_count_is_refused() {
+    assert_option_rejected(
+        &["sweep", &paper(), "--shard-count", "0"],
+        &["--shard-count", "0", "at least 1"],
+    );
+}
+
+/// A results file with one row whose field count is right but whose `column` holds `value`.
+fn results_with_bad_cell(dir: &std::path::Path, column: &str, value: &str) -> std::path::PathBuf {
+    let columns = rotordrop::study::SweepRow::columns();
+    let good: Vec<String> = columns
+        .iter()
+        .map(|c| match c.as_str() {
+            "objective" => "1.5".to_string(),
+            "feasible" => "true".to_string(),
+            _ => String::new(),
+        })
+        .collect();
+    let bad: Vec<String> = columns
+        .iter()
+        .zip(&good)
+        .map(|(c, g)| {
+            if c == column {
+                value.to_string()
+            } else {
+                g.clone()
+            }
+        })
+        .collect();
+    let text = format!(
+        "# rotordrop sweep format=1 problem_hash=0123 problem=p.toml\n\
+         case_id,buffer.stiffness_n_per_m,scenario,{}\n\
+         0-aa,1000,nominal,{}\n1-bb,2000,nominal,{}\n",
+        columns.join(","),
+        good.join(","),
+        bad.join(",")
+    );
+    let path = dir.join("results.csv");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn unreadable_rows_are_refused_on_resume_and_merge_with_their_line() {
+    for (column, value) in [
+        ("peak_contact_force_n", "garbage"),
+        ("feasible", "maybe"),
+        ("objective", "1e999"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = results_with_bad_cell(dir.path(), column, value);
+        let before = std::fs::read(&path).unwrap();
+        let file = path.display().to_string();
+        let context = format!("{column} = {value}");
+
+        let out = rotordrop_in(dir.path(), &["sweep", &paper(), "--out", &file]);
+        assert_input_failure(&out, &context, &[&file, "line 4", column, value]);
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            before,
+            "{context}: file changed"
+        );
+
+        let merged = dir.path().join("merged.csv");
+        let merged_name = merged.display().to_string();
+        let out = rotordrop_in(dir.path(), &["merge", &file, "--out", &merged_name]);
+        assert_input_failure(&out, &context, &[&file, "line 4", column, value]);
+        assert!(!merged.exists(), "{context}: merge wrote its output");
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            before,
+            "{context}: file changed"
+        );
+    }
+}

@@ -8,6 +8,8 @@ use nalgebra::SVector;
 
 use controller::PiController;
 
+use crate::error::StopCause;
+
 /// A first-order system `y' = f(t, y)` of fixed size `N`.
 pub trait OdeSystem<const N: usize> {
     /// The right-hand side at `(t, y)`.
@@ -47,15 +49,6 @@ pub struct Stats {
     pub rhs_evaluations: u64,
 }
 
-/// Why an integration stopped early.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Failure {
-    /// Time reached (s).
-    pub time: f64,
-    /// What went wrong.
-    pub cause: String,
-}
-
 /// One accepted step, with its continuous extension for output between its ends.
 pub struct Step<'a, const N: usize> {
     /// Start of the step.
@@ -79,7 +72,7 @@ impl<const N: usize> Step<'_, N> {
 }
 
 /// Integrates `system` from `(t0, y0)` to `t_end`, calling `observe` after every accepted
-/// step; `observe` may stop the run by returning an error message.
+/// step; `observe` may stop the run by returning its cause.
 pub fn integrate<const N: usize, S, O>(
     system: &S,
     t0: f64,
@@ -88,10 +81,10 @@ pub fn integrate<const N: usize, S, O>(
     limits: StepLimits,
     tolerances: &Tolerances<N>,
     mut observe: O,
-) -> Result<(SVector<f64, N>, Stats), Failure>
+) -> Result<(SVector<f64, N>, Stats), StopCause>
 where
     S: OdeSystem<N>,
-    O: FnMut(&Step<'_, N>) -> Result<(), String>,
+    O: FnMut(&Step<'_, N>) -> Result<(), StopCause>,
 {
     use tableau::{A, B, C, D, E};
 
@@ -107,12 +100,10 @@ where
 
     while t < t_end {
         if stats.accepted + stats.rejected >= limits.max_steps {
-            return Err(Failure {
-                time: t,
-                cause: format!(
-                    "step budget of {} steps exceeded (simulation.max_steps); last step {h:.3e} s",
-                    limits.max_steps
-                ),
+            return Err(StopCause::StepBudget {
+                t,
+                max_steps: limits.max_steps,
+                h,
             });
         }
         let last = t + h >= t_end;
@@ -169,8 +160,7 @@ where
                 t1: t_new,
                 y1: &y_new,
                 dense: &dense,
-            })
-            .map_err(|cause| Failure { time: t_new, cause })?;
+            })?;
             t = t_new;
             y = y_new;
             k[0] = k[6];
@@ -185,17 +175,16 @@ where
                 h = limits.min;
                 continue;
             }
-            let cause = if error.is_finite() {
-                format!(
-                    "step size collapsed to {h:.3e} s, below simulation.min_step_s = {:.3e} s \
-                     (error norm {error:.3e})",
-                    limits.min
-                )
+            return Err(if error.is_finite() {
+                StopCause::StepCollapsed {
+                    t,
+                    h,
+                    h_min: limits.min,
+                    error_norm: error,
+                }
             } else {
-                "the state became non-finite (NaN or infinity) and the step size collapsed"
-                    .to_string()
-            };
-            return Err(Failure { time: t, cause });
+                StopCause::NonFinite { t, h }
+            });
         }
     }
     Ok((y, stats))
@@ -318,8 +307,8 @@ mod tests {
             |_| Ok(()),
         )
         .unwrap_err();
-        assert!((0.99..1.01).contains(&failure.time), "{failure:?}");
-        assert!(failure.cause.contains("collapsed"), "{}", failure.cause);
+        assert!((0.99..1.01).contains(&failure.time_s()), "{failure:?}");
+        assert!(failure.to_string().contains("collapsed"), "{failure}");
     }
 
     #[test]
@@ -338,6 +327,6 @@ mod tests {
             |_| Ok(()),
         )
         .unwrap_err();
-        assert!(failure.cause.contains("budget"), "{}", failure.cause);
+        assert!(failure.to_string().contains("budget"), "{failure}");
     }
 }

@@ -308,9 +308,12 @@ where
             }
         }
     }
-    let (best_x, best) = evaluator
-        .best()
-        .ok_or_else(|| Error::invalid(ORIGIN, "optimise.max_evals", budget, "at least 1"))?;
+    // Options are validated to request at least one point, so a run without a best one
+    // means the solver gave up before its first evaluation.
+    let (best_x, best) = evaluator.best().ok_or_else(|| Error::Optimiser {
+        method: options.method.to_string(),
+        message: "no design point was evaluated".to_string(),
+    })?;
     Ok(OptimiseOutcome {
         best_x,
         best,

@@ -180,12 +180,10 @@ fn finish<T>(run: Result<T, argmin::core::Error>, solver: &str) -> Result<()> {
         Err(e) if e.is::<BudgetExhausted>() || e.is::<Stalled>() => Ok(()),
         Err(e) => match e.downcast::<Error>() {
             Ok(ours) => Err(ours),
-            Err(other) => Err(Error::invalid(
-                "optimise",
-                "optimise.method",
-                solver,
-                format!("the solver stopped: {other}"),
-            )),
+            Err(other) => Err(Error::Optimiser {
+                method: solver.to_string(),
+                message: other.to_string(),
+            }),
         },
     }
 }

@@ -7,10 +7,12 @@ use serde::{Deserialize, Serialize};
 
 use super::scenarios::aggregate;
 use super::Study;
+use crate::error::StopCause;
 use crate::metrics::Metrics;
 use crate::objective::ObjectiveValue;
 use crate::problem::Scenario;
 use crate::simulation::simulate;
+use crate::Error;
 
 /// One drop of a design under a scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -19,8 +21,12 @@ pub struct ScenarioResult {
     pub scenario: String,
     /// The drop's metrics (absent when the simulation failed).
     pub metrics: Option<Metrics>,
-    /// Why the simulation failed.
+    /// Why the simulation failed, as a sentence.
     pub failure: Option<String>,
+    /// What stopped the drop, with its numbers, when a drop was stopped (absent in logs
+    /// written before the cause was recorded).
+    #[serde(default)]
+    pub stop: Option<StopCause>,
     /// The objective of this drop alone.
     pub value: ObjectiveValue,
 }
@@ -45,6 +51,7 @@ impl ScenarioResult {
             scenario: String::new(),
             metrics: None,
             failure: None,
+            stop: None,
             value: ObjectiveValue {
                 objective: 0.0,
                 components: BTreeMap::new(),
@@ -68,11 +75,16 @@ impl Study {
                 value: self.objective.evaluate(&problem, &metrics),
                 metrics: Some(metrics),
                 failure: None,
+                stop: None,
             },
             Err(e) => ScenarioResult {
                 scenario: scenario.label.clone(),
                 metrics: None,
                 failure: Some(e.to_string()),
+                stop: match e {
+                    Error::Simulation(cause) => Some(cause),
+                    _ => None,
+                },
                 value: self.objective.failure(),
             },
         }

@@ -73,6 +73,14 @@ impl Shard {
     /// `count` is `--shard-count`, needed with `JOB_COMPLETION_INDEX` (Kubernetes does not
     /// export the number of completions).
     pub fn resolve(flag: Option<&str>, count: Option<usize>, env: &ShardEnv) -> Result<Shard> {
+        if count == Some(0) {
+            return Err(Error::invalid(
+                "--shard-count",
+                "shard count",
+                0,
+                "at least 1 (the number of shards)",
+            ));
+        }
         match flag {
             Some(text) => Shard::parse(text, "--shard"),
             None => Ok(env.shard(count)?.unwrap_or(Shard::ALL)),
