@@ -10,10 +10,11 @@ use common::browser::{assert_drawn, chromium, console_lines, pixels, CHROMIUM};
 
 use rotordrop::report::{
     format_number, render_convergence, render_html, render_map, render_markdown, render_orbit,
-    render_time, write_report, ColourScale, ConvergenceFigure, ConvergenceTrace, Figure, MapFigure,
-    MapMarker, MapWindow, OrbitFigure, OrbitSeries, Report, Section, Table, TimeFigure, TimePanel,
-    TimeSeries,
+    render_time, write_report, ColourScale, ConvergenceFigure, ConvergenceTrace, Figure, MapAxis,
+    MapFigure, MapMarker, MapWindow, OrbitFigure, OrbitSeries, Report, Section, Table, TimeFigure,
+    TimePanel, TimeSeries,
 };
+use rotordrop::sweep::Scale;
 use rotordrop::Error;
 
 // ---------------------------------------------------------------- synthetic data
@@ -57,16 +58,28 @@ fn force_map() -> MapFigure {
     MapFigure {
         title: "Peak catcher-bearing contact force".into(),
         speed_label: "20000 rpm".into(),
-        k_f,
-        c_f,
+        x: MapAxis {
+            label: "buffer stiffness K_f".into(),
+            symbol: "K_f".into(),
+            unit: "N/m".into(),
+            scale: Scale::Log,
+            values: k_f,
+        },
+        y: MapAxis {
+            label: "buffer damping C_f".into(),
+            symbol: "C_f".into(),
+            unit: "N s/m".into(),
+            scale: Scale::Linear,
+            values: c_f,
+        },
         values,
         scale: ColourScale::Log,
         colour_label: "peak CB contact force (N)".into(),
         zero_label: None,
         feasible: Some(feasible),
         optimum: Some(MapMarker {
-            k_f: 2e6,
-            c_f: 4000.0,
+            x: 2e6,
+            y: 4000.0,
             label: "optimum".into(),
         }),
         reference: Some(MapWindow::paper()),
@@ -356,8 +369,8 @@ fn collision_map_gives_zero_its_own_colour() {
 fn map_with_optimum_outside_says_so() {
     let mut m = force_map();
     m.optimum = Some(MapMarker {
-        k_f: 5e7,
-        c_f: 4000.0,
+        x: 5e7,
+        y: 4000.0,
         label: "optimum".into(),
     });
     assert_has_texts(
@@ -369,10 +382,10 @@ fn map_with_optimum_outside_says_so() {
 #[test]
 fn bad_map_data_is_refused_with_the_key() {
     let mut m = force_map();
-    m.k_f.swap(0, 1);
+    m.x.values.swap(0, 1);
     let err = render_map(&m).unwrap_err();
     assert!(
-        matches!(&err, Error::Invalid { key, .. } if key == "k_f"),
+        matches!(&err, Error::Invalid { key, .. } if key == "x.values"),
         "{err}"
     );
     let mut m = force_map();
@@ -496,7 +509,7 @@ fn figure_data_round_trips_through_json() {
     let back: MapFigure = serde_json::from_str(&json).unwrap();
     assert!(back.values[3][17].is_nan() && back.values[12][2].is_nan());
     // serde_json may lose the last bit of a float; the figure cannot show it anyway.
-    assert!((back.k_f[7] / m.k_f[7] - 1.0).abs() < 1e-12);
+    assert!((back.x.values[7] / m.x.values[7] - 1.0).abs() < 1e-12);
     assert_eq!(back.scale, ColourScale::Linear);
     assert_eq!(back.zero_label, m.zero_label);
     let c = convergence();
@@ -646,4 +659,67 @@ fn chromium_draws_the_report_without_console_errors() {
     let (w, h, _) = pixels(&shot);
     assert_eq!((w, h), (1280, 2000));
     assert_drawn(&shot, 20_000);
+}
+
+/// A map over spin speed (linear) and damping (log) is drawn under its own axes: their labels,
+/// units and scales, nothing of the stiffness map's.
+#[test]
+fn speed_by_damping_map_is_drawn_with_its_own_axes() {
+    let speeds = linspace(10_000.0, 30_000.0, 5);
+    let damping = logspace(100.0, 1e4, 5);
+    let values = damping
+        .iter()
+        .map(|c| speeds.iter().map(|n| n * 0.1 + c * 0.01).collect())
+        .collect();
+    let m = MapFigure {
+        title: "Peak catcher-bearing contact force".into(),
+        speed_label: "K_f 2×10⁶ N/m".into(),
+        x: MapAxis {
+            label: "spin speed".into(),
+            symbol: "speed".into(),
+            unit: "rpm".into(),
+            scale: Scale::Linear,
+            values: speeds,
+        },
+        y: MapAxis {
+            label: "buffer damping C_f".into(),
+            symbol: "C_f".into(),
+            unit: "N s/m".into(),
+            scale: Scale::Log,
+            values: damping,
+        },
+        values,
+        scale: ColourScale::Linear,
+        colour_label: "peak CB contact force (N)".into(),
+        zero_label: None,
+        feasible: None,
+        optimum: Some(MapMarker {
+            x: 20_000.0,
+            y: 1000.0,
+            label: "design".into(),
+        }),
+        reference: None,
+    };
+    let svg = render_map(&m).unwrap();
+    assert_well_formed(&svg);
+    assert_has_texts(
+        &svg,
+        &[
+            "spin speed (rpm)",
+            "buffer damping C_f (N s/m, log scale)",
+            "design: speed 20000 rpm, C_f 1000 N s/m",
+            "20000",
+            "1000",
+        ],
+    );
+    assert!(
+        !svg.contains("stiffness"),
+        "stiffness labels on a speed map"
+    );
+    // A speed axis holds no positivity requirement, a log damping axis does.
+    let mut bad = m.clone();
+    bad.y.values[0] = 0.0;
+    assert!(
+        matches!(render_map(&bad).unwrap_err(), Error::Invalid { key, .. } if key == "y.values")
+    );
 }

@@ -1,31 +1,33 @@
-//! Design maps over the buffer's stiffness and damping (the paper's Figs. 3 and 4): a colour
-//! field with a colour bar, the feasible region outlined, the optimum and a reference window.
+//! Design maps over two swept quantities (the paper's Figs. 3 and 4 over the buffer's stiffness
+//! and damping): a colour field with a colour bar, the feasible region outlined, the optimum
+//! and a reference window. Each axis comes with its own label, unit and scale.
 
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
-use crate::study::PAPER_WINDOW;
-
+use super::chart::{chart, draw_title, Mesh, TITLE_H};
 use super::colour::{viridis, ColourScale, MISSING_COLOUR, MISSING_HATCH, ZERO_COLOUR};
 use super::draw::{
     draw_dot, draw_legend, draw_star, format_number, invalid, legend_height, log_ticks, nice_ticks,
-    svg, Area, Axis, AxisMap, Drawn, LegendEntry, Swatch, FONT, LABEL_SIZE, TITLE_SIZE,
+    svg, Area, Axis, AxisMap, Drawn, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
+use crate::study::PAPER_WINDOW;
+use crate::sweep::Scale;
 
-/// A colour map of one quantity over a grid of buffer designs at one rotor speed.
+/// A colour map of one quantity over a grid of two swept quantities at one operating point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MapFigure {
     /// Figure title, e.g. "Peak catcher-bearing contact force".
     pub title: String,
     /// Operating point shown after the title, e.g. "20000 rpm".
     pub speed_label: String,
-    /// Buffer stiffness of each grid column (N/m): positive, strictly increasing; drawn on a log axis.
-    pub k_f: Vec<f64>,
-    /// Buffer damping of each grid row (N s/m): strictly increasing; drawn on a linear axis.
-    pub c_f: Vec<f64>,
-    /// The mapped quantity, `values[row][column]` for `c_f[row]`, `k_f[column]`, in the unit of
+    /// The horizontal axis: one grid column per value.
+    pub x: MapAxis,
+    /// The vertical axis: one grid row per value.
+    pub y: MapAxis,
+    /// The mapped quantity, `values[row][column]` for `y.values[row]`, `x.values[column]`, in the unit of
     /// `colour_label` (e.g. N). NaN marks a design with no result (drawn grey and hatched;
     /// `null` in JSON).
     #[serde(with = "super::nan::grid")]
@@ -47,13 +49,55 @@ pub struct MapFigure {
     pub reference: Option<MapWindow>,
 }
 
+/// One axis of a map: what it shows, in which unit, on which scale, at which grid values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapAxis {
+    /// What the axis shows, e.g. "buffer stiffness K_f".
+    pub label: String,
+    /// Short name in legends, e.g. "K_f".
+    pub symbol: String,
+    /// Unit of the values, e.g. "N/m".
+    pub unit: String,
+    /// Linear or logarithmic (values must then be positive).
+    pub scale: Scale,
+    /// The grid values: finite, strictly increasing, at least one.
+    pub values: Vec<f64>,
+}
+
+impl MapAxis {
+    /// The axis description under the chart, e.g. "buffer stiffness K_f (N/m, log scale)".
+    fn description(&self) -> String {
+        match self.scale {
+            Scale::Log => format!("{} ({}, log scale)", self.label, self.unit),
+            Scale::Linear => format!("{} ({})", self.label, self.unit),
+        }
+    }
+
+    fn map(&self) -> AxisMap {
+        match self.scale {
+            Scale::Log => AxisMap::Log10,
+            Scale::Linear => AxisMap::Linear,
+        }
+    }
+
+    /// A value and its unit, e.g. "K_f 2×10⁶ N/m".
+    fn at(&self, v: f64) -> String {
+        format!("{} {} {}", self.symbol, format_number(v), self.unit)
+    }
+
+    /// Whether `v` cannot be placed on this axis.
+    fn misplaced(&self, v: f64) -> bool {
+        !v.is_finite() || (self.scale == Scale::Log && v <= 0.0)
+    }
+}
+
 /// A single design marked on a map.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MapMarker {
-    /// Buffer stiffness (N/m).
-    pub k_f: f64,
-    /// Buffer damping (N s/m).
-    pub c_f: f64,
+    /// Its value on the horizontal axis.
+    pub x: f64,
+    /// Its value on the vertical axis.
+    pub y: f64,
     /// Legend text, e.g. "optimum (Nelder–Mead)".
     pub label: String,
 }
@@ -61,21 +105,21 @@ pub struct MapMarker {
 /// A rectangular window of designs drawn on a map.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MapWindow {
-    /// Stiffness bounds `[low, high]` (N/m).
-    pub k_f: [f64; 2],
-    /// Damping bounds `[low, high]` (N s/m).
-    pub c_f: [f64; 2],
+    /// Bounds `[low, high]` on the horizontal axis.
+    pub x: [f64; 2],
+    /// Bounds `[low, high]` on the vertical axis.
+    pub y: [f64; 2],
     /// Legend text.
     pub label: String,
 }
 
 impl MapWindow {
-    /// The paper's recommended window: K_f 7×10⁵ to 5×10⁶ N/m, C_f 2000 to 8000 N s/m.
+    /// The paper's recommended window, on a map of buffer stiffness (x) against damping (y).
     pub fn paper() -> Self {
         let w = PAPER_WINDOW;
         MapWindow {
-            k_f: w.stiffness_n_per_m,
-            c_f: w.damping_n_s_per_m,
+            x: w.stiffness_n_per_m,
+            y: w.damping_n_s_per_m,
             label: format!(
                 "paper's window (K_f {}–{} N/m, C_f {}–{} N s/m)",
                 format_number(w.stiffness_n_per_m[0]),
@@ -89,10 +133,7 @@ impl MapWindow {
 
 const WIDTH: u32 = 860;
 const CHART_H: u32 = 500;
-const TITLE_H: u32 = 44;
 const BAR_W: u32 = 190;
-const X_LABELS: u32 = 58;
-const MARGIN: u32 = 12;
 
 /// How one cell is painted.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,50 +164,32 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
         .iter()
         .map(|row| row.iter().map(|v| fill(*v)).collect())
         .collect();
-    let xe = edges(&fig.k_f.iter().map(|k| k.log10()).collect::<Vec<_>>());
-    let ye = edges(&fig.c_f);
+    let plotted = |a: &MapAxis| {
+        a.values
+            .iter()
+            .map(|v| a.map().to_plot(*v))
+            .collect::<Vec<_>>()
+    };
+    let (xe, ye) = (edges(&plotted(&fig.x)), edges(&plotted(&fig.y)));
     let within = |v: f64, e: &[f64]| v >= e[0] && v <= e[e.len() - 1];
-    let optimum_inside = fig
-        .optimum
-        .as_ref()
-        .is_some_and(|m| within(m.k_f.log10(), &xe) && within(m.c_f, &ye));
+    let optimum_inside = fig.optimum.as_ref().is_some_and(|m| {
+        within(fig.x.map().to_plot(m.x), &xe) && within(fig.y.map().to_plot(m.y), &ye)
+    });
     let legend = legend_entries(fig, &fills, optimum_inside);
     let legend_h = legend_height(&legend, WIDTH);
-    let x = Axis::new(
-        AxisMap::Log10,
-        10f64.powf(xe[0]),
-        10f64.powf(xe[xe.len() - 1]),
-    );
-    let y = Axis::new(AxisMap::Linear, ye[0], ye[ye.len() - 1]);
+    let axis = |a: &MapAxis, e: &[f64]| {
+        let m = a.map();
+        Axis::new(m, m.to_data(e[0]), m.to_data(e[e.len() - 1]))
+    };
+    let (x, y) = (axis(&fig.x, &xe), axis(&fig.y, &ye));
+    let (x_desc, y_desc) = (fig.x.description(), fig.y.description());
 
     svg(&fig.title, (WIDTH, TITLE_H + CHART_H + legend_h), |root| {
-        let title = format!("{} — {}", fig.title, fig.speed_label);
-        root.draw(&Text::new(
-            title,
-            (WIDTH as i32 / 2, 14),
-            (FONT, TITLE_SIZE)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Center, VPos::Top)),
-        ))?;
+        draw_title(root, &format!("{} — {}", fig.title, fig.speed_label), WIDTH)?;
         let (_, rest) = root.split_vertically(TITLE_H);
         let (row, legend_area) = rest.split_vertically(CHART_H);
         let (chart_area, bar_area) = row.split_horizontally(WIDTH - BAR_W);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin(MARGIN)
-            .x_label_area_size(X_LABELS)
-            .y_label_area_size(82)
-            .build_cartesian_2d(x.clone(), y.clone())?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("buffer stiffness K_f (N/m, log scale)")
-            .y_desc("buffer damping C_f (N s/m)")
-            .x_label_formatter(&|v| x.label(*v))
-            .y_label_formatter(&|v| y.label(*v))
-            .label_style((FONT, LABEL_SIZE))
-            .axis_desc_style((FONT, LABEL_SIZE + 1.0))
-            .draw()?;
+        let mut chart = chart(&chart_area, (&x, &y), (&x_desc, &y_desc), Mesh::None)?;
 
         for (j, row) in fills.iter().enumerate() {
             for (i, f) in row.iter().enumerate() {
@@ -221,8 +244,8 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
         let clip = |p: (f64, f64)| (p.0.clamp(xr.start, xr.end), p.1.clamp(yr.start, yr.end));
         if let Some(w) = &fig.reference {
             let (a, b) = (
-                clip((x.to_plot(w.k_f[0]), w.c_f[0])),
-                clip((x.to_plot(w.k_f[1]), w.c_f[1])),
+                clip((x.to_plot(w.x[0]), y.to_plot(w.y[0]))),
+                clip((x.to_plot(w.x[1]), y.to_plot(w.y[1]))),
             );
             let corners = vec![a, (b.0, a.1), b, (a.0, b.1), a];
             chart.draw_series(std::iter::once(PathElement::new(
@@ -237,7 +260,7 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
             )))?;
         }
         if let Some(m) = fig.optimum.as_ref().filter(|_| optimum_inside) {
-            draw_star(root, chart.backend_coord(&(x.to_plot(m.k_f), m.c_f)))?;
+            draw_star(root, chart.backend_coord(&(x.to_plot(m.x), y.to_plot(m.y))))?;
         }
 
         let (_, plot_y) = chart.plotting_area().get_pixel_range();
@@ -352,11 +375,7 @@ fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>], optimum_inside: bool) ->
         push(Swatch::Dashed(BLACK), w.label.clone());
     }
     if let Some(m) = &fig.optimum {
-        let at = format!(
-            "K_f {} N/m, C_f {} N s/m",
-            format_number(m.k_f),
-            format_number(m.c_f)
-        );
+        let at = format!("{}, {}", fig.x.at(m.x), fig.y.at(m.y));
         let label = if optimum_inside {
             format!("{}: {at}", m.label)
         } else {
@@ -419,31 +438,27 @@ fn boundary(feasible: &[Vec<bool>], xe: &[f64], ye: &[f64]) -> Vec<[(f64, f64); 
 
 fn validate(fig: &MapFigure) -> crate::Result<()> {
     let t = &fig.title;
-    let increasing =
-        |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]) && v.iter().all(|x| x.is_finite());
-    if fig.k_f.is_empty() || !increasing(&fig.k_f) || fig.k_f[0] <= 0.0 {
-        return Err(invalid(
-            t,
-            "k_f",
-            format!("{:?}", fig.k_f),
-            "positive, finite, strictly increasing, at least one value",
-        ));
-    }
-    if fig.c_f.is_empty() || !increasing(&fig.c_f) {
-        return Err(invalid(
-            t,
-            "c_f",
-            format!("{:?}", fig.c_f),
-            "finite, strictly increasing, at least one value",
-        ));
+    for (key, axis) in [("x.values", &fig.x), ("y.values", &fig.y)] {
+        let v = &axis.values;
+        if v.is_empty()
+            || v.windows(2).any(|w| w[1] <= w[0])
+            || v.iter().any(|x| axis.misplaced(*x))
+        {
+            return Err(invalid(
+                t,
+                key,
+                format!("{v:?}"),
+                "finite, strictly increasing, at least one value (positive on a log scale)",
+            ));
+        }
     }
     let shape = format!(
-        "{} rows (one per c_f) of {} values (one per k_f)",
-        fig.c_f.len(),
-        fig.k_f.len()
+        "{} rows (one per y value) of {} values (one per x value)",
+        fig.y.values.len(),
+        fig.x.values.len()
     );
     fn shaped<T>(rows: &[Vec<T>], fig: &MapFigure) -> bool {
-        rows.len() == fig.c_f.len() && rows.iter().all(|r| r.len() == fig.k_f.len())
+        rows.len() == fig.y.values.len() && rows.iter().all(|r| r.len() == fig.x.values.len())
     }
     if !shaped(&fig.values, fig) {
         return Err(invalid(
@@ -467,27 +482,23 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
         }
     }
     if let Some(m) = &fig.optimum {
-        if !(m.k_f > 0.0 && m.k_f.is_finite() && m.c_f.is_finite()) {
+        if fig.x.misplaced(m.x) || fig.y.misplaced(m.y) {
             return Err(invalid(
                 t,
                 "optimum",
-                format!("({}, {})", m.k_f, m.c_f),
-                "finite, with K_f > 0",
+                format!("({}, {})", m.x, m.y),
+                "finite, and positive on a log axis",
             ));
         }
     }
     if let Some(w) = &fig.reference {
-        if !(w.k_f[0] > 0.0
-            && w.k_f[1] > w.k_f[0]
-            && w.c_f[1] > w.c_f[0]
-            && w.k_f[1].is_finite()
-            && w.c_f[0].is_finite())
-        {
+        let bad = |a: &MapAxis, b: [f64; 2]| a.misplaced(b[0]) || a.misplaced(b[1]) || b[1] <= b[0];
+        if bad(&fig.x, w.x) || bad(&fig.y, w.y) {
             return Err(invalid(
                 t,
                 "reference",
-                format!("{:?} × {:?}", w.k_f, w.c_f),
-                "finite bounds [low, high] with low < high and K_f > 0",
+                format!("{:?} × {:?}", w.x, w.y),
+                "finite bounds [low, high] with low < high, positive on a log axis",
             ));
         }
     }

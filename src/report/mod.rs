@@ -7,20 +7,22 @@
 //! out (details in `draw.rs`).
 
 mod build;
+mod chart;
 mod colour;
+mod convergence;
 mod draw;
-mod figures;
 mod map;
 mod nan;
+mod orbit;
 mod page;
 mod sections;
+mod time;
 
 pub use build::{build_report, ReportOutcome};
 pub use colour::ColourScale;
+pub use convergence::{render_convergence, ConvergenceFigure, ConvergenceTrace};
 pub use draw::format_number;
-pub use figures::{
-    render_convergence, render_orbit, render_time, ConvergenceFigure, ConvergenceTrace,
-    OrbitFigure, OrbitSeries, TimeFigure, TimePanel, TimeSeries,
-};
-pub use map::{render_map, MapFigure, MapMarker, MapWindow};
+pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
+pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
+pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};

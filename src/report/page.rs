@@ -26,7 +26,7 @@ pub struct Report {
 pub struct Section {
     /// Section heading.
     pub heading: String,
-    /// Paragraphs of plain text (written as-is into the Markdown, escaped in the HTML).
+    /// Paragraphs of plain text (escaped in both the Markdown and the HTML).
     pub paragraphs: Vec<String>,
     /// Tables of numbers, shown beside the figures.
     pub tables: Vec<Table>,
@@ -82,23 +82,22 @@ pub fn write_report(report: &Report, dir: &Path) -> crate::Result<()> {
 /// The report as Markdown, with figures referenced as `figures/<id>.svg`.
 pub fn render_markdown(report: &Report) -> crate::Result<String> {
     validate(report)?;
-    let mut md = format!("# {}\n", one_line(&report.title));
+    let mut md = format!("# {}\n", md_line(&report.title));
     let mut n = 0;
     for s in &report.sections {
-        let _ = write!(md, "\n## {}\n", one_line(&s.heading));
+        let _ = write!(md, "\n## {}\n", md_line(&s.heading));
         for w in &s.warnings {
-            let _ = write!(md, "\n> **Warning:** {}\n", one_line(w));
+            let _ = write!(md, "\n> **Warning:** {}\n", md_line(w));
         }
         for p in &s.paragraphs {
-            let _ = write!(md, "\n{}\n", p.trim());
+            let _ = write!(md, "\n{}\n", md_escape(p.trim()));
         }
         for f in &s.figures {
             n += 1;
-            let caption = one_line(&f.caption);
+            let caption = md_line(&f.caption);
             let _ = write!(
                 md,
-                "\n![{}](figures/{}.svg)\n\n*Figure {n}.* {caption}\n",
-                caption.replace(['[', ']'], ""),
+                "\n![{caption}](figures/{}.svg)\n\n*Figure {n}.* {caption}\n",
                 f.id
             );
         }
@@ -112,7 +111,7 @@ pub fn render_markdown(report: &Report) -> crate::Result<String> {
             let _ = write!(
                 md,
                 "\n**{}**\n\n| {} |\n|",
-                one_line(&t.caption),
+                md_line(&t.caption),
                 cells(&t.header)
             );
             md.push_str(&t.header.iter().map(|_| " --- |").collect::<String>());
@@ -336,8 +335,33 @@ fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
+/// Text as Markdown shows it literally: markup characters backslash-escaped, and `<`, `>`
+/// and `&` as entities, so that a `<script>` in a label or description stays inert text.
+fn md_escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '&' => out.push_str("&amp;"),
+            '\\' | '`' | '*' | '_' | '[' | ']' | '#' | '|' | '~' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// [`md_escape`] on one line, for headings, captions and warnings.
+fn md_line(s: &str) -> String {
+    md_escape(&one_line(s))
+}
+
+/// A table cell: one escaped line (so `|` cannot open a column).
 fn md_cell(s: &str) -> String {
-    one_line(s).replace('|', "\\|")
+    md_line(s)
 }
 
 /// Writes through a temporary file in the same directory and renames it into place, so readers
@@ -390,6 +414,31 @@ mod tests {
     #[test]
     fn markdown_cells_stay_in_their_column() {
         assert_eq!(md_cell("a | b\nc"), "a \\| b c");
+    }
+
+    #[test]
+    fn user_text_in_markdown_is_inert() {
+        let evil = "<script>alert('x')</script> [link](http://x) *bold* `code` a_b";
+        let report = Report {
+            title: evil.into(),
+            sections: vec![Section {
+                heading: evil.into(),
+                paragraphs: vec![evil.into()],
+                tables: vec![Table {
+                    caption: evil.into(),
+                    header: vec![evil.into()],
+                    rows: vec![vec![evil.into()]],
+                }],
+                figures: vec![],
+                warnings: vec![evil.into()],
+            }],
+        };
+        let md = render_markdown(&report).unwrap();
+        assert!(!md.contains("<script"), "{md}");
+        assert!(!md.contains("[link]("), "{md}");
+        assert!(!md.contains("*bold*") && !md.contains("`code`"), "{md}");
+        assert_eq!(md.matches("&lt;script&gt;").count(), 7, "{md}");
+        assert!(md.contains("a\\_b"), "{md}");
     }
 
     #[test]

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use super::{
     format_number, render_convergence, render_map, render_orbit, render_time, ColourScale,
-    ConvergenceFigure, ConvergenceTrace, Figure, MapFigure, MapMarker, MapWindow, OrbitFigure,
-    OrbitSeries, Section, Table, TimeFigure, TimePanel, TimeSeries,
+    ConvergenceFigure, ConvergenceTrace, Figure, MapAxis, MapFigure, MapMarker, MapWindow,
+    OrbitFigure, OrbitSeries, Section, Table, TimeFigure, TimePanel, TimeSeries,
 };
 use crate::metrics::{angle_change, Metrics, WhirlClass};
 use crate::model::idx;
@@ -16,6 +16,7 @@ use crate::study::{
     SweepRow, WindowEdge, CONVERGENCE_LIMIT, DAMPING_KEY, PAPER_WINDOW, SENSITIVITY_STEP,
     STIFFNESS_KEY, TIGHTENING,
 };
+use crate::sweep::Axis;
 use crate::Result;
 
 /// Whether the grid's axes are the buffer's stiffness and damping, as in the paper's maps.
@@ -25,10 +26,47 @@ fn is_buffer_grid(grid: &SweepGrid) -> bool {
 
 fn optimum_marker(optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapMarker> {
     Some(MapMarker {
-        k_f: *optimum.best.get(&grid.x.key)?,
-        c_f: *optimum.best.get(&grid.y.key)?,
+        x: *optimum.best.get(&grid.x.key)?,
+        y: *optimum.best.get(&grid.y.key)?,
         label: "recommended design".into(),
     })
+}
+
+/// The unit a problem key's name ends in, as printed (`_n_s_per_m` is N s/m, `_rpm` is rpm).
+fn unit_of(key: &str) -> &'static str {
+    const UNITS: [(&str, &str); 9] = [
+        ("_n_s_per_m", "N s/m"),
+        ("_n_per_m", "N/m"),
+        ("_rpm", "rpm"),
+        ("_deg", "deg"),
+        ("_kg", "kg"),
+        ("_m", "m"),
+        ("_s", "s"),
+        ("_n", "N"),
+        ("_k", "K"),
+    ];
+    UNITS
+        .iter()
+        .find(|(suffix, _)| key.ends_with(suffix))
+        .map_or("-", |(_, unit)| unit)
+}
+
+/// A map axis for a swept key: the paper's names for the buffer's stiffness and damping and
+/// the spin speed, the key itself otherwise; the unit from the key, the scale from the sweep.
+fn map_axis(axis: &Axis, values: &[f64]) -> MapAxis {
+    let (label, symbol) = match axis.key.as_str() {
+        STIFFNESS_KEY => ("buffer stiffness K_f".to_string(), "K_f".to_string()),
+        DAMPING_KEY => ("buffer damping C_f".to_string(), "C_f".to_string()),
+        "rotor.speed_rpm" => ("spin speed".to_string(), "speed".to_string()),
+        key => (key.to_string(), key.to_string()),
+    };
+    MapAxis {
+        label,
+        symbol,
+        unit: unit_of(&axis.key).to_string(),
+        scale: axis.scale,
+        values: values.to_vec(),
+    }
 }
 
 /// A scenario's name for legends: `20000 rpm` for a speed alone, the label otherwise.
@@ -59,8 +97,8 @@ fn maps(
             let fig = MapFigure {
                 title: title.into(),
                 speed_label: speed_label(&s.label),
-                k_f: grid.xs.clone(),
-                c_f: grid.ys.clone(),
+                x: map_axis(&grid.x, &grid.xs),
+                y: map_axis(&grid.y, &grid.ys),
                 values: grid.values(&s.label, quantity),
                 scale: ColourScale::Log,
                 colour_label: colour_label.into(),
@@ -717,5 +755,46 @@ pub(super) fn provenance_section(study: &Study, sweep: &Path, log: &Path) -> Sec
         }],
         figures: vec![],
         warnings: vec![],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Scale;
+
+    fn axis(key: &str, scale: Scale) -> Axis {
+        Axis {
+            key: key.into(),
+            min: 1.0,
+            max: 3.0,
+            points: 3,
+            scale,
+        }
+    }
+
+    #[test]
+    fn map_axes_take_label_unit_and_scale_from_the_swept_key() {
+        let speed = map_axis(&axis("rotor.speed_rpm", Scale::Linear), &[1.0, 2.0, 3.0]);
+        assert_eq!(
+            (speed.label.as_str(), speed.unit.as_str(), speed.scale),
+            ("spin speed", "rpm", Scale::Linear)
+        );
+        let damping = map_axis(&axis(DAMPING_KEY, Scale::Log), &[1.0, 2.0, 3.0]);
+        assert_eq!(
+            (
+                damping.symbol.as_str(),
+                damping.unit.as_str(),
+                damping.scale
+            ),
+            ("C_f", "N s/m", Scale::Log)
+        );
+        let phase = map_axis(&axis("amb.drop_phase_deg", Scale::Linear), &[1.0]);
+        assert_eq!(
+            (phase.label.as_str(), phase.unit.as_str()),
+            ("amb.drop_phase_deg", "deg")
+        );
+        assert_eq!(unit_of("buffer.stiffness_n_per_m"), "N/m");
+        assert_eq!(unit_of("simulation.duration_s"), "s");
     }
 }

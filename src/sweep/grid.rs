@@ -3,7 +3,7 @@
 use std::collections::HashSet;
 use std::fmt;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::hash::Fnv1a;
 use crate::problem::Scenario;
@@ -13,7 +13,7 @@ use crate::{Error, Result};
 pub(crate) const RESERVED_COLUMNS: [&str; 2] = ["case_id", "scenario"];
 
 /// How the points of an axis are spaced between its bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Scale {
     /// Equal differences between neighbouring points.

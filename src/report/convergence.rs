@@ -1,0 +1,131 @@
+//! Optimiser convergence: the best objective against the number of evaluations.
+
+use serde::{Deserialize, Serialize};
+
+use super::chart::{chart, draw_path, draw_title, Mesh, TITLE_H};
+use super::colour::series_colour;
+use super::draw::{
+    draw_legend, invalid, legend_height, padded_range, svg, Axis, AxisMap, LegendEntry, Swatch,
+};
+use super::time::{LINE_WIDTH, PANEL_H};
+
+/// Best objective found against the number of evaluations, for one or more optimisers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConvergenceFigure {
+    /// Figure title.
+    pub title: String,
+    /// Vertical axis label with unit, e.g. "best peak CB force (N)".
+    pub y_label: String,
+    /// One trace per method.
+    pub traces: Vec<ConvergenceTrace>,
+}
+
+/// One optimiser's progress.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConvergenceTrace {
+    /// Legend text (method name).
+    pub label: String,
+    /// `best[i]`: best objective after evaluation `i + 1`; NaN (`null` in JSON) until a first
+    /// valid evaluation.
+    #[serde(with = "super::nan::seq")]
+    pub best: Vec<f64>,
+    /// 1-based evaluation numbers at which a new stage of the method begins (e.g. global search
+    /// hands over to local refinement); drawn as dashed vertical lines.
+    pub stage_starts: Vec<usize>,
+}
+
+/// Renders the best objective against evaluation number, one trace per method, with each
+/// method's stage boundaries; the vertical axis is logarithmic when every value is positive.
+pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
+    let finite = || {
+        fig.traces
+            .iter()
+            .flat_map(|t| t.best.iter().copied())
+            .filter(|v| v.is_finite())
+    };
+    if finite().next().is_none() {
+        return Err(invalid(
+            &fig.title,
+            "traces",
+            "no finite objective value",
+            "at least one evaluated design",
+        ));
+    }
+    let log = finite().all(|v| v > 0.0);
+    let evaluations = fig
+        .traces
+        .iter()
+        .map(|t| t.best.len())
+        .max()
+        .unwrap_or(1)
+        .max(2) as f64;
+    let x = Axis::new(AxisMap::Linear, 1.0, evaluations);
+    let y = if log {
+        let (lo, hi) = finite().fold((f64::INFINITY, 0.0_f64), |(a, b), v| (a.min(v), b.max(v)));
+        // Pad by a fraction of the log span (or ×1.5 for a flat trace), like linear axes get.
+        let pad = if hi > lo { (hi / lo).powf(0.05) } else { 1.5 };
+        Axis::new(AxisMap::Log10, lo / pad, hi * pad)
+    } else {
+        let (lo, hi) = padded_range(finite(), 0.05).unwrap_or((0.0, 1.0));
+        Axis::new(AxisMap::Linear, lo, hi)
+    };
+    let mut legend = Vec::new();
+    for (i, t) in fig.traces.iter().enumerate() {
+        legend.push(LegendEntry {
+            swatch: Swatch::Line(series_colour(i)),
+            label: t.label.clone(),
+        });
+        if !t.stage_starts.is_empty() {
+            legend.push(LegendEntry {
+                swatch: Swatch::Dashed(series_colour(i)),
+                label: format!("{}: stage boundary", t.label),
+            });
+        }
+    }
+    let legend_h = legend_height(&legend, LINE_WIDTH);
+
+    svg(
+        &fig.title,
+        (LINE_WIDTH, TITLE_H + PANEL_H + 80 + legend_h),
+        |root| {
+            draw_title(root, &fig.title, LINE_WIDTH)?;
+            let (_, rest) = root.split_vertically(TITLE_H);
+            let (chart_area, legend_area) = rest.split_vertically(PANEL_H + 80);
+            let mut chart = chart(
+                &chart_area,
+                (&x, &y),
+                ("evaluation", &fig.y_label),
+                Mesh::Grid,
+            )?;
+            let (ylo, yhi) = (chart.y_range().start, chart.y_range().end);
+            for (i, t) in fig.traces.iter().enumerate() {
+                let c = series_colour(i);
+                // Best-so-far is a staircase: it holds until an evaluation improves on it.
+                let mut steps: Vec<(f64, f64)> = Vec::new();
+                for (k, v) in t
+                    .best
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.is_finite() && (!log || **v > 0.0))
+                {
+                    let (e, p) = ((k + 1) as f64, y.to_plot(*v));
+                    if let Some(&(_, prev)) = steps.last() {
+                        steps.push((e, prev));
+                    }
+                    steps.push((e, p));
+                }
+                draw_path(&mut chart, steps, c, false, 2)?;
+                for s in &t.stage_starts {
+                    draw_path(
+                        &mut chart,
+                        vec![(*s as f64, ylo), (*s as f64, yhi)],
+                        c,
+                        true,
+                        1,
+                    )?;
+                }
+            }
+            draw_legend(&legend_area, &legend)
+        },
+    )
+}

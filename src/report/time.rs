@@ -1,0 +1,118 @@
+//! Quantities against time in stacked panels sharing the time axis.
+
+use serde::{Deserialize, Serialize};
+
+use super::chart::{chart, draw_path, draw_title, pixels_per_unit, Mesh, TITLE_H};
+use super::colour::series_colour;
+use super::draw::{
+    draw_legend, invalid, legend_height, padded_range, svg, thin, Axis, AxisMap, LegendEntry,
+    Swatch,
+};
+
+/// Width of line figures (px).
+pub(super) const LINE_WIDTH: u32 = 900;
+/// Height of one panel (px).
+pub(super) const PANEL_H: u32 = 300;
+
+/// One or more stacked panels of quantities against time, sharing the time axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeFigure {
+    /// Figure title.
+    pub title: String,
+    /// Panels from top to bottom.
+    pub panels: Vec<TimePanel>,
+}
+
+/// One panel of a [`TimeFigure`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimePanel {
+    /// Vertical axis label with unit, e.g. "CB contact force (N)" or "whirl angle (rev)".
+    pub y_label: String,
+    /// The curves; a label used in several panels keeps its colour.
+    pub series: Vec<TimeSeries>,
+}
+
+/// One curve of a [`TimePanel`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeSeries {
+    /// Legend text.
+    pub label: String,
+    /// Sample times (s); drawn in ms.
+    pub t_s: Vec<f64>,
+    /// Values at those times, in the unit of the panel's `y_label`; non-finite values (`null` in
+    /// JSON) break the curve.
+    #[serde(with = "super::nan::seq")]
+    pub y: Vec<f64>,
+}
+
+/// Renders one or more panels of quantities against time (ms), sharing the time axis.
+pub fn render_time(fig: &TimeFigure) -> crate::Result<String> {
+    if fig.panels.is_empty() {
+        return Err(invalid(&fig.title, "panels", 0, "at least one panel"));
+    }
+    for s in fig.panels.iter().flat_map(|p| &p.series) {
+        if s.t_s.len() != s.y.len() {
+            let value = format!("{} times, {} values", s.t_s.len(), s.y.len());
+            return Err(invalid(
+                &fig.title,
+                &format!("series `{}`", s.label),
+                value,
+                "as many values as times",
+            ));
+        }
+    }
+    // Colours follow labels, so the same design has the same colour in every panel.
+    let mut labels: Vec<&str> = Vec::new();
+    for s in fig.panels.iter().flat_map(|p| &p.series) {
+        if !labels.contains(&s.label.as_str()) {
+            labels.push(&s.label);
+        }
+    }
+    let colour = |label: &str| series_colour(labels.iter().position(|l| *l == label).unwrap_or(0));
+    let legend: Vec<LegendEntry> = labels
+        .iter()
+        .map(|l| LegendEntry {
+            swatch: Swatch::Line(colour(l)),
+            label: l.to_string(),
+        })
+        .collect();
+    let times = fig
+        .panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .flat_map(|s| s.t_s.iter().map(|t| t * 1e3));
+    let (t0, t1) = padded_range(times, 0.0).unwrap_or((0.0, 1.0));
+    let t_axis = Axis::new(AxisMap::Linear, t0, t1);
+    let n = fig.panels.len() as u32;
+    let legend_h = legend_height(&legend, LINE_WIDTH);
+
+    svg(
+        &fig.title,
+        (LINE_WIDTH, TITLE_H + n * PANEL_H + legend_h),
+        |root| {
+            draw_title(root, &fig.title, LINE_WIDTH)?;
+            let (_, rest) = root.split_vertically(TITLE_H);
+            let (panels_area, legend_area) = rest.split_vertically(n * PANEL_H);
+            for (k, (panel, area)) in fig
+                .panels
+                .iter()
+                .zip(panels_area.split_evenly((fig.panels.len(), 1)))
+                .enumerate()
+            {
+                let values = panel.series.iter().flat_map(|s| s.y.iter().copied());
+                let (lo, hi) = padded_range(values, 0.05).unwrap_or((0.0, 1.0));
+                let y = Axis::new(AxisMap::Linear, lo, hi);
+                let last = k + 1 == fig.panels.len();
+                let x_desc = if last { "time (ms)" } else { "" };
+                let mut chart = chart(&area, (&t_axis, &y), (x_desc, &panel.y_label), Mesh::Grid)?;
+                let scale = pixels_per_unit(&chart, (t1 - t0, hi - lo));
+                for s in &panel.series {
+                    let pts: Vec<(f64, f64)> =
+                        s.t_s.iter().zip(&s.y).map(|(t, v)| (t * 1e3, *v)).collect();
+                    draw_path(&mut chart, thin(&pts, scale), colour(&s.label), false, 2)?;
+                }
+            }
+            draw_legend(&legend_area, &legend)
+        },
+    )
+}
