@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use rotordrop::error::StopCause;
 use rotordrop::optimise::{Method, OptimiseOptions};
 use rotordrop::problem::ProblemDoc;
-use rotordrop::progress::Quiet;
+use rotordrop::progress::{Event, Observer, Quiet};
 use rotordrop::study::{self, OptimiseReport, Study};
 use rotordrop::sweep::{self, Shard, StoredRow};
 
@@ -533,4 +533,54 @@ fn paper_optimisation_beats_the_best_feasible_grid_point() {
     let check = study.evaluate(&design);
     assert_eq!(check.value.objective, report.objective);
     assert!(check.value.feasible);
+}
+
+/// Keeps what a run tells its observer.
+#[derive(Default)]
+struct Recorder(std::sync::Mutex<Vec<String>>);
+
+impl Observer for Recorder {
+    fn observe(&self, event: &Event<'_>) {
+        let text = match *event {
+            Event::Stage(name) => format!("stage {name}"),
+            Event::Cases { done, total } => format!("cases {done}/{total}"),
+            Event::Evaluations {
+                requested, budget, ..
+            } => format!("evaluations {requested}/{budget}"),
+            Event::Finished => "finished".to_string(),
+        };
+        self.0.lock().unwrap().push(text);
+    }
+}
+
+#[test]
+fn sweep_and_optimisation_report_their_progress_to_the_observer() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_sweep(dir.path());
+    let recorder = Recorder::default();
+    study::sweep(
+        &study,
+        Some(&dir.path().join("s.csv")),
+        Shard::ALL,
+        &recorder,
+    )
+    .unwrap();
+    let seen = std::mem::take(&mut *recorder.0.lock().unwrap());
+    assert_eq!(seen.first().map(String::as_str), Some("cases 0/12"));
+    assert!(seen.contains(&"cases 12/12".to_string()), "{seen:?}");
+    assert_eq!(seen.len(), 12 + 2, "{seen:?}");
+    assert_eq!(seen.last().map(String::as_str), Some("finished"));
+
+    let study = short_paper();
+    let log = dir.path().join("log.jsonl");
+    study::optimize(&study, &options(&study, 6), Some(&log), &recorder).unwrap();
+    let seen = std::mem::take(&mut *recorder.0.lock().unwrap());
+    assert_eq!(seen.last().map(String::as_str), Some("finished"));
+    assert!(seen.contains(&"evaluations 6/6".to_string()), "{seen:?}");
+    assert!(
+        seen[..seen.len() - 1]
+            .iter()
+            .all(|e| e.starts_with("evaluations ")),
+        "{seen:?}"
+    );
 }

@@ -107,3 +107,31 @@ impl Study {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_result_logged_before_stop_causes_were_recorded_still_reads() {
+        let old = r#"{"scenario": "nominal", "metrics": null,
+            "failure": "simulation stopped at t = 1e-3 s: diverged",
+            "value": {"objective": 1e12, "components": {"failure": 1e12},
+                      "constraints": {}, "feasible": false}}"#;
+        let read: ScenarioResult = serde_json::from_str(old).unwrap();
+        assert_eq!(read.stop, None);
+        assert!(read.failure.is_some_and(|f| f.contains("diverged")));
+        let cause = StopCause::Diverged {
+            t: 1e-3,
+            penetration_m: 2e-3,
+            limit_m: 1e-3,
+        };
+        let new = ScenarioResult {
+            stop: Some(cause),
+            ..ScenarioResult::blank()
+        };
+        let back: ScenarioResult =
+            serde_json::from_str(&serde_json::to_string(&new).unwrap()).unwrap();
+        assert_eq!(back.stop, Some(cause));
+    }
+}
