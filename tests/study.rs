@@ -584,3 +584,46 @@ fn sweep_and_optimisation_report_their_progress_to_the_observer() {
         "{seen:?}"
     );
 }
+
+/// A stopped drop says why with its numbers: how deep the contact went against which limit,
+/// which step the controller wanted against which floor.
+#[test]
+fn stopped_drops_carry_their_numbers() {
+    let simulate = |sets: &[&str]| {
+        let mut doc = ProblemDoc::load(&common::problem_path("paper.toml")).unwrap();
+        for s in sets {
+            doc.set_assignment(s).unwrap();
+        }
+        let problem = doc.resolve().unwrap();
+        let err = rotordrop::simulation::simulate(&problem, false).unwrap_err();
+        (problem, err)
+    };
+    let (problem, err) = simulate(&[
+        "simulation.duration_s=0.5",
+        "contact.stiffness_n_per_m10_9=1",
+    ]);
+    match err {
+        rotordrop::Error::Simulation(StopCause::Diverged {
+            t,
+            penetration_m,
+            limit_m,
+        }) => {
+            assert!(
+                t > 0.0 && penetration_m > limit_m,
+                "{t} {penetration_m} {limit_m}"
+            );
+            let race = 10.0 * problem.sleeve.race_clearance_m;
+            let buffer = 10.0 * problem.buffer.rotor_clearance_m;
+            assert!(limit_m == race || limit_m == buffer, "{limit_m}");
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+    let (_, err) = simulate(&["simulation.min_step_s=5e-5"]);
+    match err {
+        rotordrop::Error::Simulation(StopCause::StepCollapsed { t, h, h_min, .. }) => {
+            assert_eq!(h_min, 5e-5);
+            assert!(h < h_min && t > 0.0, "{t} {h}");
+        }
+        other => panic!("expected a step collapse, got {other:?}"),
+    }
+}
