@@ -7,10 +7,11 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use rotordrop::commands::{self, OptimiseReport};
-use rotordrop::design::Study;
+use rotordrop::error::StopCause;
 use rotordrop::optimise::{Method, OptimiseOptions};
 use rotordrop::problem::ProblemDoc;
+use rotordrop::progress::{Event, Observer, Quiet};
+use rotordrop::study::{self, OptimiseReport, Study};
 use rotordrop::sweep::{self, Shard, StoredRow};
 
 const KF: &str = "buffer.stiffness_n_per_m";
@@ -37,13 +38,13 @@ fn short_paper() -> Study {
 
 /// The study's own `[optimise]` options with another budget.
 fn options(study: &Study, max_evals: usize) -> OptimiseOptions {
-    let mut options = commands::optimise_options(study).expect("[optimise] is valid");
+    let mut options = study::optimise_options(study).expect("[optimise] is valid");
     options.max_evals = max_evals;
     options
 }
 
 fn optimize(study: &Study, options: &OptimiseOptions, log: &Path) -> OptimiseReport {
-    commands::optimize(study, options, Some(log), false).expect("optimisation runs")
+    study::optimize(study, options, Some(log), &Quiet).expect("optimisation runs")
 }
 
 fn in_pool<T: Send>(threads: usize, job: impl FnOnce() -> T + Send) -> T {
@@ -96,8 +97,8 @@ fn small_sweep(dir: &Path) -> Study {
     study_of(&path, &[])
 }
 
-fn sweep_into(study: &Study, out: &Path, shard: Shard) -> commands::SweepOutcome {
-    commands::sweep(study, Some(out), shard, false).expect("sweep runs")
+fn sweep_into(study: &Study, out: &Path, shard: Shard) -> study::SweepOutcome {
+    study::sweep(study, Some(out), shard, &Quiet).expect("sweep runs")
 }
 
 fn rows(path: &Path) -> Vec<StoredRow> {
@@ -268,15 +269,15 @@ fn three_shards_merge_into_the_unsharded_sweep_and_a_missing_shard_is_listed() {
         })
         .collect();
     let merged = dir.path().join("merged.csv");
-    let summary = commands::merge(&shards, &merged, Some(&study)).unwrap();
+    let summary = study::merge(&shards, &merged, Some(&study)).unwrap();
     assert_eq!((summary.rows, summary.duplicates), (12, 0));
     assert!(summary.missing.is_empty(), "{:?}", summary.missing);
     assert_eq!(rows(&merged), rows(&reference));
 
     let partial = dir.path().join("partial.csv");
-    let summary = commands::merge(&shards[..2], &partial, Some(&study)).unwrap();
+    let summary = study::merge(&shards[..2], &partial, Some(&study)).unwrap();
     let third: Vec<String> = shard(3, 3)
-        .select(&commands::sweep_cases(&study).unwrap())
+        .select(&study::sweep_cases(&study).unwrap())
         .iter()
         .map(|c| c.id.clone())
         .collect();
@@ -305,6 +306,17 @@ fn failed_simulation_is_a_finite_penalty_not_an_abort() {
         );
         assert!(result.metrics.is_none());
         assert_eq!(result.value.objective, penalty);
+        // The cause travels with its numbers, and the sweep row carries its sentence.
+        match result.stop {
+            Some(StopCause::StepBudget { t, max_steps, h }) => {
+                assert_eq!(max_steps, 20);
+                assert!(t > 0.0 && h > 0.0, "{t} {h}");
+            }
+            other => panic!("expected a step-budget stop, got {other:?}"),
+        }
+        let row = study::SweepRow::new(result);
+        assert_eq!(row.failure.as_deref(), Some(failure));
+        assert!(row.peak_contact_force_n.is_none() && !row.feasible);
     }
 
     let report = optimize(&study, &options(&study, 6), &dir.path().join("log.jsonl"));
@@ -493,7 +505,7 @@ fn paper_optimisation_beats_the_best_feasible_grid_point() {
     let (grid_best, grid_point) = grid_best.expect("some grid point is feasible at both speeds");
     let grid_point: Vec<f64> = grid_point.into_iter().map(f64::from_bits).collect();
 
-    let options = commands::optimise_options(&study).unwrap();
+    let options = study::optimise_options(&study).unwrap();
     assert_eq!(
         (options.method, options.max_evals),
         (Method::GlobalThenLocal, 60)
@@ -521,4 +533,97 @@ fn paper_optimisation_beats_the_best_feasible_grid_point() {
     let check = study.evaluate(&design);
     assert_eq!(check.value.objective, report.objective);
     assert!(check.value.feasible);
+}
+
+/// Keeps what a run tells its observer.
+#[derive(Default)]
+struct Recorder(std::sync::Mutex<Vec<String>>);
+
+impl Observer for Recorder {
+    fn observe(&self, event: &Event<'_>) {
+        let text = match *event {
+            Event::Stage(name) => format!("stage {name}"),
+            Event::Cases { done, total } => format!("cases {done}/{total}"),
+            Event::Evaluations {
+                requested, budget, ..
+            } => format!("evaluations {requested}/{budget}"),
+            Event::Finished => "finished".to_string(),
+        };
+        self.0.lock().unwrap().push(text);
+    }
+}
+
+#[test]
+fn sweep_and_optimisation_report_their_progress_to_the_observer() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_sweep(dir.path());
+    let recorder = Recorder::default();
+    study::sweep(
+        &study,
+        Some(&dir.path().join("s.csv")),
+        Shard::ALL,
+        &recorder,
+    )
+    .unwrap();
+    let seen = std::mem::take(&mut *recorder.0.lock().unwrap());
+    assert_eq!(seen.first().map(String::as_str), Some("cases 0/12"));
+    assert!(seen.contains(&"cases 12/12".to_string()), "{seen:?}");
+    assert_eq!(seen.len(), 12 + 2, "{seen:?}");
+    assert_eq!(seen.last().map(String::as_str), Some("finished"));
+
+    let study = short_paper();
+    let log = dir.path().join("log.jsonl");
+    study::optimize(&study, &options(&study, 6), Some(&log), &recorder).unwrap();
+    let seen = std::mem::take(&mut *recorder.0.lock().unwrap());
+    assert_eq!(seen.last().map(String::as_str), Some("finished"));
+    assert!(seen.contains(&"evaluations 6/6".to_string()), "{seen:?}");
+    assert!(
+        seen[..seen.len() - 1]
+            .iter()
+            .all(|e| e.starts_with("evaluations ")),
+        "{seen:?}"
+    );
+}
+
+/// A stopped drop says why with its numbers: how deep the contact went against which limit,
+/// which step the controller wanted against which floor.
+#[test]
+fn stopped_drops_carry_their_numbers() {
+    let simulate = |sets: &[&str]| {
+        let mut doc = ProblemDoc::load(&common::problem_path("paper.toml")).unwrap();
+        for s in sets {
+            doc.set_assignment(s).unwrap();
+        }
+        let problem = doc.resolve().unwrap();
+        let err = rotordrop::simulation::simulate(&problem, false).unwrap_err();
+        (problem, err)
+    };
+    let (problem, err) = simulate(&[
+        "simulation.duration_s=0.5",
+        "contact.stiffness_n_per_m10_9=1",
+    ]);
+    match err {
+        rotordrop::Error::Simulation(StopCause::Diverged {
+            t,
+            penetration_m,
+            limit_m,
+        }) => {
+            assert!(
+                t > 0.0 && penetration_m > limit_m,
+                "{t} {penetration_m} {limit_m}"
+            );
+            let race = 10.0 * problem.sleeve.race_clearance_m;
+            let buffer = 10.0 * problem.buffer.rotor_clearance_m;
+            assert!(limit_m == race || limit_m == buffer, "{limit_m}");
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+    let (_, err) = simulate(&["simulation.min_step_s=5e-5"]);
+    match err {
+        rotordrop::Error::Simulation(StopCause::StepCollapsed { t, h, h_min, .. }) => {
+            assert_eq!(h_min, 5e-5);
+            assert!(h < h_min && t > 0.0, "{t} {h}");
+        }
+        other => panic!("expected a step collapse, got {other:?}"),
+    }
 }

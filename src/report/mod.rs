@@ -1,26 +1,28 @@
-//! The report's rendering layer: figures as SVG text from plain data, and the page writer that
-//! puts figures, tables and text into `index.html` and `report.md`.
+//! The report renders only: figures as SVG text from plain data, sections laid out from the
+//! results [`crate::study::gather`] computes, and the page writer that puts figures, tables
+//! and text into `index.html` and `report.md`. Nothing here simulates or analyses.
 //!
-//! The figures and pages take plain data and return SVG strings or files; `build` is the one
-//! part that runs simulations: it completes a study's results and fills that data. Fonts: no font file is needed. plotters is built
-//! without `ttf` and `ab_glyph`, labels are SVG `<text>` elements naming `sans-serif`, and the
-//! browser that opens the report lays them out (details in `draw.rs`).
+//! Fonts: no font file is needed. plotters is built without `ttf` and `ab_glyph`, labels are
+//! SVG `<text>` elements naming `sans-serif`, and the browser that opens the report lays them
+//! out (details in `draw.rs`).
 
 mod build;
+mod chart;
 mod colour;
+mod convergence;
 mod draw;
-mod figures;
 mod map;
 mod nan;
+mod orbit;
 mod page;
 mod sections;
+mod time;
 
-pub use build::{build_report, ListedDesign, ReportOutcome, ReportSpec};
+pub use build::{build_report, ReportOutcome};
 pub use colour::ColourScale;
+pub use convergence::{render_convergence, ConvergenceFigure, ConvergenceTrace};
 pub use draw::format_number;
-pub use figures::{
-    render_convergence, render_orbit, render_time, ConvergenceFigure, ConvergenceTrace,
-    OrbitFigure, OrbitSeries, TimeFigure, TimePanel, TimeSeries,
-};
-pub use map::{render_map, MapFigure, MapMarker, MapWindow};
+pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
+pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
+pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};

@@ -3,16 +3,17 @@
 use std::collections::HashSet;
 use std::fmt;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::hash::Fnv1a;
+use crate::problem::Scenario;
 use crate::{Error, Result};
 
 /// Column names the results file uses itself, so no axis key may take them.
 pub(crate) const RESERVED_COLUMNS: [&str; 2] = ["case_id", "scenario"];
 
 /// How the points of an axis are spaced between its bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Scale {
     /// Equal differences between neighbouring points.
@@ -204,25 +205,6 @@ impl SweepSpec {
             cases.push(Case::new(index, values, scenario));
         }
         Ok(cases)
-    }
-}
-
-/// A named set of fixed problem settings every grid point is run under (e.g. a load case).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Scenario {
-    /// Name written in the `scenario` column of results.
-    pub label: String,
-    /// Problem keys this scenario sets, applied together with the grid values.
-    pub overrides: Vec<(String, f64)>,
-}
-
-impl Scenario {
-    /// A scenario that changes nothing, for problems that define none.
-    pub fn nominal() -> Scenario {
-        Scenario {
-            label: "nominal".to_string(),
-            overrides: Vec::new(),
-        }
     }
 }
 
