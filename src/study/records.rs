@@ -77,6 +77,9 @@ pub struct SweepRow {
     pub margin_contact_out_of_range: Option<f64>,
     /// Margin of the `cb_overload` constraint.
     pub margin_cb_overload: Option<f64>,
+    /// The kinds of [`Metrics::warnings`], joined by `;`; empty when the drop is within the
+    /// model's validity or failed.
+    pub warnings: Option<String>,
 }
 
 /// A float cell: empty when not finite (JSON and CSV have no NaN a reader can rely on).
@@ -125,6 +128,13 @@ impl SweepRow {
             margin_pre_drop_contact: margin(CONSTRAINTS[3]),
             margin_contact_out_of_range: margin(CONSTRAINTS[4]),
             margin_cb_overload: margin(CONSTRAINTS[5]),
+            warnings: m.map(|m| {
+                m.warnings
+                    .iter()
+                    .map(|w| w.kind.as_str())
+                    .collect::<Vec<_>>()
+                    .join(";")
+            }),
         }
     }
 
@@ -215,7 +225,37 @@ mod tests {
         whirl_class,whirl_ratio,whirl_revolutions,peak_load_per_bearing_n,cb_overloaded,\
         pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,margin_collision,\
         margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
-        margin_cb_overload";
+        margin_cb_overload,warnings";
+
+    /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
+    /// constraints it has, speeds and counts that describe the run rather than the design.
+    const NOT_COLUMNS: [&str; 7] = [
+        "max_rotor_sleeve_penetration_m",
+        "whirl_window_contact_fraction",
+        "pre_drop_clearance_margin",
+        "final_rotor_speed_rad_per_s",
+        "final_race_speed_rad_per_s",
+        "duration_s",
+        "wall_time_s",
+    ];
+
+    #[test]
+    fn every_metric_is_a_column_or_left_out_by_name() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.toml");
+        let mut doc = crate::problem::ProblemDoc::load(std::path::Path::new(path)).unwrap();
+        doc.set_f64("simulation.duration_s", 0.01, "test").unwrap();
+        let m = crate::simulation::simulate(&doc.resolve().unwrap(), false)
+            .expect("drop runs")
+            .metrics;
+        let json = serde_json::to_value(&m).expect("metrics serialise");
+        let columns = SweepRow::columns();
+        for key in json.as_object().expect("an object").keys() {
+            assert!(
+                columns.contains(key) || NOT_COLUMNS.contains(&key.as_str()),
+                "metric `{key}` is neither a sweep column nor listed in NOT_COLUMNS"
+            );
+        }
+    }
 
     #[test]
     fn columns_are_the_files_columns_and_name_every_constraint() {
