@@ -1,104 +1,74 @@
 //! The paper's statements about its Figs. 5 and 6, and the convergence of a drop's peak
-//! force with the tolerance.
+//! force with the tolerance. The figures come from `common::measure`.
 
 mod common;
 
-use common::{paper, problem, rel};
+use common::measure;
+use common::rel;
 use rotordrop::metrics::WhirlClass;
-use rotordrop::model::idx;
-use rotordrop::simulation::{simulate, Sample};
-
-fn radius(s: &Sample, body: usize) -> f64 {
-    s.y[body].hypot(s.y[body + 1])
-}
 
 #[test]
 fn fig5b_buffer_settles_and_rocks_at_the_bottom_without_collision() {
     // K_f 1e6 N/m, C_f 2000 N s/m, 20000 rpm: the paper's good design.
-    let result = simulate(&paper(&[]), true).unwrap();
-    let m = &result.metrics;
+    let f = measure::fig5b();
+    let m = &f.metrics;
+    eprintln!("{m:?}\nside over depth {}", f.max_side_over_depth);
     assert_eq!(m.whirl_class, WhirlClass::Rocking, "{m:?}");
+    // Measured: whole last half in contact, -0.001 revolutions.
+    assert!(m.whirl_window_contact_fraction > 0.99 && m.whirl_revolutions.abs() < 0.01);
+    // One impact: the sleeve lands and stays (the race's chatter merges into it).
+    assert_eq!(m.impacts, 1, "{m:?}");
+    assert_eq!(m.first_impact_peak_n, m.peak_contact_force_n);
+    // The converged peak is 417.44 N (`peak_force_converges_as_the_tolerance_tightens`); at
+    // the bundled tolerance it is 416.59 N, 2.05e-3 below: allowed 3 times that.
+    assert!(rel(m.peak_contact_force_n, 417.44) < 6e-3, "{m:?}");
     assert_eq!(m.rotor_sleeve_collisions, 0);
     assert_eq!(m.peak_rotor_sleeve_force_n, 0.0);
     assert!(!m.pre_drop_contact && !m.cb_overloaded && !m.contact_out_of_range);
-    // Settled: in the last 20 ms the sleeve stays in the bottom quarter of the race.
-    for s in result.trace.iter().filter(|s| s.t > 0.08) {
-        let (dx, dy) = (
-            s.y[idx::SLEEVE] - s.y[idx::RACE],
-            s.y[idx::SLEEVE + 1] - s.y[idx::RACE + 1],
-        );
-        assert!(
-            dx > 0.0 && dy.abs() < dx,
-            "sleeve off the bottom at t = {}",
-            s.t
-        );
-    }
+    // Measured: |Y| / X at most 0.33 over the last 20 ms.
+    assert!(
+        f.max_side_over_depth < 1.0,
+        "sleeve off the bottom quadrant"
+    );
 }
 
 #[test]
 fn fig5a_soft_undamped_buffer_does_not_settle() {
-    let result = simulate(
-        &paper(&["buffer.stiffness_n_per_m=5e4", "buffer.damping_n_s_per_m=0"]),
-        false,
-    )
-    .unwrap();
-    let m = &result.metrics;
-    assert_ne!(m.whirl_class, WhirlClass::Rocking, "{m:?}");
-    assert!(m.impacts >= 5, "{} impacts", m.impacts);
+    let m = measure::fig5a();
+    eprintln!("{m:?}");
+    // With C_f = 0 the drop is chaotic (MODEL.md 7): the counts change with the tolerance,
+    // so they are checked in bands. Measured at the bundled tolerance: 15 impacts, 15
+    // rotor-sleeve collisions, backward whirl with -8.0 revolutions in the last 50 ms
+    // (contact 68 % of it); with rtol 3e-7 to 1e-8: 10 impacts, -29 to -31 revolutions.
+    assert_eq!(m.whirl_class, WhirlClass::BackwardWhirl, "{m:?}");
+    assert!((8..=20).contains(&m.impacts), "{m:?}");
+    assert!((-40.0..=-4.0).contains(&m.whirl_revolutions), "{m:?}");
+    assert!(m.rotor_sleeve_collisions >= 5, "{m:?}");
     // MODEL.md 2: K_f = 5e4 N/m sits on the border where the levitated sleeve rests on the race.
     assert!(m.pre_drop_contact);
 }
 
 #[test]
 fn fig6_without_buffer_whirls_backward_with_growing_displacement() {
-    let result = simulate(&problem("no-buffer.toml", &[]), true).unwrap();
-    let m = &result.metrics;
+    let f = measure::fig6();
+    let m = &f.metrics;
+    eprintln!("{m:?}\nradius peaks {:?}", f.radius_peaks_m);
     assert_eq!(m.whirl_class, WhirlClass::BackwardWhirl, "{m:?}");
     assert!(m.whirl_ratio < 0.0 && m.whirl_revolutions <= -1.0);
-    let peak_in = |from: f64, to: f64| {
-        result
-            .trace
-            .iter()
-            .filter(|s| s.t >= from && s.t < to)
-            .map(|s| radius(s, idx::ROTOR))
-            .fold(0.0, f64::max)
-    };
-    let (first, second, last) = (peak_in(0.0, 0.04), peak_in(0.04, 0.07), peak_in(0.07, 0.1));
-    assert!(
-        first < second && second < last,
-        "radius peaks {first:e}, {second:e}, {last:e}"
-    );
+    let [first, second, last] = f.radius_peaks_m;
+    assert!(first < second && second < last, "{:?}", f.radius_peaks_m);
     assert!(m.cb_overloaded);
 }
 
 #[test]
 fn peak_force_converges_as_the_tolerance_tightens() {
-    let peak = |rtol: f64| {
-        let overrides = [
-            format!("simulation.rtol={rtol}"),
-            format!("simulation.atol_position_m={}", rtol * 1e-5),
-            format!("simulation.atol_velocity_m_per_s={}", rtol * 0.1),
-        ];
-        let refs: Vec<&str> = overrides.iter().map(String::as_str).collect();
-        simulate(&paper(&refs), false).unwrap().metrics
-    };
-    let reference = peak(1e-9);
-    for (rtol, within) in [(1e-6, 5e-3), (1e-7, 1e-3), (1e-8, 5e-4)] {
-        let m = peak(rtol);
-        let e = rel(m.peak_contact_force_n, reference.peak_contact_force_n);
-        eprintln!(
-            "rtol {rtol:e}: peak {} N ({e:e} from the 1e-9 reference {} N), {} steps",
-            m.peak_contact_force_n, reference.peak_contact_force_n, m.steps_accepted
-        );
-        assert!(
-            e < within,
-            "rtol {rtol}: peak {} vs {} ({e:e})",
-            m.peak_contact_force_n,
-            reference.peak_contact_force_n
-        );
-        assert!(rel(m.first_impact_peak_n, reference.first_impact_peak_n) < within);
+    let c = measure::peak_force_convergence();
+    eprintln!("{c:#?}");
+    // Measured: reference 417.443 N; rtol 1e-6: 2.05e-3, 1e-7: 3.0e-5, 1e-8: 1.7e-5.
+    assert!(rel(c.reference_peak_n, 417.44) < 5e-5, "{c:?}");
+    for (row, within) in c.rows.iter().zip([6e-3, 1e-4, 5e-5]) {
+        assert!(row.peak_error < within, "{row:?}");
+        assert!(row.first_impact_error < within, "{row:?}");
     }
-    // The bundled tolerance is the one the peak has converged at (0.5 %).
-    let default = simulate(&paper(&[]), false).unwrap().metrics;
-    assert!(rel(default.peak_contact_force_n, reference.peak_contact_force_n) < 5e-3);
+    assert!(c.bundled_peak_error < 6e-3, "{c:?}");
 }

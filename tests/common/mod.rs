@@ -3,52 +3,13 @@
 #![allow(dead_code)]
 
 pub mod browser;
+pub mod measure;
+
+#[allow(unused_imports)]
+pub use measure::{paper, problem, problem_path, rel, CONSERVATIVE};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-use rotordrop::problem::{Problem, ProblemDoc};
-
-/// Path of a bundled problem file.
-pub fn problem_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("problems")
-        .join(name)
-}
-
-/// A bundled problem with `--set`-style overrides (`section.key=value`).
-pub fn problem(name: &str, overrides: &[&str]) -> Problem {
-    let mut doc = ProblemDoc::load(&problem_path(name)).expect("bundled problem loads");
-    for o in overrides {
-        doc.set_assignment(o).expect("override applies");
-    }
-    doc.resolve()
-        .expect("bundled problem with overrides is valid")
-}
-
-/// `problems/paper.toml` with overrides.
-pub fn paper(overrides: &[&str]) -> Problem {
-    problem("paper.toml", overrides)
-}
-
-/// Overrides that remove every dissipation and drive from the model: buffer, race and
-/// contact damping, friction, drag and unbalance; the Hertz ball law, which has a potential.
-pub const CONSERVATIVE: &[&str] = &[
-    "buffer.damping_n_s_per_m=0",
-    "catcher_bearing.damping_n_s_per_m=0",
-    "contact.damping_alpha_s_per_m=0",
-    "contact.friction_dynamic=0",
-    "contact.friction_static=0",
-    "catcher_bearing.palmgren_f_l=0",
-    "catcher_bearing.palmgren_f_0=0",
-    "rotor.eccentricity_m=0",
-    "model.catcher_bearing=\"hertz\"",
-];
-
-/// Relative difference `|a - b| / |b|`.
-pub fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
 
 /// Writes `name` into `dir`: a problem that extends `problems/paper.toml` (by absolute path)
 /// with `body` on top (tables merge key by key, arrays replace). Returns its path.
