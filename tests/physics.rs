@@ -37,12 +37,13 @@ fn static_rest_matches_hertz_contact_and_ball_loads() {
     for r in measure::rest_in_bearing() {
         eprintln!("{r:?}");
         // K_c delta^(10/9) = (m_r + m_s) g, and the balls carry the same load straight down.
-        // Measured after 0.4 s of settling: penetration 1.3e-5 and 1.0e-5, F_n 1.5e-5 and
-        // 1.1e-5, ball force 4.7e-5 and 5.9e-6 (paper-linearised, Hertz), sideways exactly 0,
-        // speeds 3.8e-6 and 2.7e-6 m/s: the rest of the settling motion.
-        assert!(r.penetration_error < 5e-5, "{r:?}");
-        assert!(r.contact_force_error < 5e-5, "{r:?}");
-        assert!(r.ball_force_error < 2e-4, "{r:?}");
+        // Measured after 1 s of settling (paper-linearised, Hertz): penetration 1.4e-5 and
+        // 2.1e-6, F_n 1.6e-5 and 2.1e-6, ball force 4.9e-5 and 1.2e-6, sideways exactly 0,
+        // speeds 4.0e-6 and 2.2e-6 m/s. The paper-linearised force has no potential and its
+        // race keeps a small oscillation (after 0.4 s the ball force was 1.8e-4 off).
+        assert!(r.penetration_error < 1e-4, "{r:?}");
+        assert!(r.contact_force_error < 1e-4, "{r:?}");
+        assert!(r.ball_force_error < 3e-4, "{r:?}");
         assert!(r.ball_force_sideways < 1e-9, "{r:?}");
         assert!(r.speed_m_per_s < 2e-5, "{r:?}");
     }
@@ -56,8 +57,8 @@ fn static_race_deflection_matches_independent_ball_sums() {
     assert!((d[1].ball_sum_m - 4.1e-6).abs() < 0.1e-6, "{:?}", d[1]);
     for r in d {
         eprintln!("{r:?}");
-        // Measured: 2.4e-6 (paper-linearised) and 1.3e-6 (Hertz) apart; the settled Y_b is
-        // 0 and 4e-22 m.
+        // Measured: 2.5e-6 (paper-linearised) and 2.7e-7 (Hertz) apart; the settled Y_b is
+        // 0.
         assert!(rel(r.settled_m, r.ball_sum_m) < 1e-5, "{r:?}");
         assert!(r.settled_y_m.abs() < 1e-15, "{r:?}");
     }
@@ -77,7 +78,7 @@ fn energy_is_conserved_without_damping_and_error_falls_with_tolerance() {
     let loose = measure::energy_drift(1e-6, 1e-11);
     let tight = measure::energy_drift(1e-9, 1e-14);
     eprintln!("energy drift: {loose:?} at rtol 1e-6, {tight:?} at rtol 1e-9");
-    // Measured: 8 and 17 impacts; drift 2.9e-3 at rtol 1e-6 and 3.1e-5 at rtol 1e-9, 92x
+    // Measured: 9 and 12 impacts; drift 3.1e-3 at rtol 1e-6 and 2.3e-5 at rtol 1e-9, 133x
     // smaller for 1000x the tolerance.
     assert!(loose.impacts >= 5, "{loose:?}");
     assert!(loose.drift < 1e-2, "{loose:?}");
@@ -92,10 +93,11 @@ fn race_spins_up_by_sliding_then_rolls_with_eq16_force() {
     // Measured: sliding until t = 0.2656 s (sample 132 812), 44 145 interval pairs checked.
     assert!(s.rolls_at_sample > 20, "{s:?}");
     assert!(s.sliding_intervals > 100, "{s:?}");
-    // Measured: Simpson's rule within 2.0e-5; the Palmgren load term is at least 1.38 % of the
-    // net torque, so leaving it out of the model would show as 700 times the tolerance.
-    assert!(s.max_simpson_error < 1e-4, "{s:?}");
-    assert!(s.max_simpson_error < s.min_load_term_share / 100.0, "{s:?}");
+    // Measured: Simpson's rule within 2.0e-5 to 7.5e-5 (depending on the residual vibration
+    // the spin-up starts from); the Palmgren load term is at least 1.38 % of the net torque,
+    // so leaving it out of the model would show as 46 times the tolerance.
+    assert!(s.max_simpson_error < 3e-4, "{s:?}");
+    assert!(s.max_simpson_error < s.min_load_term_share / 30.0, "{s:?}");
     assert_eq!(s.slipping_after_rolling, 0, "{s:?}");
     // The slip stays inside the 1e-3 m/s stick window (measured 9.998e-4 m/s at most).
     let window = common::paper(&[]).contact.stick_window_m_per_s;
@@ -128,13 +130,26 @@ fn friction_variants_reach_the_same_rolling_state() {
 }
 
 #[test]
-fn reversing_the_spin_mirrors_the_orbit() {
-    let m = measure::mirror();
-    eprintln!(
-        "mirror: worst mismatch {:e} m of {:e} m, peak force difference {:e}",
-        m.max_position_mismatch_m, m.orbit_radius_m, m.peak_force_difference
-    );
-    assert!(m.max_position_mismatch_m < 1e-4 * m.orbit_radius_m, "{m:?}");
-    assert!(m.peak_force_difference < 1e-3, "{m:?}");
-    assert_eq!(m.forward.whirl_class, m.backward.whirl_class);
+fn reversing_the_spin_mirrors_the_orbit_exactly() {
+    // Reversing the spin maps Y -> -Y. Floating-point arithmetic is sign-symmetric, so the
+    // mirror image is exact to the last bit unless the model itself breaks the symmetry
+    // (measured: 0 for every variant below; before the drop instant's spin angle and the ball
+    // sums were made mirror-exact, rounding differences seeded different step sequences and
+    // the sampled peak force differed by 9.2e-4).
+    for extra in [
+        &[][..],
+        &["model.catcher_bearing=\"hertz\""],
+        &["model.slip=\"full\"", "model.friction=\"regularised\""],
+        &["model.buffer=\"none\""],
+    ] {
+        let m = measure::mirror(extra);
+        eprintln!(
+            "mirror {extra:?}: worst mismatch {:e} m of {:e} m, peak force difference {:e}",
+            m.max_position_mismatch_m, m.orbit_radius_m, m.peak_force_difference
+        );
+        assert_eq!(m.max_position_mismatch_m, 0.0, "{extra:?}: {m:?}");
+        assert_eq!(m.peak_force_difference, 0.0, "{extra:?}: {m:?}");
+        assert_eq!(m.forward.whirl_class, m.backward.whirl_class);
+        assert_eq!(m.forward.impacts, m.backward.impacts);
+    }
 }

@@ -66,9 +66,9 @@ impl BallSet {
         let count = cb.ball_count as usize;
         let mut sin_psi = [0.0; MAX_BALLS];
         let mut cos_psi = [0.0; MAX_BALLS];
-        for i in 0..count {
+        for (i, k) in mirror_order(count).enumerate() {
             // eq. 9, plus the offset of the first ball.
-            let psi = 2.0 * PI * i as f64 / count as f64 + cb.ball_offset_deg.to_radians();
+            let psi = 2.0 * PI * k as f64 / count as f64 + cb.ball_offset_deg.to_radians();
             sin_psi[i] = psi.sin();
             cos_psi[i] = psi.cos();
         }
@@ -93,21 +93,54 @@ impl BallSet {
         }
     }
 
+    /// Sums `ball(sin, cos)` over the balls, where `(sin, cos)` are those of `psi_i` turned
+    /// by the angle `(sin_turn, cos_turn)`. Each ball is added to its mirror partner before
+    /// the running sum (see [`mirror_order`]): floating-point addition commutes but does not
+    /// associate, so only this order gives a mirror image of a drop exactly mirrored forces.
+    #[inline]
+    fn sum_balls(
+        &self,
+        sin_turn: f64,
+        cos_turn: f64,
+        ball: impl Fn(f64, f64) -> [Vector2<f64>; 2],
+    ) -> [Vector2<f64>; 2] {
+        let at = |i: usize| {
+            ball(
+                self.sin_psi[i] * cos_turn + self.cos_psi[i] * sin_turn,
+                self.cos_psi[i] * cos_turn - self.sin_psi[i] * sin_turn,
+            )
+        };
+        let mut sum = at(0);
+        let mut i = 1;
+        while i < self.count {
+            let [a, b] = at(i);
+            let [c, d] = if i + 1 < self.count {
+                at(i + 1)
+            } else {
+                [Vector2::zeros(); 2]
+            };
+            sum[0] += a + c;
+            sum[1] += b + d;
+            i += 2;
+        }
+        sum
+    }
+
     /// Eqs. 7-8: `K_bx = n_cb 3/2 K_n sum zeta_i^(1/2) sin^2(psi_i + phi)`, likewise `K_by`
     /// with `cos^2`, and the force `(K_bx X_b, K_by Y_b)`.
     fn paper_linearised(&self, p_b: Vector2<f64>, n: Vector2<f64>) -> BallReaction {
-        let (sin_phi, cos_phi) = (n.x, n.y);
-        let mut k = Vector2::zeros();
-        for i in 0..self.count {
-            let s = self.sin_psi[i] * cos_phi + self.cos_psi[i] * sin_phi;
-            let c = self.cos_psi[i] * cos_phi - self.sin_psi[i] * sin_phi;
+        let [k, _] = self.sum_balls(n.x, n.y, |s, c| {
             let zeta = p_b.x * s + p_b.y * c - self.clearance;
             if zeta > 0.0 {
                 let k_ball = 1.5 * self.k_total * zeta.sqrt();
-                k.x += k_ball * s * s;
-                k.y += k_ball * c * c;
+                [
+                    Vector2::new(k_ball * s * s, k_ball * c * c),
+                    Vector2::zeros(),
+                ]
+            } else {
+                [Vector2::zeros(); 2]
             }
-        }
+        });
         BallReaction {
             force: p_b.component_mul(&k),
             stiffness: k,
@@ -118,25 +151,24 @@ impl BallSet {
     /// with `n_cb K_n zeta_i^(3/2)`; the set turns with the cage.
     fn hertz(&self, p_b: Vector2<f64>, theta_b: f64) -> BallReaction {
         // Ball 1 sits at the bottom (+X, beta = pi/2) before the race turns; a cage turn in
-        // the spin sense (X towards Y) lowers beta.
-        let beta0 = PI / 2.0 - self.cage_ratio * theta_b;
-        let (sb, cb) = beta0.sin_cos();
-        let mut force = Vector2::zeros();
-        let mut k = Vector2::zeros();
-        for i in 0..self.count {
-            let s = self.sin_psi[i] * cb + self.cos_psi[i] * sb;
-            let c = self.cos_psi[i] * cb - self.sin_psi[i] * sb;
+        // the spin sense (X towards Y) lowers beta. sin and cos of beta = pi/2 - cage angle
+        // are taken as cos and sin of the cage angle: exactly odd in it, unlike the sine of
+        // the rounded pi/2 - cage angle.
+        let (sin_cage, cos_cage) = (self.cage_ratio * theta_b).sin_cos();
+        let [k, force] = self.sum_balls(cos_cage, sin_cage, |s, c| {
             let zeta = p_b.x * s + p_b.y * c - self.clearance;
             if zeta > 0.0 {
                 let root = zeta.sqrt();
                 let f = self.k_total * zeta * root;
-                force.x += f * s;
-                force.y += f * c;
                 let k_ball = 1.5 * self.k_total * root;
-                k.x += k_ball * s * s;
-                k.y += k_ball * c * c;
+                [
+                    Vector2::new(k_ball * s * s, k_ball * c * c),
+                    Vector2::new(f * s, f * c),
+                ]
+            } else {
+                [Vector2::zeros(); 2]
             }
-        }
+        });
         BallReaction {
             force,
             stiffness: k,
@@ -159,6 +191,14 @@ impl BallSet {
             })
             .sum()
     }
+}
+
+/// Ball indices `k` (ball `i` sits at `psi = 2 pi k / Z`) in the order 0, 1, -1, 2, -2, ...
+/// (and Z/2 last for even Z), so that each ball's mirror image about X follows it, with angles
+/// computed from `k` and `-k` so that they are exact negatives.
+fn mirror_order(count: usize) -> impl Iterator<Item = i64> {
+    let count = count as i64;
+    (0..count).map(move |i| if i % 2 == 1 { i / 2 + 1 } else { -(i / 2) })
 }
 
 /// Palmgren's drag torque of the `n_cb` bearings (eqs. 5-6, corrected as in MODEL.md 5).

@@ -35,7 +35,7 @@ pub struct DropInstant {
     pub sleeve_position: Vector2<f64>,
     /// Sleeve centre velocity (m/s).
     pub sleeve_velocity: Vector2<f64>,
-    /// Spin phase of the unbalance (rad).
+    /// Spin phase of the unbalance (rad), in `[-pi, pi]`.
     pub spin_angle: f64,
 }
 
@@ -108,7 +108,10 @@ impl SteadyState {
             rotor_velocity,
             sleeve_position,
             sleeve_velocity,
-            spin_angle: phase.rem_euclid(std::f64::consts::TAU),
+            // Wrapped by an odd function, so that the mirror image of a drop (spin reversed)
+            // starts at exactly -spin_angle: rem_euclid would give 2 pi - spin_angle, whose
+            // rounding differs and seeds a different step sequence.
+            spin_angle: phase - std::f64::consts::TAU * (phase / std::f64::consts::TAU).round(),
         }
     }
 

@@ -121,12 +121,12 @@ pub fn levitated_vs_integrated() -> LevitatedCheck {
     }
 }
 
-/// Rotor and sleeve, not spinning and balanced, settled in the bearing for 0.4 s.
+/// Rotor and sleeve, not spinning and balanced, settled in the bearing for 1 s.
 pub fn settle(form: &str) -> (Problem, State) {
     let problem = paper(&[
         "rotor.speed_rpm=0",
         "rotor.eccentricity_m=0",
-        "simulation.duration_s=0.4",
+        "simulation.duration_s=1.0",
         &format!("model.catcher_bearing=\"{form}\""),
     ]);
     let result = simulate(&problem, true).expect("rest drop runs");
@@ -485,15 +485,17 @@ pub struct Mirror {
     pub backward: Metrics,
 }
 
-/// The bundled drop over 0.03 s (rtol 1e-8) at +20000 and -20000 rpm.
-pub fn mirror() -> Mirror {
+/// The bundled drop with `extra` overrides over 0.03 s (rtol 1e-8) at +20000 and -20000 rpm.
+pub fn mirror(extra: &[&str]) -> Mirror {
     let run = |rpm: &str| {
-        let problem = paper(&[
+        let mut overrides = vec![
             rpm,
             "simulation.duration_s=0.03",
             "simulation.rtol=1e-8",
             "simulation.atol_position_m=1e-13",
-        ]);
+        ];
+        overrides.extend(extra);
+        let problem = paper(&overrides);
         simulate(&problem, true).expect("mirror drop runs")
     };
     let forward = run("rotor.speed_rpm=20000");
