@@ -16,8 +16,14 @@ impl Default for Fnv1a {
 impl Fnv1a {
     /// Feeds one field; fields are separated, so `("ab", "c")` and `("a", "bc")` differ.
     pub fn write(&mut self, bytes: &[u8]) {
+        self.update(bytes);
         // The trailing 0xff never occurs in UTF-8.
-        for &b in bytes.iter().chain(&[0xff]) {
+        self.update(&[0xff]);
+    }
+
+    /// The FNV-1a step over raw bytes.
+    fn update(&mut self, bytes: &[u8]) {
+        for &b in bytes {
             self.0 ^= u64::from(b);
             self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
         }
@@ -44,8 +50,28 @@ pub fn content_hash(value: &impl Serialize) -> String {
 mod tests {
     use super::*;
 
+    fn raw(bytes: &[u8]) -> String {
+        let mut h = Fnv1a::default();
+        h.update(bytes);
+        h.hex()
+    }
+
     #[test]
-    fn fields_are_separated_and_the_hash_is_fixed() {
+    fn raw_bytes_give_the_published_fnv1a_64_test_vectors() {
+        // The FNV-1a 64-bit vectors of the FNV reference test suite (Fowler, Noll, Vo).
+        assert_eq!(raw(b""), "cbf29ce484222325");
+        assert_eq!(raw(b"a"), "af63dc4c8601ec8c");
+        assert_eq!(raw(b"foobar"), "85944171f73967e8");
+    }
+
+    #[test]
+    fn hex_is_sixteen_lowercase_digits_with_leading_zeros() {
+        assert_eq!(Fnv1a(0xab).hex(), "00000000000000ab");
+        assert_eq!(Fnv1a(u64::MAX).hex(), "ffffffffffffffff");
+    }
+
+    #[test]
+    fn a_field_is_its_bytes_then_0xff_so_fields_are_separated() {
         let of = |parts: &[&str]| {
             let mut h = Fnv1a::default();
             for p in parts {
@@ -53,14 +79,8 @@ mod tests {
             }
             h.hex()
         };
+        assert_eq!(of(&["foobar"]), raw(b"foobar\xff"));
+        assert_eq!(of(&["ab", "c"]), raw(b"ab\xffc\xff"));
         assert_ne!(of(&["ab", "c"]), of(&["a", "bc"]));
-        // FNV-1a of the single byte 0xff from the standard offset basis.
-        assert_eq!(
-            of(&[""]),
-            format!(
-                "{:016x}",
-                (0xcbf2_9ce4_8422_2325u64 ^ 0xff).wrapping_mul(0x0100_0000_01b3)
-            )
-        );
     }
 }

@@ -143,7 +143,7 @@ fn bad_command_line_options_exit_with_code_2() {
 }
 
 #[test]
-fn collapsed_step_size_is_a_clear_error() {
+fn step_budget_exceeded_is_an_error_naming_max_steps() {
     let out = rotordrop(&[
         "simulate",
         "problems/paper.toml",
@@ -156,6 +156,20 @@ fn collapsed_step_size_is_a_clear_error() {
         stderr.contains("simulation stopped at t = ") && stderr.contains("simulation.max_steps"),
         "{stderr}"
     );
+    assert!(!stderr.contains("collapsed"), "{stderr}");
+    assert!(out.stdout.is_empty());
+}
+
+/// The time in "simulation stopped at t = <time> s".
+fn stopped_at(stderr: &str) -> f64 {
+    let rest = stderr
+        .split("simulation stopped at t = ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no stop time in: {stderr}"));
+    rest.split(' ')
+        .next()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no stop time in: {stderr}"))
 }
 
 #[test]
@@ -253,7 +267,7 @@ fn trace_is_sampled_at_the_output_interval_with_units_in_the_header() {
 }
 
 #[test]
-fn divergence_and_step_collapse_stop_with_time_and_cause() {
+fn divergence_stops_with_time_and_cause() {
     // A contact a billion times too soft: the sleeve sinks through the race.
     let out = rotordrop(&[
         "simulate",
@@ -269,7 +283,14 @@ fn divergence_and_step_collapse_stop_with_time_and_cause() {
         stderr.contains("simulation stopped at t = ") && stderr.contains("diverged"),
         "{stderr}"
     );
-    // A step floor above what the first impact needs.
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn step_floor_above_what_the_first_impact_needs_is_a_step_collapse() {
+    // The free fall takes steps of max_step_s = 1e-4 s; the stiff contact needs far smaller
+    // ones, so with min_step_s = 5e-5 s the rejected steps at the first impact must shrink
+    // below the floor.
     let out = rotordrop(&[
         "simulate",
         "problems/paper.toml",
@@ -282,9 +303,14 @@ fn divergence_and_step_collapse_stop_with_time_and_cause() {
         stderr.contains("step size collapsed") && stderr.contains("simulation.min_step_s"),
         "{stderr}"
     );
+    assert!(!stderr.contains("max_steps"), "{stderr}");
+    // Measured: it stops at 6.09 ms, as the sleeve reaches the race; the normal drop's first
+    // peak comes at 6.36 ms.
+    let peak = common::measure::fig5b().metrics.peak_contact_force_time_s;
+    let t = stopped_at(&stderr);
     assert!(
-        !stderr.contains("t = 0.000000e0"),
-        "collapsed before the first impact: {stderr}"
+        (peak - 1e-3..peak).contains(&t),
+        "collapsed at {t} s, peak at {peak} s"
     );
     assert!(out.stdout.is_empty());
 }

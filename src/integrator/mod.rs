@@ -258,49 +258,99 @@ mod tests {
         assert!((4.6..5.6).contains(&order), "observed order {order}");
     }
 
+    /// Least-squares slope of `ln y` against `ln x`.
+    fn log_log_slope(points: &[(f64, f64)]) -> f64 {
+        let n = points.len() as f64;
+        let (lx, ly): (Vec<f64>, Vec<f64>) = points.iter().map(|&(x, y)| (x.ln(), y.ln())).unzip();
+        let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+        let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = lx.iter().map(|x| (x - mx).powi(2)).sum();
+        sxy / sxx
+    }
+
     #[test]
-    fn adaptive_error_follows_the_tolerance() {
-        for tol in [1e-6, 1e-9, 1e-12] {
-            let (y, _) = integrate(
-                &Harmonic,
-                0.0,
-                Vector2::new(1.0, 0.0),
-                10.0,
-                limits(1e-3),
-                &tolerances(tol),
-                |_| Ok(()),
-            )
-            .unwrap();
-            let err = (y - Vector2::new(10.0f64.cos(), -(10.0f64.sin()))).norm();
-            assert!(err < 100.0 * tol, "tol {tol}: error {err}");
+    fn adaptive_global_error_is_proportional_to_the_tolerance() {
+        // Step control on the order-4 estimate with order-5 propagation: h ~ tol^(1/5), so
+        // the global error ~ h^5 ~ tol.
+        let points: Vec<(f64, f64)> = [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
+            .into_iter()
+            .map(|tol| {
+                let (y, _) = integrate(
+                    &Harmonic,
+                    0.0,
+                    Vector2::new(1.0, 0.0),
+                    10.0,
+                    limits(1e-3),
+                    &tolerances(tol),
+                    |_| Ok(()),
+                )
+                .unwrap();
+                (
+                    tol,
+                    (y - Vector2::new(10.0f64.cos(), -(10.0f64.sin()))).norm(),
+                )
+            })
+            .collect();
+        let slope = log_log_slope(&points);
+        eprintln!("global error against tolerance: {points:?}, slope {slope}");
+        // Measured: slope 1.004; errors 3.0 to 3.2 times the tolerance at every tolerance.
+        assert!((0.97..1.03).contains(&slope), "slope {slope}: {points:?}");
+        for (tol, err) in points {
+            assert!((tol..10.0 * tol).contains(&err), "tol {tol}: error {err}");
         }
     }
 
     #[test]
-    fn dense_output_is_fourth_order_accurate_between_steps() {
-        let mut worst: f64 = 0.0;
-        integrate(
-            &Harmonic,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            5.0,
-            limits(1e-3),
-            &tolerances(1e-10),
-            |step| {
-                for j in 1..4 {
-                    let t = step.t0 + (step.t1 - step.t0) * j as f64 / 4.0;
-                    let y = step.interpolate(t);
-                    worst = worst.max((y - Vector2::new(t.cos(), -t.sin())).norm());
-                }
-                Ok(())
-            },
-        )
-        .unwrap();
-        assert!(worst < 1e-8, "dense output error {worst}");
+    fn dense_output_is_fourth_order_between_step_ends() {
+        // One fixed step of size h from the exact state: an order-4 continuous extension has
+        // a local error ~ h^5 inside the step, against h^6 for the order-5 step end.
+        let interior = [0.3, 0.5, 0.7];
+        let errors = |h: f64| {
+            let lim = StepLimits {
+                max: h,
+                ..limits(h)
+            };
+            let mut inside: f64 = 0.0;
+            let (end, _) = integrate(
+                &Harmonic,
+                0.0,
+                Vector2::new(1.0, 0.0),
+                h,
+                lim,
+                &tolerances(1.0),
+                |step| {
+                    for s in interior {
+                        let t = step.t0 + (step.t1 - step.t0) * s;
+                        let y = step.interpolate(t);
+                        inside = inside.max((y - Vector2::new(t.cos(), -t.sin())).norm());
+                    }
+                    Ok(())
+                },
+            )
+            .unwrap();
+            (inside, (end - Vector2::new(h.cos(), -h.sin())).norm())
+        };
+        let steps = [0.4, 0.2, 0.1, 0.05];
+        let measured: Vec<(f64, f64, f64)> = steps
+            .iter()
+            .map(|&h| {
+                let (inside, end) = errors(h);
+                (h, inside, end)
+            })
+            .collect();
+        let inside: Vec<(f64, f64)> = measured.iter().map(|&(h, e, _)| (h, e)).collect();
+        let end: Vec<(f64, f64)> = measured.iter().map(|&(h, _, e)| (h, e)).collect();
+        let (slope_inside, slope_end) = (log_log_slope(&inside), log_log_slope(&end));
+        eprintln!(
+            "dense output: {measured:?}; slopes {slope_inside} inside, {slope_end} at the end"
+        );
+        // Measured: slopes 5.05 inside the step and 6.02 at its end, for h 0.4 to 0.05.
+        assert!((4.8..5.3).contains(&slope_inside), "{measured:?}");
+        assert!((5.8..6.3).contains(&slope_end), "{measured:?}");
     }
 
     #[test]
-    fn collapse_is_reported_with_its_time() {
+    fn step_collapse_at_a_blow_up_is_reported_with_its_time() {
         /// `y' = y^2` blows up at `t = 1` from `y = 1`.
         struct BlowUp;
         impl OdeSystem<2> for BlowUp {
@@ -320,6 +370,34 @@ mod tests {
         .unwrap_err();
         assert!((0.99..1.01).contains(&failure.time), "{failure:?}");
         assert!(failure.cause.contains("collapsed"), "{}", failure.cause);
+    }
+
+    #[test]
+    fn stiff_problem_with_a_floor_above_its_stable_step_collapses() {
+        /// `y' = -1e6 (y - 1)`: explicit steps above about 3.3e-6 s are unstable.
+        struct Stiff;
+        impl OdeSystem<2> for Stiff {
+            fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+                Vector2::new(-1e6 * (y[0] - 1.0), 0.0)
+            }
+        }
+        let lim = StepLimits {
+            min: 1e-4,
+            ..limits(1e-3)
+        };
+        let failure = integrate(
+            &Stiff,
+            0.0,
+            Vector2::new(0.0, 0.0),
+            1.0,
+            lim,
+            &tolerances(1e-8),
+            |_| Ok(()),
+        )
+        .unwrap_err();
+        assert!(failure.cause.contains("collapsed"), "{}", failure.cause);
+        assert!(!failure.cause.contains("budget"), "{}", failure.cause);
+        assert_eq!(failure.time, 0.0, "{failure:?}");
     }
 
     #[test]
