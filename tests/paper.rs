@@ -77,3 +77,28 @@ fn peak_force_converges_as_the_tolerance_tightens() {
     }
     assert!(c.bundled_peak_error < 6e-3, "{c:?}");
 }
+
+#[test]
+fn sleeve_keeps_bouncing_when_nothing_dissipates_the_fall() {
+    let m = measure::bouncing_without_dissipation();
+    eprintln!("{m:?}");
+    // Measured: 9 impacts, in contact 18 % of the last half, no net whirl (-0.008 rev).
+    assert_eq!(m.whirl_class, WhirlClass::Bouncing, "{m:?}");
+    assert!(m.impacts >= 5, "{m:?}");
+    assert!(m.whirl_window_contact_fraction < 0.5, "{m:?}");
+    assert!(m.whirl_revolutions.abs() < 0.1, "{m:?}");
+}
+
+#[test]
+fn heavy_unbalance_without_friction_whirls_forward_in_step_with_the_spin() {
+    // Without friction nothing drives a backward whirl; an unbalance force m_r e_r omega^2
+    // (658 N, 12 times the weight) turns with the spin and carries the rotor round the race
+    // at the spin rate: a synchronous forward whirl, whirl ratio 1.
+    let m = measure::forward_whirl_from_heavy_unbalance();
+    eprintln!("{m:?}");
+    // Measured: ratio 0.980, 16.33 revolutions in the last 50 ms (16.67 at the spin rate), in
+    // contact 98 % of it.
+    assert_eq!(m.whirl_class, WhirlClass::ForwardWhirl, "{m:?}");
+    assert!(rel(m.whirl_ratio, 1.0) < 0.05, "{m:?}");
+    assert!(m.whirl_window_contact_fraction > 0.9, "{m:?}");
+}

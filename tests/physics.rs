@@ -153,3 +153,114 @@ fn reversing_the_spin_mirrors_the_orbit_exactly() {
         assert_eq!(m.forward.impacts, m.backward.impacts);
     }
 }
+
+#[test]
+fn pre_drop_flag_flips_at_the_static_border_from_both_sides() {
+    // MODEL.md 2: the levitated sleeve rests on the race when its static sag, rotor sag
+    // (m_r + m_s) g / K_mb plus buffer sag m_s g / K_f, exceeds c.
+    let p = common::paper(&[]);
+    let g = p.model.gravity_m_per_s2;
+    let (m_r, m_s, c) = (p.rotor.mass_kg, p.sleeve.mass_kg, p.sleeve.race_clearance_m);
+    let rotor_sag = (m_r + m_s) * g / p.amb.stiffness_n_per_m;
+    let border = m_s * g / (c - rotor_sag);
+    let m = measure::pre_drop_border();
+    eprintln!("{m:?}; border {border:e} N/m");
+    assert!(rel(m.border_n_per_m, border) < 1e-12, "{m:?}");
+    assert!(
+        rel(border, 5.0e4) < 2e-3,
+        "MODEL.md 2 quotes about 5.0e4 N/m: {border}"
+    );
+    // Balanced, the margin is the statics alone: 1 - (rotor sag + m_s g / K_f) / c.
+    let statics = |k_f: f64| 1.0 - (rotor_sag + m_s * g / k_f) / c;
+    let (below, above) = (
+        statics(border * (1.0 - 1e-3)),
+        statics(border * (1.0 + 1e-3)),
+    );
+    assert!(below < 0.0 && above > 0.0);
+    assert!(
+        (m.balanced_margin_below - below).abs() < 1e-12,
+        "{m:?} vs {below}"
+    );
+    assert!(
+        (m.balanced_margin_above - above).abs() < 1e-12,
+        "{m:?} vs {above}"
+    );
+    // The Fig. 5(a) design sits 0.08 % below the border (measured 7.9e-4), so it is flagged,
+    // the unbalance orbit adding to the sag (measured margin -1.7e-3); 1 % above the border
+    // the unbalanced orbit is clear (measured margin +6.7e-3).
+    assert!((5e-4..1e-3).contains(&m.fig5a_below_border), "{m:?}");
+    assert!(m.fig5a_margin < 0.0, "{m:?}");
+    assert!(m.unbalanced_margin_above > 0.0, "{m:?}");
+}
+
+#[test]
+fn rotor_rests_on_the_buffer_stop_below_the_static_collision_border_only() {
+    // MODEL.md 2: the buffer spring alone holds the rotor's weight off the stop when
+    // K_f s > m_r g.
+    let p = common::paper(&[]);
+    let (m_r, g, s) = (
+        p.rotor.mass_kg,
+        p.model.gravity_m_per_s2,
+        p.buffer.rotor_clearance_m,
+    );
+    let border = m_r * g / s;
+    let m = measure::collision_border();
+    eprintln!("{m:#?}; border {border:e} N/m");
+    assert!(rel(m.border_n_per_m, border) < 1e-12, "{m:?}");
+    // Above: hangs on the spring, gap s - m_r g / K_f, and never touched the stop.
+    let hanging = s - m_r * g / m.above.k_f;
+    assert!(m.above.collisions == 0 && m.above.min_gap_m > 0.0, "{m:?}");
+    // Measured: 5e-8 of the gap (2e-13 m), the residual of the creep after 1 s.
+    assert!(
+        (m.above.final_gap_m - hanging).abs() < 5e-7 * hanging,
+        "{m:?} vs {hanging:e}"
+    );
+    // Below: on the stop, where K_f (s + delta) + K_c delta^(10/9) = m_r g.
+    let k_c = p.contact.stiffness_n_per_m10_9;
+    let excess = |d: f64| m.below.k_f * (s + d) + k_c * d.powf(10.0 / 9.0) - m_r * g;
+    let (mut lo, mut hi) = (0.0, s);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if excess(mid) < 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    assert!(
+        m.below.collisions >= 1 && m.below.final_gap_m < 0.0,
+        "{m:?}"
+    );
+    eprintln!(
+        "on the stop: penetration {:e} m against {lo:e} m ({:e})",
+        -m.below.final_gap_m,
+        rel(-m.below.final_gap_m, lo)
+    );
+    // Measured: 1.2e-5 of the 1.45e-8 m penetration.
+    assert!(
+        rel(-m.below.final_gap_m, lo) < 1e-4,
+        "{m:?} vs penetration {lo:e}"
+    );
+    // And a real drop at 20000 rpm below the border collides.
+    assert!(m.drop_below_collisions >= 1, "{m:?}");
+}
+
+#[test]
+fn undamped_buffer_resonance_near_ms_omega_squared_is_flagged_pre_drop() {
+    let p = common::paper(&[]);
+    let omega = p.spin_speed_rad_per_s();
+    let k_r = p.sleeve.mass_kg * omega * omega;
+    let m = measure::buffer_resonance();
+    eprintln!("{m:?}; m_s omega^2 = {k_r:e} N/m");
+    assert!(rel(m.k_resonance_n_per_m, k_r) < 1e-12);
+    assert!(rel(k_r, 2.2e6) < 0.01, "MODEL.md 2 quotes 2.2e6 N/m: {k_r}");
+    // The sleeve orbit peaks near m_s omega^2: measured 2.126e6 N/m, 3.1 % below it, since
+    // the sleeve drives the rotor on its AMB (the rotor is not fixed).
+    assert!(rel(m.orbit_peak_k_n_per_m, k_r) < 0.05, "{m:?}");
+    // Measured margins: -0.034 at m_s omega^2, 0.70 at half and 0.69 at twice it; with the
+    // bundled C_f = 2000 N s/m 0.72 at m_s omega^2.
+    let [half, at, double] = m.margins;
+    assert!(at < 0.0, "{m:?}");
+    assert!(half > 0.5 && double > 0.5, "{m:?}");
+    assert!(m.damped_margin > 0.5, "{m:?}");
+}

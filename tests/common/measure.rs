@@ -655,3 +655,193 @@ pub fn peak_force_convergence() -> Convergence {
         bundled_peak_error: rel(bundled.peak_contact_force_n, reference.peak_contact_force_n),
     }
 }
+
+/// The pre-drop border `K_f = m_s g / (c - (m_r + m_s) g / K_mb)` of MODEL.md 2, and the
+/// levitated orbit's clearance margin either side of it.
+#[derive(Debug, Clone, Copy)]
+pub struct PreDropBorder {
+    /// The border (N/m) from the bundled problem's parameters.
+    pub border_n_per_m: f64,
+    /// How far the Fig. 5(a) design's 5e4 N/m lies below it, relative.
+    pub fig5a_below_border: f64,
+    /// Margin of the balanced rotor (`e_r` = 0) at 0.1 % below the border.
+    pub balanced_margin_below: f64,
+    /// Margin of the balanced rotor at 0.1 % above the border.
+    pub balanced_margin_above: f64,
+    /// Margin of the Fig. 5(a) design, with the bundled unbalance.
+    pub fig5a_margin: f64,
+    /// Margin with the bundled unbalance and `C_f` = 0 at 1 % above the border.
+    pub unbalanced_margin_above: f64,
+}
+
+/// The pre-drop margin (`pre_drop_clearance_margin`) of the bundled problem with overrides.
+pub fn pre_drop_margin(overrides: &[&str]) -> f64 {
+    let problem = paper(overrides);
+    SteadyState::of(&problem).pre_drop(&problem).margin
+}
+
+/// `K_f` (N/m) and `C_f` (N s/m) overrides.
+fn buffer(k_f: f64, c_f: f64) -> [String; 2] {
+    [
+        format!("buffer.stiffness_n_per_m={k_f}"),
+        format!("buffer.damping_n_s_per_m={c_f}"),
+    ]
+}
+
+/// The bundled problem's pre-drop margins around the border, balanced and unbalanced.
+pub fn pre_drop_border() -> PreDropBorder {
+    let p = paper(&[]);
+    let g = p.model.gravity_m_per_s2;
+    let (m_r, m_s) = (p.rotor.mass_kg, p.sleeve.mass_kg);
+    let border = m_s * g / (p.sleeve.race_clearance_m - (m_r + m_s) * g / p.amb.stiffness_n_per_m);
+    let margin = |k_f: f64, balanced: bool| {
+        let [k, c] = buffer(k_f, 0.0);
+        let mut o = vec![k.as_str(), c.as_str()];
+        if balanced {
+            o.push("rotor.eccentricity_m=0");
+        }
+        pre_drop_margin(&o)
+    };
+    PreDropBorder {
+        border_n_per_m: border,
+        fig5a_below_border: (border - 5e4) / border,
+        balanced_margin_below: margin(border * (1.0 - 1e-3), true),
+        balanced_margin_above: margin(border * (1.0 + 1e-3), true),
+        fig5a_margin: margin(5e4, false),
+        unbalanced_margin_above: margin(border * 1.01, false),
+    }
+}
+
+/// A machine at rest (no spin, balanced) with an overdamped buffer, settled for 1 s.
+#[derive(Debug, Clone, Copy)]
+pub struct BufferRest {
+    /// `K_f` (N/m).
+    pub k_f: f64,
+    /// Rotor - sleeve contact episodes.
+    pub collisions: u32,
+    /// Rotor - sleeve gap `s - |p_r - p_s|` at the end (m; negative in contact).
+    pub final_gap_m: f64,
+    /// Smallest gap over the drop (m).
+    pub min_gap_m: f64,
+}
+
+/// The static collision border `K_f = m_r g / s` of MODEL.md 2 and rest either side of it.
+#[derive(Debug, Clone, Copy)]
+pub struct CollisionBorder {
+    /// The border (N/m) from the bundled problem's parameters.
+    pub border_n_per_m: f64,
+    /// At rest with `K_f` 2 % below the border.
+    pub below: BufferRest,
+    /// At rest with `K_f` 2 % above the border.
+    pub above: BufferRest,
+    /// Rotor - sleeve collisions of the bundled 20000 rpm drop with `K_f` 10 % below the
+    /// border (`C_f` 2000 N s/m).
+    pub drop_below_collisions: u32,
+}
+
+/// Rest on an overdamped buffer (`C_f` 1e4 N s/m: damping ratio 4.5 at the border).
+pub fn buffer_rest(k_f: f64) -> BufferRest {
+    let [k, c] = buffer(k_f, 1e4);
+    let problem = paper(&[
+        &k,
+        &c,
+        "rotor.speed_rpm=0",
+        "rotor.eccentricity_m=0",
+        "simulation.duration_s=1.0",
+    ]);
+    let result = simulate(&problem, true).expect("rest drop runs");
+    let y = result.trace.last().expect("trace recorded").y;
+    let d = (y[idx::ROTOR] - y[idx::SLEEVE]).hypot(y[idx::ROTOR + 1] - y[idx::SLEEVE + 1]);
+    BufferRest {
+        k_f,
+        collisions: result.metrics.rotor_sleeve_collisions,
+        final_gap_m: problem.buffer.rotor_clearance_m - d,
+        min_gap_m: result.metrics.min_rotor_sleeve_gap_m.expect("has a buffer"),
+    }
+}
+
+/// Rest either side of the static collision border, and a real drop below it.
+pub fn collision_border() -> CollisionBorder {
+    let p = paper(&[]);
+    let border = p.rotor.mass_kg * p.model.gravity_m_per_s2 / p.buffer.rotor_clearance_m;
+    let [k, c] = buffer(0.9 * border, 2000.0);
+    let drop = simulate(&paper(&[&k, &c]), false).expect("drop runs");
+    CollisionBorder {
+        border_n_per_m: border,
+        below: buffer_rest(0.98 * border),
+        above: buffer_rest(1.02 * border),
+        drop_below_collisions: drop.metrics.rotor_sleeve_collisions,
+    }
+}
+
+/// The levitated sleeve mode's resonance near `K_f = m_s omega^2` with `C_f` = 0 (MODEL.md 2).
+#[derive(Debug, Clone, Copy)]
+pub struct BufferResonance {
+    /// `m_s omega^2` at the bundled 20000 rpm (N/m).
+    pub k_resonance_n_per_m: f64,
+    /// `K_f` of the largest levitated sleeve orbit with `C_f` = 0, searched over 0.5-2 times
+    /// `m_s omega^2` (N/m).
+    pub orbit_peak_k_n_per_m: f64,
+    /// Pre-drop margins at 0.5, 1 and 2 times `m_s omega^2`, `C_f` = 0.
+    pub margins: [f64; 3],
+    /// Pre-drop margin at `m_s omega^2` with the bundled `C_f` = 2000 N s/m.
+    pub damped_margin: f64,
+}
+
+/// The levitated orbit around the buffer resonance.
+pub fn buffer_resonance() -> BufferResonance {
+    let p = paper(&[]);
+    let omega = p.spin_speed_rad_per_s();
+    let k_r = p.sleeve.mass_kg * omega * omega;
+    let orbit = |k_f: f64| {
+        let [k, c] = buffer(k_f, 0.0);
+        SteadyState::of(&paper(&[&k, &c])).sleeve_orbit.norm()
+    };
+    // Golden-section search of the orbit's peak in ln K_f.
+    let (mut lo, mut hi) = ((0.5 * k_r).ln(), (2.0 * k_r).ln());
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let (a, b) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        if orbit(a.exp()) > orbit(b.exp()) {
+            hi = b
+        } else {
+            lo = a
+        }
+    }
+    let margin = |scale: f64, c_f: f64| {
+        let [k, c] = buffer(scale * k_r, c_f);
+        pre_drop_margin(&[&k, &c])
+    };
+    BufferResonance {
+        k_resonance_n_per_m: k_r,
+        orbit_peak_k_n_per_m: (0.5 * (lo + hi)).exp(),
+        margins: [margin(0.5, 0.0), margin(1.0, 0.0), margin(2.0, 0.0)],
+        damped_margin: margin(1.0, 2000.0),
+    }
+}
+
+/// The bundled drop without any dissipation or drive (`CONSERVATIVE`): nothing takes the
+/// energy of the fall away, so the sleeve keeps bouncing.
+pub fn bouncing_without_dissipation() -> Metrics {
+    simulate(&paper(CONSERVATIVE), false)
+        .expect("conservative drop runs")
+        .metrics
+}
+
+/// The machine without buffer, frictionless, with `e_r` = 30 um at 20000 rpm: the unbalance
+/// force (12 times the weight) turns with the spin and carries the rotor round the race.
+pub fn forward_whirl_from_heavy_unbalance() -> Metrics {
+    simulate(
+        &problem(
+            "no-buffer.toml",
+            &[
+                "contact.friction_dynamic=0",
+                "contact.friction_static=0",
+                "rotor.eccentricity_m=30e-6",
+            ],
+        ),
+        false,
+    )
+    .expect("unbalanced drop runs")
+    .metrics
+}
