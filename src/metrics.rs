@@ -442,6 +442,118 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::contact::Gap;
+    use nalgebra::Vector2;
+
+    /// `problems/paper.toml`: a 0.1 s drop at +20000 rpm, classified over the last 50 ms.
+    fn paper() -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        crate::problem::ProblemDoc::load(&path)
+            .and_then(|doc| doc.resolve())
+            .expect("bundled problem loads")
+    }
+
+    /// Classifies a synthetic drop: the sleeve's direction in the race at `angle(t)` (rad),
+    /// touching for the first `contact` of every millisecond and `flight` (m) clear of the
+    /// race otherwise, the rotor spinning at the bundled speed.
+    fn classify(angle: impl Fn(f64) -> f64, contact: f64, flight: f64) -> Metrics {
+        let problem = paper();
+        let omega = problem.spin_speed_rad_per_s();
+        let mut acc = Accumulator::new(&problem);
+        let dt = 1e-6;
+        let steps = (problem.simulation.duration_s / dt).round() as usize;
+        let mut y = State::zeros();
+        for i in 0..steps {
+            let (t0, t1) = (i as f64 * dt, (i + 1) as f64 * dt);
+            let touching = (t1 * 1e3).fract() <= contact;
+            let phi = angle(t1);
+            let normal = Vector2::new(phi.cos(), phi.sin());
+            y[idx::ROTOR_ANGLE] = omega * t1;
+            let obs = Observables {
+                race_gap: Gap {
+                    normal,
+                    distance: 0.0,
+                    penetration: if touching { 1e-6 } else { -flight },
+                    penetration_rate: 0.0,
+                },
+                buffer_gap: None,
+                race_force: if touching { 100.0 } else { 0.0 },
+                buffer_contact_force: 0.0,
+                friction_force: 0.0,
+                slip_velocity: 0.0,
+                stick: false,
+                bearing_stiffness: Vector2::zeros(),
+                ball_force: Vector2::zeros(),
+            };
+            acc.step(t0, t1, &y, &obs);
+        }
+        let pre_drop = PreDrop {
+            contact: false,
+            margin: 1.0,
+        };
+        acc.finish(&y, &pre_drop, problem.simulation.duration_s)
+    }
+
+    /// An angle turning `revolutions` times over the last 50 ms, still before.
+    fn turning(revolutions: f64) -> impl Fn(f64) -> f64 {
+        move |t: f64| std::f64::consts::TAU * revolutions * ((t - 0.05) / 0.05).max(0.0)
+    }
+
+    #[test]
+    fn whirl_is_counted_from_one_revolution_either_way() {
+        let c = 0.4e-4;
+        let m = classify(turning(1.02), 1.0, c);
+        assert_eq!(m.whirl_class, WhirlClass::ForwardWhirl, "{m:?}");
+        // The turn within the window's first step is not counted: measured 4.0e-5 short, two
+        // steps of 1 us in 50 ms.
+        assert!((m.whirl_revolutions - 1.02).abs() < 1e-4, "{m:?}");
+        // 1.02 turns while the rotor turns 2094.4 rad/s x 50 ms / 2 pi = 16.67 times.
+        let spin_turns = paper().spin_speed_rad_per_s() * 0.05 / std::f64::consts::TAU;
+        assert!(
+            (m.whirl_ratio * spin_turns / 1.02 - 1.0).abs() < 1e-4,
+            "{m:?}"
+        );
+        let m = classify(turning(-1.02), 1.0, c);
+        assert_eq!(m.whirl_class, WhirlClass::BackwardWhirl, "{m:?}");
+        assert!(m.whirl_ratio < 0.0);
+        for revolutions in [0.98, -0.98] {
+            let m = classify(turning(revolutions), 1.0, c);
+            assert_eq!(m.whirl_class, WhirlClass::Rocking, "{m:?}");
+        }
+    }
+
+    #[test]
+    fn whirl_needs_contact_half_the_window() {
+        // Flights of 0.4 c: not rocking, so below half contact a whirl is bouncing.
+        let flight = 0.4 * 0.125e-3;
+        let m = classify(turning(-3.0), 0.52, flight);
+        assert_eq!(m.whirl_class, WhirlClass::BackwardWhirl, "{m:?}");
+        assert!(
+            (m.whirl_window_contact_fraction - 0.52).abs() < 2e-3,
+            "{m:?}"
+        );
+        let m = classify(turning(-3.0), 0.48, flight);
+        assert_eq!(m.whirl_class, WhirlClass::Bouncing, "{m:?}");
+    }
+
+    #[test]
+    fn rocking_needs_nine_tenths_contact_or_flights_below_a_twentieth_of_c() {
+        let c = 0.125e-3;
+        let still = |_: f64| 0.0;
+        for (contact, flight, class) in [
+            (0.92, 0.06 * c, WhirlClass::Rocking),
+            (0.88, 0.06 * c, WhirlClass::Bouncing),
+            (0.88, 0.04 * c, WhirlClass::Rocking),
+            (0.3, 0.04 * c, WhirlClass::Rocking),
+            (0.3, 0.06 * c, WhirlClass::Bouncing),
+        ] {
+            let m = classify(still, contact, flight);
+            assert_eq!(
+                m.whirl_class, class,
+                "contact {contact}, flight {flight}: {m:?}"
+            );
+        }
+    }
 
     #[test]
     fn episodes_closer_than_the_window_merge() {
