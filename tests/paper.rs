@@ -37,9 +37,10 @@ fn fig5a_soft_undamped_buffer_does_not_settle() {
     let m = measure::fig5a();
     eprintln!("{m:?}");
     // With C_f = 0 the drop is chaotic (MODEL.md 7): the counts change with the tolerance,
-    // so they are checked in bands. Measured at the bundled tolerance: 15 impacts, 15
-    // rotor-sleeve collisions, backward whirl with -8.0 revolutions in the last 50 ms
-    // (contact 68 % of it); with rtol 3e-7 to 1e-8: 10 impacts, -29 to -31 revolutions.
+    // so they are checked in bands. Measured at the bundled tolerance: 15 to 16 impacts and
+    // as many rotor-sleeve collisions, backward whirl with -7.9 to -8.0 revolutions in the
+    // last 50 ms (contact 68-70 % of it), the spread from rounding-level changes to the
+    // model; with rtol 3e-7 to 1e-8: 10 impacts, -29 to -31 revolutions.
     assert_eq!(m.whirl_class, WhirlClass::BackwardWhirl, "{m:?}");
     assert!((8..=20).contains(&m.impacts), "{m:?}");
     assert!((-40.0..=-4.0).contains(&m.whirl_revolutions), "{m:?}");
@@ -82,7 +83,8 @@ fn peak_force_converges_as_the_tolerance_tightens() {
 fn sleeve_keeps_bouncing_when_nothing_dissipates_the_fall() {
     let m = measure::bouncing_without_dissipation();
     eprintln!("{m:?}");
-    // Measured: 9 impacts, in contact 18 % of the last half, no net whirl (-0.008 rev).
+    // Measured: 9 to 18 impacts (chaotic without damping), in contact 11-18 % of the last
+    // half; no net whirl (0 revolutions: balanced and frictionless, it bounces straight).
     assert_eq!(m.whirl_class, WhirlClass::Bouncing, "{m:?}");
     assert!(m.impacts >= 5, "{m:?}");
     assert!(m.whirl_window_contact_fraction < 0.5, "{m:?}");

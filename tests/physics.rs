@@ -78,8 +78,9 @@ fn energy_is_conserved_without_damping_and_error_falls_with_tolerance() {
     let loose = measure::energy_drift(1e-6, 1e-11);
     let tight = measure::energy_drift(1e-9, 1e-14);
     eprintln!("energy drift: {loose:?} at rtol 1e-6, {tight:?} at rtol 1e-9");
-    // Measured: 9 and 12 impacts; drift 3.1e-3 at rtol 1e-6 and 2.3e-5 at rtol 1e-9, 133x
-    // smaller for 1000x the tolerance.
+    // Measured over rounding-level changes to the model: 8 to 11 and 12 to 17 impacts; drift
+    // 2.7e-3 to 3.1e-3 at rtol 1e-6 and 2.3e-5 to 3.8e-5 at rtol 1e-9, 71x to 133x smaller
+    // for 1000x the tolerance.
     assert!(loose.impacts >= 5, "{loose:?}");
     assert!(loose.drift < 1e-2, "{loose:?}");
     assert!(tight.drift < 1e-4, "{tight:?}");

@@ -3,10 +3,14 @@
 mod common;
 
 use nalgebra::{Complex, SVector, Vector2};
+use std::cell::RefCell;
+
 use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
 use rotordrop::integrator::OdeSystem;
 use rotordrop::model::bearing::BallSet;
 use rotordrop::model::contact::{ContactLaw, Gap};
+use rotordrop::model::friction::Friction;
 use rotordrop::model::friction::FrictionModel;
 use rotordrop::model::levitated::{LevitatedSystem, SteadyState};
 use rotordrop::problem::{BearingForm, FrictionLaw};
@@ -40,37 +44,6 @@ proptest! {
         }
     }
 
-    /// Contacts push and never pull, and vanish out of contact.
-    #[test]
-    fn contact_force_is_never_negative(penetration in -1e-4f64..1e-4, rate in -10.0f64..10.0) {
-        let law = ContactLaw { stiffness: 5e8, alpha: 0.08 };
-        let gap = Gap { normal: Vector2::new(1.0, 0.0), distance: 1e-4, penetration, penetration_rate: rate };
-        let f = law.force(&gap);
-        prop_assert!(f >= 0.0);
-        if penetration <= 0.0 {
-            prop_assert_eq!(f, 0.0);
-        }
-    }
-
-    /// Friction never exceeds the static limit, and slides with exactly mu_d F_n.
-    #[test]
-    fn friction_stays_within_coulomb_limits(
-        v in -1.0f64..1.0, f_n in 0.0f64..1e4, needed in -1e4f64..1e4, regularised in any::<bool>(),
-    ) {
-        let model = FrictionModel {
-            law: if regularised { FrictionLaw::Regularised } else { FrictionLaw::StickSlip },
-            mu_dynamic: 0.2,
-            mu_static: 0.3,
-            window: 1e-3,
-            v_reg: 1e-2,
-        };
-        let f = model.force(v, f_n, || needed);
-        prop_assert!(f.force.abs() <= 0.3 * f_n + 1e-12);
-        if !f.stick && !regularised {
-            prop_assert!((f.force.abs() - 0.2 * f_n).abs() < 1e-9 * f_n.max(1.0));
-        }
-    }
-
     /// The Hertz ball force is the gradient of its potential wherever the race is.
     #[test]
     fn hertz_ball_force_has_a_potential(
@@ -86,4 +59,208 @@ proptest! {
             prop_assert!((numeric - force[axis]).abs() < 1e-4 * force.norm() + 1e-3, "axis {}: {} vs {}", axis, numeric, force[axis]);
         }
     }
+}
+
+/// Runs `property` on `cases` random inputs from `strategy`; `property` returns which branch
+/// of the code under test the input reached, and every one of the `branches` must be reached.
+fn every_branch<S: Strategy>(
+    cases: u32,
+    strategy: S,
+    branches: &[&'static str],
+    property: impl Fn(S::Value) -> Result<&'static str, TestCaseError>,
+) {
+    let reached = RefCell::new(vec![0usize; branches.len()]);
+    let config = Config {
+        failure_persistence: None,
+        ..Config::with_cases(cases)
+    };
+    TestRunner::new(config)
+        .run(&strategy, |input| {
+            let branch = property(input)?;
+            let i = branches
+                .iter()
+                .position(|b| *b == branch)
+                .expect("known branch");
+            reached.borrow_mut()[i] += 1;
+            Ok(())
+        })
+        .unwrap();
+    let reached = reached.into_inner();
+    eprintln!(
+        "branches reached: {:?}",
+        branches.iter().zip(&reached).collect::<Vec<_>>()
+    );
+    for (branch, count) in branches.iter().zip(&reached) {
+        assert!(*count > 0, "branch `{branch}` never reached: {reached:?}");
+    }
+}
+
+/// Contacts push and never pull, vanish out of contact and follow eq. 10 in it; rates down to
+/// -10 m/s reach the clamp where the damping term would pull.
+#[test]
+fn contact_force_follows_eq10_in_contact_and_vanishes_in_separation() {
+    let law = ContactLaw {
+        stiffness: 5e8,
+        alpha: 0.08,
+    };
+    every_branch(
+        512,
+        (-1e-5f64..1e-5, -10.0f64..10.0),
+        &["separated", "pushing", "clamped"],
+        |(penetration, rate)| {
+            let gap = Gap {
+                normal: Vector2::new(1.0, 0.0),
+                distance: 1e-4,
+                penetration,
+                penetration_rate: rate,
+            };
+            let f = law.force(&gap);
+            prop_assert!(f >= 0.0);
+            if penetration <= 0.0 {
+                prop_assert_eq!(f, 0.0);
+                return Ok("separated");
+            }
+            let eq10 = 5e8 * penetration.powf(10.0 / 9.0) * (1.0 + 1.5 * 0.08 * rate);
+            if eq10 < 0.0 {
+                prop_assert_eq!(f, 0.0);
+                Ok("clamped")
+            } else {
+                prop_assert!((f - eq10).abs() <= 1e-12 * eq10, "{} vs {}", f, eq10);
+                Ok("pushing")
+            }
+        },
+    );
+}
+
+/// Friction never exceeds the static limit, slides with exactly mu_d F_n against the slip,
+/// sticks with the force that rolling needs up to mu_s F_n, and breaks away past it. Slip
+/// speeds are drawn within 3 windows, so a third of them fall inside the stick window.
+#[test]
+fn friction_stays_within_coulomb_limits_in_every_branch() {
+    let (mu_d, mu_s, window) = (0.2, 0.3, 1e-3);
+    every_branch(
+        1024,
+        (
+            -3.0f64..3.0,
+            prop_oneof![1 => Just(0.0), 9 => 0.0f64..1e4],
+            -1.5f64..1.5,
+            any::<bool>(),
+        ),
+        &[
+            "unloaded",
+            "sliding",
+            "sticking",
+            "breaking away",
+            "regularised",
+        ],
+        |(slip_windows, f_n, needed_share, regularised)| {
+            let model = FrictionModel {
+                law: if regularised {
+                    FrictionLaw::Regularised
+                } else {
+                    FrictionLaw::StickSlip
+                },
+                mu_dynamic: mu_d,
+                mu_static: mu_s,
+                window,
+                v_reg: 1e-2,
+            };
+            let v = slip_windows * window;
+            let needed = needed_share * mu_s * f_n;
+            let Friction { force, stick } = model.force(v, f_n, || needed);
+            prop_assert!(force.abs() <= mu_s * f_n + 1e-12);
+            let sliding = mu_d * f_n;
+            if f_n <= 0.0 {
+                prop_assert_eq!(force, 0.0);
+                return Ok("unloaded");
+            }
+            if regularised {
+                prop_assert!(!stick && force.abs() <= sliding && force * v >= 0.0);
+                return Ok("regularised");
+            }
+            if v.abs() > window {
+                prop_assert!(!stick);
+                prop_assert!((force - sliding * v.signum()).abs() < 1e-12 * sliding);
+                Ok("sliding")
+            } else if needed.abs() <= mu_s * f_n {
+                prop_assert!(stick);
+                prop_assert_eq!(force, needed);
+                Ok("sticking")
+            } else {
+                prop_assert!(!stick);
+                prop_assert!((force - sliding * needed.signum()).abs() < 1e-12 * sliding);
+                Ok("breaking away")
+            }
+        },
+    );
+}
+
+/// Both catcher-bearing forms: nothing within the radial clearance; beyond it the balls push
+/// the race back (the force on the race opposes its displacement), with a positive support
+/// stiffness; and a mirrored race position gives the exactly mirrored force.
+#[test]
+fn both_ball_forms_push_back_beyond_the_clearance_and_mirror_exactly() {
+    let problem = common::paper(&[]);
+    let cb = &problem.catcher_bearing;
+    let gamma = cb.radial_clearance_m;
+    let forms = [
+        BallSet::new(cb, BearingForm::PaperLinearised),
+        BallSet::new(cb, BearingForm::Hertz),
+    ];
+    every_branch(
+        512,
+        (
+            0.0f64..4.0,
+            0.0f64..std::f64::consts::TAU,
+            -10.0f64..10.0,
+            any::<bool>(),
+        ),
+        &[
+            "paper_linearised free",
+            "paper_linearised loaded",
+            "hertz free",
+            "hertz loaded",
+        ],
+        |(reach, direction, theta_b, hertz)| {
+            let balls = &forms[usize::from(hertz)];
+            let n = Vector2::new(direction.cos(), direction.sin());
+            let p_b = n * (reach * gamma);
+            let r = balls.reaction(p_b, n, theta_b);
+            let mirrored = balls.reaction(
+                Vector2::new(p_b.x, -p_b.y),
+                Vector2::new(n.x, -n.y),
+                -theta_b,
+            );
+            prop_assert_eq!(mirrored.force, Vector2::new(r.force.x, -r.force.y));
+            prop_assert_eq!(mirrored.stiffness, r.stiffness);
+            let name = if hertz { "hertz" } else { "paper_linearised" };
+            if reach <= 1.0 {
+                prop_assert_eq!(r.force, Vector2::zeros());
+                prop_assert_eq!(r.stiffness, Vector2::zeros());
+                return Ok(if hertz {
+                    "hertz free"
+                } else {
+                    "paper_linearised free"
+                });
+            }
+            // Displaced by 1.05 gamma or more, at least one ball is loaded whatever the cage
+            // angle (the balls are 30 degrees apart: cos 15 degrees = 0.966).
+            if reach >= 1.05 {
+                prop_assert!(
+                    r.force.dot(&p_b) > 0.0,
+                    "{}: {:?} at {:?}",
+                    name,
+                    r.force,
+                    p_b
+                );
+                prop_assert!(r.stiffness.x >= 0.0 && r.stiffness.y >= 0.0);
+                prop_assert!(r.stiffness.x + r.stiffness.y > 0.0);
+            }
+            Ok(if hertz {
+                "hertz loaded"
+            } else {
+                "paper_linearised loaded"
+            })
+        },
+    );
 }

@@ -66,11 +66,19 @@ impl BallSet {
         let count = cb.ball_count as usize;
         let mut sin_psi = [0.0; MAX_BALLS];
         let mut cos_psi = [0.0; MAX_BALLS];
+        let offset = cb.ball_offset_deg.to_radians();
         for (i, k) in mirror_order(count).enumerate() {
-            // eq. 9, plus the offset of the first ball.
-            let psi = 2.0 * PI * k as f64 / count as f64 + cb.ball_offset_deg.to_radians();
-            sin_psi[i] = psi.sin();
-            cos_psi[i] = psi.cos();
+            // eq. 9, plus the offset of the first ball. The ball opposite the first (even Z)
+            // is its own mirror image, so its sine must be exactly -sin(offset): sin of the
+            // rounded pi + offset is not (1.2e-16 for no offset).
+            let (sin, cos) = if 2 * k.unsigned_abs() as usize == count {
+                let (sin, cos) = offset.sin_cos();
+                (-sin, -cos)
+            } else {
+                (2.0 * PI * k as f64 / count as f64 + offset).sin_cos()
+            };
+            sin_psi[i] = sin;
+            cos_psi[i] = cos;
         }
         BallSet {
             form,
