@@ -6,13 +6,14 @@ use nalgebra::{Complex, SVector, Vector2};
 use std::cell::RefCell;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, TestRng, TestRunner};
 use rotordrop::integrator::OdeSystem;
 use rotordrop::model::bearing::BallSet;
 use rotordrop::model::contact::{ContactLaw, Gap};
 use rotordrop::model::friction::Friction;
 use rotordrop::model::friction::FrictionModel;
 use rotordrop::model::levitated::{LevitatedSystem, SteadyState};
+use rotordrop::model::DropModel;
 use rotordrop::problem::{BearingForm, FrictionLaw};
 
 proptest! {
@@ -74,7 +75,9 @@ fn every_branch<S: Strategy>(
         failure_persistence: None,
         ..Config::with_cases(cases)
     };
-    TestRunner::new(config)
+    // A fixed seed: the branch counts, and so the test, do not change from run to run.
+    let rng = TestRng::deterministic_rng(config.rng_algorithm);
+    TestRunner::new_with_rng(config, rng)
         .run(&strategy, |input| {
             let branch = property(input)?;
             let i = branches
@@ -263,4 +266,184 @@ fn both_ball_forms_push_back_beyond_the_clearance_and_mirror_exactly() {
             })
         },
     );
+}
+
+/// A random drop-phase state near both contacts: race displaced by up to 2 gamma per axis,
+/// sleeve and rotor each within 5 um of their clearance either way, velocities up to 0.1 m/s,
+/// the rotor spinning (slip 0.25 m/s) and the race at rest (so the cage does not turn the ball set, whose
+/// Hertz potential then has no torque to account for it).
+fn state_near_contact(
+    problem: &rotordrop::problem::Problem,
+    race: (f64, f64),
+    sleeve: (f64, f64),
+    rotor: (f64, f64),
+    velocities: [f64; 6],
+) -> rotordrop::model::State {
+    use rotordrop::model::idx;
+    let gamma = problem.catcher_bearing.radial_clearance_m;
+    let (c, s) = (
+        problem.sleeve.race_clearance_m,
+        problem.buffer.rotor_clearance_m,
+    );
+    let p_b = Vector2::new(race.0, race.1) * (2.0 * gamma);
+    let at =
+        |(angle, off): (f64, f64), gap: f64| Vector2::new(angle.cos(), angle.sin()) * (gap + off);
+    let p_s = p_b + at(sleeve, c);
+    let p_r = p_s + at(rotor, s);
+    let mut y = rotordrop::model::State::zeros();
+    for (i, v) in [(idx::RACE, p_b), (idx::SLEEVE, p_s), (idx::ROTOR, p_r)] {
+        y[i] = v.x;
+        y[i + 1] = v.y;
+    }
+    for (k, v) in velocities.iter().enumerate() {
+        y[idx::ROTOR_V + k] = *v;
+    }
+    // Slow enough that the spin energy (1 J) leaves the energy's rounding below 1e-7 W in
+    // the difference quotient below.
+    y[idx::ROTOR_SPIN] = 20.0;
+    y[idx::RACE_ANGLE] = 0.7;
+    y
+}
+
+/// Which contacts a state has: sleeve on race, rotor on buffer stop, balls loaded.
+fn contacts(model: &DropModel, y: &rotordrop::model::State) -> &'static str {
+    let (_, obs) = model.evaluate(y);
+    let race = obs.race_gap.penetration > 0.0;
+    let stop = obs.buffer_gap.is_some_and(|g| g.penetration > 0.0);
+    let balls = obs.ball_force.norm() > 0.0;
+    match (race, stop, balls) {
+        (false, false, false) => "free",
+        (false, false, true) => "balls",
+        (false, true, false) => "stop",
+        (false, true, true) => "stop and balls",
+        (true, false, false) => "race",
+        (true, false, true) => "race and balls",
+        (true, true, false) => "race and stop",
+        (true, true, true) => "all",
+    }
+}
+
+const CONTACT_SETS: [&str; 8] = [
+    "free",
+    "balls",
+    "stop",
+    "stop and balls",
+    "race",
+    "race and balls",
+    "race and stop",
+    "all",
+];
+
+/// The rate of change of the mechanical energy along the model's own derivative (W), by a
+/// central difference, and the scale of the powers in it (sum of |F . v| over the bodies).
+fn energy_rate(model: &DropModel, y: &rotordrop::model::State, masses: [f64; 3]) -> (f64, f64) {
+    use rotordrop::model::idx;
+    let (dy, _) = model.evaluate(y);
+    let h = 1e-8;
+    let rate = (model.mechanical_energy(&(y + dy * h)) - model.mechanical_energy(&(y - dy * h)))
+        / (2.0 * h);
+    let scale: f64 = [idx::ROTOR_V, idx::SLEEVE_V, idx::RACE_V]
+        .iter()
+        .zip(masses)
+        .map(|(&i, m)| m * (dy[i] * y[i]).abs() + m * (dy[i + 1] * y[i + 1]).abs())
+        .sum();
+    (rate, scale)
+}
+
+fn velocity() -> impl Strategy<Value = [f64; 6]> {
+    prop::array::uniform6(-0.1f64..0.1)
+}
+
+/// A direction and a distance off the clearance, at least 0.1 um from it. The difference
+/// quotient moves a penetration by up to v h = 1e-9 m; its truncation error relative to the
+/// contact's power grows as (1e-9 m / penetration)^2, and a contact that opens or closes
+/// within that reach has a kink.
+fn placement() -> impl Strategy<Value = (f64, f64)> {
+    (
+        0.0f64..std::f64::consts::TAU,
+        prop_oneof![-5e-6f64..-1e-7, 1e-7f64..5e-6],
+    )
+}
+
+/// Without damping, friction, drag or unbalance and with the Hertz balls, the drop equations
+/// conserve the energy the model reports, in every combination of contacts.
+#[test]
+fn conservative_drop_equations_keep_the_energy_in_every_contact_state() {
+    let mut overrides = common::CONSERVATIVE.to_vec();
+    overrides.push("rotor.speed_rpm=0");
+    let problem = common::paper(&overrides);
+    let model = DropModel::new(&problem);
+    let masses = [
+        problem.rotor.mass_kg,
+        problem.sleeve.mass_kg,
+        problem.catcher_bearing.race_mass_kg,
+    ];
+    let worst = std::cell::Cell::new(f64::NEG_INFINITY);
+    every_branch(
+        2048,
+        (
+            (-1.0f64..1.0, -1.0f64..1.0),
+            placement(),
+            placement(),
+            velocity(),
+        ),
+        &CONTACT_SETS,
+        |(race, sleeve, rotor, v)| {
+            let y = state_near_contact(&problem, race, sleeve, rotor, v);
+            let (rate, scale) = energy_rate(&model, &y, masses);
+            worst.set(worst.get().max(rate.abs() / scale));
+            // Measured: at most 1.2e-7 of the power scale with the fixed seed, 9e-7 over
+            // other seeds: the difference quotient's truncation near the shallowest contacts.
+            prop_assert!(
+                rate.abs() <= 5e-6 * scale + 1e-9,
+                "dE/dt {} of {}",
+                rate,
+                scale
+            );
+            Ok(contacts(&model, &y))
+        },
+    );
+    eprintln!("worst dE/dt over the power scale: {:e}", worst.get());
+}
+
+/// With every dissipation on (damping, contact damping, the regularised friction with full
+/// slip kinematics, so that it opposes the true sliding of the surfaces) the energy never
+/// grows: friction and damping take energy out, never in.
+#[test]
+fn dissipative_drop_equations_never_create_energy() {
+    let problem = common::paper(&[
+        "rotor.speed_rpm=0",
+        "rotor.eccentricity_m=0",
+        "model.catcher_bearing=\"hertz\"",
+        "model.friction=\"regularised\"",
+        "model.slip=\"full\"",
+    ]);
+    let model = DropModel::new(&problem);
+    let masses = [
+        problem.rotor.mass_kg,
+        problem.sleeve.mass_kg,
+        problem.catcher_bearing.race_mass_kg,
+    ];
+    let worst = std::cell::Cell::new(f64::NEG_INFINITY);
+    every_branch(
+        2048,
+        (
+            (-1.0f64..1.0, -1.0f64..1.0),
+            placement(),
+            placement(),
+            velocity(),
+        ),
+        &CONTACT_SETS,
+        |(race, sleeve, rotor, v)| {
+            let y = state_near_contact(&problem, race, sleeve, rotor, v);
+            let (rate, scale) = energy_rate(&model, &y, masses);
+            worst.set(worst.get().max(rate / scale));
+            // Allowed the conservative check's numerical error; measured: the largest rate is
+            // -4.7e-3 of the power scale with the fixed seed (-2e-3 to -1e-2 over other
+            // seeds): every state dissipates.
+            prop_assert!(rate <= 5e-6 * scale + 1e-9, "dE/dt {} of {}", rate, scale);
+            Ok(contacts(&model, &y))
+        },
+    );
+    eprintln!("worst dE/dt over the power scale: {:e}", worst.get());
 }
