@@ -365,20 +365,20 @@ fn placement() -> impl Strategy<Value = (f64, f64)> {
     )
 }
 
-/// Without damping, friction, drag or unbalance and with the Hertz balls, the drop equations
-/// conserve the energy the model reports, in every combination of contacts.
-#[test]
-fn conservative_drop_equations_keep_the_energy_in_every_contact_state() {
-    let mut overrides = common::CONSERVATIVE.to_vec();
-    overrides.push("rotor.speed_rpm=0");
-    let problem = common::paper(&overrides);
-    let model = DropModel::new(&problem);
+/// Checks `holds(rate, scale)` for the energy's rate of change (W) against the power scale at
+/// random states near contact of `problem`, reaching every contact combination; returns the
+/// largest of `rate / scale` and `-rate / scale`.
+fn energy_rates_at_random_states(
+    problem: &rotordrop::problem::Problem,
+    holds: impl Fn(f64, f64) -> bool,
+) -> (f64, f64) {
+    let model = DropModel::new(problem);
     let masses = [
         problem.rotor.mass_kg,
         problem.sleeve.mass_kg,
         problem.catcher_bearing.race_mass_kg,
     ];
-    let worst = std::cell::Cell::new(f64::NEG_INFINITY);
+    let worst = std::cell::Cell::new((f64::NEG_INFINITY, f64::NEG_INFINITY));
     every_branch(
         2048,
         (
@@ -389,21 +389,29 @@ fn conservative_drop_equations_keep_the_energy_in_every_contact_state() {
         ),
         &CONTACT_SETS,
         |(race, sleeve, rotor, v)| {
-            let y = state_near_contact(&problem, race, sleeve, rotor, v);
+            let y = state_near_contact(problem, race, sleeve, rotor, v);
             let (rate, scale) = energy_rate(&model, &y, masses);
-            worst.set(worst.get().max(rate.abs() / scale));
-            // Measured: at most 1.2e-7 of the power scale with the fixed seed, 9e-7 over
-            // other seeds: the difference quotient's truncation near the shallowest contacts.
-            prop_assert!(
-                rate.abs() <= 5e-6 * scale + 1e-9,
-                "dE/dt {} of {}",
-                rate,
-                scale
-            );
+            let (up, down) = worst.get();
+            worst.set((up.max(rate / scale), down.max(-rate / scale)));
+            prop_assert!(holds(rate, scale), "dE/dt {} W of {} W", rate, scale);
             Ok(contacts(&model, &y))
         },
     );
-    eprintln!("worst dE/dt over the power scale: {:e}", worst.get());
+    worst.get()
+}
+
+/// Without damping, friction, drag or unbalance and with the Hertz balls, the drop equations
+/// conserve the energy the model reports, in every combination of contacts.
+#[test]
+fn conservative_drop_equations_keep_the_energy_in_every_contact_state() {
+    let mut overrides = common::CONSERVATIVE.to_vec();
+    overrides.push("rotor.speed_rpm=0");
+    // Measured: at most 1.2e-7 of the power scale with the fixed seed, 9e-7 over other
+    // seeds: the difference quotient's truncation near the shallowest contacts.
+    let (up, down) = energy_rates_at_random_states(&common::paper(&overrides), |rate, scale| {
+        rate.abs() <= 5e-6 * scale + 1e-9
+    });
+    eprintln!("largest dE/dt over the power scale: {up:e} up, {down:e} down");
 }
 
 /// With every dissipation on (damping, contact damping, the regularised friction with full
@@ -418,32 +426,10 @@ fn dissipative_drop_equations_never_create_energy() {
         "model.friction=\"regularised\"",
         "model.slip=\"full\"",
     ]);
-    let model = DropModel::new(&problem);
-    let masses = [
-        problem.rotor.mass_kg,
-        problem.sleeve.mass_kg,
-        problem.catcher_bearing.race_mass_kg,
-    ];
-    let worst = std::cell::Cell::new(f64::NEG_INFINITY);
-    every_branch(
-        2048,
-        (
-            (-1.0f64..1.0, -1.0f64..1.0),
-            placement(),
-            placement(),
-            velocity(),
-        ),
-        &CONTACT_SETS,
-        |(race, sleeve, rotor, v)| {
-            let y = state_near_contact(&problem, race, sleeve, rotor, v);
-            let (rate, scale) = energy_rate(&model, &y, masses);
-            worst.set(worst.get().max(rate / scale));
-            // Allowed the conservative check's numerical error; measured: the largest rate is
-            // -4.7e-3 of the power scale with the fixed seed (-2e-3 to -1e-2 over other
-            // seeds): every state dissipates.
-            prop_assert!(rate <= 5e-6 * scale + 1e-9, "dE/dt {} of {}", rate, scale);
-            Ok(contacts(&model, &y))
-        },
-    );
-    eprintln!("worst dE/dt over the power scale: {:e}", worst.get());
+    // Allowed the conservative check's numerical error; measured: the largest rate is
+    // -4.7e-3 of the power scale with the fixed seed (-2e-3 to -1e-2 over other seeds):
+    // every state dissipates.
+    let (up, _) =
+        energy_rates_at_random_states(&problem, |rate, scale| rate <= 5e-6 * scale + 1e-9);
+    eprintln!("largest dE/dt over the power scale: {up:e}");
 }

@@ -258,6 +258,17 @@ mod tests {
         assert!((4.6..5.6).contains(&order), "observed order {order}");
     }
 
+    /// How integrating `system` from `(0, y0)` to `t_end` stops early.
+    fn failure<S: OdeSystem<2>>(
+        system: &S,
+        y0: Vector2<f64>,
+        t_end: f64,
+        lim: StepLimits,
+        tol: f64,
+    ) -> Failure {
+        integrate(system, 0.0, y0, t_end, lim, &tolerances(tol), |_| Ok(())).unwrap_err()
+    }
+
     /// Least-squares slope of `ln y` against `ln x`.
     fn log_log_slope(points: &[(f64, f64)]) -> f64 {
         let n = points.len() as f64;
@@ -358,16 +369,7 @@ mod tests {
                 Vector2::new(y[0] * y[0], 0.0)
             }
         }
-        let failure = integrate(
-            &BlowUp,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            2.0,
-            limits(1e-3),
-            &tolerances(1e-8),
-            |_| Ok(()),
-        )
-        .unwrap_err();
+        let failure = failure(&BlowUp, Vector2::new(1.0, 0.0), 2.0, limits(1e-3), 1e-8);
         assert!((0.99..1.01).contains(&failure.time), "{failure:?}");
         assert!(failure.cause.contains("collapsed"), "{}", failure.cause);
     }
@@ -385,16 +387,7 @@ mod tests {
             min: 1e-4,
             ..limits(1e-3)
         };
-        let failure = integrate(
-            &Stiff,
-            0.0,
-            Vector2::new(0.0, 0.0),
-            1.0,
-            lim,
-            &tolerances(1e-8),
-            |_| Ok(()),
-        )
-        .unwrap_err();
+        let failure = failure(&Stiff, Vector2::new(0.0, 0.0), 1.0, lim, 1e-8);
         assert!(failure.cause.contains("collapsed"), "{}", failure.cause);
         assert!(!failure.cause.contains("budget"), "{}", failure.cause);
         assert_eq!(failure.time, 0.0, "{failure:?}");
@@ -406,16 +399,7 @@ mod tests {
             max_steps: 10,
             ..limits(1e-3)
         };
-        let failure = integrate(
-            &Harmonic,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            100.0,
-            lim,
-            &tolerances(1e-12),
-            |_| Ok(()),
-        )
-        .unwrap_err();
+        let failure = failure(&Harmonic, Vector2::new(1.0, 0.0), 100.0, lim, 1e-12);
         assert!(failure.cause.contains("budget"), "{}", failure.cause);
     }
 }
