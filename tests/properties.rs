@@ -41,7 +41,9 @@ proptest! {
         let dy = LevitatedSystem::new(&problem).rhs(t, &y);
         let scale = (s.omega * s.omega * s.rotor_orbit.norm()).max(1e-9);
         for (i, expected) in [ar.re, ar.im, a_s.re, a_s.im].iter().enumerate() {
-            prop_assert!((dy[4 + i] - expected).abs() < 1e-6 * scale + 1e-9, "entry {}: {} vs {}", i, dy[4 + i], expected);
+            // Measured: at most 1.2e-13 of the unbalance acceleration, and 1e-14 m/s^2 at
+            // speeds near 0 (rounding beside the 9.81 m/s^2 of gravity).
+            prop_assert!((dy[4 + i] - expected).abs() < 1e-12 * scale + 1e-13, "entry {}: {} vs {}", i, dy[4 + i], expected);
         }
     }
 
@@ -57,7 +59,9 @@ proptest! {
         let force = balls.reaction(p, Vector2::new(1.0, 0.0), theta).force;
         for (axis, e) in [(0, Vector2::new(h, 0.0)), (1, Vector2::new(0.0, h))] {
             let numeric = (balls.hertz_potential(p + e, theta) - balls.hertz_potential(p - e, theta)) / (2.0 * h);
-            prop_assert!((numeric - force[axis]).abs() < 1e-4 * force.norm() + 1e-3, "axis {}: {} vs {}", axis, numeric, force[axis]);
+            // Measured: at most 1.0e-5 N on forces up to 4.5 kN, the rounding of the potential
+            // difference over h = 1e-12 m.
+            prop_assert!((numeric - force[axis]).abs() < 1e-8 * force.norm() + 5e-5, "axis {}: {} vs {}", axis, numeric, force[axis]);
         }
     }
 }

@@ -255,7 +255,8 @@ mod tests {
         let e1 = error_at(0.1);
         let e2 = error_at(0.05);
         let order = (e1 / e2).log2();
-        assert!((4.6..5.6).contains(&order), "observed order {order}");
+        // Measured: 5.004.
+        assert!((4.9..5.1).contains(&order), "observed order {order}");
     }
 
     /// How integrating `system` from `(0, y0)` to `t_end` stops early.
