@@ -259,3 +259,16 @@ impl Drag {
         self.magnitude(f_n, omega_b) * (omega_b / self.sign_speed).clamp(-1.0, 1.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn balls_are_ordered_next_to_their_mirror_partners() {
+        let order = |count| mirror_order(count).collect::<Vec<_>>();
+        assert_eq!(order(12), [0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6]);
+        assert_eq!(order(11), [0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5]);
+        assert_eq!(order(1), [0]);
+    }
+}

@@ -196,3 +196,31 @@ impl OdeSystem<8> for LevitatedSystem {
         ])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(rpm: f64) -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        let mut doc = crate::problem::ProblemDoc::load(&path).expect("bundled problem loads");
+        doc.set_assignment(&format!("rotor.speed_rpm={rpm}"))
+            .expect("speed override applies");
+        doc.resolve().expect("bundled problem is valid")
+    }
+
+    #[test]
+    fn drop_instants_of_opposite_spins_are_exact_mirror_images() {
+        for phase_deg in [0.0f64, 37.0, 200.0] {
+            let [forward, backward] = [20000.0, -20000.0]
+                .map(|rpm| SteadyState::of(&paper(rpm)).drop_instant(phase_deg.to_radians()));
+            let mirror = |v: Vector2<f64>| Vector2::new(v.x, -v.y);
+            assert_eq!(backward.rotor_position, mirror(forward.rotor_position));
+            assert_eq!(backward.rotor_velocity, mirror(forward.rotor_velocity));
+            assert_eq!(backward.sleeve_position, mirror(forward.sleeve_position));
+            assert_eq!(backward.sleeve_velocity, mirror(forward.sleeve_velocity));
+            assert_eq!(backward.spin_angle, -forward.spin_angle);
+            assert!(forward.spin_angle.abs() <= std::f64::consts::PI);
+        }
+    }
+}
