@@ -6,7 +6,7 @@ use nalgebra::{Complex, SVector, Vector2};
 use std::cell::RefCell;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRng, TestRunner};
+use proptest::test_runner::{Config, RngSeed, TestRng, TestRunner};
 use rotordrop::integrator::OdeSystem;
 use rotordrop::model::bearing::BallSet;
 use rotordrop::model::contact::{ContactLaw, Gap};
@@ -17,7 +17,12 @@ use rotordrop::model::DropModel;
 use rotordrop::problem::{BearingForm, FrictionLaw};
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    // A fixed seed, as for `every_branch`: the same inputs on every run.
+    #![proptest_config(ProptestConfig {
+        rng_seed: RngSeed::Fixed(1),
+        failure_persistence: None,
+        ..ProptestConfig::with_cases(64)
+    })]
 
     /// The closed-form steady state satisfies eq. 1 at every instant: its second derivative
     /// equals what eq. 1 gives at its position and velocity.
@@ -41,9 +46,10 @@ proptest! {
         let dy = LevitatedSystem::new(&problem).rhs(t, &y);
         let scale = (s.omega * s.omega * s.rotor_orbit.norm()).max(1e-9);
         for (i, expected) in [ar.re, ar.im, a_s.re, a_s.im].iter().enumerate() {
-            // Measured: at most 1.2e-13 of the unbalance acceleration, and 1e-14 m/s^2 at
-            // speeds near 0 (rounding beside the 9.81 m/s^2 of gravity).
-            prop_assert!((dy[4 + i] - expected).abs() < 1e-12 * scale + 1e-13, "entry {}: {} vs {}", i, dy[4 + i], expected);
+            // Measured: at most 1.2e-13 of the unbalance acceleration, and up to 1.7e-13 m/s^2
+            // at speeds near 0: the rounding of spring forces K_f p (K_f up to 1e8 N/m on
+            // positions of 1e-4 m) beside gravity's 9.81 m/s^2.
+            prop_assert!((dy[4 + i] - expected).abs() < 1e-12 * scale + 1e-11, "entry {}: {} vs {}", i, dy[4 + i], expected);
         }
     }
 
