@@ -33,7 +33,7 @@ fn fig5b_buffer_settles_and_rocks_at_the_bottom_without_collision() {
 }
 
 #[test]
-fn fig5a_soft_undamped_buffer_does_not_settle() {
+fn fig5a_soft_undamped_buffer_bounces_then_whirls_backward() {
     let m = measure::fig5a();
     eprintln!("{m:?}");
     // With C_f = 0 the drop is chaotic (MODEL.md 7): the counts change with the tolerance,
@@ -47,6 +47,13 @@ fn fig5a_soft_undamped_buffer_does_not_settle() {
     assert!(m.rotor_sleeve_collisions >= 5, "{m:?}");
     // MODEL.md 2: K_f = 5e4 N/m sits on the border where the levitated sleeve rests on the race.
     assert!(m.pre_drop_contact);
+    // It bounces first (MODEL.md 8: "for some tens of milliseconds, then whirls"): over
+    // 20-40 ms it is bouncing (measured: 10 impacts by 40 ms, in contact 35 % of the window,
+    // 0.14 revolutions).
+    let early = measure::fig5a_first_40ms();
+    eprintln!("first 40 ms: {early:?}");
+    assert_eq!(early.whirl_class, WhirlClass::Bouncing, "{early:?}");
+    assert!(early.impacts >= 5, "{early:?}");
 }
 
 #[test]

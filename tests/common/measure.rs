@@ -530,6 +530,20 @@ pub fn fig5a() -> Metrics {
     .metrics
 }
 
+/// The Fig. 5(a) drop cut at 40 ms, so that its classification window is 20-40 ms.
+pub fn fig5a_first_40ms() -> Metrics {
+    simulate(
+        &paper(&[
+            "buffer.stiffness_n_per_m=5e4",
+            "buffer.damping_n_s_per_m=0",
+            "simulation.duration_s=0.04",
+        ]),
+        false,
+    )
+    .expect("Fig. 5(a) drop runs")
+    .metrics
+}
+
 /// The paper's Fig. 5(b) design and where the sleeve stays at the end.
 #[derive(Debug, Clone)]
 pub struct Fig5b {
