@@ -244,52 +244,114 @@ mod tests {
         let e1 = error_at(0.1);
         let e2 = error_at(0.05);
         let order = (e1 / e2).log2();
-        assert!((4.6..5.6).contains(&order), "observed order {order}");
+        // Measured: 5.004.
+        assert!((4.9..5.1).contains(&order), "observed order {order}");
+    }
+
+    /// How integrating `system` from `(0, y0)` to `t_end` stops early.
+    fn failure<S: OdeSystem<2>>(
+        system: &S,
+        y0: Vector2<f64>,
+        t_end: f64,
+        lim: StepLimits,
+        tol: f64,
+    ) -> StopCause {
+        integrate(system, 0.0, y0, t_end, lim, &tolerances(tol), |_| Ok(())).unwrap_err()
+    }
+
+    /// Least-squares slope of `ln y` against `ln x`.
+    fn log_log_slope(points: &[(f64, f64)]) -> f64 {
+        let n = points.len() as f64;
+        let (lx, ly): (Vec<f64>, Vec<f64>) = points.iter().map(|&(x, y)| (x.ln(), y.ln())).unzip();
+        let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+        let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = lx.iter().map(|x| (x - mx).powi(2)).sum();
+        sxy / sxx
     }
 
     #[test]
-    fn adaptive_error_follows_the_tolerance() {
-        for tol in [1e-6, 1e-9, 1e-12] {
-            let (y, _) = integrate(
-                &Harmonic,
-                0.0,
-                Vector2::new(1.0, 0.0),
-                10.0,
-                limits(1e-3),
-                &tolerances(tol),
-                |_| Ok(()),
-            )
-            .unwrap();
-            let err = (y - Vector2::new(10.0f64.cos(), -(10.0f64.sin()))).norm();
-            assert!(err < 100.0 * tol, "tol {tol}: error {err}");
+    fn adaptive_global_error_is_proportional_to_the_tolerance() {
+        // Step control on the order-4 estimate with order-5 propagation: h ~ tol^(1/5), so
+        // the global error ~ h^5 ~ tol.
+        let points: Vec<(f64, f64)> = [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
+            .into_iter()
+            .map(|tol| {
+                let (y, _) = integrate(
+                    &Harmonic,
+                    0.0,
+                    Vector2::new(1.0, 0.0),
+                    10.0,
+                    limits(1e-3),
+                    &tolerances(tol),
+                    |_| Ok(()),
+                )
+                .unwrap();
+                (
+                    tol,
+                    (y - Vector2::new(10.0f64.cos(), -(10.0f64.sin()))).norm(),
+                )
+            })
+            .collect();
+        let slope = log_log_slope(&points);
+        eprintln!("global error against tolerance: {points:?}, slope {slope}");
+        // Measured: slope 1.004; errors 3.0 to 3.2 times the tolerance at every tolerance.
+        assert!((0.97..1.03).contains(&slope), "slope {slope}: {points:?}");
+        for (tol, err) in points {
+            assert!((tol..10.0 * tol).contains(&err), "tol {tol}: error {err}");
         }
     }
 
     #[test]
-    fn dense_output_is_fourth_order_accurate_between_steps() {
-        let mut worst: f64 = 0.0;
-        integrate(
-            &Harmonic,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            5.0,
-            limits(1e-3),
-            &tolerances(1e-10),
-            |step| {
-                for j in 1..4 {
-                    let t = step.t0 + (step.t1 - step.t0) * j as f64 / 4.0;
-                    let y = step.interpolate(t);
-                    worst = worst.max((y - Vector2::new(t.cos(), -t.sin())).norm());
-                }
-                Ok(())
-            },
-        )
-        .unwrap();
-        assert!(worst < 1e-8, "dense output error {worst}");
+    fn dense_output_is_fourth_order_between_step_ends() {
+        // One fixed step of size h from the exact state: an order-4 continuous extension has
+        // a local error ~ h^5 inside the step, against h^6 for the order-5 step end.
+        let interior = [0.3, 0.5, 0.7];
+        let errors = |h: f64| {
+            let lim = StepLimits {
+                max: h,
+                ..limits(h)
+            };
+            let mut inside: f64 = 0.0;
+            let (end, _) = integrate(
+                &Harmonic,
+                0.0,
+                Vector2::new(1.0, 0.0),
+                h,
+                lim,
+                &tolerances(1.0),
+                |step| {
+                    for s in interior {
+                        let t = step.t0 + (step.t1 - step.t0) * s;
+                        let y = step.interpolate(t);
+                        inside = inside.max((y - Vector2::new(t.cos(), -t.sin())).norm());
+                    }
+                    Ok(())
+                },
+            )
+            .unwrap();
+            (inside, (end - Vector2::new(h.cos(), -h.sin())).norm())
+        };
+        let steps = [0.4, 0.2, 0.1, 0.05];
+        let measured: Vec<(f64, f64, f64)> = steps
+            .iter()
+            .map(|&h| {
+                let (inside, end) = errors(h);
+                (h, inside, end)
+            })
+            .collect();
+        let inside: Vec<(f64, f64)> = measured.iter().map(|&(h, e, _)| (h, e)).collect();
+        let end: Vec<(f64, f64)> = measured.iter().map(|&(h, _, e)| (h, e)).collect();
+        let (slope_inside, slope_end) = (log_log_slope(&inside), log_log_slope(&end));
+        eprintln!(
+            "dense output: {measured:?}; slopes {slope_inside} inside, {slope_end} at the end"
+        );
+        // Measured: slopes 5.05 inside the step and 6.02 at its end, for h 0.4 to 0.05.
+        assert!((4.8..5.3).contains(&slope_inside), "{measured:?}");
+        assert!((5.8..6.3).contains(&slope_end), "{measured:?}");
     }
 
     #[test]
-    fn collapse_is_reported_with_its_time() {
+    fn step_collapse_at_a_blow_up_is_reported_with_its_time() {
         /// `y' = y^2` blows up at `t = 1` from `y = 1`.
         struct BlowUp;
         impl OdeSystem<2> for BlowUp {
@@ -297,18 +359,32 @@ mod tests {
                 Vector2::new(y[0] * y[0], 0.0)
             }
         }
-        let failure = integrate(
-            &BlowUp,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            2.0,
-            limits(1e-3),
-            &tolerances(1e-8),
-            |_| Ok(()),
-        )
-        .unwrap_err();
+        let failure = failure(&BlowUp, Vector2::new(1.0, 0.0), 2.0, limits(1e-3), 1e-8);
         assert!((0.99..1.01).contains(&failure.time_s()), "{failure:?}");
-        assert!(failure.to_string().contains("collapsed"), "{failure}");
+        assert!(
+            matches!(failure, StopCause::StepCollapsed { .. }),
+            "{failure:?}"
+        );
+    }
+
+    #[test]
+    fn stiff_problem_with_a_floor_above_its_stable_step_collapses() {
+        /// `y' = -1e6 (y - 1)`: explicit steps above about 3.3e-6 s are unstable.
+        struct Stiff;
+        impl OdeSystem<2> for Stiff {
+            fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+                Vector2::new(-1e6 * (y[0] - 1.0), 0.0)
+            }
+        }
+        let lim = StepLimits {
+            min: 1e-4,
+            ..limits(1e-3)
+        };
+        let failure = failure(&Stiff, Vector2::new(0.0, 0.0), 1.0, lim, 1e-8);
+        assert!(
+            matches!(failure, StopCause::StepCollapsed { t, .. } if t == 0.0),
+            "{failure:?}"
+        );
     }
 
     #[test]
@@ -317,16 +393,10 @@ mod tests {
             max_steps: 10,
             ..limits(1e-3)
         };
-        let failure = integrate(
-            &Harmonic,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            100.0,
-            lim,
-            &tolerances(1e-12),
-            |_| Ok(()),
-        )
-        .unwrap_err();
-        assert!(failure.to_string().contains("budget"), "{failure}");
+        let failure = failure(&Harmonic, Vector2::new(1.0, 0.0), 100.0, lim, 1e-12);
+        assert!(
+            matches!(failure, StopCause::StepBudget { max_steps: 10, .. }),
+            "{failure:?}"
+        );
     }
 }

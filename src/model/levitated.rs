@@ -43,7 +43,7 @@ pub struct DropInstant {
     pub sleeve_position: Vector2<f64>,
     /// Sleeve centre velocity (m/s).
     pub sleeve_velocity: Vector2<f64>,
-    /// Spin phase of the unbalance (rad).
+    /// Spin phase of the unbalance (rad), in `[-pi, pi]`.
     pub spin_angle: f64,
 }
 
@@ -116,7 +116,10 @@ impl SteadyState {
             rotor_velocity,
             sleeve_position,
             sleeve_velocity,
-            spin_angle: phase.rem_euclid(std::f64::consts::TAU),
+            // Wrapped by an odd function, so that the mirror image of a drop (spin reversed)
+            // starts at exactly -spin_angle: rem_euclid would give 2 pi - spin_angle, whose
+            // rounding differs and seeds a different step sequence.
+            spin_angle: phase - std::f64::consts::TAU * (phase / std::f64::consts::TAU).round(),
         }
     }
 
@@ -199,5 +202,33 @@ impl OdeSystem<8> for LevitatedSystem {
         SVector::<f64, 8>::from_column_slice(&[
             v_r.x, v_r.y, v_s.x, v_s.y, a_r.x, a_r.y, a_s.x, a_s.y,
         ])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(rpm: f64) -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        let mut doc = crate::problem::ProblemDoc::load(&path).expect("bundled problem loads");
+        doc.set_assignment(&format!("rotor.speed_rpm={rpm}"))
+            .expect("speed override applies");
+        doc.resolve().expect("bundled problem is valid")
+    }
+
+    #[test]
+    fn drop_instants_of_opposite_spins_are_exact_mirror_images() {
+        for phase_deg in [0.0f64, 37.0, 200.0] {
+            let [forward, backward] = [20000.0, -20000.0]
+                .map(|rpm| SteadyState::of(&paper(rpm)).drop_instant(phase_deg.to_radians()));
+            let mirror = |v: Vector2<f64>| Vector2::new(v.x, -v.y);
+            assert_eq!(backward.rotor_position, mirror(forward.rotor_position));
+            assert_eq!(backward.rotor_velocity, mirror(forward.rotor_velocity));
+            assert_eq!(backward.sleeve_position, mirror(forward.sleeve_position));
+            assert_eq!(backward.sleeve_velocity, mirror(forward.sleeve_velocity));
+            assert_eq!(backward.spin_angle, -forward.spin_angle);
+            assert!(forward.spin_angle.abs() <= std::f64::consts::PI);
+        }
     }
 }
