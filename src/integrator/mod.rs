@@ -248,6 +248,40 @@ mod tests {
         assert!((4.9..5.1).contains(&order), "observed order {order}");
     }
 
+    #[test]
+    fn counters_match_the_evaluations_and_steps_the_system_sees() {
+        /// The harmonic oscillator, counting its right-hand-side calls.
+        struct Counting(std::cell::Cell<u64>);
+        impl OdeSystem<2> for Counting {
+            fn rhs(&self, t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+                self.0.set(self.0.get() + 1);
+                Harmonic.rhs(t, y)
+            }
+        }
+        let system = Counting(std::cell::Cell::new(0));
+        let mut observed = 0u64;
+        let (_, stats) = integrate(
+            &system,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            3.0,
+            limits(1e-3),
+            &tolerances(1e-9),
+            |_| {
+                observed += 1;
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(stats.rhs_evaluations, system.0.get());
+        assert_eq!(stats.accepted, observed);
+        // First-same-as-last: one evaluation to start, six per attempted step.
+        assert_eq!(
+            stats.rhs_evaluations,
+            1 + 6 * (stats.accepted + stats.rejected)
+        );
+    }
+
     /// How integrating `system` from `(0, y0)` to `t_end` stops early.
     fn failure<S: OdeSystem<2>>(
         system: &S,
