@@ -36,6 +36,13 @@ use crate::{Error, Result};
 /// Origin named in errors about optimiser options.
 const ORIGIN: &str = "optimise options";
 
+/// Most distinct points one optimisation may request.
+///
+/// The evaluator keeps every evaluation in memory (a cache that makes resume and revisits
+/// free) and in its log; a million is some hundreds of MB for the records of a study and far
+/// beyond what expensive evaluations allow, while a mistyped budget is refused at once.
+pub const MAX_EVALS: usize = 1_000_000;
+
 /// Which optimiser to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum Method {
@@ -105,7 +112,8 @@ pub struct OptimiseOptions {
     pub global_fraction: f64,
     /// Initial Nelder-Mead simplex size as a fraction of the box width, in (0, 0.5].
     pub initial_step: f64,
-    /// Start of [`Method::NelderMead`], in box coordinates; `None` for the box centre.
+    /// Start of [`Method::NelderMead`], in box coordinates; `None` for the box centre. (A
+    /// study's `[optimise]` writes it in its design variables' units and maps it onto the box.)
     pub start: Option<Vec<f64>>,
 }
 
@@ -126,20 +134,29 @@ impl Default for OptimiseOptions {
 impl OptimiseOptions {
     /// Checks the options on their own; `origin` names where they came from in errors.
     pub fn validate(&self, origin: &str) -> Result<()> {
-        if self.max_evals == 0 {
+        if !(1..=MAX_EVALS).contains(&self.max_evals) {
             return Err(Error::invalid(
                 origin,
                 "optimise.max_evals",
                 self.max_evals,
-                "at least 1",
+                format!("from 1 to {MAX_EVALS} evaluations"),
             ));
         }
-        if let Some(particles) = self.particles.filter(|&p| p < 2) {
+        // The swarm is allocated whole; one larger than the budget could not even finish its
+        // first generation.
+        if let Some(particles) = self
+            .particles
+            .filter(|&p| !(2..=self.max_evals.max(2)).contains(&p))
+        {
             return Err(Error::invalid(
                 origin,
                 "optimise.particles",
                 particles,
-                "at least 2",
+                format!(
+                    "from 2 to optimise.max_evals = {}: a swarm larger than the budget cannot \
+                     finish its first generation",
+                    self.max_evals
+                ),
             ));
         }
         if !(self.global_fraction > 0.0 && self.global_fraction <= 1.0) {

@@ -11,6 +11,7 @@ use super::setup::create_parent;
 use super::Study;
 use crate::objective::ObjectiveValue;
 use crate::optimise::{optimise, Bounds, Evaluation, Evaluator, Method, OptimiseOptions};
+use crate::problem::compact_number;
 use crate::progress::{Event, Observer};
 use crate::{Error, Result};
 
@@ -86,8 +87,89 @@ pub fn optimize_with(
     if let Some(max_evals) = overrides.max_evals {
         options.max_evals = max_evals;
     }
-    options.validate("command line")?;
+    let origin = if overrides.max_evals.is_some() {
+        "--max-evals"
+    } else {
+        study.doc.origin()
+    };
+    options.validate(origin)?;
+    check_budget(study, &options, origin)?;
     optimize(study, &options, log, observer)
+}
+
+/// Most drops one optimisation may ask for: `max_evals` designs times the scenarios.
+///
+/// At about 10 ms a drop, a million drops are some 3 core-hours; the evaluator keeps every
+/// design's metrics of every scenario in memory, about 1 kB a drop, so this is also about
+/// 1 GB. Both leave real studies (the paper's: 60 designs x 2 speeds) far inside.
+pub const MAX_DROPS: usize = 1_000_000;
+
+/// Refuses a budget that asks for more than [`MAX_DROPS`] drops; `origin` names where
+/// `max_evals` came from.
+fn check_budget(study: &Study, options: &OptimiseOptions, origin: &str) -> Result<()> {
+    let scenarios = study.scenarios.len();
+    match options.max_evals.checked_mul(scenarios) {
+        Some(drops) if drops <= MAX_DROPS => Ok(()),
+        _ => Err(Error::invalid(
+            origin,
+            "optimise.max_evals",
+            options.max_evals,
+            format!(
+                "at most {} designs with the {scenarios} scenarios of [scenarios]: the input \
+                 asks for {} x {scenarios} = {} drops, and an optimisation may ask for at \
+                 most {MAX_DROPS}",
+                MAX_DROPS / scenarios,
+                options.max_evals,
+                options.max_evals as u128 * scenarios as u128
+            ),
+        )),
+    }
+}
+
+/// `optimise.start`, written in the design variables' units (one value per variable, in
+/// `[design]` order), as the optimiser's unit-cube coordinates; refused outside the bounds,
+/// which the message gives in the user's units.
+fn unit_start(study: &Study, options: &OptimiseOptions) -> Result<Option<Vec<f64>>> {
+    let Some(start) = &options.start else {
+        return Ok(None);
+    };
+    let variables = &study.design.variable;
+    let inside = start.len() == variables.len()
+        && start
+            .iter()
+            .zip(variables)
+            .all(|(x, v)| v.min <= *x && *x <= v.max);
+    if !inside {
+        let bounds: Vec<String> = variables
+            .iter()
+            .map(|v| {
+                format!(
+                    "{} in [{}, {}]",
+                    v.key,
+                    compact_number(v.min),
+                    compact_number(v.max)
+                )
+            })
+            .collect();
+        return Err(Error::invalid(
+            study.doc.origin_of("optimise.start"),
+            "optimise.start",
+            study.doc.value_text("optimise.start"),
+            format!(
+                "{} values, one per design variable in [design] order, each within its bounds \
+                 in the key's unit: {}",
+                variables.len(),
+                bounds.join(", ")
+            ),
+        ));
+    }
+    Ok(Some(
+        start
+            .iter()
+            .zip(variables)
+            .map(|(x, v)| v.to_unit(*x))
+            .collect(),
+    ))
 }
 
 /// Optimises the design of `study`, logging every evaluation to `log` (default under the
@@ -99,6 +181,11 @@ pub fn optimize(
     log: Option<&Path>,
     observer: &dyn Observer,
 ) -> Result<OptimiseReport> {
+    check_budget(study, options, study.doc.origin())?;
+    let unit_options = OptimiseOptions {
+        start: unit_start(study, options)?,
+        ..options.clone()
+    };
     let hash = study.design_hash();
     let log = log.map_or_else(
         || study.results_path(&hash, "evals.jsonl"),
@@ -132,7 +219,7 @@ pub fn optimize(
     });
     let dim = design.variable.len();
     let bounds = Bounds::new(vec![0.0; dim], vec![1.0; dim])?;
-    let outcome = optimise(&evaluator, &bounds, options);
+    let outcome = optimise(&evaluator, &bounds, &unit_options);
     observer.observe(&Event::Finished);
     let outcome = outcome?;
     let best: DesignEvaluation = outcome.best.record;

@@ -1,13 +1,21 @@
 //! The `[scenarios]` section: the conditions every design must survive, expanded into
 //! [`Scenario`]s, and how their objectives combine into one.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::Hash;
 
 use serde::{Deserialize, Serialize};
 
 use crate::objective::ObjectiveValue;
-use crate::problem::{ProblemDoc, Scenario};
-use crate::Result;
+use crate::problem::{compact_number, is_machine_key, ProblemDoc, Scenario, MACHINE_SECTIONS};
+use crate::{Error, Result};
+
+/// Most scenarios a study may combine.
+///
+/// Every design of an optimisation is dropped under every scenario: at about 10 ms a drop, ten
+/// thousand scenarios are 100 s per design, already more than a study of a few hundred designs
+/// can afford, while a product of long lists mistyped is refused before it is expanded.
+pub const MAX_SCENARIOS: usize = 10_000;
 
 /// How a design's scenarios combine into one objective.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -56,14 +64,68 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
     if spec.vary.is_empty() {
         return Ok(vec![Scenario::nominal()]);
     }
+    let count = match spec.combine {
+        Combine::Product => spec
+            .vary
+            .values()
+            .try_fold(1usize, |n, v| n.checked_mul(v.len())),
+        Combine::Zip => spec.vary.values().next().map(Vec::len),
+    };
+    if count.is_none_or(|n| n > MAX_SCENARIOS) {
+        let lengths: Vec<String> = spec.vary.values().map(|v| v.len().to_string()).collect();
+        let asked = spec
+            .vary
+            .values()
+            .try_fold(1u128, |n, v| n.checked_mul(v.len() as u128))
+            .map_or_else(|| "more than 2^128".to_string(), |n| n.to_string());
+        return Err(Error::invalid(
+            doc.origin(),
+            "scenarios.vary",
+            format!("lists of {} values", lengths.join(", ")),
+            match spec.combine {
+                Combine::Product => format!(
+                    "at most {MAX_SCENARIOS} scenarios: combine = \"product\" makes {} = {asked}",
+                    lengths.join(" x ")
+                ),
+                Combine::Zip => format!(
+                    "at most {MAX_SCENARIOS} scenarios: combine = \"zip\" makes {}",
+                    count.unwrap_or_default()
+                ),
+            },
+        ));
+    }
     for (key, values) in &spec.vary {
-        if values.is_empty() {
-            return Err(crate::Error::invalid(
+        let bad = |allowed: String| {
+            Error::invalid(
                 doc.origin(),
                 format!("scenarios.vary.{key}"),
-                "[]",
-                "a non-empty list of values",
-            ));
+                list_text(values),
+                allowed,
+            )
+        };
+        if !is_machine_key(key) {
+            return Err(bad(format!(
+                "a numeric key of the machine or the run (in {}): `{key}` changes no drop, \
+                 so its scenarios would all be the same",
+                MACHINE_SECTIONS.join(", ")
+            )));
+        }
+        if values.is_empty() {
+            return Err(bad("a non-empty list of values".to_string()));
+        }
+        // Zipped lists may repeat a value that the other lists tell apart; their whole
+        // scenarios are checked once combined.
+        let repeat = match spec.combine {
+            Combine::Product => first_repeat(values.iter().map(|v| value_bits(*v))),
+            Combine::Zip => None,
+        };
+        if let Some((_, j)) = repeat {
+            return Err(bad(format!(
+                "distinct values: entry {} ({}) repeats an earlier one, which would run the same \
+                 scenario twice",
+                j + 1,
+                compact_number(values[j])
+            )));
         }
     }
     let lists: Vec<(&String, &Vec<f64>)> = spec.vary.iter().collect();
@@ -82,7 +144,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         Combine::Zip => {
             let n = lists[0].1.len();
             if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n) {
-                return Err(crate::Error::invalid(
+                return Err(Error::invalid(
                     doc.origin(),
                     format!("scenarios.vary.{key}"),
                     format!("{} values", values.len()),
@@ -94,17 +156,62 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                 .collect()
         }
     };
+    let bits = combos
+        .iter()
+        .map(|c| c.iter().map(|(_, v)| value_bits(*v)).collect::<Vec<_>>());
+    if let Some((i, j)) = first_repeat(bits) {
+        return Err(Error::invalid(
+            doc.origin(),
+            "scenarios.vary",
+            format!(
+                "scenarios {} and {} both {}",
+                i + 1,
+                j + 1,
+                label(&combos[j])
+            ),
+            "distinct scenarios: with combine = \"zip\", no two positions may hold the same \
+             values in every list",
+        ));
+    }
     Ok(combos
         .into_iter()
         .map(|overrides| Scenario {
-            label: overrides
-                .iter()
-                .map(|(k, v)| format!("{k}={v}"))
-                .collect::<Vec<_>>()
-                .join(" "),
+            label: label(&overrides),
             overrides,
         })
         .collect())
+}
+
+/// A scenario's label: `key=value ...` in key order.
+fn label(overrides: &[(String, f64)]) -> String {
+    overrides
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A value's identity for duplicate checks: `-0.0` is `0.0`.
+fn value_bits(v: f64) -> u64 {
+    (v + 0.0).to_bits()
+}
+
+/// The positions `(i, j)`, `i < j`, of the first item equal to an earlier one.
+fn first_repeat<T: Hash + Eq>(items: impl Iterator<Item = T>) -> Option<(usize, usize)> {
+    let mut seen = HashMap::new();
+    for (j, item) in items.enumerate() {
+        if let Some(&i) = seen.get(&item) {
+            return Some((i, j));
+        }
+        seen.insert(item, j);
+    }
+    None
+}
+
+/// A list of values as written, compact, for messages.
+pub(super) fn list_text(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|v| compact_number(*v)).collect();
+    format!("[{}]", items.join(", "))
 }
 
 /// The scenario weights of `spec`, normalised to sum to 1 (equal unless weighted).

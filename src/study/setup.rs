@@ -7,8 +7,8 @@ use super::design::DesignSpace;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
-use crate::problem::{Problem, ProblemDoc, Scenario, STUDY_SECTIONS};
-use crate::sweep::{Scale, SweepSpec};
+use crate::problem::{is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS};
+use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
 
 /// A problem file read as a design study: the machine, the objective, the design space,
@@ -65,10 +65,14 @@ impl Study {
         };
         study.check_design()?;
         if let Some(sweep) = &study.sweep {
+            sweep.check_size(study.doc.origin(), study.scenarios.len())?;
             for (i, axis) in sweep.axis.iter().enumerate() {
-                study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, axis.min)?;
+                for bound in [axis.min, axis.max] {
+                    study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, bound)?;
+                }
             }
         }
+        study.check_scenario_keys(&spec)?;
         for scenario in &study.scenarios {
             let mut doc = study.doc.clone();
             for (key, value) in &scenario.overrides {
@@ -120,15 +124,90 @@ impl Study {
         Ok(())
     }
 
+    /// Refuses a scenario key that a design variable or a sweep axis also sets: a case would
+    /// take two values for it, and one would silently win.
+    fn check_scenario_keys(&self, spec: &ScenarioSpec) -> Result<()> {
+        let axes = self.sweep.iter().flat_map(|s| &s.axis);
+        let setters = self
+            .design
+            .variable
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (format!("design.variable[{i}]"), &v.key))
+            .chain(
+                axes.enumerate()
+                    .map(|(i, a)| (format!("sweep.axis[{i}]"), &a.key)),
+            );
+        for (setter, key) in setters {
+            if let Some(values) = spec.vary.get(key) {
+                return Err(Error::invalid(
+                    self.doc.origin(),
+                    format!("scenarios.vary.{key}"),
+                    scenarios::list_text(values),
+                    format!(
+                        "a key that no design variable or sweep axis sets: {setter} sets \
+                         `{key}` too, and a case cannot take two values for it; vary it in one \
+                         place only"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks every case a sweep would run (`cases`, from [`crate::sweep::SweepSpec::cases`])
+    /// against the problem's rules before any is simulated; the error names the case.
+    pub fn check_cases(&self, cases: &[Case]) -> Result<()> {
+        use rayon::prelude::*;
+        cases.par_iter().try_for_each(|case| {
+            let scenario = self.scenario(&case.scenario);
+            let what = format!("[sweep] {case}");
+            let doc = self.doc_named(&case.values, scenario, &what)?;
+            doc.resolve().map(|_| ()).map_err(|e| match e {
+                Error::Invalid {
+                    origin,
+                    key,
+                    value,
+                    allowed,
+                } => Error::Invalid {
+                    // A key the case does not set is blamed on its line in the file.
+                    origin: if origin.contains(&what) {
+                        origin
+                    } else {
+                        format!("{origin}, in {what}")
+                    },
+                    key,
+                    value,
+                    allowed: format!(
+                        "{allowed}; narrow the [sweep] axes or the [scenarios] so that every \
+                         case is a valid problem"
+                    ),
+                },
+                other => other,
+            })
+        })
+    }
+
+    /// The scenario labelled `label`, which must be one of the study's.
+    pub fn scenario(&self, label: &str) -> &Scenario {
+        self.scenarios
+            .iter()
+            .find(|s| s.label == label)
+            .expect("labels come from the study's scenarios")
+    }
+
     /// Checks that `key` is a numeric problem key and that `value` is valid for it.
     fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
-        let section = key.split('.').next().unwrap_or_default();
-        if STUDY_SECTIONS.contains(&section) {
+        if !is_machine_key(key) {
             return Err(Error::invalid(
                 self.doc.origin(),
                 field,
                 key,
-                "a numeric key of the machine or the run, e.g. buffer.stiffness_n_per_m",
+                format!(
+                    "a numeric key of the machine or the run (in {}), e.g. \
+                     buffer.stiffness_n_per_m; a study key changes no drop",
+                    MACHINE_SECTIONS.join(", ")
+                ),
             ));
         }
         let mut doc = self.doc.clone();
@@ -144,6 +223,16 @@ impl Study {
     /// The problem as written with `assignments` under `scenario`, not yet resolved, for
     /// callers that change more keys first.
     pub fn doc_at(&self, assignments: &[(String, f64)], scenario: &Scenario) -> Result<ProblemDoc> {
+        self.doc_named(assignments, scenario, "design point")
+    }
+
+    /// [`Study::doc_at`] with the assignments named `what` in messages.
+    fn doc_named(
+        &self,
+        assignments: &[(String, f64)],
+        scenario: &Scenario,
+        what: &str,
+    ) -> Result<ProblemDoc> {
         let mut doc = self.doc.clone();
         for (key, value) in &scenario.overrides {
             doc.set_f64(
@@ -153,7 +242,7 @@ impl Study {
             )?;
         }
         for (key, value) in assignments {
-            doc.set_f64(key, *value, &format!("{}, design point", self.doc.origin()))?;
+            doc.set_f64(key, *value, &format!("{}, {what}", self.doc.origin()))?;
         }
         Ok(doc)
     }

@@ -38,7 +38,8 @@ pub struct SweepRecord {
     pub row: SweepRow,
 }
 
-/// The cases of a study's sweep: its `[sweep]` grid times its scenarios.
+/// The cases of a study's sweep: its `[sweep]` grid times its scenarios, each checked to be a
+/// valid problem.
 pub fn sweep_cases(study: &Study) -> Result<Vec<Case>> {
     let spec = study.sweep.as_ref().ok_or_else(|| {
         Error::invalid(
@@ -48,7 +49,9 @@ pub fn sweep_cases(study: &Study) -> Result<Vec<Case>> {
             "a [sweep] section with [[sweep.axis]] tables (key, min, max, points, scale)",
         )
     })?;
-    spec.cases(study.doc.origin(), &study.scenarios)
+    let cases = spec.cases(study.doc.origin(), &study.scenarios)?;
+    study.check_cases(&cases)?;
+    Ok(cases)
 }
 
 /// Runs (or resumes) the sweep of `study` into `out` (default under the results directory),
@@ -70,14 +73,7 @@ pub fn sweep(
         &cases,
         shard,
         &store,
-        |case| {
-            let scenario = study
-                .scenarios
-                .iter()
-                .find(|s| s.label == case.scenario)
-                .expect("cases come from the study's scenarios");
-            SweepRow::new(&study.run(&case.values, scenario)).cells()
-        },
+        |case| SweepRow::new(&study.run(&case.values, study.scenario(&case.scenario))).cells(),
         observer,
     )?;
     Ok(SweepOutcome {

@@ -9,6 +9,14 @@ use crate::hash::Fnv1a;
 use crate::problem::Scenario;
 use crate::{Error, Result};
 
+/// Most cases one sweep may ask for (grid points times scenarios).
+///
+/// A case costs about 10 ms of one core (a 0.1 s drop) and its row about 1 kB in memory and on
+/// disk, so a million cases is about 3 core-hours and 1 GB: a real study (the paper's is
+/// 25 x 21 x 2 = 1050 cases) fits a thousand times over, while a mistyped `points` is refused
+/// before the case list is allocated.
+pub const MAX_CASES: usize = 1_000_000;
+
 /// Column names the results file uses itself, so no axis key may take them.
 pub(crate) const RESERVED_COLUMNS: [&str; 2] = ["case_id", "scenario"];
 
@@ -170,6 +178,37 @@ impl SweepSpec {
             .try_fold(1usize, |n, axis| n.checked_mul(axis.points))
     }
 
+    /// Number of cases under `scenarios` scenarios, refused (naming the counts) above
+    /// [`MAX_CASES`]; checked before anything is allocated for them.
+    pub fn check_size(&self, origin: &str, scenarios: usize) -> Result<usize> {
+        let counts: Vec<String> = self.axis.iter().map(|a| a.points.to_string()).collect();
+        let total = self
+            .grid_len()
+            .and_then(|n| n.checked_mul(scenarios))
+            .filter(|&n| n <= MAX_CASES);
+        total.ok_or_else(|| {
+            let asked = self
+                .axis
+                .iter()
+                .try_fold(scenarios as u128, |n, a| n.checked_mul(a.points as u128))
+                .map_or_else(|| "more than 2^128".to_string(), |n| n.to_string());
+            let largest = (0..self.axis.len())
+                .max_by_key(|&i| self.axis[i].points)
+                .unwrap_or_default();
+            Error::invalid(
+                origin,
+                format!("sweep.axis[{largest}].points"),
+                self.axis.get(largest).map_or(0, |a| a.points),
+                format!(
+                    "a grid of at most {MAX_CASES} cases: this one asks for {} points x \
+                     {scenarios} scenarios = {asked} cases; coarsen the grid, or split it into \
+                     several problem files",
+                    counts.join(" x ")
+                ),
+            )
+        })
+    }
+
     /// Every grid point under every scenario, validated, in a fixed order.
     ///
     /// Scenarios vary fastest, then the last axis, ..., the first axis slowest; a case's index is
@@ -177,17 +216,7 @@ impl SweepSpec {
     pub fn cases(&self, origin: &str, scenarios: &[Scenario]) -> Result<Vec<Case>> {
         self.validate(origin)?;
         validate_scenarios(origin, &self.axis, scenarios)?;
-        let total = self
-            .grid_len()
-            .and_then(|n| n.checked_mul(scenarios.len()))
-            .ok_or_else(|| {
-                Error::invalid(
-                    origin,
-                    "sweep.axis",
-                    "points",
-                    "a grid whose case count fits in memory",
-                )
-            })?;
+        let total = self.check_size(origin, scenarios.len())?;
         let axis_values: Vec<Vec<f64>> = self.axis.iter().map(Axis::values).collect();
         let mut cases = Vec::with_capacity(total);
         for index in 0..total {

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use super::grid::Case;
 use super::store::{load_checked, write_table, CellCheck, StoredRow};
+use crate::lock::FileLock;
 use crate::{Error, Result};
 
 /// What a merge found.
@@ -25,13 +26,15 @@ pub struct MergeSummary {
 /// All inputs must share problem hash and columns. With `expected_cases`, rows of cases not in
 /// that list are refused and the cases without a row are reported; with `check`, every row's
 /// cells are checked as they are read. The output may be one of the inputs: it is replaced in
-/// one step after every input has been read.
+/// one step after every input has been read. The output's results lock is held throughout,
+/// so that no other merge or sweep writes it meanwhile.
 pub fn merge<P: AsRef<Path>>(
     inputs: &[P],
     output: &Path,
     expected_cases: Option<&[Case]>,
     check: Option<CellCheck>,
 ) -> Result<MergeSummary> {
+    let _lock = FileLock::acquire(output)?;
     let tables = inputs
         .iter()
         .map(|input| load_checked(input.as_ref(), check).map(|table| (input.as_ref(), table)))

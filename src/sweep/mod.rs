@@ -11,7 +11,7 @@ mod run;
 mod shard;
 mod store;
 
-pub use grid::{Axis, Case, Scale, SweepSpec};
+pub use grid::{Axis, Case, Scale, SweepSpec, MAX_CASES};
 pub use merge::{merge, MergeSummary};
 pub use run::{run_sweep, RunSummary};
 pub use shard::{Shard, ShardEnv};
