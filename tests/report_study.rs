@@ -103,19 +103,23 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
     assert_eq!(second.recommended, first.recommended);
 }
 
-/// Sets `column` of the first row of `scenario` in the sweep file to `value`.
-fn edit_sweep(path: &Path, scenario: &str, column: &str, value: &str) {
+/// Sets `column` of the first `count` rows of `scenario` in the sweep file to `value`.
+fn edit_sweep(path: &Path, scenario: &str, column: &str, value: &str, count: usize) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines: Vec<String> = text.lines().map(String::from).collect();
     let header: Vec<&str> = lines[1].split(',').collect();
     let c = header.iter().position(|h| *h == column).unwrap();
     let s = header.iter().position(|h| *h == "scenario").unwrap();
-    let row = (2..lines.len())
-        .find(|&i| lines[i].split(',').nth(s) == Some(scenario))
-        .unwrap();
-    let mut cells: Vec<String> = lines[row].split(',').map(String::from).collect();
-    cells[c] = value.to_string();
-    lines[row] = cells.join(",");
+    let rows: Vec<usize> = (2..lines.len())
+        .filter(|&i| lines[i].split(',').nth(s) == Some(scenario))
+        .take(count)
+        .collect();
+    assert!(!rows.is_empty(), "no row of {scenario}");
+    for row in rows {
+        let mut cells: Vec<String> = lines[row].split(',').map(String::from).collect();
+        cells[c] = value.to_string();
+        lines[row] = cells.join(",");
+    }
     std::fs::write(path, lines.join("\n") + "\n").unwrap();
 }
 
@@ -132,8 +136,27 @@ fn report_numbers_come_from_the_results_files() {
         "rotor.speed_rpm=20000",
         "peak_contact_force_n",
         "77700000",
+        1,
+    );
+    // Every drop of the first map is marked with two validity warnings.
+    edit_sweep(
+        &outcome.sweep,
+        "rotor.speed_rpm=20000",
+        "warnings",
+        "no_impact;cb_overloaded",
+        usize::MAX,
     );
     build_report(&study, &out, &Quiet).unwrap();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains(
+            "Validity warnings among its 15 drops (kind in how many): cb\\_overloaded in 15, \
+             no\\_impact in 15."
+        ),
+        "the first map's caption does not count the edited warnings: {md}"
+    );
+    // The recommendation's table lists each scenario's validity warnings.
+    assert!(md.contains("| validity warnings |"), "{md}");
     assert!(
         map().contains("max 7.77×10⁷"),
         "the map does not show the edited peak"

@@ -41,7 +41,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
     let grid = results.grid.as_ref();
     let optimum = &results.optimum;
     let paper = results.spec.paper_window;
-    let mut warnings = recommendation_warnings(study, optimum, &results.convergence);
+    let mut warnings = recommendation_warnings(optimum, &results.convergence);
     if grid.is_none() {
         warnings.push("the sweep does not have exactly two axes: no maps are drawn".into());
     }

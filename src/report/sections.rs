@@ -111,13 +111,45 @@ fn maps(
                 id: format!("{id}-{}", n + 1),
                 caption: format!(
                     "{title} over the sweep grid at {}; the outline encloses the designs that meet \
-                     every requirement at this speed, the star is the recommended design.",
-                    speed_label(&s.label)
+                     every requirement at this speed, the star is the recommended design. {}",
+                    speed_label(&s.label),
+                    validity_text(grid, &s.label)
                 ),
                 svg: render_map(&fig)?,
             })
         })
         .collect()
+}
+
+/// How many of a map's drops lie outside the model's validity, by warning kind.
+fn validity_text(grid: &SweepGrid, scenario: &str) -> String {
+    let counts = grid.warning_counts(scenario);
+    if counts.is_empty() {
+        return "No drop of this map carries a validity warning.".into();
+    }
+    let drops = grid.xs.len() * grid.ys.len();
+    let kinds: Vec<String> = counts
+        .iter()
+        .map(|(kind, n)| format!("{} in {n}", kind.as_str()))
+        .collect();
+    format!(
+        "Validity warnings among its {drops} drops (kind in how many): {}.",
+        kinds.join(", ")
+    )
+}
+
+/// The validity warnings of one drop, by kind; `none` within validity, `failed` without one.
+fn warning_kinds(result: &ScenarioResult) -> String {
+    match &result.metrics {
+        None => "failed".into(),
+        Some(m) if m.warnings.is_empty() => "none".into(),
+        Some(m) => m
+            .warnings
+            .iter()
+            .map(|w| w.kind.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
 }
 
 fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
@@ -176,6 +208,10 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
     }));
     whirl.push("-".into());
     rows.push(whirl);
+    let mut validity = vec!["validity warnings".to_string()];
+    validity.extend(results.iter().map(warning_kinds));
+    validity.push("-".into());
+    rows.push(validity);
     rows
 }
 
@@ -192,7 +228,6 @@ fn design_text(study: &Study, design: &BTreeMap<String, f64>) -> String {
 }
 
 pub(super) fn recommendation_warnings(
-    study: &Study,
     optimum: &OptimiseReport,
     convergence: &Convergence,
 ) -> Vec<String> {
@@ -209,12 +244,12 @@ pub(super) fn recommendation_warnings(
             ));
             continue;
         };
-        if m.cb_overloaded {
+        for v in &m.warnings {
             w.push(format!(
-                "{}: catcher bearing overloaded ({} N per bearing, C_0 {} N)",
+                "{}: outside the model's validity ({}): {}",
                 r.scenario,
-                format_number(m.peak_load_per_bearing_n),
-                format_number(study.base.catcher_bearing.static_load_rating_n)
+                v.kind.as_str(),
+                v.message
             ));
         }
         if m.whirl_class == WhirlClass::BackwardWhirl {
@@ -230,19 +265,6 @@ pub(super) fn recommendation_warnings(
                 r.scenario,
                 m.rotor_sleeve_collisions,
                 format_number(m.peak_rotor_sleeve_force_n)
-            ));
-        }
-        if m.pre_drop_contact {
-            w.push(format!(
-                "{}: contact while levitated (pre-drop contact)",
-                r.scenario
-            ));
-        }
-        if m.contact_out_of_range {
-            w.push(format!(
-                "{}: contact penetration beyond the contact law's range ({} um)",
-                r.scenario,
-                format_number(m.max_penetration_m.max(m.max_rotor_sleeve_penetration_m) * 1e6)
             ));
         }
     }

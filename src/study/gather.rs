@@ -15,9 +15,10 @@ use super::sweep::{read_sweep, sweep, SweepOutcome};
 use super::window::{design_window, WindowEdge};
 use super::Study;
 use crate::objective::Mode;
+use crate::problem::{compact_number, is_machine_key};
 use crate::progress::{Event, Observer};
 use crate::sweep::Shard;
-use crate::Result;
+use crate::{Error, Result};
 
 /// A design the problem file asks the report to show beside the recommendation:
 /// `[[report.design]]` with a `label` and design values by key.
@@ -77,9 +78,23 @@ pub struct StudyResults {
 pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let spec: ReportSpec = study.doc.deserialize_part("report")?;
     // A listed design with a bad key or value is an input error, found before any work.
-    for listed in &spec.design {
+    for (i, listed) in spec.design.iter().enumerate() {
         let values: Vec<(String, f64)> = listed.values.clone().into_iter().collect();
-        study.problem(&values, &study.scenarios[0])?;
+        for (key, value) in &values {
+            let scenario_key = study.scenarios[0].overrides.iter().any(|(k, _)| k == key);
+            if !is_machine_key(key) || scenario_key {
+                return Err(Error::invalid(
+                    study.doc.origin(),
+                    format!("report.design[{i}].{key}"),
+                    compact_number(*value),
+                    "a numeric key of the machine or the run that [scenarios] does not vary: \
+                     a listed design is dropped under every scenario",
+                ));
+            }
+        }
+        for scenario in &study.scenarios {
+            study.problem(&values, scenario)?;
+        }
     }
     let stage = |name: &str| observer.observe(&Event::Stage(name));
     stage("sweep (resumes from existing results)");

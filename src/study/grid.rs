@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use super::records::SweepRow;
 use super::sweep::SweepRecord;
+use crate::metrics::WarningKind;
 use crate::problem::Scenario;
 use crate::sweep::{Axis, SweepSpec};
 
@@ -90,6 +91,22 @@ impl SweepGrid {
                 .collect(),
             None => vec![vec![f(None); self.xs.len()]; self.ys.len()],
         }
+    }
+
+    /// How many of the grid's drops at `scenario` carry each kind of validity warning, in
+    /// the order of [`WarningKind::ALL`], kinds no drop carries left out.
+    pub fn warning_counts(&self, scenario: &str) -> Vec<(WarningKind, usize)> {
+        let cells = self.cells.get(scenario).into_iter().flatten().flatten();
+        let kinds: Vec<&str> = cells
+            .flatten()
+            .filter_map(|row| row.warnings.as_deref())
+            .flat_map(|w| w.split(';'))
+            .collect();
+        WarningKind::ALL
+            .into_iter()
+            .map(|kind| (kind, kinds.iter().filter(|k| **k == kind.as_str()).count()))
+            .filter(|&(_, n)| n > 0)
+            .collect()
     }
 
     /// Which cells meet every requirement at every scenario.
