@@ -379,36 +379,8 @@ fn zero_shard_count_is_refused() {
 
 /// A results file with one row whose field count is right but whose `column` holds `value`.
 fn results_with_bad_cell(dir: &std::path::Path, column: &str, value: &str) -> std::path::PathBuf {
-    let columns = rotordrop::study::SweepRow::columns();
-    let good: Vec<String> = columns
-        .iter()
-        .map(|c| match c.as_str() {
-            "objective" => "1.5".to_string(),
-            "feasible" => "true".to_string(),
-            _ => String::new(),
-        })
-        .collect();
-    let bad: Vec<String> = columns
-        .iter()
-        .zip(&good)
-        .map(|(c, g)| {
-            if c == column {
-                value.to_string()
-            } else {
-                g.clone()
-            }
-        })
-        .collect();
-    let text = format!(
-        "# rotordrop sweep format=1 problem_hash=0123 problem=p.toml\n\
-         case_id,buffer.stiffness_n_per_m,scenario,{}\n\
-         0-aa,1000,nominal,{}\n1-bb,2000,nominal,{}\n",
-        columns.join(","),
-        good.join(","),
-        bad.join(",")
-    );
     let path = dir.join("results.csv");
-    std::fs::write(&path, text).unwrap();
+    common::results_file(&path, Some((column, value)));
     path
 }
 

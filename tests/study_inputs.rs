@@ -6,8 +6,6 @@
 
 mod common;
 
-use std::path::Path;
-
 use common::{assert_input_failure, rotordrop_in};
 
 /// Runs `args` (the problem path appended after the command) on a problem extending
@@ -157,45 +155,34 @@ fn swarm_larger_than_the_budget_is_refused() {
 }
 
 #[test]
-fn scenario_key_set_by_a_design_variable_is_refused_in_every_command() {
-    let body = "[scenarios.vary]\n\"buffer.damping_n_s_per_m\" = [1000.0, 2000.0]\n";
-    for command in [
-        &["optimize"][..],
-        &["sweep"],
-        &["report", "--out", "report"],
-    ] {
-        assert_refused(
-            command,
-            body,
-            &[
-                "scenarios.vary.buffer.damping_n_s_per_m",
-                "[1000, 2000]",
-                "design.variable[1] sets `buffer.damping_n_s_per_m` too",
-            ],
-        );
-    }
-}
-
-#[test]
-fn scenario_key_set_by_a_sweep_axis_is_refused_in_every_command() {
-    let body = format!(
-        "[scenarios.vary]\n\"rotor.eccentricity_m\" = [1e-6, 2e-6]\n{}",
-        axis("rotor.eccentricity_m", "0.0", "2e-5", 3)
+fn scenario_key_set_by_a_design_variable_or_a_sweep_axis_is_refused_in_every_command() {
+    let by_design = (
+        "[scenarios.vary]\n\"buffer.damping_n_s_per_m\" = [1000.0, 2000.0]\n".to_string(),
+        [
+            "scenarios.vary.buffer.damping_n_s_per_m",
+            "[1000, 2000]",
+            "design.variable[1] sets `buffer.damping_n_s_per_m` too",
+        ],
     );
-    for command in [
-        &["optimize"][..],
-        &["sweep"],
-        &["report", "--out", "report"],
-    ] {
-        assert_refused(
-            command,
-            &body,
-            &[
-                "scenarios.vary.rotor.eccentricity_m",
-                "[0.000001, 0.000002]",
-                "sweep.axis[0] sets `rotor.eccentricity_m` too",
-            ],
-        );
+    let by_axis = (
+        format!(
+            "[scenarios.vary]\n\"rotor.eccentricity_m\" = [1e-6, 2e-6]\n{}",
+            axis("rotor.eccentricity_m", "0.0", "2e-5", 3)
+        ),
+        [
+            "scenarios.vary.rotor.eccentricity_m",
+            "[0.000001, 0.000002]",
+            "sweep.axis[0] sets `rotor.eccentricity_m` too",
+        ],
+    );
+    for (body, needles) in [by_design, by_axis] {
+        for command in [
+            &["optimize"][..],
+            &["sweep"],
+            &["report", "--out", "report"],
+        ] {
+            assert_refused(command, &body, &needles);
+        }
     }
 }
 
@@ -270,38 +257,26 @@ fn optimiser_start_out_of_bounds_names_the_bounds_in_user_units() {
     );
     assert_refused(
         &["optimize"],
-        "[optimise]\nstart = [1e6]\n",
+        "[optimise]\nmethod = \"nelder-mead\"\nstart = [1e6]\n",
         &["optimise.start", "2 values"],
     );
-}
-
-/// A results file of two valid rows with nothing but an objective.
-fn shard_file(path: &Path) {
-    let columns = rotordrop::study::SweepRow::columns();
-    let row: Vec<&str> = columns
-        .iter()
-        .map(|c| match c.as_str() {
-            "objective" => "1.5",
-            "feasible" => "true",
-            _ => "",
-        })
-        .collect();
-    let text = format!(
-        "# rotordrop sweep format=1 problem_hash=0123 problem=p.toml\n\
-         case_id,buffer.stiffness_n_per_m,scenario,{}\n\
-         0-aa,1000,nominal,{}\n1-bb,2000,nominal,{}\n",
-        columns.join(","),
-        row.join(","),
-        row.join(",")
+    // Only Nelder-Mead reads a start; the default global-local would ignore it.
+    assert_refused(
+        &["optimize"],
+        "[optimise]\nstart = [1e6, 2000.0]\n",
+        &[
+            "optimise.start",
+            "method = \"global-local\"",
+            "only with method = \"nelder-mead\"",
+        ],
     );
-    std::fs::write(path, text).unwrap();
 }
 
 #[test]
 fn merge_into_a_file_another_process_writes_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let shard = dir.path().join("shard.csv");
-    shard_file(&shard);
+    common::results_file(&shard, None);
     let out = dir.path().join("merged.csv");
     let out_name = out.display().to_string();
     let args = ["merge", shard.to_str().unwrap(), "--out", &out_name];
@@ -323,4 +298,28 @@ fn merge_into_a_file_another_process_writes_is_refused() {
         !rotordrop::lock::lock_path(&out).exists(),
         "the merge left its lock file"
     );
+}
+
+#[test]
+fn optimiser_start_in_user_units_is_the_first_design_evaluated() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(
+        dir.path(),
+        "start.toml",
+        "[simulation]\nduration_s = 0.02\n\
+         [optimise]\nmethod = \"nelder-mead\"\nmax_evals = 1\nstart = [1e6, 2000.0]\n",
+    );
+    let out = rotordrop_in(
+        dir.path(),
+        &["optimize", problem.to_str().unwrap(), "--json"],
+    );
+    assert!(out.status.success(), "{out:?}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let best = &report["best"];
+    // Through the log-scale unit coordinate and back: exact for this decade value (measured),
+    // a few ulps allowed for the rounding of log10 and powf.
+    let kf = best["buffer.stiffness_n_per_m"].as_f64().unwrap();
+    assert!((kf / 1e6 - 1.0).abs() < 1e-12, "{best}");
+    assert_eq!(best["buffer.damping_n_s_per_m"].as_f64(), Some(2000.0));
+    assert_eq!(report["options"]["start"], serde_json::json!([1e6, 2000.0]));
 }

@@ -167,6 +167,15 @@ impl OptimiseOptions {
                 "a fraction in (0, 1]",
             ));
         }
+        if self.start.is_some() && self.method != Method::NelderMead {
+            return Err(Error::invalid(
+                origin,
+                "optimise.start",
+                format!("(given, with method = \"{}\")", self.method),
+                "a start only with method = \"nelder-mead\": the swarm starts at random, and \
+                 global-local starts Nelder-Mead from the swarm's best",
+            ));
+        }
         if !(self.initial_step > 0.0 && self.initial_step <= 0.5) {
             return Err(Error::invalid(
                 origin,
@@ -421,6 +430,7 @@ mod tests {
                 "optimise.start",
                 OptimiseOptions {
                     start: Some(vec![0.5, 1.5]),
+                    method: Method::NelderMead,
                     ..Default::default()
                 },
             ),
@@ -428,6 +438,15 @@ mod tests {
                 "optimise.start",
                 OptimiseOptions {
                     start: Some(vec![0.5]),
+                    method: Method::NelderMead,
+                    ..Default::default()
+                },
+            ),
+            (
+                "optimise.start",
+                OptimiseOptions {
+                    start: Some(vec![0.5, 0.5]),
+                    method: Method::Pso,
                     ..Default::default()
                 },
             ),

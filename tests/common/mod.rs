@@ -72,3 +72,30 @@ pub fn assert_input_failure(out: &Output, context: &str, needles: &[&str]) -> St
     }
     stderr
 }
+
+/// Writes a sweep results file at `path` with two rows of nothing but an objective; with
+/// `bad = Some((column, value))`, the second row's `column` holds `value` instead.
+pub fn results_file(path: &Path, bad: Option<(&str, &str)>) {
+    let columns = rotordrop::study::SweepRow::columns();
+    let row = |bad: Option<(&str, &str)>| {
+        columns
+            .iter()
+            .map(|c| match (c.as_str(), bad) {
+                (c, Some((column, value))) if c == column => value,
+                ("objective", _) => "1.5",
+                ("feasible", _) => "true",
+                _ => "",
+            })
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let text = format!(
+        "# rotordrop sweep format=1 problem_hash=0123 problem=p.toml\n\
+         case_id,buffer.stiffness_n_per_m,scenario,{}\n\
+         0-aa,1000,nominal,{}\n1-bb,2000,nominal,{}\n",
+        columns.join(","),
+        row(None),
+        row(bad)
+    );
+    std::fs::write(path, text).expect("results file written");
+}
