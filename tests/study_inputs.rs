@@ -73,6 +73,23 @@ fn sweep_case_outside_the_rules_is_refused_naming_its_values_and_scenario() {
 }
 
 #[test]
+fn design_corner_outside_the_rules_under_a_scenario_is_refused_naming_it() {
+    // Both bounds are valid alone; the upper one exceeds the second scenario's clearance.
+    assert_refused(
+        &["optimize"],
+        "[scenarios.vary]\n\"sleeve.race_clearance_m\" = [0.125e-3, 0.05e-3]\n\
+         [[design.variable]]\nkey = \"rotor.eccentricity_m\"\nmin = 0.0\nmax = 1e-4\n",
+        &[
+            "design corner (rotor.eccentricity_m = 0.0001, scenario \
+             rotor.speed_rpm=20000 sleeve.race_clearance_m=0.00005)",
+            "`rotor.eccentricity_m` = 0.0001",
+            "smaller than every clearance",
+            "narrow the [design] bounds",
+        ],
+    );
+}
+
+#[test]
 fn oversized_sweep_grid_is_refused_with_its_case_count() {
     // Ten million points would take 18 GB for the case list alone.
     assert_refused(

@@ -7,9 +7,14 @@ use super::design::DesignSpace;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
-use crate::problem::{is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS};
+use crate::problem::{
+    compact_number, is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS,
+};
 use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
+
+/// Design variables up to which every corner of the design box is checked (1024 corners).
+const CORNER_VARIABLES: usize = 10;
 
 /// A problem file read as a design study: the machine, the objective, the design space,
 /// the scenarios and (if present) the sweep grid, all validated.
@@ -81,6 +86,8 @@ impl Study {
             }
             doc.resolve()?;
         }
+        // After each scenario alone, so that a bad scenario value is blamed on itself.
+        study.check_design_corners()?;
         Ok(study)
     }
 
@@ -156,35 +163,88 @@ impl Study {
     }
 
     /// Checks every case a sweep would run (`cases`, from [`crate::sweep::SweepSpec::cases`])
-    /// against the problem's rules before any is simulated; the error names the case.
+    /// against the problem's rules before any is simulated; the error names the first bad case.
     pub fn check_cases(&self, cases: &[Case]) -> Result<()> {
         use rayon::prelude::*;
-        cases.par_iter().try_for_each(|case| {
+        let first_bad = cases.par_iter().find_map_first(|case| {
             let scenario = self.scenario(&case.scenario);
-            let what = format!("[sweep] {case}");
-            let doc = self.doc_named(&case.values, scenario, &what)?;
-            doc.resolve().map(|_| ()).map_err(|e| match e {
-                Error::Invalid {
-                    origin,
-                    key,
-                    value,
-                    allowed,
-                } => Error::Invalid {
-                    // A key the case does not set is blamed on its line in the file.
-                    origin: if origin.contains(&what) {
-                        origin
-                    } else {
-                        format!("{origin}, in {what}")
-                    },
-                    key,
-                    value,
-                    allowed: format!(
-                        "{allowed}; narrow the [sweep] axes or the [scenarios] so that every \
-                         case is a valid problem"
-                    ),
+            self.check_point(
+                &case.values,
+                scenario,
+                &format!("[sweep] {case}"),
+                "[sweep] axes",
+            )
+            .err()
+        });
+        first_bad.map_or(Ok(()), Err)
+    }
+
+    /// Checks every corner of the design box under every scenario (the two extreme corners
+    /// only beyond [`CORNER_VARIABLES`] variables): the problem's cross-key rules compare keys
+    /// monotonically, so a box whose corners are valid problems holds no invalid design.
+    fn check_design_corners(&self) -> Result<()> {
+        let variables = &self.design.variable;
+        let corners: Vec<u64> = if variables.len() <= CORNER_VARIABLES {
+            (0..1u64 << variables.len()).collect()
+        } else {
+            vec![0, u64::MAX]
+        };
+        for scenario in &self.scenarios {
+            for &corner in &corners {
+                let values: Vec<(String, f64)> = variables
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| {
+                        let high = (corner >> i.min(63)) & 1 == 1;
+                        (v.key.clone(), if high { v.max } else { v.min })
+                    })
+                    .collect();
+                let text: Vec<String> = values
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {}", compact_number(*v)))
+                    .collect();
+                let what = format!(
+                    "design corner ({}, scenario {})",
+                    text.join(", "),
+                    scenario.label
+                );
+                self.check_point(&values, scenario, &what, "[design] bounds")?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Resolves `values` under `scenario`; an invalid result names the point as `what` and
+    /// asks to narrow `narrow`.
+    fn check_point(
+        &self,
+        values: &[(String, f64)],
+        scenario: &Scenario,
+        what: &str,
+        narrow: &str,
+    ) -> Result<()> {
+        let doc = self.doc_named(values, scenario, what)?;
+        doc.resolve().map(|_| ()).map_err(|e| match e {
+            Error::Invalid {
+                origin,
+                key,
+                value,
+                allowed,
+            } => Error::Invalid {
+                // A key the point does not set is blamed on its line in the file.
+                origin: if origin.contains(what) {
+                    origin
+                } else {
+                    format!("{origin}, in {what}")
                 },
-                other => other,
-            })
+                key,
+                value,
+                allowed: format!(
+                    "{allowed}; narrow the {narrow} or the [scenarios] so that every point is \
+                     a valid problem"
+                ),
+            },
+            other => other,
         })
     }
 
