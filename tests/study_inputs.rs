@@ -340,3 +340,33 @@ fn optimiser_start_in_user_units_is_the_first_design_evaluated() {
     assert_eq!(best["buffer.damping_n_s_per_m"].as_f64(), Some(2000.0));
     assert_eq!(report["options"]["start"], serde_json::json!([1e6, 2000.0]));
 }
+
+#[test]
+fn option_of_a_key_the_study_sets_itself_is_refused() {
+    let paper = common::problem_path("paper.toml").display().to_string();
+    for (args, needles) in [
+        (
+            vec!["optimize", &paper, "--kf", "1e6"],
+            vec![
+                "--kf",
+                "`buffer.stiffness_n_per_m` = 1000000",
+                "design.variable[0]",
+                "would be ignored",
+            ],
+        ),
+        (
+            vec!["sweep", &paper, "--set", "rotor.speed_rpm=25000"],
+            vec![
+                "--set",
+                "`rotor.speed_rpm` = 25000",
+                "scenarios.vary.rotor.speed_rpm",
+                "would be ignored",
+            ],
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = rotordrop_in(dir.path(), &args);
+        assert_input_failure(&out, &format!("{args:?}"), &needles);
+        assert!(!dir.path().join("results").exists());
+    }
+}

@@ -185,6 +185,11 @@ impl ProblemDoc {
         self.set(key, value, "--set")
     }
 
+    /// Every key overridden since loading (by `--set` or an option), with the option's name.
+    pub fn overridden(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.overrides.iter().map(|(k, o)| (k.as_str(), o.as_str()))
+    }
+
     /// Refuses any override of a study key (objective, design, sweep, ...): for commands that
     /// run one drop, where such a key would be silently ignored.
     pub fn refuse_study_overrides(&self, command: &str) -> Result<()> {

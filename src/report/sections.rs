@@ -484,6 +484,17 @@ pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Sect
     for (n, design) in shown.iter().enumerate() {
         let mut series = Vec::new();
         for run in &design.runs {
+            if let Ok((metrics, _)) = &run.drop {
+                warnings.extend(metrics.warnings.iter().map(|w| {
+                    format!(
+                        "{} at {}: outside the model's validity ({}): {}",
+                        design.label,
+                        speed_label(&run.scenario),
+                        w.kind.as_str(),
+                        w.message
+                    )
+                }));
+            }
             match &run.drop {
                 Ok((_, trace)) => series.push(OrbitSeries {
                     label: speed_label(&run.scenario),

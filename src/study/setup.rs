@@ -131,11 +131,12 @@ impl Study {
         Ok(())
     }
 
-    /// Refuses a scenario key that a design variable or a sweep axis also sets: a case would
-    /// take two values for it, and one would silently win.
+    /// Refuses a scenario key that a design variable or a sweep axis also sets, and an option
+    /// (`--set`, `--kf`, ...) of a key that any of them sets: a case would take two values for
+    /// it, and one would silently win.
     fn check_scenario_keys(&self, spec: &ScenarioSpec) -> Result<()> {
         let axes = self.sweep.iter().flat_map(|s| &s.axis);
-        let setters = self
+        let setters: Vec<(String, &String)> = self
             .design
             .variable
             .iter()
@@ -144,7 +145,25 @@ impl Study {
             .chain(
                 axes.enumerate()
                     .map(|(i, a)| (format!("sweep.axis[{i}]"), &a.key)),
-            );
+            )
+            .collect();
+        let scenario_keys = spec.vary.keys().map(|k| (format!("scenarios.vary.{k}"), k));
+        let every_setter = setters.iter().cloned().chain(scenario_keys);
+        for (setter, key) in every_setter {
+            if let Some((_, option)) = self.doc.overridden().find(|(k, _)| *k == key.as_str()) {
+                return Err(Error::invalid(
+                    option,
+                    key,
+                    self.doc.value_text(key),
+                    format!(
+                        "a key that no design variable, sweep axis or scenario sets: {setter} \
+                         in {} sets `{key}` for every case, so this value would be ignored; \
+                         change that entry instead",
+                        self.doc.origin()
+                    ),
+                ));
+            }
+        }
         for (setter, key) in setters {
             if let Some(values) = spec.vary.get(key) {
                 return Err(Error::invalid(
