@@ -93,6 +93,16 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
     ] {
         assert!(md.contains(heading), "no {heading} section");
     }
+    // Without a buffer the catcher bearing takes some 15 x its static rating at 30000 rpm
+    // (33.6 kN against C_0 = 2.3 kN measured): a drop outside the elastic ball law's validity,
+    // listed beside its orbit.
+    assert!(
+        md.contains(
+            "no buffer at 30000 rpm: outside the model's validity (cb\\_overloaded): load per \
+             bearing"
+        ),
+        "no validity warning for the shown drops: {md}"
+    );
     for legend in ["Fig. 5(a)", "Fig. 5(b)", "no buffer", "recommended"] {
         assert!(html.contains(legend), "{legend} not drawn");
     }
