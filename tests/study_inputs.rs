@@ -73,6 +73,28 @@ fn sweep_case_outside_the_rules_is_refused_naming_its_values_and_scenario() {
 }
 
 #[test]
+fn large_sweep_is_checked_on_its_corners_and_axis_values() {
+    // 400 x 200 points x 4 scenarios = 320000 cases, beyond the exhaustive check: the bad
+    // eccentricities are still found, on the damping axis's ends.
+    let body = format!(
+        "[scenarios.vary]\n\"sleeve.race_clearance_m\" = [0.125e-3, 0.05e-3]\n{}\
+         [[sweep.axis]]\nkey = \"buffer.damping_n_s_per_m\"\nmin = 0.0\nmax = 1e4\n\
+         points = 200\n",
+        axis("rotor.eccentricity_m", "0.0", "1e-4", 400)
+    );
+    assert_refused(
+        &["sweep"],
+        &body,
+        &[
+            "[sweep] case 160001-",
+            "buffer.damping_n_s_per_m = 0, scenario rotor.speed_rpm=20000 \
+             sleeve.race_clearance_m=0.00005",
+            "smaller than every clearance",
+        ],
+    );
+}
+
+#[test]
 fn design_corner_outside_the_rules_under_a_scenario_is_refused_naming_it() {
     // Both bounds are valid alone; the upper one exceeds the second scenario's clearance.
     assert_refused(

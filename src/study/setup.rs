@@ -13,6 +13,10 @@ use crate::problem::{
 use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
 
+/// Sweeps up to this many cases have every case checked before they run: 3.5 s of one core
+/// at most, against the hours such a sweep simulates.
+const EXHAUSTIVE_CASES: usize = 100_000;
+
 /// Design variables up to which every corner of the design box is checked (1024 corners).
 const CORNER_VARIABLES: usize = 10;
 
@@ -181,11 +185,29 @@ impl Study {
         Ok(())
     }
 
-    /// Checks every case a sweep would run (`cases`, from [`crate::sweep::SweepSpec::cases`])
+    /// Checks the cases a sweep would run (`cases`, from [`crate::sweep::SweepSpec::cases`])
     /// against the problem's rules before any is simulated; the error names the first bad case.
+    ///
+    /// Up to [`EXHAUSTIVE_CASES`] every case is checked (about 35 us each). Beyond, only the
+    /// cases with at most one axis off its ends: every corner and every axis value, under
+    /// every scenario. The cross-key rules compare keys monotonically, so these bound the rest.
     pub fn check_cases(&self, cases: &[Case]) -> Result<()> {
         use rayon::prelude::*;
-        let first_bad = cases.par_iter().find_map_first(|case| {
+        let axes = self.sweep.iter().flat_map(|s| &s.axis);
+        let ends: Vec<(f64, f64)> = axes.map(|a| (a.min, a.max)).collect();
+        let bounding = |case: &&Case| {
+            let inner = case.values.iter().zip(&ends);
+            inner
+                .filter(|((_, v), (lo, hi))| v != lo && v != hi)
+                .count()
+                <= 1
+        };
+        let checked: Vec<&Case> = if cases.len() <= EXHAUSTIVE_CASES {
+            cases.iter().collect()
+        } else {
+            cases.iter().filter(bounding).collect()
+        };
+        let first_bad = checked.par_iter().find_map_first(|case| {
             let scenario = self.scenario(&case.scenario);
             self.check_point(
                 &case.values,
