@@ -7,9 +7,18 @@ use super::design::DesignSpace;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
-use crate::problem::{Problem, ProblemDoc, Scenario, STUDY_SECTIONS};
-use crate::sweep::{Scale, SweepSpec};
+use crate::problem::{
+    compact_number, is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS,
+};
+use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
+
+/// Sweeps up to this many cases have every case checked before they run: 3.5 s of one core
+/// at most, against the hours such a sweep simulates.
+const EXHAUSTIVE_CASES: usize = 100_000;
+
+/// Design variables up to which every corner of the design box is checked (1024 corners).
+const CORNER_VARIABLES: usize = 10;
 
 /// A problem file read as a design study: the machine, the objective, the design space,
 /// the scenarios and (if present) the sweep grid, all validated.
@@ -65,10 +74,14 @@ impl Study {
         };
         study.check_design()?;
         if let Some(sweep) = &study.sweep {
+            sweep.check_size(study.doc.origin(), study.scenarios.len())?;
             for (i, axis) in sweep.axis.iter().enumerate() {
-                study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, axis.min)?;
+                for bound in [axis.min, axis.max] {
+                    study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, bound)?;
+                }
             }
         }
+        study.check_scenario_keys(&spec)?;
         for scenario in &study.scenarios {
             let mut doc = study.doc.clone();
             for (key, value) in &scenario.overrides {
@@ -77,6 +90,8 @@ impl Study {
             }
             doc.resolve()?;
         }
+        // After each scenario alone, so that a bad scenario value is blamed on itself.
+        study.check_design_corners()?;
         Ok(study)
     }
 
@@ -120,15 +135,180 @@ impl Study {
         Ok(())
     }
 
+    /// Refuses a scenario key that a design variable or a sweep axis also sets, and an option
+    /// (`--set`, `--kf`, ...) of a key that any of them sets: a case would take two values for
+    /// it, and one would silently win.
+    fn check_scenario_keys(&self, spec: &ScenarioSpec) -> Result<()> {
+        let axes = self.sweep.iter().flat_map(|s| &s.axis);
+        let setters: Vec<(String, &String)> = self
+            .design
+            .variable
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (format!("design.variable[{i}]"), &v.key))
+            .chain(
+                axes.enumerate()
+                    .map(|(i, a)| (format!("sweep.axis[{i}]"), &a.key)),
+            )
+            .collect();
+        let scenario_keys = spec.vary.keys().map(|k| (format!("scenarios.vary.{k}"), k));
+        let every_setter = setters.iter().cloned().chain(scenario_keys);
+        for (setter, key) in every_setter {
+            if let Some((_, option)) = self.doc.overridden().find(|(k, _)| *k == key.as_str()) {
+                return Err(Error::invalid(
+                    option,
+                    key,
+                    self.doc.value_text(key),
+                    format!(
+                        "a key that no design variable, sweep axis or scenario sets: {setter} \
+                         in {} sets `{key}` for every case, so this value would be ignored; \
+                         change that entry instead",
+                        self.doc.origin()
+                    ),
+                ));
+            }
+        }
+        for (setter, key) in setters {
+            if let Some(values) = spec.vary.get(key) {
+                return Err(Error::invalid(
+                    self.doc.origin(),
+                    format!("scenarios.vary.{key}"),
+                    scenarios::list_text(values),
+                    format!(
+                        "a key that no design variable or sweep axis sets: {setter} sets \
+                         `{key}` too, and a case cannot take two values for it; vary it in one \
+                         place only"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks the cases a sweep would run (`cases`, from [`crate::sweep::SweepSpec::cases`])
+    /// against the problem's rules before any is simulated; the error names the first bad case.
+    ///
+    /// Up to [`EXHAUSTIVE_CASES`] every case is checked (about 35 us each). Beyond, only the
+    /// cases with at most one axis off its ends: every corner and every axis value, under
+    /// every scenario. The cross-key rules compare keys monotonically, so these bound the rest.
+    pub fn check_cases(&self, cases: &[Case]) -> Result<()> {
+        use rayon::prelude::*;
+        let axes = self.sweep.iter().flat_map(|s| &s.axis);
+        let ends: Vec<(f64, f64)> = axes.map(|a| (a.min, a.max)).collect();
+        let bounding = |case: &&Case| {
+            let inner = case.values.iter().zip(&ends);
+            inner
+                .filter(|((_, v), (lo, hi))| v != lo && v != hi)
+                .count()
+                <= 1
+        };
+        let checked: Vec<&Case> = if cases.len() <= EXHAUSTIVE_CASES {
+            cases.iter().collect()
+        } else {
+            cases.iter().filter(bounding).collect()
+        };
+        let first_bad = checked.par_iter().find_map_first(|case| {
+            let scenario = self.scenario(&case.scenario);
+            self.check_point(
+                &case.values,
+                scenario,
+                &format!("[sweep] {case}"),
+                "[sweep] axes",
+            )
+            .err()
+        });
+        first_bad.map_or(Ok(()), Err)
+    }
+
+    /// Checks every corner of the design box under every scenario (the two extreme corners
+    /// only beyond [`CORNER_VARIABLES`] variables): the problem's cross-key rules compare keys
+    /// monotonically, so a box whose corners are valid problems holds no invalid design.
+    fn check_design_corners(&self) -> Result<()> {
+        let variables = &self.design.variable;
+        let corners: Vec<u64> = if variables.len() <= CORNER_VARIABLES {
+            (0..1u64 << variables.len()).collect()
+        } else {
+            vec![0, u64::MAX]
+        };
+        for scenario in &self.scenarios {
+            for &corner in &corners {
+                let values: Vec<(String, f64)> = variables
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| {
+                        let high = (corner >> i.min(63)) & 1 == 1;
+                        (v.key.clone(), if high { v.max } else { v.min })
+                    })
+                    .collect();
+                let text: Vec<String> = values
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {}", compact_number(*v)))
+                    .collect();
+                let what = format!(
+                    "design corner ({}, scenario {})",
+                    text.join(", "),
+                    scenario.label
+                );
+                self.check_point(&values, scenario, &what, "[design] bounds")?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Resolves `values` under `scenario`; an invalid result names the point as `what` and
+    /// asks to narrow `narrow`.
+    fn check_point(
+        &self,
+        values: &[(String, f64)],
+        scenario: &Scenario,
+        what: &str,
+        narrow: &str,
+    ) -> Result<()> {
+        let doc = self.doc_named(values, scenario, what)?;
+        doc.resolve().map(|_| ()).map_err(|e| match e {
+            Error::Invalid {
+                origin,
+                key,
+                value,
+                allowed,
+            } => Error::Invalid {
+                // A key the point does not set is blamed on its line in the file.
+                origin: if origin.contains(what) {
+                    origin
+                } else {
+                    format!("{origin}, in {what}")
+                },
+                key,
+                value,
+                allowed: format!(
+                    "{allowed}; narrow the {narrow} or the [scenarios] so that every point is \
+                     a valid problem"
+                ),
+            },
+            other => other,
+        })
+    }
+
+    /// The scenario labelled `label`, which must be one of the study's.
+    pub fn scenario(&self, label: &str) -> &Scenario {
+        self.scenarios
+            .iter()
+            .find(|s| s.label == label)
+            .expect("labels come from the study's scenarios")
+    }
+
     /// Checks that `key` is a numeric problem key and that `value` is valid for it.
     fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
-        let section = key.split('.').next().unwrap_or_default();
-        if STUDY_SECTIONS.contains(&section) {
+        if !is_machine_key(key) {
             return Err(Error::invalid(
                 self.doc.origin(),
                 field,
                 key,
-                "a numeric key of the machine or the run, e.g. buffer.stiffness_n_per_m",
+                format!(
+                    "a numeric key of the machine or the run (in {}), e.g. \
+                     buffer.stiffness_n_per_m; a study key changes no drop",
+                    MACHINE_SECTIONS.join(", ")
+                ),
             ));
         }
         let mut doc = self.doc.clone();
@@ -144,6 +324,16 @@ impl Study {
     /// The problem as written with `assignments` under `scenario`, not yet resolved, for
     /// callers that change more keys first.
     pub fn doc_at(&self, assignments: &[(String, f64)], scenario: &Scenario) -> Result<ProblemDoc> {
+        self.doc_named(assignments, scenario, "design point")
+    }
+
+    /// [`Study::doc_at`] with the assignments named `what` in messages.
+    fn doc_named(
+        &self,
+        assignments: &[(String, f64)],
+        scenario: &Scenario,
+        what: &str,
+    ) -> Result<ProblemDoc> {
         let mut doc = self.doc.clone();
         for (key, value) in &scenario.overrides {
             doc.set_f64(
@@ -153,7 +343,7 @@ impl Study {
             )?;
         }
         for (key, value) in assignments {
-            doc.set_f64(key, *value, &format!("{}, design point", self.doc.origin()))?;
+            doc.set_f64(key, *value, &format!("{}, {what}", self.doc.origin()))?;
         }
         Ok(doc)
     }
