@@ -4,6 +4,7 @@
 
 pub mod browser;
 pub mod measure;
+pub mod validation_figures;
 
 #[allow(unused_imports)]
 pub use measure::{paper, problem, problem_path, rel, CONSERVATIVE};

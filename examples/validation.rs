@@ -1,0 +1,206 @@
+//! Prints the generated figures of `docs/validation.md`, or writes them into it.
+//!
+//! ```sh
+//! cargo run --release --example validation                                   # print
+//! cargo run --release --example validation -- --write docs/validation.md     # regenerate
+//! cargo run --release --example validation -- --timing --write docs/validation.md
+//! cargo run --release --example validation -- --check docs/validation.md     # compare
+//! ```
+//!
+//! `--timing` also measures the speed figures (wall times on this machine, never checked by
+//! the tests). `tests/validation_doc.rs` checks the committed document against the same code.
+
+#[path = "../tests/common/measure.rs"]
+mod measure;
+#[path = "../tests/common/validation_figures.rs"]
+mod validation_figures;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+use validation_figures::doc_blocks::{self, Block, Tol};
+use validation_figures::{root, Rotordrop};
+
+/// The `rotordrop` binary beside this example's build, built first in the same profile.
+fn binary() -> PathBuf {
+    let exe = std::env::current_exe().expect("own path");
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/<profile>/examples/validation");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut build = Command::new(cargo);
+    build
+        .args(["build", "--quiet", "--bin", "rotordrop"])
+        .current_dir(root());
+    if profile_dir.file_name().is_some_and(|n| n == "release") {
+        build.arg("--release");
+    }
+    let status = build.status().expect("cargo runs");
+    assert!(status.success(), "building rotordrop failed");
+    profile_dir.join("rotordrop")
+}
+
+/// Median, smallest and largest of `samples` (s), as milliseconds.
+fn spread_ms(mut samples: Vec<f64>) -> (f64, f64, f64) {
+    samples.sort_by(f64::total_cmp);
+    let median = samples[samples.len() / 2];
+    (
+        median * 1e3,
+        samples[0] * 1e3,
+        samples[samples.len() - 1] * 1e3,
+    )
+}
+
+/// Wall times of this machine: one drop in this process and in fresh processes, and the
+/// study's throughput. Measured figures: the tests never compare them.
+fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
+    const RUNS: usize = 21;
+    let b = Block::measured("speed");
+    let shown = Tol::Exact;
+    let paper = root().join("problems/paper.toml");
+    let problem = rotordrop::problem::ProblemDoc::load(&paper)
+        .and_then(|d| d.resolve())
+        .expect("paper.toml");
+    let single = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("one thread");
+    let in_process: Vec<f64> = single.install(|| {
+        (0..RUNS)
+            .map(|_| {
+                let started = Instant::now();
+                rotordrop::simulation::simulate(&problem, false).expect("the paper drop");
+                started.elapsed().as_secs_f64()
+            })
+            .collect()
+    });
+    let fresh: Vec<f64> = (0..RUNS)
+        .map(|_| {
+            let started = Instant::now();
+            let out = Command::new(exe)
+                .arg("simulate")
+                .arg(&paper)
+                .output()
+                .expect("rotordrop runs");
+            assert!(out.status.success());
+            started.elapsed().as_secs_f64()
+        })
+        .collect();
+    let sweep = root().join("problems/paper-sweep.toml");
+    let started = Instant::now();
+    let drops = bin.sweep(&sweep).drops();
+    let study = started.elapsed().as_secs_f64();
+    let started = Instant::now();
+    bin.run(&[
+        "optimize",
+        &paper.display().to_string(),
+        "--log",
+        &bin.scratch("timed-optimise.jsonl").display().to_string(),
+    ]);
+    let optimise = started.elapsed().as_secs_f64();
+    let (med, lo, hi) = spread_ms(in_process);
+    let (f_med, f_lo, f_hi) = spread_ms(fresh);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    b.line(format!(
+        "Measured by `cargo run --release --example validation -- --timing` on a machine with \
+         {} cores shared with other work; wall-clock times, so they vary from run to run.",
+        b.count(threads as u64)
+    ));
+    b.line("");
+    b.line("| figure | value |");
+    b.line("| --- | --- |");
+    b.line(format!(
+        "| one 0.1 s drop of `problems/paper.toml` (Fig. 5(b)), in one process on one thread, {} runs | median {} ms (from {} to {} ms) |",
+        b.count(RUNS as u64),
+        b.fixed(med, 1, shown),
+        b.fixed(lo, 1, shown),
+        b.fixed(hi, 1, shown),
+    ));
+    b.line(format!(
+        "| `rotordrop simulate problems/paper.toml` in a fresh process (start, problem file, drop, table), {} runs | median {} ms (from {} to {} ms) |",
+        b.count(RUNS as u64),
+        b.fixed(f_med, 1, shown),
+        b.fixed(f_lo, 1, shown),
+        b.fixed(f_hi, 1, shown),
+    ));
+    b.line(format!(
+        "| the paper's study, `rotordrop sweep problems/paper-sweep.toml` ({} drops, every core) | {} s, {} drops/s |",
+        b.count(drops as u64),
+        b.fixed(study, 1, shown),
+        b.fixed(drops as f64 / study, 0, shown),
+    ));
+    b.line(format!(
+        "| the default optimisation, `rotordrop optimize problems/paper.toml` | {} s |",
+        b.fixed(optimise, 2, shown),
+    ));
+    b.line("");
+    b.line(
+        "`cargo bench --bench drop` and `cargo bench --bench sweep` measure the same drop and \
+         the sweep's throughput on one and two threads with criterion.",
+    );
+    b
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let timing = args.iter().any(|a| a == "--timing");
+    let path_after = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .map(|i| args.get(i + 1).map(PathBuf::from))
+    };
+    let (write, check) = (path_after("--write"), path_after("--check"));
+    let exe = binary();
+    let bin = Rotordrop::new(&exe);
+    let mut blocks = validation_figures::all_blocks(&bin);
+    if timing {
+        blocks.push(speed_block(&bin, &exe));
+    }
+    if let Some(path) = check {
+        let Some(path) = path else {
+            eprintln!("--check needs the document's path");
+            return ExitCode::from(2);
+        };
+        let doc =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let errors = doc_blocks::check(&doc, &blocks);
+        for e in &errors {
+            eprintln!("{}: {e}", path.display());
+        }
+        return if errors.is_empty() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
+        };
+    }
+    match write {
+        None => {
+            for block in &blocks {
+                println!("## {}\n\n{}", block.name, block.render());
+            }
+            ExitCode::SUCCESS
+        }
+        Some(None) => {
+            eprintln!("--write needs the document's path");
+            ExitCode::from(2)
+        }
+        Some(Some(path)) => {
+            let doc = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            match doc_blocks::splice(&doc, &blocks) {
+                Ok(text) => {
+                    std::fs::write(&path, text)
+                        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                    eprintln!("{}: {} blocks written", path.display(), blocks.len());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("{}: {e}", path.display());
+                    ExitCode::from(2)
+                }
+            }
+        }
+    }
+}

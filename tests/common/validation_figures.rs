@@ -1,0 +1,1013 @@
+//! The figures of `docs/validation.md`, computed afresh: the paper's `K_f` x `C_f` study and
+//! the optimisation by the `rotordrop` binary (its command line and results columns are its
+//! contract), the integrator's orders through `rotordrop::integrator`, and the physics checks.
+//! `examples/validation.rs` prints or writes them; `tests/validation_doc.rs` checks the
+//! committed document against them.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::Vector2;
+use rotordrop::integrator::{integrate, OdeSystem, StepLimits, Tolerances};
+use rotordrop::problem::{Problem, ProblemDoc};
+
+#[path = "doc_blocks.rs"]
+pub mod doc_blocks;
+
+use super::measure;
+use doc_blocks::{Block, Tol};
+
+/// The repository's root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A bundled problem file, resolved.
+fn bundled(name: &str) -> Problem {
+    let path = root().join("problems").join(name);
+    ProblemDoc::load(&path)
+        .and_then(|doc| doc.resolve())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The `rotordrop` binary, run in a scratch directory so that no results file is left behind.
+pub struct Rotordrop {
+    exe: PathBuf,
+    scratch: tempfile::TempDir,
+    /// Sweeps run so far: each writes a fresh results file, so none resumes another.
+    sweeps: AtomicUsize,
+}
+
+impl Rotordrop {
+    /// The binary at `exe`.
+    pub fn new(exe: &Path) -> Self {
+        Rotordrop {
+            exe: exe.to_path_buf(),
+            scratch: tempfile::tempdir().expect("scratch directory"),
+            sweeps: AtomicUsize::new(0),
+        }
+    }
+
+    /// A file name in the scratch directory.
+    pub fn scratch(&self, name: &str) -> PathBuf {
+        self.scratch.path().join(name)
+    }
+
+    /// Runs `rotordrop args...` with the results directory in scratch; returns stdout.
+    pub fn run(&self, args: &[&str]) -> String {
+        let results = self.scratch("results");
+        let out = Command::new(&self.exe)
+            .args(args)
+            .arg("--results")
+            .arg(&results)
+            .current_dir(self.scratch.path())
+            .output()
+            .unwrap_or_else(|e| panic!("{}: {e}", self.exe.display()));
+        assert!(
+            out.status.success(),
+            "rotordrop {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).expect("UTF-8 output")
+    }
+
+    /// Runs `rotordrop sweep` on a problem file and reads the results.
+    pub fn sweep(&self, problem: &Path) -> Sweep {
+        let name = problem.file_stem().unwrap().to_string_lossy().into_owned();
+        let run = self.sweeps.fetch_add(1, Ordering::Relaxed);
+        let out = self.scratch(&format!("{name}-{run}.csv"));
+        self.run(&[
+            "sweep",
+            &problem.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ]);
+        Sweep::read(&out)
+    }
+}
+
+/// One case of a sweep: a design under one scenario.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Column values by name.
+    cells: BTreeMap<String, String>,
+}
+
+impl Case {
+    fn text(&self, column: &str) -> &str {
+        self.cells
+            .get(column)
+            .unwrap_or_else(|| panic!("no results column {column}"))
+    }
+
+    fn f64(&self, column: &str) -> f64 {
+        self.text(column)
+            .parse()
+            .unwrap_or_else(|_| panic!("{column} = {}", self.text(column)))
+    }
+
+    fn flag(&self, column: &str) -> bool {
+        self.text(column) == "true"
+    }
+}
+
+/// A sweep's results on its `K_f` x `C_f` grid.
+pub struct Sweep {
+    /// Grid stiffnesses, ascending (N/m).
+    pub kfs: Vec<f64>,
+    /// Grid dampings, ascending (N s/m).
+    pub cfs: Vec<f64>,
+    /// Scenario labels, in file order.
+    pub scenarios: Vec<String>,
+    /// Cases by (K_f index, C_f index), one per scenario in scenario order.
+    cases: BTreeMap<(usize, usize), Vec<Case>>,
+}
+
+const KF: &str = "buffer.stiffness_n_per_m";
+const CF: &str = "buffer.damping_n_s_per_m";
+
+fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+impl Sweep {
+    fn read(path: &Path) -> Sweep {
+        let mut reader = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_path(path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let header = reader.headers().expect("header").clone();
+        let rows: Vec<Case> = reader
+            .records()
+            .map(|r| Case {
+                cells: header
+                    .iter()
+                    .zip(r.expect("results row").iter())
+                    .map(|(h, v)| (h.to_string(), v.to_string()))
+                    .collect(),
+            })
+            .collect();
+        let kfs = sorted_unique(rows.iter().map(|c| c.f64(KF)).collect());
+        let cfs = sorted_unique(rows.iter().map(|c| c.f64(CF)).collect());
+        let mut scenarios: Vec<String> = Vec::new();
+        for c in &rows {
+            if !scenarios.iter().any(|s| s == c.text("scenario")) {
+                scenarios.push(c.text("scenario").to_string());
+            }
+        }
+        scenarios.sort_by(|a, b| speed_of(a).total_cmp(&speed_of(b)));
+        let at = |v: &[f64], x: f64| v.iter().position(|&y| y == x).unwrap();
+        let mut cases: BTreeMap<(usize, usize), Vec<Case>> = BTreeMap::new();
+        for c in rows {
+            cases
+                .entry((at(&kfs, c.f64(KF)), at(&cfs, c.f64(CF))))
+                .or_default()
+                .push(c);
+        }
+        for v in cases.values_mut() {
+            v.sort_by(|a, b| speed_of(a.text("scenario")).total_cmp(&speed_of(b.text("scenario"))));
+            assert_eq!(v.len(), scenarios.len(), "a design without every scenario");
+        }
+        assert_eq!(cases.len(), kfs.len() * cfs.len(), "an incomplete grid");
+        Sweep {
+            kfs,
+            cfs,
+            scenarios,
+            cases,
+        }
+    }
+
+    fn design(&self, i: usize, j: usize) -> &[Case] {
+        &self.cases[&(i, j)]
+    }
+
+    fn worst(&self, i: usize, j: usize, column: &str) -> f64 {
+        self.design(i, j)
+            .iter()
+            .map(|c| c.f64(column))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    fn feasible(&self, i: usize, j: usize) -> bool {
+        self.design(i, j).iter().all(|c| c.flag("feasible"))
+    }
+
+    fn collides(&self, i: usize, j: usize, scenario: usize) -> bool {
+        self.design(i, j)[scenario].f64("rotor_sleeve_collisions") > 0.0
+    }
+
+    /// Drops in the sweep: designs times scenarios.
+    pub fn drops(&self) -> usize {
+        self.cases.len() * self.scenarios.len()
+    }
+
+    fn designs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.cases.keys().copied()
+    }
+
+    /// The best worst-case objective among designs feasible at every scenario; with `robust`,
+    /// only designs whose eight grid neighbours (those inside the grid) are feasible too.
+    fn best(&self, robust: bool) -> Option<(f64, usize, usize)> {
+        let ok = |i: usize, j: usize| {
+            let near = |k: usize, n: usize| k.saturating_sub(1)..=(k + 1).min(n - 1);
+            if robust {
+                near(i, self.kfs.len())
+                    .all(|a| near(j, self.cfs.len()).all(|b| self.feasible(a, b)))
+            } else {
+                self.feasible(i, j)
+            }
+        };
+        self.designs()
+            .filter(|&(i, j)| ok(i, j))
+            .map(|(i, j)| (self.worst(i, j, "objective"), i, j))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+    }
+}
+
+/// The speed (rpm) of a scenario label `rotor.speed_rpm=V`.
+fn speed_of(label: &str) -> f64 {
+    label
+        .strip_prefix("rotor.speed_rpm=")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("scenario {label} is not a speed"))
+}
+
+/// The paper's design window (MODEL.md 8): `K_f` 7e5-5e6 N/m, `C_f` 2000-8000 N s/m.
+const WINDOW_KF: (f64, f64) = (7e5, 5e6);
+const WINDOW_CF: (f64, f64) = (2000.0, 8000.0);
+/// The force the paper's Fig. 3 calls low (N).
+const LOW_FORCE_N: f64 = 600.0;
+
+/// Values of well-conditioned drops: peaks, margins, objectives.
+const STUDY_TOL: Tol = Tol::Rel(1e-3);
+/// Peaks of undamped drops, which are chaotic (MODEL.md 7): only their size is a claim.
+const CHAOTIC_TOL: Tol = Tol::Rel(0.5);
+
+/// The blocks of the paper's study (Figs. 3 and 4) and of the optimisation.
+pub fn study_blocks(bin: &Rotordrop) -> Vec<Block> {
+    let study = bin.sweep(&root().join("problems/paper-sweep.toml"));
+    let paper = bundled("paper.toml");
+    vec![
+        grid_block(&study),
+        low_force_block(&study, &paper),
+        damping_block(&study, &paper),
+        collision_block(&study, &paper),
+        optimisation_block(bin, &study),
+    ]
+}
+
+fn grid_block(s: &Sweep) -> Block {
+    let b = Block::generated("study-grid");
+    let speeds: Vec<String> = s
+        .scenarios
+        .iter()
+        .map(|l| b.fixed(speed_of(l), 0, Tol::Exact))
+        .collect();
+    let line = format!(
+        "`rotordrop sweep problems/paper-sweep.toml`: a {} x {} grid, `K_f` {}-{} N/m (log), \
+         `C_f` {}-{} N s/m, at {} rpm: {} drops.",
+        b.count(s.kfs.len() as u64),
+        b.count(s.cfs.len() as u64),
+        b.sci(s.kfs[0], 0, Tol::Exact),
+        b.sci(*s.kfs.last().unwrap(), 0, Tol::Exact),
+        b.fixed(s.cfs[0], 0, Tol::Exact),
+        b.fixed(*s.cfs.last().unwrap(), 0, Tol::Exact),
+        speeds.join(" and "),
+        b.count(s.drops() as u64),
+    );
+    b.line(line);
+    b
+}
+
+/// For a lower bound on `C_f`, the widest run of grid `K_f` over which every design with
+/// at least that damping stays below the low force at every scenario.
+fn low_force_run(s: &Sweep, j0: usize) -> Option<(usize, usize)> {
+    let low =
+        |i: usize| (j0..s.cfs.len()).all(|j| s.worst(i, j, "peak_contact_force_n") < LOW_FORCE_N);
+    let mut best: Option<(usize, usize)> = None;
+    let mut start = None;
+    for i in 0..=s.kfs.len() {
+        match (i < s.kfs.len() && low(i), start) {
+            (true, None) => start = Some(i),
+            (false, Some(a)) => {
+                if best.is_none_or(|(p, q)| i - a > q - p + 1) {
+                    best = Some((a, i - 1));
+                }
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    best
+}
+
+fn in_window(s: &Sweep, i: usize, j: usize) -> bool {
+    let (kf, cf) = (s.kfs[i], s.cfs[j]);
+    kf >= WINDOW_KF.0 && kf <= WINDOW_KF.1 && cf >= WINDOW_CF.0 && cf <= WINDOW_CF.1
+}
+
+fn low_force_block(s: &Sweep, paper: &Problem) -> Block {
+    let b = Block::generated("study-low-force");
+    b.line(format!(
+        "Peak CB contact force below {} N at every speed (the worst of the speeds at each \
+         design), for every grid `C_f` from a lower bound up to {} N s/m: the widest run of \
+         grid `K_f` where it holds.",
+        b.fixed(LOW_FORCE_N, 0, Tol::Exact),
+        b.fixed(*s.cfs.last().unwrap(), 0, Tol::Exact)
+    ));
+    b.line("");
+    b.line("| `C_f` at least (N s/m) | `K_f` from (N/m) | `K_f` to (N/m) | designs |");
+    b.line("| --- | --- | --- | --- |");
+    for j0 in 1..s.cfs.len() {
+        if s.cfs[j0] > WINDOW_CF.0 + 1000.0 {
+            break;
+        }
+        let row = match low_force_run(s, j0) {
+            Some((a, z)) => format!(
+                "| {} | {} | {} | {} |",
+                b.fixed(s.cfs[j0], 0, Tol::Exact),
+                b.sci(s.kfs[a], 2, Tol::Exact),
+                b.sci(s.kfs[z], 2, Tol::Exact),
+                b.count(((z - a + 1) * (s.cfs.len() - j0)) as u64)
+            ),
+            None => format!(
+                "| {} | none | none | 0 |",
+                b.fixed(s.cfs[j0], 0, Tol::Exact)
+            ),
+        };
+        b.line(row);
+    }
+    b.line("");
+    let window: Vec<(usize, usize)> = s.designs().filter(|&(i, j)| in_window(s, i, j)).collect();
+    let feasible = window.iter().filter(|&&(i, j)| s.feasible(i, j)).count();
+    let colliding = window
+        .iter()
+        .filter(|&&(i, j)| (0..s.scenarios.len()).any(|k| s.collides(i, j, k)))
+        .count();
+    let range = |column: &str| {
+        let v: Vec<f64> = window.iter().map(|&(i, j)| s.worst(i, j, column)).collect();
+        (
+            v.iter().copied().fold(f64::INFINITY, f64::min),
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    };
+    let (lo, hi) = range("peak_contact_force_n");
+    let (lo_b, hi_b) = range("peak_load_per_bearing_n");
+    let c0 = paper.catcher_bearing.static_load_rating_n;
+    b.line(format!(
+        "The paper's window (`K_f` {}-{} N/m, `C_f` {}-{} N s/m) holds {} grid designs; {} of \
+         them meet every requirement of `problems/paper.toml` at every speed and {} has the \
+         rotor touch the sleeve. Their worst-case peaks are {}-{} N, {}-{} N per bearing \
+         against `C_0` = {} N.",
+        b.sci(WINDOW_KF.0, 0, Tol::Exact),
+        b.sci(WINDOW_KF.1, 0, Tol::Exact),
+        b.fixed(WINDOW_CF.0, 0, Tol::Exact),
+        b.fixed(WINDOW_CF.1, 0, Tol::Exact),
+        b.count(window.len() as u64),
+        b.count(feasible as u64),
+        b.count(colliding as u64),
+        b.fixed(lo, 0, STUDY_TOL),
+        b.fixed(hi, 0, STUDY_TOL),
+        b.fixed(lo_b, 0, STUDY_TOL),
+        b.fixed(hi_b, 0, STUDY_TOL),
+        b.fixed(c0, 0, Tol::Exact),
+    ));
+    b
+}
+
+fn damping_block(s: &Sweep, paper: &Problem) -> Block {
+    let b = Block::generated("study-damping");
+    let m_s = paper.sleeve.mass_kg;
+    for (k, label) in s.scenarios.iter().enumerate() {
+        let rpm = speed_of(label);
+        let omega = rpm * std::f64::consts::PI / 30.0;
+        let (peak_i, peak) = (0..s.kfs.len())
+            .map(|i| (i, s.design(i, 0)[k].f64("peak_contact_force_n")))
+            .max_by(|a, c| a.1.total_cmp(&c.1))
+            .unwrap();
+        let low = (0..s.kfs.len())
+            .map(|i| s.design(i, 0)[k].f64("peak_contact_force_n"))
+            .fold(f64::INFINITY, f64::min);
+        b.line(format!(
+            "- At {} rpm with `C_f` = {}: peaks from {} kN to {} kN (at `K_f` {} N/m); the \
+             levitated sleeve mode is resonant at `K_f` = `m_s omega^2` = {} N/m.",
+            b.fixed(rpm, 0, Tol::Exact),
+            b.fixed(s.cfs[0], 0, Tol::Exact),
+            b.fixed(low / 1e3, 1, CHAOTIC_TOL),
+            b.fixed(peak / 1e3, 1, CHAOTIC_TOL),
+            b.sci(s.kfs[peak_i], 2, Tol::Exact),
+            b.sci(m_s * omega * omega, 2, Tol::Exact),
+        ));
+    }
+    let overloaded = s
+        .designs()
+        .flat_map(|(i, j)| s.design(i, j).iter())
+        .filter(|c| c.flag("cb_overloaded"))
+        .count();
+    let undamped = s
+        .designs()
+        .filter(|&(_, j)| j == 0)
+        .flat_map(|(i, j)| s.design(i, j).iter())
+        .filter(|c| c.flag("cb_overloaded"))
+        .count();
+    b.line(format!(
+        "- {} of the {} drops overload the CB (peak load per bearing above `C_0`), {} of them \
+         among the {} undamped ones.",
+        b.count(overloaded as u64),
+        b.count(s.drops() as u64),
+        b.count(undamped as u64),
+        b.count((s.kfs.len() * s.scenarios.len()) as u64),
+    ));
+    b.line(format!(
+        "*Checked: undamped peaks within {} % (chaotic), counts and grid values exact.*",
+        b.fixed(50.0, 0, Tol::Exact)
+    ));
+    b
+}
+
+fn collision_block(s: &Sweep, paper: &Problem) -> Block {
+    let b = Block::generated("study-collisions");
+    let every =
+        |i: usize| (0..s.cfs.len()).all(|j| (0..s.scenarios.len()).all(|k| s.collides(i, j, k)));
+    let below = (0..s.kfs.len()).take_while(|&i| every(i)).last();
+    let border =
+        paper.rotor.mass_kg * paper.model.gravity_m_per_s2 / paper.buffer.rotor_clearance_m;
+    if let Some(i) = below {
+        b.line(format!(
+            "- Every design with `K_f` up to {} N/m collides at every `C_f` and speed; the next \
+             grid stiffness, {} N/m, lies above the static border `m_r g / s` = {} N/m, below \
+             which the rotor's weight alone pushes it onto the sleeve.",
+            b.sci(s.kfs[i], 2, Tol::Exact),
+            b.sci(s.kfs[i + 1], 2, Tol::Exact),
+            b.sci(border, 2, Tol::Exact),
+        ));
+    }
+    for (k, label) in s.scenarios.iter().enumerate() {
+        let stiff: Vec<(usize, usize)> = s
+            .designs()
+            .filter(|&(i, j)| s.kfs[i] > WINDOW_KF.1 && j > 0 && s.collides(i, j, k))
+            .collect();
+        let rpm = b.fixed(speed_of(label), 0, Tol::Exact);
+        if stiff.is_empty() {
+            b.line(format!(
+                "- At {rpm} rpm no damped design stiffer than the paper's window collides."
+            ));
+            continue;
+        }
+        let kf = |f: fn(f64, f64) -> f64| stiff.iter().map(|&(i, _)| s.kfs[i]).reduce(f).unwrap();
+        let cf = |f: fn(f64, f64) -> f64| stiff.iter().map(|&(_, j)| s.cfs[j]).reduce(f).unwrap();
+        b.line(format!(
+            "- At {rpm} rpm {} damped designs stiffer than the paper's window collide, with \
+             `K_f` {}-{} N/m and `C_f` {}-{} N s/m.",
+            b.count(stiff.len() as u64),
+            b.sci(kf(f64::min), 2, Tol::Exact),
+            b.sci(kf(f64::max), 2, Tol::Exact),
+            b.fixed(cf(f64::min), 0, Tol::Exact),
+            b.fixed(cf(f64::max), 0, Tol::Exact),
+        ));
+    }
+    b
+}
+
+fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
+    let b = Block::generated("optimisation");
+    let problem = root().join("problems/paper.toml");
+    let grid = bin.sweep(&problem);
+    let log = bin.scratch("optimise.jsonl");
+    let out = bin.run(&[
+        "optimize",
+        &problem.display().to_string(),
+        "--json",
+        "--log",
+        &log.display().to_string(),
+    ]);
+    let opt: serde_json::Value = serde_json::from_str(&out).expect("optimize --json");
+    let num = |v: &serde_json::Value| v.as_f64().expect("a number");
+    let worst_peak = opt["per_scenario"]
+        .as_array()
+        .expect("per_scenario")
+        .iter()
+        .map(|s| num(&s["metrics"]["peak_contact_force_n"]))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (kf, cf) = (num(&opt["best"][KF]), num(&opt["best"][CF]));
+    let optimum_tol = Tol::Rel(0.05);
+    b.line("| | objective (peak load per bearing / `C_0`) | `K_f` (N/m) | `C_f` (N s/m) |");
+    b.line("| --- | --- | --- | --- |");
+    let (obj, i, j) = grid.best(false).expect("a feasible grid design");
+    b.line(format!(
+        "| best feasible point of the {} x {} grid ({} drops) | {} | {} | {} |",
+        b.count(grid.kfs.len() as u64),
+        b.count(grid.cfs.len() as u64),
+        b.count(grid.drops() as u64),
+        b.fixed(obj, 5, STUDY_TOL),
+        b.sci(grid.kfs[i], 2, Tol::Exact),
+        b.fixed(grid.cfs[j], 0, Tol::Exact),
+    ));
+    b.line(format!(
+        "| global-local optimiser, {} evaluations ({} drops) | **{}** ({} N worst case) | **{}** | **{}** |",
+        b.count(opt["evaluations"].as_u64().expect("evaluations")),
+        b.count(opt["simulations"].as_u64().expect("simulations")),
+        b.fixed(num(&opt["objective"]), 5, STUDY_TOL),
+        b.fixed(worst_peak, 0, STUDY_TOL),
+        b.sci(kf, 2, optimum_tol),
+        b.fixed(cf, 0, optimum_tol),
+    ));
+    b.line("");
+    let binding = opt["constraints"]
+        .as_object()
+        .expect("constraints")
+        .iter()
+        .map(|(k, v)| (k.clone(), num(v)))
+        .min_by(|a, c| a.1.total_cmp(&c.1))
+        .expect("a constraint");
+    let window_best = grid
+        .designs()
+        .filter(|&(i, j)| in_window(&grid, i, j) && grid.feasible(i, j))
+        .map(|(i, j)| grid.worst(i, j, "peak_contact_force_n"))
+        .fold(f64::INFINITY, f64::min);
+    b.line(format!(
+        "The optimum's tightest constraint is `{}`, with margin {} against the {} required; \
+         the best feasible grid design inside the paper's window peaks at {} N against the \
+         optimum's {} N.",
+        binding.0,
+        b.fixed(binding.1, 3, STUDY_TOL),
+        b.fixed(paper_required_margin(), 1, Tol::Exact),
+        b.fixed(window_best, 0, STUDY_TOL),
+        b.fixed(worst_peak, 0, STUDY_TOL),
+    ));
+    b.line("");
+    sensitivity(bin, &b, kf, cf);
+    b.line("");
+    let robust: Vec<String> = [(study, "paper-sweep"), (&grid, "paper")]
+        .iter()
+        .map(|(s, name)| {
+            let (_, i, j) = s.best(true).expect("a robust grid design");
+            format!(
+                "`K_f` {} N/m, `C_f` {} N s/m on the `{name}.toml` grid",
+                b.sci(s.kfs[i], 2, Tol::Exact),
+                b.fixed(s.cfs[j], 0, Tol::Exact)
+            )
+        })
+        .collect();
+    b.line(format!(
+        "The best grid designs whose eight grid neighbours also meet every requirement: {}.",
+        robust.join(" and ")
+    ));
+    b
+}
+
+/// `required_margin` of the bundled problem's objective.
+fn paper_required_margin() -> f64 {
+    let doc = ProblemDoc::load(&root().join("problems/paper.toml")).expect("paper.toml");
+    doc.table()["objective"]["required_margin"]
+        .as_float()
+        .expect("objective.required_margin")
+}
+
+/// The optimum moved by -20 % and +20 % in `K_f` and in `C_f`, as a two-by-two-point sweep of
+/// `problems/paper.toml`: a line per move with its tightest margin.
+fn sensitivity(bin: &Rotordrop, b: &Block, kf: f64, cf: f64) {
+    let file = bin.scratch("sensitivity.toml");
+    let base = root().join("problems/paper.toml").display().to_string();
+    let axis = |key: &str, v: f64| {
+        format!(
+            "[[sweep.axis]]\nkey = \"{key}\"\nmin = {}\nmax = {}\npoints = 3\n",
+            0.8 * v,
+            1.2 * v
+        )
+    };
+    std::fs::write(
+        &file,
+        format!(
+            "extends = {base:?}\n[sweep]\n{}{}",
+            axis(KF, kf),
+            axis(CF, cf)
+        ),
+    )
+    .expect("sensitivity problem written");
+    let s = bin.sweep(&file);
+    b.line("| design | tightest margin at the worst speed | meets every requirement |");
+    b.line("| --- | --- | --- |");
+    let margin = |i: usize, j: usize| {
+        s.design(i, j)
+            .iter()
+            .flat_map(|c| {
+                c.cells
+                    .iter()
+                    .filter(|(k, _)| k.starts_with("margin_") && *k != "margin_cb_overload")
+                    .map(|(_, v)| v.parse::<f64>().expect("margin"))
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    for (label, i, j) in [
+        ("the optimum", 1, 1),
+        ("`K_f` -20 %", 0, 1),
+        ("`K_f` +20 %", 2, 1),
+        ("`C_f` -20 %", 1, 0),
+        ("`C_f` +20 %", 1, 2),
+    ] {
+        b.line(format!(
+            "| {label} | {} | {} |",
+            b.fixed(margin(i, j), 3, STUDY_TOL),
+            if s.feasible(i, j) { "yes" } else { "no" }
+        ));
+    }
+}
+
+/// `y'' = -y` from `(1, 0)`: exact solution `(cos t, -sin t)`.
+struct Oscillator;
+
+impl OdeSystem<2> for Oscillator {
+    fn rhs(&self, _t: f64, y: &nalgebra::SVector<f64, 2>) -> nalgebra::SVector<f64, 2> {
+        Vector2::new(y[1], -y[0])
+    }
+}
+
+/// Largest error against the exact solution at the step ends and at the middle of every step,
+/// integrating to `t_end` with `limits` and `rtol` (absolute tolerance `rtol` too).
+fn oscillator_errors(limits: StepLimits, rtol: f64, t_end: f64) -> (f64, f64) {
+    let tolerances = Tolerances {
+        rtol,
+        atol: Vector2::repeat(rtol),
+    };
+    let exact = |t: f64| Vector2::new(t.cos(), -t.sin());
+    let (mut ends, mut middles) = (0.0f64, 0.0f64);
+    integrate(
+        &Oscillator,
+        0.0,
+        Vector2::new(1.0, 0.0),
+        t_end,
+        limits,
+        &tolerances,
+        |step| {
+            ends = ends.max((step.y1 - exact(step.t1)).norm());
+            let mid = 0.5 * (step.t0 + step.t1);
+            middles = middles.max((step.interpolate(mid) - exact(mid)).norm());
+            Ok(())
+        },
+    )
+    .expect("the oscillator integrates");
+    (ends, middles)
+}
+
+/// Steps of exactly `h`: the error test passes whatever the step, which the step limits hold.
+fn fixed(h: f64) -> (f64, f64) {
+    let limits = StepLimits {
+        initial: h,
+        max: h,
+        min: 1e-3 * h,
+        max_steps: 10_000_000,
+    };
+    oscillator_errors(limits, 1e10, 10.0)
+}
+
+/// Every checked block of the document.
+pub fn all_blocks(bin: &Rotordrop) -> Vec<Block> {
+    let ((physics, paper), (integrator, study)) = rayon::join(
+        || rayon::join(physics_block, paper_block),
+        || (integrator_block(), study_blocks(bin)),
+    );
+    let mut blocks = vec![physics, integrator, paper];
+    blocks.extend(study);
+    blocks
+}
+
+/// The integrator's orders on the harmonic oscillator, re-measured through the public API.
+pub fn integrator_block() -> Block {
+    let b = Block::generated("integrator");
+    let order = |e: (f64, f64), f: (f64, f64)| ((e.0 / f.0).log2(), (e.1 / f.1).log2());
+    let (h0, h1) = (0.1, 0.05);
+    let (coarse, fine) = (fixed(h0), fixed(h1));
+    let (end_order, mid_order) = order(coarse, fine);
+    let tols = [1e-6, 1e-9, 1e-12];
+    let adaptive: Vec<f64> = tols
+        .iter()
+        .map(|&tol| {
+            let limits = StepLimits {
+                initial: 1e-3,
+                max: 1.0,
+                min: 1e-12,
+                max_steps: 10_000_000,
+            };
+            oscillator_errors(limits, tol, 10.0).0
+        })
+        .collect();
+    let slope = (adaptive[2] / adaptive[0]).log10() / (tols[2] / tols[0]).log10();
+    let tol = Tol::Rel(1e-2);
+    b.line("| check | known independently | measured |");
+    b.line("| --- | --- | --- |");
+    b.line(format!(
+        "| order with the step fixed | `y'' = -y` over {} s, exact solution; steps {} and {} s | \
+         observed order {} at the step ends (Dormand-Prince 5(4) is fifth order) |",
+        b.fixed(10.0, 0, Tol::Exact),
+        b.fixed(h0, 2, Tol::Exact),
+        b.fixed(h1, 2, Tol::Exact),
+        b.fixed(end_order, 2, tol),
+    ));
+    b.line(format!(
+        "| dense output | same steps, error at the middle of every step | {} and {} at steps {} \
+         and {} s: observed order {} (the continuous extension is fourth order, so its error \
+         per step falls at least as the fifth power of the step) |",
+        b.sci(coarse.1, 1, tol),
+        b.sci(fine.1, 1, tol),
+        b.fixed(h0, 2, Tol::Exact),
+        b.fixed(h1, 2, Tol::Exact),
+        b.fixed(mid_order, 2, tol),
+    ));
+    let cells: Vec<String> = tols
+        .iter()
+        .zip(&adaptive)
+        .map(|(&t, &e)| format!("{} at {}", b.sci(e, 1, tol), b.sci(t, 0, Tol::Exact)))
+        .collect();
+    b.line(format!(
+        "| adaptive error against tolerance | same problem, adaptive steps, `rtol` = `atol` | \
+         global error {}: slope {} in log-log |",
+        cells.join(", "),
+        b.fixed(slope, 2, tol),
+    ));
+    let blow_up = collapse();
+    b.line(format!(
+        "| step collapse | `y' = y^2` from `y(0) = 1` blows up at t = 1 | stops at t = {} with \
+         \"{}\" |",
+        b.fixed(blow_up.time, 4, Tol::Rel(1e-4)),
+        blow_up.cause.split(" to ").next().unwrap_or_default(),
+    ));
+    b
+}
+
+/// `y' = y^2`: `y = 1 / (1 - t)`, infinite at t = 1.
+struct BlowUp;
+
+impl OdeSystem<1> for BlowUp {
+    fn rhs(&self, _t: f64, y: &nalgebra::SVector<f64, 1>) -> nalgebra::SVector<f64, 1> {
+        y.component_mul(y)
+    }
+}
+
+/// Integrates `y' = y^2` towards t = 2 and returns why it stopped.
+fn collapse() -> rotordrop::integrator::Failure {
+    let tolerances = Tolerances {
+        rtol: 1e-8,
+        atol: nalgebra::SVector::<f64, 1>::repeat(1e-8),
+    };
+    let limits = StepLimits {
+        initial: 1e-3,
+        max: 0.1,
+        min: 1e-12,
+        max_steps: 10_000_000,
+    };
+    integrate(
+        &BlowUp,
+        0.0,
+        nalgebra::SVector::<f64, 1>::repeat(1.0),
+        2.0,
+        limits,
+        &tolerances,
+        |_| Ok(()),
+    )
+    .expect_err("the solution blows up")
+}
+
+/// Physical values of the checks: forces, times, deflections, stiffnesses.
+const VALUE_TOL: Tol = Tol::Rel(1e-3);
+/// Measured errors and mismatches: numerical noise, meaningful as a size only.
+const ERROR_TOL: Tol = Tol::Rel(1.0);
+
+/// The largest of `values`.
+fn largest(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0, f64::max)
+}
+
+/// The physics checks against closed forms, conservation and symmetry (`measure`).
+pub fn physics_block() -> Block {
+    let b = Block::generated("physics");
+    let ((lev, (rest, defl)), ((loose, tight), (spin, (variants, mirror)))) = rayon::join(
+        || {
+            rayon::join(measure::levitated_vs_integrated, || {
+                rayon::join(measure::rest_in_bearing, measure::race_deflection)
+            })
+        },
+        || {
+            rayon::join(
+                || {
+                    rayon::join(
+                        || measure::energy_drift(1e-6, 1e-11),
+                        || measure::energy_drift(1e-9, 1e-14),
+                    )
+                },
+                || {
+                    rayon::join(measure::spin_up, || {
+                        rayon::join(measure::friction_variants, measure::mirror)
+                    })
+                },
+            )
+        },
+    );
+    let um = |m: f64| b.fixed(m * 1e6, 4, VALUE_TOL);
+    b.line("| check | measured by | known independently | measured |");
+    b.line("| --- | --- | --- | --- |");
+    b.line(format!(
+        "| levitated steady state | `levitated_vs_integrated` | eq. 1 integrated for 0.2 s from \
+         rest (rtol 1e-10) | closed form and integration agree to {} m on a {} um orbit |",
+        b.sci(lev.max_error_m, 1, ERROR_TOL),
+        b.fixed(lev.orbit_radius_m * 1e6, 2, VALUE_TOL),
+    ));
+    b.line(format!(
+        "| rest in the bearing, both CB forms | `rest_in_bearing` | `K_c delta^(10/9) = (m_r + \
+         m_s) g` = {} N; ball load = weight, straight down | after 0.4 s of settling: \
+         penetration within {}, `F_n` within {}, ball force within {} of the weight, sideways \
+         {} of it; speed left {} m/s |",
+        b.fixed(rest[0].weight_n, 2, VALUE_TOL),
+        b.sci(
+            largest(rest.iter().map(|r| r.penetration_error)),
+            1,
+            ERROR_TOL
+        ),
+        b.sci(
+            largest(rest.iter().map(|r| r.contact_force_error)),
+            1,
+            ERROR_TOL
+        ),
+        b.sci(
+            largest(rest.iter().map(|r| r.ball_force_error)),
+            1,
+            ERROR_TOL
+        ),
+        b.sci(
+            largest(rest.iter().map(|r| r.ball_force_sideways)),
+            1,
+            ERROR_TOL
+        ),
+        b.sci(largest(rest.iter().map(|r| r.speed_m_per_s)), 1, ERROR_TOL),
+    ));
+    let deflections: Vec<String> = defl
+        .iter()
+        .map(|d| {
+            format!(
+                "{}: settled {} um, ball sum {} um",
+                d.form,
+                um(d.settled_m),
+                um(d.ball_sum_m)
+            )
+        })
+        .collect();
+    b.line(format!(
+        "| race deflection under the weight | `race_deflection` | ball sums solved by bisection; \
+         MODEL.md 5 quotes 2.9 and 4.1 um | {} |",
+        deflections.join("; ")
+    ));
+    b.line(format!(
+        "| `K_n` of the 4.762 mm ball | `ball_stiffness` | MODEL.md 6: 7.26e9 N/m^1.5 | {} \
+         N/m^1.5 |",
+        b.sci(measure::ball_stiffness(), 4, VALUE_TOL)
+    ));
+    b.line(format!(
+        "| energy conservation | `energy_drift` | no damping, friction, drag or unbalance, Hertz \
+         CB: energy is constant; {} impacts in 0.05 s | largest drift {} of the initial kinetic \
+         energy at rtol 1e-6, {} at rtol 1e-9: {} times smaller for a 1000 times tighter \
+         tolerance |",
+        b.count(loose.impacts),
+        b.sci(loose.drift, 1, ERROR_TOL),
+        b.sci(tight.drift, 1, ERROR_TOL),
+        b.fixed(loose.drift / tight.drift, 0, ERROR_TOL),
+    ));
+    b.line(format!(
+        "| race spin-up by sliding | `spin_up` | `J_b theta_b'' = mu_d F_n R_b - T_b` (Palmgren \
+         written out afresh) | race speed gain within {} of Simpson's rule on that acceleration \
+         over {} pairs of sample intervals; the Palmgren load term is at least {} of the torque |",
+        b.sci(spin.max_simpson_error, 1, ERROR_TOL),
+        b.count(spin.sliding_intervals as u64),
+        b.sci(spin.min_load_term_share, 2, VALUE_TOL),
+    ));
+    b.line(format!(
+        "| rolling after the speeds match | `spin_up` | eq. 16, `F_t = J_r R_b T_b / (J_r R_b^2 + \
+         J_b R_s^2)` | rolls from t = {} s at 3000 rpm; {} samples slip afterwards; slip speed \
+         at most {} m/s; `F_t` equals eq. 16 to {} |",
+        b.fixed(spin.rolls_at_s, 5, VALUE_TOL),
+        b.count(spin.slipping_after_rolling as u64),
+        b.sci(spin.max_rolling_slip_m_per_s, 1, ERROR_TOL),
+        b.sci(spin.max_eq16_error, 1, ERROR_TOL),
+    ));
+    b.line(format!(
+        "| friction variants | `friction_variants` | the same spin-up with full slip and with the \
+         `tanh` law: the sleeve rests, so whirl terms vanish and `tanh` tends to Coulomb | \
+         rolling from {} s (spin-only), {} s (full slip), {} s (`tanh`, slip below 3 `v_reg`); \
+         rolling force against eq. 16: {} (full slip, at the end), {} (full slip, mean over \
+         the last 0.1 s), {} (`tanh`) |",
+        b.fixed(variants.rolls_spin_only_s, 5, VALUE_TOL),
+        b.fixed(variants.rolls_full_slip_s, 5, VALUE_TOL),
+        b.fixed(variants.rolls_tanh_s, 5, VALUE_TOL),
+        b.sci(variants.full_slip_eq16_error, 1, ERROR_TOL),
+        b.sci(variants.full_slip_mean_eq16_error, 1, ERROR_TOL),
+        b.sci(variants.tanh_eq16_error, 1, ERROR_TOL),
+    ));
+    b.line(format!(
+        "| mirror symmetry | `mirror` | reversing the spin maps `Y -> -Y` | largest mismatch {} m \
+         on a {} um orbit over 0.03 s (rtol 1e-8); peak forces differ by {}; whirl classes \
+         `{}` and `{}` |",
+        b.sci(mirror.max_position_mismatch_m, 1, ERROR_TOL),
+        b.fixed(mirror.orbit_radius_m * 1e6, 1, VALUE_TOL),
+        b.sci(mirror.peak_force_difference, 1, ERROR_TOL),
+        mirror.forward.whirl_class.as_str(),
+        mirror.backward.whirl_class.as_str(),
+    ));
+    b.line("");
+    b.line(format!(
+        "*Checked: physical values within {} %, errors and mismatches within a factor of {}, \
+         counts and classes exact.*",
+        b.fixed(0.1, 1, Tol::Exact),
+        b.count(2u32),
+    ));
+    b
+}
+
+/// Whether a flag holds, in words.
+fn yes_no(flag: bool) -> &'static str {
+    if flag {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
+/// The paper's Figs. 5 and 6, and the convergence of the bundled drop with the tolerance.
+pub fn paper_block() -> Block {
+    let b = Block::generated("paper");
+    let ((f5a, f5b), (f6, conv)) = rayon::join(
+        || rayon::join(measure::fig5a, measure::fig5b),
+        || rayon::join(measure::fig6, measure::peak_force_convergence),
+    );
+    b.line("| statement | measured by | measured |");
+    b.line("| --- | --- | --- |");
+    let m = &f5b.metrics;
+    b.line(format!(
+        "| Fig. 5(b): `K_f` 1e6, `C_f` 2000, 20000 rpm settles after a few bounces and rocks at \
+         the bottom, no collision | `fig5b` | `{}`, {} impact(s), {} rotor-sleeve contacts, \
+         peak {} N; in the last 20 ms the sleeve's sideways offset is at most {} of its depth \
+         in the race (below 1: the bottom quadrant) |",
+        m.whirl_class.as_str(),
+        b.count(m.impacts),
+        b.count(m.rotor_sleeve_collisions),
+        b.fixed(m.peak_contact_force_n, 1, VALUE_TOL),
+        b.fixed(f5b.max_side_over_depth, 3, VALUE_TOL),
+    ));
+    b.line(format!(
+        "| Fig. 5(a): `K_f` 5e4, `C_f` 0 keeps bouncing | `fig5a` | `{}`, {} impacts, {} whirl \
+         revolutions in the last 50 ms (whirl ratio {}); pre-drop contact flagged: {} \
+         (clearance margin {}: the design sits on the pre-drop border) |",
+        f5a.whirl_class.as_str(),
+        b.count(f5a.impacts),
+        b.fixed(f5a.whirl_revolutions, 1, VALUE_TOL),
+        b.fixed(f5a.whirl_ratio, 3, VALUE_TOL),
+        yes_no(f5a.pre_drop_contact),
+        b.sci(f5a.pre_drop_clearance_margin, 1, VALUE_TOL),
+    ));
+    let m = &f6.metrics;
+    b.line(format!(
+        "| Fig. 6: without buffer, backward whirl with growing displacement | `fig6` | `{}`, {} \
+         revolutions in the last half (whirl ratio {}); largest rotor radius {}, {} and {} um \
+         in 0-40, 40-70 and 70-100 ms; peak {} kN, CB overloaded: {} |",
+        m.whirl_class.as_str(),
+        b.fixed(m.whirl_revolutions, 1, VALUE_TOL),
+        b.fixed(m.whirl_ratio, 3, VALUE_TOL),
+        b.fixed(f6.radius_peaks_m[0] * 1e6, 1, VALUE_TOL),
+        b.fixed(f6.radius_peaks_m[1] * 1e6, 1, VALUE_TOL),
+        b.fixed(f6.radius_peaks_m[2] * 1e6, 1, VALUE_TOL),
+        b.fixed(m.peak_contact_force_n / 1e3, 1, VALUE_TOL),
+        yes_no(m.cb_overloaded),
+    ));
+    b.line("");
+    b.line(format!(
+        "Peak-force convergence (`peak_force_convergence`): the bundled drop at `rtol` 1e-9 \
+         (positions to 1e-5 of it in m, velocities to 0.1 of it in m/s) peaks at {} N, first \
+         impact {} N; the bundled tolerances give a peak {} from it.",
+        b.fixed(conv.reference_peak_n, 2, VALUE_TOL),
+        b.fixed(conv.reference_first_impact_n, 2, VALUE_TOL),
+        b.sci(conv.bundled_peak_error, 1, ERROR_TOL),
+    ));
+    b.line("");
+    b.line("| `rtol` | peak (N) | peak against the reference | first impact against the reference | accepted steps |");
+    b.line("| --- | --- | --- | --- | --- |");
+    for r in &conv.rows {
+        b.line(format!(
+            "| {} | {} | {} | {} | {} |",
+            b.sci(r.rtol, 0, Tol::Exact),
+            b.fixed(r.peak_n, 2, VALUE_TOL),
+            b.sci(r.peak_error, 1, ERROR_TOL),
+            b.sci(r.first_impact_error, 1, ERROR_TOL),
+            b.count(r.steps),
+        ));
+    }
+    b.line("");
+    b.line(format!(
+        "*Checked: physical values within {} %, errors within a factor of {}, counts and \
+         classes exact.*",
+        b.fixed(0.1, 1, Tol::Exact),
+        b.count(2u32),
+    ));
+    b
+}
