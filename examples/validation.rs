@@ -42,6 +42,14 @@ fn binary() -> PathBuf {
     profile_dir.join("rotordrop")
 }
 
+/// The one-minute load average (Linux), or 0 where it cannot be read.
+fn load_average() -> f64 {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0.0)
+}
+
 /// Median, smallest and largest of `samples` (s), as milliseconds.
 fn spread_ms(mut samples: Vec<f64>) -> (f64, f64, f64) {
     samples.sort_by(f64::total_cmp);
@@ -103,10 +111,14 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     let (med, lo, hi) = spread_ms(in_process);
     let (f_med, f_lo, f_hi) = spread_ms(fresh);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let load = load_average();
     b.line(format!(
         "Measured by `cargo run --release --example validation -- --timing` on a machine with \
-         {} cores shared with other work; wall-clock times, so they vary from run to run.",
-        b.count(threads as u64)
+         {} cores shared with other work (one-minute load average {} when the timing ended): \
+         wall-clock times, so they vary from run to run; the smallest time is the closest to \
+         an idle machine's.",
+        b.count(threads as u64),
+        b.fixed(load, 1, shown),
     ));
     b.line("");
     b.line("| figure | value |");
