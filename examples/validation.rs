@@ -50,14 +50,15 @@ fn load_average() -> f64 {
         .unwrap_or(0.0)
 }
 
-/// Median, smallest and largest of `samples` (s), as milliseconds.
-fn spread_ms(mut samples: Vec<f64>) -> (f64, f64, f64) {
+/// Median, smallest and largest of `samples` (s), in milliseconds, as a table cell.
+fn spread_ms(b: &Block, mut samples: Vec<f64>) -> String {
     samples.sort_by(f64::total_cmp);
-    let median = samples[samples.len() / 2];
-    (
-        median * 1e3,
-        samples[0] * 1e3,
-        samples[samples.len() - 1] * 1e3,
+    let ms = |s: f64| b.fixed(s * 1e3, 1, Tol::Exact);
+    format!(
+        "median {} ms (from {} to {} ms)",
+        ms(samples[samples.len() / 2]),
+        ms(samples[0]),
+        ms(samples[samples.len() - 1])
     )
 }
 
@@ -108,8 +109,6 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
         &bin.scratch("timed-optimise.jsonl").display().to_string(),
     ]);
     let optimise = started.elapsed().as_secs_f64();
-    let (med, lo, hi) = spread_ms(in_process);
-    let (f_med, f_lo, f_hi) = spread_ms(fresh);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let load = load_average();
     b.line(format!(
@@ -124,18 +123,14 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     b.line("| figure | value |");
     b.line("| --- | --- |");
     b.line(format!(
-        "| one 0.1 s drop of `problems/paper.toml` (Fig. 5(b)), in one process on one thread, {} runs | median {} ms (from {} to {} ms) |",
+        "| one 0.1 s drop of `problems/paper.toml` (Fig. 5(b)), in one process on one thread, {} runs | {} |",
         b.count(RUNS as u64),
-        b.fixed(med, 1, shown),
-        b.fixed(lo, 1, shown),
-        b.fixed(hi, 1, shown),
+        spread_ms(&b, in_process),
     ));
     b.line(format!(
-        "| `rotordrop simulate problems/paper.toml` in a fresh process (start, problem file, drop, table), {} runs | median {} ms (from {} to {} ms) |",
+        "| `rotordrop simulate problems/paper.toml` in a fresh process (start, problem file, drop, table), {} runs | {} |",
         b.count(RUNS as u64),
-        b.fixed(f_med, 1, shown),
-        b.fixed(f_lo, 1, shown),
-        b.fixed(f_hi, 1, shown),
+        spread_ms(&b, fresh),
     ));
     b.line(format!(
         "| the paper's study, `rotordrop sweep problems/paper-sweep.toml` ({} drops, every core) | {} s, {} drops/s |",

@@ -808,6 +808,8 @@ pub fn physics_block() -> Block {
         },
     );
     let um = |m: f64| b.fixed(m * 1e6, 4, VALUE_TOL);
+    let worst_rest =
+        |f: fn(&measure::RestCheck) -> f64| b.sci(largest(rest.iter().map(f)), 1, ERROR_TOL);
     b.line("| check | measured by | known independently | measured |");
     b.line("| --- | --- | --- | --- |");
     b.line(format!(
@@ -822,27 +824,11 @@ pub fn physics_block() -> Block {
          penetration within {}, `F_n` within {}, ball force within {} of the weight, sideways \
          {} of it; speed left {} m/s |",
         b.fixed(rest[0].weight_n, 2, VALUE_TOL),
-        b.sci(
-            largest(rest.iter().map(|r| r.penetration_error)),
-            1,
-            ERROR_TOL
-        ),
-        b.sci(
-            largest(rest.iter().map(|r| r.contact_force_error)),
-            1,
-            ERROR_TOL
-        ),
-        b.sci(
-            largest(rest.iter().map(|r| r.ball_force_error)),
-            1,
-            ERROR_TOL
-        ),
-        b.sci(
-            largest(rest.iter().map(|r| r.ball_force_sideways)),
-            1,
-            ERROR_TOL
-        ),
-        b.sci(largest(rest.iter().map(|r| r.speed_m_per_s)), 1, ERROR_TOL),
+        worst_rest(|r| r.penetration_error),
+        worst_rest(|r| r.contact_force_error),
+        worst_rest(|r| r.ball_force_error),
+        worst_rest(|r| r.ball_force_sideways),
+        worst_rest(|r| r.speed_m_per_s),
     ));
     let deflections: Vec<String> = defl
         .iter()
