@@ -83,6 +83,18 @@ fn the_check_rejects_figures_in_the_prose_but_not_references() {
 }
 
 #[test]
+fn an_absolute_tolerance_holds_a_margin_near_zero() {
+    let fresh = || {
+        let b = Block::generated("sample");
+        let line = format!("margin {}", b.fixed(-0.003, 3, Tol::Abs(5e-3)));
+        b.line(line);
+        b
+    };
+    assert!(check(&sample_doc("margin 0.001\n"), &[fresh()]).is_empty());
+    assert_eq!(check(&sample_doc("margin 0.003\n"), &[fresh()]).len(), 1);
+}
+
+#[test]
 fn writing_replaces_only_the_block() {
     let doc = sample_doc("old text\n");
     let written = splice(&doc, &[sample_block()]).unwrap();

@@ -17,6 +17,9 @@ pub enum Tol {
     Exact,
     /// Within this fraction of the fresh value, beyond the committed number's rounding.
     Rel(f64),
+    /// Within this distance of the fresh value, beyond the committed number's rounding (for
+    /// figures near zero, such as margins).
+    Abs(f64),
 }
 
 /// A number of a block: its exact value and the tolerance it is checked to.
@@ -201,6 +204,7 @@ fn agrees(written: f64, token: &str, fresh: Number) -> bool {
     match fresh.tol {
         Tol::Exact => written == fresh.value || (written - fresh.value).abs() <= half_unit(token),
         Tol::Rel(r) => (written - fresh.value).abs() <= r * fresh.value.abs() + half_unit(token),
+        Tol::Abs(a) => (written - fresh.value).abs() <= a + half_unit(token),
     }
 }
 

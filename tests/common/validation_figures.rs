@@ -246,6 +246,11 @@ const LOW_FORCE_N: f64 = 600.0;
 const STUDY_TOL: Tol = Tol::Rel(1e-3);
 /// Peaks of undamped drops, which are chaotic (MODEL.md 7): only their size is a claim.
 const CHAOTIC_TOL: Tol = Tol::Rel(0.5);
+/// Constraint margins, fractions near zero at the edge of feasibility.
+const MARGIN_TOL: Tol = Tol::Abs(5e-3);
+/// The optimum's location: it lies in a flat valley along the collision edge, so a change of
+/// the drops far below the objective's tolerance moves it along the edge.
+const OPTIMUM_TOL: Tol = Tol::Rel(0.25);
 
 /// The blocks of the paper's study (Figs. 3 and 4) and of the optimisation.
 pub fn study_blocks(bin: &Rotordrop) -> Vec<Block> {
@@ -306,8 +311,18 @@ fn low_force_run(s: &Sweep, j0: usize) -> Option<(usize, usize)> {
 }
 
 fn in_window(s: &Sweep, i: usize, j: usize) -> bool {
-    let (kf, cf) = (s.kfs[i], s.cfs[j]);
-    kf >= WINDOW_KF.0 && kf <= WINDOW_KF.1 && cf >= WINDOW_CF.0 && cf <= WINDOW_CF.1
+    window_side(s.kfs[i], WINDOW_KF) == "inside" && window_side(s.cfs[j], WINDOW_CF) == "inside"
+}
+
+/// Where `v` lies against the range `(lo, hi)`, in words.
+fn window_side(v: f64, (lo, hi): (f64, f64)) -> &'static str {
+    if v < lo {
+        "below"
+    } else if v > hi {
+        "above"
+    } else {
+        "inside"
+    }
 }
 
 fn low_force_block(s: &Sweep, paper: &Problem) -> Block {
@@ -360,8 +375,8 @@ fn low_force_block(s: &Sweep, paper: &Problem) -> Block {
     let c0 = paper.catcher_bearing.static_load_rating_n;
     b.line(format!(
         "The paper's window (`K_f` {}-{} N/m, `C_f` {}-{} N s/m) holds {} grid designs; {} of \
-         them meet every requirement of `problems/paper.toml` at every speed and {} has the \
-         rotor touch the sleeve. Their worst-case peaks are {}-{} N, {}-{} N per bearing \
+         them meet every requirement of `problems/paper.toml` at every speed and {} of \
+         them have the rotor touch the sleeve. Their worst-case peaks are {}-{} N, {}-{} N per bearing \
          against `C_0` = {} N.",
         b.sci(WINDOW_KF.0, 0, Tol::Exact),
         b.sci(WINDOW_KF.1, 0, Tol::Exact),
@@ -375,6 +390,21 @@ fn low_force_block(s: &Sweep, paper: &Problem) -> Block {
         b.fixed(lo_b, 0, STUDY_TOL),
         b.fixed(hi_b, 0, STUDY_TOL),
         b.fixed(c0, 0, Tol::Exact),
+    ));
+    b.line("");
+    let low = window
+        .iter()
+        .filter(|&&(i, j)| s.worst(i, j, "peak_contact_force_n") < LOW_FORCE_N)
+        .count();
+    b.line(format!(
+        "{} of the window's designs lie in the low-force region. The paper's first conclusion \
+         (small forces and no collision in the window, at both speeds) {}.",
+        b.count(low as u64),
+        if low == window.len() && colliding == 0 {
+            "holds"
+        } else {
+            "does not hold on this grid"
+        }
     ));
     b
 }
@@ -460,10 +490,15 @@ fn collision_block(s: &Sweep, paper: &Problem) -> Block {
         }
         let kf = |f: fn(f64, f64) -> f64| stiff.iter().map(|&(i, _)| s.kfs[i]).reduce(f).unwrap();
         let cf = |f: fn(f64, f64) -> f64| stiff.iter().map(|&(_, j)| s.cfs[j]).reduce(f).unwrap();
+        let backward = stiff
+            .iter()
+            .filter(|&&(i, j)| s.design(i, j)[k].text("whirl_class") == "backward_whirl")
+            .count();
         b.line(format!(
-            "- At {rpm} rpm {} damped designs stiffer than the paper's window collide, with \
-             `K_f` {}-{} N/m and `C_f` {}-{} N s/m.",
+            "- At {rpm} rpm {} damped designs stiffer than the paper's window collide ({} of \
+             them in backward whirl), with `K_f` {}-{} N/m and `C_f` {}-{} N s/m.",
             b.count(stiff.len() as u64),
+            b.count(backward as u64),
             b.sci(kf(f64::min), 2, Tol::Exact),
             b.sci(kf(f64::max), 2, Tol::Exact),
             b.fixed(cf(f64::min), 0, Tol::Exact),
@@ -494,7 +529,6 @@ fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
         .map(|s| num(&s["metrics"]["peak_contact_force_n"]))
         .fold(f64::NEG_INFINITY, f64::max);
     let (kf, cf) = (num(&opt["best"][KF]), num(&opt["best"][CF]));
-    let optimum_tol = Tol::Rel(0.05);
     b.line("| | objective (peak load per bearing / `C_0`) | `K_f` (N/m) | `C_f` (N s/m) |");
     b.line("| --- | --- | --- | --- |");
     let (obj, i, j) = grid.best(false).expect("a feasible grid design");
@@ -513,8 +547,8 @@ fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
         b.count(opt["simulations"].as_u64().expect("simulations")),
         b.fixed(num(&opt["objective"]), 5, STUDY_TOL),
         b.fixed(worst_peak, 0, STUDY_TOL),
-        b.sci(kf, 2, optimum_tol),
-        b.fixed(cf, 0, optimum_tol),
+        b.sci(kf, 2, OPTIMUM_TOL),
+        b.fixed(cf, 0, OPTIMUM_TOL),
     ));
     b.line("");
     let binding = opt["constraints"]
@@ -534,28 +568,45 @@ fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
          the best feasible grid design inside the paper's window peaks at {} N against the \
          optimum's {} N.",
         binding.0,
-        b.fixed(binding.1, 3, STUDY_TOL),
+        b.fixed(binding.1, 3, MARGIN_TOL),
         b.fixed(paper_required_margin(), 1, Tol::Exact),
         b.fixed(window_best, 0, STUDY_TOL),
         b.fixed(worst_peak, 0, STUDY_TOL),
     ));
     b.line("");
+    b.line(format!(
+        "The optimum's `K_f` is {} the paper's window and its `C_f` {} it.",
+        window_side(kf, WINDOW_KF),
+        window_side(cf, WINDOW_CF)
+    ));
+    b.line("");
     sensitivity(bin, &b, kf, cf);
     b.line("");
-    let robust: Vec<String> = [(study, "paper-sweep"), (&grid, "paper")]
-        .iter()
-        .map(|(s, name)| {
-            let (_, i, j) = s.best(true).expect("a robust grid design");
-            format!(
-                "`K_f` {} N/m, `C_f` {} N s/m on the `{name}.toml` grid",
+    let robust: Vec<String> =
+        [(study, "paper-sweep"), (&grid, "paper")]
+            .iter()
+            .map(|(s, name)| {
+                let (_, i, j) = s.best(true).expect("a robust grid design");
+                format!(
+                "`K_f` {} N/m, `C_f` {} N s/m on the `{name}.toml` grid ({} the paper's window)",
                 b.sci(s.kfs[i], 2, Tol::Exact),
-                b.fixed(s.cfs[j], 0, Tol::Exact)
+                b.fixed(s.cfs[j], 0, Tol::Exact),
+                if in_window(s, i, j) { "inside" } else { "outside" }
             )
-        })
-        .collect();
+            })
+            .collect();
     b.line(format!(
         "The best grid designs whose eight grid neighbours also meet every requirement: {}.",
         robust.join(" and ")
+    ));
+    b.line("");
+    b.line(format!(
+        "*Checked: objectives and forces within {} %, margins within {}, the optimum's `K_f` and \
+         `C_f` within {} % (it lies in a flat valley along the collision edge), counts and grid \
+         values exact.*",
+        b.fixed(0.1, 1, Tol::Exact),
+        b.fixed(0.005, 3, Tol::Exact),
+        b.fixed(25.0, 0, Tol::Exact),
     ));
     b
 }
@@ -612,7 +663,7 @@ fn sensitivity(bin: &Rotordrop, b: &Block, kf: f64, cf: f64) {
     ] {
         b.line(format!(
             "| {label} | {} | {} |",
-            b.fixed(margin(i, j), 3, STUDY_TOL),
+            b.fixed(margin(i, j), 3, MARGIN_TOL),
             if s.feasible(i, j) { "yes" } else { "no" }
         ));
     }
@@ -667,11 +718,11 @@ fn fixed(h: f64) -> (f64, f64) {
 
 /// Every checked block of the document.
 pub fn all_blocks(bin: &Rotordrop) -> Vec<Block> {
-    let ((physics, paper), (integrator, study)) = rayon::join(
-        || rayon::join(physics_block, paper_block),
+    let ((physics, (borders, paper)), (integrator, study)) = rayon::join(
+        || rayon::join(physics_block, || rayon::join(borders_block, paper_block)),
         || (integrator_block(), study_blocks(bin)),
     );
-    let mut blocks = vec![physics, integrator, paper];
+    let mut blocks = vec![physics, borders, integrator, paper];
     blocks.extend(study);
     blocks
 }
@@ -801,7 +852,7 @@ pub fn physics_block() -> Block {
                 },
                 || {
                     rayon::join(measure::spin_up, || {
-                        rayon::join(measure::friction_variants, measure::mirror)
+                        rayon::join(measure::friction_variants, mirrors)
                     })
                 },
             )
@@ -891,15 +942,26 @@ pub fn physics_block() -> Block {
         b.sci(variants.full_slip_mean_eq16_error, 1, ERROR_TOL),
         b.sci(variants.tanh_eq16_error, 1, ERROR_TOL),
     ));
+    let mirrored: Vec<String> = mirror
+        .iter()
+        .map(|(variant, m)| {
+            format!(
+                "{variant}: mismatch {} m on a {} um orbit, peak forces differ by {}, classes \
+                 `{}` and `{}`, impacts {} and {}",
+                small(&b, m.max_position_mismatch_m),
+                b.fixed(m.orbit_radius_m * 1e6, 1, VALUE_TOL),
+                small(&b, m.peak_force_difference),
+                m.forward.whirl_class.as_str(),
+                m.backward.whirl_class.as_str(),
+                b.count(m.forward.impacts),
+                b.count(m.backward.impacts),
+            )
+        })
+        .collect();
     b.line(format!(
-        "| mirror symmetry | `mirror` | reversing the spin maps `Y -> -Y` | largest mismatch {} m \
-         on a {} um orbit over 0.03 s (rtol 1e-8); peak forces differ by {}; whirl classes \
-         `{}` and `{}` |",
-        b.sci(mirror.max_position_mismatch_m, 1, ERROR_TOL),
-        b.fixed(mirror.orbit_radius_m * 1e6, 1, VALUE_TOL),
-        b.sci(mirror.peak_force_difference, 1, ERROR_TOL),
-        mirror.forward.whirl_class.as_str(),
-        mirror.backward.whirl_class.as_str(),
+        "| mirror symmetry | `mirror` | reversing the spin maps `Y -> -Y`: the mirrored drop must \
+         be the same to the last bit, over 0.03 s at rtol 1e-8 | {} |",
+        mirrored.join("; ")
     ));
     b.line("");
     b.line(format!(
@@ -907,6 +969,113 @@ pub fn physics_block() -> Block {
          counts and classes exact.*",
         b.fixed(0.1, 1, Tol::Exact),
         b.count(2u32),
+    ));
+    b
+}
+
+/// The mirror check for the bundled model and three variants, by name.
+fn mirrors() -> Vec<(&'static str, measure::Mirror)> {
+    [
+        ("bundled", &[][..]),
+        ("Hertz CB", &["model.catcher_bearing=\"hertz\""][..]),
+        (
+            "full slip, `tanh` friction",
+            &["model.slip=\"full\"", "model.friction=\"regularised\""][..],
+        ),
+        ("no buffer", &["model.buffer=\"none\""][..]),
+    ]
+    .into_iter()
+    .map(|(name, extra)| (name, measure::mirror(extra)))
+    .collect()
+}
+
+/// A measured error or mismatch: `0` when exactly zero, else one significant decimal.
+fn small(b: &Block, value: f64) -> String {
+    if value == 0.0 {
+        b.fixed(0.0, 0, Tol::Exact)
+    } else {
+        b.sci(value, 1, ERROR_TOL)
+    }
+}
+
+/// The physics borders of MODEL.md 2 and the whirl classes the paper's figures do not reach.
+pub fn borders_block() -> Block {
+    let b = Block::generated("borders");
+    let ((pre, collision), (resonance, (bouncing, forward))) = rayon::join(
+        || rayon::join(measure::pre_drop_border, measure::collision_border),
+        || {
+            rayon::join(measure::buffer_resonance, || {
+                rayon::join(
+                    measure::bouncing_without_dissipation,
+                    measure::forward_whirl_from_heavy_unbalance,
+                )
+            })
+        },
+    );
+    let margin = |v: f64| b.sci(v, 2, VALUE_TOL);
+    b.line("| border or class | measured by | known independently | measured |");
+    b.line("| --- | --- | --- | --- |");
+    b.line(format!(
+        "| pre-drop contact | `pre_drop_border` | `K_f = m_s g / (c - (m_r + m_s) g / K_mb)` = {} \
+         N/m from the problem's parameters (MODEL.md 2) | balanced rotor, `C_f` 0: margin {} at \
+         0.1 % below the border, {} at 0.1 % above; the Fig. 5(a) design lies {} below it, \
+         margin {}; with the bundled unbalance, margin {} at 1 % above |",
+        b.sci(pre.border_n_per_m, 4, VALUE_TOL),
+        margin(pre.balanced_margin_below),
+        margin(pre.balanced_margin_above),
+        b.sci(pre.fig5a_below_border, 2, VALUE_TOL),
+        margin(pre.fig5a_margin),
+        margin(pre.unbalanced_margin_above),
+    ));
+    let rest = |r: &measure::BufferRest| {
+        format!(
+            "{} collisions, final gap {} um",
+            b.count(r.collisions),
+            b.fixed(r.final_gap_m * 1e6, 3, VALUE_TOL)
+        )
+    };
+    b.line(format!(
+        "| static collision | `collision_border` | `K_f = m_r g / s` = {} N/m (MODEL.md 2) | \
+         at rest on an overdamped buffer: 2 % below, {}; 2 % above, {}; the bundled drop 10 % \
+         below: {} collisions |",
+        b.sci(collision.border_n_per_m, 4, VALUE_TOL),
+        rest(&collision.below),
+        rest(&collision.above),
+        b.count(collision.drop_below_collisions),
+    ));
+    b.line(format!(
+        "| buffer resonance | `buffer_resonance` | `K_f = m_s omega^2` = {} N/m at 20000 rpm \
+         (MODEL.md 2) | undamped, the levitated sleeve orbit peaks at `K_f` = {} N/m; margins \
+         {}, {} and {} at 0.5, 1 and 2 times `m_s omega^2`; with `C_f` 2000, {} at the \
+         resonance |",
+        b.sci(resonance.k_resonance_n_per_m, 4, VALUE_TOL),
+        b.sci(resonance.orbit_peak_k_n_per_m, 4, VALUE_TOL),
+        margin(resonance.margins[0]),
+        margin(resonance.margins[1]),
+        margin(resonance.margins[2]),
+        margin(resonance.damped_margin),
+    ));
+    b.line(format!(
+        "| `bouncing` | `bouncing_without_dissipation` | nothing takes the energy of the fall \
+         away | `{}`: {} impacts, window contact fraction {}, {} revolutions |",
+        bouncing.whirl_class.as_str(),
+        b.count(bouncing.impacts),
+        b.fixed(bouncing.whirl_window_contact_fraction, 3, VALUE_TOL),
+        b.fixed(bouncing.whirl_revolutions, 3, ERROR_TOL),
+    ));
+    b.line(format!(
+        "| `forward_whirl` | `forward_whirl_from_heavy_unbalance` | no buffer, no friction, \
+         `e_r` 30 um: the unbalance force turns with the spin, whirl ratio 1 | `{}`: whirl \
+         ratio {}, {} revolutions, window contact fraction {} |",
+        forward.whirl_class.as_str(),
+        b.fixed(forward.whirl_ratio, 3, VALUE_TOL),
+        b.fixed(forward.whirl_revolutions, 2, VALUE_TOL),
+        b.fixed(forward.whirl_window_contact_fraction, 3, VALUE_TOL),
+    ));
+    b.line("");
+    b.line(format!(
+        "*Checked: physical values within {} %, counts and classes exact.*",
+        b.fixed(0.1, 1, Tol::Exact),
     ));
     b
 }
@@ -947,8 +1116,8 @@ pub fn paper_block() -> Block {
          (clearance margin {}: the design sits on the pre-drop border) |",
         f5a.whirl_class.as_str(),
         b.count(f5a.impacts),
-        b.fixed(f5a.whirl_revolutions, 1, VALUE_TOL),
-        b.fixed(f5a.whirl_ratio, 3, VALUE_TOL),
+        b.fixed(f5a.whirl_revolutions, 1, CHAOTIC_TOL),
+        b.fixed(f5a.whirl_ratio, 3, CHAOTIC_TOL),
         yes_no(f5a.pre_drop_contact),
         b.sci(f5a.pre_drop_clearance_margin, 1, VALUE_TOL),
     ));
@@ -990,10 +1159,11 @@ pub fn paper_block() -> Block {
     }
     b.line("");
     b.line(format!(
-        "*Checked: physical values within {} %, errors within a factor of {}, counts and \
-         classes exact.*",
+        "*Checked: physical values within {} %, errors within a factor of {}, the undamped \
+         Fig. 5(a) drop's whirl figures (chaotic) within {} %, counts and classes exact.*",
         b.fixed(0.1, 1, Tol::Exact),
         b.count(2u32),
+        b.fixed(50.0, 0, Tol::Exact),
     ));
     b
 }
