@@ -406,6 +406,11 @@ fn low_force_block(s: &Sweep, paper: &Problem) -> Block {
             "does not hold on this grid"
         }
     ));
+    b.line("");
+    b.line(format!(
+        "*Checked: forces within {} %, counts and grid values exact.*",
+        b.fixed(0.1, 1, Tol::Exact)
+    ));
     b
 }
 
@@ -453,7 +458,7 @@ fn damping_block(s: &Sweep, paper: &Problem) -> Block {
         b.count((s.kfs.len() * s.scenarios.len()) as u64),
     ));
     b.line(format!(
-        "*Checked: undamped peaks within {} % (chaotic), counts and grid values exact.*",
+        "\n*Checked: undamped peaks within {} % (chaotic), counts and grid values exact.*",
         b.fixed(50.0, 0, Tol::Exact)
     ));
     b
@@ -466,14 +471,17 @@ fn collision_block(s: &Sweep, paper: &Problem) -> Block {
     let below = (0..s.kfs.len()).take_while(|&i| every(i)).last();
     let border =
         paper.rotor.mass_kg * paper.model.gravity_m_per_s2 / paper.buffer.rotor_clearance_m;
-    if let Some(i) = below {
+    let side = |k: f64| if k < border { "below" } else { "above" };
+    if let Some(i) = below.filter(|&i| i + 1 < s.kfs.len()) {
         b.line(format!(
-            "- Every design with `K_f` up to {} N/m collides at every `C_f` and speed; the next \
-             grid stiffness, {} N/m, lies above the static border `m_r g / s` = {} N/m, below \
-             which the rotor's weight alone pushes it onto the sleeve.",
+            "- Every design with `K_f` up to {} N/m ({} the static border `m_r g / s` = {} N/m, \
+             below which the rotor's weight alone pushes it onto the sleeve) collides at every \
+             `C_f` and speed; at the next grid stiffness, {} N/m ({} the border), some do not.",
             b.sci(s.kfs[i], 2, Tol::Exact),
-            b.sci(s.kfs[i + 1], 2, Tol::Exact),
+            side(s.kfs[i]),
             b.sci(border, 2, Tol::Exact),
+            b.sci(s.kfs[i + 1], 2, Tol::Exact),
+            side(s.kfs[i + 1]),
         ));
     }
     for (k, label) in s.scenarios.iter().enumerate() {
@@ -505,6 +513,8 @@ fn collision_block(s: &Sweep, paper: &Problem) -> Block {
             b.fixed(cf(f64::max), 0, Tol::Exact),
         ));
     }
+    b.line("");
+    b.line("*Checked: counts and grid values exact.*");
     b
 }
 
@@ -878,7 +888,7 @@ pub fn physics_block() -> Block {
         worst_rest(|r| r.penetration_error),
         worst_rest(|r| r.contact_force_error),
         worst_rest(|r| r.ball_force_error),
-        worst_rest(|r| r.ball_force_sideways),
+        small(&b, largest(rest.iter().map(|r| r.ball_force_sideways))),
         worst_rest(|r| r.speed_m_per_s),
     ));
     let deflections: Vec<String> = defl
