@@ -62,8 +62,26 @@ fn spread_ms(b: &Block, mut samples: Vec<f64>) -> String {
     )
 }
 
-/// Wall times of this machine: one drop in this process and in fresh processes, and the
-/// study's throughput. Measured figures: the tests never compare them.
+/// CPU time this thread has run (s), from `/proc/thread-self/schedstat` (Linux): unlike wall
+/// time it does not count the time other work holds the cores.
+fn thread_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// CPU time of the waited-for child processes so far (s), from `/proc/self/stat` (Linux,
+/// user and system time in ticks of 1/100 s).
+fn children_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    // After the command name: state is field 3, cutime field 16 and cstime field 17.
+    let ticks = |k: usize| fields.get(k - 3)?.parse::<f64>().ok();
+    Some((ticks(16)? + ticks(17)?) / 100.0)
+}
+
+/// Wall and CPU times of this machine: one drop in this process and in fresh processes, and
+/// the study's throughput. Measured figures: the tests never compare them.
 fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     const RUNS: usize = 21;
     let b = Block::measured("speed");
@@ -72,19 +90,18 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     let problem = rotordrop::problem::ProblemDoc::load(&paper)
         .and_then(|d| d.resolve())
         .expect("paper.toml");
-    let single = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("one thread");
-    let in_process: Vec<f64> = single.install(|| {
-        (0..RUNS)
-            .map(|_| {
-                let started = Instant::now();
-                rotordrop::simulation::simulate(&problem, false).expect("the paper drop");
-                started.elapsed().as_secs_f64()
-            })
-            .collect()
-    });
+    // simulate runs on the calling thread, so this thread's CPU time is the drop's.
+    let (wall, cpu): (Vec<f64>, Vec<f64>) = (0..RUNS)
+        .map(|_| {
+            let (started, cpu0) = (Instant::now(), thread_cpu_s());
+            rotordrop::simulation::simulate(&problem, false).expect("the paper drop");
+            let cpu = thread_cpu_s()
+                .zip(cpu0)
+                .map_or(f64::NAN, |(c1, c0)| c1 - c0);
+            (started.elapsed().as_secs_f64(), cpu)
+        })
+        .unzip();
+    let children0 = children_cpu_s();
     let fresh: Vec<f64> = (0..RUNS)
         .map(|_| {
             let started = Instant::now();
@@ -97,6 +114,9 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
             started.elapsed().as_secs_f64()
         })
         .collect();
+    let fresh_cpu = children_cpu_s()
+        .zip(children0)
+        .map_or(f64::NAN, |(c1, c0)| (c1 - c0) / RUNS as f64);
     let sweep = root().join("problems/paper-sweep.toml");
     let started = Instant::now();
     let drops = bin.sweep(&sweep).drops();
@@ -113,9 +133,9 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     let load = load_average();
     b.line(format!(
         "Measured by `cargo run --release --example validation -- --timing` on a machine with \
-         {} cores shared with other work (one-minute load average {} when the timing ended): \
-         wall-clock times, so they vary from run to run; the smallest time is the closest to \
-         an idle machine's.",
+         {} cores shared with other work (one-minute load average {} when the timing ended). \
+         Wall-clock times include the time other work holds the cores, so they vary from run \
+         to run; CPU times (from Linux's `/proc`) count only this work's own time.",
         b.count(threads as u64),
         b.fixed(load, 1, shown),
     ));
@@ -123,23 +143,25 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     b.line("| figure | value |");
     b.line("| --- | --- |");
     b.line(format!(
-        "| one 0.1 s drop of `problems/paper.toml` (Fig. 5(b)), in one process on one thread, {} runs | {} |",
+        "| one 0.1 s drop of `problems/paper.toml` (Fig. 5(b)) in one process, on one thread, {} runs | CPU time {}; wall time {} |",
         b.count(RUNS as u64),
-        spread_ms(&b, in_process),
+        spread_ms(&b, cpu),
+        spread_ms(&b, wall),
     ));
     b.line(format!(
-        "| `rotordrop simulate problems/paper.toml` in a fresh process (start, problem file, drop, table), {} runs | {} |",
+        "| `rotordrop simulate problems/paper.toml` in a fresh process (start, problem file, drop, table), {} runs | CPU time {} ms per run (mean); wall time {} |",
         b.count(RUNS as u64),
+        b.fixed(fresh_cpu * 1e3, 1, shown),
         spread_ms(&b, fresh),
     ));
     b.line(format!(
-        "| the paper's study, `rotordrop sweep problems/paper-sweep.toml` ({} drops, every core) | {} s, {} drops/s |",
+        "| the paper's study, `rotordrop sweep problems/paper-sweep.toml` ({} drops, every core) | wall time {} s, {} drops/s |",
         b.count(drops as u64),
         b.fixed(study, 1, shown),
         b.fixed(drops as f64 / study, 0, shown),
     ));
     b.line(format!(
-        "| the default optimisation, `rotordrop optimize problems/paper.toml` | {} s |",
+        "| the default optimisation, `rotordrop optimize problems/paper.toml` | wall time {} s |",
         b.fixed(optimise, 2, shown),
     ));
     b.line("");
