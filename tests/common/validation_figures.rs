@@ -1102,8 +1102,13 @@ fn yes_no(flag: bool) -> &'static str {
 /// The paper's Figs. 5 and 6, and the convergence of the bundled drop with the tolerance.
 pub fn paper_block() -> Block {
     let b = Block::generated("paper");
-    let ((f5a, f5b), (f6, conv)) = rayon::join(
-        || rayon::join(measure::fig5a, measure::fig5b),
+    let (((f5a, early), f5b), (f6, conv)) = rayon::join(
+        || {
+            rayon::join(
+                || rayon::join(measure::fig5a, measure::fig5a_first_40ms),
+                measure::fig5b,
+            )
+        },
         || rayon::join(measure::fig6, measure::peak_force_convergence),
     );
     b.line("| statement | measured by | measured |");
@@ -1121,9 +1126,13 @@ pub fn paper_block() -> Block {
         b.fixed(f5b.max_side_over_depth, 3, VALUE_TOL),
     ));
     b.line(format!(
-        "| Fig. 5(a): `K_f` 5e4, `C_f` 0 keeps bouncing | `fig5a` | `{}`, {} impacts, {} whirl \
-         revolutions in the last 50 ms (whirl ratio {}); pre-drop contact flagged: {} \
-         (clearance margin {}: the design sits on the pre-drop border) |",
+        "| Fig. 5(a): `K_f` 5e4, `C_f` 0 does not settle: it bounces for some tens of milliseconds, then whirls backward (MODEL.md 8) | `fig5a`, `fig5a_first_40ms` | cut at \
+         40 ms (window 20-40 ms): `{}`, {} impacts, window contact fraction {}; over 0.1 s: \
+         `{}`, {} impacts, {} whirl revolutions in the last 50 ms (whirl ratio {}); pre-drop \
+         contact flagged: {} (clearance margin {}: the design sits on the pre-drop border) |",
+        early.whirl_class.as_str(),
+        b.count(early.impacts),
+        b.fixed(early.whirl_window_contact_fraction, 2, CHAOTIC_TOL),
         f5a.whirl_class.as_str(),
         b.count(f5a.impacts),
         b.fixed(f5a.whirl_revolutions, 1, CHAOTIC_TOL),
