@@ -172,64 +172,103 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     b
 }
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let timing = args.iter().any(|a| a == "--timing");
-    let path_after = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .map(|i| args.get(i + 1).map(PathBuf::from))
+/// What the command line asks for.
+struct Options {
+    timing: bool,
+    write: Option<PathBuf>,
+    check: Option<PathBuf>,
+}
+
+fn options() -> Result<Options, String> {
+    let mut o = Options {
+        timing: false,
+        write: None,
+        check: None,
     };
-    let (write, check) = (path_after("--write"), path_after("--check"));
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--timing" => o.timing = true,
+            "--write" | "--check" => {
+                let path = args
+                    .next()
+                    .map(PathBuf::from)
+                    .ok_or(format!("{arg} needs the document's path"))?;
+                if arg == "--write" {
+                    o.write = Some(path);
+                } else {
+                    o.check = Some(path);
+                }
+            }
+            other => {
+                return Err(format!(
+                    "unknown argument `{other}`: allowed are --timing, --write FILE, --check FILE"
+                ))
+            }
+        }
+    }
+    if o.write.is_some() && o.check.is_some() {
+        return Err("--write and --check exclude each other".into());
+    }
+    Ok(o)
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Writes `text` to `path` whole or not at all: beside it first, then renamed over it.
+fn write_whole(path: &Path, text: &str) -> Result<(), String> {
+    let partial = path.with_extension("md.partial");
+    std::fs::write(&partial, text)
+        .and_then(|()| std::fs::rename(&partial, path))
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn run(o: &Options) -> Result<bool, String> {
     let exe = binary();
     let bin = Rotordrop::new(&exe);
     let mut blocks = validation_figures::all_blocks(&bin);
-    if timing {
-        blocks.push(speed_block(&bin, &exe));
-    }
-    if let Some(path) = check {
-        let Some(path) = path else {
-            eprintln!("--check needs the document's path");
-            return ExitCode::from(2);
-        };
-        let doc =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let errors = doc_blocks::check(&doc, &blocks);
+    blocks.push(if o.timing {
+        speed_block(&bin, &exe)
+    } else {
+        // Located so that its figures are not read as prose, never compared or written.
+        Block::measured("speed")
+    });
+    if let Some(path) = &o.check {
+        let errors = doc_blocks::check(&read(path)?, &blocks);
         for e in &errors {
             eprintln!("{}: {e}", path.display());
         }
-        return if errors.is_empty() {
-            ExitCode::SUCCESS
-        } else {
-            ExitCode::FAILURE
-        };
+        return Ok(errors.is_empty());
     }
-    match write {
+    if !o.timing {
+        blocks.pop();
+    }
+    match &o.write {
         None => {
             for block in &blocks {
                 println!("## {}\n\n{}", block.name, block.render());
             }
-            ExitCode::SUCCESS
         }
-        Some(None) => {
-            eprintln!("--write needs the document's path");
+        Some(path) => {
+            let text = doc_blocks::splice(&read(path)?, &blocks)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            write_whole(path, &text)?;
+            eprintln!("{}: {} blocks written", path.display(), blocks.len());
+        }
+    }
+    Ok(true)
+}
+
+fn main() -> ExitCode {
+    let outcome = options().and_then(|o| run(&o));
+    match outcome {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("{e}");
             ExitCode::from(2)
-        }
-        Some(Some(path)) => {
-            let doc = std::fs::read_to_string(&path)
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            match doc_blocks::splice(&doc, &blocks) {
-                Ok(text) => {
-                    std::fs::write(&path, text)
-                        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-                    eprintln!("{}: {} blocks written", path.display(), blocks.len());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("{}: {e}", path.display());
-                    ExitCode::from(2)
-                }
-            }
         }
     }
 }
