@@ -83,7 +83,7 @@ fn children_cpu_s() -> Option<f64> {
 /// Wall and CPU times of this machine: one drop in this process and in fresh processes, and
 /// the study's throughput. Measured figures: the tests never compare them.
 fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
-    const RUNS: usize = 21;
+    const RUNS: usize = 51;
     let b = Block::measured("speed");
     let shown = Tol::Exact;
     let paper = root().join("problems/paper.toml");
