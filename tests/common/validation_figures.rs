@@ -790,12 +790,12 @@ pub fn integrator_block() -> Block {
         cells.join(", "),
         b.fixed(slope, 2, tol),
     ));
-    let blow_up = collapse();
+    let (stopped, last) = collapse();
     b.line(format!(
-        "| step collapse | `y' = y^2` from `y(0) = 1` blows up at t = 1 | stops at t = {} with \
-         \"{}\" |",
-        b.fixed(blow_up.time, 4, Tol::Rel(1e-4)),
-        blow_up.cause.split(" to ").next().unwrap_or_default(),
+        "| step collapse | `y' = y^2` from `y(0) = 1` blows up at t = 1 | the integration stops \
+         with an error: {}; its last accepted step ends at t = {} |",
+        if stopped { "yes" } else { "no" },
+        b.fixed(last, 6, Tol::Rel(1e-5)),
     ));
     b
 }
@@ -809,8 +809,9 @@ impl OdeSystem<1> for BlowUp {
     }
 }
 
-/// Integrates `y' = y^2` towards t = 2 and returns why it stopped.
-fn collapse() -> rotordrop::integrator::Failure {
+/// Integrates `y' = y^2` towards t = 2: whether it stopped with an error, and the end of its
+/// last accepted step.
+fn collapse() -> (bool, f64) {
     let tolerances = Tolerances {
         rtol: 1e-8,
         atol: nalgebra::SVector::<f64, 1>::repeat(1e-8),
@@ -821,16 +822,20 @@ fn collapse() -> rotordrop::integrator::Failure {
         min: 1e-12,
         max_steps: 10_000_000,
     };
-    integrate(
+    let mut last = 0.0;
+    let outcome = integrate(
         &BlowUp,
         0.0,
         nalgebra::SVector::<f64, 1>::repeat(1.0),
         2.0,
         limits,
         &tolerances,
-        |_| Ok(()),
-    )
-    .expect_err("the solution blows up")
+        |step| {
+            last = step.t1;
+            Ok(())
+        },
+    );
+    (outcome.is_err(), last)
 }
 
 /// Physical values of the checks: forces, times, deflections, stiffnesses.
