@@ -229,21 +229,16 @@ fn run(o: &Options) -> Result<bool, String> {
     let exe = binary();
     let bin = Rotordrop::new(&exe);
     let mut blocks = validation_figures::all_blocks(&bin);
-    blocks.push(if o.timing {
-        speed_block(&bin, &exe)
-    } else {
-        // Located so that its figures are not read as prose, never compared or written.
-        Block::measured("speed")
-    });
     if let Some(path) = &o.check {
+        blocks.extend(validation_figures::measured_blocks());
         let errors = doc_blocks::check(&read(path)?, &blocks);
         for e in &errors {
             eprintln!("{}: {e}", path.display());
         }
         return Ok(errors.is_empty());
     }
-    if !o.timing {
-        blocks.pop();
+    if o.timing {
+        blocks.push(speed_block(&bin, &exe));
     }
     match &o.write {
         None => {

@@ -582,6 +582,17 @@ mod tests {
     use crate::model::contact::Gap;
     use nalgebra::Vector2;
 
+    #[test]
+    fn names_as_text_are_the_json_names() {
+        use WhirlClass::*;
+        for class in [Bouncing, Rocking, ForwardWhirl, BackwardWhirl] {
+            assert_eq!(serde_json::to_value(class).unwrap(), class.as_str());
+        }
+        for kind in WarningKind::ALL {
+            assert_eq!(serde_json::to_value(kind).unwrap(), kind.as_str());
+        }
+    }
+
     /// `problems/paper.toml`: a 0.1 s drop at +20000 rpm, classified over the last 50 ms.
     fn paper() -> Problem {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");

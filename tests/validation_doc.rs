@@ -8,7 +8,7 @@ mod common;
 use std::path::Path;
 
 use common::validation_figures::doc_blocks::{check, splice, Block, Tol};
-use common::validation_figures::{all_blocks, root, Rotordrop};
+use common::validation_figures::{all_blocks, measured_blocks, root, Rotordrop};
 
 const REGENERATE: &str = "cargo run --release --example validation -- --write docs/validation.md";
 
@@ -16,8 +16,7 @@ const REGENERATE: &str = "cargo run --release --example validation -- --write do
 fn committed_validation_figures_agree_with_a_fresh_run() {
     let bin = Rotordrop::new(Path::new(env!("CARGO_BIN_EXE_rotordrop")));
     let mut blocks = all_blocks(&bin);
-    // Speed figures are measured on a noisy machine: located, never compared.
-    blocks.push(Block::measured("speed"));
+    blocks.extend(measured_blocks());
     let path = root().join("docs/validation.md");
     let doc = std::fs::read_to_string(&path).expect("docs/validation.md");
     let errors = check(&doc, &blocks);

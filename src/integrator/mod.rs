@@ -265,7 +265,8 @@ mod tests {
             0.0,
             Vector2::new(1.0, 0.0),
             3.0,
-            limits(1e-3),
+            // A first trial step far too long for the tolerance, so that steps get rejected.
+            limits(1.0),
             &tolerances(1e-9),
             |_| {
                 observed += 1;
@@ -273,6 +274,7 @@ mod tests {
             },
         )
         .unwrap();
+        assert!(stats.rejected > 0, "{stats:?}");
         assert_eq!(stats.rhs_evaluations, system.0.get());
         assert_eq!(stats.accepted, observed);
         // First-same-as-last: one evaluation to start, six per attempted step.
@@ -331,7 +333,10 @@ mod tests {
         // Measured: slope 1.004; errors 3.0 to 3.2 times the tolerance at every tolerance.
         assert!((0.97..1.03).contains(&slope), "slope {slope}: {points:?}");
         for (tol, err) in points {
-            assert!((tol..10.0 * tol).contains(&err), "tol {tol}: error {err}");
+            assert!(
+                (2.0 * tol..4.5 * tol).contains(&err),
+                "tol {tol}: error {err}"
+            );
         }
     }
 
