@@ -23,4 +23,7 @@ pub mod simulation;
 pub mod study;
 pub mod sweep;
 
+#[cfg(feature = "python")]
+mod python;
+
 pub use error::{Error, Result};

@@ -1,0 +1,31 @@
+"""The exceptions of rotordrop, raised by the extension module with the library's messages."""
+
+from typing import Any, Dict, Optional
+
+
+class RotordropError(Exception):
+    """A rotordrop run failed: results that cannot be used, an optimiser that stopped, or an
+    internal error (which is a bug: please report it). The base of every rotordrop error."""
+
+
+class InputError(RotordropError, ValueError):
+    """Bad input: a problem file, key, override or option that is not allowed. The message is
+    the command line's (exit code 2): the file or option, the key, the value and what is
+    allowed."""
+
+
+class SimulationError(RotordropError):
+    """A drop could not be carried to its end (the command line's exit code 1).
+
+    Attributes:
+        cause: why it stopped, as the library's ``StopCause`` in JSON form: ``cause["kind"]``
+            is ``"step_collapsed"``, ``"diverged"``, ``"step_budget"`` or ``"non_finite"``, with
+            its numbers (SI units, e.g. ``t`` in s).
+        time_s: simulated time after the drop at which it stopped (s).
+    """
+
+    def __init__(self, message: str, cause: Optional[Dict[str, Any]] = None,
+                 time_s: Optional[float] = None) -> None:
+        super().__init__(message)
+        self.cause: Dict[str, Any] = dict(cause or {})
+        self.time_s: Optional[float] = time_s

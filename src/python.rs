@@ -1,0 +1,414 @@
+//! The extension module `rotordrop._core` of the Python package (`python/rotordrop/`), built by
+//! maturin with the `python` feature. It sits beside the command line at the top of the flow
+//! and calls the same library function per command as `main.rs`; results cross to Python as
+//! the JSON the command line prints, so every number is the library's.
+//!
+//! Each run goes on a thread of its own with the GIL released, while the calling thread wakes
+//! every [`POLL`] to let Python handle signals: Ctrl-C (or an exception raised by the progress
+//! callback) stops the run at its next progress event, after the results already written,
+//! which a later run resumes.
+
+use std::any::Any;
+use std::panic::{self, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+use std::time::Duration;
+
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use serde::Serialize;
+use serde_json::json;
+
+use crate::problem::ProblemDoc;
+use crate::progress::{Event, Observer};
+use crate::study::{self, OptimiseOverrides, Study};
+use crate::sweep::{Shard, ShardEnv};
+use crate::{Error, Result};
+
+/// How often the calling thread wakes during a run to let Python handle signals.
+const POLL: Duration = Duration::from_millis(50);
+
+/// The command line's shorthand options: keyword, problem key, and the option named in errors.
+const SHORTHANDS: [(&str, &str, &str); 4] = [
+    ("kf", "buffer.stiffness_n_per_m", "--kf"),
+    ("cf", "buffer.damping_n_s_per_m", "--cf"),
+    ("rpm", "rotor.speed_rpm", "--rpm"),
+    ("duration", "simulation.duration_s", "--duration"),
+];
+
+/// A problem as written, with its overrides: the parsed problem file the Python `Problem`
+/// holds. Immutable: every change gives a new one.
+#[pyclass(frozen, module = "rotordrop._core")]
+struct Doc {
+    doc: ProblemDoc,
+}
+
+#[pymethods]
+impl Doc {
+    /// Reads a problem file (and the files it extends).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Doc> {
+        let doc = ProblemDoc::load(&path).map_err(|e| to_py(py, e))?;
+        Ok(Doc { doc })
+    }
+
+    /// A copy with `--set key=value` overrides applied in order and the machine checked.
+    fn overridden(
+        &self,
+        py: Python<'_>,
+        assignments: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> PyResult<Doc> {
+        let mut doc = self.doc.clone();
+        for (key, value) in &assignments {
+            let value = toml_value(key, value).map_err(|e| to_py(py, e))?;
+            doc.set_assignment(&format!("{key}={value}"))
+                .map_err(|e| to_py(py, e))?;
+        }
+        doc.resolve().map_err(|e| to_py(py, e))?;
+        Ok(Doc { doc })
+    }
+
+    /// The file (or text) the problem came from.
+    #[getter]
+    fn origin(&self) -> String {
+        self.doc.origin().to_string()
+    }
+}
+
+/// Simulates one drop (`simulate`), with the shorthand options `kf`, `cf`, `rpm` and
+/// `duration` given as (keyword, value) pairs and the trace CSV written to `trace`; gives the
+/// metrics as JSON.
+#[pyfunction]
+#[pyo3(signature = (doc, options, trace=None))]
+fn simulate(
+    py: Python<'_>,
+    doc: &Doc,
+    options: Vec<(String, f64)>,
+    trace: Option<PathBuf>,
+) -> PyResult<String> {
+    let mut doc = doc.doc.clone();
+    for (name, value) in &options {
+        let Some((_, key, option)) = SHORTHANDS.iter().find(|(n, ..)| n == name) else {
+            return Err(PyTypeError::new_err(format!("unknown option `{name}`")));
+        };
+        doc.set_f64(key, *value, option).map_err(|e| to_py(py, e))?;
+    }
+    let drop = run(py, None, |_| study::single_drop(&doc, trace.as_deref()))?;
+    Ok(to_json(&drop.metrics))
+}
+
+/// Runs (or resumes) the sweep (`sweep`); gives its outcome and every row of its results
+/// file in case order as JSON: `{"outcome", "columns", "rows"}`.
+#[pyfunction]
+#[pyo3(signature = (doc, results, out=None, shard=None, progress=None))]
+fn sweep(
+    py: Python<'_>,
+    doc: &Doc,
+    results: PathBuf,
+    out: Option<PathBuf>,
+    shard: Option<String>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let (outcome, records) = run(py, progress, |observer| {
+        let study = study_of(&doc.doc, results)?;
+        let shard = Shard::resolve(shard.as_deref(), None, &ShardEnv::from_process())?;
+        let outcome = study::sweep(&study, out.as_deref(), shard, observer)?;
+        let records = study::read_sweep(&outcome.path)?;
+        let axes = study.sweep.as_ref().map(|s| s.keys()).unwrap_or_default();
+        Ok(((outcome, axes), records))
+    })?;
+    let ((outcome, axes), columns) = (outcome, study::SweepRow::columns());
+    let rows: Vec<serde_json::Value> = records
+        .iter()
+        .map(|record| {
+            let cells = serde_json::to_value(&record.row).expect("a sweep row serialises");
+            let mut row: Vec<serde_json::Value> = record.values.iter().map(|v| json!(v)).collect();
+            row.push(json!(record.scenario));
+            row.extend(columns.iter().map(|c| cells[c.as_str()].clone()));
+            serde_json::Value::Array(row)
+        })
+        .collect();
+    let names: Vec<String> = axes
+        .into_iter()
+        .chain(["scenario".to_string()])
+        .chain(columns)
+        .collect();
+    Ok(to_json(
+        &json!({ "outcome": outcome, "columns": names, "rows": rows }),
+    ))
+}
+
+/// Optimises the design (`optimize`); gives the `optimize --json` object as JSON.
+#[pyfunction]
+#[pyo3(signature = (doc, results, method=None, seed=None, max_evals=None, log=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn optimize(
+    py: Python<'_>,
+    doc: &Doc,
+    results: PathBuf,
+    method: Option<String>,
+    seed: Option<u64>,
+    max_evals: Option<usize>,
+    log: Option<PathBuf>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let report = run(py, progress, |observer| {
+        let study = study_of(&doc.doc, results)?;
+        let overrides = OptimiseOverrides {
+            method,
+            seed,
+            max_evals,
+        };
+        study::optimize_with(&study, &overrides, log.as_deref(), observer)
+    })?;
+    Ok(to_json(&report))
+}
+
+/// Writes the design report (`report`) into `out`; gives the paths and recommendation as JSON:
+/// `{"html", "sweep", "log", "recommended", "warnings"}`.
+#[pyfunction]
+#[pyo3(signature = (doc, results, out, progress=None))]
+fn report(
+    py: Python<'_>,
+    doc: &Doc,
+    results: PathBuf,
+    out: PathBuf,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let outcome = run(py, progress, |observer| {
+        crate::report::build_report(&study_of(&doc.doc, results)?, &out, observer)
+    })?;
+    Ok(to_json(&json!({
+        "html": outcome.html,
+        "sweep": outcome.sweep,
+        "log": outcome.log,
+        "recommended": outcome.recommended,
+        "warnings": outcome.warnings,
+    })))
+}
+
+/// The study of `doc` with its unnamed results files under `results`, as `--results` gives.
+fn study_of(doc: &ProblemDoc, results: PathBuf) -> Result<Study> {
+    let mut study = Study::from_doc(doc.clone())?;
+    study.results_dir = results;
+    Ok(study)
+}
+
+fn to_json(value: &impl Serialize) -> String {
+    serde_json::to_string(value).expect("results serialise to JSON")
+}
+
+/// A Python value as the TOML value `--set` would read: numbers, booleans, strings, lists
+/// and dicts (inline tables, e.g. a `[[sweep.axis]]` list).
+fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> Result<toml::Value> {
+    let refuse = || {
+        Error::invalid(
+            "--set",
+            key,
+            value.repr().map_or_else(|_| "?".into(), |r| r.to_string()),
+            "a number, bool, string, list or dict",
+        )
+    };
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(value.extract().map_err(|_| refuse())?));
+    }
+    if value.is_instance_of::<PyInt>() {
+        return Ok(toml::Value::Integer(value.extract().map_err(|_| refuse())?));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(value.extract().map_err(|_| refuse())?));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(value.extract().map_err(|_| refuse())?));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = value.extract().map_err(|_| refuse())?;
+        return items
+            .iter()
+            .map(|item| toml_value(key, item))
+            .collect::<Result<_>>()
+            .map(toml::Value::Array);
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (name, item) in dict.iter() {
+            let name: String = name.extract().map_err(|_| refuse())?;
+            table.insert(name, toml_value(key, &item)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    // numpy scalars and other numbers
+    value
+        .extract::<f64>()
+        .map(toml::Value::Float)
+        .map_err(|_| refuse())
+}
+
+/// The Python exception of a library error: `InputError` for the command line's exit-2
+/// errors, `SimulationError` with the stop cause for a failed drop, `RotordropError` else.
+fn to_py(py: Python<'_>, error: Error) -> PyErr {
+    let raise = || -> PyResult<PyErr> {
+        let errors = py.import("rotordrop._errors")?;
+        let message = error.to_string();
+        let exception = match &error {
+            Error::Simulation(cause) => {
+                let time_s = cause.time_s();
+                let cause = py
+                    .import("json")?
+                    .call_method1("loads", (to_json(cause),))?;
+                errors
+                    .getattr("SimulationError")?
+                    .call1((message, cause, time_s))?
+            }
+            _ if error.exit_code() == 2 => errors.getattr("InputError")?.call1((message,))?,
+            _ => errors.getattr("RotordropError")?.call1((message,))?,
+        };
+        Ok(PyErr::from_value(exception))
+    };
+    raise().unwrap_or_else(|e| e)
+}
+
+/// The panic payload that unwinds a run stopped from Python.
+struct Stopped;
+
+/// Tells the Python progress callback of each event and unwinds the run once Python asked it
+/// to stop.
+struct Relay {
+    callback: Option<Py<PyAny>>,
+    stop: AtomicBool,
+    /// The exception the callback raised, to be raised again once the run has stopped.
+    failure: Mutex<Option<PyErr>>,
+}
+
+impl Relay {
+    fn unwind_if_stopped(&self) {
+        if self.stop.load(Ordering::SeqCst) {
+            panic::resume_unwind(Box::new(Stopped));
+        }
+    }
+}
+
+impl Observer for Relay {
+    fn observe(&self, event: &Event<'_>) {
+        self.unwind_if_stopped();
+        let Some(callback) = &self.callback else {
+            return;
+        };
+        Python::attach(|py| {
+            let told = event_dict(py, event).and_then(|e| callback.call1(py, (e,)));
+            if let Err(e) = told {
+                self.failure
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(e);
+                self.stop.store(true, Ordering::SeqCst);
+            }
+        });
+        self.unwind_if_stopped();
+    }
+}
+
+/// An event as the dict the Python callback takes, `{"kind": ..., ...}`.
+fn event_dict<'py>(py: Python<'py>, event: &Event<'_>) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    match *event {
+        Event::Stage(name) => {
+            dict.set_item("kind", "stage")?;
+            dict.set_item("name", name)?;
+        }
+        Event::Cases { done, total } => {
+            dict.set_item("kind", "cases")?;
+            dict.set_item("done", done)?;
+            dict.set_item("total", total)?;
+        }
+        Event::Evaluations {
+            requested,
+            budget,
+            best,
+        } => {
+            dict.set_item("kind", "evaluations")?;
+            dict.set_item("requested", requested)?;
+            dict.set_item("budget", budget)?;
+            dict.set_item("best", best)?;
+        }
+        Event::Finished => dict.set_item("kind", "finished")?,
+    }
+    Ok(dict)
+}
+
+/// Runs `work` on a thread of its own with the GIL released, relaying its progress to
+/// `callback`; the calling thread checks for signals every [`POLL`] meanwhile. A panic becomes
+/// a `RotordropError`, never a crash.
+fn run<T: Send>(
+    py: Python<'_>,
+    callback: Option<Py<PyAny>>,
+    work: impl FnOnce(&dyn Observer) -> Result<T> + Send,
+) -> PyResult<T> {
+    let relay = Relay {
+        callback,
+        stop: AtomicBool::new(false),
+        failure: Mutex::new(None),
+    };
+    let done = AtomicBool::new(false);
+    let caller = std::thread::current();
+    let mut interrupt = None;
+    let outcome = std::thread::scope(|scope| {
+        let worker = scope.spawn(|| {
+            let outcome = panic::catch_unwind(AssertUnwindSafe(|| work(&relay)));
+            done.store(true, Ordering::SeqCst);
+            caller.unpark();
+            outcome
+        });
+        while !done.load(Ordering::SeqCst) {
+            py.detach(|| std::thread::park_timeout(POLL));
+            if interrupt.is_none() {
+                if let Err(e) = py.check_signals() {
+                    relay.stop.store(true, Ordering::SeqCst);
+                    interrupt = Some(e);
+                }
+            }
+        }
+        py.detach(|| worker.join()).unwrap_or_else(Err)
+    });
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    if let Some(e) = relay
+        .failure
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+    {
+        return Err(e);
+    }
+    match outcome {
+        Ok(result) => result.map_err(|e| to_py(py, e)),
+        Err(payload) => Err(panicked(py, payload)),
+    }
+}
+
+/// A `RotordropError` saying what a panic said: a bug in rotordrop, reported, not a crash.
+fn panicked(py: Python<'_>, payload: Box<dyn Any + Send>) -> PyErr {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without message".to_string());
+    let message = format!("internal error, please report it: {what}");
+    py.import("rotordrop._errors")
+        .and_then(|errors| errors.getattr("RotordropError")?.call1((message,)))
+        .map_or_else(|e| e, PyErr::from_value)
+}
+
+/// The module `rotordrop._core`.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<Doc>()?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(report, m)?)?;
+    Ok(())
+}
