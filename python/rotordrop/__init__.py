@@ -287,8 +287,9 @@ class Sweep(dict):
     ``peak_contact_force_n``, ... ``margin_<constraint>``, ``warnings``).
 
     Numeric columns are float arrays, with NaN where a drop failed; integer and flag columns
-    stay integers and bools where every drop has them; text columns are object arrays, with
-    ``None`` where empty.
+    stay integers and bools where every drop has them; text columns, and columns empty in
+    every row (e.g. ``failure`` when no drop failed), are object arrays with ``None`` where
+    empty.
 
     Attributes:
         path: the results file.
@@ -316,7 +317,9 @@ class Sweep(dict):
 def _column(values: List[Any]) -> np.ndarray:
     """A numpy array of one column's JSON values (``None`` where the file's cell is empty)."""
     present = [v for v in values if v is not None]
-    if present and all(isinstance(v, bool) for v in present):
+    if not present:
+        return np.array(values, dtype=object)
+    if all(isinstance(v, bool) for v in present):
         return np.array(values, dtype=bool if len(present) == len(values) else object)
     if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
         if len(present) == len(values) and all(isinstance(v, int) for v in values):

@@ -1,0 +1,125 @@
+"""Every number the package gives is the command line's: the same drop, sweep and
+optimisation through `rotordrop` (the binary) and through Python give the same results."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+import rotordrop
+from conftest import PAPER, without_wall_time
+
+
+@pytest.mark.parametrize("options", [
+    dict(kf=1e6, cf=2000, rpm=20000),
+    dict(kf=5e4, cf=0, rpm=30000, duration=0.05),
+    dict(),
+])
+def test_simulate_metrics_equal_the_json_of_simulate(run_cli, options):
+    args = [f"--{k}={v}" for k, v in options.items()]
+    shown = run_cli("simulate", PAPER, *args, "--json")
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads(shown.stdout)
+    metrics = rotordrop.load(PAPER).simulate(**options).metrics
+    assert list(metrics) == list(expected), "the same keys in the same order"
+    assert without_wall_time(metrics) == without_wall_time(expected)
+    assert metrics["wall_time_s"] > 0
+
+
+def test_the_printed_peak_force_is_the_command_lines_digit_for_digit(run_cli):
+    shown = run_cli("simulate", PAPER, "--kf", "1e6", "--cf", "2000", "--rpm", "20000", "--json")
+    line = next(l for l in shown.stdout.splitlines() if '"peak_contact_force_n"' in l)
+    printed = line.split(":", 1)[1].strip().rstrip(",")
+    peak = rotordrop.load(PAPER).simulate(kf=1e6, cf=2000, rpm=20000).metrics["peak_contact_force_n"]
+    assert str(peak) == printed
+
+
+def test_overrides_act_as_set_options(run_cli):
+    keys = {"model.friction": "regularised", "rotor.speed_rpm": 25000,
+            "simulation.duration_s": 0.03}
+    shown = run_cli("simulate", PAPER, *(f"--set={k}={v}" for k, v in keys.items()), "--json")
+    assert shown.returncode == 0, shown.stderr
+    problem = rotordrop.load(PAPER, **{"model.friction": "regularised"})
+    problem = problem.with_(**{"rotor.speed_rpm": 25000, "simulation.duration_s": 0.03})
+    assert without_wall_time(problem.simulate().metrics) == without_wall_time(json.loads(shown.stdout))
+
+
+def test_the_trace_holds_the_numbers_of_the_trace_file(run_cli, tmp_path):
+    written = tmp_path / "cli.csv"
+    shown = run_cli("simulate", PAPER, "--duration", "0.01", "--trace", written)
+    assert shown.returncode == 0, shown.stderr
+    trace = rotordrop.load(PAPER).simulate(duration=0.01, trace=True).trace
+    with open(written, encoding="utf-8") as f:
+        names = f.readline().strip().split(",")
+    table = np.loadtxt(written, delimiter=",", skiprows=1)
+    assert list(trace) == names
+    for i, name in enumerate(names):
+        np.testing.assert_array_equal(trace[name], table[:, i], err_msg=name)
+
+
+def cell_value(cell: str):
+    """A sweep file's cell as the package gives it."""
+    if cell == "":
+        return None
+    if cell in ("true", "false"):
+        return cell == "true"
+    try:
+        return float(cell)
+    except ValueError:
+        return cell
+
+
+def test_sweep_rows_equal_the_command_lines_file(run_cli, small, tmp_path):
+    written = tmp_path / "cli.sweep.csv"
+    shown = run_cli("sweep", small, "--out", written)
+    assert shown.returncode == 0, shown.stderr
+    rows = rotordrop.load(small).sweep(out=tmp_path / "py.sweep.csv", progress=False)
+    assert rows.cases == 12 and rows.evaluated == 12 and rows.skipped == 0
+    with open(written, encoding="utf-8") as f:
+        assert f.readline().startswith("# rotordrop sweep")
+        table = list(csv.DictReader(f))
+    axes = ["buffer.stiffness_n_per_m", "buffer.damping_n_s_per_m"]
+    assert list(rows) == [name for name in table[0] if name != "case_id"]
+    by_case = {(float(r[axes[0]]), float(r[axes[1]]), r["scenario"]): r for r in table}
+    assert len(by_case) == len(rows["scenario"]) == 12
+    for i in range(12):
+        expected = by_case[(rows[axes[0]][i], rows[axes[1]][i], rows["scenario"][i])]
+        for name, column in rows.items():
+            got = column[i]
+            want = cell_value(expected[name])
+            if want is None:
+                assert got is None or (isinstance(got, float) and math.isnan(got)), name
+            else:
+                assert got == want, f"row {i}, {name}: {got!r} != {want!r}"
+
+
+def test_sweep_gives_a_dataframe(small, tmp_path):
+    pandas = pytest.importorskip("pandas")
+    rows = rotordrop.load(small).sweep(out=tmp_path / "s.csv", progress=False)
+    frame = rows.to_pandas()
+    assert isinstance(frame, pandas.DataFrame)
+    assert frame.shape == (12, len(rows))
+    assert frame["peak_contact_force_n"].dtype == np.float64
+
+
+def test_optimize_gives_the_json_of_optimize(run_cli, small, tmp_path):
+    shown = run_cli("optimize", small, "--seed", "7", "--max-evals", "10",
+                    "--log", tmp_path / "cli.jsonl", "--json")
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads(shown.stdout)
+    result = rotordrop.load(small).optimize(seed=7, max_evals=10, log=tmp_path / "py.jsonl",
+                                            progress=False)
+    assert list(result) == list(expected)
+    assert result.pop("log") == str(tmp_path / "py.jsonl")
+    expected.pop("log")
+    assert without_wall_time(result) == without_wall_time(expected)
+    assert result["evaluations"] == 10
+
+
+def test_optimize_takes_the_method_option(small, tmp_path):
+    result = rotordrop.load(small).optimize(method="nelder-mead", seed=1, max_evals=6,
+                                            log=tmp_path / "nm.jsonl", progress=False)
+    assert result["options"]["method"] == "nelder-mead"
+    assert result["evaluations"] <= 6

@@ -1,0 +1,97 @@
+"""Errors reach Python as the command line reports them: bad input as `InputError` (a
+`ValueError`) with the exit-2 message, a failed drop as `SimulationError` with its cause."""
+
+import re
+
+import pytest
+
+import rotordrop
+from conftest import PAPER, REPO
+
+
+def cli_message(run_cli, *args):
+    """The command line's error message and exit code for `args`."""
+    shown = run_cli(*args)
+    assert shown.stderr.startswith("error: "), shown.stderr
+    return shown.stderr[len("error: "):].strip(), shown.returncode
+
+
+def test_a_missing_file_is_an_input_error_with_the_command_lines_message(run_cli):
+    missing = REPO / "problems" / "missing.toml"
+    message, code = cli_message(run_cli, "simulate", missing)
+    assert code == 2
+    with pytest.raises(rotordrop.InputError) as raised:
+        rotordrop.load(missing)
+    assert str(raised.value) == message
+    assert isinstance(raised.value, ValueError)
+    assert isinstance(raised.value, rotordrop.RotordropError)
+
+
+@pytest.mark.parametrize("cli_args, call", [
+    (["--kf", "-1"], lambda p: p.simulate(kf=-1)),
+    (["--rpm", "nan"], lambda p: p.simulate(rpm=float("nan"))),
+    (["--set", "rotor.mass_kg=0"], lambda p: p.with_(**{"rotor.mass_kg": 0})),
+    (["--set", "rotor.mass=3"], lambda p: p.with_(**{"rotor.mass": 3})),
+    (["--set", "model.friction=sticky"], lambda p: p.with_(**{"model.friction": "sticky"})),
+    (["--set", "speed_rpm=3"], lambda p: p.with_(**{"speed_rpm": 3})),
+    (["--set", "sweep.axis=[]"], lambda p: p.with_(**{"sweep.axis": []}).simulate()),
+])
+def test_bad_input_raises_the_command_lines_exit_2_message(run_cli, cli_args, call):
+    message, code = cli_message(run_cli, "simulate", PAPER, *cli_args)
+    assert code == 2
+    with pytest.raises(rotordrop.InputError) as raised:
+        call(rotordrop.load(PAPER))
+    assert str(raised.value) == message
+
+
+def test_a_bad_optimiser_option_is_an_input_error(run_cli, small, tmp_path):
+    message, code = cli_message(run_cli, "optimize", small, "--method", "annealing")
+    assert code == 2
+    with pytest.raises(rotordrop.InputError) as raised:
+        rotordrop.load(small).optimize(method="annealing", log=tmp_path / "o.jsonl")
+    assert str(raised.value) == message
+
+
+def test_a_value_toml_cannot_hold_is_refused():
+    with pytest.raises(rotordrop.InputError, match="rotor.speed_rpm"):
+        rotordrop.load(PAPER, **{"rotor.speed_rpm": None})
+
+
+def test_a_failed_drop_raises_simulation_error_with_its_cause_and_time(run_cli):
+    message, code = cli_message(run_cli, "simulate", PAPER, "--set", "simulation.max_steps=10")
+    assert code == 1
+    problem = rotordrop.load(PAPER, **{"simulation.max_steps": 10})
+    with pytest.raises(rotordrop.SimulationError) as raised:
+        problem.simulate()
+    error = raised.value
+    assert str(error) == message
+    assert not isinstance(error, ValueError)
+    assert error.cause["kind"] == "step_budget"
+    assert error.cause["max_steps"] == 10
+    assert error.time_s == error.cause["t"]
+    # The message prints the time to 7 significant digits.
+    printed = float(re.search(r"at t = (\S+) s:", message).group(1))
+    assert printed == pytest.approx(error.time_s, rel=1e-6)
+    assert 0 < error.time_s < 0.1
+
+
+def test_an_unusable_results_file_raises_an_error_naming_it(small, tmp_path):
+    rows = tmp_path / "s.csv"
+    rows.write_text("not a sweep file\n", encoding="utf-8")
+    with pytest.raises(rotordrop.RotordropError) as raised:
+        rotordrop.load(small).sweep(out=rows, progress=False)
+    assert str(rows) in str(raised.value)
+
+
+def test_an_exception_in_the_progress_callback_stops_the_run_and_is_raised(small, tmp_path):
+    class Enough(Exception):
+        pass
+
+    def callback(event):
+        if event["kind"] == "cases" and event["done"] >= 2:
+            raise Enough()
+
+    with pytest.raises(Enough):
+        rotordrop.load(small).sweep(out=tmp_path / "s.csv", progress=callback)
+    resumed = rotordrop.load(small).sweep(out=tmp_path / "s.csv", progress=False)
+    assert resumed.skipped >= 2 and resumed.skipped + resumed.evaluated == 12
