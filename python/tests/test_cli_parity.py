@@ -123,3 +123,17 @@ def test_optimize_takes_the_method_option(small, tmp_path):
                                             log=tmp_path / "nm.jsonl", progress=False)
     assert result["options"]["method"] == "nelder-mead"
     assert result["evaluations"] <= 6
+
+
+def test_report_writes_the_command_lines_report(run_cli, small, tmp_path):
+    shown = run_cli("report", small, "--results", tmp_path / "cli-results", "--out",
+                    tmp_path / "cli")
+    assert shown.returncode == 0, shown.stderr
+    html = rotordrop.load(small).report(tmp_path / "py", results=tmp_path / "py-results",
+                                        progress=False)
+    assert html == tmp_path / "py" / "index.html"
+    assert html.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+    expected = (tmp_path / "cli" / "report.md").read_text(encoding="utf-8")
+    written = (tmp_path / "py" / "report.md").read_text(encoding="utf-8")
+    # The results files are named in the report: the directories differ, nothing else.
+    assert written == expected.replace("cli-results", "py-results")
