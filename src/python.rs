@@ -111,15 +111,15 @@ fn sweep(
     shard: Option<String>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let (outcome, records) = run(py, progress, |observer| {
+    let (outcome, axes, records) = run(py, progress, |observer| {
         let study = study_of(&doc.doc, results)?;
         let shard = Shard::resolve(shard.as_deref(), None, &ShardEnv::from_process())?;
         let outcome = study::sweep(&study, out.as_deref(), shard, observer)?;
         let records = study::read_sweep(&outcome.path)?;
         let axes = study.sweep.as_ref().map(|s| s.keys()).unwrap_or_default();
-        Ok(((outcome, axes), records))
+        Ok((outcome, axes, records))
     })?;
-    let ((outcome, axes), columns) = (outcome, study::SweepRow::columns());
+    let columns = study::SweepRow::columns();
     let rows: Vec<serde_json::Value> = records
         .iter()
         .map(|record| {
@@ -196,6 +196,7 @@ fn study_of(doc: &ProblemDoc, results: PathBuf) -> Result<Study> {
     Ok(study)
 }
 
+/// `value` as the JSON text the command line would print (compact).
 fn to_json(value: &impl Serialize) -> String {
     serde_json::to_string(value).expect("results serialise to JSON")
 }
@@ -239,7 +240,10 @@ fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> Result<toml::Value> {
         }
         return Ok(toml::Value::Table(table));
     }
-    // numpy scalars and other numbers
+    // numpy scalars: integers have `__index__`, floats only `__float__`.
+    if let Ok(integer) = value.extract::<i64>() {
+        return Ok(toml::Value::Integer(integer));
+    }
     value
         .extract::<f64>()
         .map(toml::Value::Float)

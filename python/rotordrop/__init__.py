@@ -22,7 +22,7 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -139,17 +139,16 @@ class Problem:
         options = [(name, float(value)) for name, value in
                    (("kf", kf), ("cf", cf), ("rpm", rpm), ("duration", duration))
                    if value is not None]
-        if trace is False or trace is None:
-            metrics = _core.simulate(self._doc, options, None)
-            return Drop(self, json.loads(metrics), None)
+        if not trace:
+            return Drop(self, json.loads(_core.simulate(self._doc, options, None)), None)
         if trace is True:
             with tempfile.TemporaryDirectory(prefix="rotordrop-") as scratch:
-                path = os.path.join(scratch, "trace.csv")
-                metrics = _core.simulate(self._doc, options, path)
-                return Drop(self, json.loads(metrics), _read_trace(path))
-        path = os.fspath(trace)
-        metrics = _core.simulate(self._doc, options, path)
-        return Drop(self, json.loads(metrics), _read_trace(path))
+                return self._traced(options, os.path.join(scratch, "trace.csv"))
+        return self._traced(options, os.fspath(trace))
+
+    def _traced(self, options: List[Tuple[str, float]], path: str) -> "Drop":
+        metrics = json.loads(_core.simulate(self._doc, options, path))
+        return Drop(self, metrics, _read_trace(path))
 
     def sweep(
         self,

@@ -137,3 +137,11 @@ def test_report_writes_the_command_lines_report(run_cli, small, tmp_path):
     written = (tmp_path / "py" / "report.md").read_text(encoding="utf-8")
     # The results files are named in the report: the directories differ, nothing else.
     assert written == expected.replace("cli-results", "py-results")
+
+
+def test_numpy_numbers_override_as_python_numbers():
+    problem = rotordrop.load(PAPER, **{"simulation.duration_s": 0.01})
+    plain = problem.with_(**{"rotor.speed_rpm": 25000.0, "simulation.max_steps": 1000000})
+    numpy = problem.with_(**{"rotor.speed_rpm": np.float64(25000.0),
+                             "simulation.max_steps": np.int64(1000000)})
+    assert without_wall_time(numpy.simulate().metrics) == without_wall_time(plain.simulate().metrics)
