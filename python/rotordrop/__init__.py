@@ -42,7 +42,7 @@ __all__ = [
 
 __version__: str = _core.__version__
 
-PathLike = Union[str, "os.PathLike[str]"]
+PathLike = Union[str, os.PathLike]
 #: A progress callback: takes one event dict, ``{"kind": "cases", "done": int, "total": int}``,
 #: ``{"kind": "evaluations", "requested": int, "budget": int, "best": float}``,
 #: ``{"kind": "stage", "name": str}`` or ``{"kind": "finished"}``. Called from worker threads.
@@ -58,6 +58,9 @@ def load(path: PathLike, **overrides: Any) -> "Problem":
             each with its unit in its name: ``load(path, **{"rotor.speed_rpm": 25000})``.
             Values are numbers, bools, strings, lists or dicts (a dict is a TOML table, so
             ``"sweep.axis"`` takes a list of dicts ``{"key", "min", "max", "points", "scale"}``).
+
+    The machine sections are checked at once; the study sections (objective, design,
+    scenarios, sweep, optimise, report) when a run reads them.
 
     Raises:
         InputError: the file cannot be read, a key or value is not allowed (the command
@@ -126,6 +129,9 @@ class Problem:
             duration: simulated time after the drop (s); overrides ``simulation.duration_s``.
             trace: ``True`` to keep the sampled time history in :attr:`Drop.trace`; a path to
                 also write it there as CSV (``simulate --trace FILE.csv``).
+
+        The four numbers win over overrides of the same keys given to :func:`load` or
+        :meth:`with_`.
 
         Returns:
             the :class:`Drop`, whose ``metrics`` are those of ``simulate --json``.
