@@ -62,8 +62,9 @@ print("finished", flush=True)
 
 def test_ctrl_c_stops_a_sweep_cleanly_and_it_resumes(tmp_path):
     problem = tmp_path / "long.toml"
-    # 300 cases of 0.05 s drops: some seconds of work, so that the interrupt lands mid-run.
-    problem.write_text(SMALL.replace("points = 3", "points = 75"), encoding="utf-8")
+    # 300 cases of 0.1 s drops: seconds of work, so that the interrupt lands mid-run.
+    long = SMALL.replace("points = 3", "points = 75").replace("duration_s = 0.05", "duration_s = 0.1")
+    problem.write_text(long, encoding="utf-8")
     out = tmp_path / "long.csv"
     child = subprocess.Popen([sys.executable, "-c", CHILD, str(problem), str(out)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
