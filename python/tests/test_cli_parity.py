@@ -145,3 +145,13 @@ def test_numpy_numbers_override_as_python_numbers():
     numpy = problem.with_(**{"rotor.speed_rpm": np.float64(25000.0),
                              "simulation.max_steps": np.int64(1000000)})
     assert without_wall_time(numpy.simulate().metrics) == without_wall_time(plain.simulate().metrics)
+
+
+def test_progress_shows_a_tqdm_bar_of_cases_and_evaluations(small, tmp_path, capsys):
+    pytest.importorskip("tqdm")
+    problem = rotordrop.load(small)
+    problem.sweep(out=tmp_path / "s.csv")
+    problem.optimize(seed=2, max_evals=4, log=tmp_path / "o.jsonl")
+    shown = capsys.readouterr().err
+    assert "12/12" in shown and "cases" in shown
+    assert "4/4" in shown and "evaluations" in shown and "best" in shown
