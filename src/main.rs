@@ -1,6 +1,7 @@
 //! The `rotordrop` command line: each command parses its options, calls one library function
 //! and prints the result.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -103,18 +104,18 @@ struct SimulateArgs {
     json: bool,
 }
 
-fn simulate(args: &SimulateArgs) -> Result<()> {
+fn simulate(args: &SimulateArgs, out: &mut String) -> Result<()> {
     let result = study::single_drop(&args.problem.load()?, args.trace.as_deref())?;
     if args.json {
-        println!(
-            "{}",
+        out.push_str(&format!(
+            "{}\n",
             serde_json::to_string_pretty(&result.metrics).expect("metrics serialise")
-        );
+        ));
     } else {
-        print!(
+        out.push_str(&format!(
             "{}",
             rotordrop::metrics::summary_table(&result.problem, &result.metrics)
-        );
+        ));
     }
     Ok(())
 }
@@ -137,7 +138,7 @@ struct SweepArgs {
     shard_count: Option<usize>,
 }
 
-fn sweep(args: &SweepArgs) -> Result<()> {
+fn sweep(args: &SweepArgs, out: &mut String) -> Result<()> {
     let study = args.problem.study()?;
     let shard = Shard::resolve(
         args.shard.as_deref(),
@@ -145,14 +146,14 @@ fn sweep(args: &SweepArgs) -> Result<()> {
         &ShardEnv::from_process(),
     )?;
     let outcome = study::sweep(&study, args.out.as_deref(), shard, &Bars::default())?;
-    println!(
-        "{}: {} of {} cases in shard {shard}: {} simulated, {} already done",
+    out.push_str(&format!(
+        "{}: {} of {} cases in shard {shard}: {} simulated, {} already done\n",
         outcome.path.display(),
         outcome.shard_cases,
         outcome.cases,
         outcome.evaluated,
         outcome.skipped
-    );
+    ));
     Ok(())
 }
 
@@ -169,18 +170,18 @@ struct MergeArgs {
     problem: Option<PathBuf>,
 }
 
-fn merge(args: &MergeArgs) -> Result<()> {
+fn merge(args: &MergeArgs, out: &mut String) -> Result<()> {
     let study = match &args.problem {
         Some(path) => Some(Study::from_doc(ProblemDoc::load(path)?)?),
         None => None,
     };
     let summary = study::merge(&args.files, &args.out, study.as_ref())?;
-    println!(
-        "{}: {} rows ({} duplicates dropped)",
+    out.push_str(&format!(
+        "{}: {} rows ({} duplicates dropped)\n",
         args.out.display(),
         summary.rows,
         summary.duplicates
-    );
+    ));
     if summary.missing.is_empty() {
         return Ok(());
     }
@@ -215,7 +216,7 @@ struct OptimizeArgs {
     json: bool,
 }
 
-fn optimize(args: &OptimizeArgs) -> Result<()> {
+fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
     let study = args.problem.study()?;
     let overrides = OptimiseOverrides {
         method: args.method.clone(),
@@ -225,18 +226,21 @@ fn optimize(args: &OptimizeArgs) -> Result<()> {
     let report = study::optimize_with(&study, &overrides, args.log.as_deref(), &Bars::default())?;
     let options = &report.options;
     if args.json {
-        println!(
-            "{}",
+        out.push_str(&format!(
+            "{}\n",
             serde_json::to_string_pretty(&report).expect("report serialises")
-        );
+        ));
         return Ok(());
     }
-    println!("best design ({}, seed {}):", options.method, options.seed);
+    out.push_str(&format!(
+        "best design ({}, seed {}):\n",
+        options.method, options.seed
+    ));
     for (key, value) in &report.best {
-        println!("  {key} = {value:.6e}");
+        out.push_str(&format!("  {key} = {value:.6e}\n"));
     }
-    println!(
-        "objective {:.6} ({}), {} designs, {} drops; log {}",
+    out.push_str(&format!(
+        "objective {:.6} ({}), {} designs, {} drops; log {}\n",
         report.objective,
         if report.feasible {
             "feasible"
@@ -246,9 +250,9 @@ fn optimize(args: &OptimizeArgs) -> Result<()> {
         report.evaluations,
         report.simulations,
         report.log.display()
-    );
+    ));
     for (name, margin) in &report.constraints {
-        println!("  margin {name:<22} {margin:+.4}");
+        out.push_str(&format!("  margin {name:<22} {margin:+.4}\n"));
     }
     Ok(())
 }
@@ -262,15 +266,15 @@ struct ReportArgs {
     out: PathBuf,
 }
 
-fn report(args: &ReportArgs) -> Result<()> {
+fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
     let study = args.problem.study()?;
     let outcome = rotordrop::report::build_report(&study, &args.out, &Bars::default())?;
-    println!("{}", outcome.html.display());
+    out.push_str(&format!("{}\n", outcome.html.display()));
     for (key, value) in &outcome.recommended {
-        println!("  recommended {key} = {value:.4e}");
+        out.push_str(&format!("  recommended {key} = {value:.4e}\n"));
     }
     for warning in &outcome.warnings {
-        println!("  warning: {warning}");
+        out.push_str(&format!("  warning: {warning}\n"));
     }
     Ok(())
 }
@@ -330,13 +334,21 @@ impl Observer for Bars {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let mut out = String::new();
     let outcome = match &cli.command {
-        Command::Simulate(args) => simulate(args),
-        Command::Sweep(args) => sweep(args),
-        Command::Merge(args) => merge(args),
-        Command::Optimize(args) => optimize(args),
-        Command::Report(args) => report(args),
+        Command::Simulate(args) => simulate(args, &mut out),
+        Command::Sweep(args) => sweep(args, &mut out),
+        Command::Merge(args) => merge(args, &mut out),
+        Command::Optimize(args) => optimize(args, &mut out),
+        Command::Report(args) => report(args, &mut out),
     };
+    // A reader that closes the pipe early (`| head`) has what it wanted: not an error.
+    if let Err(e) = std::io::stdout().write_all(out.as_bytes()) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("error: standard output: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -314,3 +314,25 @@ fn step_floor_above_what_the_first_impact_needs_is_a_step_collapse() {
     );
     assert!(out.stdout.is_empty());
 }
+
+#[test]
+fn a_reader_closing_the_pipe_early_is_not_a_crash() {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args([
+            "simulate",
+            "problems/paper.toml",
+            "--duration",
+            "0.01",
+            "--json",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("rotordrop runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{:?}: {stderr}", output.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
