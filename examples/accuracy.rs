@@ -1,0 +1,287 @@
+//! Accuracy of the bundled tolerances over the paper's design grid (13 K_f x 9 C_f x 2
+//! speeds): every drop at the bundled `[simulation]` tolerances, at all tolerances 10x
+//! tighter and at all 100x tighter, and how far the bundled result lies from the 100x one.
+//!
+//! Run with `cargo run --release --example accuracy [-- OPTIONS]`:
+//! - `--set section.key=value` applies to every run (e.g. an integrator option);
+//! - `--bench-old section.key=value` (repeatable) also times the bundled drop with these
+//!   overrides against the bundled drop as it is, interleaved, and prints both;
+//! - `--grid reduced` runs only the hard designs (for a quick look).
+//!
+//! A design is well-conditioned when it has no pre-drop contact and its 10x and 100x tighter
+//! results agree within 0.2 % on the peak CB force and have the same whirl class: then the
+//! 100x result is a converged reference for the bundled one. The figures are in
+//! docs/accuracy.md.
+
+use std::path::Path;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use rotordrop::metrics::Metrics;
+use rotordrop::problem::ProblemDoc;
+use rotordrop::simulation::simulate;
+
+/// The `[simulation]` tolerances scaled together.
+const TOLERANCE_KEYS: [&str; 5] = [
+    "simulation.rtol",
+    "simulation.atol_position_m",
+    "simulation.atol_angle_rad",
+    "simulation.atol_velocity_m_per_s",
+    "simulation.atol_spin_rad_per_s",
+];
+/// How far the 10x and 100x results may differ for the 100x one to count as converged.
+const CONVERGED: f64 = 2e-3;
+/// The accuracy the bundled tolerances must deliver.
+const TARGET: f64 = 1e-2;
+
+/// One design of the grid.
+#[derive(Debug, Clone, Copy)]
+struct Design {
+    stiffness: f64,
+    damping: f64,
+    rpm: f64,
+}
+
+impl Design {
+    fn label(&self) -> String {
+        format!(
+            "K_f {:.3e} N/m, C_f {:.0} N s/m, {:.0} rpm",
+            self.stiffness, self.damping, self.rpm
+        )
+    }
+}
+
+/// The paper's grid, or the hard designs only.
+fn designs(reduced: bool) -> Vec<Design> {
+    let mut out = Vec::new();
+    for rpm in [20000.0, 30000.0] {
+        for i in 0..13 {
+            for j in 0..9 {
+                let stiffness = 10f64.powf(4.0 + 4.0 * f64::from(i) / 12.0);
+                let damping = 1250.0 * f64::from(j);
+                out.push(Design {
+                    stiffness,
+                    damping,
+                    rpm,
+                });
+            }
+        }
+    }
+    if reduced {
+        // K_f 1e5 and 4.64e7 at C_f 10000 and 30000 rpm were the worst misses; K_f 1e6 C_f
+        // 2000 is the bundled design's neighbour.
+        out.retain(|d| {
+            d.rpm == 30000.0
+                && d.damping == 10000.0
+                && [1e5, 4.6416e7, 1e6]
+                    .iter()
+                    .any(|k| (d.stiffness / k - 1.0).abs() < 1e-3)
+        });
+    }
+    out
+}
+
+/// The document of the bundled problem with the common overrides.
+fn base_doc(sets: &[String]) -> ProblemDoc {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+    let mut doc = ProblemDoc::load(&path).expect("bundled problem loads");
+    for s in sets {
+        doc.set_assignment(s).expect("valid --set");
+    }
+    doc
+}
+
+/// The drop of `design` with every tolerance of `doc` multiplied by `scale`.
+fn run(doc: &ProblemDoc, design: Design, scale: f64) -> Metrics {
+    let mut doc = doc.clone();
+    let base = doc.clone().resolve().expect("valid problem").simulation;
+    let values = [
+        base.rtol,
+        base.atol_position_m,
+        base.atol_angle_rad,
+        base.atol_velocity_m_per_s,
+        base.atol_spin_rad_per_s,
+    ];
+    for (key, value) in TOLERANCE_KEYS.iter().zip(values) {
+        doc.set_f64(key, value * scale, "accuracy").unwrap();
+    }
+    // The tightest runs take steps below the bundled floor in the stiffest contacts.
+    doc.set_f64(
+        "simulation.min_step_s",
+        base.min_step_s.min(1e-16),
+        "accuracy",
+    )
+    .unwrap();
+    doc.set_assignment("simulation.max_steps=50000000").unwrap();
+    for (key, value) in [
+        ("buffer.stiffness_n_per_m", design.stiffness),
+        ("buffer.damping_n_s_per_m", design.damping),
+        ("rotor.speed_rpm", design.rpm),
+    ] {
+        doc.set_f64(key, value, "accuracy").unwrap();
+    }
+    let problem = doc.resolve().expect("valid problem");
+    simulate(&problem, false)
+        .unwrap_or_else(|e| panic!("{}: {e}", design.label()))
+        .metrics
+}
+
+fn relative(a: f64, reference: f64) -> f64 {
+    (a - reference).abs() / reference.abs().max(f64::MIN_POSITIVE)
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let i = ((sorted.len() as f64 - 1.0) * q).round() as usize;
+    sorted[i]
+}
+
+/// Times the bundled drop with `old` overrides and with none, interleaved `rounds` times.
+fn bench(sets: &[String], old: &[String], rounds: usize) {
+    let new_problem = base_doc(sets).resolve().expect("valid problem");
+    let mut old_sets = sets.to_vec();
+    old_sets.extend_from_slice(old);
+    let old_problem = base_doc(&old_sets).resolve().expect("valid problem");
+    let mut times = [Vec::new(), Vec::new()];
+    let mut last = [None, None];
+    for _ in 0..rounds {
+        for (k, problem) in [&old_problem, &new_problem].into_iter().enumerate() {
+            let started = Instant::now();
+            let m = simulate(problem, false).expect("bundled drop runs").metrics;
+            times[k].push(started.elapsed().as_secs_f64());
+            last[k] = Some(m);
+        }
+    }
+    for (k, name) in ["old", "new"].into_iter().enumerate() {
+        times[k].sort_by(f64::total_cmp);
+        let m = last[k].as_ref().unwrap();
+        println!(
+            "bundled drop, {name}: median {:.2} ms (min {:.2} ms) over {rounds} runs, {} RHS, peak {:.3} N",
+            quantile(&times[k], 0.5) * 1e3,
+            times[k][0] * 1e3,
+            m.rhs_evaluations,
+            m.peak_contact_force_n
+        );
+    }
+    println!(
+        "bundled drop time new / old: {:.3} (median)",
+        quantile(&times[1], 0.5) / quantile(&times[0], 0.5)
+    );
+}
+
+fn main() {
+    let mut sets = Vec::new();
+    let mut old = Vec::new();
+    let mut reduced = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--set" => sets.push(args.next().expect("--set needs section.key=value")),
+            "--bench-old" => old.push(args.next().expect("--bench-old needs section.key=value")),
+            "--grid" => reduced = args.next().as_deref() == Some("reduced"),
+            other => panic!("unknown argument {other}"),
+        }
+    }
+    let doc = base_doc(&sets);
+    let designs = designs(reduced);
+    let scales = [1.0, 0.1, 0.01];
+    let started = Instant::now();
+    let results: Vec<[Metrics; 3]> = designs
+        .par_iter()
+        .map(|&d| scales.map(|s| run(&doc, d, s)))
+        .collect();
+    eprintln!(
+        "{} designs x 3 tolerances in {:.1} s",
+        designs.len(),
+        started.elapsed().as_secs_f64()
+    );
+
+    let mut errors = Vec::new();
+    let mut misses = Vec::new();
+    let (mut excluded_contact, mut excluded_unsettled) = (0, 0);
+    let mut cost = [(0u64, 0.0f64); 3];
+    for (d, r) in designs.iter().zip(&results) {
+        for (c, m) in cost.iter_mut().zip(r) {
+            c.0 += m.rhs_evaluations;
+            c.1 += m.wall_time_s;
+        }
+        if r[0].pre_drop_contact {
+            excluded_contact += 1;
+            continue;
+        }
+        let (bundled, tight10, tight100) = (&r[0], &r[1], &r[2]);
+        if relative(tight10.peak_contact_force_n, tight100.peak_contact_force_n) > CONVERGED
+            || tight10.whirl_class != tight100.whirl_class
+        {
+            excluded_unsettled += 1;
+            println!(
+                "unsettled: {}: 10x {:.2} N {}, 100x {:.2} N {}",
+                d.label(),
+                tight10.peak_contact_force_n,
+                tight10.whirl_class.as_str(),
+                tight100.peak_contact_force_n,
+                tight100.whirl_class.as_str()
+            );
+            continue;
+        }
+        let error = relative(bundled.peak_contact_force_n, tight100.peak_contact_force_n);
+        let same_class = bundled.whirl_class == tight100.whirl_class;
+        errors.push((error, *d));
+        if error > TARGET || !same_class {
+            misses.push(format!(
+                "miss: {}: bundled {:.2} N {} ({:+.2} rev, contact {:.3}), 100x {:.2} N {} ({:+.2} rev, contact {:.3}), error {:.3} %",
+                d.label(),
+                bundled.peak_contact_force_n,
+                bundled.whirl_class.as_str(),
+                bundled.whirl_revolutions,
+                bundled.whirl_window_contact_fraction,
+                tight100.peak_contact_force_n,
+                tight100.whirl_class.as_str(),
+                tight100.whirl_revolutions,
+                tight100.whirl_window_contact_fraction,
+                error * 100.0
+            ));
+        }
+    }
+    for m in &misses {
+        println!("{m}");
+    }
+    errors.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let sorted: Vec<f64> = errors.iter().map(|e| e.0).collect();
+    let n = errors.len();
+    println!(
+        "designs: {} ({} with pre-drop contact, {} unsettled left out), {} well-conditioned",
+        designs.len(),
+        excluded_contact,
+        excluded_unsettled,
+        n
+    );
+    if n > 0 {
+        let (worst, worst_design) = errors[n - 1];
+        println!(
+            "within 1 % of the 100x result with the same whirl class: {}/{}",
+            n - misses.len(),
+            n
+        );
+        println!(
+            "peak force error: median {:.4} %, 90 % {:.4} %, max {:.4} % ({})",
+            quantile(&sorted, 0.5) * 100.0,
+            quantile(&sorted, 0.9) * 100.0,
+            worst * 100.0,
+            worst_design.label()
+        );
+    }
+    for (name, k) in [("10x", 1), ("100x", 2)] {
+        println!(
+            "cost of {name} tighter over the bundled: {:.2}x RHS evaluations, {:.2}x wall time",
+            cost[k].0 as f64 / cost[0].0 as f64,
+            cost[k].1 / cost[0].1
+        );
+    }
+    println!(
+        "bundled tolerances: {} RHS evaluations, {:.2} s integration over the grid",
+        cost[0].0, cost[0].1
+    );
+    if !old.is_empty() {
+        bench(&sets, &old, 15);
+    }
+}
