@@ -91,9 +91,13 @@ fn base_doc(sets: &[String]) -> ProblemDoc {
     doc
 }
 
-/// The drop of `design` with every tolerance of `doc` multiplied by `scale`.
-fn run(doc: &ProblemDoc, design: Design, scale: f64) -> Metrics {
+/// The drop of `design` with every tolerance of `doc` multiplied by `scale`, with the
+/// accuracy guard on or off.
+fn run(doc: &ProblemDoc, design: Design, scale: f64, guard: bool) -> Metrics {
     let mut doc = doc.clone();
+    if !guard {
+        doc.set_assignment("simulation.accuracy_guard=off").unwrap();
+    }
     let base = doc.clone().resolve().expect("valid problem").simulation;
     let values = [
         base.rtol,
@@ -168,6 +172,79 @@ fn bench(sets: &[String], old: &[String], rounds: usize) {
     );
 }
 
+/// The figures of one set of runs at the bundled tolerances against the references.
+fn report(
+    name: &str,
+    designs: &[Design],
+    runs: &[&Metrics],
+    tight10: &[&Metrics],
+    tight100: &[&Metrics],
+) {
+    let mut errors = Vec::new();
+    let mut misses = Vec::new();
+    let mut uncertain = 0;
+    let (mut excluded_contact, mut excluded_unsettled) = (0, 0);
+    for (i, d) in designs.iter().enumerate() {
+        let (bundled, t10, t100) = (runs[i], tight10[i], tight100[i]);
+        uncertain += usize::from(bundled.numerically_uncertain);
+        if bundled.pre_drop_contact {
+            excluded_contact += 1;
+            continue;
+        }
+        if relative(t10.peak_contact_force_n, t100.peak_contact_force_n) > CONVERGED
+            || t10.whirl_class != t100.whirl_class
+        {
+            excluded_unsettled += 1;
+            continue;
+        }
+        let error = relative(bundled.peak_contact_force_n, t100.peak_contact_force_n);
+        errors.push((error, *d));
+        if error > TARGET || bundled.whirl_class != t100.whirl_class {
+            misses.push(format!(
+                "{name} miss: {}: {:.2} N {} ({:+.2} rev, contact {:.3}), 100x {:.2} N {} \
+                 ({:+.2} rev, contact {:.3}), error {:.3} %",
+                d.label(),
+                bundled.peak_contact_force_n,
+                bundled.whirl_class.as_str(),
+                bundled.whirl_revolutions,
+                bundled.whirl_window_contact_fraction,
+                t100.peak_contact_force_n,
+                t100.whirl_class.as_str(),
+                t100.whirl_revolutions,
+                t100.whirl_window_contact_fraction,
+                error * 100.0
+            ));
+        }
+    }
+    for m in &misses {
+        println!("{m}");
+    }
+    errors.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let sorted: Vec<f64> = errors.iter().map(|e| e.0).collect();
+    let n = errors.len();
+    println!(
+        "{name}: {} designs ({excluded_contact} with pre-drop contact, {excluded_unsettled} \
+         unsettled left out), {n} well-conditioned; {uncertain} reported numerically_uncertain",
+        designs.len(),
+    );
+    if let Some(&(worst, worst_design)) = errors.last() {
+        println!(
+            "{name}: within 1 % of the 100x result with the same whirl class: {}/{n}",
+            n - misses.len(),
+        );
+        println!(
+            "{name}: peak force error median {:.4} %, 90 % {:.4} %, max {:.4} % ({})",
+            quantile(&sorted, 0.5) * 100.0,
+            quantile(&sorted, 0.9) * 100.0,
+            worst * 100.0,
+            worst_design.label()
+        );
+    }
+    let rhs: u64 = runs.iter().map(|m| m.rhs_evaluations).sum();
+    let wall: f64 = runs.iter().map(|m| m.wall_time_s).sum();
+    println!("{name}: {rhs} RHS evaluations, {wall:.2} s integration over the grid");
+}
+
 fn main() {
     let mut sets = Vec::new();
     let mut old = Vec::new();
@@ -183,104 +260,48 @@ fn main() {
     }
     let doc = base_doc(&sets);
     let designs = designs(reduced);
-    let scales = [1.0, 0.1, 0.01];
     let started = Instant::now();
-    let results: Vec<[Metrics; 3]> = designs
+    // The bundled tolerances with the guard as configured, then without it (the old
+    // behaviour), then the references 10x and 100x tighter without it.
+    let results: Vec<[Metrics; 4]> = designs
         .par_iter()
-        .map(|&d| scales.map(|s| run(&doc, d, s)))
+        .map(|&d| {
+            [
+                run(&doc, d, 1.0, true),
+                run(&doc, d, 1.0, false),
+                run(&doc, d, 0.1, false),
+                run(&doc, d, 0.01, false),
+            ]
+        })
         .collect();
     eprintln!(
-        "{} designs x 3 tolerances in {:.1} s",
+        "{} designs x 4 runs in {:.1} s",
         designs.len(),
         started.elapsed().as_secs_f64()
     );
-
-    let mut errors = Vec::new();
-    let mut misses = Vec::new();
-    let (mut excluded_contact, mut excluded_unsettled) = (0, 0);
-    let mut cost = [(0u64, 0.0f64); 3];
-    for (d, r) in designs.iter().zip(&results) {
-        for (c, m) in cost.iter_mut().zip(r) {
-            c.0 += m.rhs_evaluations;
-            c.1 += m.wall_time_s;
-        }
-        if r[0].pre_drop_contact {
-            excluded_contact += 1;
-            continue;
-        }
-        let (bundled, tight10, tight100) = (&r[0], &r[1], &r[2]);
-        if relative(tight10.peak_contact_force_n, tight100.peak_contact_force_n) > CONVERGED
-            || tight10.whirl_class != tight100.whirl_class
-        {
-            excluded_unsettled += 1;
-            println!(
-                "unsettled: {}: 10x {:.2} N {}, 100x {:.2} N {}",
-                d.label(),
-                tight10.peak_contact_force_n,
-                tight10.whirl_class.as_str(),
-                tight100.peak_contact_force_n,
-                tight100.whirl_class.as_str()
-            );
-            continue;
-        }
-        let error = relative(bundled.peak_contact_force_n, tight100.peak_contact_force_n);
-        let same_class = bundled.whirl_class == tight100.whirl_class;
-        errors.push((error, *d));
-        if error > TARGET || !same_class {
-            misses.push(format!(
-                "miss: {}: bundled {:.2} N {} ({:+.2} rev, contact {:.3}), 100x {:.2} N {} ({:+.2} rev, contact {:.3}), error {:.3} %",
-                d.label(),
-                bundled.peak_contact_force_n,
-                bundled.whirl_class.as_str(),
-                bundled.whirl_revolutions,
-                bundled.whirl_window_contact_fraction,
-                tight100.peak_contact_force_n,
-                tight100.whirl_class.as_str(),
-                tight100.whirl_revolutions,
-                tight100.whirl_window_contact_fraction,
-                error * 100.0
-            ));
-        }
-    }
-    for m in &misses {
-        println!("{m}");
-    }
-    errors.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let sorted: Vec<f64> = errors.iter().map(|e| e.0).collect();
-    let n = errors.len();
-    println!(
-        "designs: {} ({} with pre-drop contact, {} unsettled left out), {} well-conditioned",
-        designs.len(),
-        excluded_contact,
-        excluded_unsettled,
-        n
-    );
-    if n > 0 {
-        let (worst, worst_design) = errors[n - 1];
+    let column = |k: usize| results.iter().map(|r| &r[k]).collect::<Vec<_>>();
+    let (guarded, unguarded, t10, t100) = (column(0), column(1), column(2), column(3));
+    report("unguarded", &designs, &unguarded, &t10, &t100);
+    report("guarded", &designs, &guarded, &t10, &t100);
+    let total = |runs: &[&Metrics]| {
+        (
+            runs.iter().map(|m| m.rhs_evaluations).sum::<u64>() as f64,
+            runs.iter().map(|m| m.wall_time_s).sum::<f64>(),
+        )
+    };
+    let base = total(&unguarded);
+    for (name, runs) in [
+        ("guarded", &guarded),
+        ("10x tighter", &t10),
+        ("100x tighter", &t100),
+    ] {
+        let (rhs, wall) = total(runs);
         println!(
-            "within 1 % of the 100x result with the same whirl class: {}/{}",
-            n - misses.len(),
-            n
-        );
-        println!(
-            "peak force error: median {:.4} %, 90 % {:.4} %, max {:.4} % ({})",
-            quantile(&sorted, 0.5) * 100.0,
-            quantile(&sorted, 0.9) * 100.0,
-            worst * 100.0,
-            worst_design.label()
+            "cost of {name} over unguarded bundled: {:.2}x RHS evaluations, {:.2}x wall time",
+            rhs / base.0,
+            wall / base.1
         );
     }
-    for (name, k) in [("10x", 1), ("100x", 2)] {
-        println!(
-            "cost of {name} tighter over the bundled: {:.2}x RHS evaluations, {:.2}x wall time",
-            cost[k].0 as f64 / cost[0].0 as f64,
-            cost[k].1 / cost[0].1
-        );
-    }
-    println!(
-        "bundled tolerances: {} RHS evaluations, {:.2} s integration over the grid",
-        cost[0].0, cost[0].1
-    );
     if !old.is_empty() {
         bench(&sets, &old, 15);
     }

@@ -51,17 +51,21 @@ pub enum WarningKind {
     NoImpact,
     /// The drop ended inside the first-impact window: the first-impact peak may be cut short.
     FirstImpactWindowCut,
+    /// Runs 10x and 100x tighter disagree on the peak force or the whirl class: the result is
+    /// inside its numerical noise (docs/accuracy.md).
+    NumericallyUncertain,
 }
 
 impl WarningKind {
     /// Every kind, in the order the checks run.
-    pub const ALL: [WarningKind; 6] = [
+    pub const ALL: [WarningKind; 7] = [
         WarningKind::OrbitBeyondAirGap,
         WarningKind::ContactOutOfRange,
         WarningKind::CbOverloaded,
         WarningKind::PreDropContact,
         WarningKind::NoImpact,
         WarningKind::FirstImpactWindowCut,
+        WarningKind::NumericallyUncertain,
     ];
 
     /// The kind's name as written in JSON, and for a CSV cell of kinds joined by `;`.
@@ -73,6 +77,7 @@ impl WarningKind {
             WarningKind::PreDropContact => "pre_drop_contact",
             WarningKind::NoImpact => "no_impact",
             WarningKind::FirstImpactWindowCut => "first_impact_window_cut",
+            WarningKind::NumericallyUncertain => "numerically_uncertain",
         }
     }
 }
@@ -149,6 +154,10 @@ pub struct Metrics {
     pub rhs_evaluations: u64,
     /// Wall-clock time of the integration (s); the only figure that varies between runs.
     pub wall_time_s: f64,
+    /// The accuracy guard's tighter runs could not settle the peak force or the whirl class
+    /// (docs/accuracy.md): the figures are inside their numerical noise.
+    #[serde(default)]
+    pub numerically_uncertain: bool,
     /// Every way this result lies outside the model's validity; empty for a trustworthy drop.
     #[serde(default)]
     pub warnings: Vec<ValidityWarning>,
@@ -269,18 +278,10 @@ impl Accumulator {
         let dt = t1 - t0;
         let f_n = obs.race_force;
         let touching = f_n > 0.0;
-        if f_n > self.peak {
-            self.peak = f_n;
-            self.peak_time = t1;
-        }
         if self.first_full_load.is_none() && f_n >= self.weight {
             self.first_full_load = Some(t1);
         }
-        if let Some(start) = self.first_full_load {
-            if t1 <= start + self.first_impact_window {
-                self.first_impact_peak = self.first_impact_peak.max(f_n);
-            }
-        }
+        self.force_at(t1, f_n);
         self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
         let radius = |i: usize| y[i].hypot(y[i + 1]);
         self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
@@ -313,6 +314,29 @@ impl Accumulator {
         }
         self.last_spin_angle = y[idx::ROTOR_ANGLE];
         self.elapsed = t1;
+    }
+
+    /// Takes in the force `F_n` at time `t`, at a step end or between step ends (where the
+    /// caller has located a peak on the continuous extension), for the peaks.
+    pub fn force_at(&mut self, t: f64, f_n: f64) {
+        if f_n > self.peak {
+            self.peak = f_n;
+            self.peak_time = t;
+        }
+        if let Some(start) = self.first_full_load {
+            if t <= start + self.first_impact_window {
+                self.first_impact_peak = self.first_impact_peak.max(f_n);
+            }
+        }
+    }
+
+    /// Whether the force `f_n` taken in at time `t` holds a peak: only then is it worth
+    /// locating exactly.
+    pub fn holds_peak(&self, t: f64, f_n: f64) -> bool {
+        let in_first_impact = self
+            .first_full_load
+            .is_some_and(|start| t <= start + self.first_impact_window);
+        f_n >= self.peak || (in_first_impact && f_n >= self.first_impact_peak)
     }
 
     /// The metrics once the drop has ended in state `y`.
@@ -379,6 +403,7 @@ impl Accumulator {
             steps_rejected: 0,
             rhs_evaluations: 0,
             wall_time_s: 0.0,
+            numerically_uncertain: false,
             warnings: Vec::new(),
         };
         metrics.warnings = self.warnings(&metrics, duration);

@@ -266,6 +266,12 @@ impl ObjectiveSpec {
                 _ => {}
             }
         }
+        // The accuracy guard has already re-run such a drop tighter without settling it: its
+        // margins are noise, so no constraint can be said to hold.
+        if m.numerically_uncertain {
+            feasible = false;
+            infeasibility += self.infeasible_penalty;
+        }
         if infeasibility > 0.0 {
             components.insert("infeasibility".to_string(), infeasibility);
         }
@@ -330,6 +336,7 @@ mod tests {
             steps_rejected: 0,
             rhs_evaluations: 7,
             wall_time_s: 0.0,
+            numerically_uncertain: false,
             warnings: Vec::new(),
         }
     }

@@ -8,11 +8,11 @@ use std::time::Instant;
 use nalgebra::Vector2;
 
 use crate::error::StopCause;
-use crate::integrator::{integrate, StepLimits, Tolerances};
-use crate::metrics::{Accumulator, Metrics};
+use crate::integrator::{integrate, Dense, StepLimits, Tolerances};
+use crate::metrics::{Accumulator, Metrics, ValidityWarning, WarningKind};
 use crate::model::levitated::SteadyState;
 use crate::model::{idx, state_kind, DropModel, State, StateKind, N};
-use crate::problem::Problem;
+use crate::problem::{AccuracyGuard, Problem};
 use crate::{Error, Result};
 
 /// A penetration this many clearances deep means the run has left any physical meaning.
@@ -78,24 +78,152 @@ pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
 /// Simulates the drop phase of `problem` from an arbitrary state `y0` (for studies that
 /// start elsewhere than the levitated orbit); the pre-drop flags describe the problem's
 /// levitated orbit.
+///
+/// With `simulation.accuracy_guard = "rerun"`, a drop whose figures may not be converged
+/// (see [`needs_check`]) is run again with every tolerance 10x tighter; when those two
+/// disagree, 100x tighter, and the result is `numerically_uncertain` when the 10x and 100x
+/// runs still disagree. The returned metrics are those of the tightest run, with the cost of
+/// every run.
 pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result<DropResult> {
+    let first = integrate_drop(problem, y0, record_trace, 1.0)?;
+    if problem.simulation.accuracy_guard == AccuracyGuard::Off || !needs_check(&first.metrics) {
+        return Ok(first);
+    }
+    let mut cost = Cost::of(&first.metrics);
+    let mut best = first;
+    let mut uncertain = true;
+    for scale in GUARD_SCALES {
+        // A tighter run that fails (its step budget) leaves the result unsettled.
+        let Ok(tighter) = integrate_drop(problem, y0, record_trace, scale) else {
+            break;
+        };
+        cost.add(&tighter.metrics);
+        let settled = agree(&best.metrics, &tighter.metrics);
+        best = tighter;
+        if settled {
+            uncertain = false;
+            break;
+        }
+    }
+    cost.write(&mut best.metrics);
+    if uncertain {
+        best.metrics.numerically_uncertain = true;
+        best.metrics.warnings.push(ValidityWarning {
+            kind: WarningKind::NumericallyUncertain,
+            message: format!(
+                "runs with every tolerance {}x and {}x tighter disagree by more than {} % on \
+                 the peak force ({:.1} N) or on the whirl class ({}): the result is inside its \
+                 numerical noise",
+                1.0 / GUARD_SCALES[0],
+                1.0 / GUARD_SCALES[1],
+                GUARD_AGREEMENT * 100.0,
+                best.metrics.peak_contact_force_n,
+                best.metrics.whirl_class.as_str()
+            ),
+        });
+    }
+    Ok(best)
+}
+
+/// The accuracy guard's re-runs: every tolerance (and the step floor) times these.
+const GUARD_SCALES: [f64; 2] = [0.1, 0.01];
+/// Two runs agree when their peak forces differ by at most this fraction and their whirl
+/// classes are the same: the rule that makes a design well-conditioned in docs/accuracy.md.
+const GUARD_AGREEMENT: f64 = 2e-3;
+/// A whirl window contact fraction this close to a class threshold (0.5, 0.9) is inside the
+/// numerical noise: misclassified drops were measured 0.065 off their converged fraction.
+const CONTACT_FRACTION_NOISE: f64 = 0.08;
+/// Whirl revolutions this close to the one-revolution threshold are inside the noise:
+/// bouncing drops were measured up to 0.9 revolutions off their converged count.
+const REVOLUTION_NOISE: f64 = 0.5;
+
+/// Whether a drop's figures may not be converged, from the drop alone: its peak lies after
+/// the first impact (in the bouncing that follows, where the trajectory depends on every
+/// earlier impact, so step errors grow), or its whirl window sits near a class threshold.
+/// Peaks within the first impact were measured within 0.1 % of the converged result over
+/// the paper's grid (docs/accuracy.md).
+pub fn needs_check(m: &Metrics) -> bool {
+    let late_peak = m.first_impact_peak_n < m.peak_contact_force_n;
+    let contact = m.whirl_window_contact_fraction;
+    let near_contact_threshold = [0.5, 0.9]
+        .iter()
+        .any(|threshold| (contact - threshold).abs() < CONTACT_FRACTION_NOISE);
+    let could_whirl = contact >= 0.5 - CONTACT_FRACTION_NOISE;
+    let near_one_revolution = (m.whirl_revolutions.abs() - 1.0).abs() < REVOLUTION_NOISE;
+    late_peak || near_contact_threshold || (could_whirl && near_one_revolution)
+}
+
+/// Whether two runs of one drop give the same peak force and whirl class.
+fn agree(a: &Metrics, b: &Metrics) -> bool {
+    let scale = a
+        .peak_contact_force_n
+        .abs()
+        .max(b.peak_contact_force_n.abs());
+    a.whirl_class == b.whirl_class
+        && (a.peak_contact_force_n - b.peak_contact_force_n).abs() <= GUARD_AGREEMENT * scale
+}
+
+/// The integration cost of every run of one drop.
+#[derive(Debug, Clone, Copy)]
+struct Cost {
+    accepted: u64,
+    rejected: u64,
+    rhs: u64,
+    wall: f64,
+}
+
+impl Cost {
+    fn of(m: &Metrics) -> Self {
+        Cost {
+            accepted: m.steps_accepted,
+            rejected: m.steps_rejected,
+            rhs: m.rhs_evaluations,
+            wall: m.wall_time_s,
+        }
+    }
+
+    fn add(&mut self, m: &Metrics) {
+        self.accepted += m.steps_accepted;
+        self.rejected += m.steps_rejected;
+        self.rhs += m.rhs_evaluations;
+        self.wall += m.wall_time_s;
+    }
+
+    fn write(&self, m: &mut Metrics) {
+        m.steps_accepted = self.accepted;
+        m.steps_rejected = self.rejected;
+        m.rhs_evaluations = self.rhs;
+        m.wall_time_s = self.wall;
+    }
+}
+
+/// One integration of the drop with every tolerance and the step floor times `scale`.
+fn integrate_drop(
+    problem: &Problem,
+    y0: State,
+    record_trace: bool,
+    scale: f64,
+) -> Result<DropResult> {
     let steady = SteadyState::of(problem);
     let model = DropModel::new(problem);
     let sim = &problem.simulation;
     let duration = sim.duration_s;
     let tolerances = Tolerances {
-        rtol: sim.rtol,
-        atol: State::from_fn(|i, _| match state_kind(i) {
-            StateKind::Position => sim.atol_position_m,
-            StateKind::Angle => sim.atol_angle_rad,
-            StateKind::Velocity => sim.atol_velocity_m_per_s,
-            StateKind::Spin => sim.atol_spin_rad_per_s,
+        rtol: sim.rtol * scale,
+        atol: State::from_fn(|i, _| {
+            scale
+                * match state_kind(i) {
+                    StateKind::Position => sim.atol_position_m,
+                    StateKind::Angle => sim.atol_angle_rad,
+                    StateKind::Velocity => sim.atol_velocity_m_per_s,
+                    StateKind::Spin => sim.atol_spin_rad_per_s,
+                }
         }),
     };
     let limits = StepLimits {
         initial: sim.max_step_s.min(1e-7),
         max: sim.max_step_s,
-        min: sim.min_step_s,
+        min: sim.min_step_s * scale,
         max_steps: sim.max_steps,
     };
     let diverged_race = DIVERGED_PENETRATION_CLEARANCES * problem.sleeve.race_clearance_m;
@@ -123,10 +251,29 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
     }
     // The drop starts in contact when the levitated sleeve already sags into the race
     // (pre-drop contact): the force is then largest at t = 0 itself, before any step ends.
-    acc.step(0.0, 0.0, &y0, &model.evaluate(&y0).1);
+    let f0 = model.evaluate(&y0).1;
+    acc.step(0.0, 0.0, &y0, &f0);
+    // F_n at the last two step ends and the last step's extension: a step end where F_n
+    // rose and then falls brackets a peak between the step ends around it.
+    let mut forces = (0.0, f0.race_force);
+    let mut previous: Option<Dense<N>> = None;
+    let mut peak_evaluations = 0u64;
     let started = Instant::now();
     let outcome = integrate(&model, 0.0, y0, duration, limits, &tolerances, |step| {
         let obs = model.evaluate(step.y1).1;
+        let (before, at_t0) = forces;
+        if let Some(prev) = previous
+            .filter(|_| at_t0 > before && at_t0 >= obs.race_force && acc.holds_peak(step.t0, at_t0))
+        {
+            let here = step.dense();
+            let (t, f_n) = locate_peak(&prev, &here, |y| {
+                peak_evaluations += 1;
+                model.evaluate(y).1.race_force
+            });
+            acc.force_at(t, f_n);
+        }
+        forces = (at_t0, obs.race_force);
+        previous = Some(step.dense());
         let buffer_penetration = obs.buffer_gap.map_or(0.0, |g| g.penetration);
         for (penetration_m, limit_m) in [
             (obs.race_gap.penetration, diverged_race),
@@ -158,13 +305,61 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
     let mut metrics = acc.finish(&y_end, &steady.pre_drop(problem), duration);
     metrics.steps_accepted = stats.accepted;
     metrics.steps_rejected = stats.rejected;
-    metrics.rhs_evaluations = stats.rhs_evaluations;
+    // Each force evaluation locating a peak costs about one right-hand side.
+    metrics.rhs_evaluations = stats.rhs_evaluations + peak_evaluations;
     metrics.wall_time_s = wall;
     Ok(DropResult {
         metrics,
         steady,
         trace,
     })
+}
+
+/// Golden-section iterations locating a peak: they shrink its bracket of two steps by
+/// 0.618^40 = 4e-9, far below where the force's curvature could show in its value.
+const PEAK_ITERATIONS: usize = 40;
+
+/// The largest `force` on the continuous extension over the two steps `first` and `second`
+/// (consecutive: `first.t1 == second.t0`), by golden-section search: the time and the force.
+/// Never below the force at their common end, where the search starts.
+fn locate_peak(
+    first: &Dense<N>,
+    second: &Dense<N>,
+    mut force: impl FnMut(&State) -> f64,
+) -> (f64, f64) {
+    let mut at = |t: f64| {
+        let y = if t < second.t0 {
+            first.interpolate(t)
+        } else {
+            second.interpolate(t)
+        };
+        force(&y)
+    };
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (first.t0, second.t1);
+    let mut c = b - ratio * (b - a);
+    let mut d = a + ratio * (b - a);
+    let (mut fc, mut fd) = (at(c), at(d));
+    for _ in 0..PEAK_ITERATIONS {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - ratio * (b - a);
+            fc = at(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + ratio * (b - a);
+            fd = at(d);
+        }
+    }
+    let middle = second.t0;
+    [(c, fc), (d, fd), (middle, at(middle))].into_iter().fold(
+        (middle, f64::NEG_INFINITY),
+        |best, p| if p.1 > best.1 { p } else { best },
+    )
 }
 
 /// Column names of the trace CSV, units in each name.

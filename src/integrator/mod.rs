@@ -64,11 +64,48 @@ impl<const N: usize> Step<'_, N> {
     /// The state at `t` within `[t0, t1]` by the order-4 continuous extension (Hairer's
     /// `contd5`), so output times are independent of the step sizes.
     pub fn interpolate(&self, t: f64) -> SVector<f64, N> {
-        let s = (t - self.t0) / (self.t1 - self.t0);
-        let s1 = 1.0 - s;
-        let [r1, r2, r3, r4, r5] = self.dense;
-        r1 + (r2 + (r3 + (r4 + r5 * s1) * s) * s1) * s
+        contd5(self.dense, self.t0, self.t1, t)
     }
+
+    /// The step's continuous extension as an owned copy, to look back into once the
+    /// integration has moved on.
+    pub fn dense(&self) -> Dense<N> {
+        Dense {
+            t0: self.t0,
+            t1: self.t1,
+            coefficients: *self.dense,
+        }
+    }
+}
+
+/// The continuous extension of one accepted step, kept after the step.
+#[derive(Debug, Clone, Copy)]
+pub struct Dense<const N: usize> {
+    /// Start of the step.
+    pub t0: f64,
+    /// End of the step.
+    pub t1: f64,
+    coefficients: [SVector<f64, N>; 5],
+}
+
+impl<const N: usize> Dense<N> {
+    /// The state at `t` within `[t0, t1]`, as [`Step::interpolate`].
+    pub fn interpolate(&self, t: f64) -> SVector<f64, N> {
+        contd5(&self.coefficients, self.t0, self.t1, t)
+    }
+}
+
+/// Hairer's order-4 continuous extension of DOPRI5 over the step `[t0, t1]` at `t`.
+fn contd5<const N: usize>(
+    dense: &[SVector<f64, N>; 5],
+    t0: f64,
+    t1: f64,
+    t: f64,
+) -> SVector<f64, N> {
+    let s = (t - t0) / (t1 - t0);
+    let s1 = 1.0 - s;
+    let [r1, r2, r3, r4, r5] = dense;
+    r1 + (r2 + (r3 + (r4 + r5 * s1) * s) * s1) * s
 }
 
 /// Integrates `system` from `(t0, y0)` to `t_end`, calling `observe` after every accepted

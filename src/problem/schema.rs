@@ -219,6 +219,23 @@ pub struct Simulation {
     pub output_interval_s: f64,
     /// Accepted plus rejected steps after which the drop is abandoned.
     pub max_steps: u64,
+    /// What a drop does when its own figures may not be converged (docs/accuracy.md).
+    #[serde(default)]
+    pub accuracy_guard: AccuracyGuard,
+}
+
+/// What a drop does when its peak force or whirl class may not be converged at the given
+/// tolerances (docs/accuracy.md).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AccuracyGuard {
+    /// Re-run with every tolerance 10x tighter, and 100x when the two disagree; a drop the
+    /// tight runs cannot settle is reported `numerically_uncertain`.
+    #[default]
+    Rerun,
+    /// Trust the run at the given tolerances: the behaviour before the guard, for
+    /// comparisons and for converged reference runs.
+    Off,
 }
 
 /// Windows and thresholds of the drop metrics (MODEL.md 7).

@@ -65,6 +65,8 @@ pub struct SweepRow {
     pub steps_rejected: Option<u64>,
     /// See [`Metrics::rhs_evaluations`].
     pub rhs_evaluations: Option<u64>,
+    /// See [`Metrics::numerically_uncertain`].
+    pub numerically_uncertain: Option<bool>,
     /// Margin of the `collision` constraint.
     pub margin_collision: Option<f64>,
     /// Margin of the `orbit` constraint.
@@ -122,6 +124,7 @@ impl SweepRow {
             steps_accepted: m.map(|m| m.steps_accepted),
             steps_rejected: m.map(|m| m.steps_rejected),
             rhs_evaluations: m.map(|m| m.rhs_evaluations),
+            numerically_uncertain: m.map(|m| m.numerically_uncertain),
             margin_collision: margin(CONSTRAINTS[0]),
             margin_orbit: margin(CONSTRAINTS[1]),
             margin_backward_whirl: margin(CONSTRAINTS[2]),
@@ -223,7 +226,8 @@ mod tests {
         rotor_sleeve_collisions,max_rotor_radius_m,max_sleeve_radius_m,rotor_radius_over_air_gap,\
         contact_fraction,impacts,max_penetration_m,min_rotor_sleeve_gap_m,contact_out_of_range,\
         whirl_class,whirl_ratio,whirl_revolutions,peak_load_per_bearing_n,cb_overloaded,\
-        pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,margin_collision,\
+        pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,numerically_uncertain,\
+        margin_collision,\
         margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
         margin_cb_overload,warnings";
 
