@@ -21,7 +21,7 @@ use rotordrop::metrics::Metrics;
 use rotordrop::problem::ProblemDoc;
 use rotordrop::simulation::simulate;
 
-/// The `[simulation]` tolerances scaled together.
+/// The `[simulation]` tolerances scaled together (with the step floor).
 const TOLERANCE_KEYS: [&str; 5] = [
     "simulation.rtol",
     "simulation.atol_position_m",
@@ -109,14 +109,10 @@ fn run(doc: &ProblemDoc, design: Design, scale: f64, guard: bool) -> Metrics {
     for (key, value) in TOLERANCE_KEYS.iter().zip(values) {
         doc.set_f64(key, value * scale, "accuracy").unwrap();
     }
-    // The tightest runs take steps below the bundled floor in the stiffest contacts.
-    doc.set_f64(
-        "simulation.min_step_s",
-        base.min_step_s.min(1e-16),
-        "accuracy",
-    )
-    .unwrap();
-    doc.set_assignment("simulation.max_steps=50000000").unwrap();
+    // The step floor scales with the tolerances, as in the accuracy guard's re-runs: the
+    // tightest runs take steps below the bundled floor in the stiffest contacts.
+    doc.set_f64("simulation.min_step_s", base.min_step_s * scale, "accuracy")
+        .unwrap();
     for (key, value) in [
         ("buffer.stiffness_n_per_m", design.stiffness),
         ("buffer.damping_n_s_per_m", design.damping),
@@ -182,21 +178,25 @@ fn report(
 ) {
     let mut errors = Vec::new();
     let mut misses = Vec::new();
-    let mut uncertain = 0;
+    // Uncertain drops among those with pre-drop contact, unsettled and well-conditioned.
+    let mut uncertain = [0; 3];
     let (mut excluded_contact, mut excluded_unsettled) = (0, 0);
     for (i, d) in designs.iter().enumerate() {
         let (bundled, t10, t100) = (runs[i], tight10[i], tight100[i]);
-        uncertain += usize::from(bundled.numerically_uncertain);
+        let flagged = usize::from(bundled.numerically_uncertain);
         if bundled.pre_drop_contact {
             excluded_contact += 1;
+            uncertain[0] += flagged;
             continue;
         }
         if relative(t10.peak_contact_force_n, t100.peak_contact_force_n) > CONVERGED
             || t10.whirl_class != t100.whirl_class
         {
             excluded_unsettled += 1;
+            uncertain[1] += flagged;
             continue;
         }
+        uncertain[2] += flagged;
         let error = relative(bundled.peak_contact_force_n, t100.peak_contact_force_n);
         errors.push((error, *d));
         if error > TARGET || bundled.whirl_class != t100.whirl_class {
@@ -224,8 +224,12 @@ fn report(
     let n = errors.len();
     println!(
         "{name}: {} designs ({excluded_contact} with pre-drop contact, {excluded_unsettled} \
-         unsettled left out), {n} well-conditioned; {uncertain} reported numerically_uncertain",
+         unsettled left out), {n} well-conditioned; numerically_uncertain: {} with pre-drop \
+         contact, {} unsettled, {} well-conditioned",
         designs.len(),
+        uncertain[0],
+        uncertain[1],
+        uncertain[2],
     );
     if let Some(&(worst, worst_design)) = errors.last() {
         println!(
@@ -290,6 +294,12 @@ fn main() {
         )
     };
     let base = total(&unguarded);
+    let rerun = guarded
+        .iter()
+        .zip(&unguarded)
+        .filter(|(g, u)| g.rhs_evaluations > u.rhs_evaluations)
+        .count();
+    println!("the guard re-ran {rerun} of {} drops", designs.len());
     for (name, runs) in [
         ("guarded", &guarded),
         ("10x tighter", &t10),

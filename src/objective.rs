@@ -342,6 +342,18 @@ mod tests {
     }
 
     #[test]
+    fn a_numerically_uncertain_drop_is_never_feasible() {
+        let m = Metrics {
+            numerically_uncertain: true,
+            ..calm()
+        };
+        let spec = ObjectiveSpec::default();
+        let v = spec.evaluate(&paper(), &m);
+        assert!(!v.feasible, "{v:?}");
+        assert!((v.components["infeasibility"] - spec.infeasible_penalty).abs() < 1e-12);
+    }
+
+    #[test]
     fn calm_drop_scores_its_normalised_force_and_is_feasible() {
         let v = ObjectiveSpec::default().evaluate(&paper(), &calm());
         // 230 N per bearing over C_0 = 2300 N.

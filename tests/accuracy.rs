@@ -1,0 +1,127 @@
+//! The bundled tolerances' accuracy, against the same drops with every tolerance 100x
+//! tighter (docs/accuracy.md): on the designs of the paper's grid they used to miss worst.
+
+use std::path::Path;
+
+use rotordrop::metrics::{Metrics, WarningKind};
+use rotordrop::problem::ProblemDoc;
+use rotordrop::simulation::simulate;
+
+/// The drop of the bundled problem at `(K_f, C_f, rpm)`, its tolerances times `scale`, the
+/// accuracy guard on or off.
+fn drop(stiffness: f64, damping: f64, rpm: f64, scale: f64, guard: bool) -> Metrics {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+    let mut doc = ProblemDoc::load(&path).expect("bundled problem loads");
+    let sim = doc.resolve().expect("bundled problem is valid").simulation;
+    for (key, value) in [
+        ("simulation.rtol", sim.rtol),
+        ("simulation.atol_position_m", sim.atol_position_m),
+        ("simulation.atol_angle_rad", sim.atol_angle_rad),
+        (
+            "simulation.atol_velocity_m_per_s",
+            sim.atol_velocity_m_per_s,
+        ),
+        ("simulation.atol_spin_rad_per_s", sim.atol_spin_rad_per_s),
+        ("simulation.min_step_s", sim.min_step_s),
+    ] {
+        doc.set_f64(key, value * scale, "test").unwrap();
+    }
+    for (key, value) in [
+        ("buffer.stiffness_n_per_m", stiffness),
+        ("buffer.damping_n_s_per_m", damping),
+        ("rotor.speed_rpm", rpm),
+    ] {
+        doc.set_f64(key, value, "test").unwrap();
+    }
+    if !guard {
+        doc.set_assignment("simulation.accuracy_guard=off").unwrap();
+    }
+    simulate(&doc.resolve().expect("valid problem"), false)
+        .expect("drop runs")
+        .metrics
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn bundled_tolerances_are_within_one_percent_where_the_result_is_converged() {
+    // K_f on the grid's log spacing (10^(4 + i/3) N/m), exactly: these bouncing drops are
+    // so sensitive that K_f 4.6416e7 in place of 4.64159e7 moves the 100x result by 30 %.
+    // (K_f index, C_f, rpm, error of the unguarded bundled run against the 100x result).
+    let grid = |i: i32| 10f64.powf(4.0 + f64::from(i) / 3.0);
+    let hard = [
+        (
+            grid(11),
+            7500.0,
+            20000.0,
+            "34.8 %, bouncing instead of backward whirl",
+        ),
+        (grid(10), 6250.0, 30000.0, "12.5 %"),
+        (grid(5), 0.0, 20000.0, "6.2 %"),
+        (grid(10), 7500.0, 30000.0, "2.2 %"),
+        (grid(3), 6250.0, 30000.0, "1.1 %"),
+        (1.0e6, 2000.0, 20000.0, "0.01 %: the bundled design"),
+    ];
+    for (k, c, rpm, before) in hard {
+        let tight10 = drop(k, c, rpm, 0.1, false);
+        let tight100 = drop(k, c, rpm, 0.01, false);
+        // Well-conditioned, the rule of docs/accuracy.md: else the 100x run is no reference.
+        assert!(
+            relative(tight10.peak_contact_force_n, tight100.peak_contact_force_n) <= 2e-3
+                && tight10.whirl_class == tight100.whirl_class,
+            "K_f {k}, C_f {c}, {rpm} rpm: 10x {tight10:?} against 100x {tight100:?}"
+        );
+        let m = drop(k, c, rpm, 1.0, true);
+        let error = relative(m.peak_contact_force_n, tight100.peak_contact_force_n);
+        // Measured: at most 0.15 % over the whole grid (worst K_f 2.15e7, C_f 0, 20000 rpm).
+        assert!(
+            error <= 1e-2 && m.whirl_class == tight100.whirl_class && !m.numerically_uncertain,
+            "K_f {k}, C_f {c}, {rpm} rpm (unguarded: {before}): {:.2} N {:?} against {:.2} N \
+             {:?}, error {:.3} %",
+            m.peak_contact_force_n,
+            m.whirl_class,
+            tight100.peak_contact_force_n,
+            tight100.whirl_class,
+            error * 100.0
+        );
+    }
+}
+
+#[test]
+fn the_peak_between_step_ends_is_located_on_the_dense_output() {
+    // The bundled drop peaks in its first impact, which the guard does not re-run: sampled at
+    // step ends its peak was 416.59 N, 0.2 % below the 100x result (417.43 N); located on
+    // the continuous extension it is 417.39 N, 0.011 % below.
+    let m = drop(1.0e6, 2000.0, 20000.0, 1.0, true);
+    let reference = drop(1.0e6, 2000.0, 20000.0, 0.01, false);
+    assert_eq!(
+        m.rhs_evaluations,
+        drop(1.0e6, 2000.0, 20000.0, 1.0, false).rhs_evaluations
+    );
+    let error = relative(m.peak_contact_force_n, reference.peak_contact_force_n);
+    assert!(
+        error < 5e-4,
+        "{} N against {} N",
+        m.peak_contact_force_n,
+        reference.peak_contact_force_n
+    );
+}
+
+#[test]
+fn a_drop_the_tight_runs_cannot_settle_is_numerically_uncertain() {
+    // No buffer damping at 30000 rpm: the 10x run whirls backwards at 159 kN, the 100x one
+    // bounces at 1.67 kN (measured): no tolerance within reach settles this drop.
+    let m = drop(10f64.powf(4.0 + 7.0 / 3.0), 0.0, 30000.0, 1.0, true);
+    assert!(m.numerically_uncertain, "{m:?}");
+    assert!(
+        m.warnings
+            .iter()
+            .any(|w| w.kind == WarningKind::NumericallyUncertain),
+        "{:?}",
+        m.warnings
+    );
+    let json = serde_json::to_value(&m).unwrap();
+    assert_eq!(json["numerically_uncertain"], serde_json::Value::Bool(true));
+}
