@@ -626,10 +626,10 @@ mod tests {
             .expect("bundled problem loads")
     }
 
-    /// Classifies a synthetic drop: the sleeve's direction in the race at `angle(t)` (rad),
-    /// touching for the first `contact` of every millisecond and `flight` (m) clear of the
-    /// race otherwise, the rotor spinning at the bundled speed.
-    fn classify(angle: impl Fn(f64) -> f64, contact: f64, flight: f64) -> Metrics {
+    /// Replays a synthetic drop in 1 us steps: the race force `force(t)` (N, touching where
+    /// positive), the sleeve's direction in the race `angle(t)` (rad) and `flight` (m) clear of
+    /// the race between contacts, the rotor spinning at the bundled speed.
+    fn replay(force: impl Fn(f64) -> f64, angle: impl Fn(f64) -> f64, flight: f64) -> Metrics {
         let problem = paper();
         let omega = problem.spin_speed_rad_per_s();
         let mut acc = Accumulator::new(&problem);
@@ -638,7 +638,7 @@ mod tests {
         let mut y = State::zeros();
         for i in 0..steps {
             let (t0, t1) = (i as f64 * dt, (i + 1) as f64 * dt);
-            let touching = (t1 * 1e3).fract() <= contact;
+            let f_n = force(t1);
             let phi = angle(t1);
             let normal = Vector2::new(phi.cos(), phi.sin());
             y[idx::ROTOR_ANGLE] = omega * t1;
@@ -646,11 +646,11 @@ mod tests {
                 race_gap: Gap {
                     normal,
                     distance: 0.0,
-                    penetration: if touching { 1e-6 } else { -flight },
+                    penetration: if f_n > 0.0 { 1e-6 } else { -flight },
                     penetration_rate: 0.0,
                 },
                 buffer_gap: None,
-                race_force: if touching { 100.0 } else { 0.0 },
+                race_force: f_n,
                 buffer_contact_force: 0.0,
                 friction_force: 0.0,
                 slip_velocity: 0.0,
@@ -665,6 +665,65 @@ mod tests {
             margin: 1.0,
         };
         acc.finish(&y, &pre_drop, problem.simulation.duration_s)
+    }
+
+    /// Classifies a synthetic drop: the sleeve's direction in the race at `angle(t)` (rad),
+    /// touching for the first `contact` of every millisecond and `flight` (m) clear of the
+    /// race otherwise.
+    fn classify(angle: impl Fn(f64) -> f64, contact: f64, flight: f64) -> Metrics {
+        let force = move |t: f64| {
+            if (t * 1e3).fract() <= contact {
+                100.0
+            } else {
+                0.0
+            }
+        };
+        replay(force, angle, flight)
+    }
+
+    #[test]
+    fn contact_fraction_is_the_share_of_the_drop_in_contact() {
+        // In contact for the first 30 ms of the 0.1 s drop only.
+        let m = replay(|t| if t <= 0.03 { 100.0 } else { 0.0 }, |_| 0.0, 1e-5);
+        assert!(
+            (m.contact_fraction - 0.3).abs() < 2e-5,
+            "{}",
+            m.contact_fraction
+        );
+        assert_eq!(m.impacts, 1);
+    }
+
+    #[test]
+    fn first_impact_peak_is_the_largest_force_within_its_window() {
+        // Two triangular pulses: 1.5 kN at 2 ms (rising through the weight, about 54 N, just
+        // after 1 ms) and 5 kN at 10 ms, outside the 2 ms window of the first.
+        let pulse = |t: f64, at: f64, height: f64| height * (1.0 - (t - at).abs() / 1e-3).max(0.0);
+        let m = replay(
+            |t| pulse(t, 2e-3, 1500.0) + pulse(t, 10e-3, 5000.0),
+            |_| 0.0,
+            1e-5,
+        );
+        assert!(
+            (m.first_impact_peak_n - 1500.0).abs() < 1e-6,
+            "{}",
+            m.first_impact_peak_n
+        );
+        assert!((m.peak_contact_force_n - 5000.0).abs() < 1e-6);
+        assert!((m.peak_contact_force_time_s - 10e-3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_drop_without_contact_peaks_at_nothing_at_the_start() {
+        let m = replay(|_| 0.0, |_| 0.0, 1e-5);
+        assert_eq!(
+            (
+                m.peak_contact_force_n,
+                m.peak_contact_force_time_s,
+                m.impacts
+            ),
+            (0.0, 0.0, 0)
+        );
+        assert_eq!(m.contact_fraction, 0.0);
     }
 
     /// An angle turning `revolutions` times over the last 50 ms, still before.
