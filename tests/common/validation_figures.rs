@@ -726,10 +726,15 @@ fn fixed(h: f64) -> (f64, f64) {
     oscillator_errors(limits, 1e10, 10.0)
 }
 
-/// The blocks of figures measured on a noisy machine or by hand (speed, the mutation check):
-/// located so that their numbers are not read as prose, never compared or regenerated.
+/// The blocks of figures measured on a noisy machine or by other programs (speed, the accuracy
+/// over the grid, the mutation check): located so that their numbers are not read as prose,
+/// never compared or regenerated.
 pub fn measured_blocks() -> Vec<Block> {
-    vec![Block::measured("speed"), Block::measured("mutation")]
+    vec![
+        Block::measured("speed"),
+        Block::measured("accuracy"),
+        Block::measured("mutation"),
+    ]
 }
 
 /// Every checked block of the document.
