@@ -21,14 +21,6 @@ use rotordrop::metrics::Metrics;
 use rotordrop::problem::ProblemDoc;
 use rotordrop::simulation::simulate;
 
-/// The `[simulation]` tolerances scaled together (with the step floor).
-const TOLERANCE_KEYS: [&str; 5] = [
-    "simulation.rtol",
-    "simulation.atol_position_m",
-    "simulation.atol_angle_rad",
-    "simulation.atol_velocity_m_per_s",
-    "simulation.atol_spin_rad_per_s",
-];
 /// How far the 10x and 100x results may differ for the 100x one to count as converged.
 const CONVERGED: f64 = 2e-3;
 /// The accuracy the bundled tolerances must deliver.
@@ -98,21 +90,6 @@ fn run(doc: &ProblemDoc, design: Design, scale: f64, guard: bool) -> Metrics {
     if !guard {
         doc.set_assignment("simulation.accuracy_guard=off").unwrap();
     }
-    let base = doc.clone().resolve().expect("valid problem").simulation;
-    let values = [
-        base.rtol,
-        base.atol_position_m,
-        base.atol_angle_rad,
-        base.atol_velocity_m_per_s,
-        base.atol_spin_rad_per_s,
-    ];
-    for (key, value) in TOLERANCE_KEYS.iter().zip(values) {
-        doc.set_f64(key, value * scale, "accuracy").unwrap();
-    }
-    // The step floor scales with the tolerances, as in the accuracy guard's re-runs: the
-    // tightest runs take steps below the bundled floor in the stiffest contacts.
-    doc.set_f64("simulation.min_step_s", base.min_step_s * scale, "accuracy")
-        .unwrap();
     for (key, value) in [
         ("buffer.stiffness_n_per_m", design.stiffness),
         ("buffer.damping_n_s_per_m", design.damping),
@@ -120,7 +97,10 @@ fn run(doc: &ProblemDoc, design: Design, scale: f64, guard: bool) -> Metrics {
     ] {
         doc.set_f64(key, value, "accuracy").unwrap();
     }
-    let problem = doc.resolve().expect("valid problem");
+    // The step floor scales with the tolerances, as in the accuracy guard's re-runs: the
+    // tightest runs take steps below the bundled floor in the stiffest contacts.
+    let mut problem = doc.resolve().expect("valid problem");
+    problem.simulation = problem.simulation.scaled(scale);
     simulate(&problem, false)
         .unwrap_or_else(|e| panic!("{}: {e}", design.label()))
         .metrics

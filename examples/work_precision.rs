@@ -65,21 +65,9 @@ fn run(design: &Design, guard: &str, scale: f64) -> Metrics {
     }
     doc.set_assignment(&format!("simulation.accuracy_guard={guard}"))
         .expect("valid guard");
-    let sim = doc.resolve().expect("valid problem").simulation;
-    for (key, value) in [
-        ("simulation.rtol", sim.rtol),
-        ("simulation.atol_position_m", sim.atol_position_m),
-        ("simulation.atol_angle_rad", sim.atol_angle_rad),
-        (
-            "simulation.atol_velocity_m_per_s",
-            sim.atol_velocity_m_per_s,
-        ),
-        ("simulation.atol_spin_rad_per_s", sim.atol_spin_rad_per_s),
-        ("simulation.min_step_s", sim.min_step_s),
-    ] {
-        doc.set_f64(key, value * scale, "work_precision").unwrap();
-    }
-    simulate(&doc.resolve().expect("valid problem"), false)
+    let mut problem = doc.resolve().expect("valid problem");
+    problem.simulation = problem.simulation.scaled(scale);
+    simulate(&problem, false)
         .unwrap_or_else(|e| panic!("{}: {e}", design.name))
         .metrics
 }

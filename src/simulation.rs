@@ -206,24 +206,21 @@ fn integrate_drop(
 ) -> Result<DropResult> {
     let steady = SteadyState::of(problem);
     let model = DropModel::new(problem);
-    let sim = &problem.simulation;
+    let sim = &problem.simulation.scaled(scale);
     let duration = sim.duration_s;
     let tolerances = Tolerances {
-        rtol: sim.rtol * scale,
-        atol: State::from_fn(|i, _| {
-            scale
-                * match state_kind(i) {
-                    StateKind::Position => sim.atol_position_m,
-                    StateKind::Angle => sim.atol_angle_rad,
-                    StateKind::Velocity => sim.atol_velocity_m_per_s,
-                    StateKind::Spin => sim.atol_spin_rad_per_s,
-                }
+        rtol: sim.rtol,
+        atol: State::from_fn(|i, _| match state_kind(i) {
+            StateKind::Position => sim.atol_position_m,
+            StateKind::Angle => sim.atol_angle_rad,
+            StateKind::Velocity => sim.atol_velocity_m_per_s,
+            StateKind::Spin => sim.atol_spin_rad_per_s,
         }),
     };
     let limits = StepLimits {
         initial: sim.max_step_s.min(1e-7),
         max: sim.max_step_s,
-        min: sim.min_step_s * scale,
+        min: sim.min_step_s,
         max_steps: sim.max_steps,
     };
     let diverged_race = DIVERGED_PENETRATION_CLEARANCES * problem.sleeve.race_clearance_m;

@@ -12,20 +12,6 @@ use rotordrop::simulation::simulate;
 fn drop(stiffness: f64, damping: f64, rpm: f64, scale: f64, guard: bool) -> Metrics {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
     let mut doc = ProblemDoc::load(&path).expect("bundled problem loads");
-    let sim = doc.resolve().expect("bundled problem is valid").simulation;
-    for (key, value) in [
-        ("simulation.rtol", sim.rtol),
-        ("simulation.atol_position_m", sim.atol_position_m),
-        ("simulation.atol_angle_rad", sim.atol_angle_rad),
-        (
-            "simulation.atol_velocity_m_per_s",
-            sim.atol_velocity_m_per_s,
-        ),
-        ("simulation.atol_spin_rad_per_s", sim.atol_spin_rad_per_s),
-        ("simulation.min_step_s", sim.min_step_s),
-    ] {
-        doc.set_f64(key, value * scale, "test").unwrap();
-    }
     for (key, value) in [
         ("buffer.stiffness_n_per_m", stiffness),
         ("buffer.damping_n_s_per_m", damping),
@@ -36,9 +22,9 @@ fn drop(stiffness: f64, damping: f64, rpm: f64, scale: f64, guard: bool) -> Metr
     if !guard {
         doc.set_assignment("simulation.accuracy_guard=off").unwrap();
     }
-    simulate(&doc.resolve().expect("valid problem"), false)
-        .expect("drop runs")
-        .metrics
+    let mut problem = doc.resolve().expect("valid problem");
+    problem.simulation = problem.simulation.scaled(scale);
+    simulate(&problem, false).expect("drop runs").metrics
 }
 
 fn relative(a: f64, b: f64) -> f64 {

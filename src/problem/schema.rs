@@ -224,6 +224,22 @@ pub struct Simulation {
     pub accuracy_guard: AccuracyGuard,
 }
 
+impl Simulation {
+    /// These settings with every tolerance and the step floor times `scale`: the one way a
+    /// convergence check, the accuracy guard and the accuracy studies tighten a drop.
+    pub fn scaled(&self, scale: f64) -> Simulation {
+        Simulation {
+            rtol: self.rtol * scale,
+            atol_position_m: self.atol_position_m * scale,
+            atol_angle_rad: self.atol_angle_rad * scale,
+            atol_velocity_m_per_s: self.atol_velocity_m_per_s * scale,
+            atol_spin_rad_per_s: self.atol_spin_rad_per_s * scale,
+            min_step_s: self.min_step_s * scale,
+            ..self.clone()
+        }
+    }
+}
+
 /// What a drop does when its peak force or whirl class may not be converged at the given
 /// tolerances (docs/accuracy.md).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]

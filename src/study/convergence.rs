@@ -50,16 +50,12 @@ impl Convergence {
     }
 }
 
-/// `problem` with every tolerance divided by [`TIGHTENING`] and the step budget to match.
+/// `problem` with every tolerance and the step floor divided by [`TIGHTENING`], and the step
+/// budget to match.
 pub fn tightened(problem: &Problem) -> Problem {
     let mut tight = problem.clone();
-    let sim = &mut tight.simulation;
-    sim.rtol /= TIGHTENING;
-    sim.atol_position_m /= TIGHTENING;
-    sim.atol_velocity_m_per_s /= TIGHTENING;
-    sim.atol_angle_rad /= TIGHTENING;
-    sim.atol_spin_rad_per_s /= TIGHTENING;
-    sim.max_steps *= 20;
+    tight.simulation = problem.simulation.scaled(1.0 / TIGHTENING);
+    tight.simulation.max_steps *= 20;
     tight
 }
 
