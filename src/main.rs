@@ -112,9 +112,9 @@ fn simulate(args: &SimulateArgs, out: &mut String) -> Result<()> {
             serde_json::to_string_pretty(&result.metrics).expect("metrics serialise")
         ));
     } else {
-        out.push_str(&format!(
-            "{}",
-            rotordrop::metrics::summary_table(&result.problem, &result.metrics)
+        out.push_str(&rotordrop::metrics::summary_table(
+            &result.problem,
+            &result.metrics,
         ));
     }
     Ok(())
