@@ -22,7 +22,7 @@ def test_the_walk_through_runs(tmp_path, monkeypatch, capsys):
     for i, block in enumerate(blocks):
         exec(compile(block, f"docs/python.md block {i + 1}", "exec"), namespace)
     shown = capsys.readouterr().out
-    assert "peak CB force 416.6 N" in shown
+    assert "peak CB force 417.4 N" in shown
     assert "step_budget at" in shown
     assert (tmp_path / "results" / "python-drop.png").stat().st_size > 10_000
     assert namespace["rows"].cases == 18

@@ -40,9 +40,9 @@ def test_samples_are_at_the_output_interval_over_the_whole_drop(drop):
 
 def test_the_sampled_trace_agrees_with_the_peaks_of_the_metrics(drop):
     trace, metrics = drop.trace, drop.metrics
-    # The metrics take the peaks at the ends of accepted steps, the trace samples the dense
-    # output between them: the two peaks agree to a fraction of a percent (measured: the
-    # sampled contact force peaks 0.11 % above the metric's, 417.07 N against 416.59 N; the
+    # The metrics locate the contact-force peak on the dense output, the trace samples it at
+    # the output interval: the two peaks agree to a fraction of a percent (measured: the
+    # sampled contact force peaks 0.08 % below the metric's, 417.12 N against 417.43 N; the
     # largest rotor radius 2e-8 below it; rotor and sleeve never touch in this design).
     assert trace["race_force_n"].max() == pytest.approx(metrics["peak_contact_force_n"], rel=5e-3)
     assert trace["rotor_sleeve_force_n"].max() == pytest.approx(
