@@ -13,9 +13,16 @@ from conftest import PAPER, SMALL
 
 def test_a_python_thread_keeps_running_during_a_drop():
     problem = rotordrop.load(PAPER)
-    alone = time.perf_counter()
-    problem.simulate(duration=0.3)
-    alone = time.perf_counter() - alone
+    # The drop must last long enough to be cut into tenths that each hold several counts, on a
+    # fast machine too: its length is doubled until it takes a quarter of a second alone.
+    duration = 0.3
+    while True:
+        alone = time.perf_counter()
+        problem.simulate(duration=duration)
+        alone = time.perf_counter() - alone
+        if alone >= 0.25 or duration >= 20.0:
+            break
+        duration *= 2.0
     counted = []
     stop = threading.Event()
 
@@ -31,7 +38,7 @@ def test_a_python_thread_keeps_running_during_a_drop():
     try:
         time.sleep(0.05)
         start = time.perf_counter()
-        problem.simulate(duration=0.3)
+        problem.simulate(duration=duration)
         end = time.perf_counter()
     finally:
         stop.set()
@@ -40,9 +47,11 @@ def test_a_python_thread_keeps_running_during_a_drop():
     # Were the GIL held, the counter could not run at all until the drop returned; released,
     # it runs throughout. Asked for: counts in most tenths of the drop (all ten when the
     # machine is idle, fewer when other processes take the cores).
-    assert end - start > 0.05, f"the drop took {end - start:.3f} s (alone {alone:.3f} s)"
     tenths = {int(10 * (t - start) / (end - start)) for t in during}
-    assert len(tenths) >= 6, f"the counter ran only in tenths {sorted(tenths)}"
+    assert len(tenths) >= 6, (
+        f"the counter ran only in tenths {sorted(tenths)} of a {end - start:.3f} s drop "
+        f"({duration} s simulated; {alone:.3f} s alone)"
+    )
 
 
 #: A sweep started in a child process that prints `started` once two cases are stored.
