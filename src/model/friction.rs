@@ -35,39 +35,48 @@ impl FrictionModel {
     /// the stick window.
     #[inline]
     pub fn force(&self, v_slip: f64, f_n: f64, stick_force: impl FnOnce() -> f64) -> Friction {
+        self.without_stick(v_slip, f_n)
+            .unwrap_or_else(|| self.limit(stick_force(), f_n))
+    }
+
+    /// The friction force when it does not depend on the rolling force: no contact, the
+    /// regularised law, or a slip outside the stick window. `None` inside the window, where
+    /// [`FrictionModel::limit`] decides on the force needed to roll.
+    #[inline]
+    pub fn without_stick(&self, v_slip: f64, f_n: f64) -> Option<Friction> {
         if f_n <= 0.0 {
-            return Friction {
+            return Some(Friction {
                 force: 0.0,
                 stick: false,
-            };
+            });
         }
         match self.law {
-            FrictionLaw::Regularised => Friction {
+            FrictionLaw::Regularised => Some(Friction {
                 force: self.mu_dynamic * f_n * (v_slip / self.v_reg).tanh(),
                 stick: false,
-            },
-            FrictionLaw::StickSlip => {
-                if v_slip.abs() > self.window {
-                    return Friction {
-                        force: self.mu_dynamic * f_n * v_slip.signum(),
-                        stick: false,
-                    };
-                }
-                // Karnopp: inside the window the surfaces roll together while the force
-                // needed for that stays below the static limit; past it they break away with
-                // the sliding force in the direction the slip will take.
-                let needed = stick_force();
-                if needed.abs() <= self.mu_static * f_n {
-                    Friction {
-                        force: needed,
-                        stick: true,
-                    }
-                } else {
-                    Friction {
-                        force: self.mu_dynamic * f_n * needed.signum(),
-                        stick: false,
-                    }
-                }
+            }),
+            FrictionLaw::StickSlip if v_slip.abs() > self.window => Some(Friction {
+                force: self.mu_dynamic * f_n * v_slip.signum(),
+                stick: false,
+            }),
+            FrictionLaw::StickSlip => None,
+        }
+    }
+
+    /// Karnopp inside the stick window: the surfaces roll together while the force `needed`
+    /// for that stays below the static limit; past it they break away with the sliding force
+    /// in the direction the slip will take.
+    #[inline]
+    pub fn limit(&self, needed: f64, f_n: f64) -> Friction {
+        if needed.abs() <= self.mu_static * f_n {
+            Friction {
+                force: needed,
+                stick: true,
+            }
+        } else {
+            Friction {
+                force: self.mu_dynamic * f_n * needed.signum(),
+                stick: false,
             }
         }
     }

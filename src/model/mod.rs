@@ -6,6 +6,7 @@ pub mod contact;
 mod drop;
 pub mod friction;
 pub mod levitated;
+pub mod two_plane;
 
 pub use drop::{DropModel, Observables};
 

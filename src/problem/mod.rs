@@ -8,11 +8,13 @@
 mod load;
 mod scenario;
 mod schema;
+mod two_plane;
 mod validate;
 
 pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
 pub use scenario::Scenario;
 pub use schema::*;
+pub use two_plane::{Plane, PlaneAmb, RigidRotor, TwoPlane};
 
 use serde::{Deserialize, Serialize};
 
