@@ -12,7 +12,7 @@ use crate::integrator::{integrate, Dense, StepLimits, Tolerances};
 use crate::metrics::{Accumulator, Metrics, ValidityWarning, WarningKind};
 use crate::model::levitated::SteadyState;
 use crate::model::{idx, state_kind, DropModel, State, StateKind, N};
-use crate::problem::{AccuracyGuard, Problem};
+use crate::problem::{AccuracyGuard, Problem, Simulation};
 use crate::{Error, Result};
 
 /// A penetration this many clearances deep means the run has left any physical meaning.
@@ -67,6 +67,32 @@ pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
     y[idx::ROTOR_ANGLE] = instant.spin_angle;
     y[idx::ROTOR_SPIN] = problem.spin_speed_rad_per_s();
     y
+}
+
+/// The error tolerances of `sim` for a state whose entry `i` is of kind `kind(i)`.
+pub fn tolerances<const M: usize>(
+    sim: &Simulation,
+    kind: impl Fn(usize) -> StateKind,
+) -> Tolerances<M> {
+    Tolerances {
+        rtol: sim.rtol,
+        atol: nalgebra::SVector::from_fn(|i, _| match kind(i) {
+            StateKind::Position => sim.atol_position_m,
+            StateKind::Angle => sim.atol_angle_rad,
+            StateKind::Velocity => sim.atol_velocity_m_per_s,
+            StateKind::Spin => sim.atol_spin_rad_per_s,
+        }),
+    }
+}
+
+/// The step limits of `sim`; the first trial step is 0.1 us, short beside any impact.
+pub fn step_limits(sim: &Simulation) -> StepLimits {
+    StepLimits {
+        initial: sim.max_step_s.min(1e-7),
+        max: sim.max_step_s,
+        min: sim.min_step_s,
+        max_steps: sim.max_steps,
+    }
 }
 
 /// Simulates the drop of `problem` from its levitated steady state.
@@ -208,21 +234,8 @@ fn integrate_drop(
     let model = DropModel::new(problem);
     let sim = &problem.simulation.scaled(scale);
     let duration = sim.duration_s;
-    let tolerances = Tolerances {
-        rtol: sim.rtol,
-        atol: State::from_fn(|i, _| match state_kind(i) {
-            StateKind::Position => sim.atol_position_m,
-            StateKind::Angle => sim.atol_angle_rad,
-            StateKind::Velocity => sim.atol_velocity_m_per_s,
-            StateKind::Spin => sim.atol_spin_rad_per_s,
-        }),
-    };
-    let limits = StepLimits {
-        initial: sim.max_step_s.min(1e-7),
-        max: sim.max_step_s,
-        min: sim.min_step_s,
-        max_steps: sim.max_steps,
-    };
+    let tolerances = tolerances(sim, state_kind);
+    let limits = step_limits(sim);
     let diverged_race = DIVERGED_PENETRATION_CLEARANCES * problem.sleeve.race_clearance_m;
     let diverged_buffer = DIVERGED_PENETRATION_CLEARANCES * problem.buffer.rotor_clearance_m;
 

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::schema::{Buffer, CatcherBearing, Contact, Sleeve};
+use super::Problem;
 
 /// The rigid rotor of a two-plane problem, with everything that spins fixed to it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -89,5 +90,57 @@ impl TwoPlane {
     /// Planes A and B.
     pub fn planes(&self) -> [&Plane; 2] {
         [&self.a, &self.b]
+    }
+}
+
+impl TwoPlane {
+    /// A planar problem as the symmetric two-plane rotor it stands for (docs/model.md, "The
+    /// planar model as a special case"): the mass centre midway between planes `half_span`
+    /// (m) either side, each plane carrying half of what the planar model lumps (AMB, sleeve,
+    /// buffer, races, balls, contact stiffness), and transverse inertia `transverse_inertia`
+    /// (kg m^2), which a symmetric drop never excites.
+    pub fn symmetric(problem: &Problem, half_span: f64, transverse_inertia: f64) -> TwoPlane {
+        let plane = |position: f64| {
+            let mut catcher_bearing = problem.catcher_bearing.clone();
+            catcher_bearing.count /= 2;
+            catcher_bearing.race_mass_kg /= 2.0;
+            catcher_bearing.race_inertia_kg_m2 /= 2.0;
+            catcher_bearing.damping_n_s_per_m /= 2.0;
+            let mut sleeve = problem.sleeve.clone();
+            sleeve.mass_kg /= 2.0;
+            let mut buffer = problem.buffer.clone();
+            buffer.stiffness_n_per_m /= 2.0;
+            buffer.damping_n_s_per_m /= 2.0;
+            let mut contact = problem.contact.clone();
+            contact.stiffness_n_per_m10_9 /= 2.0;
+            Plane {
+                cb_position_m: position,
+                amb: PlaneAmb {
+                    position_m: position,
+                    stiffness_n_per_m: problem.amb.stiffness_n_per_m / 2.0,
+                    damping_n_s_per_m: problem.amb.damping_n_s_per_m / 2.0,
+                    air_gap_m: problem.amb.air_gap_m,
+                },
+                sleeve,
+                buffer,
+                catcher_bearing,
+                contact,
+            }
+        };
+        TwoPlane {
+            rotor: RigidRotor {
+                mass_kg: problem.rotor.mass_kg,
+                transverse_inertia_kg_m2: transverse_inertia,
+                polar_inertia_kg_m2: problem.rotor.polar_inertia_kg_m2,
+                mass_centre_m: 0.0,
+                eccentricity_m: problem.rotor.eccentricity_m,
+                eccentricity_phase_deg: 0.0,
+                couple_unbalance_rad: 0.0,
+                couple_unbalance_phase_deg: 0.0,
+                speed_rpm: problem.rotor.speed_rpm,
+            },
+            a: plane(-half_span),
+            b: plane(half_span),
+        }
     }
 }

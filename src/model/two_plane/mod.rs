@@ -140,10 +140,12 @@ pub struct TwoPlaneModel {
     i_p: f64,
     /// `m e` (kg m), static unbalance.
     static_unbalance: f64,
-    static_phase: f64,
+    /// `(sin, cos)` of the static unbalance's angle from the spin reference.
+    static_phase: (f64, f64),
     /// `(I_t - I_p) tau` (kg m^2), couple unbalance.
     couple_unbalance: f64,
-    couple_phase: f64,
+    /// `(sin, cos)` of the couple unbalance's angle from the spin reference.
+    couple_phase: (f64, f64),
     planes: [PlaneModel; 2],
 }
 
@@ -169,7 +171,8 @@ struct PlaneForces {
     ball_stiffness: Vector2<f64>,
     ball_force: Vector2<f64>,
     slip_velocity: f64,
-    /// `(v_s - v_b) . t (v_s - v_b) . n / |d|`: the turning of `t` in the full slip rate.
+    /// `(v_s - v_b) . t (v_s - v_b) . n / |d|`: the turning of `t` in the full slip rate
+    /// (0 for spin-only slip).
     turning: f64,
 }
 
@@ -207,10 +210,10 @@ impl TwoPlaneModel {
             body,
             i_p: rotor.polar_inertia_kg_m2,
             static_unbalance: rotor.mass_kg * rotor.eccentricity_m,
-            static_phase: rotor.eccentricity_phase_deg.to_radians(),
+            static_phase: rotor.eccentricity_phase_deg.to_radians().sin_cos(),
             couple_unbalance: (rotor.transverse_inertia_kg_m2 - rotor.polar_inertia_kg_m2)
                 * rotor.couple_unbalance_rad,
-            couple_phase: rotor.couple_unbalance_phase_deg.to_radians(),
+            couple_phase: rotor.couple_unbalance_phase_deg.to_radians().sin_cos(),
             planes,
         }
     }
@@ -267,9 +270,12 @@ impl TwoPlaneModel {
             race += down * plane.m_b;
         }
         let dv = v_s - v_b;
-        let whirl = match self.slip {
-            SlipKinematics::SpinOnly => 0.0,
-            SlipKinematics::Full => dv.dot(&t),
+        let (whirl, turning) = match self.slip {
+            SlipKinematics::SpinOnly => (0.0, 0.0),
+            SlipKinematics::Full => (
+                dv.dot(&t),
+                dv.dot(&t) * dv.dot(&n) / race_gap.distance.max(1e-300),
+            ),
         };
         PlaneForces {
             race_gap,
@@ -284,7 +290,7 @@ impl TwoPlaneModel {
             ball_stiffness: balls.stiffness,
             ball_force: balls.force,
             slip_velocity: plane.r_s * y[idx::ROTOR_SPIN] - plane.r_b * omega_b + whirl,
-            turning: dv.dot(&t) * dv.dot(&n) / race_gap.distance.max(1e-300),
+            turning,
         }
     }
 
@@ -299,19 +305,20 @@ impl TwoPlaneModel {
         let [a, b] = &self.planes;
         let rotor_spin = -(f_t[0] * a.r_s + f_t[1] * b.r_s) / self.i_p;
         let omega = y[idx::ROTOR_SPIN];
-        let (sin_s, cos_s) = (y[idx::ROTOR_ANGLE] + self.static_phase).sin_cos();
-        let (sin_c, cos_c) = (y[idx::ROTOR_ANGLE] + self.couple_phase).sin_cos();
-        // Unbalances turning with the spin: (omega^2 - i omega') e^(i angle), MODEL.md 3.
-        let rotating = |amount: f64, sin: f64, cos: f64| {
+        let (sin, cos) = y[idx::ROTOR_ANGLE].sin_cos();
+        // Unbalances turning with the spin: (omega^2 - i omega') e^(i (theta + phase)),
+        // MODEL.md 3, the phase added by rotation so that one sine serves both.
+        let rotating = |amount: f64, (sin_p, cos_p): (f64, f64)| {
+            let (sin, cos) = (sin * cos_p + cos * sin_p, cos * cos_p - sin * sin_p);
             (Vector2::new(cos, sin) * (omega * omega) + Vector2::new(sin, -cos) * rotor_spin)
                 * amount
         };
         let mut force = Vector2::new(self.g * self.body.mass, 0.0)
-            + rotating(self.static_unbalance, sin_s, cos_s);
+            + rotating(self.static_unbalance, self.static_phase);
         // Gyroscopic moments on the slope equations: I_t a'' + I_p w b' = M_a and
         // I_t b'' - I_p w a' = M_b (docs/model.md).
         let mut moment = Vector2::new(self.g * self.body.moment, 0.0)
-            + rotating(self.couple_unbalance, sin_c, cos_c)
+            + rotating(self.couple_unbalance, self.couple_phase)
             + Vector2::new(-slope_v.y, slope_v.x) * (self.i_p * omega);
         let mut sleeve = [Vector2::zeros(); 2];
         let mut race = [Vector2::zeros(); 2];
@@ -440,7 +447,25 @@ impl TwoPlaneModel {
 
     /// The state derivative and each plane's forces.
     pub fn evaluate(&self, y: &State) -> (State, [Observables; 2]) {
-        let [_, _, _, slope_v] = self.axis(y);
+        let (dy, forces, friction) = self.derivative(y);
+        let observe = |k: usize| Observables {
+            race_gap: forces[k].race_gap,
+            buffer_gap: forces[k].buffer_gap,
+            race_force: forces[k].race_force,
+            buffer_contact_force: forces[k].buffer_contact_force,
+            friction_force: friction[k].force,
+            slip_velocity: forces[k].slip_velocity,
+            stick: friction[k].stick,
+            bearing_stiffness: forces[k].ball_stiffness,
+            ball_force: forces[k].ball_force,
+        };
+        (dy, [observe(0), observe(1)])
+    }
+
+    #[inline]
+    fn derivative(&self, y: &State) -> (State, [PlaneForces; 2], [Friction; 2]) {
+        let slope_v = (vec(y, idx::ROTOR[1] + idx::RATE) - vec(y, idx::ROTOR[0] + idx::RATE))
+            / (self.planes[1].z - self.planes[0].z);
         let forces = [self.plane_forces(y, 0), self.plane_forces(y, 1)];
         let friction = self.friction(y, slope_v, &forces);
         let acc = self.accelerations(y, slope_v, &forces, friction.map(|f| f.force));
@@ -468,18 +493,7 @@ impl TwoPlaneModel {
             }
         }
         dy[idx::ROTOR_SPIN] = acc.rotor_spin;
-        let observe = |k: usize| Observables {
-            race_gap: forces[k].race_gap,
-            buffer_gap: forces[k].buffer_gap,
-            race_force: forces[k].race_force,
-            buffer_contact_force: forces[k].buffer_contact_force,
-            friction_force: friction[k].force,
-            slip_velocity: forces[k].slip_velocity,
-            stick: friction[k].stick,
-            bearing_stiffness: forces[k].ball_stiffness,
-            ball_force: forces[k].ball_force,
-        };
-        (dy, [observe(0), observe(1)])
+        (dy, forces, friction)
     }
 
     /// Spin angular momentum about the axis (kg m^2/s): rotor assembly and both races. It
@@ -532,7 +546,7 @@ impl TwoPlaneModel {
 impl OdeSystem<N> for TwoPlaneModel {
     #[inline]
     fn rhs(&self, _t: f64, y: &State) -> State {
-        self.evaluate(y).0
+        self.derivative(y).0
     }
 }
 

@@ -6,11 +6,10 @@ use nalgebra::{Complex, SVector};
 
 use super::levitated::LevitatedTwoPlane;
 use super::{idx, state_kind, State, TwoPlaneModel, N};
-use crate::integrator::{integrate, OdeSystem, StepLimits, Tolerances};
+use crate::integrator::{integrate, OdeSystem};
 use crate::model::{DropModel, StateKind};
-use crate::problem::{
-    BearingForm, Plane, PlaneAmb, Problem, ProblemDoc, RigidRotor, Simulation, TwoPlane,
-};
+use crate::problem::{BearingForm, Problem, ProblemDoc, Simulation, TwoPlane};
+use crate::simulation::{step_limits, tolerances};
 
 fn paper(rpm: f64) -> Problem {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
@@ -20,76 +19,11 @@ fn paper(rpm: f64) -> Problem {
     doc.resolve().expect("bundled problem is valid")
 }
 
-/// The planar problem as a symmetric two-plane rotor (docs/model.md): each plane carries
-/// half of everything the planar model lumps (AMB, sleeve, buffer, race, balls, contact
-/// stiffness), at `half_span` either side of the mass centre.
+/// The planar problem as a symmetric two-plane rotor, planes 0.1 m either side of the mass
+/// centre, with a slender rotor's transverse inertia.
 fn symmetric(problem: &Problem, half_span: f64) -> TwoPlane {
-    let plane = |z: f64| {
-        let mut cb = problem.catcher_bearing.clone();
-        cb.count /= 2;
-        cb.race_mass_kg /= 2.0;
-        cb.race_inertia_kg_m2 /= 2.0;
-        cb.damping_n_s_per_m /= 2.0;
-        let mut sleeve = problem.sleeve.clone();
-        sleeve.mass_kg /= 2.0;
-        let mut buffer = problem.buffer.clone();
-        buffer.stiffness_n_per_m /= 2.0;
-        buffer.damping_n_s_per_m /= 2.0;
-        let mut contact = problem.contact.clone();
-        contact.stiffness_n_per_m10_9 /= 2.0;
-        Plane {
-            cb_position_m: z,
-            amb: PlaneAmb {
-                position_m: z,
-                stiffness_n_per_m: problem.amb.stiffness_n_per_m / 2.0,
-                damping_n_s_per_m: problem.amb.damping_n_s_per_m / 2.0,
-                air_gap_m: problem.amb.air_gap_m,
-            },
-            sleeve,
-            buffer,
-            catcher_bearing: cb,
-            contact,
-        }
-    };
-    TwoPlane {
-        rotor: RigidRotor {
-            mass_kg: problem.rotor.mass_kg,
-            transverse_inertia_kg_m2: problem.rotor.mass_kg * (4.0 * half_span).powi(2) / 12.0,
-            polar_inertia_kg_m2: problem.rotor.polar_inertia_kg_m2,
-            mass_centre_m: 0.0,
-            eccentricity_m: problem.rotor.eccentricity_m,
-            eccentricity_phase_deg: 0.0,
-            couple_unbalance_rad: 0.0,
-            couple_unbalance_phase_deg: 0.0,
-            speed_rpm: problem.rotor.speed_rpm,
-        },
-        a: plane(-half_span),
-        b: plane(half_span),
-    }
-}
-
-fn tolerances<const M: usize>(
-    sim: &Simulation,
-    kind: impl Fn(usize) -> StateKind,
-) -> Tolerances<M> {
-    Tolerances {
-        rtol: sim.rtol,
-        atol: SVector::from_fn(|i, _| match kind(i) {
-            StateKind::Position => sim.atol_position_m,
-            StateKind::Angle => sim.atol_angle_rad,
-            StateKind::Velocity => sim.atol_velocity_m_per_s,
-            StateKind::Spin => sim.atol_spin_rad_per_s,
-        }),
-    }
-}
-
-fn limits(sim: &Simulation) -> StepLimits {
-    StepLimits {
-        initial: 1e-7,
-        max: sim.max_step_s,
-        min: sim.min_step_s,
-        max_steps: sim.max_steps,
-    }
+    let transverse = problem.rotor.mass_kg * (4.0 * half_span).powi(2) / 12.0;
+    TwoPlane::symmetric(problem, half_span, transverse)
 }
 
 /// Integrates `system` to `t_end`, calling `sample(t, y)` at the end of every accepted step
@@ -104,7 +38,7 @@ fn run<const M: usize, S: OdeSystem<M>>(
     mut sample: impl FnMut(f64, &SVector<f64, M>),
 ) -> SVector<f64, M> {
     let tol = tolerances(sim, kind);
-    integrate(system, 0.0, y0, t_end, limits(sim), &tol, |step| {
+    integrate(system, 0.0, y0, t_end, step_limits(sim), &tol, |step| {
         for j in 1..=between {
             let t = step.t0 + (step.t1 - step.t0) * j as f64 / (between + 1) as f64;
             sample(t, &step.interpolate(t));
