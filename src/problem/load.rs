@@ -21,7 +21,7 @@ pub const STUDY_SECTIONS: [&str; 6] = [
 ];
 
 /// Top-level sections that describe the machine and the run: the only ones `simulate` reads.
-pub const MACHINE_SECTIONS: [&str; 9] = [
+pub const MACHINE_SECTIONS: [&str; 10] = [
     "rotor",
     "sleeve",
     "buffer",
@@ -31,6 +31,7 @@ pub const MACHINE_SECTIONS: [&str; 9] = [
     "model",
     "simulation",
     "metrics",
+    "two_plane",
 ];
 
 /// Whether `key` (`section.key`) belongs to the machine or the run, i.e. can change a drop.
@@ -68,6 +69,9 @@ pub struct ProblemDoc {
     sources: Vec<(String, String)>,
     table: Table,
     overrides: Vec<(String, String)>,
+    /// Keys as the checks name them, and the keys they were written under: a bearing plane's
+    /// own values (`two_plane.a.buffer.stiffness_n_per_m`) checked as its `buffer` section.
+    aliases: Vec<(String, String)>,
 }
 
 impl ProblemDoc {
@@ -80,6 +84,7 @@ impl ProblemDoc {
             sources,
             table,
             overrides: Vec::new(),
+            aliases: Vec::new(),
         })
     }
 
@@ -92,6 +97,7 @@ impl ProblemDoc {
             sources: vec![(origin.to_string(), text.to_string())],
             table,
             overrides: Vec::new(),
+            aliases: Vec::new(),
         })
     }
 
@@ -209,31 +215,61 @@ impl ProblemDoc {
     }
 
     /// Of `keys`, the one to blame when they are inconsistent with each other: the one
-    /// changed last, i.e. overridden last, else written in the file that extends the others,
-    /// else the first.
+    /// changed last, i.e. overridden last, else a bearing plane's own value, else written in
+    /// the file that extends the others, else the first.
     pub fn blame<'k>(&self, keys: &[&'k str]) -> &'k str {
         let overridden = self
             .overrides
             .iter()
             .rev()
             .find_map(|(overridden, _)| keys.iter().find(|k| **k == overridden));
+        let own_value = || {
+            keys.iter()
+                .find(|k| self.aliases.iter().any(|(checked, _)| checked == *k))
+        };
         let in_top_file = || match self.sources.as_slice() {
             [(_, top), _, ..] => keys.iter().find(|k| locate_key(top, k).is_some()),
             _ => None,
         };
-        overridden.or_else(in_top_file).copied().unwrap_or(keys[0])
+        overridden
+            .or_else(own_value)
+            .or_else(in_top_file)
+            .copied()
+            .unwrap_or(keys[0])
     }
 
     /// The typed problem (the machine and the run, without the study sections), every value
     /// validated.
     pub fn resolve(&self) -> Result<Problem> {
+        let mut problem = self.resolve_planar()?;
+        problem.two_plane = self.resolve_two_plane(&problem)?;
+        Ok(problem)
+    }
+
+    /// The problem without its `[two_plane]` section, every value validated.
+    pub(super) fn resolve_planar(&self) -> Result<Problem> {
         let mut machine = self.table.clone();
         for section in STUDY_SECTIONS {
             machine.remove(section);
         }
+        machine.remove(super::two_plane::SECTION);
         let problem: Problem = self.deserialize_value(Value::Table(machine), None)?;
         problem.validate(self)?;
         Ok(problem)
+    }
+
+    /// This problem with `sections` merged over its own (key by key), the keys written in
+    /// them named as `prefix.section.key` in messages: the machine one bearing plane sees.
+    pub(super) fn with_sections(&self, sections: &Table, prefix: &str) -> ProblemDoc {
+        let mut doc = self.clone();
+        let mut aliases = Vec::new();
+        collect_keys(sections, "", &mut aliases);
+        doc.aliases = aliases
+            .into_iter()
+            .map(|key| (key.clone(), format!("{prefix}.{key}")))
+            .collect();
+        merge_into(&mut doc.table, sections.clone());
+        doc
     }
 
     /// Deserialises one top-level section (or the whole table when `section` is `None`) into
@@ -297,7 +333,17 @@ impl ProblemDoc {
 
     /// An [`Error::Invalid`] for `key`, naming where it came from and its value.
     pub fn invalid(&self, key: &str, allowed: impl Into<String>) -> Error {
-        Error::invalid(self.origin_of(key), key, self.value_text(key), allowed)
+        let written = self
+            .aliases
+            .iter()
+            .find(|(checked, _)| checked == key)
+            .map_or(key, |(_, written)| written.as_str());
+        Error::invalid(
+            self.origin_of(written),
+            written,
+            self.value_text(key),
+            allowed,
+        )
     }
 
     fn schema_error(&self, key: &str, message: &str) -> Error {
@@ -400,6 +446,21 @@ fn read_table(path: &Path, sources: &mut Vec<(String, String)>) -> Result<Table>
     let mut merged = read_table(&base_path, sources)?;
     merge_into(&mut merged, table);
     Ok(merged)
+}
+
+/// Every leaf key of `table`, dotted, under `prefix`.
+fn collect_keys(table: &Table, prefix: &str, keys: &mut Vec<String>) {
+    for (key, value) in table {
+        let key = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match value {
+            Value::Table(t) => collect_keys(t, &key, keys),
+            _ => keys.push(key),
+        }
+    }
 }
 
 fn merge_into(base: &mut Table, top: Table) {

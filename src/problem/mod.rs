@@ -47,6 +47,10 @@ pub struct Problem {
     pub simulation: Simulation,
     /// Metric windows.
     pub metrics: MetricsOptions,
+    /// The two-plane rotor, resolved from the `[two_plane]` section and the shared sections
+    /// when `model.rotor = "two_plane"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub two_plane: Option<TwoPlane>,
 }
 
 impl Problem {

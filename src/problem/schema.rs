@@ -172,10 +172,25 @@ pub enum BufferKind {
     None,
 }
 
+/// Which rotor model carries the machine.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RotorKind {
+    /// One plane: the paper's rotor, sleeve and lumped catcher bearings (MODEL.md).
+    #[default]
+    Planar,
+    /// A rigid rotor with gyroscopics on two bearing planes, from `[two_plane]`
+    /// (docs/model.md, "Two bearing planes").
+    TwoPlane,
+}
+
 /// Model options: the paper's choices are the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelOptions {
+    /// Rotor model: `planar` (the paper's, the default) or `two_plane`.
+    #[serde(default, skip_serializing_if = "is_planar")]
+    pub rotor: RotorKind,
     /// Friction law at the sleeve - race contact.
     #[serde(default)]
     pub friction: FrictionLaw,
@@ -193,6 +208,12 @@ pub struct ModelOptions {
     pub race_gravity: bool,
     /// `g` (m/s^2), along `+X` (down).
     pub gravity_m_per_s2: f64,
+}
+
+/// Leaves the default rotor out of the serialised problem, so that the hashes of existing
+/// results files stay valid.
+fn is_planar(kind: &RotorKind) -> bool {
+    *kind == RotorKind::Planar
 }
 
 /// Integration and output settings of one drop.

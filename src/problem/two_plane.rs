@@ -4,9 +4,150 @@
 //! one datum (any fixed point of the rotor, e.g. its non-drive end), in metres.
 
 use serde::{Deserialize, Serialize};
+use toml::{Table, Value};
 
-use super::schema::{Buffer, CatcherBearing, Contact, Sleeve};
-use super::Problem;
+use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve};
+use super::{Problem, ProblemDoc};
+use crate::Result;
+
+/// The name of the section that makes a problem two-plane.
+pub(super) const SECTION: &str = "two_plane";
+
+/// The shared sections a bearing plane may override with its own values.
+const PLANE_SECTIONS: [&str; 5] = ["sleeve", "buffer", "amb", "catcher_bearing", "contact"];
+
+/// `[two_plane]` as written: the rotor's two-plane values and the planes, whose sleeve,
+/// buffer, AMB, catcher bearing and contact are the shared sections of the same names with the
+/// plane's own values (`[two_plane.a.buffer]`, ...) merged over them key by key.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Section {
+    /// `I_t` (kg m^2): transverse inertia about the mass centre, without the sleeves.
+    transverse_inertia_kg_m2: f64,
+    /// Axial position of the mass centre from the datum (m).
+    mass_centre_m: f64,
+    /// Angle of the static unbalance `rotor.eccentricity_m` (deg, in the spin sense).
+    #[serde(default)]
+    eccentricity_phase_deg: f64,
+    /// Tilt of the principal axis from the spin axis (rad).
+    #[serde(default)]
+    couple_unbalance_rad: f64,
+    /// Angle of that tilt (deg, in the spin sense).
+    #[serde(default)]
+    couple_unbalance_phase_deg: f64,
+    a: PlaneSection,
+    b: PlaneSection,
+}
+
+/// One plane as written: its axial positions and its own values of the shared sections.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneSection {
+    /// Axial position of the catcher bearing (m).
+    cb_position_m: f64,
+    /// Axial position of the AMB (m).
+    amb_position_m: f64,
+    #[serde(default)]
+    sleeve: Table,
+    #[serde(default)]
+    buffer: Table,
+    #[serde(default)]
+    amb: Table,
+    #[serde(default)]
+    catcher_bearing: Table,
+    #[serde(default)]
+    contact: Table,
+}
+
+impl PlaneSection {
+    fn own(&self, section: &str) -> &Table {
+        match section {
+            "sleeve" => &self.sleeve,
+            "buffer" => &self.buffer,
+            "amb" => &self.amb,
+            "catcher_bearing" => &self.catcher_bearing,
+            _ => &self.contact,
+        }
+    }
+}
+
+impl ProblemDoc {
+    /// The two-plane machine of a problem whose planar sections are resolved already: `None`
+    /// for a planar rotor. Each plane's sections are checked as the planar ones are, with the
+    /// plane's own keys named in messages.
+    pub(super) fn resolve_two_plane(&self, problem: &Problem) -> Result<Option<TwoPlane>> {
+        let present = self.table().contains_key(SECTION);
+        match (problem.model.rotor, present) {
+            (RotorKind::Planar, false) => return Ok(None),
+            (RotorKind::Planar, true) => {
+                return Err(self.invalid(
+                    SECTION,
+                    "`[two_plane]` describes a rotor on two bearing planes: set \
+                     model.rotor = \"two_plane\" for it to act, or remove the section",
+                ))
+            }
+            (RotorKind::TwoPlane, false) => {
+                return Err(self.invalid(
+                    "model.rotor",
+                    "a two-plane rotor needs a `[two_plane]` section with its inertia, mass \
+                     centre and planes `a` and `b` (docs/model.md, \"Two bearing planes\")",
+                ))
+            }
+            (RotorKind::TwoPlane, true) => {}
+        }
+        let section: Section = self.deserialize_part(SECTION)?;
+        let mut planes = Vec::with_capacity(2);
+        for (name, plane) in [("a", &section.a), ("b", &section.b)] {
+            let prefix = format!("{SECTION}.{name}");
+            if plane.amb.contains_key("drop_phase_deg") {
+                return Err(self.invalid(
+                    &format!("{prefix}.amb.drop_phase_deg"),
+                    "the AMBs of both planes are cut at once: the drop phase is the rotor's, \
+                     `amb.drop_phase_deg`",
+                ));
+            }
+            let mut own = Table::new();
+            for key in PLANE_SECTIONS {
+                if !plane.own(key).is_empty() {
+                    own.insert(key.to_string(), Value::Table(plane.own(key).clone()));
+                }
+            }
+            let seen = self.with_sections(&own, &prefix).resolve_planar()?;
+            planes.push(Plane {
+                cb_position_m: plane.cb_position_m,
+                amb: PlaneAmb {
+                    position_m: plane.amb_position_m,
+                    stiffness_n_per_m: seen.amb.stiffness_n_per_m,
+                    damping_n_s_per_m: seen.amb.damping_n_s_per_m,
+                    air_gap_m: seen.amb.air_gap_m,
+                },
+                sleeve: seen.sleeve,
+                buffer: seen.buffer,
+                catcher_bearing: seen.catcher_bearing,
+                contact: seen.contact,
+            });
+        }
+        let [a, b]: [Plane; 2] = planes.try_into().expect("two planes were read");
+        let rotor = &problem.rotor;
+        let machine = TwoPlane {
+            rotor: RigidRotor {
+                mass_kg: rotor.mass_kg,
+                transverse_inertia_kg_m2: section.transverse_inertia_kg_m2,
+                polar_inertia_kg_m2: rotor.polar_inertia_kg_m2,
+                mass_centre_m: section.mass_centre_m,
+                eccentricity_m: rotor.eccentricity_m,
+                eccentricity_phase_deg: section.eccentricity_phase_deg,
+                couple_unbalance_rad: section.couple_unbalance_rad,
+                couple_unbalance_phase_deg: section.couple_unbalance_phase_deg,
+                speed_rpm: rotor.speed_rpm,
+            },
+            a,
+            b,
+        };
+        machine.validate(self)?;
+        Ok(Some(machine))
+    }
+}
 
 /// The rigid rotor of a two-plane problem, with everything that spins fixed to it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -142,5 +283,136 @@ impl TwoPlane {
             a: plane(-half_span),
             b: plane(half_span),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Error;
+
+    /// The bundled planar problem with `sets` applied.
+    fn paper(sets: &[&str]) -> Result<Problem> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        let mut doc = ProblemDoc::load(&path).expect("bundled problem loads");
+        for set in sets {
+            doc.set_assignment(set)?;
+        }
+        doc.resolve()
+    }
+
+    /// The settings that turn the bundled problem into the symmetric two-plane rotor it
+    /// stands for (docs/model.md): every lumped shared value halved, planes 0.1 m either side.
+    const SYMMETRIC: [&str; 17] = [
+        "model.rotor=\"two_plane\"",
+        "two_plane.transverse_inertia_kg_m2=0.0667",
+        "two_plane.mass_centre_m=0.0",
+        "two_plane.a.cb_position_m=-0.1",
+        "two_plane.a.amb_position_m=-0.1",
+        "two_plane.b.cb_position_m=0.1",
+        "two_plane.b.amb_position_m=0.1",
+        "sleeve.mass_kg=0.25",
+        "buffer.stiffness_n_per_m=5e5",
+        "buffer.damping_n_s_per_m=1000.0",
+        "amb.stiffness_n_per_m=1e6",
+        "amb.damping_n_s_per_m=7500.0",
+        "catcher_bearing.count=1",
+        "catcher_bearing.race_mass_kg=0.01",
+        "catcher_bearing.race_inertia_kg_m2=5e-5",
+        "catcher_bearing.damping_n_s_per_m=100.0",
+        "contact.stiffness_n_per_m10_9=2.5e8",
+    ];
+
+    fn invalid(result: Result<Problem>) -> (String, String, String) {
+        match result {
+            Err(Error::Invalid {
+                key,
+                value,
+                allowed,
+                ..
+            }) => (key, value, allowed),
+            other => panic!("expected an invalid-input error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn shared_sections_halved_give_the_symmetric_rotor_of_the_planar_problem() {
+        let two = paper(&SYMMETRIC)
+            .unwrap()
+            .two_plane
+            .expect("a two-plane machine");
+        assert_eq!(two, TwoPlane::symmetric(&paper(&[]).unwrap(), 0.1, 0.0667));
+        assert!(paper(&[]).unwrap().two_plane.is_none());
+    }
+
+    #[test]
+    fn a_plane_takes_its_own_values_over_the_shared_ones() {
+        let mut sets = SYMMETRIC.to_vec();
+        sets.push("two_plane.a.buffer.stiffness_n_per_m=7e5");
+        sets.push("two_plane.b.catcher_bearing.ball_count=10");
+        let two = paper(&sets).unwrap().two_plane.unwrap();
+        assert_eq!(two.a.buffer.stiffness_n_per_m, 7e5);
+        assert_eq!(two.b.buffer.stiffness_n_per_m, 5e5);
+        assert_eq!(two.a.catcher_bearing.ball_count, 12);
+        assert_eq!(two.b.catcher_bearing.ball_count, 10);
+    }
+
+    #[test]
+    fn a_bad_plane_value_is_named_by_the_key_it_was_written_under() {
+        let with = |extra: &str| {
+            let mut sets = SYMMETRIC.to_vec();
+            sets.push(extra);
+            invalid(paper(&sets))
+        };
+        let (key, value, allowed) = with("two_plane.a.buffer.stiffness_n_per_m=-1.0");
+        assert_eq!(key, "two_plane.a.buffer.stiffness_n_per_m");
+        assert_eq!(value, "-1");
+        assert!(allowed.contains("finite number"), "{allowed}");
+        let (key, _, allowed) = with("two_plane.b.buffer.stifness_n_per_m=1.0");
+        assert_eq!(key, "two_plane.b.buffer.stifness_n_per_m");
+        assert!(allowed.contains("stiffness_n_per_m"), "{allowed}");
+        // A plane's clearance against the shared bore: the plane's own value is blamed.
+        let (key, _, _) = with("two_plane.a.sleeve.race_clearance_m=0.005");
+        assert_eq!(key, "two_plane.a.sleeve.race_clearance_m");
+        let (key, _, allowed) = with("two_plane.a.amb.drop_phase_deg=10.0");
+        assert_eq!(key, "two_plane.a.amb.drop_phase_deg");
+        assert!(allowed.contains("amb.drop_phase_deg"), "{allowed}");
+        let (key, _, _) = with("two_plane.a.cb_position=0.2");
+        assert_eq!(key, "two_plane.a.cb_position");
+    }
+
+    #[test]
+    fn two_plane_values_are_checked_alone_and_together() {
+        let with = |extra: &[&str]| {
+            let mut sets = SYMMETRIC.to_vec();
+            sets.extend_from_slice(extra);
+            invalid(paper(&sets))
+        };
+        let (key, _, allowed) = with(&["two_plane.b.cb_position_m=-0.095"]);
+        assert_eq!(key, "two_plane.b.cb_position_m");
+        assert!(allowed.contains("overlap"), "{allowed}");
+        let (key, _, _) = with(&["two_plane.a.amb_position_m=0.1"]);
+        assert_eq!(key, "two_plane.a.amb_position_m");
+        let (key, _, allowed) = with(&["rotor.polar_inertia_kg_m2=0.2"]);
+        assert_eq!(key, "rotor.polar_inertia_kg_m2");
+        assert!(allowed.contains("I_p > I_x + I_y"), "{allowed}");
+        let (key, _, _) = with(&["two_plane.couple_unbalance_rad=0.1"]);
+        assert_eq!(key, "two_plane.couple_unbalance_rad");
+        let (key, _, _) = with(&["two_plane.transverse_inertia_kg_m2=0.0"]);
+        assert_eq!(key, "two_plane.transverse_inertia_kg_m2");
+        let (key, _, _) = with(&["two_plane.mass_centre_m=1e9"]);
+        assert_eq!(key, "two_plane.mass_centre_m");
+    }
+
+    #[test]
+    fn the_section_and_the_rotor_kind_go_together() {
+        let (key, _, allowed) = invalid(paper(&["two_plane.mass_centre_m=0.0"]));
+        assert_eq!(key, "two_plane");
+        assert!(allowed.contains("model.rotor"), "{allowed}");
+        let (key, _, allowed) = invalid(paper(&["model.rotor=\"two_plane\""]));
+        assert_eq!(key, "model.rotor");
+        assert!(allowed.contains("[two_plane]"), "{allowed}");
+        let (key, _, _) = invalid(paper(&["model.rotor=\"three_plane\""]));
+        assert_eq!(key, "model.rotor");
     }
 }
