@@ -405,6 +405,18 @@ mod tests {
     }
 
     #[test]
+    fn the_bundled_two_plane_machine_resolves_with_the_lever_rule_loads_it_claims() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/two-plane.toml");
+        let problem = ProblemDoc::load(&path).unwrap().resolve().unwrap();
+        let two = problem.two_plane.unwrap();
+        // Its comments: the mass centre 0.097 m from midway, I_p / I_t = 0.042.
+        let midway = 0.5 * (two.a.cb_position_m + two.b.cb_position_m);
+        assert!((two.rotor.mass_centre_m - midway - 0.097).abs() < 1e-3);
+        let ratio = two.rotor.polar_inertia_kg_m2 / two.rotor.transverse_inertia_kg_m2;
+        assert!((ratio - 0.042).abs() < 1e-3);
+    }
+
+    #[test]
     fn the_section_and_the_rotor_kind_go_together() {
         let (key, _, allowed) = invalid(paper(&["two_plane.mass_centre_m=0.0"]));
         assert_eq!(key, "two_plane");
