@@ -3,6 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use nalgebra::Vector2;
+
+use crate::model::bearing::BallSet;
+use crate::model::hertz_stress::RaceContact;
 use crate::model::levitated::PreDrop;
 use crate::model::{idx, Observables, State};
 use crate::problem::Problem;
@@ -135,6 +139,14 @@ pub struct Metrics {
     pub peak_load_per_bearing_n: f64,
     /// The load per bearing exceeded the static load rating `C_0`.
     pub cb_overloaded: bool,
+    /// Largest load on one ball of one bearing (N), from the ball-load distribution.
+    pub max_ball_load_n: f64,
+    /// Largest Hertz peak pressure of the most loaded ball on either race (Pa).
+    pub max_contact_stress_pa: f64,
+    /// Largest Hertz peak pressure of the most loaded ball on the inner race (Pa).
+    pub max_inner_race_stress_pa: f64,
+    /// Largest Hertz peak pressure of the most loaded ball on the outer race (Pa).
+    pub max_outer_race_stress_pa: f64,
     /// The levitated orbit already reached a contact (MODEL.md 2).
     pub pre_drop_contact: bool,
     /// Smallest fraction of a clearance (`c`, or `s` with a buffer) the levitated orbit
@@ -184,7 +196,11 @@ pub struct Accumulator {
     window_start: f64,
     rocking_gap: f64,
     spin_sign: f64,
+    balls: BallSet,
+    inner_race: RaceContact,
+    outer_race: RaceContact,
 
+    max_ball_load: f64,
     peak: f64,
     peak_time: f64,
     first_full_load: Option<f64>,
@@ -250,6 +266,10 @@ impl Accumulator {
             } else {
                 1.0
             },
+            balls: BallSet::new(&problem.catcher_bearing, problem.model.catcher_bearing),
+            inner_race: RaceContact::of(&problem.catcher_bearing, true),
+            outer_race: RaceContact::of(&problem.catcher_bearing, false),
+            max_ball_load: 0.0,
             peak: 0.0,
             peak_time: 0.0,
             first_full_load: None,
@@ -282,6 +302,7 @@ impl Accumulator {
             self.first_full_load = Some(t1);
         }
         self.force_at(t1, f_n);
+        self.ball_load_at(y, obs);
         self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
         let radius = |i: usize| y[i].hypot(y[i + 1]);
         self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
@@ -330,6 +351,16 @@ impl Accumulator {
         }
     }
 
+    /// Takes in the ball loads in state `y` with forces `obs`, at a step end or at a peak the
+    /// caller has located between step ends.
+    pub fn ball_load_at(&mut self, y: &State, obs: &Observables) {
+        let p_b = Vector2::new(y[idx::RACE], y[idx::RACE + 1]);
+        let load =
+            self.balls
+                .max_ball_load(p_b, obs.race_gap.normal, y[idx::RACE_ANGLE], obs.ball_force);
+        self.max_ball_load = self.max_ball_load.max(load);
+    }
+
     /// Whether the force `f_n` taken in at time `t` holds a peak: only then is it worth
     /// locating exactly.
     pub fn holds_peak(&self, t: f64, f_n: f64) -> bool {
@@ -365,6 +396,9 @@ impl Accumulator {
             WhirlClass::Bouncing
         };
         let peak_load = self.peak / self.bearings;
+        // The peak pressure grows with the ball load (as Q^(1/3)): the largest load gives it.
+        let inner_stress = self.inner_race.ellipse(self.max_ball_load).max_pressure_pa;
+        let outer_stress = self.outer_race.ellipse(self.max_ball_load).max_pressure_pa;
         let mut metrics = Metrics {
             peak_contact_force_n: self.peak,
             peak_contact_force_time_s: self.peak_time,
@@ -394,6 +428,10 @@ impl Accumulator {
             whirl_window_contact_fraction: window_contact,
             peak_load_per_bearing_n: peak_load,
             cb_overloaded: peak_load > self.load_rating,
+            max_ball_load_n: self.max_ball_load,
+            max_contact_stress_pa: inner_stress.max(outer_stress),
+            max_inner_race_stress_pa: inner_stress,
+            max_outer_race_stress_pa: outer_stress,
             pre_drop_contact: steady.contact,
             pre_drop_clearance_margin: steady.margin,
             final_rotor_speed_rad_per_s: y[idx::ROTOR_SPIN],
@@ -524,6 +562,15 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
                 m.peak_load_per_bearing_n,
                 problem.catcher_bearing.static_load_rating_n,
                 yes_no(m.cb_overloaded)
+            ),
+        ),
+        (
+            "most loaded ball, contact stress".into(),
+            format!(
+                "{:.1} N, {:.2} GPa inner / {:.2} GPa outer race",
+                m.max_ball_load_n,
+                m.max_inner_race_stress_pa * 1e-9,
+                m.max_outer_race_stress_pa * 1e-9
             ),
         ),
         (

@@ -15,14 +15,19 @@ use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
 /// The constraints, by the names their margins are reported under.
-pub const CONSTRAINTS: [&str; 6] = [
+pub const CONSTRAINTS: [&str; 7] = [
     "collision",
     "orbit",
     "backward_whirl",
     "pre_drop_contact",
     "contact_out_of_range",
     "cb_overload",
+    "contact_stress",
 ];
+
+/// ISO 76's static-capacity contact stress of ball bearings (Pa): the Hertz pressure at the
+/// most loaded ball under the static load rating `C_0`.
+pub const ISO_76_BALL_STRESS_PA: f64 = 4.2e9;
 
 /// How a constraint enters the objective.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -86,6 +91,13 @@ pub struct ObjectiveSpec {
     pub cb_overload: Mode,
     /// Weight of a soft overload violation.
     pub cb_overload_weight: f64,
+    /// Hertz pressure of the most loaded ball below `contact_stress_limit_pa` (margin:
+    /// `1 - stress / limit`).
+    pub contact_stress: Mode,
+    /// Contact stress limit (Pa); default ISO 76's 4.2 GPa for ball bearings.
+    pub contact_stress_limit_pa: f64,
+    /// Weight of a soft contact-stress violation.
+    pub contact_stress_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -114,6 +126,9 @@ impl Default for ObjectiveSpec {
             contact_out_of_range_weight: 1.0,
             cb_overload: Mode::Off,
             cb_overload_weight: 1.0,
+            contact_stress: Mode::Off,
+            contact_stress_limit_pa: ISO_76_BALL_STRESS_PA,
+            contact_stress_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -175,11 +190,19 @@ impl ObjectiveSpec {
                 spec.contact_out_of_range_weight,
             ),
             ("objective.cb_overload_weight", spec.cb_overload_weight),
+            (
+                "objective.contact_stress_weight",
+                spec.contact_stress_weight,
+            ),
             ("objective.infeasible_penalty", spec.infeasible_penalty),
         ] {
             non_negative(key, w)?;
         }
         positive("objective.failure_penalty", spec.failure_penalty)?;
+        positive(
+            "objective.contact_stress_limit_pa",
+            spec.contact_stress_limit_pa,
+        )?;
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
@@ -187,7 +210,7 @@ impl ObjectiveSpec {
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
-    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 6] {
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 7] {
         [
             (CONSTRAINTS[0], self.collision, self.collision_weight),
             (CONSTRAINTS[1], self.orbit, self.orbit_weight),
@@ -207,6 +230,11 @@ impl ObjectiveSpec {
                 self.contact_out_of_range_weight,
             ),
             (CONSTRAINTS[5], self.cb_overload, self.cb_overload_weight),
+            (
+                CONSTRAINTS[6],
+                self.contact_stress,
+                self.contact_stress_weight,
+            ),
         ]
     }
 
@@ -230,6 +258,7 @@ impl ObjectiveSpec {
             m.pre_drop_clearance_margin,
             1.0 - penetration / problem.contact.penetration_limit_m,
             1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
+            1.0 - m.max_contact_stress_pa / self.contact_stress_limit_pa,
         ];
         self.constraint_modes()
             .into_iter()
@@ -327,6 +356,10 @@ mod tests {
             whirl_window_contact_fraction: 1.0,
             peak_load_per_bearing_n: 230.0,
             cb_overloaded: false,
+            max_ball_load_n: 80.0,
+            max_contact_stress_pa: 2.1e9,
+            max_inner_race_stress_pa: 2.1e9,
+            max_outer_race_stress_pa: 1.7e9,
             pre_drop_contact: false,
             pre_drop_clearance_margin: 0.2,
             final_rotor_speed_rad_per_s: 2000.0,
@@ -363,6 +396,7 @@ mod tests {
         assert!((v.constraints["orbit"] - 0.5).abs() < 1e-12);
         assert!((v.constraints["contact_out_of_range"] - 0.6).abs() < 1e-12);
         assert!((v.constraints["cb_overload"] - 0.9).abs() < 1e-12);
+        assert!((v.constraints["contact_stress"] - 0.5).abs() < 1e-12);
         assert_eq!(v.components.len(), 1);
     }
 
@@ -379,6 +413,43 @@ mod tests {
         assert!((v.objective - 51.1).abs() < 1e-9);
         let sum: f64 = v.components.values().sum();
         assert_eq!(sum, v.objective);
+    }
+
+    #[test]
+    fn contact_stress_counts_against_its_limit_hard_or_soft() {
+        let mut m = calm();
+        m.max_contact_stress_pa = 4.62e9;
+        // Off by default: reported, never penalised.
+        let v = ObjectiveSpec::default().evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!(
+            (v.constraints["contact_stress"] + 0.1).abs() < 1e-12,
+            "{v:?}"
+        );
+        let hard = ObjectiveSpec {
+            contact_stress: Mode::Hard,
+            ..ObjectiveSpec::default()
+        };
+        let v = hard.evaluate(&paper(), &m);
+        assert!(!v.feasible);
+        assert!(
+            (v.components["infeasibility"] - 10.0 * 1.1).abs() < 1e-9,
+            "{v:?}"
+        );
+        let soft = ObjectiveSpec {
+            contact_stress: Mode::Soft,
+            contact_stress_weight: 3.0,
+            contact_stress_limit_pa: 5.0e9,
+            required_margin: 0.1,
+            ..ObjectiveSpec::default()
+        };
+        // 4.62 GPa against 5 GPa: margin 0.076, 0.024 short of the 0.1 required.
+        let v = soft.evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!(
+            (v.components["contact_stress"] - 3.0 * 0.024).abs() < 1e-9,
+            "{v:?}"
+        );
     }
 
     #[test]

@@ -268,6 +268,13 @@ fn integrate_drop(
                 model.evaluate(y).1.race_force
             });
             acc.force_at(t, f_n);
+            let y_peak = if t < here.t0 {
+                prev.interpolate(t)
+            } else {
+                here.interpolate(t)
+            };
+            peak_evaluations += 1;
+            acc.ball_load_at(&y_peak, &model.evaluate(&y_peak).1);
         }
         forces = (at_t0, obs.race_force);
         previous = Some(step.dense());

@@ -6,32 +6,17 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector2;
 
+use super::hertz_stress::RaceContact;
 use crate::problem::{BearingForm, CatcherBearing};
 
 /// Most balls a bearing may have (the problem validation enforces it).
 pub const MAX_BALLS: usize = 64;
 
-/// Hertz point-contact stiffness (N/m^1.5) of one ball-race contact by the Hamrock-Brewe
-/// approximations; `inner` selects the inner-race curvature.
-fn race_contact_stiffness(cb: &CatcherBearing, inner: bool) -> f64 {
-    let (d_b, d_m) = (cb.ball_diameter_m, cb.pitch_diameter_m);
-    let sign = if inner { -1.0 } else { 1.0 };
-    let r_x = d_b * (d_m + sign * d_b) / (2.0 * d_m);
-    let r_y = cb.conformity * d_b / (2.0 * cb.conformity - 1.0);
-    let ratio = r_y / r_x;
-    let k = 1.0339 * ratio.powf(0.636);
-    let e_int = 1.0003 + 0.5968 / ratio;
-    let f_int = 1.5277 + 0.6023 * ratio.ln();
-    let r = 1.0 / (1.0 / r_x + 1.0 / r_y);
-    let e_eff = cb.youngs_modulus_pa / (1.0 - cb.poisson_ratio * cb.poisson_ratio);
-    PI * k * e_eff * (2.0 * e_int * r / (9.0 * f_int.powi(3))).sqrt()
-}
-
 /// `K_n` (N/m^1.5): inner and outer contacts in series, or the problem's override.
 pub fn ball_stiffness(cb: &CatcherBearing) -> f64 {
     cb.ball_stiffness_n_per_m1_5.unwrap_or_else(|| {
-        let k_i = race_contact_stiffness(cb, true);
-        let k_o = race_contact_stiffness(cb, false);
+        let k_i = RaceContact::of(cb, true).stiffness();
+        let k_o = RaceContact::of(cb, false).stiffness();
         (k_i.powf(-2.0 / 3.0) + k_o.powf(-2.0 / 3.0)).powf(-1.5)
     })
 }
@@ -52,6 +37,8 @@ pub struct BallSet {
     form: BearingForm,
     /// `n_cb K_n` (N/m^1.5).
     k_total: f64,
+    /// `n_cb`.
+    bearings: f64,
     clearance: f64,
     count: usize,
     sin_psi: [f64; MAX_BALLS],
@@ -83,6 +70,7 @@ impl BallSet {
         BallSet {
             form,
             k_total: f64::from(cb.count) * ball_stiffness(cb),
+            bearings: f64::from(cb.count),
             clearance: cb.radial_clearance_m,
             count,
             sin_psi,
@@ -101,6 +89,66 @@ impl BallSet {
         }
     }
 
+    /// The load (N) on the most loaded ball of one bearing, when the ball set pushes back on
+    /// the race with `force` (the reaction's `force`) at race displacement `p_b`.
+    ///
+    /// The loads follow the Hertz distribution `Q_i ~ zeta_i^(3/2)` of the deflections, scaled
+    /// so that together they carry `force`: under the Hertz form that is `K_n zeta_max^(3/2)`
+    /// itself; the paper-linearised form is stiffer than the Hertz law it linearises (its
+    /// deflections are smaller), and the scaling restores equilibrium with the force it
+    /// transmits (docs/model.md, "Ball contact stress").
+    pub fn max_ball_load(
+        &self,
+        p_b: Vector2<f64>,
+        n: Vector2<f64>,
+        theta_b: f64,
+        force: Vector2<f64>,
+    ) -> f64 {
+        let (sin_turn, cos_turn) = self.turn(n, theta_b);
+        let mut shape = Vector2::zeros();
+        let mut largest = 0.0f64;
+        for i in 0..self.count {
+            let (s, c) = self.direction(i, sin_turn, cos_turn);
+            let zeta = p_b.x * s + p_b.y * c - self.clearance;
+            if zeta > 0.0 {
+                let w = zeta * zeta.sqrt();
+                shape += Vector2::new(s, c) * w;
+                largest = largest.max(w);
+            }
+        }
+        let spread = shape.norm();
+        if spread > 0.0 {
+            largest * force.norm() / spread / self.bearings
+        } else {
+            0.0
+        }
+    }
+
+    /// Sine and cosine of the angle the ball set is turned by: the sleeve's direction `n`
+    /// for the paper-linearised form (eq. 9's `phi`), the cage angle for the Hertz form.
+    fn turn(&self, n: Vector2<f64>, theta_b: f64) -> (f64, f64) {
+        match self.form {
+            BearingForm::PaperLinearised => (n.x, n.y),
+            BearingForm::Hertz => {
+                // Ball 1 sits at the bottom (+X, beta = pi/2) before the race turns; a cage turn in
+                // the spin sense (X towards Y) lowers beta. sin and cos of beta = pi/2 - cage angle
+                // are taken as cos and sin of the cage angle: exactly odd in it, unlike the sine of
+                // the rounded pi/2 - cage angle.
+                let (sin_cage, cos_cage) = (self.cage_ratio * theta_b).sin_cos();
+                (cos_cage, sin_cage)
+            }
+        }
+    }
+
+    /// `(sin, cos)` of ball `i`'s line, `psi_i` turned by `(sin_turn, cos_turn)`.
+    #[inline]
+    fn direction(&self, i: usize, sin_turn: f64, cos_turn: f64) -> (f64, f64) {
+        (
+            self.sin_psi[i] * cos_turn + self.cos_psi[i] * sin_turn,
+            self.cos_psi[i] * cos_turn - self.sin_psi[i] * sin_turn,
+        )
+    }
+
     /// Sums `ball(sin, cos)` over the balls, where `(sin, cos)` are those of `psi_i` turned
     /// by the angle `(sin_turn, cos_turn)`. Each ball is added to its mirror partner before
     /// the running sum (see [`mirror_order`]): floating-point addition commutes but does not
@@ -113,10 +161,8 @@ impl BallSet {
         ball: impl Fn(f64, f64) -> [Vector2<f64>; 2],
     ) -> [Vector2<f64>; 2] {
         let at = |i: usize| {
-            ball(
-                self.sin_psi[i] * cos_turn + self.cos_psi[i] * sin_turn,
-                self.cos_psi[i] * cos_turn - self.sin_psi[i] * sin_turn,
-            )
+            let (s, c) = self.direction(i, sin_turn, cos_turn);
+            ball(s, c)
         };
         let mut sum = at(0);
         let mut i = 1;
@@ -158,12 +204,8 @@ impl BallSet {
     /// The Hertz law: ball `i`, on the line at angle `beta_i` from `Y` towards `X`, pushes
     /// with `n_cb K_n zeta_i^(3/2)`; the set turns with the cage.
     fn hertz(&self, p_b: Vector2<f64>, theta_b: f64) -> BallReaction {
-        // Ball 1 sits at the bottom (+X, beta = pi/2) before the race turns; a cage turn in
-        // the spin sense (X towards Y) lowers beta. sin and cos of beta = pi/2 - cage angle
-        // are taken as cos and sin of the cage angle: exactly odd in it, unlike the sine of
-        // the rounded pi/2 - cage angle.
-        let (sin_cage, cos_cage) = (self.cage_ratio * theta_b).sin_cos();
-        let [k, force] = self.sum_balls(cos_cage, sin_cage, |s, c| {
+        let (sin_turn, cos_turn) = self.turn(Vector2::zeros(), theta_b);
+        let [k, force] = self.sum_balls(sin_turn, cos_turn, |s, c| {
             let zeta = p_b.x * s + p_b.y * c - self.clearance;
             if zeta > 0.0 {
                 let root = zeta.sqrt();
@@ -263,6 +305,59 @@ impl Drag {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn bundled() -> CatcherBearing {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        crate::problem::ProblemDoc::load(&path)
+            .and_then(|doc| doc.resolve())
+            .expect("bundled problem loads")
+            .catcher_bearing
+    }
+
+    #[test]
+    fn the_most_loaded_ball_carries_stribecks_share_of_a_radial_load() {
+        // Zero clearance, 12 balls, one at the bottom, the race pushed straight down: the
+        // loads go as cos^(3/2) of each ball's deflection, cos psi^(3/2 + 1) projected, so the
+        // bottom ball carries F_r / (1 + 2 cos^(5/2) 30 deg + 2 cos^(5/2) 60 deg) per bearing
+        // (Stribeck; Z / that sum = 4.365, his 4.37).
+        let cb = CatcherBearing {
+            radial_clearance_m: 0.0,
+            ..bundled()
+        };
+        let share = 1.0
+            + 2.0 * 30f64.to_radians().cos().powf(2.5)
+            + 2.0 * 60f64.to_radians().cos().powf(2.5);
+        let down = Vector2::new(1.0, 0.0);
+        for form in [BearingForm::Hertz, BearingForm::PaperLinearised] {
+            let balls = BallSet::new(&cb, form);
+            let p_b = Vector2::new(3e-6, 0.0);
+            let reaction = balls.reaction(p_b, down, 0.0);
+            let per_bearing = reaction.force.norm() / f64::from(cb.count);
+            let q = balls.max_ball_load(p_b, down, 0.0, reaction.force);
+            assert!(
+                (q / (per_bearing / share) - 1.0).abs() < 1e-12,
+                "{form:?}: {q} N of {per_bearing} N"
+            );
+        }
+    }
+
+    #[test]
+    fn under_the_hertz_law_the_most_loaded_ball_carries_k_n_zeta_to_the_three_halves() {
+        let cb = bundled();
+        let balls = BallSet::new(&cb, BearingForm::Hertz);
+        let p_b = Vector2::new(4e-6, 1e-6);
+        let reaction = balls.reaction(p_b, Vector2::new(1.0, 0.0), 0.3);
+        let q = balls.max_ball_load(p_b, Vector2::new(1.0, 0.0), 0.3, reaction.force);
+        let beta0 = PI / 2.0 - balls.cage_ratio * 0.3;
+        let largest = (0..balls.count)
+            .map(|i| {
+                let beta = balls.sin_psi[i].atan2(balls.cos_psi[i]) + beta0;
+                (p_b.x * beta.sin() + p_b.y * beta.cos() - cb.radial_clearance_m).max(0.0)
+            })
+            .fold(0.0, f64::max);
+        let expected = ball_stiffness(&cb) * largest.powf(1.5);
+        assert!((q / expected - 1.0).abs() < 1e-12, "{q} vs {expected}");
+    }
 
     #[test]
     fn balls_are_ordered_next_to_their_mirror_partners() {

@@ -79,6 +79,12 @@ pub struct SweepRow {
     pub margin_contact_out_of_range: Option<f64>,
     /// Margin of the `cb_overload` constraint.
     pub margin_cb_overload: Option<f64>,
+    /// See [`Metrics::max_ball_load_n`] (N).
+    pub max_ball_load_n: Option<f64>,
+    /// See [`Metrics::max_contact_stress_pa`] (Pa).
+    pub max_contact_stress_pa: Option<f64>,
+    /// Margin of the `contact_stress` constraint.
+    pub margin_contact_stress: Option<f64>,
     /// The kinds of [`Metrics::warnings`], joined by `;`; empty when the drop is within the
     /// model's validity or failed.
     pub warnings: Option<String>,
@@ -131,6 +137,9 @@ impl SweepRow {
             margin_pre_drop_contact: margin(CONSTRAINTS[3]),
             margin_contact_out_of_range: margin(CONSTRAINTS[4]),
             margin_cb_overload: margin(CONSTRAINTS[5]),
+            max_ball_load_n: f(|m| m.max_ball_load_n),
+            max_contact_stress_pa: f(|m| m.max_contact_stress_pa),
+            margin_contact_stress: margin(CONSTRAINTS[6]),
             warnings: m.map(|m| {
                 m.warnings
                     .iter()
@@ -229,11 +238,14 @@ mod tests {
         pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,numerically_uncertain,\
         margin_collision,\
         margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
-        margin_cb_overload,warnings";
+        margin_cb_overload,max_ball_load_n,max_contact_stress_pa,margin_contact_stress,warnings";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
-    /// constraints it has, speeds and counts that describe the run rather than the design.
-    const NOT_COLUMNS: [&str; 7] = [
+    /// constraints it has, speeds and counts that describe the run rather than the design,
+    /// the per-race stresses behind `max_contact_stress_pa`.
+    const NOT_COLUMNS: [&str; 9] = [
+        "max_inner_race_stress_pa",
+        "max_outer_race_stress_pa",
         "max_rotor_sleeve_penetration_m",
         "whirl_window_contact_fraction",
         "pre_drop_clearance_margin",

@@ -659,7 +659,11 @@ fn sensitivity(bin: &Rotordrop, b: &Block, kf: f64, cf: f64) {
             .flat_map(|c| {
                 c.cells
                     .iter()
-                    .filter(|(k, _)| k.starts_with("margin_") && *k != "margin_cb_overload")
+                    .filter(|(k, _)| {
+                        k.starts_with("margin_")
+                            && *k != "margin_cb_overload"
+                            && *k != "margin_contact_stress"
+                    })
                     .map(|(_, v)| v.parse::<f64>().expect("margin"))
             })
             .fold(f64::INFINITY, f64::min)
