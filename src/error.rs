@@ -155,6 +155,17 @@ pub enum StopCause {
         /// The step size it collapsed to (s).
         h: f64,
     },
+    /// A spin-down to rest (`simulation.until = "rest"`) ran out of time still turning.
+    #[error(
+        "the rotor still turns at {speed_rpm:.0} rpm, above simulation.rest_speed_rpm, after \
+         the longest spin-down allowed"
+    )]
+    NoRest {
+        /// Time reached (s).
+        t: f64,
+        /// The rotor speed then (rpm).
+        speed_rpm: f64,
+    },
 }
 
 impl StopCause {
@@ -164,7 +175,8 @@ impl StopCause {
             StopCause::StepCollapsed { t, .. }
             | StopCause::Diverged { t, .. }
             | StopCause::StepBudget { t, .. }
-            | StopCause::NonFinite { t, .. } => t,
+            | StopCause::NonFinite { t, .. }
+            | StopCause::NoRest { t, .. } => t,
         }
     }
 }

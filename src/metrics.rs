@@ -6,8 +6,10 @@ use serde::{Deserialize, Serialize};
 use nalgebra::Vector2;
 
 use crate::model::bearing::BallSet;
+use crate::model::energy::Energy;
 use crate::model::hertz_stress::RaceContact;
 use crate::model::levitated::PreDrop;
+use crate::model::thermal::Heating;
 use crate::model::{idx, Observables, State};
 use crate::problem::Problem;
 
@@ -152,6 +154,30 @@ pub struct Metrics {
     /// Smallest fraction of a clearance (`c`, or `s` with a buffer) the levitated orbit
     /// leaves free; negative when it reaches a contact.
     pub pre_drop_clearance_margin: f64,
+    /// Where the energy went: at the drop, at the end and per mechanism (J).
+    #[serde(default)]
+    pub energy: Energy,
+    /// Largest temperature rise of the catcher bearings' inner races (K).
+    #[serde(default)]
+    pub max_race_temperature_rise_k: f64,
+    /// Largest temperature rise of the sleeve (K).
+    #[serde(default)]
+    pub max_sleeve_temperature_rise_k: f64,
+    /// Smallest sleeve - race clearance `c` left after thermal growth (m).
+    #[serde(default)]
+    pub min_race_clearance_m: f64,
+    /// Smallest radial internal clearance of the bearing left after the inner race's thermal
+    /// growth (m; negative: the balls would be pinched).
+    #[serde(default)]
+    pub min_internal_clearance_m: f64,
+    /// Time from the drop until the rotor fell to `simulation.rest_speed_rpm` (s); only with
+    /// `simulation.until = "rest"`.
+    #[serde(default)]
+    pub spin_down_time_s: Option<f64>,
+    /// When forward or backward whirl first set in (s): the start of the first window that
+    /// classified it; `None` when it never did.
+    #[serde(default)]
+    pub whirl_onset_s: Option<f64>,
     /// Rotor spin speed at the end (rad/s).
     pub final_rotor_speed_rad_per_s: f64,
     /// Inner-race spin speed at the end (rad/s).
@@ -173,6 +199,18 @@ pub struct Metrics {
     /// Every way this result lies outside the model's validity; empty for a trustworthy drop.
     #[serde(default)]
     pub warnings: Vec<ValidityWarning>,
+}
+
+impl Metrics {
+    /// Takes in the temperature figures of the drop of `problem`.
+    pub fn set_heating(&mut self, problem: &Problem, heating: &Heating) {
+        self.max_race_temperature_rise_k = heating.max_race_rise_k;
+        self.max_sleeve_temperature_rise_k = heating.max_sleeve_rise_k;
+        self.min_race_clearance_m =
+            problem.sleeve.race_clearance_m + heating.min_race_clearance_change_m;
+        self.min_internal_clearance_m =
+            problem.catcher_bearing.radial_clearance_m - heating.max_internal_clearance_loss_m;
+    }
 }
 
 /// The turn from angle `from` to angle `to` (rad), taken the short way round: unwraps a
@@ -197,6 +235,8 @@ pub struct Accumulator {
     rocking_gap: f64,
     spin_sign: f64,
     balls: BallSet,
+    race_clearance: f64,
+    internal_clearance: f64,
     inner_race: RaceContact,
     outer_race: RaceContact,
 
@@ -267,6 +307,8 @@ impl Accumulator {
                 1.0
             },
             balls: BallSet::new(&problem.catcher_bearing, problem.model.catcher_bearing),
+            race_clearance: problem.sleeve.race_clearance_m,
+            internal_clearance: problem.catcher_bearing.radial_clearance_m,
             inner_race: RaceContact::of(&problem.catcher_bearing, true),
             outer_race: RaceContact::of(&problem.catcher_bearing, false),
             max_ball_load: 0.0,
@@ -434,6 +476,17 @@ impl Accumulator {
             max_outer_race_stress_pa: outer_stress,
             pre_drop_contact: steady.contact,
             pre_drop_clearance_margin: steady.margin,
+            energy: Energy::default(),
+            max_race_temperature_rise_k: 0.0,
+            max_sleeve_temperature_rise_k: 0.0,
+            min_race_clearance_m: self.race_clearance,
+            min_internal_clearance_m: self.internal_clearance,
+            spin_down_time_s: None,
+            whirl_onset_s: matches!(
+                whirl_class,
+                WhirlClass::ForwardWhirl | WhirlClass::BackwardWhirl
+            )
+            .then_some(self.window_start),
             final_rotor_speed_rad_per_s: y[idx::ROTOR_SPIN],
             final_race_speed_rad_per_s: y[idx::RACE_SPIN],
             duration_s: duration,
@@ -615,6 +668,45 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
             ),
         ),
         ("pre-drop contact".into(), yes_no(m.pre_drop_contact).into()),
+        (
+            "energy at drop / end".into(),
+            format!(
+                "{:.2} / {:.2} J (balance error {:.2e} J)",
+                m.energy.initial_j, m.energy.final_j, m.energy.balance_error_j
+            ),
+        ),
+        (
+            "temperature rise race / sleeve".into(),
+            format!(
+                "{:.3} / {:.3} K (clearance left c {:.2} um, internal {:.3} um)",
+                m.max_race_temperature_rise_k,
+                m.max_sleeve_temperature_rise_k,
+                m.min_race_clearance_m * 1e6,
+                m.min_internal_clearance_m * 1e6
+            ),
+        ),
+        (
+            "spin-down to rest".into(),
+            m.spin_down_time_s.map_or("not simulated".into(), |t| {
+                format!(
+                    "{t:.2} s, whirl onset {}",
+                    m.whirl_onset_s
+                        .map_or("none".into(), |w| format!("at {w:.3} s"))
+                )
+            }),
+        ),
+        (
+            "dissipated".into(),
+            format!(
+                "friction {:.3} J, contact damping {:.3} J, buffer damping {:.3} J, drag \
+                 {:.3} J, support damping {:.3} J",
+                m.energy.friction_j,
+                m.energy.contact_damping_j,
+                m.energy.buffer_damping_j,
+                m.energy.drag_j,
+                m.energy.support_damping_j
+            ),
+        ),
         (
             "final spin rotor / race".into(),
             format!(

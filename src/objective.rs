@@ -15,7 +15,7 @@ use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
 /// The constraints, by the names their margins are reported under.
-pub const CONSTRAINTS: [&str; 7] = [
+pub const CONSTRAINTS: [&str; 8] = [
     "collision",
     "orbit",
     "backward_whirl",
@@ -23,7 +23,13 @@ pub const CONSTRAINTS: [&str; 7] = [
     "contact_out_of_range",
     "cb_overload",
     "contact_stress",
+    "temperature_rise",
 ];
+
+/// Default limit of the race and sleeve temperature rise (K): bearing steel with the standard
+/// heat treatment (the manufacturers' stabilisation class SN) keeps its dimensions to
+/// 120 deg C, 80 K above a 40 deg C machine.
+pub const TEMPERATURE_RISE_LIMIT_K: f64 = 80.0;
 
 /// ISO 76's static-capacity contact stress of ball bearings (Pa): the Hertz pressure at the
 /// most loaded ball under the static load rating `C_0`.
@@ -98,6 +104,13 @@ pub struct ObjectiveSpec {
     pub contact_stress_limit_pa: f64,
     /// Weight of a soft contact-stress violation.
     pub contact_stress_weight: f64,
+    /// Race and sleeve temperature rise below `temperature_rise_limit_k` (margin:
+    /// `1 - largest rise / limit`).
+    pub temperature_rise: Mode,
+    /// Temperature rise limit (K); default 80.
+    pub temperature_rise_limit_k: f64,
+    /// Weight of a soft temperature-rise violation.
+    pub temperature_rise_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -129,6 +142,9 @@ impl Default for ObjectiveSpec {
             contact_stress: Mode::Off,
             contact_stress_limit_pa: ISO_76_BALL_STRESS_PA,
             contact_stress_weight: 1.0,
+            temperature_rise: Mode::Off,
+            temperature_rise_limit_k: TEMPERATURE_RISE_LIMIT_K,
+            temperature_rise_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -203,6 +219,10 @@ impl ObjectiveSpec {
             "objective.contact_stress_limit_pa",
             spec.contact_stress_limit_pa,
         )?;
+        positive(
+            "objective.temperature_rise_limit_k",
+            spec.temperature_rise_limit_k,
+        )?;
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
@@ -210,7 +230,7 @@ impl ObjectiveSpec {
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
-    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 7] {
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 8] {
         [
             (CONSTRAINTS[0], self.collision, self.collision_weight),
             (CONSTRAINTS[1], self.orbit, self.orbit_weight),
@@ -234,6 +254,11 @@ impl ObjectiveSpec {
                 CONSTRAINTS[6],
                 self.contact_stress,
                 self.contact_stress_weight,
+            ),
+            (
+                CONSTRAINTS[7],
+                self.temperature_rise,
+                self.temperature_rise_weight,
             ),
         ]
     }
@@ -259,6 +284,10 @@ impl ObjectiveSpec {
             1.0 - penetration / problem.contact.penetration_limit_m,
             1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
             1.0 - m.max_contact_stress_pa / self.contact_stress_limit_pa,
+            1.0 - m
+                .max_race_temperature_rise_k
+                .max(m.max_sleeve_temperature_rise_k)
+                / self.temperature_rise_limit_k,
         ];
         self.constraint_modes()
             .into_iter()
@@ -362,6 +391,13 @@ mod tests {
             max_outer_race_stress_pa: 1.7e9,
             pre_drop_contact: false,
             pre_drop_clearance_margin: 0.2,
+            energy: Default::default(),
+            max_race_temperature_rise_k: 2.0,
+            max_sleeve_temperature_rise_k: 0.5,
+            min_race_clearance_m: 124.9e-6,
+            min_internal_clearance_m: 2.2e-6,
+            spin_down_time_s: None,
+            whirl_onset_s: None,
             final_rotor_speed_rad_per_s: 2000.0,
             final_race_speed_rad_per_s: 1900.0,
             duration_s: 0.1,
@@ -397,6 +433,8 @@ mod tests {
         assert!((v.constraints["contact_out_of_range"] - 0.6).abs() < 1e-12);
         assert!((v.constraints["cb_overload"] - 0.9).abs() < 1e-12);
         assert!((v.constraints["contact_stress"] - 0.5).abs() < 1e-12);
+        // 2 K of the race against 80 K.
+        assert!((v.constraints["temperature_rise"] - 0.975).abs() < 1e-12);
         assert_eq!(v.components.len(), 1);
     }
 

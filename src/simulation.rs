@@ -10,10 +10,16 @@ use nalgebra::Vector2;
 use crate::error::StopCause;
 use crate::integrator::{integrate, Dense, StepLimits, Tolerances};
 use crate::metrics::{Accumulator, Metrics, ValidityWarning, WarningKind};
+use crate::model::energy::Ledger;
 use crate::model::levitated::SteadyState;
+use crate::model::thermal::Thermal;
 use crate::model::{idx, state_kind, DropModel, State, StateKind, N};
-use crate::problem::{AccuracyGuard, Problem};
+use crate::problem::{AccuracyGuard, Problem, Until};
 use crate::{Error, Result};
+
+pub mod spindown;
+
+pub use spindown::{SpinDown, SpinPoint};
 
 /// A penetration this many clearances deep means the run has left any physical meaning.
 const DIVERGED_PENETRATION_CLEARANCES: f64 = 10.0;
@@ -48,6 +54,12 @@ pub struct DropResult {
     pub steady: SteadyState,
     /// Samples at the output interval (empty unless asked for).
     pub trace: Vec<Sample>,
+    /// The state at the end of the drop.
+    pub end_state: State,
+    /// The race and sleeve temperatures at the end of the drop.
+    pub thermal: Thermal,
+    /// The spin-down after the drop, with `simulation.until = "rest"`.
+    pub spin_down: Option<SpinDown>,
 }
 
 /// The drop's initial state (MODEL.md 2): rotor and sleeve at the drop instant, spinning at
@@ -84,22 +96,47 @@ pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
 /// disagree, 100x tighter, and the result is `numerically_uncertain` when the 10x and 100x
 /// runs still disagree. The returned metrics are those of the tightest run, with the cost of
 /// every run.
+///
+/// With `simulation.until = "rest"` the spin-down follows, from the end of the returned run
+/// at its tolerances (see [`spindown`]).
 pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result<DropResult> {
-    let first = integrate_drop(problem, y0, record_trace, 1.0)?;
+    let (mut result, scale) = guarded_drop(problem, y0, record_trace)?;
+    if problem.simulation.until == Until::Rest {
+        let wall = Instant::now();
+        let spin = spindown::spin_down(
+            problem,
+            result.end_state,
+            result.thermal,
+            scale,
+            &mut result.metrics,
+        )?;
+        // The windows' own wall times are inside this.
+        result.metrics.wall_time_s += wall.elapsed().as_secs_f64();
+        result.spin_down = Some(spin);
+    }
+    Ok(result)
+}
+
+/// The drop with the accuracy guard, and the tolerance scale of the run it returns.
+fn guarded_drop(problem: &Problem, y0: State, record_trace: bool) -> Result<(DropResult, f64)> {
+    let thermal = Thermal::new(problem);
+    let first = integrate_drop(problem, y0, record_trace, 1.0, thermal)?;
     if problem.simulation.accuracy_guard == AccuracyGuard::Off || !needs_check(&first.metrics) {
-        return Ok(first);
+        return Ok((first, 1.0));
     }
     let mut cost = Cost::of(&first.metrics);
     let mut best = first;
+    let mut best_scale = 1.0;
     let mut uncertain = true;
     for scale in GUARD_SCALES {
         // A tighter run that fails (its step budget) leaves the result unsettled.
-        let Ok(tighter) = integrate_drop(problem, y0, record_trace, scale) else {
+        let Ok(tighter) = integrate_drop(problem, y0, record_trace, scale, thermal) else {
             break;
         };
         cost.add(&tighter.metrics);
         let settled = agree(&best.metrics, &tighter.metrics);
         best = tighter;
+        best_scale = scale;
         if settled {
             uncertain = false;
             break;
@@ -122,7 +159,7 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
             ),
         });
     }
-    Ok(best)
+    Ok((best, best_scale))
 }
 
 /// The accuracy guard's re-runs: every tolerance (and the step floor) times these.
@@ -197,12 +234,14 @@ impl Cost {
     }
 }
 
-/// One integration of the drop with every tolerance and the step floor times `scale`.
+/// One integration of the drop with every tolerance and the step floor times `scale`, the
+/// race and sleeve starting at the temperatures of `thermal`.
 fn integrate_drop(
     problem: &Problem,
     y0: State,
     record_trace: bool,
     scale: f64,
+    thermal: Thermal,
 ) -> Result<DropResult> {
     let steady = SteadyState::of(problem);
     let model = DropModel::new(problem);
@@ -248,16 +287,29 @@ fn integrate_drop(
     }
     // The drop starts in contact when the levitated sleeve already sags into the race
     // (pre-drop contact): the force is then largest at t = 0 itself, before any step ends.
-    let f0 = model.evaluate(&y0).1;
+    let (dy0, f0) = model.evaluate(&y0);
     acc.step(0.0, 0.0, &y0, &f0);
+    let mut ledger = Ledger::new(model.mechanical_energy(&y0), model.powers(&y0, &dy0, &f0));
+    let mut thermal = thermal;
     // F_n at the last two step ends and the last step's extension: a step end where F_n
     // rose and then falls brackets a peak between the step ends around it.
     let mut forces = (0.0, f0.race_force);
     let mut previous: Option<Dense<N>> = None;
     let mut peak_evaluations = 0u64;
+    // One force evaluation per step, at its midpoint, for the energy account's quadrature.
+    let mut energy_evaluations = 0u64;
     let started = Instant::now();
     let outcome = integrate(&model, 0.0, y0, duration, limits, &tolerances, |step| {
-        let obs = model.evaluate(step.y1).1;
+        let (dy1, obs) = model.evaluate(step.y1);
+        let y_mid = step.interpolate(0.5 * (step.t0 + step.t1));
+        let (dy_mid, obs_mid) = model.evaluate(&y_mid);
+        energy_evaluations += 1;
+        let work = ledger.step(
+            step.t1 - step.t0,
+            &model.powers(&y_mid, &dy_mid, &obs_mid),
+            &model.powers(step.y1, &dy1, &obs),
+        );
+        thermal.step(step.t1 - step.t0, &work);
         let (before, at_t0) = forces;
         if let Some(prev) = previous
             .filter(|_| at_t0 > before && at_t0 >= obs.race_force && acc.holds_peak(step.t0, at_t0))
@@ -310,12 +362,17 @@ fn integrate_drop(
     metrics.steps_accepted = stats.accepted;
     metrics.steps_rejected = stats.rejected;
     // Each force evaluation locating a peak costs about one right-hand side.
-    metrics.rhs_evaluations = stats.rhs_evaluations + peak_evaluations;
+    metrics.rhs_evaluations = stats.rhs_evaluations + peak_evaluations + energy_evaluations;
+    metrics.energy = ledger.finish(model.mechanical_energy(&y_end));
+    metrics.set_heating(problem, &thermal.heating());
     metrics.wall_time_s = wall;
     Ok(DropResult {
         metrics,
         steady,
         trace,
+        end_state: y_end,
+        thermal,
+        spin_down: None,
     })
 }
 

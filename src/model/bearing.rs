@@ -225,6 +225,27 @@ impl BallSet {
         }
     }
 
+    /// Power (W) the ball set puts into the race beyond what the Hertz ball potential stores,
+    /// at race displacement `p_b`, velocity `v_b`, spin angle `theta_b` and speed `omega_b`
+    /// when it pushes back with `force`: `-(F_ball - F_hertz) . p_b'` (zero under the Hertz
+    /// form) plus `-dV/dtheta_b theta_b'`, the cage turning the loaded set, with
+    /// `dV/dtheta_b = -cage ratio (p_b x F_hertz)`.
+    pub fn unstored_power(
+        &self,
+        p_b: Vector2<f64>,
+        v_b: Vector2<f64>,
+        theta_b: f64,
+        omega_b: f64,
+        force: Vector2<f64>,
+    ) -> f64 {
+        let hertz = self.hertz(p_b, theta_b).force;
+        let excess = match self.form {
+            BearingForm::Hertz => 0.0,
+            BearingForm::PaperLinearised => -(force - hertz).dot(&v_b),
+        };
+        excess - self.cage_ratio * (p_b.x * hertz.y - p_b.y * hertz.x) * omega_b
+    }
+
     /// Elastic energy in the balls (J) under the Hertz law; the paper-linearised force has no
     /// potential (MODEL.md 5).
     pub fn hertz_potential(&self, p_b: Vector2<f64>, theta_b: f64) -> f64 {

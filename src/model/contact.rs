@@ -66,6 +66,17 @@ impl ContactLaw {
         (elastic * (1.0 + 1.5 * self.alpha * gap.penetration_rate)).max(0.0)
     }
 
+    /// Power (W) the contact's damping dissipates: the force beyond its elastic part times
+    /// the penetration rate. Never negative: `1.5 alpha F_el delta'^2` while the force is
+    /// positive, `-F_el delta'` (with `delta' < 0`) where the clamp holds it at zero.
+    pub fn damping_power(&self, gap: &Gap) -> f64 {
+        if gap.penetration <= 0.0 {
+            return 0.0;
+        }
+        let elastic = self.stiffness * gap.penetration.powf(EXPONENT);
+        (self.force(gap) - elastic) * gap.penetration_rate
+    }
+
     /// Elastic energy stored at penetration `delta` (J): the integral of the undamped force.
     pub fn potential(&self, penetration: f64) -> f64 {
         if penetration <= 0.0 {
@@ -96,6 +107,37 @@ mod tests {
         assert_eq!(law.force(&gap(1e-6, -100.0)), 0.0);
         let f = law.force(&gap(1e-5, 0.0));
         assert!((f - 5e8 * 1e-5f64.powf(10.0 / 9.0)).abs() < 1e-9 * f);
+    }
+
+    #[test]
+    fn damping_power_is_the_force_beyond_elastic_times_the_rate_and_never_negative() {
+        let law = ContactLaw {
+            stiffness: 5e8,
+            alpha: 0.08,
+        };
+        let gap = |penetration_rate| Gap {
+            normal: Vector2::new(1.0, 0.0),
+            distance: 0.0,
+            penetration: 1e-6,
+            penetration_rate,
+        };
+        let elastic = 5e8 * 1e-6f64.powf(10.0 / 9.0);
+        for rate in [0.5, -0.5] {
+            let p = law.damping_power(&gap(rate));
+            let expected = 1.5 * 0.08 * elastic * rate * rate;
+            assert!((p - expected).abs() < 1e-12 * expected, "{p} vs {expected}");
+        }
+        // Separating faster than 1 / (1.5 alpha): the force is clamped at zero and the whole
+        // elastic force's power is lost.
+        let p = law.damping_power(&gap(-20.0));
+        assert!((p - elastic * 20.0).abs() < 1e-12 * p, "{p}");
+        assert_eq!(
+            law.damping_power(&Gap {
+                penetration: -1e-6,
+                ..gap(1.0)
+            }),
+            0.0
+        );
     }
 
     #[test]

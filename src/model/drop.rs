@@ -5,6 +5,7 @@ use nalgebra::Vector2;
 
 use super::bearing::{BallSet, Drag};
 use super::contact::{ContactLaw, Gap};
+use super::energy::Powers;
 use super::friction::FrictionModel;
 use super::{idx, State};
 use crate::integrator::OdeSystem;
@@ -219,6 +220,46 @@ impl DropModel {
             ball_force: balls.force,
         };
         (dy, obs)
+    }
+
+    /// The power of every dissipation and of every force without a potential in state `y`,
+    /// with `dy` and `obs` what [`DropModel::evaluate`] gives for it (docs/model.md, "Energy
+    /// accounting").
+    pub fn powers(&self, y: &State, dy: &State, obs: &Observables) -> Powers {
+        let v_r = vec(y, idx::ROTOR_V);
+        let v_s = vec(y, idx::SLEEVE_V);
+        let v_b = vec(y, idx::RACE_V);
+        let (omega_r, omega_b) = (y[idx::ROTOR_SPIN], y[idx::RACE_SPIN]);
+        let n = obs.race_gap.normal;
+        let t = Vector2::new(-n.y, n.x);
+        let full_slip = self.r_s * omega_r - self.r_b * omega_b + (v_s - v_b).dot(&t);
+        let (sin_r, cos_r) = y[idx::ROTOR_ANGLE].sin_cos();
+        let u = (Vector2::new(cos_r, sin_r) * (omega_r * omega_r)
+            + Vector2::new(sin_r, -cos_r) * dy[idx::ROTOR_SPIN])
+            * (self.m_r * self.e_r);
+        let (buffer_damping, buffer_contact, carrier) = match (self.buffer, obs.buffer_gap) {
+            (BufferKind::Elastic, Some(gap)) => (
+                self.c_f * (v_r - v_s).norm_squared(),
+                self.contact.damping_power(&gap),
+                v_r,
+            ),
+            _ => (0.0, 0.0, v_s),
+        };
+        Powers {
+            friction: obs.friction_force * full_slip,
+            contact_damping: self.contact.damping_power(&obs.race_gap) + buffer_contact,
+            buffer_damping,
+            drag: self.drag.torque(obs.race_force, omega_b) * omega_b,
+            support_damping: self.c_b * v_b.norm_squared(),
+            unbalance: u.dot(&carrier),
+            ball_set: self.balls.unstored_power(
+                vec(y, idx::RACE),
+                v_b,
+                y[idx::RACE_ANGLE],
+                omega_b,
+                obs.ball_force,
+            ),
+        }
     }
 
     /// Total mechanical energy (J): kinetic, buffer spring, both contacts, Hertz balls and

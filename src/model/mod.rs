@@ -4,9 +4,11 @@
 pub mod bearing;
 pub mod contact;
 mod drop;
+pub mod energy;
 pub mod friction;
 pub mod hertz_stress;
 pub mod levitated;
+pub mod thermal;
 
 pub use drop::{DropModel, Observables};
 

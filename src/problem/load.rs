@@ -21,7 +21,7 @@ pub const STUDY_SECTIONS: [&str; 6] = [
 ];
 
 /// Top-level sections that describe the machine and the run: the only ones `simulate` reads.
-pub const MACHINE_SECTIONS: [&str; 9] = [
+pub const MACHINE_SECTIONS: [&str; 10] = [
     "rotor",
     "sleeve",
     "buffer",
@@ -31,6 +31,7 @@ pub const MACHINE_SECTIONS: [&str; 9] = [
     "model",
     "simulation",
     "metrics",
+    "thermal",
 ];
 
 /// Whether `key` (`section.key`) belongs to the machine or the run, i.e. can change a drop.

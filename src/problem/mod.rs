@@ -8,11 +8,13 @@
 mod load;
 mod scenario;
 mod schema;
+mod thermal;
 mod validate;
 
 pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
 pub use scenario::Scenario;
 pub use schema::*;
+pub use thermal::ThermalProperties;
 
 use serde::{Deserialize, Serialize};
 
@@ -45,6 +47,9 @@ pub struct Problem {
     pub simulation: Simulation,
     /// Metric windows.
     pub metrics: MetricsOptions,
+    /// Heat capacities and conductances of the race and sleeve (optional section).
+    #[serde(default)]
+    pub thermal: ThermalProperties,
 }
 
 impl Problem {

@@ -222,6 +222,35 @@ pub struct Simulation {
     /// What a drop does when its own figures may not be converged (docs/accuracy.md).
     #[serde(default)]
     pub accuracy_guard: AccuracyGuard,
+    /// Where the run ends: after `duration_s`, or when the rotor comes to rest.
+    #[serde(default)]
+    pub until: Until,
+    /// Rotor speed (rpm, magnitude) at which a spin-down counts as at rest. Default 100.
+    #[serde(default = "default_rest_speed_rpm")]
+    pub rest_speed_rpm: f64,
+    /// Longest stretch of a spin-down the averaged model takes between two full-dynamics
+    /// checks (s). Default 0.5.
+    #[serde(default = "default_check_interval_s")]
+    pub check_interval_s: f64,
+}
+
+fn default_rest_speed_rpm() -> f64 {
+    100.0
+}
+
+fn default_check_interval_s() -> f64 {
+    0.5
+}
+
+/// Where a run ends (docs/model.md, "Spin-down").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Until {
+    /// After `simulation.duration_s`: the drop alone.
+    #[default]
+    Duration,
+    /// The drop, then the spin-down until the rotor falls to `simulation.rest_speed_rpm`.
+    Rest,
 }
 
 impl Simulation {

@@ -3,7 +3,7 @@
 //!
 //! Every bound is physical or a limit of the model; each says why where it is not obvious.
 
-use super::{compact_number, BufferKind, Problem, ProblemDoc};
+use super::{compact_number, BufferKind, Problem, ProblemDoc, Until};
 use crate::Result;
 
 /// Largest clearance or gap as a fraction of the inner-race bore radius `R_b`. The contact
@@ -407,6 +407,19 @@ impl Problem {
             (10..=10_000_000_000).contains(&sim.max_steps),
             "must be a whole number of steps from 10 to 1e10",
         )?;
+        c.num(
+            "simulation.rest_speed_rpm",
+            sim.rest_speed_rpm,
+            Positive(2e5),
+            "rpm",
+        )?;
+        // The averaged model needs a check (30 ms of full dynamics) shorter than its interval.
+        c.num(
+            "simulation.check_interval_s",
+            sim.check_interval_s,
+            Within(0.05, 3600.0),
+            "s",
+        )?;
 
         let m = &self.metrics;
         c.num(
@@ -426,7 +439,52 @@ impl Problem {
             m.whirl_window_fraction,
             Above(0.0, 1.0),
             "",
-        )
+        )?;
+
+        // Heat capacities from a gram of steel to a large machine's bearing; conductances up
+        // to a water-cooled housing; expansion up to that of polymers.
+        let th = &self.thermal;
+        for (key, v, rule, unit) in [
+            (
+                "thermal.race_heat_capacity_j_per_k",
+                th.race_heat_capacity_j_per_k,
+                Positive(1e7),
+                "J/K",
+            ),
+            (
+                "thermal.sleeve_heat_capacity_j_per_k",
+                th.sleeve_heat_capacity_j_per_k,
+                Positive(1e7),
+                "J/K",
+            ),
+            (
+                "thermal.race_conductance_w_per_k",
+                th.race_conductance_w_per_k,
+                NonNegative(1e5),
+                "W/K",
+            ),
+            (
+                "thermal.sleeve_conductance_w_per_k",
+                th.sleeve_conductance_w_per_k,
+                NonNegative(1e5),
+                "W/K",
+            ),
+            (
+                "thermal.sleeve_heat_share",
+                th.sleeve_heat_share,
+                Within(0.0, 1.0),
+                "",
+            ),
+            (
+                "thermal.expansion_per_k",
+                th.expansion_per_k,
+                NonNegative(2e-4),
+                "1/K",
+            ),
+        ] {
+            c.num(key, v, rule, unit)?;
+        }
+        Ok(())
     }
 
     /// The bearing, the clearances and the unbalance against each other.
@@ -671,6 +729,25 @@ impl Problem {
                     format!(
                         "must be at least one output interval, {}",
                         named(interval_key, sim.output_interval_s, "s")
+                    )
+                }
+            },
+        )?;
+        let rest_key = "simulation.rest_speed_rpm";
+        let speed_key = "rotor.speed_rpm";
+        c.consistent(
+            &[rest_key, speed_key],
+            sim.until == Until::Duration || sim.rest_speed_rpm < self.rotor.speed_rpm.abs(),
+            |key| {
+                if key == rest_key {
+                    format!(
+                        "must be below the drop speed, {}, for a spin-down to rest",
+                        named(speed_key, self.rotor.speed_rpm.abs(), "rpm")
+                    )
+                } else {
+                    format!(
+                        "must exceed the rest speed {} for a spin-down to rest",
+                        named(rest_key, sim.rest_speed_rpm, "rpm")
                     )
                 }
             },

@@ -85,6 +85,20 @@ pub struct SweepRow {
     pub max_contact_stress_pa: Option<f64>,
     /// Margin of the `contact_stress` constraint.
     pub margin_contact_stress: Option<f64>,
+    /// See [`Metrics::max_race_temperature_rise_k`] (K).
+    pub max_race_temperature_rise_k: Option<f64>,
+    /// See [`Metrics::max_sleeve_temperature_rise_k`] (K).
+    pub max_sleeve_temperature_rise_k: Option<f64>,
+    /// See [`Metrics::min_race_clearance_m`] (m).
+    pub min_race_clearance_m: Option<f64>,
+    /// See [`Metrics::min_internal_clearance_m`] (m).
+    pub min_internal_clearance_m: Option<f64>,
+    /// Margin of the `temperature_rise` constraint.
+    pub margin_temperature_rise: Option<f64>,
+    /// See [`Metrics::spin_down_time_s`] (s); empty without a spin-down.
+    pub spin_down_time_s: Option<f64>,
+    /// See [`Metrics::whirl_onset_s`] (s); empty when the rotor never whirls.
+    pub whirl_onset_s: Option<f64>,
     /// The kinds of [`Metrics::warnings`], joined by `;`; empty when the drop is within the
     /// model's validity or failed.
     pub warnings: Option<String>,
@@ -140,6 +154,13 @@ impl SweepRow {
             max_ball_load_n: f(|m| m.max_ball_load_n),
             max_contact_stress_pa: f(|m| m.max_contact_stress_pa),
             margin_contact_stress: margin(CONSTRAINTS[6]),
+            max_race_temperature_rise_k: f(|m| m.max_race_temperature_rise_k),
+            max_sleeve_temperature_rise_k: f(|m| m.max_sleeve_temperature_rise_k),
+            min_race_clearance_m: f(|m| m.min_race_clearance_m),
+            min_internal_clearance_m: f(|m| m.min_internal_clearance_m),
+            margin_temperature_rise: margin(CONSTRAINTS[7]),
+            spin_down_time_s: m.and_then(|m| m.spin_down_time_s).and_then(finite),
+            whirl_onset_s: m.and_then(|m| m.whirl_onset_s).and_then(finite),
             warnings: m.map(|m| {
                 m.warnings
                     .iter()
@@ -238,12 +259,15 @@ mod tests {
         pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,numerically_uncertain,\
         margin_collision,\
         margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
-        margin_cb_overload,max_ball_load_n,max_contact_stress_pa,margin_contact_stress,warnings";
+        margin_cb_overload,max_ball_load_n,max_contact_stress_pa,margin_contact_stress,\
+        max_race_temperature_rise_k,max_sleeve_temperature_rise_k,min_race_clearance_m,\
+        min_internal_clearance_m,margin_temperature_rise,spin_down_time_s,whirl_onset_s,warnings";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
     /// constraints it has, speeds and counts that describe the run rather than the design,
-    /// the per-race stresses behind `max_contact_stress_pa`.
-    const NOT_COLUMNS: [&str; 9] = [
+    /// the per-race stresses behind `max_contact_stress_pa`, the energy account (an object).
+    const NOT_COLUMNS: [&str; 10] = [
+        "energy",
         "max_inner_race_stress_pa",
         "max_outer_race_stress_pa",
         "max_rotor_sleeve_penetration_m",

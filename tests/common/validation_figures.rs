@@ -663,6 +663,7 @@ fn sensitivity(bin: &Rotordrop, b: &Block, kf: f64, cf: f64) {
                         k.starts_with("margin_")
                             && *k != "margin_cb_overload"
                             && *k != "margin_contact_stress"
+                            && *k != "margin_temperature_rise"
                     })
                     .map(|(_, v)| v.parse::<f64>().expect("margin"))
             })

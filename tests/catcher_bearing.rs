@@ -1,0 +1,263 @@
+//! Catcher-bearing survival figures of whole drops: the energy account closes, the nodes
+//! heat as the friction they take in says, the figures reach the command line.
+
+mod common;
+
+use std::path::Path;
+
+use common::measure::{paper, CONSERVATIVE};
+use rotordrop::simulation::simulate;
+
+/// The balance error of a drop over what it dissipated, with the energy account printed.
+fn closure(overrides: &[&str]) -> f64 {
+    let m = simulate(&paper(overrides), false)
+        .expect("drop runs")
+        .metrics;
+    let e = m.energy;
+    eprintln!("{overrides:?}: {e:?}, dissipated {} J", e.dissipated_j());
+    assert!(e.dissipated_j() > 0.0);
+    (e.balance_error_j / e.dissipated_j()).abs()
+}
+
+#[test]
+fn the_energy_balance_closes_to_a_thousandth_of_what_is_dissipated() {
+    // Measured (balance error over dissipated): bundled drop 2.0e-7 (5.4e-6 J of 26.5 J),
+    // Hertz CB 3.4e-7, no buffer 3.2e-5, full-slip regularised friction 2.9e-7.
+    for overrides in [
+        &[][..],
+        &["model.catcher_bearing=\"hertz\""][..],
+        &["model.buffer=\"none\"", "simulation.duration_s=0.05"][..],
+        &[
+            "model.friction=\"regularised\"",
+            "model.slip=\"full\"",
+            "simulation.duration_s=0.02",
+        ][..],
+    ] {
+        let error = closure(overrides);
+        assert!(error < 1e-3, "{overrides:?}: {error:e}");
+    }
+}
+
+#[test]
+fn with_the_conservative_options_nothing_is_dissipated_and_the_balance_is_the_drift() {
+    let mut overrides = CONSERVATIVE.to_vec();
+    overrides.push("simulation.duration_s=0.03");
+    let m = simulate(&paper(&overrides), false)
+        .expect("drop runs")
+        .metrics;
+    let e = m.energy;
+    eprintln!("{e:?}");
+    // Every term's power is exactly zero along the run (no friction and no drag leave the
+    // race at rest, so the cage never turns the loaded balls): the account adds nothing.
+    for term in [
+        e.friction_j,
+        e.contact_damping_j,
+        e.buffer_damping_j,
+        e.drag_j,
+        e.support_damping_j,
+        e.unbalance_work_j,
+        e.ball_set_work_j,
+    ] {
+        assert_eq!(term, 0.0, "{e:?}");
+    }
+    assert_eq!(e.balance_error_j, e.initial_j - e.final_j);
+    // What is left is the integration's drift of the mechanical energy: measured 6.9e-8 J of
+    // the 10966 J (nearly all spin) the drop holds.
+    assert!(e.balance_error_j.abs() < 1e-6, "{e:?}");
+}
+
+#[test]
+fn a_short_drop_heats_the_nodes_by_their_share_of_the_heat_over_their_capacity() {
+    let problem = paper(&[]);
+    let m = simulate(&problem, false).expect("drop runs").metrics;
+    let (e, th) = (m.energy, &problem.thermal);
+    let share = th.sleeve_heat_share;
+    let race_adiabatic = ((1.0 - share) * e.friction_j + e.drag_j) / th.race_heat_capacity_j_per_k;
+    let sleeve_adiabatic = share * e.friction_j / th.sleeve_heat_capacity_j_per_k;
+    eprintln!(
+        "race {} K (adiabatic {race_adiabatic} K), sleeve {} K (adiabatic {sleeve_adiabatic} K)",
+        m.max_race_temperature_rise_k, m.max_sleeve_temperature_rise_k
+    );
+    // A 0.1 s drop against time constants C / G of 18.4 s and 460 s: the conduction can take
+    // at most 0.1 / 18.4 = 0.54 % and 0.02 % of the heat away.
+    for (rise, adiabatic, tau) in [
+        (m.max_race_temperature_rise_k, race_adiabatic, 18.4),
+        (m.max_sleeve_temperature_rise_k, sleeve_adiabatic, 460.0),
+    ] {
+        assert!(rise <= adiabatic * (1.0 + 1e-12), "{rise} vs {adiabatic}");
+        assert!(
+            rise >= adiabatic * (1.0 - 0.1 / tau),
+            "{rise} vs {adiabatic}"
+        );
+    }
+    // Measured: race 0.720 K, sleeve 0.057 K. The races, with a twelfth of the sleeve's heat
+    // capacity for the same heat, warm faster: their bores grow away from the sleeve faster
+    // than it grows, so c never closes; the inner raceway's growth takes the internal
+    // clearance, alpha (d_m - D_b) / 2 per kelvin.
+    assert_eq!(m.min_race_clearance_m, problem.sleeve.race_clearance_m);
+    let cb = &problem.catcher_bearing;
+    let raceway = (cb.pitch_diameter_m - cb.ball_diameter_m) / 2.0;
+    let expected =
+        cb.radial_clearance_m - th.expansion_per_k * raceway * m.max_race_temperature_rise_k;
+    assert!(
+        (m.min_internal_clearance_m - expected).abs() < 1e-18,
+        "{m:?}"
+    );
+}
+
+#[test]
+fn simulate_json_carries_the_stress_energy_and_temperature_keys() {
+    let out = common::rotordrop_in(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--duration",
+            "0.02",
+            "--json",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    for key in [
+        "max_ball_load_n",
+        "max_contact_stress_pa",
+        "max_race_temperature_rise_k",
+        "max_sleeve_temperature_rise_k",
+    ] {
+        assert!(
+            json[key].as_f64().is_some_and(|v| v > 0.0),
+            "`{key}` in {json}"
+        );
+    }
+    for key in [
+        "initial_j",
+        "final_j",
+        "friction_j",
+        "contact_damping_j",
+        "buffer_damping_j",
+        "drag_j",
+        "support_damping_j",
+        "balance_error_j",
+    ] {
+        assert!(
+            json["energy"][key].as_f64().is_some(),
+            "`energy.{key}` in {json}"
+        );
+    }
+}
+
+#[test]
+fn a_bad_thermal_value_is_named_with_its_range() {
+    let out = common::rotordrop_in(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--set",
+            "thermal.sleeve_heat_share=1.5",
+        ],
+    );
+    common::assert_input_failure(
+        &out,
+        "sleeve_heat_share=1.5",
+        &["thermal.sleeve_heat_share", "1.5", "[0, 1]"],
+    );
+}
+
+/// The first time the rotor speed of `trace` falls to `rest` (rad/s), between samples by
+/// linear interpolation.
+fn crossing(trace: &[rotordrop::simulation::Sample], rest: f64) -> f64 {
+    let spin = |s: &rotordrop::simulation::Sample| s.y[rotordrop::model::idx::ROTOR_SPIN];
+    let i = trace
+        .iter()
+        .position(|s| spin(s) <= rest)
+        .expect("the rotor reaches the rest speed");
+    let (a, b) = (&trace[i - 1], &trace[i]);
+    a.t + (b.t - a.t) * (spin(a) - rest) / (spin(a) - spin(b))
+}
+
+#[test]
+fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
+    let rest_rpm = 19000.0;
+    let rest = format!("simulation.rest_speed_rpm={rest_rpm}");
+    let averaged = simulate(
+        &paper(&[
+            "simulation.until=\"rest\"",
+            &rest,
+            "simulation.accuracy_guard=\"off\"",
+        ]),
+        false,
+    )
+    .expect("spin-down runs");
+    let a = &averaged.metrics;
+    let spin = averaged.spin_down.as_ref().expect("a spin-down");
+    // The full dynamics all the way: where the speed crosses, then a run to exactly there.
+    let long = paper(&[
+        "simulation.duration_s=8",
+        "simulation.output_interval_s=1e-3",
+        "simulation.accuracy_guard=\"off\"",
+    ]);
+    let trace = simulate(&long, true).expect("long drop runs").trace;
+    let t_full = crossing(&trace, rest_rpm * std::f64::consts::PI / 30.0);
+    let to_rest = format!("simulation.duration_s={t_full}");
+    let full = simulate(
+        &paper(&[&to_rest, "simulation.accuracy_guard=\"off\""]),
+        false,
+    )
+    .expect("drop to rest speed runs")
+    .metrics;
+    eprintln!(
+        "averaged: {:?} s ({} s averaged), {} J, race {} K, sleeve {} K, whirl {:?}, {} steps, \
+         {:.3} s wall",
+        a.spin_down_time_s,
+        spin.averaged_time_s,
+        a.energy.dissipated_j(),
+        a.max_race_temperature_rise_k,
+        a.max_sleeve_temperature_rise_k,
+        a.whirl_onset_s,
+        a.steps_accepted,
+        a.wall_time_s
+    );
+    eprintln!(
+        "full: {t_full} s, {} J, race {} K, sleeve {} K, whirl {:?}, {} steps, {:.3} s wall",
+        full.energy.dissipated_j(),
+        full.max_race_temperature_rise_k,
+        full.max_sleeve_temperature_rise_k,
+        full.whirl_onset_s,
+        full.steps_accepted,
+        full.wall_time_s
+    );
+    // Measured: 4.492 s against 4.472 s (0.45 %), 878.4 J against 877.6 J (0.09 %), race
+    // 34.76 K against 34.60 K (0.45 %), sleeve 0.710 K against 0.716 K (0.84 %), no whirl
+    // in either; 2.92 s of the 4.39 s after the drop averaged, a third of the steps.
+    let t_avg = a.spin_down_time_s.expect("a spin-down time");
+    for (what, x, y) in [
+        ("spin-down time", t_avg, t_full),
+        (
+            "dissipated",
+            a.energy.dissipated_j(),
+            full.energy.dissipated_j(),
+        ),
+        (
+            "race temperature",
+            a.max_race_temperature_rise_k,
+            full.max_race_temperature_rise_k,
+        ),
+        (
+            "sleeve temperature",
+            a.max_sleeve_temperature_rise_k,
+            full.max_sleeve_temperature_rise_k,
+        ),
+    ] {
+        assert!((x / y - 1.0).abs() < 0.02, "{what}: {x} averaged, {y} full");
+    }
+    assert_eq!(a.whirl_onset_s.is_some(), full.whirl_onset_s.is_some());
+    assert!(spin.averaged_time_s > 0.0, "{spin:?}");
+    let e = &a.energy;
+    assert!((e.balance_error_j / e.dissipated_j()).abs() < 1e-3, "{e:?}");
+}
