@@ -1,5 +1,5 @@
 //! Catcher-bearing survival figures of whole drops: the energy account closes, the nodes
-//! heat as the friction they take in says, the figures reach the command line.
+//! heat as the friction they take in says, the averaged spin-down follows the full one.
 
 mod common;
 
@@ -103,52 +103,6 @@ fn a_short_drop_heats_the_nodes_by_their_share_of_the_heat_over_their_capacity()
         (m.min_internal_clearance_m - expected).abs() < 1e-18,
         "{m:?}"
     );
-}
-
-#[test]
-fn simulate_json_carries_the_stress_energy_and_temperature_keys() {
-    let out = common::rotordrop_in(
-        Path::new(env!("CARGO_MANIFEST_DIR")),
-        &[
-            "simulate",
-            "problems/paper.toml",
-            "--duration",
-            "0.02",
-            "--json",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
-    for key in [
-        "max_ball_load_n",
-        "max_contact_stress_pa",
-        "max_race_temperature_rise_k",
-        "max_sleeve_temperature_rise_k",
-    ] {
-        assert!(
-            json[key].as_f64().is_some_and(|v| v > 0.0),
-            "`{key}` in {json}"
-        );
-    }
-    for key in [
-        "initial_j",
-        "final_j",
-        "friction_j",
-        "contact_damping_j",
-        "buffer_damping_j",
-        "drag_j",
-        "support_damping_j",
-        "balance_error_j",
-    ] {
-        assert!(
-            json["energy"][key].as_f64().is_some(),
-            "`energy.{key}` in {json}"
-        );
-    }
 }
 
 #[test]

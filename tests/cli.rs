@@ -208,10 +208,30 @@ fn json_output_has_the_contract_keys() {
         "steps_rejected",
         "rhs_evaluations",
         "wall_time_s",
+        "max_ball_load_n",
+        "max_contact_stress_pa",
+        "max_race_temperature_rise_k",
+        "max_sleeve_temperature_rise_k",
+        "spin_down_time_s",
     ] {
         assert!(json.get(key).is_some(), "missing `{key}` in {json}");
     }
     assert!(json["peak_contact_force_n"].as_f64().unwrap() > 0.0);
+    for key in [
+        "initial_j",
+        "final_j",
+        "friction_j",
+        "contact_damping_j",
+        "buffer_damping_j",
+        "drag_j",
+        "support_damping_j",
+        "balance_error_j",
+    ] {
+        assert!(
+            json["energy"][key].as_f64().is_some(),
+            "missing `energy.{key}` in {json}"
+        );
+    }
 }
 
 #[test]

@@ -42,7 +42,7 @@ points = 3
     study
 }
 
-const FIGURES: [&str; 11] = [
+const FIGURES: [&str; 13] = [
     "force-map-1",
     "force-map-2",
     "collision-map-1",
@@ -54,6 +54,8 @@ const FIGURES: [&str; 11] = [
     "time-1",
     "time-2",
     "convergence",
+    "cb-spin-down",
+    "cb-energy",
 ];
 
 #[test]
@@ -90,8 +92,21 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         "Sensitivity",
         "Comparison with the paper",
         "Numerical convergence",
+        "Catcher bearing",
     ] {
         assert!(md.contains(heading), "no {heading} section");
+    }
+    // The catcher-bearing compliance table lists every criterion with a verdict.
+    for criterion in [
+        "| peak load per bearing against C\\_0 |",
+        "| contact stress of the most loaded ball |",
+        "| temperature rise (race or sleeve) |",
+        "| internal clearance after thermal growth |",
+        "| rotor orbit inside the AMB gap |",
+        "| no whirl over the spin-down |",
+        "| drops survived |",
+    ] {
+        assert!(md.contains(criterion), "no `{criterion}` row: {md}");
     }
     // Without a buffer the catcher bearing takes some 15 x its static rating at 30000 rpm
     // (33.6 kN against C_0 = 2.3 kN measured): a drop outside the elastic ball law's validity,

@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use super::bearing::bearing_section;
 use super::sections::{
     collision_section, convergence_section, optimisation_section, orbit_section, paper_section,
     provenance_section, recommendation_section, recommendation_warnings, sensitivity_section,
@@ -61,6 +62,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             collision_section(study, optimum, grid, paper)?,
             orbit_section(study, &results.shown)?,
             time_section(study, &results.shown)?,
+            bearing_section(study, &results.bearing)?,
             sensitivity_section(&results.sensitivity),
             optimisation_section(optimum, grid)?,
             convergence_section(&results.convergence),

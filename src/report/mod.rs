@@ -6,6 +6,7 @@
 //! SVG `<text>` elements naming `sans-serif`, and the browser that opens the report lays them
 //! out (details in `draw.rs`).
 
+mod bearing;
 mod build;
 mod chart;
 mod colour;

@@ -315,7 +315,7 @@ fn validate(report: &Report) -> crate::Result<()> {
 }
 
 /// HTML-escapes text for element content and attribute values.
-fn escape(s: &str) -> String {
+pub(super) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

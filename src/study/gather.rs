@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use super::bearing::{bearing_check, BearingRun};
 use super::convergence::{convergence, Convergence};
 use super::grid::SweepGrid;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
@@ -65,6 +66,8 @@ pub struct StudyResults {
     pub recommended: Vec<(String, f64)>,
     /// The recommended design, the listed ones and (if asked) the machine without buffer.
     pub shown: Vec<ShownDesign>,
+    /// The recommended design's drop and spin-down to rest under every scenario.
+    pub bearing: Vec<BearingRun>,
     /// The design window through the recommendation.
     pub window: Vec<WindowEdge>,
     /// The recommendation's sensitivity.
@@ -122,6 +125,8 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     if spec.no_buffer {
         shown.push(show(study, "no buffer", &recommended, true));
     }
+    stage("spin-down of the recommended design");
+    let bearing = bearing_check(study, &recommended);
     stage("design window, sensitivity and convergence checks");
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
@@ -133,6 +138,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         optimum,
         recommended,
         shown,
+        bearing,
         window,
         sensitivity,
         convergence,

@@ -9,6 +9,7 @@
 //! `convergence` and `grid` (the analyses), `paper` (the paper's window) and `gather`
 //! (everything a report shows).
 
+mod bearing;
 mod convergence;
 mod design;
 mod drop;
@@ -25,6 +26,7 @@ mod shown;
 mod sweep;
 mod window;
 
+pub use bearing::{bearing_check, BearingRun};
 pub use convergence::{
     convergence, tightened, Convergence, ConvergenceRow, CONVERGENCE_LIMIT, TIGHTENING,
 };

@@ -1,0 +1,313 @@
+//! The "Catcher bearing" section: the recommended design's ball stress against its limit,
+//! where the energy goes, how hot race and sleeve get over the whole spin-down, and the
+//! compliance table of every catcher-bearing criterion.
+
+use std::fmt::Write as _;
+
+use super::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
+use crate::metrics::Metrics;
+use crate::model::energy::Energy;
+use crate::report::format_number;
+use crate::simulation::SpinDown;
+use crate::study::{BearingRun, Study};
+use crate::Result;
+
+/// One criterion of the compliance table: its value, its limit and whether a larger value is
+/// the safe side.
+struct Criterion {
+    name: &'static str,
+    value: f64,
+    limit: f64,
+    unit: &'static str,
+    /// The value must stay below the limit (else above it).
+    below: bool,
+}
+
+impl Criterion {
+    /// Margin as a fraction of the limit, positive when the criterion holds.
+    fn margin(&self) -> f64 {
+        if self.below {
+            1.0 - self.value / self.limit
+        } else {
+            self.value / self.limit.abs().max(f64::MIN_POSITIVE) - 1.0
+        }
+    }
+
+    /// The criterion's row of the compliance table.
+    fn row(&self) -> Vec<String> {
+        let margin = self.margin();
+        vec![
+            self.name.into(),
+            format!("{} {}", format_number(self.value), self.unit),
+            format!(
+                "{} {} {}",
+                if self.below { "<" } else { ">" },
+                format_number(self.limit),
+                self.unit
+            ),
+            format!("{:.1} %", margin * 100.0),
+            if margin >= 0.0 { "pass" } else { "FAIL" }.into(),
+        ]
+    }
+}
+
+/// The compliance criteria of one scenario's run of `study`'s machine.
+fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
+    let p = &study.base;
+    let o = &study.objective;
+    vec![
+        Criterion {
+            name: "peak load per bearing against C_0",
+            value: m.peak_load_per_bearing_n,
+            limit: p.catcher_bearing.static_load_rating_n,
+            unit: "N",
+            below: true,
+        },
+        Criterion {
+            name: "contact stress of the most loaded ball",
+            value: m.max_contact_stress_pa * 1e-9,
+            limit: o.contact_stress_limit_pa * 1e-9,
+            unit: "GPa",
+            below: true,
+        },
+        Criterion {
+            name: "temperature rise (race or sleeve)",
+            value: m
+                .max_race_temperature_rise_k
+                .max(m.max_sleeve_temperature_rise_k),
+            limit: o.temperature_rise_limit_k,
+            unit: "K",
+            below: true,
+        },
+        Criterion {
+            name: "internal clearance after thermal growth",
+            value: m.min_internal_clearance_m * 1e6,
+            limit: 0.0,
+            unit: "um",
+            below: false,
+        },
+        Criterion {
+            name: "sleeve - race clearance after thermal growth",
+            value: m.min_race_clearance_m * 1e6,
+            limit: 0.0,
+            unit: "um",
+            below: false,
+        },
+        Criterion {
+            name: "rotor orbit inside the AMB gap",
+            value: m.max_rotor_radius_m * 1e6,
+            limit: o.orbit_limit_m.unwrap_or(p.amb.air_gap_m) * 1e6,
+            unit: "um",
+            below: true,
+        },
+    ]
+}
+
+/// The energy split as a horizontal bar chart: each mechanism's share of the total, one bar
+/// per scenario.
+fn energy_bars(runs: &[(&str, &Energy)]) -> String {
+    let terms: [(&str, fn(&Energy) -> f64); 5] = [
+        ("sleeve - race friction", |e| e.friction_j),
+        ("Palmgren drag", |e| e.drag_j),
+        ("buffer damping", |e| e.buffer_damping_j),
+        ("contact damping", |e| e.contact_damping_j),
+        ("race support damping", |e| e.support_damping_j),
+    ];
+    let (label_w, bar_w, row_h) = (190.0, 420.0, 18.0);
+    let rows = terms.len() * runs.len();
+    let height = 50.0 + row_h * rows as f64 + 10.0 * terms.len() as f64;
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{height}\" \
+         viewBox=\"0 0 {w} {height}\" font-family=\"sans-serif\" font-size=\"12\">\
+         <text x=\"{cx}\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">Energy dissipated \
+         over the spin-down, share of the total</text>",
+        w = label_w + bar_w + 150.0,
+        cx = (label_w + bar_w + 150.0) / 2.0
+    );
+    let colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"];
+    let mut y = 40.0;
+    for (name, get) in terms {
+        let _ = write!(
+            svg,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{name}</text>",
+            label_w - 8.0,
+            y + row_h * runs.len() as f64 / 2.0 + 4.0
+        );
+        for (i, (scenario, e)) in runs.iter().enumerate() {
+            let total = e.dissipated_j().max(f64::MIN_POSITIVE);
+            let share = (get(e) / total).clamp(0.0, 1.0);
+            let _ = write!(
+                svg,
+                "<rect x=\"{label_w}\" y=\"{y}\" width=\"{:.2}\" height=\"{:.1}\" fill=\"{}\"/>\
+                 <text x=\"{:.2}\" y=\"{:.1}\">{} J ({:.1} %, {})</text>",
+                share * bar_w,
+                row_h - 3.0,
+                colours[i % colours.len()],
+                label_w + share * bar_w + 4.0,
+                y + row_h - 6.0,
+                format_number(get(e)),
+                share * 100.0,
+                super::page::escape(scenario)
+            );
+            y += row_h;
+        }
+        y += 10.0;
+    }
+    svg.push_str("</svg>");
+    svg
+}
+
+/// The section for the runs of `study`'s recommended design.
+pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Section> {
+    let mut section = Section {
+        heading: "Catcher bearing".into(),
+        paragraphs: vec![
+            "The recommended design dropped under every scenario and followed until the rotor \
+             falls to simulation.rest_speed_rpm (full dynamics checks with averaged intervals \
+             between them, docs/model.md). Stresses are Hertz peak pressures of the most \
+             loaded ball (Hamrock-Brewe contact ellipse); temperatures are the lumped race and \
+             sleeve nodes of [thermal]; clearances include their thermal growth, which is not \
+             fed back into the contact. The number of drops the bearing survives is not \
+             estimated."
+                .into(),
+        ],
+        ..Section::default()
+    };
+    let done: Vec<(&str, &Metrics, &SpinDown)> = runs
+        .iter()
+        .filter_map(|r| match &r.result {
+            Ok((m, s)) => Some((r.scenario.as_str(), m, s)),
+            Err(e) => {
+                section
+                    .warnings
+                    .push(format!("{}: the spin-down failed: {e}", r.scenario));
+                None
+            }
+        })
+        .collect();
+    if done.is_empty() {
+        return Ok(section);
+    }
+    let mut compliance = Table {
+        caption: "Compliance of the recommended design, worst over the scenarios: value, \
+                  limit, margin (fraction of the limit) and verdict."
+            .into(),
+        header: ["criterion", "value", "limit", "margin", "verdict"]
+            .map(String::from)
+            .to_vec(),
+        rows: Vec::new(),
+    };
+    let per_run: Vec<Vec<Criterion>> = done.iter().map(|(_, m, _)| criteria(study, m)).collect();
+    for i in 0..per_run[0].len() {
+        let worst = per_run
+            .iter()
+            .map(|c| &c[i])
+            .min_by(|a, b| a.margin().total_cmp(&b.margin()))
+            .expect("one run at least");
+        compliance.rows.push(worst.row());
+    }
+    let onset = done
+        .iter()
+        .filter_map(|(s, m, _)| m.whirl_onset_s.map(|t| (s, t)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    compliance.rows.push(vec![
+        "no whirl over the spin-down".into(),
+        onset.map_or("none".into(), |(s, t)| {
+            format!("onset at {} s ({s})", format_number(t))
+        }),
+        "none".into(),
+        "-".into(),
+        if onset.is_none() { "pass" } else { "FAIL" }.into(),
+    ]);
+    compliance.rows.push(vec![
+        "drops survived".into(),
+        "not estimated".into(),
+        "-".into(),
+        "-".into(),
+        "-".into(),
+    ]);
+    let mut stress = Table {
+        caption: "Most loaded ball and its Hertz peak pressure against the limit.".into(),
+        header: [
+            "scenario",
+            "ball load (N)",
+            "inner race (GPa)",
+            "outer race (GPa)",
+            "limit (GPa)",
+            "spin-down (s)",
+            "race / sleeve rise (K)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: Vec::new(),
+    };
+    for (s, m, _) in &done {
+        stress.rows.push(vec![
+            s.to_string(),
+            format_number(m.max_ball_load_n),
+            format_number(m.max_inner_race_stress_pa * 1e-9),
+            format_number(m.max_outer_race_stress_pa * 1e-9),
+            format_number(study.objective.contact_stress_limit_pa * 1e-9),
+            m.spin_down_time_s.map_or("-".into(), format_number),
+            format!(
+                "{} / {}",
+                format_number(m.max_race_temperature_rise_k),
+                format_number(m.max_sleeve_temperature_rise_k)
+            ),
+        ]);
+    }
+    section.tables = vec![compliance, stress];
+    let series = |label: String, spin: &SpinDown, get: fn(&crate::simulation::SpinPoint) -> f64| {
+        TimeSeries {
+            label,
+            t_s: spin.curve.iter().map(|p| p.t_s).collect(),
+            y: spin.curve.iter().map(get).collect(),
+        }
+    };
+    let mut speeds = Vec::new();
+    let mut temperatures = Vec::new();
+    for (s, _, spin) in &done {
+        speeds.push(series(format!("rotor, {s}"), spin, |p| {
+            p.rotor_rad_per_s.abs() * 30.0 / std::f64::consts::PI
+        }));
+        speeds.push(series(format!("race, {s}"), spin, |p| {
+            p.race_rad_per_s.abs() * 30.0 / std::f64::consts::PI
+        }));
+        temperatures.push(series(format!("race, {s}"), spin, |p| p.race_rise_k));
+        temperatures.push(series(format!("sleeve, {s}"), spin, |p| p.sleeve_rise_k));
+    }
+    section.figures = vec![
+        Figure {
+            id: "cb-spin-down".into(),
+            caption: "Spin-down of the recommended design: rotor and inner-race speeds, and the \
+                      race and sleeve temperature rises, at every check and averaged interval."
+                .into(),
+            svg: render_time(&TimeFigure {
+                title: "Spin-down to rest".into(),
+                panels: vec![
+                    TimePanel {
+                        y_label: "speed (rpm)".into(),
+                        series: speeds,
+                    },
+                    TimePanel {
+                        y_label: "temperature rise (K)".into(),
+                        series: temperatures,
+                    },
+                ],
+            })?,
+        },
+        Figure {
+            id: "cb-energy".into(),
+            caption: "Where the energy goes: each mechanism's share of the energy dissipated \
+                      over the whole spin-down."
+                .into(),
+            svg: energy_bars(
+                &done
+                    .iter()
+                    .map(|(s, m, _)| (*s, &m.energy))
+                    .collect::<Vec<_>>(),
+            ),
+        },
+    ];
+    Ok(section)
+}

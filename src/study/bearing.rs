@@ -1,0 +1,41 @@
+//! The catcher bearing's survival check of a design: its drop and its whole spin-down to
+//! rest under every scenario (docs/model.md, "Spin-down").
+
+use rayon::prelude::*;
+
+use super::Study;
+use crate::metrics::Metrics;
+use crate::simulation::{simulate, SpinDown};
+use crate::Result;
+
+/// One scenario's drop and spin-down, or why it failed.
+#[derive(Debug)]
+pub struct BearingRun {
+    /// The scenario's label.
+    pub scenario: String,
+    /// The run's metrics (energy and temperatures over the whole spin-down) and its curve.
+    pub result: Result<(Metrics, SpinDown)>,
+}
+
+/// Simulates `design` under every scenario of `study` until the rotor comes to rest.
+pub fn bearing_check(study: &Study, design: &[(String, f64)]) -> Vec<BearingRun> {
+    study
+        .scenarios
+        .par_iter()
+        .map(|s| BearingRun {
+            scenario: s.label.clone(),
+            result: study
+                .doc_at(design, s)
+                .and_then(|mut doc| {
+                    doc.set(
+                        "simulation.until",
+                        toml::Value::String("rest".into()),
+                        "report",
+                    )?;
+                    doc.resolve()
+                })
+                .and_then(|p| simulate(&p, false))
+                .map(|r| (r.metrics, r.spin_down.unwrap_or_default())),
+        })
+        .collect()
+}
