@@ -186,9 +186,9 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
         full.steps_accepted,
         full.wall_time_s
     );
-    // Measured: 4.492 s against 4.472 s (0.45 %), 878.4 J against 877.6 J (0.09 %), race
-    // 34.76 K against 34.60 K (0.45 %), sleeve 0.710 K against 0.716 K (0.84 %), no whirl
-    // in either; 2.92 s of the 4.39 s after the drop averaged, a third of the steps.
+    // Measured: 4.476 s against 4.472 s (0.08 %), 875.9 J against 877.6 J (0.19 %), race
+    // 34.67 K against 34.60 K (0.20 %), sleeve 0.710 K against 0.716 K (0.84 %), no whirl
+    // in either; 3.15 s of the 4.38 s after the drop averaged, 28 % of the steps.
     let t_avg = a.spin_down_time_s.expect("a spin-down time");
     for (what, x, y) in [
         ("spin-down time", t_avg, t_full),

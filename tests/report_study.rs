@@ -18,6 +18,9 @@ fn small_study(dir: &Path) -> Study {
         r#"extends = "{}"
 [simulation]
 duration_s = 0.05
+# The catcher-bearing section spins the recommended design down: to 19000 rpm, not to rest,
+# so that the report stays a test of the page rather than of a 300 s spin-down.
+rest_speed_rpm = 19000.0
 [optimise]
 max_evals = 12
 [sweep]

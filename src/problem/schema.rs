@@ -229,7 +229,7 @@ pub struct Simulation {
     #[serde(default = "default_rest_speed_rpm")]
     pub rest_speed_rpm: f64,
     /// Longest stretch of a spin-down the averaged model takes between two full-dynamics
-    /// checks (s). Default 0.5.
+    /// checks (s). Default 2.
     #[serde(default = "default_check_interval_s")]
     pub check_interval_s: f64,
 }
@@ -239,7 +239,7 @@ fn default_rest_speed_rpm() -> f64 {
 }
 
 fn default_check_interval_s() -> f64 {
-    0.5
+    2.0
 }
 
 /// Where a run ends (docs/model.md, "Spin-down").
