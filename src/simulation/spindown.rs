@@ -124,8 +124,9 @@ impl Run<'_> {
 }
 
 /// Continues the drop that ended (at `simulation.duration_s`) in state `y_end` with the
-/// thermal state `thermal`, at tolerances times `scale`, until the rotor falls to `simulation.rest_speed_rpm`, taking the whole run's
-/// energy, temperatures, peaks and whirl into `metrics`.
+/// thermal state `thermal`, at tolerances times `scale`, until the rotor falls to
+/// `simulation.rest_speed_rpm`, taking the whole run's energy, temperatures, peaks and whirl
+/// into `metrics`.
 pub fn spin_down(
     problem: &Problem,
     y_end: State,
