@@ -4,8 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The powers (W) at one instant, or their integrals (J) over a step. Dissipations are positive when they take energy out;
-/// `unbalance` and `ball_set` are the power the unbalance and the ball set put in.
+/// The powers (W) at one instant, or their integrals (J) over a step. Dissipations are
+/// positive when they take energy out; `unbalance` and `ball_set` are the power the unbalance
+/// and the ball set put in.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Powers {
     /// `F_t` times the full slip velocity: sleeve - race friction.
