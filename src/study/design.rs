@@ -2,6 +2,7 @@
 
 use serde::Deserialize;
 
+use super::tolerance::BoxPoints;
 use crate::sweep::Scale;
 
 /// One design variable: a numeric problem key searched between bounds.
@@ -16,6 +17,9 @@ pub struct Variable {
     pub max: f64,
     /// Search scale; default log for keys ending in `stiffness_n_per_m`, linear otherwise.
     pub scale: Option<Scale>,
+    /// Manufacturing tolerance, relative (0.2 is ±20 %): the design is evaluated over its
+    /// tolerance box, each point of it under every scenario. Absent: built exactly.
+    pub tolerance: Option<f64>,
 }
 
 impl Variable {
@@ -55,6 +59,9 @@ pub struct DesignSpace {
     /// The variables, in the order of the optimiser's coordinates.
     #[serde(default)]
     pub variable: Vec<Variable>,
+    /// Which points of the tolerance box are evaluated (default its centre and corners).
+    #[serde(default)]
+    pub tolerance_points: BoxPoints,
 }
 
 impl DesignSpace {
@@ -65,5 +72,15 @@ impl DesignSpace {
             .zip(u)
             .map(|(v, &u)| (v.key.clone(), v.from_unit(u)))
             .collect()
+    }
+
+    /// Each variable's tolerance, in order.
+    pub fn tolerances(&self) -> Vec<Option<f64>> {
+        self.variable.iter().map(|v| v.tolerance).collect()
+    }
+
+    /// Whether any variable has a tolerance.
+    pub fn toleranced(&self) -> bool {
+        self.variable.iter().any(|v| v.tolerance.is_some())
     }
 }

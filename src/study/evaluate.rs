@@ -90,8 +90,19 @@ impl Study {
         }
     }
 
-    /// Evaluates a design (values by key) over every scenario, in parallel, and aggregates.
+    /// Evaluates a design (values by key) over every scenario, in parallel, and aggregates;
+    /// over its tolerance box and scenario ranges too when the study has them
+    /// ([`Study::is_robust`]).
     pub fn evaluate(&self, design: &[(String, f64)]) -> DesignEvaluation {
+        if self.is_robust() {
+            return self.evaluate_robust(design);
+        }
+        self.evaluate_listed(design)
+    }
+
+    /// Evaluates a design exactly as given under the listed scenarios only, the ranged keys
+    /// at the problem file's values: the nominal evaluation of a robust study.
+    pub fn evaluate_listed(&self, design: &[(String, f64)]) -> DesignEvaluation {
         let per_scenario: Vec<ScenarioResult> = self
             .scenarios
             .par_iter()

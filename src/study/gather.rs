@@ -141,7 +141,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
 
 impl Study {
     /// Whether `design` meets every hard constraint physically (margin >= 0, whatever margin
-    /// is required) at every scenario.
+    /// is required) at every listed scenario, built exactly (the nominal evaluation).
     pub fn holds(&self, design: &[(String, f64)]) -> bool {
         let hard: Vec<&str> = self
             .objective
@@ -150,7 +150,7 @@ impl Study {
             .filter(|(_, mode, _)| *mode == Mode::Hard)
             .map(|(name, _, _)| *name)
             .collect();
-        self.evaluate(design).per_scenario.iter().all(|r| {
+        self.evaluate_listed(design).per_scenario.iter().all(|r| {
             r.failure.is_none()
                 && hard
                     .iter()
@@ -158,9 +158,10 @@ impl Study {
         })
     }
 
-    /// The worst-case peak force of `design` over the scenarios and whether it is feasible.
+    /// The worst-case peak force of `design` over the listed scenarios and whether it is
+    /// feasible there (the nominal evaluation).
     pub fn probe(&self, design: &[(String, f64)]) -> Probe {
-        let eval = self.evaluate(design);
+        let eval = self.evaluate_listed(design);
         let peak_n = eval
             .per_scenario
             .iter()

@@ -3,8 +3,9 @@
 //! typed results files, and the analyses of those results that a report shows.
 //!
 //! Files by concern: `setup` (the [`Study`], its validation, hashes and results paths),
-//! `design` (design variables), `scenarios` (expansion and aggregation), `evaluate` (one
-//! design over every scenario), `records` (the typed sweep row), `sweep` and `optimise` (the
+//! `design` (design variables), `tolerance` (tolerance boxes), `scenarios` (expansion and
+//! aggregation), `range` (continuous scenario ranges: sampling and refinement), `evaluate` (one
+//! design over every scenario), `robust` (one design over its box and ranges, cached), `records` (the typed sweep row), `sweep` and `optimise` (the
 //! drivers), `drop` (one drop), `shown` (traced drops for figures), `window`, `sensitivity`,
 //! `convergence` and `grid` (the analyses), `paper` (the paper's window) and `gather`
 //! (everything a report shows).
@@ -17,12 +18,15 @@ mod gather;
 mod grid;
 mod optimise;
 mod paper;
+mod range;
 mod records;
+mod robust;
 mod scenarios;
 mod sensitivity;
 mod setup;
 mod shown;
 mod sweep;
+mod tolerance;
 mod window;
 
 pub use convergence::{
@@ -35,10 +39,16 @@ pub use gather::{gather, ListedDesign, ReportSpec, StudyResults};
 pub use grid::{GridPoint, SweepGrid};
 pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
+pub use range::{
+    coarse_grid, impact_time_bound_s, min_samples, refine, RangeAxis, RangeSpec, Varied,
+    DEFAULT_SAMPLES, REFINE_TOLERANCE, SAMPLES_PER_PERIOD,
+};
 pub use records::SweepRow;
+pub use robust::{DropCache, Quantity};
 pub use scenarios::{aggregate, Aggregate, Combine, ScenarioSpec};
 pub use sensitivity::{sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP};
 pub use setup::Study;
 pub use shown::{show, traced_problem, ShownDesign, ShownRun, TRACE_INTERVAL_S};
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
+pub use tolerance::{box_points, BoxPoints, MAX_TOLERANCED};
 pub use window::{design_window, WindowEdge, EDGE_STEPS};

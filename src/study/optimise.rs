@@ -97,7 +97,8 @@ pub fn optimize_with(
     optimize(study, &options, log, observer)
 }
 
-/// Most drops one optimisation may ask for: `max_evals` designs times the scenarios.
+/// Most drops one optimisation may ask for: `max_evals` designs times the drops of one
+/// design ([`Study::drops_per_design`]).
 ///
 /// At about 10 ms a drop, a million drops are some 3 core-hours; the evaluator keeps every
 /// design's metrics of every scenario in memory, about 1 kB a drop, so this is also about
@@ -107,7 +108,7 @@ pub const MAX_DROPS: usize = 1_000_000;
 /// Refuses a budget that asks for more than [`MAX_DROPS`] drops; `origin` names where
 /// `max_evals` came from.
 fn check_budget(study: &Study, options: &OptimiseOptions, origin: &str) -> Result<()> {
-    let scenarios = study.scenarios.len();
+    let scenarios = study.drops_per_design();
     match options.max_evals.checked_mul(scenarios) {
         Some(drops) if drops <= MAX_DROPS => Ok(()),
         _ => Err(Error::invalid(
@@ -115,7 +116,8 @@ fn check_budget(study: &Study, options: &OptimiseOptions, origin: &str) -> Resul
             "optimise.max_evals",
             options.max_evals,
             format!(
-                "at most {} designs with the {scenarios} scenarios of [scenarios]: the input \
+                "at most {} designs with the {scenarios} drops per design of [scenarios] and \
+                 the tolerances: the input \
                  asks for {} x {scenarios} = {} drops, and an optimisation may ask for at \
                  most {MAX_DROPS}",
                 MAX_DROPS / scenarios,

@@ -6,6 +6,7 @@ use std::hash::Hash;
 
 use serde::{Deserialize, Serialize};
 
+use super::range::Varied;
 use crate::objective::ObjectiveValue;
 use crate::problem::{compact_number, is_machine_key, ProblemDoc, Scenario, MACHINE_SECTIONS};
 use crate::{Error, Result};
@@ -45,9 +46,11 @@ pub enum Combine {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
-    /// Problem key -> the values it takes, e.g. `"rotor.speed_rpm" = [20000, 30000]`.
+    /// Problem key -> the values it takes, e.g. `"rotor.speed_rpm" = [20000, 30000]`, or a
+    /// continuous range, e.g. `{ min = 10000, max = 30000 }` (`super::range`). A list of one
+    /// value sets the key for every scenario without naming it in their labels.
     #[serde(default)]
-    pub vary: BTreeMap<String, Vec<f64>>,
+    pub vary: BTreeMap<String, Varied>,
     /// How several lists combine.
     #[serde(default)]
     pub combine: Combine,
@@ -61,20 +64,26 @@ pub struct ScenarioSpec {
 /// The scenarios of `spec`: every combination (or the zipped lists) of its varied keys, each
 /// labelled `key=value ...`; the nominal scenario alone when nothing varies.
 pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenario>> {
-    if spec.vary.is_empty() {
+    let vary: BTreeMap<&String, &Vec<f64>> = spec
+        .vary
+        .iter()
+        .filter_map(|(k, v)| match v {
+            Varied::List(values) => Some((k, values)),
+            Varied::Range(_) => None,
+        })
+        .collect();
+    if vary.is_empty() {
         return Ok(vec![Scenario::nominal()]);
     }
     let count = match spec.combine {
-        Combine::Product => spec
-            .vary
+        Combine::Product => vary
             .values()
             .try_fold(1usize, |n, v| n.checked_mul(v.len())),
-        Combine::Zip => spec.vary.values().next().map(Vec::len),
+        Combine::Zip => vary.values().next().map(|v| v.len()),
     };
     if count.is_none_or(|n| n > MAX_SCENARIOS) {
-        let lengths: Vec<String> = spec.vary.values().map(|v| v.len().to_string()).collect();
-        let asked = spec
-            .vary
+        let lengths: Vec<String> = vary.values().map(|v| v.len().to_string()).collect();
+        let asked = vary
             .values()
             .try_fold(1u128, |n, v| n.checked_mul(v.len() as u128))
             .map_or_else(|| "more than 2^128".to_string(), |n| n.to_string());
@@ -94,12 +103,12 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             },
         ));
     }
-    for (key, values) in &spec.vary {
+    for (key, values) in &vary {
         let bad = |allowed: String| {
             Error::invalid(
                 doc.origin(),
                 format!("scenarios.vary.{key}"),
-                list_text(values),
+                list_text(values.as_slice()),
                 allowed,
             )
         };
@@ -128,7 +137,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             )));
         }
     }
-    let lists: Vec<(&String, &Vec<f64>)> = spec.vary.iter().collect();
+    let lists: Vec<(&String, &Vec<f64>)> = vary.iter().map(|(k, v)| (*k, *v)).collect();
     let combos: Vec<Vec<(String, f64)>> = match spec.combine {
         Combine::Product => lists.iter().fold(vec![Vec::new()], |acc, (key, values)| {
             acc.iter()
@@ -167,24 +176,41 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                 "scenarios {} and {} both {}",
                 i + 1,
                 j + 1,
-                label(&combos[j])
+                label(&combos[j], &[])
             ),
             "distinct scenarios: with combine = \"zip\", no two positions may hold the same \
              values in every list",
         ));
     }
+    // A key with one value is a setting of every scenario, not what tells them apart.
+    let fixed: Vec<&str> = match spec.combine {
+        Combine::Product => lists
+            .iter()
+            .filter(|(_, v)| v.len() == 1)
+            .map(|(k, _)| k.as_str())
+            .collect(),
+        Combine::Zip => Vec::new(),
+    };
     Ok(combos
         .into_iter()
         .map(|overrides| Scenario {
-            label: label(&overrides),
+            label: label(&overrides, &fixed),
             overrides,
         })
         .collect())
 }
 
-/// A scenario's label: `key=value ...` in key order.
-fn label(overrides: &[(String, f64)]) -> String {
-    overrides
+/// A scenario's label: `key=value ...` in key order, leaving out the `fixed` keys; `nominal`
+/// when nothing is left.
+fn label(overrides: &[(String, f64)], fixed: &[&str]) -> String {
+    let named: Vec<&(String, f64)> = overrides
+        .iter()
+        .filter(|(k, _)| !fixed.contains(&k.as_str()))
+        .collect();
+    if named.is_empty() {
+        return Scenario::nominal().label;
+    }
+    named
         .iter()
         .map(|(k, v)| format!("{k}={v}"))
         .collect::<Vec<_>>()

@@ -2,9 +2,13 @@
 //! results paths that tie results files to it.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::design::DesignSpace;
+use super::range::{self, RangeAxis};
+use super::robust::DropCache;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
+use super::tolerance::MAX_TOLERANCED;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{
@@ -32,8 +36,15 @@ pub struct Study {
     pub objective: ObjectiveSpec,
     /// The design space.
     pub design: DesignSpace,
-    /// The scenarios, in order.
+    /// The listed scenarios, in order (from `[scenarios.vary]` lists; one when none).
     pub scenarios: Vec<Scenario>,
+    /// The continuous ranges of `[scenarios.vary]`, every listed scenario run over all of
+    /// them.
+    pub ranges: Vec<RangeAxis>,
+    /// Drops already simulated by robust evaluations, by the hash of their problem.
+    pub drops: Arc<DropCache>,
+    /// This study is another's nominal twin ([`Study::nominal`]): its results files differ.
+    pub nominal_twin: bool,
     /// How scenarios combine.
     pub aggregate: Aggregate,
     /// Normalised scenario weights (equal unless weighted).
@@ -53,6 +64,7 @@ impl Study {
         let spec: ScenarioSpec = doc.deserialize_part("scenarios")?;
         let scenarios = scenarios::expand(&doc, &spec)?;
         let weights = scenarios::weights(&doc, &spec, scenarios.len())?;
+        let ranges = range::axes(&doc, &spec, &base, scenarios.len())?;
         let sweep = match doc.table().get("sweep") {
             Some(_) => {
                 let sweep: SweepSpec = doc.deserialize_part("sweep")?;
@@ -66,6 +78,9 @@ impl Study {
             objective,
             design,
             scenarios,
+            ranges,
+            drops: Arc::default(),
+            nominal_twin: false,
             aggregate: spec.aggregate,
             weights,
             sweep,
@@ -73,6 +88,7 @@ impl Study {
             results_dir: "results".into(),
         };
         study.check_design()?;
+        study.check_robust()?;
         if let Some(sweep) = &study.sweep {
             sweep.check_size(study.doc.origin(), study.scenarios.len())?;
             for (i, axis) in sweep.axis.iter().enumerate() {
@@ -135,6 +151,39 @@ impl Study {
         Ok(())
     }
 
+    /// Checks the tolerances and that a robust study takes the worst over its points.
+    fn check_robust(&self) -> Result<()> {
+        let doc = &self.doc;
+        let mut toleranced = 0;
+        for (i, v) in self.design.variable.iter().enumerate() {
+            let Some(t) = v.tolerance else { continue };
+            toleranced += 1;
+            if !(t.is_finite() && t > 0.0 && t < 1.0) {
+                return Err(Error::invalid(
+                    doc.origin(),
+                    format!("design.variable[{i}].tolerance"),
+                    compact_number(t),
+                    "a relative tolerance in (0, 1): 0.2 means the built value lies within                      ±20 % of the design",
+                ));
+            }
+        }
+        if toleranced > MAX_TOLERANCED {
+            return Err(doc.invalid(
+                "design.variable",
+                format!(
+                    "at most {MAX_TOLERANCED} variables with a tolerance: {toleranced} make a box                      of 2^{toleranced} corners"
+                ),
+            ));
+        }
+        if self.is_robust() && self.aggregate != Aggregate::Worst {
+            return Err(doc.invalid(
+                "scenarios.aggregate",
+                "\"worst\" when a [scenarios.vary] key is a range or a design variable has a                  tolerance: a range and a tolerance box have no weights, only a worst point",
+            ));
+        }
+        Ok(())
+    }
+
     /// Refuses a scenario key that a design variable or a sweep axis also sets, and an option
     /// (`--set`, `--kf`, ...) of a key that any of them sets: a case would take two values for
     /// it, and one would silently win.
@@ -169,11 +218,11 @@ impl Study {
             }
         }
         for (setter, key) in setters {
-            if let Some(values) = spec.vary.get(key) {
+            if let Some(varied) = spec.vary.get(key) {
                 return Err(Error::invalid(
                     self.doc.origin(),
                     format!("scenarios.vary.{key}"),
-                    scenarios::list_text(values),
+                    varied.text(),
                     format!(
                         "a key that no design variable or sweep axis sets: {setter} sets \
                          `{key}` too, and a case cannot take two values for it; vary it in one \
@@ -230,14 +279,21 @@ impl Study {
         } else {
             vec![0, u64::MAX]
         };
-        for scenario in &self.scenarios {
+        for scenario in &self.bounding_scenarios() {
             for &corner in &corners {
                 let values: Vec<(String, f64)> = variables
                     .iter()
                     .enumerate()
                     .map(|(i, v)| {
                         let high = (corner >> i.min(63)) & 1 == 1;
-                        (v.key.clone(), if high { v.max } else { v.min })
+                        // A built design may lie up to its tolerance beyond the bounds.
+                        let t = v.tolerance.unwrap_or(0.0);
+                        let value = if high {
+                            v.max * (1.0 + t)
+                        } else {
+                            v.min * (1.0 - t)
+                        };
+                        (v.key.clone(), value)
                     })
                     .collect();
                 let text: Vec<String> = values
@@ -358,12 +414,17 @@ impl Study {
     /// the objective and the design space.
     pub fn design_hash(&self) -> String {
         let table = self.doc.table();
-        content_hash(&(
+        let inputs = (
             &self.base,
             table.get("scenarios"),
             table.get("objective"),
             table.get("design"),
-        ))
+        );
+        if self.nominal_twin {
+            content_hash(&(inputs, "nominal"))
+        } else {
+            content_hash(&inputs)
+        }
     }
 
     /// Where results of this study go by default: `<results_dir>/<stem>-<hash>.<kind>`, the

@@ -83,6 +83,7 @@ mod tests {
             min,
             max,
             scale: Some(scale),
+            tolerance: None,
         }
     }
 
