@@ -33,7 +33,7 @@ min = 0.0
 max = 10000.0
 points = 3
 "#,
-        common::problem_path("paper.toml").display()
+        common::two_speed_paper(dir).display()
     );
     let path = dir.join("small.toml");
     std::fs::write(&path, text).unwrap();
@@ -207,7 +207,7 @@ fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
     let path = dir.path().join("bad.toml");
     let text = format!(
         "extends = \"{}\"\n[[report.design]]\nlabel = \"typo\"\n\"buffer.stifness_n_per_m\" = 1e6\n",
-        common::problem_path("paper.toml").display()
+        common::two_speed_paper(dir.path()).display()
     );
     std::fs::write(&path, text).unwrap();
     let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();

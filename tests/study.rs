@@ -26,9 +26,12 @@ fn study_of(path: &Path, sets: &[&str]) -> Study {
     Study::from_doc(doc).expect("study is valid")
 }
 
-/// `problems/paper.toml` as a study, with overrides.
+/// The paper's two-speed study on `problems/paper.toml` ([`common::TWO_SPEEDS`]), with
+/// overrides.
 fn paper_study(sets: &[&str]) -> Study {
-    study_of(&common::problem_path("paper.toml"), sets)
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    let dir = DIR.get_or_init(|| tempfile::tempdir().expect("temp dir"));
+    study_of(&common::two_speed_paper(dir.path()), sets)
 }
 
 /// paper.toml's study on 0.02 s drops: cheap, and still two scenarios.

@@ -170,7 +170,7 @@ fn optimiser_budget_beyond_the_drop_limit_is_refused() {
     ];
     assert_refused(&["optimize"], "[optimise]\nmax_evals = 800000\n", &needles);
     let dir = tempfile::tempdir().unwrap();
-    let paper = common::problem_path("paper.toml").display().to_string();
+    let paper = common::two_speed_paper(dir.path()).display().to_string();
     let out = rotordrop_in(dir.path(), &["optimize", &paper, "--max-evals", "800000"]);
     assert_input_failure(
         &out,

@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use super::robustness::robustness_section;
 use super::sections::{
     collision_section, convergence_section, optimisation_section, orbit_section, paper_section,
     provenance_section, recommendation_section, recommendation_warnings, sensitivity_section,
@@ -53,20 +54,30 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             SENSITIVITY_STEP * 100.0
         ));
     }
+    let mut sections = vec![recommendation_section(
+        study,
+        optimum,
+        &results.window,
+        grid,
+        &warnings,
+    )];
+    if let Some(r) = &results.robustness {
+        sections.push(robustness_section(study, r)?);
+    }
+    sections.extend([
+        window_section(study, optimum, &results.window, grid, paper)?,
+        collision_section(study, optimum, grid, paper)?,
+        orbit_section(study, &results.shown)?,
+        time_section(study, &results.shown)?,
+        sensitivity_section(&results.sensitivity),
+        optimisation_section(optimum, grid)?,
+        convergence_section(&results.convergence),
+        paper_section(optimum, grid, paper),
+        provenance_section(study, &results.swept.path, &optimum.log),
+    ]);
     let report = Report {
         title: format!("Elastic-buffer design report: {}", study.doc.origin()),
-        sections: vec![
-            recommendation_section(study, optimum, &results.window, grid, &warnings),
-            window_section(study, optimum, &results.window, grid, paper)?,
-            collision_section(study, optimum, grid, paper)?,
-            orbit_section(study, &results.shown)?,
-            time_section(study, &results.shown)?,
-            sensitivity_section(&results.sensitivity),
-            optimisation_section(optimum, grid)?,
-            convergence_section(&results.convergence),
-            paper_section(optimum, grid, paper),
-            provenance_section(study, &results.swept.path, &optimum.log),
-        ],
+        sections,
     };
     super::write_report(&report, dir)?;
     Ok(ReportOutcome {

@@ -15,6 +15,7 @@ mod map;
 mod nan;
 mod orbit;
 mod page;
+mod robustness;
 mod sections;
 mod time;
 

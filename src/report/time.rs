@@ -37,7 +37,8 @@ pub struct TimePanel {
 pub struct TimeSeries {
     /// Legend text.
     pub label: String,
-    /// Sample times (s); drawn in ms.
+    /// Sample times (s); drawn in ms. In a figure against another abscissa
+    /// ([`render_lines`]), its values in that abscissa's unit.
     pub t_s: Vec<f64>,
     /// Values at those times, in the unit of the panel's `y_label`; non-finite values (`null` in
     /// JSON) break the curve.
@@ -47,6 +48,16 @@ pub struct TimeSeries {
 
 /// Renders one or more panels of quantities against time (ms), sharing the time axis.
 pub fn render_time(fig: &TimeFigure) -> crate::Result<String> {
+    render_lines(fig, "time (ms)", 1e3)
+}
+
+/// Renders `fig`'s panels against a shared horizontal axis labelled `x_label`, each series'
+/// `t_s` times `x_factor`: time in ms, or (factor 1) any other abscissa such as a speed.
+pub(super) fn render_lines(
+    fig: &TimeFigure,
+    x_label: &str,
+    x_factor: f64,
+) -> crate::Result<String> {
     if fig.panels.is_empty() {
         return Err(invalid(&fig.title, "panels", 0, "at least one panel"));
     }
@@ -80,7 +91,7 @@ pub fn render_time(fig: &TimeFigure) -> crate::Result<String> {
         .panels
         .iter()
         .flat_map(|p| &p.series)
-        .flat_map(|s| s.t_s.iter().map(|t| t * 1e3));
+        .flat_map(|s| s.t_s.iter().map(|t| t * x_factor));
     let (t0, t1) = padded_range(times, 0.0).unwrap_or((0.0, 1.0));
     let t_axis = Axis::new(AxisMap::Linear, t0, t1);
     let n = fig.panels.len() as u32;
@@ -103,12 +114,16 @@ pub fn render_time(fig: &TimeFigure) -> crate::Result<String> {
                 let (lo, hi) = padded_range(values, 0.05).unwrap_or((0.0, 1.0));
                 let y = Axis::new(AxisMap::Linear, lo, hi);
                 let last = k + 1 == fig.panels.len();
-                let x_desc = if last { "time (ms)" } else { "" };
+                let x_desc = if last { x_label } else { "" };
                 let mut chart = chart(&area, (&t_axis, &y), (x_desc, &panel.y_label), Mesh::Grid)?;
                 let scale = pixels_per_unit(&chart, (t1 - t0, hi - lo));
                 for s in &panel.series {
-                    let pts: Vec<(f64, f64)> =
-                        s.t_s.iter().zip(&s.y).map(|(t, v)| (t * 1e3, *v)).collect();
+                    let pts: Vec<(f64, f64)> = s
+                        .t_s
+                        .iter()
+                        .zip(&s.y)
+                        .map(|(t, v)| (t * x_factor, *v))
+                        .collect();
                     draw_path(&mut chart, thin(&pts, scale), colour(&s.label), false, 2)?;
                 }
             }

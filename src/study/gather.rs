@@ -9,6 +9,7 @@ use serde::Deserialize;
 use super::convergence::{convergence, Convergence};
 use super::grid::SweepGrid;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
+use super::robustness::{robustness, Robustness};
 use super::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
@@ -71,6 +72,8 @@ pub struct StudyResults {
     pub sensitivity: Sensitivity,
     /// The recommendation's convergence check.
     pub convergence: Convergence,
+    /// The recommendation against the nominal optimum, when the study is robust.
+    pub robustness: Option<Robustness>,
 }
 
 /// Runs what the report of `study` needs and is not already in its results files, telling
@@ -113,6 +116,10 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         .map(|v| (v.key.clone(), optimum.best[&v.key]))
         .collect();
 
+    if study.is_robust() {
+        stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
+    }
+    let robustness = robustness(study, &recommended, observer)?;
     stage("drops of the designs shown");
     let mut shown = vec![show(study, "recommended", &recommended, false)];
     for listed in &spec.design {
@@ -136,6 +143,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         window,
         sensitivity,
         convergence,
+        robustness,
     })
 }
 

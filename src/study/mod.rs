@@ -21,6 +21,7 @@ mod paper;
 mod range;
 mod records;
 mod robust;
+mod robustness;
 mod scenarios;
 mod sensitivity;
 mod setup;
@@ -45,6 +46,7 @@ pub use range::{
 };
 pub use records::SweepRow;
 pub use robust::{DropCache, Quantity};
+pub use robustness::{robustness, speed_curve, Robustness, SpeedCurve, DENSE_SPEEDS};
 pub use scenarios::{aggregate, Aggregate, Combine, ScenarioSpec};
 pub use sensitivity::{sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP};
 pub use setup::Study;

@@ -20,8 +20,10 @@ pub const DEFAULT_SAMPLES: usize = 5;
 /// Most coarse samples one range may ask for (`samples`).
 pub const MAX_RANGE_SAMPLES: usize = 1000;
 
-/// Golden-section refinement stops when its bracket is this fraction of the coarse spacing.
-pub const REFINE_TOLERANCE: f64 = 0.02;
+/// Golden-section refinement stops when its bracket is this fraction of the coarse spacing:
+/// with four samples to a period, 1/80 of a period, where a sinusoid's top is 0.3 % of its
+/// amplitude below the peak at worst.
+pub const REFINE_TOLERANCE: f64 = 0.05;
 
 /// Refinement passes over the range axes at most (coordinate by coordinate).
 pub const REFINE_PASSES: usize = 2;
@@ -233,7 +235,8 @@ pub(super) fn axes(
         if samples < least || samples > MAX_RANGE_SAMPLES {
             let why = if key == SPEED_KEY && !periodic {
                 format!(
-                    "{SAMPLES_PER_PERIOD} per {:.0} rpm, the shortest period of the unbalance                      phase at impact (first-impact peak by {:.2} ms)",
+                    "{SAMPLES_PER_PERIOD} per {:.0} rpm, the shortest period of the unbalance \
+                     phase at impact (first-impact peak by {:.2} ms)",
                     60.0 / impact_time_bound_s(base),
                     impact_time_bound_s(base) * 1e3
                 )
@@ -246,7 +249,8 @@ pub(super) fn axes(
                 ".samples",
                 samples.to_string(),
                 format!(
-                    "from {least} to {MAX_RANGE_SAMPLES} coarse samples: the sampling needs at                      least {why}"
+                    "from {least} to {MAX_RANGE_SAMPLES} coarse samples: the sampling needs at \
+                     least {why}"
                 ),
             ));
         }

@@ -171,6 +171,19 @@ impl Study {
         self.scenarios.len() * (boxes * coarse + refinement)
     }
 
+    /// Whether refining quantity `q` could change the verdict: always for the force (it is
+    /// the objective); for a margin whose worst sample is `-bad`, only if the true worst could
+    /// fall below the required margin. Between samples at least [`SAMPLES_PER_PERIOD`] to a
+    /// period ([`super::range::SAMPLES_PER_PERIOD`]), an oscillation's true extreme lies within `1 - cos 45°` (0.29) of its sampled
+    /// spread `spread` beyond the worst sample; a margin that clears the requirement by the
+    /// whole spread cannot bind, and its refinement would be spent for nothing.
+    fn may_bind(&self, q: Quantity, bad: f64, spread: f64) -> bool {
+        match q {
+            Quantity::Force => true,
+            Quantity::Margin(_) => -bad - spread < self.objective.required_margin,
+        }
+    }
+
     /// One drop of `assignments` under `scenario`, from the cache when the same problem was
     /// dropped before.
     pub fn cached_run(&self, assignments: &[(String, f64)], scenario: &Scenario) -> ScenarioResult {
@@ -192,7 +205,11 @@ impl Study {
     /// Evaluates `design` over its tolerance box, every listed scenario and every range: the
     /// worst objective and the smallest margin of every drop, feasible only if every drop is.
     /// The per-scenario results are the worst drop of each quantity under each listed
-    /// scenario, labelled with its range point and box point.
+    /// scenario, labelled with its range point and box point. A margin that cannot bind
+    /// ([`Study::may_bind`]) is its worst coarse sample, not refined. An infeasible design
+    /// stops at the first stage (centre, corners, refinement) that shows it: its objective
+    /// and margins are then the worst of the drops run, bounds that the rest could only make
+    /// worse.
     pub(super) fn evaluate_robust(&self, design: &[(String, f64)]) -> DesignEvaluation {
         let points = box_points(
             design,
@@ -208,13 +225,33 @@ impl Study {
             self.cached_run(&points[b], &scenario)
         };
         let (boxes, samples) = (points.len(), grid.len());
-        let tasks: Vec<(usize, usize, usize)> = (0..self.scenarios.len())
-            .flat_map(|s| (0..boxes).flat_map(move |b| (0..samples).map(move |g| (s, b, g))))
-            .collect();
-        let coarse: Vec<ScenarioResult> = tasks
-            .par_iter()
-            .map(|&(s, b, g)| at(s, b, &grid[g]))
-            .collect();
+        // The centre first, then the corners, then the refinement: once a drop breaks a hard
+        // constraint the design is infeasible whatever the rest would show, and the rest is
+        // not run.
+        let stage = |corners: bool| -> Vec<(usize, usize, usize)> {
+            (0..self.scenarios.len())
+                .flat_map(|s| {
+                    (0..boxes)
+                        .filter(move |b| (*b > 0) == corners)
+                        .flat_map(move |b| (0..samples).map(move |g| (s, b, g)))
+                })
+                .collect()
+        };
+        let run = |tasks: &[(usize, usize, usize)]| -> Vec<ScenarioResult> {
+            tasks
+                .par_iter()
+                .map(|&(s, b, g)| at(s, b, &grid[g]))
+                .collect()
+        };
+        let mut tasks = stage(false);
+        let mut coarse = run(&tasks);
+        let holds = |results: &[ScenarioResult]| results.iter().all(|r| r.value.feasible);
+        if holds(&coarse) {
+            let corners = stage(true);
+            coarse.extend(run(&corners));
+            tasks.extend(corners);
+        }
+        let refining = holds(&coarse);
         let quantities = self.quantities();
         let mut jobs = Vec::new();
         for s in 0..self.scenarios.len() {
@@ -232,8 +269,13 @@ impl Study {
                         a
                     }
                 });
-                let flat = values.iter().all(|(_, v)| *v == bad);
-                if !self.ranges.is_empty() && bad.is_finite() && !flat {
+                let best = values.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
+                if refining
+                    && !self.ranges.is_empty()
+                    && bad.is_finite()
+                    && best < bad
+                    && self.may_bind(q, bad, bad - best)
+                {
                     jobs.push((tasks[worst], q, bad));
                 }
             }

@@ -171,14 +171,16 @@ impl Study {
             return Err(doc.invalid(
                 "design.variable",
                 format!(
-                    "at most {MAX_TOLERANCED} variables with a tolerance: {toleranced} make a box                      of 2^{toleranced} corners"
+                    "at most {MAX_TOLERANCED} variables with a tolerance: {toleranced} make a box \
+                     of 2^{toleranced} corners"
                 ),
             ));
         }
         if self.is_robust() && self.aggregate != Aggregate::Worst {
             return Err(doc.invalid(
                 "scenarios.aggregate",
-                "\"worst\" when a [scenarios.vary] key is a range or a design variable has a                  tolerance: a range and a tolerance box have no weights, only a worst point",
+                "\"worst\" when a [scenarios.vary] key is a range or a design variable has a \
+                     tolerance: a range and a tolerance box have no weights, only a worst point",
             ));
         }
         Ok(())

@@ -12,9 +12,48 @@ pub use measure::{paper, problem, problem_path, rel, CONSERVATIVE};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Writes `name` into `dir`: a problem that extends `problems/paper.toml` (by absolute path)
-/// with `body` on top (tables merge key by key, arrays replace). Returns its path.
+/// The paper's own two-speed study on top of `problems/paper.toml` (which designs robustly
+/// over a speed range, the drop phase and a tolerance box): both speeds listed, the AMBs cut
+/// at the lowest point of the orbit, the designs built exactly, as `problems/paper-sweep.toml`
+/// but on paper.toml's 13 x 9 grid.
+pub const TWO_SPEEDS: &str = r#"
+[design]
+[[design.variable]]
+key = "buffer.stiffness_n_per_m"
+min = 1.0e4
+max = 1.0e8
+[[design.variable]]
+key = "buffer.damping_n_s_per_m"
+min = 0.0
+max = 10000.0
+
+[scenarios.vary]
+"rotor.speed_rpm" = [20000.0, 30000.0]
+"amb.drop_phase_deg" = [0.0]
+"#;
+
+/// Writes `two-speeds.toml` into `dir`: `problems/paper.toml` (by absolute path) with
+/// [`TWO_SPEEDS`] on top. Returns its path.
+pub fn two_speed_paper(dir: &Path) -> PathBuf {
+    let base = problem_path("paper.toml").display().to_string();
+    let path = dir.join("two-speeds.toml");
+    std::fs::write(&path, format!("extends = {base:?}\n{TWO_SPEEDS}")).expect("base written");
+    path
+}
+
+/// Writes `name` into `dir`: a problem that extends the paper's two-speed study
+/// ([`two_speed_paper`]) with `body` on top (tables merge key by key, arrays replace).
+/// Returns its path.
 pub fn extending_paper(dir: &std::path::Path, name: &str, body: &str) -> PathBuf {
+    let base = two_speed_paper(dir).display().to_string();
+    let path = dir.join(name);
+    std::fs::write(&path, format!("extends = {base:?}\n{body}")).expect("temp problem written");
+    path
+}
+
+/// Writes `name` into `dir`: a problem that extends the bundled, robust
+/// `problems/paper.toml` itself with `body` on top.
+pub fn extending_robust_paper(dir: &Path, name: &str, body: &str) -> PathBuf {
     let base = problem_path("paper.toml").display().to_string();
     let path = dir.join(name);
     std::fs::write(&path, format!("extends = {base:?}\n{body}")).expect("temp problem written");

@@ -1,0 +1,165 @@
+//! The robustness analysis of a recommendation: the nominal optimum (the same study with no
+//! tolerance and no range) beside the robust one, both evaluated robustly, and their peak
+//! force and margins against the drop speed, densely.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+
+use super::evaluate::DesignEvaluation;
+use super::optimise::{optimise_options, optimize, OptimiseReport};
+use super::range::{coarse_grid, SPEED_KEY};
+use super::robust::Quantity;
+use super::Study;
+use crate::progress::Observer;
+use crate::Result;
+
+/// Speeds of a dense curve: 250 rpm apart over the bundled 10000-30000 rpm, some 28 to the
+/// oscillation period of the peak force (about 7000 rpm).
+pub const DENSE_SPEEDS: usize = 81;
+
+/// One design's worst peak force and margins at each of [`DENSE_SPEEDS`] drop speeds, each
+/// the worst over the coarse samples of the other ranges, at the design as given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedCurve {
+    /// The design's name.
+    pub label: String,
+    /// The speeds (rpm).
+    pub speeds_rpm: Vec<f64>,
+    /// The worst peak CB contact force at each speed (N); NaN where a drop failed.
+    pub peak_n: Vec<f64>,
+    /// Each refined constraint's smallest margin at each speed; NaN where a drop failed.
+    pub margins: BTreeMap<String, Vec<f64>>,
+}
+
+/// The recommendation against the nominal optimum.
+#[derive(Debug, Clone)]
+pub struct Robustness {
+    /// The optimisation of the nominal twin ([`Study::nominal`]).
+    pub nominal: OptimiseReport,
+    /// The nominal optimum evaluated robustly.
+    pub nominal_robust: DesignEvaluation,
+    /// The recommendation evaluated robustly.
+    pub recommended_robust: DesignEvaluation,
+    /// Dense speed curves of the recommendation and of the nominal optimum (empty without a
+    /// speed range).
+    pub curves: Vec<SpeedCurve>,
+}
+
+/// The robustness analysis of `recommended` in a robust `study`; `None` for a study that is
+/// not robust.
+pub fn robustness(
+    study: &Study,
+    recommended: &[(String, f64)],
+    observer: &dyn Observer,
+) -> Result<Option<Robustness>> {
+    if !study.is_robust() {
+        return Ok(None);
+    }
+    let twin = study.nominal();
+    let nominal = optimize(&twin, &optimise_options(&twin)?, None, observer)?;
+    let nominal_design: Vec<(String, f64)> = study
+        .design
+        .variable
+        .iter()
+        .map(|v| (v.key.clone(), nominal.best[&v.key]))
+        .collect();
+    let nominal_robust = study.evaluate(&nominal_design);
+    let recommended_robust = study.evaluate(recommended);
+    let curves = [
+        ("robust recommendation", recommended),
+        ("nominal optimum", nominal_design.as_slice()),
+    ]
+    .into_iter()
+    .filter_map(|(label, design)| speed_curve(study, label, design))
+    .collect();
+    Ok(Some(Robustness {
+        nominal,
+        nominal_robust,
+        recommended_robust,
+        curves,
+    }))
+}
+
+/// The dense speed curve of `design`, or `None` when `study` has no speed range.
+pub fn speed_curve(study: &Study, label: &str, design: &[(String, f64)]) -> Option<SpeedCurve> {
+    let axis = study.ranges.iter().position(|a| a.key == SPEED_KEY)?;
+    let speed = &study.ranges[axis];
+    let speeds: Vec<f64> = (0..DENSE_SPEEDS)
+        .map(|i| speed.min + (speed.max - speed.min) * i as f64 / (DENSE_SPEEDS - 1) as f64)
+        .collect();
+    let others: Vec<_> = study
+        .ranges
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != axis)
+        .map(|(_, a)| a.clone())
+        .collect();
+    let rest = coarse_grid(&others);
+    let points: Vec<(usize, usize, Vec<f64>)> = (0..study.scenarios.len())
+        .flat_map(|s| {
+            let rest = &rest;
+            speeds.iter().enumerate().flat_map(move |(k, v)| {
+                rest.iter().map(move |r| {
+                    let mut p = r.clone();
+                    p.insert(axis, *v);
+                    (s, k, p)
+                })
+            })
+        })
+        .collect();
+    let results: Vec<(usize, _)> = points
+        .par_iter()
+        .map(|(s, k, p)| {
+            let scenario = study.range_scenario(&study.scenarios[*s], p);
+            (*k, study.cached_run(design, &scenario))
+        })
+        .collect();
+    let worst = |q: Quantity| -> Vec<f64> {
+        (0..speeds.len())
+            .map(|k| {
+                results
+                    .iter()
+                    .filter(|(i, _)| *i == k)
+                    .map(|(_, r)| q.badness(r))
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .map(|b| if b.is_finite() { b } else { f64::NAN })
+            .collect()
+    };
+    let peak_n = (0..speeds.len())
+        .map(|k| {
+            results
+                .iter()
+                .filter(|(i, _)| *i == k)
+                .map(|(_, r)| {
+                    r.metrics
+                        .as_ref()
+                        .map_or(f64::NAN, |m| m.peak_contact_force_n)
+                })
+                .fold(f64::NEG_INFINITY, |a, b| {
+                    if b.is_nan() || a.is_nan() {
+                        f64::NAN
+                    } else {
+                        a.max(b)
+                    }
+                })
+        })
+        .collect();
+    let margins = study
+        .quantities()
+        .into_iter()
+        .filter_map(|q| match q {
+            Quantity::Margin(name) => {
+                Some((name.to_string(), worst(q).iter().map(|b| -b).collect()))
+            }
+            Quantity::Force => None,
+        })
+        .collect();
+    Some(SpeedCurve {
+        label: label.to_string(),
+        speeds_rpm: speeds,
+        peak_n,
+        margins,
+    })
+}

@@ -1,0 +1,263 @@
+//! Robust evaluation on real drops: the worst over a speed range and over the drop phase
+//! against dense scans, a tolerance box that fails where its centre holds, the same numbers
+//! on one thread and two, and every bad range or tolerance refused with exit code 2.
+
+mod common;
+
+use std::path::Path;
+
+use common::{assert_input_failure, extending_robust_paper, rotordrop_in};
+use rotordrop::problem::ProblemDoc;
+use rotordrop::study::{DesignEvaluation, Study};
+
+const KF: &str = "buffer.stiffness_n_per_m";
+const CF: &str = "buffer.damping_n_s_per_m";
+
+/// The design of the issue that loses its collision margin between the paper's two speeds.
+fn knife_edge() -> Vec<(String, f64)> {
+    vec![(KF.to_string(), 5.1e5), (CF.to_string(), 1118.0)]
+}
+
+/// The design variables of paper.toml, with `tolerance` (TOML text, empty for none).
+fn design(tolerance: &str) -> String {
+    format!(
+        "[design]\n[[design.variable]]\nkey = \"{KF}\"\nmin = 1.0e4\nmax = 1.0e8\n{tolerance}\n\
+         [[design.variable]]\nkey = \"{CF}\"\nmin = 0.0\nmax = 10000.0\n{tolerance}\n"
+    )
+}
+
+/// No margin asked beyond the physical limits: the issue's design then holds everywhere, so
+/// its evaluation is carried through the refinement (an infeasible design stops before it).
+const FEASIBLE: &str = "[objective]\nrequired_margin = 0.0\n";
+
+fn study(dir: &Path, body: &str) -> Study {
+    let path = extending_robust_paper(dir, "robust.toml", body);
+    let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
+    study.results_dir = dir.join("results");
+    study
+}
+
+/// The worst peak force and smallest collision margin over every drop of `eval`'s value, as
+/// the force term (per bearing over C_0) converted back to newtons.
+fn worst(study: &Study, eval: &DesignEvaluation) -> (f64, f64) {
+    let force = eval.value.components["force"];
+    let per_bearing = force * study.base.catcher_bearing.static_load_rating_n;
+    (
+        per_bearing * f64::from(study.base.catcher_bearing.count),
+        eval.value.constraints["collision"],
+    )
+}
+
+/// The dense scan: `n` points over the range of the study's one range axis.
+fn dense(study: &Study, design: &[(String, f64)], n: usize) -> (f64, f64) {
+    use rayon::prelude::*;
+    let axis = &study.ranges[0];
+    let results: Vec<_> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let x = axis.min + (axis.max - axis.min) * i as f64 / (n - 1) as f64;
+            let scenario = study.range_scenario(&study.scenarios[0], &[x]);
+            study.cached_run(design, &scenario)
+        })
+        .collect();
+    let peak = results
+        .iter()
+        .map(|r| r.metrics.as_ref().unwrap().peak_contact_force_n)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let margin = results
+        .iter()
+        .map(|r| r.value.constraints["collision"])
+        .fold(f64::INFINITY, f64::min);
+    (peak, margin)
+}
+
+/// The issue's requirement: the worst over 10000-30000 rpm lies within 1 % of a 201-point
+/// dense scan (every 100 rpm), for the peak force and for the collision margin.
+#[test]
+fn the_worst_over_the_speed_range_is_within_a_percent_of_a_dense_scan() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = format!(
+        "{}{FEASIBLE}[scenarios.vary]\n\"amb.drop_phase_deg\" = [0.0]\n",
+        design("")
+    );
+    let study = study(dir.path(), &body);
+    assert_eq!(study.ranges.len(), 1);
+    let eval = study.evaluate(&knife_edge());
+    let (peak, margin) = worst(&study, &eval);
+    let (dense_peak, dense_margin) = dense(&study, &knife_edge(), 201);
+    eprintln!(
+        "speed range: worst peak {peak} N vs dense {dense_peak} N; collision margin {margin} vs \
+         dense {dense_margin}; {} drops",
+        eval.simulations
+    );
+    assert!(peak >= 0.99 * dense_peak, "{peak} vs {dense_peak}");
+    assert!(peak <= 1.01 * dense_peak, "{peak} vs {dense_peak}");
+    assert!(
+        (margin - dense_margin).abs() <= 0.01 * dense_margin.abs() || margin < dense_margin,
+        "{margin} vs {dense_margin}"
+    );
+    assert!(eval.simulations < 201, "{} drops", eval.simulations);
+}
+
+/// The same over the drop phase, a periodic range, at 27000 rpm where the issue's design is
+/// worst.
+#[test]
+fn the_worst_over_the_drop_phase_is_within_a_percent_of_a_dense_scan() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = format!(
+        "{}{FEASIBLE}[scenarios.vary]\n\"rotor.speed_rpm\" = [27000.0]\n",
+        design("")
+    );
+    let study = study(dir.path(), &body);
+    assert!(study.ranges[0].periodic);
+    let eval = study.evaluate(&knife_edge());
+    let (peak, margin) = worst(&study, &eval);
+    let (dense_peak, dense_margin) = dense(&study, &knife_edge(), 201);
+    eprintln!(
+        "phase range: worst peak {peak} N vs dense {dense_peak} N; collision margin {margin} vs \
+         dense {dense_margin}; {} drops",
+        eval.simulations
+    );
+    assert!(peak >= 0.99 * dense_peak, "{peak} vs {dense_peak}");
+    assert!(
+        (margin - dense_margin).abs() <= 0.01 * dense_margin.abs() || margin < dense_margin,
+        "{margin} vs {dense_margin}"
+    );
+}
+
+/// The issue's soft corner: K_f 5.1e5, C_f 1118 keeps clear of the sleeve at 27000 rpm built
+/// exactly, but built 20 % soft on both it hits the sleeve. The box is infeasible, and the
+/// collision that decides it is at that corner.
+#[test]
+fn a_design_that_holds_built_exactly_fails_when_built_twenty_percent_soft() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = format!(
+        "{}[objective]\nrequired_margin = 0.0\n[scenarios.vary]\n\
+         \"rotor.speed_rpm\" = [27000.0]\n\"amb.drop_phase_deg\" = [0.0]\n",
+        design("tolerance = 0.2")
+    );
+    let study = study(dir.path(), &body);
+    assert!(study.ranges.is_empty());
+    let exact = study.evaluate_listed(&knife_edge());
+    assert!(exact.value.feasible, "{:?}", exact.value);
+    let boxed = study.evaluate(&knife_edge());
+    assert!(!boxed.value.feasible, "{:?}", boxed.value);
+    assert!(boxed.value.constraints["collision"] < 0.0);
+    let culprit = boxed
+        .per_scenario
+        .iter()
+        .min_by(|a, b| {
+            a.value.constraints["collision"].total_cmp(&b.value.constraints["collision"])
+        })
+        .unwrap();
+    assert!(
+        culprit.scenario.contains("buffer.stiffness_n_per_m=408000")
+            && culprit.scenario.contains("buffer.damping_n_s_per_m=894.4"),
+        "{}",
+        culprit.scenario
+    );
+    assert!(culprit.metrics.as_ref().unwrap().rotor_sleeve_collisions > 0);
+}
+
+/// Robust evaluation runs its drops in parallel and caches them: the numbers do not depend on
+/// the thread count.
+#[test]
+fn a_robust_evaluation_is_identical_on_one_and_two_threads() {
+    let body = format!(
+        "{}[simulation]\nduration_s = 0.02\n",
+        design("tolerance = 0.2")
+    );
+    let run = |threads: usize| {
+        let dir = tempfile::tempdir().unwrap();
+        let study = study(dir.path(), &body);
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| study.evaluate(&knife_edge()))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.value.objective.to_bits(), two.value.objective.to_bits());
+    assert_eq!(one.value.constraints, two.value.constraints);
+    assert_eq!(one.simulations, two.simulations);
+    let labels = |e: &DesignEvaluation| -> Vec<String> {
+        e.per_scenario.iter().map(|r| r.scenario.clone()).collect()
+    };
+    assert_eq!(labels(&one), labels(&two));
+}
+
+/// Every bad range or tolerance: exit code 2, the file, the key, the value and what is
+/// allowed, and nothing written.
+#[test]
+fn bad_ranges_and_tolerances_are_refused_naming_file_key_value_and_rule() {
+    let cases: Vec<(String, Vec<&str>)> = vec![
+        (
+            "[scenarios.vary]\n\"rotor.speed_rpm\" = { min = 30000.0, max = 10000.0 }\n".into(),
+            vec!["scenarios.vary.rotor.speed_rpm.min", "30000 (max 10000)", "min < max"],
+        ),
+        (
+            "[scenarios.vary]\n\"rotor.speed_rpm\" = { min = 10000.0, max = 30000.0, samples = 3 }\n"
+                .into(),
+            vec![
+                "scenarios.vary.rotor.speed_rpm.samples",
+                "3",
+                "from 15 to 1000",
+                "unbalance phase at impact",
+            ],
+        ),
+        (
+            "[scenarios.vary]\n\"amb.drop_phase_deg\" = { min = 0.0, max = 360.0, samples = 2 }\n"
+                .into(),
+            vec!["scenarios.vary.amb.drop_phase_deg.samples", "2", "4 per period"],
+        ),
+        (
+            "[scenarios.vary]\n\"rotor.speed_rpm\" = { min = 10000.0, max = 30000.0, step = 5 }\n"
+                .into(),
+            vec![
+                "scenarios.vary.rotor.speed_rpm.step",
+                "allowed here: min, max, periodic, samples",
+            ],
+        ),
+        (
+            "[scenarios.vary]\n\"rotor.speed_rpm\" = \"fast\"\n".into(),
+            vec!["scenarios.vary", "rotor.speed_rpm", "fast", "a list of values"],
+        ),
+        (
+            "[scenarios.vary]\n\"rotor.eccentricity_m\" = { min = -1e-6, max = 1e-5 }\n".into(),
+            vec!["rotor.eccentricity_m", "-1e-6", "scenarios.vary"],
+        ),
+        (
+            "[scenarios.vary]\n\"optimise.seed\" = { min = 1.0, max = 2.0 }\n".into(),
+            vec!["scenarios.vary.optimise.seed", "a numeric key of the machine"],
+        ),
+        (
+            design("tolerance = 1.5"),
+            vec!["design.variable[0].tolerance", "1.5", "(0, 1)"],
+        ),
+        (
+            design("tolerance = -0.1"),
+            vec!["design.variable[0].tolerance", "-0.1", "(0, 1)"],
+        ),
+        (
+            "[scenarios]\naggregate = \"mean\"\n".into(),
+            vec!["scenarios.aggregate", "\"worst\" when"],
+        ),
+        (
+            design("tolerance = 0.2")
+                .replacen("[design]\n", "[design]\ntolerance_points = \"edges\"\n", 1),
+            vec!["design.tolerance_points", "edges"],
+        ),
+    ];
+    for (body, needles) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let problem = extending_robust_paper(dir.path(), "bad.toml", &body);
+        let problem = problem.display().to_string();
+        let out = rotordrop_in(dir.path(), &["optimize", &problem]);
+        let stderr = assert_input_failure(&out, &body, &needles);
+        assert!(stderr.contains("bad.toml"), "file not named: {stderr}");
+        assert!(
+            !dir.path().join("results").exists(),
+            "{body}: results written"
+        );
+    }
+}
