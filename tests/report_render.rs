@@ -83,6 +83,7 @@ fn force_map() -> MapFigure {
             label: "optimum".into(),
         }),
         reference: Some(MapWindow::paper()),
+        tolerance_box: None,
     }
 }
 
@@ -699,6 +700,7 @@ fn speed_by_damping_map_is_drawn_with_its_own_axes() {
             label: "design".into(),
         }),
         reference: None,
+        tolerance_box: None,
     };
     let svg = render_map(&m).unwrap();
     assert_well_formed(&svg);

@@ -261,3 +261,45 @@ fn bad_ranges_and_tolerances_are_refused_naming_file_key_value_and_rule() {
         );
     }
 }
+
+/// The "done when" check, run by hand after the README's first command (whose optimisation
+/// log it replays; `cargo test --test robust -- --ignored --nocapture`): the robust optimum of
+/// the bundled problem against the best robustly feasible point of a 7 x 6 grid around the
+/// feasible region (K_f 4e5-2e6 log, C_f 500-3000), every grid point evaluated over its box
+/// and both ranges as the optimiser evaluates a design.
+#[test]
+#[ignore = "about 12000 drops: minutes on two cores"]
+fn the_robust_optimum_is_close_to_the_best_robust_grid_point() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = ProblemDoc::load(&common::problem_path("paper.toml")).unwrap();
+    let mut study = Study::from_doc(doc).unwrap();
+    study.results_dir = root.join("results");
+    let options = rotordrop::study::optimise_options(&study).unwrap();
+    let report =
+        rotordrop::study::optimize(&study, &options, None, &rotordrop::progress::Quiet).unwrap();
+    assert!(report.feasible);
+    let design: Vec<(String, f64)> = report.best.clone().into_iter().collect();
+    let (peak, _) = worst(&study, &study.evaluate(&design));
+    let mut best: Option<(f64, Vec<(String, f64)>)> = None;
+    for i in 0..7 {
+        for j in 0..6 {
+            let kf = 4e5 * 5f64.powf(i as f64 / 6.0);
+            let cf = 500.0 + 500.0 * j as f64;
+            let point = vec![(KF.to_string(), kf), (CF.to_string(), cf)];
+            let eval = study.evaluate(&point);
+            let (grid_peak, _) = worst(&study, &eval);
+            eprintln!(
+                "grid K_f {kf:.4e} C_f {cf}: feasible {} worst peak {grid_peak:.1} N",
+                eval.value.feasible
+            );
+            if eval.value.feasible && best.as_ref().is_none_or(|(b, _)| grid_peak < *b) {
+                best = Some((grid_peak, point));
+            }
+        }
+    }
+    let (grid_peak, grid_design) = best.expect("a feasible grid point");
+    eprintln!(
+        "optimum {design:?}: worst peak {peak:.1} N; grid best {grid_design:?}: {grid_peak:.1} N"
+    );
+    assert!(peak <= 1.05 * grid_peak, "{peak} vs {grid_peak}");
+}

@@ -272,7 +272,7 @@ fn unknown_method_and_bad_shard_exit_with_code_2() {
 #[test]
 fn optimize_json_prints_the_report() {
     let dir = tempfile::tempdir().unwrap();
-    let paper = paper();
+    let paper = common::two_speed_paper(dir.path()).display().to_string();
     let args = [
         "optimize",
         &paper,

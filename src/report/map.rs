@@ -47,6 +47,9 @@ pub struct MapFigure {
     pub optimum: Option<MapMarker>,
     /// A reference design window, drawn as a dashed rectangle.
     pub reference: Option<MapWindow>,
+    /// The tolerance box of the optimum, drawn as a solid rectangle.
+    #[serde(default)]
+    pub tolerance_box: Option<MapWindow>,
 }
 
 /// One axis of a map: what it shows, in which unit, on which scale, at which grid values.
@@ -242,7 +245,8 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
 
         let (xr, yr) = (chart.x_range(), chart.y_range());
         let clip = |p: (f64, f64)| (p.0.clamp(xr.start, xr.end), p.1.clamp(yr.start, yr.end));
-        if let Some(w) = &fig.reference {
+        for (w, dashed) in [(&fig.reference, true), (&fig.tolerance_box, false)] {
+            let Some(w) = w else { continue };
             let (a, b) = (
                 clip((x.to_plot(w.x[0]), y.to_plot(w.y[0]))),
                 clip((x.to_plot(w.x[1]), y.to_plot(w.y[1]))),
@@ -252,12 +256,19 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
                 corners.clone(),
                 WHITE.stroke_width(4),
             )))?;
-            chart.draw_series(std::iter::once(DashedPathElement::new(
-                corners,
-                9,
-                6,
-                BLACK.stroke_width(2),
-            )))?;
+            if dashed {
+                chart.draw_series(std::iter::once(DashedPathElement::new(
+                    corners,
+                    9,
+                    6,
+                    BLACK.stroke_width(2),
+                )))?;
+            } else {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    corners,
+                    BLACK.stroke_width(2),
+                )))?;
+            }
         }
         if let Some(m) = fig.optimum.as_ref().filter(|_| optimum_inside) {
             draw_star(root, chart.backend_coord(&(x.to_plot(m.x), y.to_plot(m.y))))?;
@@ -373,6 +384,9 @@ fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>], optimum_inside: bool) ->
     }
     if let Some(w) = &fig.reference {
         push(Swatch::Dashed(BLACK), w.label.clone());
+    }
+    if let Some(w) = &fig.tolerance_box {
+        push(Swatch::Line(BLACK), w.label.clone());
     }
     if let Some(m) = &fig.optimum {
         let at = format!("{}, {}", fig.x.at(m.x), fig.y.at(m.y));
@@ -491,12 +505,16 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
             ));
         }
     }
-    if let Some(w) = &fig.reference {
+    for (w, name) in [
+        (&fig.reference, "reference"),
+        (&fig.tolerance_box, "tolerance_box"),
+    ] {
+        let Some(w) = w else { continue };
         let bad = |a: &MapAxis, b: [f64; 2]| a.misplaced(b[0]) || a.misplaced(b[1]) || b[1] <= b[0];
         if bad(&fig.x, w.x) || bad(&fig.y, w.y) {
             return Err(invalid(
                 t,
-                "reference",
+                name,
                 format!("{:?} × {:?}", w.x, w.y),
                 "finite bounds [low, high] with low < high, positive on a log axis",
             ));

@@ -32,6 +32,30 @@ fn optimum_marker(optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapMarke
     })
 }
 
+/// The tolerance box of the optimum on a map whose two axes both carry a tolerance.
+fn tolerance_box(study: &Study, optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapWindow> {
+    let tolerance = |key: &str| {
+        study
+            .design
+            .variable
+            .iter()
+            .find(|v| v.key == key)
+            .and_then(|v| v.tolerance)
+    };
+    let (tx, ty) = (tolerance(&grid.x.key)?, tolerance(&grid.y.key)?);
+    let m = optimum_marker(optimum, grid)?;
+    Some(MapWindow {
+        x: [m.x * (1.0 - tx), m.x * (1.0 + tx)],
+        y: [m.y * (1.0 - ty), m.y * (1.0 + ty)],
+        label: format!(
+            "tolerance box of the recommended design (±{} %, ±{} %)",
+            format_number(tx * 100.0),
+            format_number(ty * 100.0)
+        ),
+    })
+    .filter(|w| w.y[0] < w.y[1])
+}
+
 /// The unit a problem key's name ends in, as printed (`_n_s_per_m` is N s/m, `_rpm` is rpm).
 fn unit_of(key: &str) -> &'static str {
     const UNITS: [(&str, &str); 9] = [
@@ -106,6 +130,7 @@ fn maps(
                 feasible: Some(grid.feasible(&s.label)),
                 optimum: optimum_marker(optimum, grid),
                 reference: (paper_window && is_buffer_grid(grid)).then(MapWindow::paper),
+                tolerance_box: tolerance_box(study, optimum, grid),
             };
             Ok(Figure {
                 id: format!("{id}-{}", n + 1),

@@ -211,11 +211,18 @@ impl Study {
     /// and margins are then the worst of the drops run, bounds that the rest could only make
     /// worse.
     pub(super) fn evaluate_robust(&self, design: &[(String, f64)]) -> DesignEvaluation {
-        let points = box_points(
-            design,
-            &self.design.tolerances(),
-            self.design.tolerance_points,
-        );
+        // By key: a design may list its values in any order.
+        let tolerances: Vec<Option<f64>> = design
+            .iter()
+            .map(|(k, _)| {
+                self.design
+                    .variable
+                    .iter()
+                    .find(|v| v.key == *k)
+                    .and_then(|v| v.tolerance)
+            })
+            .collect();
+        let points = box_points(design, &tolerances, self.design.tolerance_points);
         let grid = coarse_grid(&self.ranges);
         let at = |s: usize, b: usize, range_point: &[f64]| {
             let mut scenario = self.range_scenario(&self.scenarios[s], range_point);

@@ -79,7 +79,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         Combine::Product => vary
             .values()
             .try_fold(1usize, |n, v| n.checked_mul(v.len())),
-        Combine::Zip => vary.values().next().map(|v| v.len()),
+        Combine::Zip => Some(zip_length(&vary)),
     };
     if count.is_none_or(|n| n > MAX_SCENARIOS) {
         let lengths: Vec<String> = vary.values().map(|v| v.len().to_string()).collect();
@@ -151,8 +151,8 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                 .collect()
         }),
         Combine::Zip => {
-            let n = lists[0].1.len();
-            if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n) {
+            let n = zip_length(&vary);
+            if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n && v.len() != 1) {
                 return Err(Error::invalid(
                     doc.origin(),
                     format!("scenarios.vary.{key}"),
@@ -160,8 +160,14 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                     format!("{n} values, as many as the other lists (combine = \"zip\")"),
                 ));
             }
+            // A list of one value is the same in every scenario.
             (0..n)
-                .map(|i| lists.iter().map(|(k, v)| ((*k).clone(), v[i])).collect())
+                .map(|i| {
+                    lists
+                        .iter()
+                        .map(|(k, v)| ((*k).clone(), v[i.min(v.len() - 1)]))
+                        .collect()
+                })
                 .collect()
         }
     };
@@ -183,14 +189,11 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         ));
     }
     // A key with one value is a setting of every scenario, not what tells them apart.
-    let fixed: Vec<&str> = match spec.combine {
-        Combine::Product => lists
-            .iter()
-            .filter(|(_, v)| v.len() == 1)
-            .map(|(k, _)| k.as_str())
-            .collect(),
-        Combine::Zip => Vec::new(),
-    };
+    let fixed: Vec<&str> = lists
+        .iter()
+        .filter(|(_, v)| v.len() == 1 && some_list_varies(&lists))
+        .map(|(k, _)| k.as_str())
+        .collect();
     Ok(combos
         .into_iter()
         .map(|overrides| Scenario {
@@ -198,6 +201,21 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             overrides,
         })
         .collect())
+}
+
+/// How many scenarios zipped lists make: the length of the first list of more than one
+/// value (lists of one value are the same in every scenario), else 1.
+fn zip_length(vary: &BTreeMap<&String, &Vec<f64>>) -> usize {
+    vary.values()
+        .map(|v| v.len())
+        .find(|n| *n != 1)
+        .unwrap_or(1)
+}
+
+/// Whether some list has more than one value: then a list of one value names nothing that
+/// tells scenarios apart.
+fn some_list_varies(lists: &[(&String, &Vec<f64>)]) -> bool {
+    lists.iter().any(|(_, v)| v.len() > 1)
 }
 
 /// A scenario's label: `key=value ...` in key order, leaving out the `fixed` keys; `nominal`
