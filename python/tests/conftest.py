@@ -11,9 +11,10 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 PAPER = REPO / "problems" / "paper.toml"
 
-#: The bundled problem on a 3 x 2 grid of 0.05 s drops, with a short optimisation: small
-#: enough that every test comparing with the command line runs in a second or two.
-SMALL = f"""extends = {json.dumps(str(PAPER))}
+#: The bundled problem's paper study (two speeds, designs built exactly) on a 3 x 2 grid of
+#: 0.05 s drops, with a short optimisation: small enough that every test comparing with the
+#: command line runs in a second or two.
+SMALL = f"""extends = {json.dumps(str(REPO / "problems" / "paper-sweep.toml"))}
 [simulation]
 duration_s = 0.05
 [sweep]

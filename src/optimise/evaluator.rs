@@ -326,6 +326,16 @@ impl<F, R: Clone> Evaluator<'_, F, R> {
         lock(&self.state).history.clone()
     }
 
+    /// `count` of every requested point's record, summed (e.g. the drops behind each).
+    pub fn sum_requested(&self, count: impl Fn(&R) -> usize) -> usize {
+        lock(&self.state)
+            .cache
+            .values()
+            .filter(|e| e.requested)
+            .map(|e| count(&e.evaluation.record))
+            .sum()
+    }
+
     /// The best requested point and its evaluation (the first one on ties).
     pub fn best(&self) -> Option<(Vec<f64>, Evaluation<R>)> {
         lock(&self.state).best.clone()

@@ -74,6 +74,17 @@ impl DesignSpace {
             .collect()
     }
 
+    /// The values of `design` (by key) in the order of the variables.
+    pub fn values_of(
+        &self,
+        design: &std::collections::BTreeMap<String, f64>,
+    ) -> Vec<(String, f64)> {
+        self.variable
+            .iter()
+            .map(|v| (v.key.clone(), design[&v.key]))
+            .collect()
+    }
+
     /// Each variable's tolerance, in order.
     pub fn tolerances(&self) -> Vec<Option<f64>> {
         self.variable.iter().map(|v| v.tolerance).collect()

@@ -109,12 +109,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         .and_then(|s| SweepGrid::new(s, &study.scenarios, &records));
     stage("optimisation (replays the existing log)");
     let optimum = optimize(study, &optimise_options(study)?, None, observer)?;
-    let recommended: Vec<(String, f64)> = study
-        .design
-        .variable
-        .iter()
-        .map(|v| (v.key.clone(), optimum.best[&v.key]))
-        .collect();
+    let recommended = study.design.values_of(&optimum.best);
 
     if study.is_robust() {
         stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");

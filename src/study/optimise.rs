@@ -239,7 +239,7 @@ pub fn optimize(
         feasible,
         per_scenario: best.per_scenario,
         evaluations: outcome.evaluations,
-        simulations: outcome.evaluations * study.scenarios.len(),
+        simulations: evaluator.sum_requested(|r| r.simulations),
         fresh_evaluations: evaluator.fresh_evaluations(),
         history: outcome.history,
         options: options.clone(),

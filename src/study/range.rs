@@ -5,7 +5,8 @@
 use serde::de::{Deserializer, Error as _};
 use serde::Deserialize;
 
-use super::scenarios::{ScenarioSpec, MAX_SCENARIOS};
+use std::collections::BTreeMap;
+
 use crate::problem::{compact_number, is_machine_key, Problem, ProblemDoc, MACHINE_SECTIONS};
 use crate::{Error, Result};
 
@@ -87,7 +88,7 @@ impl Varied {
     /// The entry as written, compact, for messages.
     pub fn text(&self) -> String {
         match self {
-            Varied::List(values) => super::scenarios::list_text(values),
+            Varied::List(values) => list_text(values),
             Varied::Range(r) => format!(
                 "{{ min = {}, max = {} }}",
                 compact_number(r.min),
@@ -182,18 +183,25 @@ pub fn min_samples(key: &str, min: f64, max: f64, periodic: bool, problem: &Prob
     DEFAULT_SAMPLES
 }
 
-/// The ranges of `spec`, validated alone and against the problem `base` of `doc`: a machine
-/// key, finite ends with `min < max`, both ends valid values of the key, `samples` no fewer
-/// than the physics asks and at most [`MAX_RANGE_SAMPLES`], and every coarse sample of every
-/// range together with the `listed` scenarios at most [`MAX_SCENARIOS`].
+/// A list of values as written, compact, for messages.
+pub(super) fn list_text(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|v| compact_number(*v)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// The ranges of `vary` (`[scenarios.vary]`), validated alone and against the problem `base`
+/// of `doc`: a machine key, finite ends with `min < max`, both ends valid values of the key,
+/// `samples` no fewer than the physics asks and at most [`MAX_RANGE_SAMPLES`], and every
+/// coarse sample of every range together with the `listed` scenarios at most `limit`.
 pub(super) fn axes(
     doc: &ProblemDoc,
-    spec: &ScenarioSpec,
+    vary: &BTreeMap<String, Varied>,
     base: &Problem,
     listed: usize,
+    limit: usize,
 ) -> Result<Vec<RangeAxis>> {
     let mut axes = Vec::new();
-    for (key, varied) in &spec.vary {
+    for (key, varied) in vary {
         let Varied::Range(range) = varied else {
             continue;
         };
@@ -265,7 +273,7 @@ pub(super) fn axes(
     let count = axes
         .iter()
         .try_fold(listed, |n, a| n.checked_mul(a.samples));
-    if count.is_none_or(|n| n > MAX_SCENARIOS) {
+    if count.is_none_or(|n| n > limit) {
         let sizes: Vec<String> = axes.iter().map(|a| a.samples.to_string()).collect();
         return Err(Error::invalid(
             doc.origin(),
@@ -274,7 +282,7 @@ pub(super) fn axes(
                 "{listed} listed scenarios x {} range samples",
                 sizes.join(" x ")
             ),
-            format!("at most {MAX_SCENARIOS} scenario points in all: narrow or drop a range"),
+            format!("at most {limit} scenario points in all: narrow or drop a range"),
         ));
     }
     Ok(axes)

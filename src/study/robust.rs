@@ -25,16 +25,6 @@ pub struct DropCache {
 }
 
 impl DropCache {
-    /// Drops held.
-    pub fn len(&self) -> usize {
-        self.lock().len()
-    }
-
-    /// Whether no drop is held.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, ScenarioResult>> {
         // A panic elsewhere cannot leave a half-written entry: inserts are whole.
         self.drops.lock().unwrap_or_else(|e| e.into_inner())
@@ -173,10 +163,11 @@ impl Study {
 
     /// Whether refining quantity `q` could change the verdict: always for the force (it is
     /// the objective); for a margin whose worst sample is `-bad`, only if the true worst could
-    /// fall below the required margin. Between samples at least [`SAMPLES_PER_PERIOD`] to a
-    /// period ([`super::range::SAMPLES_PER_PERIOD`]), an oscillation's true extreme lies within `1 - cos 45°` (0.29) of its sampled
-    /// spread `spread` beyond the worst sample; a margin that clears the requirement by the
-    /// whole spread cannot bind, and its refinement would be spent for nothing.
+    /// fall below the required margin. With at least [`super::range::SAMPLES_PER_PERIOD`]
+    /// samples to a period, an oscillation's true extreme lies within `1 - cos 45°` (0.29) of
+    /// its sampled spread `spread` beyond the worst sample; a margin that clears the
+    /// requirement by the whole spread cannot bind, and its refinement would be spent for
+    /// nothing.
     fn may_bind(&self, q: Quantity, bad: f64, spread: f64) -> bool {
         match q {
             Quantity::Force => true,

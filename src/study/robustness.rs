@@ -58,12 +58,7 @@ pub fn robustness(
     }
     let twin = study.nominal();
     let nominal = optimize(&twin, &optimise_options(&twin)?, None, observer)?;
-    let nominal_design: Vec<(String, f64)> = study
-        .design
-        .variable
-        .iter()
-        .map(|v| (v.key.clone(), nominal.best[&v.key]))
-        .collect();
+    let nominal_design = study.design.values_of(&nominal.best);
     let nominal_robust = study.evaluate(&nominal_design);
     let recommended_robust = study.evaluate(recommended);
     let curves = [

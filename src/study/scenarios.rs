@@ -6,6 +6,7 @@ use std::hash::Hash;
 
 use serde::{Deserialize, Serialize};
 
+use super::range::list_text;
 use super::range::Varied;
 use crate::objective::ObjectiveValue;
 use crate::problem::{compact_number, is_machine_key, ProblemDoc, Scenario, MACHINE_SECTIONS};
@@ -250,12 +251,6 @@ fn first_repeat<T: Hash + Eq>(items: impl Iterator<Item = T>) -> Option<(usize, 
         seen.insert(item, j);
     }
     None
-}
-
-/// A list of values as written, compact, for messages.
-pub(super) fn list_text(values: &[f64]) -> String {
-    let items: Vec<String> = values.iter().map(|v| compact_number(*v)).collect();
-    format!("[{}]", items.join(", "))
 }
 
 /// The scenario weights of `spec`, normalised to sum to 1 (equal unless weighted).

@@ -64,7 +64,13 @@ impl Study {
         let spec: ScenarioSpec = doc.deserialize_part("scenarios")?;
         let scenarios = scenarios::expand(&doc, &spec)?;
         let weights = scenarios::weights(&doc, &spec, scenarios.len())?;
-        let ranges = range::axes(&doc, &spec, &base, scenarios.len())?;
+        let ranges = range::axes(
+            &doc,
+            &spec.vary,
+            &base,
+            scenarios.len(),
+            scenarios::MAX_SCENARIOS,
+        )?;
         let sweep = match doc.table().get("sweep") {
             Some(_) => {
                 let sweep: SweepSpec = doc.deserialize_part("sweep")?;
