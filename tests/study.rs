@@ -345,11 +345,18 @@ fn scenarios_combine_and_aggregate_as_declared() {
     let vary = "[scenarios.vary]\n\"rotor.speed_rpm\" = [20000.0, 30000.0]\n\
                 \"contact.friction_dynamic\" = [0.1, 0.2]\n";
     let design = [(KF.to_string(), 1e6), (CF.to_string(), 2000.0)];
+    // The base's one-value drop phase list is a setting of every scenario, not compared here.
     let overrides = |study: &Study| -> Vec<Vec<(String, f64)>> {
         study
             .scenarios
             .iter()
-            .map(|s| s.overrides.clone())
+            .map(|s| {
+                s.overrides
+                    .iter()
+                    .filter(|(k, _)| k != "amb.drop_phase_deg")
+                    .cloned()
+                    .collect()
+            })
             .collect()
     };
     let pair = |mu: f64, rpm: f64| {

@@ -321,13 +321,14 @@ fn optimize_json_prints_the_report() {
         "history increases: {history:?}"
     );
     assert_eq!(history.last().copied(), json["objective"].as_f64());
-    // The default log lands under the current directory's results/.
+    // The default log lands under the current directory's results/, named after the problem
+    // file (`two-speeds.toml`).
     let logs: Vec<_> = std::fs::read_dir(dir.path().join("results"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert!(
-        logs.len() == 1 && logs[0].starts_with("paper-") && logs[0].ends_with(".evals.jsonl"),
+        logs.len() == 1 && logs[0].starts_with("two-speeds-") && logs[0].ends_with(".evals.jsonl"),
         "{logs:?}"
     );
 }
