@@ -71,26 +71,28 @@ fn dense(study: &Study, design: &[(String, f64)], n: usize) -> (f64, f64) {
     (peak, margin)
 }
 
-/// The worst peak force and collision margin of the issue's design over the one range of
-/// the study `body` makes, and the same from a 201-point dense scan of that range.
-fn against_dense(body: &str, what: &str) -> ((f64, f64), (f64, f64)) {
+/// Checks that the worst peak force and collision margin of the issue's design over the one
+/// range of the study `body` makes lie within 1 % of a 201-point dense scan of that range (a
+/// margin may also come out below it), in fewer drops than the scan.
+fn assert_within_a_percent_of_a_dense_scan(body: &str, what: &str) {
     let dir = tempfile::tempdir().unwrap();
     let study = study(dir.path(), body);
     assert_eq!(study.ranges.len(), 1);
     let eval = study.evaluate(&knife_edge());
-    let found = worst(&study, &eval);
-    let dense = dense(&study, &knife_edge(), 201);
+    let (peak, margin) = worst(&study, &eval);
+    let (dense_peak, dense_margin) = dense(&study, &knife_edge(), 201);
     eprintln!(
-        "{what}: worst peak {} N vs dense {} N; collision margin {} vs dense {}; {} drops",
-        found.0, dense.0, found.1, dense.1, eval.simulations
+        "{what}: worst peak {peak} N vs dense {dense_peak} N; collision margin {margin} vs \
+         dense {dense_margin}; {} drops",
+        eval.simulations
     );
     assert!(eval.simulations < 201, "{} drops", eval.simulations);
-    (found, dense)
-}
-
-/// Whether a smallest margin found is within 1 % of the dense scan's, or below it.
-fn margin_close(found: f64, dense: f64) -> bool {
-    (found - dense).abs() <= 0.01 * dense.abs() || found < dense
+    assert!(peak >= 0.99 * dense_peak, "{peak} vs {dense_peak}");
+    assert!(peak <= 1.01 * dense_peak, "{peak} vs {dense_peak}");
+    assert!(
+        (margin - dense_margin).abs() <= 0.01 * dense_margin.abs() || margin < dense_margin,
+        "{margin} vs {dense_margin}"
+    );
 }
 
 /// The issue's requirement: the worst over 10000-30000 rpm lies within 1 % of a 201-point
@@ -102,13 +104,7 @@ fn the_worst_over_the_speed_range_is_within_a_percent_of_a_dense_scan() {
         "{}{FEASIBLE}[scenarios.vary]\n\"amb.drop_phase_deg\" = [0.0]\n",
         design("")
     );
-    let ((peak, margin), (dense_peak, dense_margin)) = against_dense(&body, "speed range");
-    assert!(peak >= 0.99 * dense_peak, "{peak} vs {dense_peak}");
-    assert!(peak <= 1.01 * dense_peak, "{peak} vs {dense_peak}");
-    assert!(
-        margin_close(margin, dense_margin),
-        "{margin} vs {dense_margin}"
-    );
+    assert_within_a_percent_of_a_dense_scan(&body, "speed range");
 }
 
 /// The same over the drop phase, a periodic range, at 27000 rpm where the issue's design is
@@ -119,13 +115,7 @@ fn the_worst_over_the_drop_phase_is_within_a_percent_of_a_dense_scan() {
         "{}{FEASIBLE}[scenarios.vary]\n\"rotor.speed_rpm\" = [27000.0]\n",
         design("")
     );
-    let ((peak, margin), (dense_peak, dense_margin)) = against_dense(&body, "phase range");
-    assert!(peak >= 0.99 * dense_peak, "{peak} vs {dense_peak}");
-    assert!(peak <= 1.01 * dense_peak, "{peak} vs {dense_peak}");
-    assert!(
-        margin_close(margin, dense_margin),
-        "{margin} vs {dense_margin}"
-    );
+    assert_within_a_percent_of_a_dense_scan(&body, "phase range");
 }
 
 /// The issue's soft corner: K_f 5.1e5, C_f 1118 keeps clear of the sleeve at 27000 rpm built

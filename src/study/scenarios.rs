@@ -83,10 +83,12 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         Combine::Zip => Some(zip_length(&vary)),
     };
     if count.is_none_or(|n| n > MAX_SCENARIOS) {
-        let lengths: Vec<String> = vary.values().map(|v| v.len().to_string()).collect();
-        let asked = vary
-            .values()
-            .try_fold(1u128, |n, v| n.checked_mul(v.len() as u128))
+        // Lists of one value multiply nothing and are left out of the message.
+        let sizes: Vec<usize> = vary.values().map(|v| v.len()).filter(|n| *n != 1).collect();
+        let lengths: Vec<String> = sizes.iter().map(usize::to_string).collect();
+        let asked = sizes
+            .iter()
+            .try_fold(1u128, |n, v| n.checked_mul(*v as u128))
             .map_or_else(|| "more than 2^128".to_string(), |n| n.to_string());
         return Err(Error::invalid(
             doc.origin(),
@@ -139,6 +141,12 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         }
     }
     let lists: Vec<(&String, &Vec<f64>)> = vary.iter().map(|(k, v)| (*k, *v)).collect();
+    // A key with one value is a setting of every scenario, not what tells them apart.
+    let fixed: Vec<&str> = lists
+        .iter()
+        .filter(|(_, v)| v.len() == 1 && some_list_varies(&lists))
+        .map(|(k, _)| k.as_str())
+        .collect();
     let combos: Vec<Vec<(String, f64)>> = match spec.combine {
         Combine::Product => lists.iter().fold(vec![Vec::new()], |acc, (key, values)| {
             acc.iter()
@@ -183,18 +191,12 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                 "scenarios {} and {} both {}",
                 i + 1,
                 j + 1,
-                label(&combos[j], &[])
+                label(&combos[j], &fixed)
             ),
             "distinct scenarios: with combine = \"zip\", no two positions may hold the same \
              values in every list",
         ));
     }
-    // A key with one value is a setting of every scenario, not what tells them apart.
-    let fixed: Vec<&str> = lists
-        .iter()
-        .filter(|(_, v)| v.len() == 1 && some_list_varies(&lists))
-        .map(|(k, _)| k.as_str())
-        .collect();
     Ok(combos
         .into_iter()
         .map(|overrides| Scenario {
