@@ -26,9 +26,12 @@ fn study_of(path: &Path, sets: &[&str]) -> Study {
     Study::from_doc(doc).expect("study is valid")
 }
 
-/// `problems/paper.toml` as a study, with overrides.
+/// The paper's two-speed study on `problems/paper.toml` ([`common::TWO_SPEEDS`]), with
+/// overrides.
 fn paper_study(sets: &[&str]) -> Study {
-    study_of(&common::problem_path("paper.toml"), sets)
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    let dir = DIR.get_or_init(|| tempfile::tempdir().expect("temp dir"));
+    study_of(&common::two_speed_paper(dir.path()), sets)
 }
 
 /// paper.toml's study on 0.02 s drops: cheap, and still two scenarios.
@@ -342,11 +345,18 @@ fn scenarios_combine_and_aggregate_as_declared() {
     let vary = "[scenarios.vary]\n\"rotor.speed_rpm\" = [20000.0, 30000.0]\n\
                 \"contact.friction_dynamic\" = [0.1, 0.2]\n";
     let design = [(KF.to_string(), 1e6), (CF.to_string(), 2000.0)];
+    // The base's one-value drop phase list is a setting of every scenario, not compared here.
     let overrides = |study: &Study| -> Vec<Vec<(String, f64)>> {
         study
             .scenarios
             .iter()
-            .map(|s| s.overrides.clone())
+            .map(|s| {
+                s.overrides
+                    .iter()
+                    .filter(|(k, _)| k != "amb.drop_phase_deg")
+                    .cloned()
+                    .collect()
+            })
             .collect()
     };
     let pair = |mu: f64, rpm: f64| {

@@ -10,6 +10,7 @@ use super::bearing::{bearing_check, BearingRun};
 use super::convergence::{convergence, Convergence};
 use super::grid::SweepGrid;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
+use super::robustness::{robustness, Robustness};
 use super::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
@@ -74,6 +75,8 @@ pub struct StudyResults {
     pub sensitivity: Sensitivity,
     /// The recommendation's convergence check.
     pub convergence: Convergence,
+    /// The recommendation against the nominal optimum, when the study is robust.
+    pub robustness: Option<Robustness>,
 }
 
 /// Runs what the report of `study` needs and is not already in its results files, telling
@@ -109,13 +112,12 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         .and_then(|s| SweepGrid::new(s, &study.scenarios, &records));
     stage("optimisation (replays the existing log)");
     let optimum = optimize(study, &optimise_options(study)?, None, observer)?;
-    let recommended: Vec<(String, f64)> = study
-        .design
-        .variable
-        .iter()
-        .map(|v| (v.key.clone(), optimum.best[&v.key]))
-        .collect();
+    let recommended = study.design.values_of(&optimum.best);
 
+    if study.is_robust() {
+        stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
+    }
+    let robustness = robustness(study, &recommended, observer)?;
     stage("drops of the designs shown");
     let mut shown = vec![show(study, "recommended", &recommended, false)];
     for listed in &spec.design {
@@ -142,12 +144,13 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         window,
         sensitivity,
         convergence,
+        robustness,
     })
 }
 
 impl Study {
     /// Whether `design` meets every hard constraint physically (margin >= 0, whatever margin
-    /// is required) at every scenario.
+    /// is required) at every listed scenario, built exactly (the nominal evaluation).
     pub fn holds(&self, design: &[(String, f64)]) -> bool {
         let hard: Vec<&str> = self
             .objective
@@ -156,7 +159,7 @@ impl Study {
             .filter(|(_, mode, _)| *mode == Mode::Hard)
             .map(|(name, _, _)| *name)
             .collect();
-        self.evaluate(design).per_scenario.iter().all(|r| {
+        self.evaluate_listed(design).per_scenario.iter().all(|r| {
             r.failure.is_none()
                 && hard
                     .iter()
@@ -164,9 +167,10 @@ impl Study {
         })
     }
 
-    /// The worst-case peak force of `design` over the scenarios and whether it is feasible.
+    /// The worst-case peak force of `design` over the listed scenarios and whether it is
+    /// feasible there (the nominal evaluation).
     pub fn probe(&self, design: &[(String, f64)]) -> Probe {
-        let eval = self.evaluate(design);
+        let eval = self.evaluate_listed(design);
         let peak_n = eval
             .per_scenario
             .iter()

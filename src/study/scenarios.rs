@@ -6,6 +6,8 @@ use std::hash::Hash;
 
 use serde::{Deserialize, Serialize};
 
+use super::range::list_text;
+use super::range::Varied;
 use crate::objective::ObjectiveValue;
 use crate::problem::{compact_number, is_machine_key, ProblemDoc, Scenario, MACHINE_SECTIONS};
 use crate::{Error, Result};
@@ -45,9 +47,11 @@ pub enum Combine {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
-    /// Problem key -> the values it takes, e.g. `"rotor.speed_rpm" = [20000, 30000]`.
+    /// Problem key -> the values it takes, e.g. `"rotor.speed_rpm" = [20000, 30000]`, or a
+    /// continuous range, e.g. `{ min = 10000, max = 30000 }` (`super::range`). A list of one
+    /// value sets the key for every scenario without naming it in their labels.
     #[serde(default)]
-    pub vary: BTreeMap<String, Vec<f64>>,
+    pub vary: BTreeMap<String, Varied>,
     /// How several lists combine.
     #[serde(default)]
     pub combine: Combine,
@@ -61,22 +65,30 @@ pub struct ScenarioSpec {
 /// The scenarios of `spec`: every combination (or the zipped lists) of its varied keys, each
 /// labelled `key=value ...`; the nominal scenario alone when nothing varies.
 pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenario>> {
-    if spec.vary.is_empty() {
+    let vary: BTreeMap<&String, &Vec<f64>> = spec
+        .vary
+        .iter()
+        .filter_map(|(k, v)| match v {
+            Varied::List(values) => Some((k, values)),
+            Varied::Range(_) => None,
+        })
+        .collect();
+    if vary.is_empty() {
         return Ok(vec![Scenario::nominal()]);
     }
     let count = match spec.combine {
-        Combine::Product => spec
-            .vary
+        Combine::Product => vary
             .values()
             .try_fold(1usize, |n, v| n.checked_mul(v.len())),
-        Combine::Zip => spec.vary.values().next().map(Vec::len),
+        Combine::Zip => Some(zip_length(&vary)),
     };
     if count.is_none_or(|n| n > MAX_SCENARIOS) {
-        let lengths: Vec<String> = spec.vary.values().map(|v| v.len().to_string()).collect();
-        let asked = spec
-            .vary
-            .values()
-            .try_fold(1u128, |n, v| n.checked_mul(v.len() as u128))
+        // Lists of one value multiply nothing and are left out of the message.
+        let sizes: Vec<usize> = vary.values().map(|v| v.len()).filter(|n| *n != 1).collect();
+        let lengths: Vec<String> = sizes.iter().map(usize::to_string).collect();
+        let asked = sizes
+            .iter()
+            .try_fold(1u128, |n, v| n.checked_mul(*v as u128))
             .map_or_else(|| "more than 2^128".to_string(), |n| n.to_string());
         return Err(Error::invalid(
             doc.origin(),
@@ -94,12 +106,12 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             },
         ));
     }
-    for (key, values) in &spec.vary {
+    for (key, values) in &vary {
         let bad = |allowed: String| {
             Error::invalid(
                 doc.origin(),
                 format!("scenarios.vary.{key}"),
-                list_text(values),
+                list_text(values.as_slice()),
                 allowed,
             )
         };
@@ -128,7 +140,13 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             )));
         }
     }
-    let lists: Vec<(&String, &Vec<f64>)> = spec.vary.iter().collect();
+    let lists: Vec<(&String, &Vec<f64>)> = vary.iter().map(|(k, v)| (*k, *v)).collect();
+    // A key with one value is a setting of every scenario, not what tells them apart.
+    let fixed: Vec<&str> = lists
+        .iter()
+        .filter(|(_, v)| v.len() == 1 && some_list_varies(&lists))
+        .map(|(k, _)| k.as_str())
+        .collect();
     let combos: Vec<Vec<(String, f64)>> = match spec.combine {
         Combine::Product => lists.iter().fold(vec![Vec::new()], |acc, (key, values)| {
             acc.iter()
@@ -142,8 +160,8 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                 .collect()
         }),
         Combine::Zip => {
-            let n = lists[0].1.len();
-            if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n) {
+            let n = zip_length(&vary);
+            if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n && v.len() != 1) {
                 return Err(Error::invalid(
                     doc.origin(),
                     format!("scenarios.vary.{key}"),
@@ -151,8 +169,14 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                     format!("{n} values, as many as the other lists (combine = \"zip\")"),
                 ));
             }
+            // A list of one value is the same in every scenario.
             (0..n)
-                .map(|i| lists.iter().map(|(k, v)| ((*k).clone(), v[i])).collect())
+                .map(|i| {
+                    lists
+                        .iter()
+                        .map(|(k, v)| ((*k).clone(), v[i.min(v.len() - 1)]))
+                        .collect()
+                })
                 .collect()
         }
     };
@@ -167,7 +191,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
                 "scenarios {} and {} both {}",
                 i + 1,
                 j + 1,
-                label(&combos[j])
+                label(&combos[j], &fixed)
             ),
             "distinct scenarios: with combine = \"zip\", no two positions may hold the same \
              values in every list",
@@ -176,15 +200,38 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
     Ok(combos
         .into_iter()
         .map(|overrides| Scenario {
-            label: label(&overrides),
+            label: label(&overrides, &fixed),
             overrides,
         })
         .collect())
 }
 
-/// A scenario's label: `key=value ...` in key order.
-fn label(overrides: &[(String, f64)]) -> String {
-    overrides
+/// How many scenarios zipped lists make: the length of the first list of more than one
+/// value (lists of one value are the same in every scenario), else 1.
+fn zip_length(vary: &BTreeMap<&String, &Vec<f64>>) -> usize {
+    vary.values()
+        .map(|v| v.len())
+        .find(|n| *n != 1)
+        .unwrap_or(1)
+}
+
+/// Whether some list has more than one value: then a list of one value names nothing that
+/// tells scenarios apart.
+fn some_list_varies(lists: &[(&String, &Vec<f64>)]) -> bool {
+    lists.iter().any(|(_, v)| v.len() > 1)
+}
+
+/// A scenario's label: `key=value ...` in key order, leaving out the `fixed` keys; `nominal`
+/// when nothing is left.
+fn label(overrides: &[(String, f64)], fixed: &[&str]) -> String {
+    let named: Vec<&(String, f64)> = overrides
+        .iter()
+        .filter(|(k, _)| !fixed.contains(&k.as_str()))
+        .collect();
+    if named.is_empty() {
+        return Scenario::nominal().label;
+    }
+    named
         .iter()
         .map(|(k, v)| format!("{k}={v}"))
         .collect::<Vec<_>>()
@@ -206,12 +253,6 @@ fn first_repeat<T: Hash + Eq>(items: impl Iterator<Item = T>) -> Option<(usize, 
         seen.insert(item, j);
     }
     None
-}
-
-/// A list of values as written, compact, for messages.
-pub(super) fn list_text(values: &[f64]) -> String {
-    let items: Vec<String> = values.iter().map(|v| compact_number(*v)).collect();
-    format!("[{}]", items.join(", "))
 }
 
 /// The scenario weights of `spec`, normalised to sum to 1 (equal unless weighted).
