@@ -39,6 +39,9 @@ enum Command {
     Optimize(OptimizeArgs),
     /// Write the design report (HTML and Markdown), reusing existing results.
     Report(ReportArgs),
+    /// Run one design under the [uncertainty] distributions: failure probabilities,
+    /// peak-force quantiles and Sobol indices; resumable and shardable like sweeps.
+    Uncertainty(UncertaintyArgs),
 }
 
 /// Options that change a problem before it is resolved.
@@ -279,6 +282,95 @@ fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
     Ok(())
 }
 
+#[derive(Args)]
+struct UncertaintyArgs {
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Samples instead of the file's uncertainty.samples.
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Results file (CSV); default `results/<problem>-<hash>.uncertainty.csv`. An existing file
+    /// of the same study is resumed.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    /// Run only shard I of N (1-based), as for sweeps.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Number of shards when the index comes from JOB_COMPLETION_INDEX.
+    #[arg(long, value_name = "N")]
+    shard_count: Option<usize>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
+    // --kf and --cf name the design to verify, not overrides of the study's design variables.
+    let given = [
+        ("buffer.stiffness_n_per_m", args.problem.kf),
+        ("buffer.damping_n_s_per_m", args.problem.cf),
+    ];
+    let problem = ProblemArgs {
+        kf: None,
+        cf: None,
+        problem: args.problem.problem.clone(),
+        rpm: args.problem.rpm,
+        duration: args.problem.duration,
+        set: args.problem.set.clone(),
+        results: args.problem.results.clone(),
+    };
+    let study = problem.study()?;
+    let design = study::design_at(&study, &given)?;
+    let options = study::UncertaintyOptions {
+        samples: args.samples,
+        out: args.out.clone(),
+        shard: Shard::resolve(
+            args.shard.as_deref(),
+            args.shard_count,
+            &ShardEnv::from_process(),
+        )?,
+    };
+    let outcome = study::uncertainty(&study, &design, &options, &Bars::default())?;
+    let Some(summary) = &outcome.summary else {
+        out.push_str(&format!(
+            "{}: {} of {} drops in shard {}: {} simulated, {} already done; merge the shards \
+             (rotordrop merge ... --out FILE.csv) and rerun with --out FILE.csv for the summary\n",
+            outcome.path.display(),
+            outcome.shard_cases,
+            outcome.cases,
+            options.shard,
+            outcome.evaluated,
+            outcome.skipped
+        ));
+        return Ok(());
+    };
+    if args.json {
+        /// The summary's keys, then where its drops are.
+        #[derive(serde::Serialize)]
+        struct Printed<'a> {
+            #[serde(flatten)]
+            summary: &'a study::UncertaintySummary,
+            results: &'a std::path::Path,
+            drops: usize,
+            simulated: usize,
+        }
+        let printed = Printed {
+            summary,
+            results: &outcome.path,
+            drops: outcome.cases,
+            simulated: outcome.evaluated,
+        };
+        out.push_str(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&printed).expect("summary serialises")
+        ));
+    } else {
+        out.push_str(&rotordrop::report::uncertainty_table(summary));
+        out.push_str(&format!("results {}\n", outcome.path.display()));
+    }
+    Ok(())
+}
+
 /// Progress on stderr: stage names as lines, sweeps and optimisations as indicatif bars, which
 /// stay hidden when stderr is not a terminal.
 #[derive(Default)]
@@ -341,6 +433,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => merge(args, &mut out),
         Command::Optimize(args) => optimize(args, &mut out),
         Command::Report(args) => report(args, &mut out),
+        Command::Uncertainty(args) => uncertainty(args, &mut out),
     };
     // A reader that closes the pipe early (`| head`) has what it wanted: not an error.
     if let Err(e) = std::io::stdout().write_all(out.as_bytes()) {

@@ -10,14 +10,15 @@ use super::Problem;
 use crate::{Error, Result};
 
 /// Top-level sections that describe a study (objective, design space, scenarios, sweep grid,
-/// optimiser, report) rather than the machine: read by their own modules.
-pub const STUDY_SECTIONS: [&str; 6] = [
+/// optimiser, report, uncertainty) rather than the machine: read by their own modules.
+pub const STUDY_SECTIONS: [&str; 7] = [
     "objective",
     "design",
     "scenarios",
     "sweep",
     "optimise",
     "report",
+    "uncertainty",
 ];
 
 /// Top-level sections that describe the machine and the run: the only ones `simulate` reads.

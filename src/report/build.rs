@@ -9,6 +9,7 @@ use super::sections::{
     provenance_section, recommendation_section, recommendation_warnings, sensitivity_section,
     time_section, window_section,
 };
+use super::uncertainty::uncertainty_section;
 use super::Report;
 use crate::progress::Observer;
 use crate::study::{gather, Study, SENSITIVITY_STEP};
@@ -53,9 +54,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             SENSITIVITY_STEP * 100.0
         ));
     }
-    let report = Report {
-        title: format!("Elastic-buffer design report: {}", study.doc.origin()),
-        sections: vec![
+    let mut sections = vec![
             recommendation_section(study, optimum, &results.window, grid, &warnings),
             window_section(study, optimum, &results.window, grid, paper)?,
             collision_section(study, optimum, grid, paper)?,
@@ -66,7 +65,14 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             convergence_section(&results.convergence),
             paper_section(optimum, grid, paper),
             provenance_section(study, &results.swept.path, &optimum.log),
-        ],
+        ];
+    if let Some(summary) = results.uncertainty.as_ref().and_then(|u| u.summary.as_ref()) {
+        // Beside the sensitivity to the design variables, before the optimiser's details.
+        sections.insert(6, uncertainty_section(summary)?);
+    }
+    let report = Report {
+        title: format!("Elastic-buffer design report: {}", study.doc.origin()),
+        sections,
     };
     super::write_report(&report, dir)?;
     Ok(ReportOutcome {

@@ -17,6 +17,7 @@ mod orbit;
 mod page;
 mod sections;
 mod time;
+mod uncertainty;
 
 pub use build::{build_report, ReportOutcome};
 pub use colour::ColourScale;
@@ -26,3 +27,4 @@ pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
 pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
 pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};
+pub use uncertainty::{render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars};

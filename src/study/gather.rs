@@ -12,6 +12,7 @@ use super::optimise::{optimise_options, optimize, OptimiseReport};
 use super::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
+use super::uncertainty::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::window::{design_window, WindowEdge};
 use super::Study;
 use crate::objective::Mode;
@@ -71,6 +72,8 @@ pub struct StudyResults {
     pub sensitivity: Sensitivity,
     /// The recommendation's convergence check.
     pub convergence: Convergence,
+    /// The recommendation under the `[uncertainty]` distributions, when the file has them.
+    pub uncertainty: Option<UncertaintyOutcome>,
 }
 
 /// Runs what the report of `study` needs and is not already in its results files, telling
@@ -126,6 +129,14 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
     let convergence = convergence(study, &recommended)?;
+    let uncertainty = match study.doc.table().get("uncertainty") {
+        Some(_) => {
+            stage("uncertainty of the recommendation (resumes from existing results)");
+            let options = UncertaintyOptions::default();
+            Some(uncertainty(study, &recommended, &options, observer)?)
+        }
+        None => None,
+    };
     Ok(StudyResults {
         spec,
         swept,
@@ -136,6 +147,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         window,
         sensitivity,
         convergence,
+        uncertainty,
     })
 }
 

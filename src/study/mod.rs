@@ -6,23 +6,29 @@
 //! `design` (design variables), `scenarios` (expansion and aggregation), `evaluate` (one
 //! design over every scenario), `records` (the typed sweep row), `sweep` and `optimise` (the
 //! drivers), `drop` (one drop), `shown` (traced drops for figures), `window`, `sensitivity`,
-//! `convergence` and `grid` (the analyses), `paper` (the paper's window) and `gather`
-//! (everything a report shows).
+//! `convergence` and `grid` (the analyses), `paper` (the paper's window), `gather`
+//! (everything a report shows), and the uncertainty study: `uncertainty` (the
+//! `[uncertainty]` section and its run), `distribution`, `sobol` (points and indices) and
+//! `probability` (intervals, quantiles).
 
 mod convergence;
 mod design;
+mod distribution;
 mod drop;
 mod evaluate;
 mod gather;
 mod grid;
 mod optimise;
 mod paper;
+mod probability;
 mod records;
 mod scenarios;
 mod sensitivity;
 mod setup;
 mod shown;
+mod sobol;
 mod sweep;
+mod uncertainty;
 mod window;
 
 pub use convergence::{
@@ -41,4 +47,10 @@ pub use sensitivity::{sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVI
 pub use setup::Study;
 pub use shown::{show, traced_problem, ShownDesign, ShownRun, TRACE_INTERVAL_S};
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
+pub use uncertainty::{
+    design_at, uncertainty, uncertainty_scenarios, ForceQuantiles, SobolIndices, Uncertainty,
+    UncertaintyOptions, UncertaintyOutcome, UncertaintySpec, UncertaintySummary,
+};
+pub use distribution::Distribution;
+pub use probability::{clopper_pearson, Proportion};
 pub use window::{design_window, WindowEdge, EDGE_STEPS};

@@ -183,7 +183,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
 }
 
 /// A scenario's label: `key=value ...` in key order.
-fn label(overrides: &[(String, f64)]) -> String {
+pub(super) fn label(overrides: &[(String, f64)]) -> String {
     overrides
         .iter()
         .map(|(k, v)| format!("{k}={v}"))

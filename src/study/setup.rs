@@ -257,7 +257,7 @@ impl Study {
 
     /// Resolves `values` under `scenario`; an invalid result names the point as `what` and
     /// asks to narrow `narrow`.
-    fn check_point(
+    pub(super) fn check_point(
         &self,
         values: &[(String, f64)],
         scenario: &Scenario,
@@ -298,7 +298,7 @@ impl Study {
     }
 
     /// Checks that `key` is a numeric problem key and that `value` is valid for it.
-    fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
+    pub(super) fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
         if !is_machine_key(key) {
             return Err(Error::invalid(
                 self.doc.origin(),

@@ -303,7 +303,8 @@ pub struct Case {
 }
 
 impl Case {
-    fn new(index: usize, values: Vec<(String, f64)>, scenario: &Scenario) -> Case {
+    /// The case at `index` of a list: `values` under `scenario`, with its id.
+    pub fn new(index: usize, values: Vec<(String, f64)>, scenario: &Scenario) -> Case {
         // The hash makes an id from an edited grid differ from the old one at the same index,
         // so stale rows can never pass for results of the new grid.
         let mut hash = Fnv1a::default();

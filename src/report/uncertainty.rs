@@ -1,0 +1,330 @@
+//! The uncertainty verification of a design: its table of failure probabilities, intervals and
+//! force quantiles (for the page and the command line), and the bar chart of its Sobol indices.
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use serde::{Deserialize, Serialize};
+
+use super::chart::{chart, draw_title, Mesh, TITLE_H};
+use super::colour::series_colour;
+use super::draw::{
+    draw_legend, invalid, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT,
+    LABEL_SIZE,
+};
+use super::{format_number, Figure, Section, Table};
+use crate::study::{Distribution, SobolIndices, UncertaintySummary};
+
+/// Width of the sensitivity chart (px).
+const BAR_WIDTH: u32 = 760;
+/// Height given to each input's pair of bars (px).
+const ROW_H: u32 = 64;
+
+/// Sobol indices to draw as bars: per input, its first-order and total index with intervals.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensitivityBars {
+    /// Figure title.
+    pub title: String,
+    /// The output the indices are of, for the axis, e.g. "peak CB contact force".
+    pub output: String,
+    /// One row per input.
+    pub rows: Vec<SensitivityBar>,
+}
+
+/// One input's indices.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensitivityBar {
+    /// The input's name.
+    pub label: String,
+    /// First-order index and its interval `[low, high]`.
+    pub first_order: (f64, [f64; 2]),
+    /// Total index and its interval `[low, high]`.
+    pub total: (f64, [f64; 2]),
+}
+
+/// Renders the indices as horizontal bars, first-order above total for each input, each with
+/// its interval as a whisker; the axis spans 0 to 1 (wider if an estimate or interval is).
+pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
+    let values = || {
+        fig.rows.iter().flat_map(|r| {
+            [r.first_order, r.total]
+                .into_iter()
+                .flat_map(|(v, [lo, hi])| [v, lo, hi])
+        })
+    };
+    if fig.rows.is_empty() || !values().any(f64::is_finite) {
+        return Err(invalid(
+            &fig.title,
+            "rows",
+            "no finite index",
+            "at least one input with a finite index",
+        ));
+    }
+    let (lo, hi) = values()
+        .filter(|v| v.is_finite())
+        .fold((0.0_f64, 1.0_f64), |(a, b), v| (a.min(v), b.max(v)));
+    let x = Axis::new(AxisMap::Linear, lo, hi);
+    let n = fig.rows.len() as f64;
+    let y = Axis::new(AxisMap::Linear, 0.0, n);
+    let legend = vec![
+        LegendEntry {
+            swatch: Swatch::Line(series_colour(0)),
+            label: "first-order index S_i".into(),
+        },
+        LegendEntry {
+            swatch: Swatch::Line(series_colour(1)),
+            label: "total index S_Ti".into(),
+        },
+        LegendEntry {
+            swatch: Swatch::Line(BLACK),
+            label: "95 % bootstrap interval".into(),
+        },
+    ];
+    let legend_h = legend_height(&legend, BAR_WIDTH);
+    let panel_h = ROW_H * fig.rows.len() as u32 + 80;
+    svg(
+        &fig.title,
+        (BAR_WIDTH, TITLE_H + panel_h + legend_h),
+        |root| {
+            draw_title(root, &fig.title, BAR_WIDTH)?;
+            let (_, rest) = root.split_vertically(TITLE_H);
+            let (chart_area, legend_area) = rest.split_vertically(panel_h);
+            let x_desc = format!("Sobol index of the {}", fig.output);
+            let mut chart = chart(&chart_area, (&x, &y), (&x_desc, ""), Mesh::Grid)?;
+            for (i, row) in fig.rows.iter().enumerate() {
+                // The first input at the top.
+                let top = n - i as f64;
+                for (j, (value, [low, high])) in [row.first_order, row.total].iter().enumerate()
+                {
+                    let (y0, y1) = (top - 0.45 - 0.25 * j as f64, top - 0.25 - 0.25 * j as f64);
+                    if value.is_finite() {
+                        chart.draw_series(std::iter::once(Rectangle::new(
+                            [(0.0, y0), (*value, y1)],
+                            series_colour(j).filled(),
+                        )))?;
+                    }
+                    if low.is_finite() && high.is_finite() {
+                        let mid = 0.5 * (y0 + y1);
+                        chart.draw_series(std::iter::once(PathElement::new(
+                            vec![(*low, mid), (*high, mid)],
+                            BLACK.stroke_width(2),
+                        )))?;
+                    }
+                }
+                chart.draw_series(std::iter::once(Text::new(
+                    row.label.clone(),
+                    (lo, top - 0.05),
+                    (FONT, LABEL_SIZE)
+                        .into_font()
+                        .color(&BLACK)
+                        .pos(Pos::new(HPos::Left, VPos::Top)),
+                )))?;
+            }
+            draw_legend(&legend_area, &legend)
+        },
+    )
+}
+
+/// A distribution as one line: `uniform 0.15 to 0.25`, `normal 1 ± 0.1 (sd)`, ...
+fn distribution_text(d: &Distribution) -> String {
+    let f = |v: f64| format_number(v);
+    match *d {
+        Distribution::Uniform { min, max } => format!("uniform {} to {}", f(min), f(max)),
+        Distribution::Normal { mean, sd } => format!("normal, mean {}, sd {}", f(mean), f(sd)),
+        Distribution::TruncatedNormal { mean, sd, min, max } => format!(
+            "normal, mean {}, sd {}, cut to {} .. {}",
+            f(mean),
+            f(sd),
+            f(min),
+            f(max)
+        ),
+        Distribution::Lognormal { median, sigma_log } => {
+            format!("lognormal, median {}, sigma of ln {}", f(median), f(sigma_log))
+        }
+    }
+}
+
+/// Percent with enough digits for small probabilities.
+fn percent(p: f64) -> String {
+    if p.is_finite() {
+        format!("{:.2} %", p * 100.0)
+    } else {
+        "-".into()
+    }
+}
+
+/// The failure-probability table: each constraint and `any`, with failures counted.
+fn probability_table(s: &UncertaintySummary) -> Table {
+    let rows = s
+        .failure_probability
+        .iter()
+        .map(|(name, p)| {
+            let counted = name == "any" || s.counted_constraints.contains(name);
+            vec![
+                name.clone(),
+                format!("{}", (p.estimate * s.samples as f64).round()),
+                percent(p.estimate),
+                format!("{} .. {}", percent(p.ci_low), percent(p.ci_high)),
+                if counted { "yes" } else { "reported only" }.into(),
+            ]
+        })
+        .collect();
+    Table {
+        caption: format!(
+            "Probability that each requirement fails (margin below {}) over {} samples, with its {} interval; `any` is a sample failing any counted requirement or a drop that could not be finished.",
+            format_number(s.required_margin),
+            s.samples,
+            s.interval
+        ),
+        header: vec![
+            "requirement".into(),
+            "failures".into(),
+            "P(failure)".into(),
+            "95 % interval".into(),
+            "counted in any".into(),
+        ],
+        rows,
+    }
+}
+
+/// The force quantiles and the distributions, as a table.
+fn force_table(s: &UncertaintySummary) -> Table {
+    let f = &s.peak_contact_force_n;
+    Table {
+        caption: "Peak CB contact force over the samples (N).".into(),
+        header: ["mean", "P50", "P95", "P99", "max"]
+            .map(String::from)
+            .to_vec(),
+        rows: vec![[f.mean, f.p50, f.p95, f.p99, f.max]
+            .map(format_number)
+            .to_vec()],
+    }
+}
+
+/// Each input's indices, in key order.
+fn bars(indices: &SobolIndices) -> Vec<SensitivityBar> {
+    indices
+        .first_order
+        .keys()
+        .map(|key| SensitivityBar {
+            label: key.clone(),
+            first_order: (indices.first_order[key], indices.first_order_interval[key]),
+            total: (indices.total[key], indices.total_interval[key]),
+        })
+        .collect()
+}
+
+/// The tables of a summary: probabilities, force quantiles and (when computed) the indices.
+fn summary_tables(s: &UncertaintySummary) -> Vec<Table> {
+    let mut tables = vec![probability_table(s), force_table(s)];
+    if let Some(indices) = &s.sensitivity {
+        let index = |v: f64| format!("{v:.3}");
+        tables.push(Table {
+            caption: format!(
+                "Sobol indices of the peak force (Saltelli 2010 first-order, Jansen 1999 total estimators, {} rows, 95 % percentile intervals from {} bootstrap resamples).",
+                indices.samples, indices.bootstrap
+            ),
+            header: vec![
+                "input".into(),
+                "first-order S_i".into(),
+                "interval".into(),
+                "total S_Ti".into(),
+                "interval".into(),
+            ],
+            rows: bars(indices)
+                .iter()
+                .map(|r| {
+                    vec![
+                        r.label.clone(),
+                        index(r.first_order.0),
+                        format!("{} .. {}", index(r.first_order.1[0]), index(r.first_order.1[1])),
+                        index(r.total.0),
+                        format!("{} .. {}", index(r.total.1[0]), index(r.total.1[1])),
+                    ]
+                })
+                .collect(),
+        });
+    }
+    tables
+}
+
+/// The section of the report: what was drawn, the tables and the sensitivity chart.
+pub(super) fn uncertainty_section(s: &UncertaintySummary) -> crate::Result<Section> {
+    let drawn: Vec<String> = s
+        .distributions
+        .iter()
+        .map(|(key, d)| format!("{key}: {}", distribution_text(d)))
+        .collect();
+    let design: Vec<String> = s
+        .design
+        .iter()
+        .map(|(k, v)| format!("{k} = {}", format_number(*v)))
+        .collect();
+    let mut paragraphs = vec![
+        format!(
+            "The recommended design ({}) dropped {} times with its uncertain inputs drawn on scrambled Sobol points: {}. Each sample is dropped under every scenario point ({}) and takes their {:?} aggregate.",
+            design.join(", "),
+            s.samples,
+            drawn.join("; "),
+            s.scenarios.join(", "),
+            s.aggregate
+        ),
+        format!(
+            "Probability that any requirement fails: {} (95 % interval {} to {}).",
+            percent(s.failure_probability["any"].estimate),
+            percent(s.failure_probability["any"].ci_low),
+            percent(s.failure_probability["any"].ci_high)
+        ),
+    ];
+    let mut warnings = Vec::new();
+    if s.failed_samples + s.uncertain_samples > 0 {
+        warnings.push(format!(
+            "{} samples had a drop that could not be finished and {} a drop the accuracy guard could not settle; both count as failures.",
+            s.failed_samples, s.uncertain_samples
+        ));
+    }
+    let mut figures = Vec::new();
+    if let Some(indices) = &s.sensitivity {
+        let fig = SensitivityBars {
+            title: "Which uncertainty drives the peak force".into(),
+            output: "peak CB contact force".into(),
+            rows: bars(indices),
+        };
+        match render_sensitivity_bars(&fig) {
+            Ok(svg) => figures.push(Figure {
+                id: "uncertainty-sensitivity".into(),
+                caption: "First-order and total Sobol indices of the peak CB contact force under the [uncertainty] distributions, with their 95 % bootstrap intervals. A total index well above the first-order one means the input acts through interactions.".into(),
+                svg,
+            }),
+            Err(_) => paragraphs.push(
+                "The Sobol indices could not be estimated (a drop behind them failed or the force did not vary).".into(),
+            ),
+        }
+    }
+    Ok(Section {
+        heading: "Robustness: uncertainty".into(),
+        paragraphs,
+        tables: summary_tables(s),
+        figures,
+        warnings,
+    })
+}
+
+/// The summary as plain text for the command line: the probability and force tables and the
+/// indices.
+pub fn uncertainty_table(s: &UncertaintySummary) -> String {
+    let mut out = String::new();
+    let line = |out: &mut String, cells: &[String]| {
+        let padded: Vec<String> = cells.iter().map(|c| format!("{c:<22}")).collect();
+        out.push_str(padded.join(" ").trim_end());
+        out.push('\n');
+    };
+    for table in summary_tables(s) {
+        out.push_str(&format!("{}\n", table.caption));
+        line(&mut out, &table.header);
+        for row in &table.rows {
+            line(&mut out, row);
+        }
+        out.push('\n');
+    }
+    out
+}
