@@ -55,18 +55,22 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         ));
     }
     let mut sections = vec![
-            recommendation_section(study, optimum, &results.window, grid, &warnings),
-            window_section(study, optimum, &results.window, grid, paper)?,
-            collision_section(study, optimum, grid, paper)?,
-            orbit_section(study, &results.shown)?,
-            time_section(study, &results.shown)?,
-            sensitivity_section(&results.sensitivity),
-            optimisation_section(optimum, grid)?,
-            convergence_section(&results.convergence),
-            paper_section(optimum, grid, paper),
-            provenance_section(study, &results.swept.path, &optimum.log),
-        ];
-    if let Some(summary) = results.uncertainty.as_ref().and_then(|u| u.summary.as_ref()) {
+        recommendation_section(study, optimum, &results.window, grid, &warnings),
+        window_section(study, optimum, &results.window, grid, paper)?,
+        collision_section(study, optimum, grid, paper)?,
+        orbit_section(study, &results.shown)?,
+        time_section(study, &results.shown)?,
+        sensitivity_section(&results.sensitivity),
+        optimisation_section(optimum, grid)?,
+        convergence_section(&results.convergence),
+        paper_section(optimum, grid, paper),
+        provenance_section(study, &results.swept.path, &optimum.log),
+    ];
+    if let Some(summary) = results
+        .uncertainty
+        .as_ref()
+        .and_then(|u| u.summary.as_ref())
+    {
         // Beside the sensitivity to the design variables, before the optimiser's details.
         sections.insert(6, uncertainty_section(summary)?);
     }

@@ -27,4 +27,6 @@ pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
 pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
 pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};
-pub use uncertainty::{render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars};
+pub use uncertainty::{
+    render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars,
+};

@@ -8,8 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_title, Mesh, TITLE_H};
 use super::colour::series_colour;
 use super::draw::{
-    draw_legend, invalid, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT,
-    LABEL_SIZE,
+    draw_legend, invalid, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
 use super::{format_number, Figure, Section, Table};
 use crate::study::{Distribution, SobolIndices, UncertaintySummary};
@@ -93,8 +92,7 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
             for (i, row) in fig.rows.iter().enumerate() {
                 // The first input at the top.
                 let top = n - i as f64;
-                for (j, (value, [low, high])) in [row.first_order, row.total].iter().enumerate()
-                {
+                for (j, (value, [low, high])) in [row.first_order, row.total].iter().enumerate() {
                     let (y0, y1) = (top - 0.45 - 0.25 * j as f64, top - 0.25 - 0.25 * j as f64);
                     if value.is_finite() {
                         chart.draw_series(std::iter::once(Rectangle::new(
@@ -138,7 +136,11 @@ fn distribution_text(d: &Distribution) -> String {
             f(max)
         ),
         Distribution::Lognormal { median, sigma_log } => {
-            format!("lognormal, median {}, sigma of ln {}", f(median), f(sigma_log))
+            format!(
+                "lognormal, median {}, sigma of ln {}",
+                f(median),
+                f(sigma_log)
+            )
         }
     }
 }

@@ -75,9 +75,7 @@ impl Distribution {
             Distribution::Uniform { min, max } | Distribution::TruncatedNormal { min, max, .. } => {
                 (min, max)
             }
-            Distribution::Normal { mean, sd } => {
-                (mean - TAIL_SIGMAS * sd, mean + TAIL_SIGMAS * sd)
-            }
+            Distribution::Normal { mean, sd } => (mean - TAIL_SIGMAS * sd, mean + TAIL_SIGMAS * sd),
             Distribution::Lognormal { median, sigma_log } => (
                 median * (-TAIL_SIGMAS * sigma_log).exp(),
                 median * (TAIL_SIGMAS * sigma_log).exp(),
@@ -157,9 +155,15 @@ mod tests {
 
     #[test]
     fn means_match_their_closed_forms() {
-        let uniform = Distribution::Uniform { min: 5e-6, max: 20e-6 };
+        let uniform = Distribution::Uniform {
+            min: 5e-6,
+            max: 20e-6,
+        };
         assert!((mean(&uniform) - 12.5e-6).abs() < 1e-15);
-        let normal = Distribution::Normal { mean: 0.2, sd: 0.02 };
+        let normal = Distribution::Normal {
+            mean: 0.2,
+            sd: 0.02,
+        };
         assert!((mean(&normal) - 0.2).abs() < 1e-9);
         // Lognormal mean: median exp(sigma^2 / 2).
         let lognormal = Distribution::Lognormal {
@@ -197,8 +201,17 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         let name = |d: Distribution| d.check().map(|(name, _, _)| name);
-        assert_eq!(name(Distribution::Normal { mean: 1.0, sd: -1.0 }), Some("sd"));
-        assert_eq!(name(Distribution::Uniform { min: 2.0, max: 1.0 }), Some("min"));
+        assert_eq!(
+            name(Distribution::Normal {
+                mean: 1.0,
+                sd: -1.0
+            }),
+            Some("sd")
+        );
+        assert_eq!(
+            name(Distribution::Uniform { min: 2.0, max: 1.0 }),
+            Some("min")
+        );
         let crossed = Distribution::TruncatedNormal {
             mean: 0.0,
             sd: 1.0,
@@ -218,6 +231,12 @@ mod tests {
             sigma_log: 0.1,
         };
         assert_eq!(name(lognormal), Some("median"));
-        assert_eq!(name(Distribution::Uniform { min: 0.0, max: f64::NAN }), Some("max"));
+        assert_eq!(
+            name(Distribution::Uniform {
+                min: 0.0,
+                max: f64::NAN
+            }),
+            Some("max")
+        );
     }
 }

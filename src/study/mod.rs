@@ -35,12 +35,14 @@ pub use convergence::{
     convergence, tightened, Convergence, ConvergenceRow, CONVERGENCE_LIMIT, TIGHTENING,
 };
 pub use design::{DesignSpace, Variable};
+pub use distribution::Distribution;
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
 pub use gather::{gather, ListedDesign, ReportSpec, StudyResults};
 pub use grid::{GridPoint, SweepGrid};
 pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
+pub use probability::{clopper_pearson, Proportion};
 pub use records::SweepRow;
 pub use scenarios::{aggregate, Aggregate, Combine, ScenarioSpec};
 pub use sensitivity::{sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP};
@@ -48,9 +50,7 @@ pub use setup::Study;
 pub use shown::{show, traced_problem, ShownDesign, ShownRun, TRACE_INTERVAL_S};
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
 pub use uncertainty::{
-    design_at, uncertainty, uncertainty_scenarios, ForceQuantiles, SobolIndices, Uncertainty,
-    UncertaintyOptions, UncertaintyOutcome, UncertaintySpec, UncertaintySummary,
+    design_at, uncertainty, uncertainty_scenarios, ForceQuantiles, Reliability, SobolIndices,
+    Uncertainty, UncertaintyOptions, UncertaintyOutcome, UncertaintySpec, UncertaintySummary,
 };
-pub use distribution::Distribution;
-pub use probability::{clopper_pearson, Proportion};
 pub use window::{design_window, WindowEdge, EDGE_STEPS};

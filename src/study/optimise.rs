@@ -8,7 +8,9 @@ use serde::Serialize;
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
 use super::setup::create_parent;
+use super::uncertainty::Reliability;
 use super::Study;
+use crate::hash::content_hash;
 use crate::objective::ObjectiveValue;
 use crate::optimise::{optimise, Bounds, Evaluation, Evaluator, Method, OptimiseOptions};
 use crate::problem::compact_number;
@@ -186,7 +188,11 @@ pub fn optimize(
         start: unit_start(study, options)?,
         ..options.clone()
     };
-    let hash = study.design_hash();
+    let reliability = Reliability::of(study)?;
+    let hash = match &reliability {
+        Some(r) => content_hash(&(study.design_hash(), r.hash())),
+        None => study.design_hash(),
+    };
     let log = log.map_or_else(
         || study.results_path(&hash, "evals.jsonl"),
         Path::to_path_buf,
@@ -196,7 +202,10 @@ pub fn optimize(
     let penalty = study.objective.failure_penalty;
     let budget = options.max_evals;
     let evaluator = Evaluator::new(|u: &[f64]| {
-        let evaluation = study.evaluate(&design.point(u));
+        let mut evaluation = study.evaluate(&design.point(u));
+        if let Some(reliability) = &reliability {
+            evaluation = reliability.evaluate(study, evaluation);
+        }
         let failures: Vec<String> = evaluation
             .per_scenario
             .iter()
@@ -237,7 +246,8 @@ pub fn optimize(
         feasible,
         per_scenario: best.per_scenario,
         evaluations: outcome.evaluations,
-        simulations: outcome.evaluations * study.scenarios.len(),
+        simulations: outcome.evaluations
+            * (study.scenarios.len() + reliability.as_ref().map_or(0, |r| r.drops())),
         fresh_evaluations: evaluator.fresh_evaluations(),
         history: outcome.history,
         options: options.clone(),

@@ -31,8 +31,7 @@ fn erfc(x: f64) -> f64 {
                     + t * (-0.186_288_06
                         + t * (0.278_868_07
                             + t * (-1.135_203_98
-                                + t * (1.488_515_87
-                                    + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
     let r = t * poly.exp();
     if x >= 0.0 {
         r
@@ -130,7 +129,10 @@ fn solve_decreasing(tail: impl Fn(f64) -> f64, target: f64) -> f64 {
 /// failure probability of a good design lies in; a bound engineers build on must not be
 /// optimistic. Its ends solve `P(X >= k | p_low) = 0.025` and `P(X <= k | p_high) = 0.025`.
 pub fn clopper_pearson(failures: usize, samples: usize) -> Proportion {
-    assert!(failures <= samples && samples > 0, "{failures} of {samples}");
+    assert!(
+        failures <= samples && samples > 0,
+        "{failures} of {samples}"
+    );
     let half_alpha = 0.025;
     let ci_low = if failures == 0 {
         0.0
@@ -175,7 +177,10 @@ mod tests {
         for p in [1e-7, 1e-3, 0.1, 0.3, 0.7, 0.95, 1.0 - 1e-6] {
             let back = normal_cdf(normal_quantile(p));
             // Limited by erfc's 1.2e-7 relative error.
-            assert!((back - p).abs() < 2e-7 * p.min(1.0 - p).max(1e-3), "{p}: {back}");
+            assert!(
+                (back - p).abs() < 2e-7 * p.min(1.0 - p).max(1e-3),
+                "{p}: {back}"
+            );
         }
     }
 

@@ -271,7 +271,10 @@ mod tests {
             worst_error(&found.first_order, &first),
             worst_error(&found.total, &total),
         );
-        assert!(e1 < 0.002 && et < 0.0015, "first {e1}, total {et}: {found:?}");
+        assert!(
+            e1 < 0.002 && et < 0.0015,
+            "first {e1}, total {et}: {found:?}"
+        );
         // The two inputs with a = 99 matter to 1e-4: nothing like the first input.
         assert!(found.total[4].estimate < 0.01 && found.total[0].estimate > 0.5);
     }
@@ -279,8 +282,14 @@ mod tests {
     #[test]
     fn more_rows_bring_the_estimates_closer() {
         let (first, _) = ishigami_indices();
-        let coarse = worst_error(&indices(&design(256, 3, ishigami), 0, 1).first_order, &first);
-        let fine = worst_error(&indices(&design(8192, 3, ishigami), 0, 1).first_order, &first);
+        let coarse = worst_error(
+            &indices(&design(256, 3, ishigami), 0, 1).first_order,
+            &first,
+        );
+        let fine = worst_error(
+            &indices(&design(8192, 3, ishigami), 0, 1).first_order,
+            &first,
+        );
         assert!(fine < coarse, "256 rows: {coarse}, 8192 rows: {fine}");
     }
 

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::distribution::Distribution;
+use super::evaluate::DesignEvaluation;
 use super::probability::{clopper_pearson, quantile, Proportion};
 use super::records::SweepRow;
 use super::scenarios::{label, Aggregate};
@@ -17,7 +18,7 @@ use super::setup::create_parent;
 use super::sobol::{self, SaltelliOutputs, MAX_INPUTS, MAX_POINTS};
 use super::Study;
 use crate::hash::content_hash;
-use crate::objective::Mode;
+use crate::objective::{Mode, ObjectiveValue};
 use crate::problem::{compact_number, is_machine_key, Scenario, MACHINE_SECTIONS};
 use crate::progress::Observer;
 use crate::sweep::{self, Case, Shard, Store, TableHeader, MAX_CASES};
@@ -46,6 +47,10 @@ pub struct UncertaintySpec {
     /// Bootstrap resamples behind the Sobol indices' intervals.
     #[serde(default = "default_bootstrap")]
     pub bootstrap: usize,
+    /// With it, `optimize` (and so `report`) is reliability-based: a design is feasible only
+    /// if the upper end of the 95 % interval of P(any failure) is at most this, and the
+    /// objective is its P95 peak force. Every design is dropped at the same samples.
+    pub max_failure_probability: Option<f64>,
     /// Problem key -> its distribution, e.g.
     /// `"contact.friction_dynamic" = { distribution = "uniform", min = 0.15, max = 0.25 }`.
     #[serde(default)]
@@ -148,6 +153,8 @@ impl Uncertainty {
         if let Some((n, option)) = samples {
             spec.samples = n;
             samples_origin = option.to_string();
+            // Fewer samples asked for on the command line take the indices' rows down too.
+            spec.sensitivity_samples = spec.sensitivity_samples.map(|ns| ns.min(n));
         }
         let keys: Vec<&str> = spec.vary.keys().map(String::as_str).collect();
         let (scenarios, weights) = uncertainty_scenarios(study, &keys);
@@ -168,10 +175,7 @@ impl Uncertainty {
         let doc = &study.doc;
         let spec = &self.spec;
         if spec.vary.is_empty() {
-            return Err(doc.invalid(
-                "uncertainty.vary",
-                "at least one key with its distribution",
-            ));
+            return Err(doc.invalid("uncertainty.vary", "at least one key with its distribution"));
         }
         if spec.vary.len() > MAX_INPUTS {
             return Err(Error::invalid(
@@ -201,6 +205,24 @@ impl Uncertainty {
                     spec.samples
                 ),
             ));
+        }
+        if let Some(p) = spec.max_failure_probability {
+            // With no failure at all the bound is 1 - 0.025^(1/n): it must be able to pass.
+            let best = clopper_pearson(0, spec.samples).ci_high;
+            if !(p > 0.0 && p < 1.0) || best > p {
+                return Err(Error::invalid(
+                    doc.origin_of("uncertainty.max_failure_probability"),
+                    "uncertainty.max_failure_probability",
+                    compact_number(p),
+                    format!(
+                        "a probability in (0, 1) that {} samples can show: with no failure at \
+                         all the 95 % upper bound is {}, so ask for at least {} samples",
+                        spec.samples,
+                        compact_number(best),
+                        (0.025f64.ln() / (1.0 - p).ln()).ceil()
+                    ),
+                ));
+            }
         }
         if spec.bootstrap > MAX_BOOTSTRAP {
             return Err(doc.invalid(
@@ -264,6 +286,8 @@ impl Uncertainty {
                     allowed,
                 ));
             }
+            // An unknown key or a median the problem refuses, in the problem's own words.
+            study.check_key(&field, key, distribution.median())?;
             if let Distribution::Lognormal { median, .. } = distribution {
                 if study.check_key(&field, key, -median).is_ok() {
                     return Err(bad(format!(
@@ -334,8 +358,7 @@ impl Uncertainty {
                     text.join(", "),
                     scenario.label
                 );
-                let values: Vec<(String, f64)> =
-                    self.design.iter().cloned().chain(drawn).collect();
+                let values: Vec<(String, f64)> = self.design.iter().cloned().chain(drawn).collect();
                 study.check_point(&values, scenario, &what, "[uncertainty] distributions")?;
             }
         }
@@ -366,7 +389,14 @@ impl Uncertainty {
         }
         let ns = self.sensitivity_samples();
         let (block, row) = ((point - n) / ns, (point - n) % ns);
-        (if block == 0 { Matrix::B } else { Matrix::Ab(block - 1) }, row)
+        (
+            if block == 0 {
+                Matrix::B
+            } else {
+                Matrix::Ab(block - 1)
+            },
+            row,
+        )
     }
 
     /// The drawn values of sample `point`, in key order.
@@ -613,7 +643,10 @@ pub fn uncertainty(
 ) -> Result<UncertaintyOutcome> {
     let uncertainty = Uncertainty::new(study, design, options.samples.map(|n| (n, "--samples")))?;
     let hash = uncertainty.hash(study);
-    let path = options.out.clone().unwrap_or_else(|| study.results_path(&hash, "uncertainty.csv"));
+    let path = options
+        .out
+        .clone()
+        .unwrap_or_else(|| study.results_path(&hash, "uncertainty.csv"));
     create_parent(&path)?;
     let columns: Vec<String> = DESIGN_COLUMNS
         .iter()
@@ -691,9 +724,7 @@ fn summarise(
     let per_point = uncertainty.scenarios.len();
     let samples: Vec<SampleResult> = rows
         .chunks(per_point)
-        .map(|drops| {
-            sample_result(uncertainty, &constraints, drops)
-        })
+        .map(|drops| sample_result(uncertainty, &constraints, drops))
         .collect();
     let required = study.objective.required_margin;
     let a = &samples[..uncertainty.spec.samples];
@@ -736,7 +767,11 @@ fn summarise(
         interval: "95 % Clopper-Pearson".to_string(),
         design: uncertainty.design.iter().cloned().collect(),
         distributions: uncertainty.spec.vary.clone(),
-        scenarios: uncertainty.scenarios.iter().map(|s| s.label.clone()).collect(),
+        scenarios: uncertainty
+            .scenarios
+            .iter()
+            .map(|s| s.label.clone())
+            .collect(),
         aggregate: uncertainty.aggregate,
     }
 }
@@ -767,12 +802,14 @@ fn sample_result(
         .iter()
         .map(|(row, _)| row.peak_contact_force_n)
         .collect();
-    let peak_force_n = forces.filter(|_| !failed).map(|f| match uncertainty.aggregate {
-        Aggregate::Worst => f.into_iter().fold(f64::NEG_INFINITY, f64::max),
-        Aggregate::Mean | Aggregate::Weighted => {
-            f.iter().zip(&uncertainty.weights).map(|(f, w)| f * w).sum()
-        }
-    });
+    let peak_force_n = forces
+        .filter(|_| !failed)
+        .map(|f| match uncertainty.aggregate {
+            Aggregate::Worst => f.into_iter().fold(f64::NEG_INFINITY, f64::max),
+            Aggregate::Mean | Aggregate::Weighted => {
+                f.iter().zip(&uncertainty.weights).map(|(f, w)| f * w).sum()
+            }
+        });
     SampleResult {
         peak_force_n,
         margins,
@@ -790,7 +827,10 @@ fn sensitivity(uncertainty: &Uncertainty, samples: &[SampleResult]) -> Option<So
     let n = uncertainty.spec.samples;
     let force = |s: &SampleResult| s.peak_force_n.unwrap_or(f64::NAN);
     let block = |b: usize| -> Vec<f64> {
-        samples[n + b * ns..n + (b + 1) * ns].iter().map(force).collect()
+        samples[n + b * ns..n + (b + 1) * ns]
+            .iter()
+            .map(force)
+            .collect()
     };
     let keys = uncertainty.keys();
     let outputs = SaltelliOutputs {
@@ -804,7 +844,10 @@ fn sensitivity(uncertainty: &Uncertainty, samples: &[SampleResult]) -> Option<So
         u64::from(uncertainty.spec.seed),
     );
     let by_key = |values: &[sobol::Index]| -> BTreeMap<String, f64> {
-        keys.iter().cloned().zip(values.iter().map(|i| i.estimate)).collect()
+        keys.iter()
+            .cloned()
+            .zip(values.iter().map(|i| i.estimate))
+            .collect()
     };
     let intervals = |values: &[sobol::Index]| -> BTreeMap<String, [f64; 2]> {
         keys.iter()
@@ -820,4 +863,114 @@ fn sensitivity(uncertainty: &Uncertainty, samples: &[SampleResult]) -> Option<So
         samples: ns,
         bootstrap: uncertainty.spec.bootstrap,
     })
+}
+
+/// The reliability-based evaluation `optimize` uses when `[uncertainty]` has
+/// `max_failure_probability`: every design dropped at the same samples (common random
+/// numbers, the rows of A), so that two designs differ by the designs and not by sampling
+/// noise.
+#[derive(Debug, Clone)]
+pub struct Reliability {
+    /// The samples (without the indices' extra rows), checked at the design box's centre.
+    uncertainty: Uncertainty,
+    /// Largest upper bound of P(any failure) a feasible design may have.
+    pub max_failure_probability: f64,
+}
+
+impl Reliability {
+    /// The study's reliability setting, if its `[uncertainty]` asks for one.
+    pub fn of(study: &Study) -> Result<Option<Reliability>> {
+        let asked = study
+            .doc
+            .table()
+            .get("uncertainty")
+            .and_then(|u| u.get("max_failure_probability"))
+            .is_some();
+        if !asked {
+            return Ok(None);
+        }
+        let centre = study.design.point(&vec![0.5; study.design.variable.len()]);
+        let mut uncertainty = Uncertainty::new(study, &centre, None)?;
+        uncertainty.spec.sensitivity_samples = Some(0);
+        let max_failure_probability = uncertainty.spec.max_failure_probability.unwrap_or(1.0);
+        Ok(Some(Reliability {
+            uncertainty,
+            max_failure_probability,
+        }))
+    }
+
+    /// Hash of what a reliability-based evaluation depends on beyond the design study.
+    pub fn hash(&self) -> String {
+        content_hash(&self.uncertainty.spec)
+    }
+
+    /// Drops per design.
+    pub fn drops(&self) -> usize {
+        self.uncertainty.points() * self.uncertainty.scenarios.len()
+    }
+
+    /// `nominal` (the design under the scenarios alone) scored by reliability: feasible if
+    /// the upper end of P(any failure)'s interval is at most the limit, the objective the
+    /// P95 peak force per bearing over the reference force, plus the hard-constraint penalty
+    /// times `1 +` the excess when infeasible. The nominal margins stay for information, with
+    /// `failure_probability` (the limit less the upper end) beside them.
+    pub fn evaluate(&self, study: &Study, nominal: DesignEvaluation) -> DesignEvaluation {
+        let design: Vec<(String, f64)> = nominal.design.clone().into_iter().collect();
+        let summary = self.summary(study, &design);
+        let objective = &study.objective;
+        let bearing = &study.base.catcher_bearing;
+        let reference = objective
+            .reference_force_n
+            .unwrap_or(bearing.static_load_rating_n);
+        let p95 = summary.peak_contact_force_n.p95;
+        let upper = summary.failure_probability["any"].ci_high;
+        let excess = upper - self.max_failure_probability;
+        let mut components = BTreeMap::new();
+        let feasible = excess <= 0.0 && p95.is_finite();
+        if p95.is_finite() {
+            let force = objective.force_weight * p95 / f64::from(bearing.count) / reference;
+            components.insert("force_p95".to_string(), force);
+        } else {
+            components.insert("failure".to_string(), objective.failure_penalty);
+        }
+        if excess > 0.0 {
+            let penalty = objective.infeasible_penalty * (1.0 + excess);
+            components.insert("infeasibility".to_string(), penalty);
+        }
+        let mut constraints = nominal.value.constraints.clone();
+        constraints.insert("failure_probability".to_string(), -excess);
+        DesignEvaluation {
+            value: ObjectiveValue {
+                objective: components.values().sum(),
+                components,
+                constraints,
+                feasible,
+            },
+            simulations: nominal.simulations + self.drops(),
+            ..nominal
+        }
+    }
+
+    /// The design's summary over the samples, its drops run in parallel (in memory: the
+    /// optimiser's log keeps the result).
+    pub fn summary(&self, study: &Study, design: &[(String, f64)]) -> UncertaintySummary {
+        use rayon::prelude::*;
+        let uncertainty = Uncertainty {
+            design: design.to_vec(),
+            ..self.uncertainty.clone()
+        };
+        let rows: Vec<(SweepRow, Vec<String>)> = uncertainty
+            .cases()
+            .par_iter()
+            .map(|case| {
+                let scenario = &uncertainty.scenarios[case.index % uncertainty.scenarios.len()];
+                let values: Vec<(String, f64)> =
+                    design.iter().cloned().chain(case.values.clone()).collect();
+                let row = SweepRow::new(&study.run(&values, scenario));
+                let cells = row.cells();
+                (row, cells)
+            })
+            .collect();
+        summarise(study, &uncertainty, &rows)
+    }
 }
