@@ -131,6 +131,13 @@ struct SweepArgs {
     /// the same problem is resumed.
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+/// Which shard of the cases to run.
+#[derive(Args)]
+struct ShardArgs {
     /// Run only shard I of N (1-based); default from SLURM_ARRAY_TASK_ID/COUNT or
     /// JOB_COMPLETION_INDEX with --shard-count.
     #[arg(long, value_name = "I/N")]
@@ -141,13 +148,19 @@ struct SweepArgs {
     shard_count: Option<usize>,
 }
 
+impl ShardArgs {
+    fn resolve(&self) -> Result<Shard> {
+        Shard::resolve(
+            self.shard.as_deref(),
+            self.shard_count,
+            &ShardEnv::from_process(),
+        )
+    }
+}
+
 fn sweep(args: &SweepArgs, out: &mut String) -> Result<()> {
     let study = args.problem.study()?;
-    let shard = Shard::resolve(
-        args.shard.as_deref(),
-        args.shard_count,
-        &ShardEnv::from_process(),
-    )?;
+    let shard = args.shard.resolve()?;
     let outcome = study::sweep(&study, args.out.as_deref(), shard, &Bars::default())?;
     out.push_str(&format!(
         "{}: {} of {} cases in shard {shard}: {} simulated, {} already done\n",
@@ -293,12 +306,8 @@ struct UncertaintyArgs {
     /// of the same study is resumed.
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
-    /// Run only shard I of N (1-based), as for sweeps.
-    #[arg(long, value_name = "I/N")]
-    shard: Option<String>,
-    /// Number of shards when the index comes from JOB_COMPLETION_INDEX.
-    #[arg(long, value_name = "N")]
-    shard_count: Option<usize>,
+    #[command(flatten)]
+    shard: ShardArgs,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
@@ -324,11 +333,7 @@ fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
     let options = study::UncertaintyOptions {
         samples: args.samples,
         out: args.out.clone(),
-        shard: Shard::resolve(
-            args.shard.as_deref(),
-            args.shard_count,
-            &ShardEnv::from_process(),
-        )?,
+        shard: args.shard.resolve()?,
     };
     let outcome = study::uncertainty(&study, &design, &options, &Bars::default())?;
     let Some(summary) = &outcome.summary else {

@@ -330,3 +330,45 @@ pub fn uncertainty_table(s: &UncertaintySummary) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bars(first: f64) -> SensitivityBars {
+        SensitivityBars {
+            title: "indices".into(),
+            output: "peak force".into(),
+            rows: vec![
+                SensitivityBar {
+                    label: "amb.drop_phase_deg".into(),
+                    first_order: (first, [first - 0.1, first + 0.1]),
+                    total: (0.9, [0.8, 1.05]),
+                },
+                SensitivityBar {
+                    label: "contact.friction_dynamic".into(),
+                    first_order: (0.01, [-0.02, 0.04]),
+                    total: (0.02, [0.0, 0.05]),
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn bars_name_every_input_and_draw_one_bar_per_index() {
+        let svg = render_sensitivity_bars(&bars(0.7)).unwrap();
+        assert!(svg.contains("amb.drop_phase_deg") && svg.contains("contact.friction_dynamic"));
+        // Four index bars and the legend's swatches are rectangles; the background is one too.
+        assert!(svg.matches("<rect").count() >= 5, "{svg}");
+    }
+
+    #[test]
+    fn bars_without_a_finite_index_are_refused() {
+        let mut fig = bars(f64::NAN);
+        for row in &mut fig.rows {
+            row.first_order = (f64::NAN, [f64::NAN, f64::NAN]);
+            row.total = (f64::NAN, [f64::NAN, f64::NAN]);
+        }
+        assert!(render_sensitivity_bars(&fig).is_err());
+    }
+}

@@ -224,32 +224,53 @@ impl Study {
     /// only beyond [`CORNER_VARIABLES`] variables): the problem's cross-key rules compare keys
     /// monotonically, so a box whose corners are valid problems holds no invalid design.
     fn check_design_corners(&self) -> Result<()> {
-        let variables = &self.design.variable;
-        let corners: Vec<u64> = if variables.len() <= CORNER_VARIABLES {
-            (0..1u64 << variables.len()).collect()
+        let bounds: Vec<(String, f64, f64)> = self
+            .design
+            .variable
+            .iter()
+            .map(|v| (v.key.clone(), v.min, v.max))
+            .collect();
+        self.check_box_corners(&bounds, &[], &self.scenarios, "design", "[design] bounds")
+    }
+
+    /// Checks every corner of a box of keys, `(key, low, high)`, with the `fixed` values beside
+    /// it, under each of `scenarios` (the two extreme corners only beyond
+    /// [`CORNER_VARIABLES`] keys); a bad one is named `<what> corner (...)` and the message asks
+    /// to narrow `narrow`.
+    pub(super) fn check_box_corners(
+        &self,
+        bounds: &[(String, f64, f64)],
+        fixed: &[(String, f64)],
+        scenarios: &[Scenario],
+        what: &str,
+        narrow: &str,
+    ) -> Result<()> {
+        let corners: Vec<u64> = if bounds.len() <= CORNER_VARIABLES {
+            (0..1u64 << bounds.len()).collect()
         } else {
             vec![0, u64::MAX]
         };
-        for scenario in &self.scenarios {
+        for scenario in scenarios {
             for &corner in &corners {
-                let values: Vec<(String, f64)> = variables
+                let values: Vec<(String, f64)> = bounds
                     .iter()
                     .enumerate()
-                    .map(|(i, v)| {
-                        let high = (corner >> i.min(63)) & 1 == 1;
-                        (v.key.clone(), if high { v.max } else { v.min })
+                    .map(|(i, (key, low, high))| {
+                        let high_end = (corner >> i.min(63)) & 1 == 1;
+                        (key.clone(), if high_end { *high } else { *low })
                     })
                     .collect();
                 let text: Vec<String> = values
                     .iter()
                     .map(|(k, v)| format!("{k} = {}", compact_number(*v)))
                     .collect();
-                let what = format!(
-                    "design corner ({}, scenario {})",
+                let named = format!(
+                    "{what} corner ({}, scenario {})",
                     text.join(", "),
                     scenario.label
                 );
-                self.check_point(&values, scenario, &what, "[design] bounds")?;
+                let point: Vec<(String, f64)> = fixed.iter().cloned().chain(values).collect();
+                self.check_point(&point, scenario, &named, narrow)?;
             }
         }
         Ok(())

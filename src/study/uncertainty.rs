@@ -324,45 +324,22 @@ impl Uncertainty {
     /// point: the problem's cross-key rules compare keys monotonically, so valid corners bound
     /// every sample.
     fn check_corners(&self, study: &Study) -> Result<()> {
-        let reach: Vec<(&String, (f64, f64))> = self
+        let reach: Vec<(String, f64, f64)> = self
             .spec
             .vary
             .iter()
-            .map(|(key, d)| (key, d.reach()))
+            .map(|(key, d)| {
+                let (low, high) = d.reach();
+                (key.clone(), low, high)
+            })
             .collect();
-        let corners: Vec<u64> = if reach.len() <= 10 {
-            (0..1u64 << reach.len()).collect()
-        } else {
-            vec![0, u64::MAX]
-        };
-        for scenario in &self.scenarios {
-            for &corner in &corners {
-                let drawn: Vec<(String, f64)> = reach
-                    .iter()
-                    .enumerate()
-                    .map(|(i, (key, (low, high)))| {
-                        let value = if (corner >> i.min(63)) & 1 == 1 {
-                            *high
-                        } else {
-                            *low
-                        };
-                        ((*key).clone(), value)
-                    })
-                    .collect();
-                let text: Vec<String> = drawn
-                    .iter()
-                    .map(|(k, v)| format!("{k} = {}", compact_number(*v)))
-                    .collect();
-                let what = format!(
-                    "uncertainty corner ({}, scenario {})",
-                    text.join(", "),
-                    scenario.label
-                );
-                let values: Vec<(String, f64)> = self.design.iter().cloned().chain(drawn).collect();
-                study.check_point(&values, scenario, &what, "[uncertainty] distributions")?;
-            }
-        }
-        Ok(())
+        study.check_box_corners(
+            &reach,
+            &self.design,
+            &self.scenarios,
+            "uncertainty",
+            "[uncertainty] distributions",
+        )
     }
 
     /// Rows of A and B the Sobol indices use.
