@@ -263,12 +263,12 @@ pub(super) fn uncertainty_section(s: &UncertaintySummary) -> crate::Result<Secti
         .collect();
     let mut paragraphs = vec![
         format!(
-            "The recommended design ({}) dropped {} times with its uncertain inputs drawn on scrambled Sobol points: {}. Each sample is dropped under every scenario point ({}) and takes their {:?} aggregate.",
+            "The recommended design ({}) dropped {} times with its uncertain inputs drawn on scrambled Sobol points: {}. Each sample is dropped under every scenario point ({}) and takes their {} aggregate.",
             design.join(", "),
             s.samples,
             drawn.join("; "),
             s.scenarios.join(", "),
-            s.aggregate
+            format!("{:?}", s.aggregate).to_lowercase()
         ),
         format!(
             "Probability that any requirement fails: {} (95 % interval {} to {}).",
@@ -278,6 +278,15 @@ pub(super) fn uncertainty_section(s: &UncertaintySummary) -> crate::Result<Secti
         ),
     ];
     let mut warnings = Vec::new();
+    let any = s.failure_probability["any"];
+    if any.estimate > 0.0 {
+        warnings.push(format!(
+            "Under these uncertainties the recommended design misses a requirement in {} of its samples ({} to {} at 95 %): it is not robust to them.",
+            percent(any.estimate),
+            percent(any.ci_low),
+            percent(any.ci_high)
+        ));
+    }
     if s.failed_samples + s.uncertain_samples > 0 {
         warnings.push(format!(
             "{} samples had a drop that could not be finished and {} a drop the accuracy guard could not settle; both count as failures.",
