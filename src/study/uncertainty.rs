@@ -951,3 +951,113 @@ impl Reliability {
         summarise(study, &uncertainty, &rows)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::ProblemDoc;
+
+    fn paper() -> Study {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_drawn_key_replaces_its_scenario_axis_and_the_rest_stay() {
+        let study = paper();
+        let (kept, weights) = uncertainty_scenarios(&study, &["amb.drop_phase_deg"]);
+        assert_eq!(kept, study.scenarios);
+        assert_eq!(weights, [0.5, 0.5]);
+        // Drawing the speed leaves one point, which carries the whole weight.
+        let (merged, weights) = uncertainty_scenarios(&study, &["rotor.speed_rpm"]);
+        assert_eq!(merged, [Scenario::nominal()]);
+        assert_eq!(weights, [1.0]);
+    }
+
+    #[test]
+    fn every_design_is_dropped_at_the_same_samples() {
+        let study = paper();
+        let soft = [("buffer.stiffness_n_per_m".to_string(), 2e5)];
+        let stiff = [("buffer.stiffness_n_per_m".to_string(), 2e6)];
+        let values = |u: &Uncertainty| -> Vec<Vec<(String, f64)>> {
+            u.cases().into_iter().map(|c| c.values).collect()
+        };
+        let a = Uncertainty::new(&study, &soft, None).unwrap();
+        let b = Uncertainty::new(&study, &stiff, None).unwrap();
+        assert_eq!(values(&a), values(&b));
+        // The samples proper do not depend on how many rows the indices take either.
+        let mut no_indices = a.clone();
+        no_indices.spec.sensitivity_samples = Some(0);
+        let n = a.spec.samples * a.scenarios.len();
+        assert_eq!(values(&no_indices)[..], values(&a)[..n]);
+    }
+
+    #[test]
+    fn samples_follow_their_distributions() {
+        let study = paper();
+        let u = Uncertainty::new(&study, &[], None).unwrap();
+        let phases: Vec<f64> = (0..u.spec.samples).map(|p| u.values(p)[0].1).collect();
+        assert_eq!(u.values(0)[0].0, "amb.drop_phase_deg");
+        // 256 scrambled Sobol points put one phase in each 360/256 degree slab.
+        let mut slabs = vec![0; 256];
+        for phase in &phases {
+            slabs[(phase / 360.0 * 256.0) as usize] += 1;
+        }
+        assert!(slabs.iter().all(|&n| n == 1));
+    }
+
+    /// A drop's row with every margin `margin` and peak force `force`.
+    fn row(force: f64, margin: f64) -> (SweepRow, Vec<String>) {
+        let mut row = SweepRow::new(&super::super::evaluate::ScenarioResult::blank());
+        row.peak_contact_force_n = Some(force);
+        row.numerically_uncertain = Some(false);
+        row.margin_collision = Some(margin);
+        row.margin_orbit = Some(margin);
+        row.margin_backward_whirl = Some(margin);
+        row.margin_pre_drop_contact = Some(margin);
+        row.margin_contact_out_of_range = Some(margin);
+        row.margin_cb_overload = Some(margin);
+        let cells = row.cells();
+        (row, cells)
+    }
+
+    #[test]
+    fn a_sample_takes_its_worst_drop_and_a_failed_drop_fails_everything() {
+        let study = paper();
+        let mut u = Uncertainty::new(&study, &[], Some((4, "test"))).unwrap();
+        u.spec.sensitivity_samples = Some(0);
+        let failed = {
+            let (mut r, _) = row(0.0, 0.5);
+            r.failure = Some("stopped".into());
+            r.peak_contact_force_n = None;
+            let cells = r.cells();
+            (r, cells)
+        };
+        let mut close = row(200.0, 0.5);
+        close.0.margin_collision = Some(0.05);
+        close.1 = close.0.cells();
+        // Two drops (20000 and 30000 rpm) per sample.
+        let rows = vec![
+            row(100.0, 0.5),
+            row(150.0, 0.4),
+            close,
+            row(120.0, 0.5),
+            failed,
+            row(130.0, 0.5),
+            row(100.0, 0.5),
+            row(300.0, 0.5),
+        ];
+        let summary = summarise(&study, &u, &rows);
+        let p = |name: &str| summary.failure_probability[name].estimate;
+        assert_eq!(summary.samples, 4);
+        assert_eq!(p("collision"), 0.5, "the close one and the failed one");
+        assert_eq!(p("orbit"), 0.25, "the failed one");
+        assert_eq!(p("any"), 0.5);
+        assert_eq!(summary.failed_samples, 1);
+        // Worst over the speeds: 150, 200 and 300 N; the failed sample has no force.
+        assert_eq!(summary.peak_contact_force_n.max, 300.0);
+        assert_eq!(summary.peak_contact_force_n.p50, 200.0);
+        assert!((summary.peak_contact_force_n.mean - 650.0 / 3.0).abs() < 1e-12);
+        assert!(summary.sensitivity.is_none());
+    }
+}
