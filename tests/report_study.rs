@@ -11,8 +11,8 @@ use rotordrop::progress::Quiet;
 use rotordrop::report::{build_report, format_number};
 use rotordrop::study::Study;
 
-/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations) with its
-/// results under `dir`.
+/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations, 32
+/// uncertainty samples) with its results under `dir`.
 fn small_study(dir: &Path) -> Study {
     let text = format!(
         r#"extends = "{}"
@@ -20,6 +20,10 @@ fn small_study(dir: &Path) -> Study {
 duration_s = 0.05
 [optimise]
 max_evals = 12
+[uncertainty]
+samples = 32
+sensitivity_samples = 16
+bootstrap = 200
 [sweep]
 [[sweep.axis]]
 key = "buffer.stiffness_n_per_m"
@@ -42,7 +46,7 @@ points = 3
     study
 }
 
-const FIGURES: [&str; 11] = [
+const FIGURES: [&str; 12] = [
     "force-map-1",
     "force-map-2",
     "collision-map-1",
@@ -54,6 +58,7 @@ const FIGURES: [&str; 11] = [
     "time-1",
     "time-2",
     "convergence",
+    "uncertainty-sensitivity",
 ];
 
 #[test]
@@ -90,6 +95,7 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         "Sensitivity",
         "Comparison with the paper",
         "Numerical convergence",
+        "Robustness: uncertainty",
     ] {
         assert!(md.contains(heading), "no {heading} section");
     }

@@ -30,6 +30,9 @@ max = 5000.0
 points = 2
 [optimise]
 max_evals = 12
+[uncertainty]
+samples = 16
+sensitivity_samples = 8
 """
 
 
