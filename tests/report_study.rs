@@ -11,8 +11,8 @@ use rotordrop::progress::Quiet;
 use rotordrop::report::{build_report, format_number};
 use rotordrop::study::Study;
 
-/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations) with its
-/// results under `dir`.
+/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations, 32
+/// uncertainty samples) with its results under `dir`.
 fn small_study(dir: &Path) -> Study {
     let text = format!(
         r#"extends = "{}"
@@ -23,6 +23,10 @@ duration_s = 0.05
 rest_speed_rpm = 19000.0
 [optimise]
 max_evals = 12
+[uncertainty]
+samples = 32
+sensitivity_samples = 16
+bootstrap = 200
 [sweep]
 [[sweep.axis]]
 key = "buffer.stiffness_n_per_m"
@@ -45,7 +49,7 @@ points = 3
     study
 }
 
-const FIGURES: [&str; 13] = [
+const FIGURES: [&str; 14] = [
     "force-map-1",
     "force-map-2",
     "collision-map-1",
@@ -59,6 +63,7 @@ const FIGURES: [&str; 13] = [
     "convergence",
     "cb-spin-down",
     "cb-energy",
+    "uncertainty-sensitivity",
 ];
 
 #[test]
@@ -96,6 +101,7 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         "Comparison with the paper",
         "Numerical convergence",
         "Catcher bearing",
+        "Robustness: uncertainty",
     ] {
         assert!(md.contains(heading), "no {heading} section");
     }

@@ -11,6 +11,7 @@ use super::sections::{
     provenance_section, recommendation_section, recommendation_warnings, sensitivity_section,
     time_section, window_section,
 };
+use super::uncertainty::uncertainty_section;
 use super::Report;
 use crate::progress::Observer;
 use crate::study::{gather, Study, SENSITIVITY_STEP};
@@ -64,6 +65,13 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
     )];
     if let Some(r) = &results.robustness {
         sections.push(robustness_section(study, r)?);
+    }
+    if let Some(summary) = results
+        .uncertainty
+        .as_ref()
+        .and_then(|u| u.summary.as_ref())
+    {
+        sections.push(uncertainty_section(summary)?);
     }
     sections.extend([
         window_section(study, optimum, &results.window, grid, paper)?,

@@ -19,6 +19,7 @@ mod page;
 mod robustness;
 mod sections;
 mod time;
+mod uncertainty;
 
 pub use build::{build_report, ReportOutcome};
 pub use colour::ColourScale;
@@ -28,3 +29,6 @@ pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
 pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
 pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};
+pub use uncertainty::{
+    render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars,
+};

@@ -14,6 +14,7 @@ use super::robustness::{robustness, Robustness};
 use super::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
+use super::uncertainty::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::window::{design_window, WindowEdge};
 use super::Study;
 use crate::objective::Mode;
@@ -77,6 +78,8 @@ pub struct StudyResults {
     pub convergence: Convergence,
     /// The recommendation against the nominal optimum, when the study is robust.
     pub robustness: Option<Robustness>,
+    /// The recommendation under the `[uncertainty]` distributions, when the file has them.
+    pub uncertainty: Option<UncertaintyOutcome>,
 }
 
 /// Runs what the report of `study` needs and is not already in its results files, telling
@@ -133,6 +136,14 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
     let convergence = convergence(study, &recommended)?;
+    let uncertainty = match study.doc.table().get("uncertainty") {
+        Some(_) => {
+            stage("uncertainty of the recommendation (resumes from existing results)");
+            let options = UncertaintyOptions::default();
+            Some(uncertainty(study, &recommended, &options, observer)?)
+        }
+        None => None,
+    };
     Ok(StudyResults {
         spec,
         swept,
@@ -145,6 +156,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         sensitivity,
         convergence,
         robustness,
+        uncertainty,
     })
 }
 

@@ -223,7 +223,7 @@ fn some_list_varies(lists: &[(&String, &Vec<f64>)]) -> bool {
 
 /// A scenario's label: `key=value ...` in key order, leaving out the `fixed` keys; `nominal`
 /// when nothing is left.
-fn label(overrides: &[(String, f64)], fixed: &[&str]) -> String {
+pub(super) fn label(overrides: &[(String, f64)], fixed: &[&str]) -> String {
     let named: Vec<&(String, f64)> = overrides
         .iter()
         .filter(|(k, _)| !fixed.contains(&k.as_str()))
