@@ -27,6 +27,9 @@ pub(super) enum Mesh {
     Grid,
     /// No grid lines: the data fill the chart (maps).
     None,
+    /// Grid lines and labels along the horizontal axis only: horizontal bars, whose vertical
+    /// positions are rows rather than values.
+    Bars,
 }
 
 /// Draws `title` centred at the top of a figure `width` pixels wide.
@@ -62,6 +65,11 @@ pub(super) fn chart<'a, 'b>(
             .light_line_style(TRANSPARENT)
             .bold_line_style(RGBColor(225, 225, 225)),
         Mesh::None => style.disable_mesh(),
+        Mesh::Bars => style
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(RGBColor(225, 225, 225))
+            .disable_y_mesh()
+            .y_labels(0),
     };
     style
         .y_desc(y_desc)

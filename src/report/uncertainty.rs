@@ -88,7 +88,7 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
             let (_, rest) = root.split_vertically(TITLE_H);
             let (chart_area, legend_area) = rest.split_vertically(panel_h);
             let x_desc = format!("Sobol index of the {}", fig.output);
-            let mut chart = chart(&chart_area, (&x, &y), (&x_desc, ""), Mesh::Grid)?;
+            let mut chart = chart(&chart_area, (&x, &y), (&x_desc, ""), Mesh::Bars)?;
             for (i, row) in fig.rows.iter().enumerate() {
                 // The first input at the top.
                 let top = n - i as f64;
