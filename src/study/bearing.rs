@@ -1,5 +1,6 @@
 //! The catcher bearing's survival check of a design: its drop and its whole spin-down to
-//! rest under every scenario (docs/model.md, "Spin-down").
+//! rest under every scenario, at both ends of every continuous range (docs/model.md,
+//! "Spin-down").
 
 use rayon::prelude::*;
 
@@ -17,10 +18,12 @@ pub struct BearingRun {
     pub result: Result<(Metrics, SpinDown)>,
 }
 
-/// Simulates `design` under every scenario of `study` until the rotor comes to rest.
+/// Simulates `design` under every scenario of `study` until the rotor comes to rest: with a
+/// speed range, from its lowest and its highest speed, where the most energy goes into the
+/// bearing.
 pub fn bearing_check(study: &Study, design: &[(String, f64)]) -> Vec<BearingRun> {
     study
-        .scenarios
+        .bounding_scenarios()
         .par_iter()
         .map(|s| BearingRun {
             scenario: s.label.clone(),

@@ -114,13 +114,19 @@ impl Study {
         }
     }
 
-    /// Every listed scenario at every combination of the ranges' ends: with the problem's
-    /// monotone cross-key rules, these bound every point a robust evaluation may run.
+    /// Every listed scenario at every combination of the ranges' ends (a periodic range's one
+    /// end, its max being its min again): with the problem's monotone cross-key rules, these
+    /// bound every point a robust evaluation may run.
     pub(super) fn bounding_scenarios(&self) -> Vec<Scenario> {
         let ends: Vec<Vec<f64>> = self.ranges.iter().fold(vec![Vec::new()], |acc, axis| {
+            let ends: &[f64] = if axis.periodic {
+                &[axis.min]
+            } else {
+                &[axis.min, axis.max]
+            };
             acc.iter()
                 .flat_map(|p| {
-                    [axis.min, axis.max].map(|end| {
+                    ends.iter().map(|&end| {
                         let mut next = p.clone();
                         next.push(end);
                         next

@@ -116,6 +116,9 @@ pub fn uncertainty_scenarios(study: &Study, drawn: &[&str]) -> (Vec<Scenario>, V
             None => {
                 points.push(if overrides.is_empty() {
                     Scenario::nominal()
+                } else if overrides == scenario.overrides {
+                    // Nothing drawn out of it: it keeps its own label.
+                    scenario.clone()
                 } else {
                     Scenario {
                         label: label(&overrides, &[]),
@@ -968,19 +971,47 @@ mod tests {
     use super::*;
     use crate::problem::ProblemDoc;
 
+    /// The paper's own study: its two speeds, the drop phase fixed at 0.
     fn paper() -> Study {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        study("problems/paper-sweep.toml")
+    }
+
+    fn study(file: &str) -> Study {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
         Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_range_the_section_does_not_draw_is_drawn_uniformly() {
+        // paper.toml drops anywhere in 10000-30000 rpm; its [uncertainty] draws the friction,
+        // the unbalance and the drop phase, not the speed.
+        let robust = study("problems/paper.toml");
+        let u = Uncertainty::new(&robust, &[], None).unwrap();
+        assert_eq!(
+            u.spec.vary.get("rotor.speed_rpm"),
+            Some(&Distribution::Uniform {
+                min: 10000.0,
+                max: 30000.0
+            })
+        );
+        // The section's own distribution of the drop phase wins over the range's.
+        let written: UncertaintySpec = robust.doc.deserialize_part("uncertainty").unwrap();
+        assert_eq!(
+            u.spec.vary.get("amb.drop_phase_deg"),
+            written.vary.get("amb.drop_phase_deg")
+        );
+        assert_eq!(u.scenarios, [Scenario::nominal()]);
     }
 
     #[test]
     fn a_drawn_key_replaces_its_scenario_axis_and_the_rest_stay() {
         let study = paper();
-        let (kept, weights) = uncertainty_scenarios(&study, &["amb.drop_phase_deg"]);
+        let (kept, weights) = uncertainty_scenarios(&study, &["contact.friction_dynamic"]);
         assert_eq!(kept, study.scenarios);
         assert_eq!(weights, [0.5, 0.5]);
-        // Drawing the speed leaves one point, which carries the whole weight.
-        let (merged, weights) = uncertainty_scenarios(&study, &["rotor.speed_rpm"]);
+        // Drawing the speed and the phase leaves one point, which carries the whole weight.
+        let (merged, weights) =
+            uncertainty_scenarios(&study, &["rotor.speed_rpm", "amb.drop_phase_deg"]);
         assert_eq!(merged, [Scenario::nominal()]);
         assert_eq!(weights, [1.0]);
     }

@@ -375,7 +375,7 @@ fn low_force_block(s: &Sweep, paper: &Problem) -> Block {
     let c0 = paper.catcher_bearing.static_load_rating_n;
     b.line(format!(
         "The paper's window (`K_f` {}-{} N/m, `C_f` {}-{} N s/m) holds {} grid designs; {} of \
-         them meet every requirement of `problems/paper.toml` at every speed and {} of \
+         them meet every requirement of `problems/paper-sweep.toml` at both speeds and {} of \
          them have the rotor touch the sleeve. Their worst-case peaks are {}-{} N, {}-{} N per bearing \
          against `C_0` = {} N.",
         b.sci(WINDOW_KF.0, 0, Tol::Exact),
@@ -520,8 +520,10 @@ fn collision_block(s: &Sweep, paper: &Problem) -> Block {
 
 fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
     let b = Block::generated("optimisation");
-    let problem = root().join("problems/paper.toml");
-    let grid = bin.sweep(&problem);
+    // The paper's own study: its two speeds, designs built exactly. The robust study of
+    // problems/paper.toml has its own page, docs/robustness.md.
+    let problem = root().join("problems/paper-sweep.toml");
+    let grid = study;
     let log = bin.scratch("optimise.jsonl");
     let out = bin.run(&[
         "optimize",
@@ -592,22 +594,17 @@ fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
     b.line("");
     sensitivity(bin, &b, kf, cf);
     b.line("");
-    let robust: Vec<String> =
-        [(study, "paper-sweep"), (&grid, "paper")]
-            .iter()
-            .map(|(s, name)| {
-                let (_, i, j) = s.best(true).expect("a robust grid design");
-                format!(
-                "`K_f` {} N/m, `C_f` {} N s/m on the `{name}.toml` grid ({} the paper's window)",
-                b.sci(s.kfs[i], 2, Tol::Exact),
-                b.fixed(s.cfs[j], 0, Tol::Exact),
-                if in_window(s, i, j) { "inside" } else { "outside" }
-            )
-            })
-            .collect();
+    let (_, i, j) = grid.best(true).expect("a robust grid design");
     b.line(format!(
-        "The best grid designs whose eight grid neighbours also meet every requirement: {}.",
-        robust.join(" and ")
+        "The best grid design whose eight grid neighbours also meet every requirement: `K_f` {} \
+         N/m, `C_f` {} N s/m ({} the paper's window).",
+        b.sci(grid.kfs[i], 2, Tol::Exact),
+        b.fixed(grid.cfs[j], 0, Tol::Exact),
+        if in_window(grid, i, j) {
+            "inside"
+        } else {
+            "outside"
+        }
     ));
     b.line("");
     b.line(format!(
@@ -630,10 +627,13 @@ fn paper_required_margin() -> f64 {
 }
 
 /// The optimum moved by -20 % and +20 % in `K_f` and in `C_f`, as a two-by-two-point sweep of
-/// `problems/paper.toml`: a line per move with its tightest margin.
+/// `problems/paper-sweep.toml`: a line per move with its tightest margin.
 fn sensitivity(bin: &Rotordrop, b: &Block, kf: f64, cf: f64) {
     let file = bin.scratch("sensitivity.toml");
-    let base = root().join("problems/paper.toml").display().to_string();
+    let base = root()
+        .join("problems/paper-sweep.toml")
+        .display()
+        .to_string();
     let axis = |key: &str, v: f64| {
         format!(
             "[[sweep.axis]]\nkey = \"{key}\"\nmin = {}\nmax = {}\npoints = 3\n",
