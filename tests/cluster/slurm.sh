@@ -72,11 +72,12 @@ parallel_lines="$(doc_block 3)"
 [[ $merge_line == 'rotordrop merge'* ]] || fail "no merge line found in docs/cluster.md"
 [[ $parallel_lines == parallel* ]] || fail "no GNU parallel lines found in docs/cluster.md"
 
-# A scratch project: problems/paper-sweep.toml is a small sweep of the paper's machine.
+# A scratch project: problems/paper-sweep.toml is a small sweep of the paper's own two-speed
+# study.
 work="$scratch/work"
 mkdir -p "$work/problems"
 cat >"$work/problems/paper-sweep.toml" <<EOF
-extends = "$repo/problems/paper.toml"
+extends = "$repo/problems/paper-sweep.toml"
 [simulation]
 duration_s = 0.02
 [sweep]
