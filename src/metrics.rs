@@ -941,4 +941,51 @@ mod tests {
         }
         assert_eq!(e.count, 2);
     }
+
+    #[test]
+    fn orbit_radii_are_the_largest_distances_from_the_centre() {
+        let problem = paper();
+        let mut acc = Accumulator::new(&problem);
+        let obs = Observables {
+            race_gap: Gap {
+                normal: Vector2::new(1.0, 0.0),
+                distance: 0.0,
+                penetration: -1e-5,
+                penetration_rate: 0.0,
+            },
+            buffer_gap: None,
+            race_force: 0.0,
+            buffer_contact_force: 0.0,
+            friction_force: 0.0,
+            slip_velocity: 0.0,
+            stick: false,
+            bearing_stiffness: Vector2::zeros(),
+            ball_force: Vector2::zeros(),
+        };
+        // The rotor 3 um down and 4 um across, then the sleeve 12 um across and 5 um up: the
+        // radii are 5 um and 13 um, whatever the step's order.
+        let mut y = State::zeros();
+        y[idx::ROTOR] = 3e-6;
+        y[idx::ROTOR + 1] = 4e-6;
+        acc.step(0.0, 1e-6, &y, &obs);
+        let mut y = State::zeros();
+        y[idx::SLEEVE] = -5e-6;
+        y[idx::SLEEVE + 1] = 12e-6;
+        acc.step(1e-6, 2e-6, &y, &obs);
+        let pre_drop = PreDrop {
+            contact: false,
+            margin: 1.0,
+        };
+        let m = acc.finish(&y, &pre_drop, 2e-6);
+        assert!(
+            (m.max_rotor_radius_m - 5e-6).abs() < 1e-18,
+            "{}",
+            m.max_rotor_radius_m
+        );
+        assert!(
+            (m.max_sleeve_radius_m - 13e-6).abs() < 1e-18,
+            "{}",
+            m.max_sleeve_radius_m
+        );
+    }
 }
