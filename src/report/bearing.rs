@@ -103,10 +103,13 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
     ]
 }
 
+/// A dissipation mechanism's name and its energy in an account.
+type EnergyTerm = (&'static str, fn(&Energy) -> f64);
+
 /// The energy split as a horizontal bar chart: each mechanism's share of the total, one bar
 /// per scenario.
 fn energy_bars(runs: &[(&str, &Energy)]) -> String {
-    let terms: [(&str, fn(&Energy) -> f64); 5] = [
+    let terms: [EnergyTerm; 5] = [
         ("sleeve - race friction", |e| e.friction_j),
         ("Palmgren drag", |e| e.drag_j),
         ("buffer damping", |e| e.buffer_damping_j),

@@ -664,10 +664,7 @@ pub fn uncertainty(
         )?
     };
     let rows = read_rows(&path, cases.len())?;
-    let summary_result = match rows {
-        Some(rows) => Some(summarise(study, &uncertainty, &rows)),
-        None => None,
-    };
+    let summary_result = rows.map(|rows| summarise(study, &uncertainty, &rows));
     Ok(UncertaintyOutcome {
         path,
         cases: cases.len(),
@@ -678,11 +675,14 @@ pub fn uncertainty(
     })
 }
 
+/// A stored sample: its typed row and its cells as written.
+type StoredRow = (SweepRow, Vec<String>);
+
 /// The typed rows of a results file by case index, when every one of `cases` is there.
-fn read_rows(path: &Path, cases: usize) -> Result<Option<Vec<(SweepRow, Vec<String>)>>> {
+fn read_rows(path: &Path, cases: usize) -> Result<Option<Vec<StoredRow>>> {
     let table = sweep::load_checked(path, Some(check_cells))?;
     let columns = &table.header.columns[DESIGN_COLUMNS.len()..];
-    let mut rows: Vec<Option<(SweepRow, Vec<String>)>> = vec![None; cases];
+    let mut rows: Vec<Option<StoredRow>> = vec![None; cases];
     for stored in table.rows {
         let cells = &stored.cells[DESIGN_COLUMNS.len()..];
         let row = SweepRow::from_cells(columns, cells).map_err(|what| Error::Parse {

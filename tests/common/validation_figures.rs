@@ -572,7 +572,7 @@ fn optimisation_block(bin: &Rotordrop, study: &Sweep) -> Block {
         .expect("a constraint");
     let window_best = grid
         .designs()
-        .filter(|&(i, j)| in_window(&grid, i, j) && grid.feasible(i, j))
+        .filter(|&(i, j)| in_window(grid, i, j) && grid.feasible(i, j))
         .map(|(i, j)| grid.worst(i, j, "peak_contact_force_n"))
         .fold(f64::INFINITY, f64::min);
     b.line(format!(
