@@ -768,6 +768,26 @@ mod tests {
     /// Replays a synthetic drop in 1 us steps: the race force `force(t)` (N, touching where
     /// positive), the sleeve's direction in the race `angle(t)` (rad) and `flight` (m) clear of
     /// the race between contacts, the rotor spinning at the bundled speed.
+    /// What a step sees: race force `f_n` along `normal` at `penetration`, nothing else.
+    fn observed(f_n: f64, normal: Vector2<f64>, penetration: f64) -> Observables {
+        Observables {
+            race_gap: Gap {
+                normal,
+                distance: 0.0,
+                penetration,
+                penetration_rate: 0.0,
+            },
+            buffer_gap: None,
+            race_force: f_n,
+            buffer_contact_force: 0.0,
+            friction_force: 0.0,
+            slip_velocity: 0.0,
+            stick: false,
+            bearing_stiffness: Vector2::zeros(),
+            ball_force: Vector2::zeros(),
+        }
+    }
+
     fn replay(force: impl Fn(f64) -> f64, angle: impl Fn(f64) -> f64, flight: f64) -> Metrics {
         let problem = paper();
         let omega = problem.spin_speed_rad_per_s();
@@ -781,23 +801,8 @@ mod tests {
             let phi = angle(t1);
             let normal = Vector2::new(phi.cos(), phi.sin());
             y[idx::ROTOR_ANGLE] = omega * t1;
-            let obs = Observables {
-                race_gap: Gap {
-                    normal,
-                    distance: 0.0,
-                    penetration: if f_n > 0.0 { 1e-6 } else { -flight },
-                    penetration_rate: 0.0,
-                },
-                buffer_gap: None,
-                race_force: f_n,
-                buffer_contact_force: 0.0,
-                friction_force: 0.0,
-                slip_velocity: 0.0,
-                stick: false,
-                bearing_stiffness: Vector2::zeros(),
-                ball_force: Vector2::zeros(),
-            };
-            acc.step(t0, t1, &y, &obs);
+            let penetration = if f_n > 0.0 { 1e-6 } else { -flight };
+            acc.step(t0, t1, &y, &observed(f_n, normal, penetration));
         }
         let pre_drop = PreDrop {
             contact: false,
@@ -946,22 +951,7 @@ mod tests {
     fn orbit_radii_are_the_largest_distances_from_the_centre() {
         let problem = paper();
         let mut acc = Accumulator::new(&problem);
-        let obs = Observables {
-            race_gap: Gap {
-                normal: Vector2::new(1.0, 0.0),
-                distance: 0.0,
-                penetration: -1e-5,
-                penetration_rate: 0.0,
-            },
-            buffer_gap: None,
-            race_force: 0.0,
-            buffer_contact_force: 0.0,
-            friction_force: 0.0,
-            slip_velocity: 0.0,
-            stick: false,
-            bearing_stiffness: Vector2::zeros(),
-            ball_force: Vector2::zeros(),
-        };
+        let obs = observed(0.0, Vector2::new(1.0, 0.0), -1e-5);
         // The rotor 3 um down and 4 um across, then the sleeve 12 um across and 5 um up: the
         // radii are 5 um and 13 um, whatever the step's order.
         let mut y = State::zeros();
