@@ -7,6 +7,7 @@ use nalgebra::Vector2;
 
 use crate::model::bearing::BallSet;
 use crate::model::energy::Energy;
+use crate::model::fatigue::FatigueLife;
 use crate::model::hertz_stress::RaceContact;
 use crate::model::levitated::PreDrop;
 use crate::model::thermal::Heating;
@@ -149,6 +150,18 @@ pub struct Metrics {
     pub max_inner_race_stress_pa: f64,
     /// Largest Hertz peak pressure of the most loaded ball on the outer race (Pa).
     pub max_outer_race_stress_pa: f64,
+    /// Revolutions of the catcher bearings' inner races over the drop.
+    #[serde(default)]
+    pub race_revolutions: f64,
+    /// Fraction of the catcher bearing's L10 fatigue life the drop uses: the Palmgren-Miner
+    /// sum of the most loaded ball's Lundberg-Palmgren damage (docs/model.md, "Drops
+    /// survived"); `None` without `catcher_bearing.dynamic_load_rating_n`.
+    #[serde(default)]
+    pub fatigue_damage: Option<f64>,
+    /// Drops like this one the bearing survives at 90 % reliability by fatigue alone:
+    /// `1 / fatigue_damage`; `None` when not estimated or when the race never turns.
+    #[serde(default)]
+    pub drops_to_failure: Option<f64>,
     /// The levitated orbit already reached a contact (MODEL.md 2).
     pub pre_drop_contact: bool,
     /// Smallest fraction of a clearance (`c`, or `s` with a buffer) the levitated orbit
@@ -202,6 +215,12 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// Takes in the fatigue damage of the whole run, and the drops to failure it implies.
+    pub fn set_fatigue_damage(&mut self, damage: Option<f64>) {
+        self.fatigue_damage = damage;
+        self.drops_to_failure = damage.filter(|d| *d > 0.0).map(|d| 1.0 / d);
+    }
+
     /// Takes in the temperature figures of the drop of `problem`.
     pub fn set_heating(&mut self, problem: &Problem, heating: &Heating) {
         self.max_race_temperature_rise_k = heating.max_race_rise_k;
@@ -239,8 +258,11 @@ pub struct Accumulator {
     internal_clearance: f64,
     inner_race: RaceContact,
     outer_race: RaceContact,
+    fatigue: Option<FatigueLife>,
 
     max_ball_load: f64,
+    race_revolutions: f64,
+    fatigue_damage: f64,
     peak: f64,
     peak_time: f64,
     first_full_load: Option<f64>,
@@ -311,7 +333,10 @@ impl Accumulator {
             internal_clearance: problem.catcher_bearing.radial_clearance_m,
             inner_race: RaceContact::of(&problem.catcher_bearing, true),
             outer_race: RaceContact::of(&problem.catcher_bearing, false),
+            fatigue: FatigueLife::of(&problem.catcher_bearing),
             max_ball_load: 0.0,
+            race_revolutions: 0.0,
+            fatigue_damage: 0.0,
             peak: 0.0,
             peak_time: 0.0,
             first_full_load: None,
@@ -344,7 +369,14 @@ impl Accumulator {
             self.first_full_load = Some(t1);
         }
         self.force_at(t1, f_n);
-        self.ball_load_at(y, obs);
+        let ball_load = self.ball_load_at(y, obs);
+        // Each step's revolutions at its end load: the steps resolve every contact pulse
+        // (the accuracy guard sees to that), so the sum converges with the drop.
+        let revolutions = dt * y[idx::RACE_SPIN].abs() / std::f64::consts::TAU;
+        self.race_revolutions += revolutions;
+        if let Some(life) = &self.fatigue {
+            self.fatigue_damage += revolutions * life.damage_per_revolution(ball_load);
+        }
         self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
         let radius = |i: usize| y[i].hypot(y[i + 1]);
         self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
@@ -394,13 +426,14 @@ impl Accumulator {
     }
 
     /// Takes in the ball loads in state `y` with forces `obs`, at a step end or at a peak the
-    /// caller has located between step ends.
-    pub fn ball_load_at(&mut self, y: &State, obs: &Observables) {
+    /// caller has located between step ends; returns the most loaded ball's load (N).
+    pub fn ball_load_at(&mut self, y: &State, obs: &Observables) -> f64 {
         let p_b = Vector2::new(y[idx::RACE], y[idx::RACE + 1]);
         let load =
             self.balls
                 .max_ball_load(p_b, obs.race_gap.normal, y[idx::RACE_ANGLE], obs.ball_force);
         self.max_ball_load = self.max_ball_load.max(load);
+        load
     }
 
     /// Whether the force `f_n` taken in at time `t` holds a peak: only then is it worth
@@ -474,6 +507,9 @@ impl Accumulator {
             max_contact_stress_pa: inner_stress.max(outer_stress),
             max_inner_race_stress_pa: inner_stress,
             max_outer_race_stress_pa: outer_stress,
+            race_revolutions: self.race_revolutions,
+            fatigue_damage: self.fatigue.map(|_| self.fatigue_damage),
+            drops_to_failure: None,
             pre_drop_contact: steady.contact,
             pre_drop_clearance_margin: steady.margin,
             energy: Energy::default(),
@@ -497,6 +533,7 @@ impl Accumulator {
             numerically_uncertain: false,
             warnings: Vec::new(),
         };
+        metrics.set_fatigue_damage(metrics.fatigue_damage);
         metrics.warnings = self.warnings(&metrics, duration);
         metrics
     }
@@ -625,6 +662,21 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
                 m.max_inner_race_stress_pa * 1e-9,
                 m.max_outer_race_stress_pa * 1e-9
             ),
+        ),
+        (
+            "race fatigue (ISO 281 L10, Miner)".into(),
+            match (m.fatigue_damage, m.drops_to_failure) {
+                (Some(d), Some(n)) => format!(
+                    "{:.0} race revolutions, {d:.3e} of the life, {n:.3e} drops to failure",
+                    m.race_revolutions
+                ),
+                (Some(_), None) => format!("{:.0} race revolutions, no damage", m.race_revolutions),
+                (None, _) => format!(
+                    "{:.0} race revolutions; not estimated without \
+                     catcher_bearing.dynamic_load_rating_n",
+                    m.race_revolutions
+                ),
+            },
         ),
         (
             "rotor-sleeve collisions".into(),

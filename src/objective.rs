@@ -15,7 +15,7 @@ use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
 /// The constraints, by the names their margins are reported under.
-pub const CONSTRAINTS: [&str; 8] = [
+pub const CONSTRAINTS: [&str; 9] = [
     "collision",
     "orbit",
     "backward_whirl",
@@ -24,12 +24,17 @@ pub const CONSTRAINTS: [&str; 8] = [
     "cb_overload",
     "contact_stress",
     "temperature_rise",
+    "drops_survived",
 ];
 
 /// Default limit of the race and sleeve temperature rise (K): bearing steel with the standard
 /// heat treatment (the manufacturers' stabilisation class SN) keeps its dimensions to
 /// 120 deg C, 80 K above a 40 deg C machine.
 pub const TEMPERATURE_RISE_LIMIT_K: f64 = 80.0;
+
+/// Default number of drops the catcher bearing must survive by fatigue: no standard sets
+/// one, so a machine's specification should.
+pub const REQUIRED_DROPS: f64 = 10.0;
 
 /// ISO 76's static-capacity contact stress of ball bearings (Pa): the Hertz pressure at the
 /// most loaded ball under the static load rating `C_0`.
@@ -111,6 +116,14 @@ pub struct ObjectiveSpec {
     pub temperature_rise_limit_k: f64,
     /// Weight of a soft temperature-rise violation.
     pub temperature_rise_weight: f64,
+    /// The bearing survives `required_drops` such drops by fatigue (margin: `1 - required
+    /// drops x fatigue damage`, 1 when the problem gives no dynamic load rating and no damage
+    /// is counted). Needs `catcher_bearing.dynamic_load_rating_n` unless off.
+    pub drops_survived: Mode,
+    /// Drops the bearing must survive; default 10.
+    pub required_drops: f64,
+    /// Weight of a soft drops-survived violation.
+    pub drops_survived_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -145,6 +158,9 @@ impl Default for ObjectiveSpec {
             temperature_rise: Mode::Off,
             temperature_rise_limit_k: TEMPERATURE_RISE_LIMIT_K,
             temperature_rise_weight: 1.0,
+            drops_survived: Mode::Off,
+            required_drops: REQUIRED_DROPS,
+            drops_survived_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -210,6 +226,14 @@ impl ObjectiveSpec {
                 "objective.contact_stress_weight",
                 spec.contact_stress_weight,
             ),
+            (
+                "objective.temperature_rise_weight",
+                spec.temperature_rise_weight,
+            ),
+            (
+                "objective.drops_survived_weight",
+                spec.drops_survived_weight,
+            ),
             ("objective.infeasible_penalty", spec.infeasible_penalty),
         ] {
             non_negative(key, w)?;
@@ -223,6 +247,22 @@ impl ObjectiveSpec {
             "objective.temperature_rise_limit_k",
             spec.temperature_rise_limit_k,
         )?;
+        if !(spec.required_drops.is_finite() && spec.required_drops >= 1.0) {
+            return Err(doc.invalid("objective.required_drops", "must be a finite number >= 1"));
+        }
+        if spec.drops_survived != Mode::Off
+            && doc
+                .table()
+                .get("catcher_bearing")
+                .and_then(|cb| cb.get("dynamic_load_rating_n"))
+                .is_none()
+        {
+            return Err(doc.invalid(
+                "objective.drops_survived",
+                "needs catcher_bearing.dynamic_load_rating_n (N), the bearing's basic dynamic \
+                 load rating, to estimate the drops the bearing survives",
+            ));
+        }
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
@@ -230,7 +270,7 @@ impl ObjectiveSpec {
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
-    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 8] {
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 9] {
         [
             (CONSTRAINTS[0], self.collision, self.collision_weight),
             (CONSTRAINTS[1], self.orbit, self.orbit_weight),
@@ -260,6 +300,11 @@ impl ObjectiveSpec {
                 self.temperature_rise,
                 self.temperature_rise_weight,
             ),
+            (
+                CONSTRAINTS[8],
+                self.drops_survived,
+                self.drops_survived_weight,
+            ),
         ]
     }
 
@@ -288,6 +333,7 @@ impl ObjectiveSpec {
                 .max_race_temperature_rise_k
                 .max(m.max_sleeve_temperature_rise_k)
                 / self.temperature_rise_limit_k,
+            1.0 - self.required_drops * m.fatigue_damage.unwrap_or(0.0),
         ];
         self.constraint_modes()
             .into_iter()
@@ -389,6 +435,9 @@ mod tests {
             max_contact_stress_pa: 2.1e9,
             max_inner_race_stress_pa: 2.1e9,
             max_outer_race_stress_pa: 1.7e9,
+            race_revolutions: 30.0,
+            fatigue_damage: Some(2e-3),
+            drops_to_failure: Some(500.0),
             pre_drop_contact: false,
             pre_drop_clearance_margin: 0.2,
             energy: Default::default(),
@@ -435,6 +484,8 @@ mod tests {
         assert!((v.constraints["contact_stress"] - 0.5).abs() < 1e-12);
         // 2 K of the race against 80 K.
         assert!((v.constraints["temperature_rise"] - 0.975).abs() < 1e-12);
+        // 10 required drops of 500.
+        assert!((v.constraints["drops_survived"] - 0.98).abs() < 1e-12);
         assert_eq!(v.components.len(), 1);
     }
 

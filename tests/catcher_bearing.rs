@@ -123,6 +123,51 @@ fn a_bad_thermal_value_is_named_with_its_range() {
     );
 }
 
+#[test]
+fn a_bad_load_rating_or_a_drops_constraint_without_one_is_refused() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = common::rotordrop_in(
+        root,
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--set",
+            "catcher_bearing.dynamic_load_rating_n=-7020",
+        ],
+    );
+    common::assert_input_failure(
+        &out,
+        "dynamic_load_rating_n=-7020",
+        &["catcher_bearing.dynamic_load_rating_n", "-7020", "N"],
+    );
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let unrated = dir.path().join("unrated.toml");
+    let text: String = std::fs::read_to_string(root.join("problems/paper.toml"))
+        .expect("bundled problem reads")
+        .lines()
+        .filter(|l| !l.starts_with("dynamic_load_rating_n"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&unrated, text).expect("problem writes");
+    let unrated = unrated.to_str().expect("a UTF-8 path");
+    for (set, expected) in [
+        (
+            "objective.drops_survived=\"hard\"",
+            &[
+                "objective.drops_survived",
+                "catcher_bearing.dynamic_load_rating_n",
+            ][..],
+        ),
+        (
+            "objective.required_drops=0.5",
+            &["objective.required_drops", "0.5", ">= 1"][..],
+        ),
+    ] {
+        let out = common::rotordrop_in(root, &["optimize", unrated, "--set", set]);
+        common::assert_input_failure(&out, set, expected);
+    }
+}
+
 /// The first time the rotor speed of `trace` falls to `rest` (rad/s), between samples by
 /// linear interpolation.
 fn crossing(trace: &[rotordrop::simulation::Sample], rest: f64) -> f64 {
@@ -178,6 +223,10 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
         a.wall_time_s
     );
     eprintln!(
+        "revolutions {} / {}, fatigue damage {:?} / {:?} (averaged / full)",
+        a.race_revolutions, full.race_revolutions, a.fatigue_damage, full.fatigue_damage
+    );
+    eprintln!(
         "full: {t_full} s, {} J, race {} K, sleeve {} K, whirl {:?}, {} steps, {:.3} s wall",
         full.energy.dissipated_j(),
         full.max_race_temperature_rise_k,
@@ -188,7 +237,9 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
     );
     // Measured: 4.476 s against 4.472 s (0.08 %), 875.9 J against 877.6 J (0.19 %), race
     // 34.67 K against 34.60 K (0.20 %), sleeve 0.710 K against 0.716 K (0.84 %), no whirl
-    // in either; 3.15 s of the 4.38 s after the drop averaged, 28 % of the steps.
+    // in either; 3.15 s of the 4.38 s after the drop averaged, 28 % of the steps. Race
+    // revolutions 1043.8 against 1037.9 (0.57 %), fatigue damage 9.78e-10 against 9.65e-10
+    // (1.3 %).
     let t_avg = a.spin_down_time_s.expect("a spin-down time");
     for (what, x, y) in [
         ("spin-down time", t_avg, t_full),
@@ -207,6 +258,16 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
             a.max_sleeve_temperature_rise_k,
             full.max_sleeve_temperature_rise_k,
         ),
+        (
+            "race revolutions",
+            a.race_revolutions,
+            full.race_revolutions,
+        ),
+        (
+            "fatigue damage",
+            a.fatigue_damage.expect("a rating"),
+            full.fatigue_damage.expect("a rating"),
+        ),
     ] {
         assert!((x / y - 1.0).abs() < 0.02, "{what}: {x} averaged, {y} full");
     }
@@ -214,4 +275,47 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
     assert!(spin.averaged_time_s > 0.0, "{spin:?}");
     let e = &a.energy;
     assert!((e.balance_error_j / e.dissipated_j()).abs() < 1e-3, "{e:?}");
+}
+
+#[test]
+fn rolling_under_a_steady_load_uses_the_life_iso_281_gives_that_load() {
+    // No unbalance and no internal clearance: once the race rolls, each bearing carries the
+    // weight of rotor and sleeve, (m_r + m_s) g / n_cb, and the most loaded ball its share.
+    // ISO 281: L10 = (C / P)^3 million revolutions, so each revolution uses (P / C)^3 / 1e6.
+    let overrides = [
+        "rotor.eccentricity_m=0",
+        "catcher_bearing.radial_clearance_m=0",
+        "model.catcher_bearing=\"hertz\"",
+        "simulation.accuracy_guard=\"off\"",
+    ];
+    let run = |duration: f64| {
+        let d = format!("simulation.duration_s={duration}");
+        let mut all = overrides.to_vec();
+        all.push(&d);
+        simulate(&paper(&all), false).expect("drop runs").metrics
+    };
+    let (early, late) = (run(1.0), run(1.5));
+    let problem = paper(&overrides);
+    let cb = &problem.catcher_bearing;
+    let load = (problem.rotor.mass_kg + problem.sleeve.mass_kg) * problem.model.gravity_m_per_s2
+        / f64::from(cb.count);
+    let rating = cb
+        .dynamic_load_rating_n
+        .expect("the bundled problem rates its bearing");
+    let per_revolution = (load / rating).powi(3) / 1e6;
+    let revolutions = late.race_revolutions - early.race_revolutions;
+    let damage = late.fatigue_damage.expect("a rating") - early.fatigue_damage.expect("a rating");
+    eprintln!(
+        "{revolutions} revolutions from 1 s to 1.5 s, {damage:e} damage, ISO 281 {:e}",
+        revolutions * per_revolution
+    );
+    assert!(
+        revolutions > 10.0,
+        "the race rolls: {revolutions} revolutions"
+    );
+    let error = (damage / (revolutions * per_revolution) - 1.0).abs();
+    // Measured: 1.9e-3 (the rated load's cube mean samples 16 cage positions).
+    assert!(error < 5e-3, "{error:e}");
+    let drops = late.drops_to_failure.expect("a rating");
+    assert!((drops * late.fatigue_damage.expect("a rating") - 1.0).abs() < 1e-12);
 }

@@ -113,10 +113,19 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         "| internal clearance after thermal growth |",
         "| rotor orbit inside the AMB gap |",
         "| no whirl over the spin-down |",
-        "| drops survived |",
+        "| drops survived (fatigue, L10) |",
     ] {
         assert!(md.contains(criterion), "no `{criterion}` row: {md}");
     }
+    // The bundled bearing is rated, so its fatigue life is estimated, against 10 drops.
+    let drops = md
+        .lines()
+        .find(|l| l.starts_with("| drops survived"))
+        .expect("the drops row");
+    assert!(
+        !drops.contains("not estimated") && drops.contains("| &gt; 10 |"),
+        "{drops}"
+    );
     // Without a buffer the catcher bearing takes some 15 x its static rating at 30000 rpm
     // (33.6 kN against C_0 = 2.3 kN measured): a drop outside the elastic ball law's validity,
     // listed beside its orbit.

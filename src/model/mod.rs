@@ -5,6 +5,7 @@ pub mod bearing;
 pub mod contact;
 mod drop;
 pub mod energy;
+pub mod fatigue;
 pub mod friction;
 pub mod hertz_stress;
 pub mod levitated;

@@ -97,6 +97,10 @@ pub struct CatcherBearing {
     pub damping_n_s_per_m: f64,
     /// `C_0` (N): static load rating of one bearing, for the overload flag. MODEL.md 6: 2.3 kN.
     pub static_load_rating_n: f64,
+    /// `C` (N): basic dynamic load rating of one bearing (ISO 281), for the fatigue estimate
+    /// of the drops the bearing survives; that estimate is not made when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamic_load_rating_n: Option<f64>,
     /// Palmgren load factor `f_l`. MODEL.md 6: 0.001.
     pub palmgren_f_l: f64,
     /// Palmgren lubrication factor `f_0`. MODEL.md 6: 2.0.

@@ -281,6 +281,14 @@ impl Problem {
             Positive(1e8),
             "N",
         )?;
+        if let Some(c_dyn) = cb.dynamic_load_rating_n {
+            c.num(
+                "catcher_bearing.dynamic_load_rating_n",
+                c_dyn,
+                Positive(1e8),
+                "N",
+            )?;
+        }
         // Palmgren's factors: f_l is 0.0003 - 0.003 for ball bearings, f_0 1 - 12 by
         // lubrication; the bounds leave an order of magnitude on top.
         c.num(

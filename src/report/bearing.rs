@@ -103,6 +103,39 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
     ]
 }
 
+/// The compliance row of the drops the bearing survives by fatigue, the fewest over the runs,
+/// against `objective.required_drops`, with the `drops_survived` constraint's margin.
+fn drops_survived(study: &Study, done: &[(&str, &Metrics, &SpinDown)]) -> Vec<String> {
+    let required = study.objective.required_drops;
+    let worst = done
+        .iter()
+        .filter_map(|(s, m, _)| m.fatigue_damage.map(|d| (s, d)))
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    match worst {
+        Some((scenario, damage)) => {
+            let margin = 1.0 - required * damage;
+            vec![
+                "drops survived (fatigue, L10)".into(),
+                if damage > 0.0 {
+                    format!("{} ({scenario})", format_number(1.0 / damage))
+                } else {
+                    "no damage".into()
+                },
+                format!("> {}", format_number(required)),
+                format!("{:.1} %", margin * 100.0),
+                if margin >= 0.0 { "pass" } else { "FAIL" }.into(),
+            ]
+        }
+        None => vec![
+            "drops survived (fatigue, L10)".into(),
+            "not estimated: no catcher_bearing.dynamic_load_rating_n".into(),
+            format!("> {}", format_number(required)),
+            "-".into(),
+            "-".into(),
+        ],
+    }
+}
+
 /// A dissipation mechanism's name and its energy in an account.
 type EnergyTerm = (&'static str, fn(&Energy) -> f64);
 
@@ -170,8 +203,11 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
              between them, docs/model.md). Stresses are Hertz peak pressures of the most \
              loaded ball (Hamrock-Brewe contact ellipse); temperatures are the lumped race and \
              sleeve nodes of [thermal]; clearances include their thermal growth, which is not \
-             fed back into the contact. The number of drops the bearing survives is not \
-             estimated."
+             fed back into the contact. Drops survived are the fatigue life of the most \
+             loaded ball's contacts (Lundberg-Palmgren, ISO 281 L10: 90 % of bearings \
+             survive them) used up by Palmgren-Miner's sum over the drop and its spin-down; \
+             it leaves out wear, skidding damage, lubricant loss and heat, which usually end a \
+             catcher bearing first (docs/model.md, \"Drops survived\")."
                 .into(),
         ],
         ..Section::default()
@@ -222,13 +258,7 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
         "-".into(),
         if onset.is_none() { "pass" } else { "FAIL" }.into(),
     ]);
-    compliance.rows.push(vec![
-        "drops survived".into(),
-        "not estimated".into(),
-        "-".into(),
-        "-".into(),
-        "-".into(),
-    ]);
+    compliance.rows.push(drops_survived(study, &done));
     let mut stress = Table {
         caption: "Most loaded ball and its Hertz peak pressure against the limit.".into(),
         header: [

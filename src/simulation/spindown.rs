@@ -222,6 +222,16 @@ pub fn spin_down(
         };
         run.energy.friction_j += work.friction;
         run.energy.drag_j += work.drag;
+        // Rolling or rocking steadily, the most loaded ball's load holds at the window's:
+        // each race revolution does the window's mean damage.
+        let revolutions = mean_race.abs() * dt / std::f64::consts::TAU;
+        if window.race_revolutions > 0.0 {
+            metrics.fatigue_damage = metrics
+                .fatigue_damage
+                .zip(window.fatigue_damage)
+                .map(|(total, w)| total + w / window.race_revolutions * revolutions);
+        }
+        metrics.race_revolutions += revolutions;
         run.thermal.step(dt, &work);
         run.y[idx::ROTOR_SPIN] = w_r1;
         run.y[idx::RACE_SPIN] = w_b1;
@@ -236,6 +246,7 @@ pub fn spin_down(
         e.initial_j + e.unbalance_work_j + e.ball_set_work_j - e.final_j - e.dissipated_j();
     metrics.energy = run.energy;
     metrics.set_heating(problem, &run.thermal.heating());
+    metrics.set_fatigue_damage(metrics.fatigue_damage);
     metrics.spin_down_time_s = Some(run.spin.spin_down_time_s);
     metrics.final_rotor_speed_rad_per_s = run.y[idx::ROTOR_SPIN];
     metrics.final_race_speed_rad_per_s = run.y[idx::RACE_SPIN];
@@ -255,8 +266,14 @@ fn add(total: &mut Energy, w: &Energy) {
     total.final_j = w.final_j;
 }
 
-/// Takes a window's peaks and integration cost into the run's metrics.
+/// Takes a window's peaks, race revolutions, fatigue damage and integration cost into the
+/// run's metrics.
 fn fold_peaks(m: &mut Metrics, w: &Metrics) {
+    m.race_revolutions += w.race_revolutions;
+    m.fatigue_damage = m
+        .fatigue_damage
+        .zip(w.fatigue_damage)
+        .map(|(total, w)| total + w);
     m.steps_accepted += w.steps_accepted;
     m.steps_rejected += w.steps_rejected;
     m.rhs_evaluations += w.rhs_evaluations;

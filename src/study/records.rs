@@ -95,6 +95,14 @@ pub struct SweepRow {
     pub min_internal_clearance_m: Option<f64>,
     /// Margin of the `temperature_rise` constraint.
     pub margin_temperature_rise: Option<f64>,
+    /// See [`Metrics::race_revolutions`].
+    pub race_revolutions: Option<f64>,
+    /// See [`Metrics::fatigue_damage`]; empty when not estimated.
+    pub fatigue_damage: Option<f64>,
+    /// See [`Metrics::drops_to_failure`]; empty when not estimated.
+    pub drops_to_failure: Option<f64>,
+    /// Margin of the `drops_survived` constraint.
+    pub margin_drops_survived: Option<f64>,
     /// See [`Metrics::spin_down_time_s`] (s); empty without a spin-down.
     pub spin_down_time_s: Option<f64>,
     /// See [`Metrics::whirl_onset_s`] (s); empty when the rotor never whirls.
@@ -159,6 +167,10 @@ impl SweepRow {
             min_race_clearance_m: f(|m| m.min_race_clearance_m),
             min_internal_clearance_m: f(|m| m.min_internal_clearance_m),
             margin_temperature_rise: margin(CONSTRAINTS[7]),
+            race_revolutions: f(|m| m.race_revolutions),
+            fatigue_damage: m.and_then(|m| m.fatigue_damage).and_then(finite),
+            drops_to_failure: m.and_then(|m| m.drops_to_failure).and_then(finite),
+            margin_drops_survived: margin(CONSTRAINTS[8]),
             spin_down_time_s: m.and_then(|m| m.spin_down_time_s).and_then(finite),
             whirl_onset_s: m.and_then(|m| m.whirl_onset_s).and_then(finite),
             warnings: m.map(|m| {
@@ -261,7 +273,8 @@ mod tests {
         margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
         margin_cb_overload,max_ball_load_n,max_contact_stress_pa,margin_contact_stress,\
         max_race_temperature_rise_k,max_sleeve_temperature_rise_k,min_race_clearance_m,\
-        min_internal_clearance_m,margin_temperature_rise,spin_down_time_s,whirl_onset_s,warnings";
+        min_internal_clearance_m,margin_temperature_rise,race_revolutions,fatigue_damage,\
+        drops_to_failure,margin_drops_survived,spin_down_time_s,whirl_onset_s,warnings";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
     /// constraints it has, speeds and counts that describe the run rather than the design,
