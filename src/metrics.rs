@@ -1029,5 +1029,49 @@ mod tests {
             "{}",
             m.max_sleeve_radius_m
         );
+        // 5 um of the bundled 0.5 mm air gap.
+        assert!(
+            (m.rotor_radius_over_air_gap - 0.01).abs() < 1e-15,
+            "{}",
+            m.rotor_radius_over_air_gap
+        );
+    }
+
+    #[test]
+    fn the_ball_load_reads_the_race_displacement_across_as_well_as_down() {
+        // The race pushed 4 um sideways (+Y) against 100 N along +Y: the most loaded ball
+        // is the one nearest +Y, loaded; read as the race at the centre, no ball would be.
+        let problem = paper();
+        let mut acc = Accumulator::new(&problem);
+        let mut y = State::zeros();
+        y[idx::RACE + 1] = 4e-6;
+        let mut obs = observed(100.0, Vector2::new(0.0, 1.0), 1e-6);
+        obs.ball_force = Vector2::new(0.0, 100.0);
+        let load = acc.ball_load_at(&y, &obs);
+        let expected = acc.balls.max_ball_load(
+            Vector2::new(0.0, 4e-6),
+            Vector2::new(0.0, 1.0),
+            0.0,
+            obs.ball_force,
+        );
+        assert!(load > 10.0 && load == expected, "{load} N, {expected} N");
+    }
+
+    #[test]
+    fn only_a_force_at_or_above_the_running_peak_is_worth_locating_after_the_first_impact() {
+        let problem = paper();
+        let mut acc = Accumulator::new(&problem);
+        let obs = |f_n: f64| observed(f_n, Vector2::new(1.0, 0.0), 1e-6);
+        let y = State::zeros();
+        // The weight is reached at 1 us; the first-impact window closes 2 ms later.
+        acc.step(0.0, 1e-6, &y, &obs(300.0));
+        let late = 0.01;
+        acc.step(late - 1e-6, late, &y, &obs(200.0));
+        assert!(acc.holds_peak(late, 300.0));
+        assert!(acc.holds_peak(late, 400.0));
+        assert!(!acc.holds_peak(late, 250.0));
+        // Inside the window, a force above the first impact's running peak counts too.
+        assert!(acc.holds_peak(1e-3, 300.0));
+        assert!(!acc.holds_peak(1e-3, 299.0));
     }
 }

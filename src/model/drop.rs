@@ -302,3 +302,63 @@ impl OdeSystem<{ super::N }> for DropModel {
         self.evaluate(y).0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bundled problem with full slip kinematics and no unbalance.
+    fn full_slip() -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        let mut doc = crate::problem::ProblemDoc::load(&path).expect("bundled problem loads");
+        for set in ["model.slip=\"full\"", "rotor.eccentricity_m=0"] {
+            doc.set_assignment(set).expect("a valid override");
+        }
+        doc.resolve().expect("bundled problem resolves")
+    }
+
+    /// `v_slip` from its definition: the surface speeds plus the sleeve's motion along the
+    /// contact's tangent, `t` a quarter turn from `n = (p_s - p_b) / |p_s - p_b|`.
+    fn slip(problem: &Problem, y: &State) -> f64 {
+        let r_b = problem.catcher_bearing.bore_diameter_m / 2.0;
+        let r_s = r_b - problem.sleeve.race_clearance_m;
+        let d = vec(y, idx::SLEEVE) - vec(y, idx::RACE);
+        let n = d / d.norm();
+        let t = Vector2::new(-n.y, n.x);
+        let dv = vec(y, idx::SLEEVE_V) - vec(y, idx::RACE_V);
+        r_s * y[idx::ROTOR_SPIN] - r_b * y[idx::RACE_SPIN] + dv.dot(&t)
+    }
+
+    #[test]
+    fn in_stick_under_full_slip_the_slip_stays_zero_while_the_contact_turns() {
+        // The sleeve pressed 1 um into the race at the bottom and moving across it, both
+        // along and into the contact, so that the contact direction turns; the spins are set
+        // so that the surfaces roll. The stick force must hold the slip at zero: its rate
+        // along the trajectory, by central differences, vanishes.
+        let problem = full_slip();
+        let model = DropModel::new(&problem);
+        let c = problem.sleeve.race_clearance_m;
+        let mut y = State::zeros();
+        y[idx::SLEEVE] = c + 1e-6;
+        y[idx::ROTOR] = c + 1e-6;
+        y[idx::SLEEVE_V] = 2e-3;
+        y[idx::SLEEVE_V + 1] = 0.01;
+        y[idx::ROTOR_V] = 2e-3;
+        y[idx::ROTOR_V + 1] = 0.01;
+        y[idx::ROTOR_SPIN] = 2000.0;
+        let r_b = problem.catcher_bearing.bore_diameter_m / 2.0;
+        y[idx::RACE_SPIN] = (slip(&problem, &y) + r_b * y[idx::RACE_SPIN]) / r_b;
+        assert!(slip(&problem, &y).abs() < 1e-12);
+        let (dy, obs) = model.evaluate(&y);
+        assert!(obs.stick, "{obs:?}");
+        let h = 1e-9;
+        let rate = (slip(&problem, &(y + dy * h)) - slip(&problem, &(y - dy * h))) / (2.0 * h);
+        // The contact's turning alone would change the slip at (dv.t)(dv.n) / |d| =
+        // 0.16 m/s^2; measured: 2.3e-6 m/s^2, the differences' rounding.
+        let turning = 0.01 * 2e-3 / (c + 1e-6);
+        assert!(
+            rate.abs() < 1e-4 * turning,
+            "{rate} m/s^2 against {turning}"
+        );
+    }
+}

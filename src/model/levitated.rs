@@ -231,4 +231,55 @@ mod tests {
             assert!(forward.spin_angle.abs() <= std::f64::consts::PI);
         }
     }
+
+    #[test]
+    fn the_rotor_sleeve_reach_is_the_largest_distance_over_the_orbit() {
+        // Sampled over a revolution of the drop instant, the rotor - sleeve distance peaks at
+        // the closed form's sag difference plus orbit difference (the orbits turn together).
+        for rpm in [10000.0, 20000.0, 30000.0] {
+            let steady = SteadyState::of(&paper(rpm));
+            let sampled = (0..3600)
+                .map(|k| {
+                    let at = steady.drop_instant(std::f64::consts::TAU * f64::from(k) / 3600.0);
+                    (at.rotor_position - at.sleeve_position).norm()
+                })
+                .fold(0.0, f64::max);
+            let reach = steady.rotor_sleeve_reach_m();
+            // Measured: below 1e-6 relative (the sampling's cos(pi / 3600) step).
+            assert!(
+                (sampled / reach - 1.0).abs() < 1e-6,
+                "{rpm}: {sampled} against {reach}"
+            );
+            assert!(
+                (steady.rotor_orbit - steady.sleeve_orbit).norm() > 1e-8,
+                "{rpm}: the orbits differ"
+            );
+        }
+    }
+
+    #[test]
+    fn a_soft_buffer_in_a_wide_race_touches_the_rotor_first() {
+        // No unbalance: the sleeve hangs m_s g / K_f below the rotor, so the buffer's margin
+        // is 1 - m_s g / (K_f s); with a 0.8 mm race clearance the race is far away.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        let mut doc = crate::problem::ProblemDoc::load(&path).expect("bundled problem loads");
+        for set in [
+            "rotor.eccentricity_m=0",
+            "sleeve.race_clearance_m=0.8e-3",
+            "amb.air_gap_m=1.2e-3",
+            "buffer.stiffness_n_per_m=3e4",
+        ] {
+            doc.set_assignment(set).expect("a valid override");
+        }
+        let problem = doc.resolve().expect("problem resolves");
+        let pre = SteadyState::of(&problem).pre_drop(&problem);
+        let expected = 1.0
+            - problem.sleeve.mass_kg * problem.model.gravity_m_per_s2
+                / (problem.buffer.stiffness_n_per_m * problem.buffer.rotor_clearance_m);
+        assert!(pre.margin < 0.5, "{pre:?}");
+        assert!(
+            (pre.margin - expected).abs() < 1e-12,
+            "{pre:?} against {expected}"
+        );
+    }
 }

@@ -65,3 +65,28 @@ pub fn state_kind(i: usize) -> StateKind {
         _ => StateKind::Spin,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_state_entry_has_the_kind_of_its_quantity() {
+        for (start, len, kind) in [
+            (idx::ROTOR, 2, StateKind::Position),
+            (idx::SLEEVE, 2, StateKind::Position),
+            (idx::RACE, 2, StateKind::Position),
+            (idx::ROTOR_ANGLE, 1, StateKind::Angle),
+            (idx::RACE_ANGLE, 1, StateKind::Angle),
+            (idx::ROTOR_V, 2, StateKind::Velocity),
+            (idx::SLEEVE_V, 2, StateKind::Velocity),
+            (idx::RACE_V, 2, StateKind::Velocity),
+            (idx::ROTOR_SPIN, 1, StateKind::Spin),
+            (idx::RACE_SPIN, 1, StateKind::Spin),
+        ] {
+            for i in start..start + len {
+                assert_eq!(state_kind(i), kind, "entry {i}");
+            }
+        }
+    }
+}
