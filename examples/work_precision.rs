@@ -83,12 +83,34 @@ struct Point {
     uncertain: bool,
 }
 
-/// A log-log SVG of error against RHS evaluations, one line per design and guard.
+/// One panel's cost axis: its label, its decades (log10 range) and the cost of a point.
+struct CostAxis {
+    label: &'static str,
+    decades: (f64, f64),
+    cost: fn(&Point) -> f64,
+}
+
+/// The panels: error against RHS evaluations, and against wall time.
+const AXES: [CostAxis; 2] = [
+    CostAxis {
+        label: "right-hand-side evaluations",
+        decades: (4.0, 7.0),
+        cost: |p| p.rhs as f64,
+    },
+    CostAxis {
+        label: "wall time (s), runs sharing two cores",
+        decades: (-3.0, 0.0),
+        cost: |p| p.wall,
+    },
+];
+
+/// Log-log SVG panels of error against each cost, one line per design and guard, with the
+/// legend on the right.
 fn svg(points: &[Point]) -> String {
-    let (w, h, left, right, top, bottom) = (900.0, 560.0, 80.0, 330.0, 40.0, 60.0);
-    let (x0, x1) = (4.0, 7.0); // log10 RHS evaluations
+    let (panel_w, h, left, gap, legend, top, bottom) =
+        (520.0, 560.0, 80.0, 70.0, 330.0, 40.0, 60.0);
+    let w = left + AXES.len() as f64 * panel_w + (AXES.len() - 1) as f64 * gap + legend;
     let (y0, y1) = (-7.0, 0.0); // log10 relative error
-    let px = |x: f64| left + (x.log10() - x0) / (x1 - x0) * (w - left - right);
     let py = |y: f64| top + (y1 - y.max(ERROR_FLOOR).log10()) / (y1 - y0) * (h - top - bottom);
     let colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
     let mut out = String::new();
@@ -98,79 +120,91 @@ fn svg(points: &[Point]) -> String {
          font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{w}\" height=\"{h}\" \
          fill=\"white\"/>\n<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">\
          Peak CB force error against cost (reference: 1000x tighter)</text>\n",
-        (w - right + left) / 2.0
+        (w - legend + left) / 2.0
     );
-    for e in (x0 as i32)..=(x1 as i32) {
-        let x = px(10f64.powi(e));
-        let _ = writeln!(
-            out,
-            "<line x1=\"{x}\" y1=\"{top}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ddd\"/>\
-             <text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{e}</text>",
-            h - bottom,
-            h - bottom + 16.0
-        );
-    }
-    for e in (y0 as i32)..=(y1 as i32) {
-        let y = py(10f64.powi(e));
-        let _ = writeln!(
-            out,
-            "<line x1=\"{left}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ddd\"/>\
-             <text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{e}</text>",
-            w - right,
-            left - 6.0,
-            y + 4.0
-        );
-    }
     let _ = writeln!(
         out,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">right-hand-side evaluations</text>\
-         <text x=\"20\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 20 {})\">\
+        "<text x=\"20\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 20 {})\">\
          relative peak force error</text>",
-        (w - right + left) / 2.0,
-        h - 14.0,
         (h - bottom + top) / 2.0,
         (h - bottom + top) / 2.0
     );
-    let y_target = py(1e-2);
-    let _ = writeln!(
-        out,
-        "<line x1=\"{left}\" y1=\"{y_target}\" x2=\"{}\" y2=\"{y_target}\" stroke=\"black\" \
-         stroke-dasharray=\"4 3\"/><text x=\"{}\" y=\"{}\">1 %</text>",
-        w - right,
-        left + 4.0,
-        y_target - 4.0
-    );
-    for (d, design) in DESIGNS.iter().enumerate() {
-        for (g, guard) in GUARDS.iter().enumerate() {
-            let line: Vec<&Point> = points
-                .iter()
-                .filter(|p| p.design == d && p.guard == g)
-                .collect();
-            let path: Vec<String> = line
-                .iter()
-                .map(|p| format!("{:.1},{:.1}", px(p.rhs as f64), py(p.error)))
-                .collect();
-            let dash = if g == 0 { "5 4" } else { "none" };
+    for (a, axis) in AXES.iter().enumerate() {
+        let x_left = left + a as f64 * (panel_w + gap);
+        let x_right = x_left + panel_w;
+        let (x0, x1) = axis.decades;
+        let px = |x: f64| x_left + (x.log10() - x0) / (x1 - x0) * panel_w;
+        for e in (x0 as i32)..=(x1 as i32) {
+            let x = px(10f64.powi(e));
             let _ = writeln!(
                 out,
-                "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" \
-                 stroke-dasharray=\"{dash}\"/>",
-                path.join(" "),
-                colours[d]
+                "<line x1=\"{x}\" y1=\"{top}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ddd\"/>\
+                 <text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{e}</text>",
+                h - bottom,
+                h - bottom + 16.0
             );
-            for p in &line {
-                let bundled = p.scale == 1.0;
+        }
+        for e in (y0 as i32)..=(y1 as i32) {
+            let y = py(10f64.powi(e));
+            let _ = writeln!(
+                out,
+                "<line x1=\"{x_left}\" y1=\"{y}\" x2=\"{x_right}\" y2=\"{y}\" stroke=\"#ddd\"/>\
+                 <text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{e}</text>",
+                x_left - 6.0,
+                y + 4.0
+            );
+        }
+        let _ = writeln!(
+            out,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+            (x_left + x_right) / 2.0,
+            h - 14.0,
+            axis.label
+        );
+        let y_target = py(1e-2);
+        let _ = writeln!(
+            out,
+            "<line x1=\"{x_left}\" y1=\"{y_target}\" x2=\"{x_right}\" y2=\"{y_target}\" \
+             stroke=\"black\" stroke-dasharray=\"4 3\"/><text x=\"{}\" y=\"{}\">1 %</text>",
+            x_left + 4.0,
+            y_target - 4.0
+        );
+        for d in 0..DESIGNS.len() {
+            for g in 0..GUARDS.len() {
+                let line: Vec<&Point> = points
+                    .iter()
+                    .filter(|p| p.design == d && p.guard == g)
+                    .collect();
+                let path: Vec<String> = line
+                    .iter()
+                    .map(|p| format!("{:.1},{:.1}", px((axis.cost)(p)), py(p.error)))
+                    .collect();
+                let dash = if g == 0 { "5 4" } else { "none" };
                 let _ = writeln!(
                     out,
-                    "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{}\" fill=\"{}\"/>",
-                    px(p.rhs as f64),
-                    py(p.error),
-                    if bundled { 5.0 } else { 3.0 },
+                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" \
+                     stroke-dasharray=\"{dash}\"/>",
+                    path.join(" "),
                     colours[d]
                 );
+                for p in &line {
+                    let _ = writeln!(
+                        out,
+                        "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{}\" fill=\"{}\"/>",
+                        px((axis.cost)(p)),
+                        py(p.error),
+                        if p.scale == 1.0 { 5.0 } else { 3.0 },
+                        colours[d]
+                    );
+                }
             }
+        }
+    }
+    let lx = w - legend + 16.0;
+    for (d, design) in DESIGNS.iter().enumerate() {
+        for (g, guard) in GUARDS.iter().enumerate() {
+            let dash = if g == 0 { "5 4" } else { "none" };
             let ly = top + 20.0 + (d * 2 + g) as f64 * 20.0;
-            let lx = w - right + 16.0;
             let _ = writeln!(
                 out,
                 "<line x1=\"{lx}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{}\" \
@@ -186,8 +220,7 @@ fn svg(points: &[Point]) -> String {
     }
     let _ = writeln!(
         out,
-        "<text x=\"{}\" y=\"{}\" font-size=\"11\">large dots: bundled tolerances</text>\n</svg>",
-        w - right + 16.0,
+        "<text x=\"{lx}\" y=\"{}\" font-size=\"11\">large dots: bundled tolerances</text>\n</svg>",
         top + 20.0 + 8.0 * 20.0 + 10.0
     );
     out

@@ -111,3 +111,33 @@ fn a_drop_the_tight_runs_cannot_settle_is_numerically_uncertain() {
     let json = serde_json::to_value(&m).unwrap();
     assert_eq!(json["numerically_uncertain"], serde_json::Value::Bool(true));
 }
+
+#[test]
+fn the_designs_the_bundled_tolerances_once_called_wrong_are_now_reported_right() {
+    let grid = |i: i32| 10f64.powf(4.0 + f64::from(i) / 3.0);
+    // K_f 4.64e7, C_f 10000, 30000 rpm: one run at the bundled tolerances said 2098 N,
+    // bouncing; tight runs whirl backwards at about 5.1 kN (measured: 10x 5100.8 N, 100x
+    // 5036.1 N, 1.3 % apart, so not settled). It must never pass as whirl-free.
+    let m = drop(grid(11), 10000.0, 30000.0, 1.0, true);
+    let tight100 = drop(grid(11), 10000.0, 30000.0, 0.01, false);
+    assert_eq!(tight100.whirl_class, rotordrop::metrics::WhirlClass::BackwardWhirl);
+    assert_eq!(m.whirl_class, tight100.whirl_class, "{m:?}");
+    assert!(
+        m.numerically_uncertain
+            || relative(m.peak_contact_force_n, tight100.peak_contact_force_n) <= 1e-2,
+        "{} N against {} N",
+        m.peak_contact_force_n,
+        tight100.peak_contact_force_n
+    );
+    // K_f 1e5, C_f 10000, 30000 rpm, a collision: 772 N against 746 N once; measured now
+    // 746.47 N against 746.47 N.
+    let m = drop(1.0e5, 10000.0, 30000.0, 1.0, true);
+    let tight100 = drop(1.0e5, 10000.0, 30000.0, 0.01, false);
+    let error = relative(m.peak_contact_force_n, tight100.peak_contact_force_n);
+    assert!(
+        error < 1e-3 && m.whirl_class == tight100.whirl_class,
+        "{} N against {} N",
+        m.peak_contact_force_n,
+        tight100.peak_contact_force_n
+    );
+}
