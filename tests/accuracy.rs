@@ -120,7 +120,10 @@ fn the_designs_the_bundled_tolerances_once_called_wrong_are_now_reported_right()
     // 5036.1 N, 1.3 % apart, so not settled). It must never pass as whirl-free.
     let m = drop(grid(11), 10000.0, 30000.0, 1.0, true);
     let tight100 = drop(grid(11), 10000.0, 30000.0, 0.01, false);
-    assert_eq!(tight100.whirl_class, rotordrop::metrics::WhirlClass::BackwardWhirl);
+    assert_eq!(
+        tight100.whirl_class,
+        rotordrop::metrics::WhirlClass::BackwardWhirl
+    );
     assert_eq!(m.whirl_class, tight100.whirl_class, "{m:?}");
     assert!(
         m.numerically_uncertain

@@ -39,6 +39,30 @@ fn the_energy_balance_closes_to_a_thousandth_of_what_is_dissipated() {
 }
 
 #[test]
+fn the_balance_closes_to_parts_per_million_where_unbalance_and_whirl_do_work() {
+    // Two drops where the smaller terms of the account matter: a light rotor with a large
+    // unbalance (its spin changes fast, so the unbalance's tangential part does work) and
+    // full slip kinematics (friction works on the whirl motion across the contact).
+    // Measured: 4.5e-7 and 2.9e-7 of what each dissipates; the unbalance's tangential term
+    // or the contact tangent with a sign wrong leaves 1.3e-4 or 2.3e-4 in the first.
+    for overrides in [
+        &[
+            "rotor.polar_inertia_kg_m2=2e-4",
+            "rotor.eccentricity_m=50e-6",
+            "simulation.duration_s=0.05",
+        ][..],
+        &[
+            "model.friction=\"regularised\"",
+            "model.slip=\"full\"",
+            "simulation.duration_s=0.02",
+        ][..],
+    ] {
+        let error = closure(overrides);
+        assert!(error < 3e-6, "{overrides:?}: {error:e}");
+    }
+}
+
+#[test]
 fn with_the_conservative_options_nothing_is_dissipated_and_the_balance_is_the_drift() {
     let mut overrides = CONSERVATIVE.to_vec();
     overrides.push("simulation.duration_s=0.03");
