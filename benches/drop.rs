@@ -8,9 +8,9 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rotordrop::integrator::OdeSystem;
+use rotordrop::measure::simulate;
 use rotordrop::model::DropModel;
 use rotordrop::problem::{Problem, ProblemDoc};
-use rotordrop::simulation::simulate;
 
 fn paper() -> Problem {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");

@@ -17,9 +17,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use rayon::prelude::*;
+use rotordrop::measure::simulate;
 use rotordrop::metrics::Metrics;
 use rotordrop::problem::ProblemDoc;
-use rotordrop::simulation::simulate;
 
 /// How far the 10x and 100x results may differ for the 100x one to count as converged.
 const CONVERGED: f64 = 2e-3;

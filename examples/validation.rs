@@ -94,7 +94,7 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     let (wall, cpu): (Vec<f64>, Vec<f64>) = (0..RUNS)
         .map(|_| {
             let (started, cpu0) = (Instant::now(), thread_cpu_s());
-            rotordrop::simulation::simulate(&problem, false).expect("the paper drop");
+            rotordrop::measure::simulate(&problem, false).expect("the paper drop");
             let cpu = thread_cpu_s()
                 .zip(cpu0)
                 .map_or(f64::NAN, |(c1, c0)| c1 - c0);

@@ -11,9 +11,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use rayon::prelude::*;
+use rotordrop::measure::simulate;
 use rotordrop::metrics::Metrics;
 use rotordrop::problem::ProblemDoc;
-use rotordrop::simulation::simulate;
 
 /// Tolerance multipliers of the bundled `[simulation]` tolerances.
 const SCALES: [f64; 6] = [10.0, 3.0, 1.0, 0.3, 0.1, 0.03];

@@ -3,7 +3,8 @@
 //!
 //! The modules follow the flow: [`problem`] (file, overrides, validation) -> [`model`] (the
 //! equations) -> [`integrator`] -> [`simulation`] (levitated state, drop, trace) ->
-//! [`metrics`] -> [`objective`] -> [`study`] (the design study and its analyses, driving the
+//! [`metrics`] -> [`measure`] (a drop's metrics, the accuracy guard, the spin-down) ->
+//! [`objective`] -> [`study`] (the design study and its analyses, driving the
 //! [`sweep`] and [`optimise`] engines) -> [`report`] (rendering) -> the command line.
 //! `docs/architecture.md` says which file owns what.
 #![warn(missing_docs)]
@@ -12,6 +13,7 @@ pub mod error;
 pub mod hash;
 pub mod integrator;
 pub mod lock;
+pub mod measure;
 pub mod metrics;
 pub mod model;
 pub mod objective;

@@ -13,6 +13,7 @@ use crate::model::levitated::PreDrop;
 use crate::model::thermal::Heating;
 use crate::model::{idx, Observables, State};
 use crate::problem::Problem;
+use crate::simulation::StepObserver;
 
 /// How the sleeve moves in the race over the classification window (MODEL.md 7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -360,60 +361,9 @@ impl Accumulator {
         }
     }
 
-    /// Takes in the accepted step `[t0, t1]` ending in state `y` with forces `obs`.
-    pub fn step(&mut self, t0: f64, t1: f64, y: &State, obs: &Observables) {
-        let dt = t1 - t0;
-        let f_n = obs.race_force;
-        let touching = f_n > 0.0;
-        if self.first_full_load.is_none() && f_n >= self.weight {
-            self.first_full_load = Some(t1);
-        }
-        self.force_at(t1, f_n);
-        let ball_load = self.ball_load_at(y, obs);
-        // Each step's revolutions at its end load: the steps resolve every contact pulse
-        // (the accuracy guard sees to that), so the sum converges with the drop.
-        let revolutions = dt * y[idx::RACE_SPIN].abs() / std::f64::consts::TAU;
-        self.race_revolutions += revolutions;
-        if let Some(life) = &self.fatigue {
-            self.fatigue_damage += revolutions * life.damage_per_revolution(ball_load);
-        }
-        self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
-        let radius = |i: usize| y[i].hypot(y[i + 1]);
-        self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
-        self.max_sleeve_radius = self.max_sleeve_radius.max(radius(idx::SLEEVE));
-        self.max_penetration = self.max_penetration.max(obs.race_gap.penetration);
-        if let Some(gap) = obs.buffer_gap {
-            self.max_buffer_penetration = self.max_buffer_penetration.max(gap.penetration);
-        }
-        if touching {
-            self.contact_time += dt;
-        }
-        self.race.update(t0, t1, touching, self.merge_window);
-        self.buffer
-            .update(t0, t1, obs.buffer_contact_force > 0.0, self.merge_window);
-
-        if t0 >= self.window_start {
-            self.window_time += dt;
-            if touching {
-                self.window_contact_time += dt;
-            }
-            self.window_max_flight = self.window_max_flight.max(-obs.race_gap.penetration);
-            let angle = self.spin_sign * obs.race_gap.normal.y.atan2(obs.race_gap.normal.x);
-            if let Some(last) = self.window_angle {
-                self.window_whirl += angle_change(last, angle);
-            }
-            self.window_angle = Some(angle);
-            if self.window_spin_start.is_none() {
-                self.window_spin_start = Some(self.last_spin_angle);
-            }
-        }
-        self.last_spin_angle = y[idx::ROTOR_ANGLE];
-        self.elapsed = t1;
-    }
-
     /// Takes in the force `F_n` at time `t`, at a step end or between step ends (where the
     /// caller has located a peak on the continuous extension), for the peaks.
-    pub fn force_at(&mut self, t: f64, f_n: f64) {
+    fn force_at(&mut self, t: f64, f_n: f64) {
         if f_n > self.peak {
             self.peak = f_n;
             self.peak_time = t;
@@ -427,22 +377,13 @@ impl Accumulator {
 
     /// Takes in the ball loads in state `y` with forces `obs`, at a step end or at a peak the
     /// caller has located between step ends; returns the most loaded ball's load (N).
-    pub fn ball_load_at(&mut self, y: &State, obs: &Observables) -> f64 {
+    fn ball_load_at(&mut self, y: &State, obs: &Observables) -> f64 {
         let p_b = Vector2::new(y[idx::RACE], y[idx::RACE + 1]);
         let load =
             self.balls
                 .max_ball_load(p_b, obs.race_gap.normal, y[idx::RACE_ANGLE], obs.ball_force);
         self.max_ball_load = self.max_ball_load.max(load);
         load
-    }
-
-    /// Whether the force `f_n` taken in at time `t` holds a peak: only then is it worth
-    /// locating exactly.
-    pub fn holds_peak(&self, t: f64, f_n: f64) -> bool {
-        let in_first_impact = self
-            .first_full_load
-            .is_some_and(|start| t <= start + self.first_impact_window);
-        f_n >= self.peak || (in_first_impact && f_n >= self.first_impact_peak)
     }
 
     /// The metrics once the drop has ended in state `y`.
@@ -613,6 +554,72 @@ impl Accumulator {
             );
         }
         out
+    }
+}
+
+/// The accumulator takes in every accepted step of a drop, and every peak located between
+/// step ends, as the simulation hands them over.
+impl StepObserver for Accumulator {
+    fn step(&mut self, t0: f64, t1: f64, y: &State, obs: &Observables) {
+        let dt = t1 - t0;
+        let f_n = obs.race_force;
+        let touching = f_n > 0.0;
+        if self.first_full_load.is_none() && f_n >= self.weight {
+            self.first_full_load = Some(t1);
+        }
+        self.force_at(t1, f_n);
+        let ball_load = self.ball_load_at(y, obs);
+        // Each step's revolutions at its end load: the steps resolve every contact pulse
+        // (the accuracy guard sees to that), so the sum converges with the drop.
+        let revolutions = dt * y[idx::RACE_SPIN].abs() / std::f64::consts::TAU;
+        self.race_revolutions += revolutions;
+        if let Some(life) = &self.fatigue {
+            self.fatigue_damage += revolutions * life.damage_per_revolution(ball_load);
+        }
+        self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
+        let radius = |i: usize| y[i].hypot(y[i + 1]);
+        self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
+        self.max_sleeve_radius = self.max_sleeve_radius.max(radius(idx::SLEEVE));
+        self.max_penetration = self.max_penetration.max(obs.race_gap.penetration);
+        if let Some(gap) = obs.buffer_gap {
+            self.max_buffer_penetration = self.max_buffer_penetration.max(gap.penetration);
+        }
+        if touching {
+            self.contact_time += dt;
+        }
+        self.race.update(t0, t1, touching, self.merge_window);
+        self.buffer
+            .update(t0, t1, obs.buffer_contact_force > 0.0, self.merge_window);
+
+        if t0 >= self.window_start {
+            self.window_time += dt;
+            if touching {
+                self.window_contact_time += dt;
+            }
+            self.window_max_flight = self.window_max_flight.max(-obs.race_gap.penetration);
+            let angle = self.spin_sign * obs.race_gap.normal.y.atan2(obs.race_gap.normal.x);
+            if let Some(last) = self.window_angle {
+                self.window_whirl += angle_change(last, angle);
+            }
+            self.window_angle = Some(angle);
+            if self.window_spin_start.is_none() {
+                self.window_spin_start = Some(self.last_spin_angle);
+            }
+        }
+        self.last_spin_angle = y[idx::ROTOR_ANGLE];
+        self.elapsed = t1;
+    }
+
+    fn holds_peak(&self, t: f64, f_n: f64) -> bool {
+        let in_first_impact = self
+            .first_full_load
+            .is_some_and(|start| t <= start + self.first_impact_window);
+        f_n >= self.peak || (in_first_impact && f_n >= self.first_impact_peak)
+    }
+
+    fn peak(&mut self, t: f64, f_n: f64, y: &State, obs: &Observables) {
+        self.force_at(t, f_n);
+        self.ball_load_at(y, obs);
     }
 }
 

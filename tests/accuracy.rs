@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
+use rotordrop::measure::simulate;
 use rotordrop::metrics::{Metrics, WarningKind};
 use rotordrop::problem::ProblemDoc;
-use rotordrop::simulation::simulate;
 
 /// The drop of the bundled problem at `(K_f, C_f, rpm)`, its tolerances times `scale`, the
 /// accuracy guard on or off.

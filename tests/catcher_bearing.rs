@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 
 use common::measure::{paper, CONSERVATIVE};
-use rotordrop::simulation::simulate;
+use rotordrop::measure::simulate;
 
 /// The balance error of a drop over what it dissipated, with the energy account printed.
 fn closure(overrides: &[&str]) -> f64 {

@@ -605,7 +605,7 @@ fn stopped_drops_carry_their_numbers() {
             doc.set_assignment(s).unwrap();
         }
         let problem = doc.resolve().unwrap();
-        let err = rotordrop::simulation::simulate(&problem, false).unwrap_err();
+        let err = rotordrop::measure::simulate(&problem, false).unwrap_err();
         (problem, err)
     };
     let (problem, err) = simulate(&[

@@ -8,7 +8,6 @@ use super::contact::{ContactLaw, Gap};
 use super::energy::Powers;
 use super::friction::FrictionModel;
 use super::{idx, State};
-use crate::integrator::OdeSystem;
 use crate::problem::{BufferKind, Problem, SlipKinematics};
 
 /// Everything the drop's right-hand side computes besides the derivative, for metrics and
@@ -293,12 +292,5 @@ impl DropModel {
         };
         let weight = self.m_r * p_r.x + self.m_s * p_s.x;
         kinetic + race + balls + buffer - self.g * (weight + race_weight)
-    }
-}
-
-impl OdeSystem<{ super::N }> for DropModel {
-    #[inline]
-    fn rhs(&self, _t: f64, y: &State) -> State {
-        self.evaluate(y).0
     }
 }

@@ -3,7 +3,6 @@
 
 use nalgebra::{Complex, SVector, Vector2};
 
-use crate::integrator::OdeSystem;
 use crate::problem::{BufferKind, Problem};
 
 /// What the levitated orbit says about contacts before the drop.
@@ -182,10 +181,9 @@ impl LevitatedSystem {
             omega,
         }
     }
-}
 
-impl OdeSystem<8> for LevitatedSystem {
-    fn rhs(&self, t: f64, y: &SVector<f64, 8>) -> SVector<f64, 8> {
+    /// The state derivative at time `t` (s) after the start of the transient.
+    pub fn derivative(&self, t: f64, y: &SVector<f64, 8>) -> SVector<f64, 8> {
         let p_r = Vector2::new(y[0], y[1]);
         let p_s = Vector2::new(y[2], y[3]);
         let v_r = Vector2::new(y[4], y[5]);

@@ -5,10 +5,10 @@
 use std::fmt::Write as _;
 
 use super::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
+use crate::measure::SpinDown;
 use crate::metrics::Metrics;
 use crate::model::energy::Energy;
 use crate::report::format_number;
-use crate::simulation::SpinDown;
 use crate::study::{BearingRun, Study};
 use crate::Result;
 
@@ -290,13 +290,12 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
         ]);
     }
     section.tables = vec![compliance, stress];
-    let series = |label: String, spin: &SpinDown, get: fn(&crate::simulation::SpinPoint) -> f64| {
-        TimeSeries {
+    let series =
+        |label: String, spin: &SpinDown, get: fn(&crate::measure::SpinPoint) -> f64| TimeSeries {
             label,
             t_s: spin.curve.iter().map(|p| p.t_s).collect(),
             y: spin.curve.iter().map(get).collect(),
-        }
-    };
+        };
     let mut speeds = Vec::new();
     let mut temperatures = Vec::new();
     for (s, _, spin) in &done {

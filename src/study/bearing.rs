@@ -5,8 +5,8 @@
 use rayon::prelude::*;
 
 use super::Study;
+use crate::measure::{simulate, SpinDown};
 use crate::metrics::Metrics;
-use crate::simulation::{simulate, SpinDown};
 use crate::Result;
 
 /// One scenario's drop and spin-down, or why it failed.

@@ -4,8 +4,8 @@
 use rayon::prelude::*;
 
 use super::Study;
+use crate::measure::simulate;
 use crate::problem::Problem;
-use crate::simulation::simulate;
 use crate::Result;
 
 /// Tolerances are divided by this for the check.

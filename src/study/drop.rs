@@ -2,9 +2,10 @@
 
 use std::path::Path;
 
+use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
-use crate::simulation::{simulate, write_trace};
+use crate::simulation::write_trace;
 use crate::Result;
 
 /// The resolved problem and the metrics of its drop.

@@ -8,10 +8,10 @@ use serde::{Deserialize, Serialize};
 use super::scenarios::aggregate;
 use super::Study;
 use crate::error::StopCause;
+use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::objective::ObjectiveValue;
 use crate::problem::Scenario;
-use crate::simulation::simulate;
 use crate::Error;
 
 /// One drop of a design under a scenario.

@@ -297,7 +297,7 @@ mod tests {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.toml");
         let mut doc = crate::problem::ProblemDoc::load(std::path::Path::new(path)).unwrap();
         doc.set_f64("simulation.duration_s", 0.01, "test").unwrap();
-        let m = crate::simulation::simulate(&doc.resolve().unwrap(), false)
+        let m = crate::measure::simulate(&doc.resolve().unwrap(), false)
             .expect("drop runs")
             .metrics;
         let json = serde_json::to_value(&m).expect("metrics serialise");

@@ -4,9 +4,10 @@
 use rayon::prelude::*;
 
 use super::Study;
+use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::problem::{Problem, Scenario};
-use crate::simulation::{simulate, Sample};
+use crate::simulation::Sample;
 use crate::Result;
 
 /// Output interval of the traces drawn in the report (s).

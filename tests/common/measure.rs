@@ -11,12 +11,13 @@ use std::path::PathBuf;
 
 use nalgebra::SVector;
 use rotordrop::integrator::{integrate, StepLimits, Tolerances};
+use rotordrop::measure::{simulate, simulate_from, DropResult};
 use rotordrop::metrics::Metrics;
 use rotordrop::model::bearing::ball_stiffness as k_n_of;
 use rotordrop::model::levitated::{LevitatedSystem, SteadyState};
 use rotordrop::model::{idx, DropModel, State};
 use rotordrop::problem::{CatcherBearing, Problem, ProblemDoc};
-use rotordrop::simulation::{initial_state, simulate, simulate_from, DropResult, Sample};
+use rotordrop::simulation::{initial_state, Sample};
 
 /// Path of a bundled problem file.
 pub fn problem_path(name: &str) -> PathBuf {

@@ -12,7 +12,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::integrate_drop;
+use super::measured_drop;
 use crate::error::StopCause;
 use crate::metrics::{Metrics, WhirlClass};
 use crate::model::energy::{Energy, Powers};
@@ -100,7 +100,7 @@ impl Run<'_> {
         let start = self.y;
         let mut windowed = self.problem.clone();
         windowed.simulation.duration_s = length;
-        let w = integrate_drop(&windowed, self.y, false, self.scale, self.thermal)?;
+        let w = measured_drop(&windowed, self.y, false, self.scale, self.thermal)?;
         add(&mut self.energy, &w.metrics.energy);
         fold_peaks(metrics, &w.metrics);
         let whirl = matches!(

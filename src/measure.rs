@@ -1,0 +1,274 @@
+//! One drop measured: the [`Metrics`] of a problem's drop, from the simulation's steps
+//! taken in by the metrics' [`Accumulator`], with the accuracy guard that re-runs a drop
+//! whose figures may not be converged, and the spin-down to rest after it ([`spindown`]).
+
+use std::time::Instant;
+
+use crate::metrics::{Accumulator, Metrics, ValidityWarning, WarningKind};
+use crate::model::levitated::SteadyState;
+use crate::model::thermal::Thermal;
+use crate::model::State;
+use crate::problem::{AccuracyGuard, Problem, Until};
+use crate::simulation::{initial_state, integrate_drop, Sample};
+use crate::Result;
+
+pub mod spindown;
+
+pub use spindown::{SpinDown, SpinPoint};
+
+/// The result of one drop.
+#[derive(Debug, Clone)]
+pub struct DropResult {
+    /// The drop's metrics.
+    pub metrics: Metrics,
+    /// The levitated steady state it started from.
+    pub steady: SteadyState,
+    /// Samples at the output interval (empty unless asked for).
+    pub trace: Vec<Sample>,
+    /// The state at the end of the drop.
+    pub end_state: State,
+    /// The race and sleeve temperatures at the end of the drop.
+    pub thermal: Thermal,
+    /// The spin-down after the drop, with `simulation.until = "rest"`.
+    pub spin_down: Option<SpinDown>,
+}
+
+/// Simulates the drop of `problem` from its levitated steady state.
+pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
+    let steady = SteadyState::of(problem);
+    simulate_from(problem, initial_state(problem, &steady), record_trace)
+}
+
+/// Simulates the drop phase of `problem` from an arbitrary state `y0` (for studies that
+/// start elsewhere than the levitated orbit); the pre-drop flags describe the problem's
+/// levitated orbit.
+///
+/// With `simulation.accuracy_guard = "rerun"`, a drop whose figures may not be converged
+/// (see [`needs_check`]) is run again with every tolerance 10x tighter; when those two
+/// disagree, 100x tighter, and the result is `numerically_uncertain` when the 10x and 100x
+/// runs still disagree. The returned metrics are those of the tightest run, with the cost of
+/// every run.
+///
+/// With `simulation.until = "rest"` the spin-down follows, from the end of the returned run
+/// at its tolerances (see [`spindown`]).
+pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result<DropResult> {
+    let (mut result, scale) = guarded_drop(problem, y0, record_trace)?;
+    if problem.simulation.until == Until::Rest {
+        let wall = Instant::now();
+        let spin = spindown::spin_down(
+            problem,
+            result.end_state,
+            result.thermal,
+            scale,
+            &mut result.metrics,
+        )?;
+        // The windows' own wall times are inside this.
+        result.metrics.wall_time_s += wall.elapsed().as_secs_f64();
+        result.spin_down = Some(spin);
+    }
+    Ok(result)
+}
+
+/// The drop with the accuracy guard, and the tolerance scale of the run it returns.
+fn guarded_drop(problem: &Problem, y0: State, record_trace: bool) -> Result<(DropResult, f64)> {
+    let thermal = Thermal::new(problem);
+    let first = measured_drop(problem, y0, record_trace, 1.0, thermal)?;
+    if problem.simulation.accuracy_guard == AccuracyGuard::Off || !needs_check(&first.metrics) {
+        return Ok((first, 1.0));
+    }
+    let mut cost = Cost::of(&first.metrics);
+    let mut best = first;
+    let mut best_scale = 1.0;
+    let mut uncertain = true;
+    for scale in GUARD_SCALES {
+        // A tighter run that fails (its step budget) leaves the result unsettled.
+        let Ok(tighter) = measured_drop(problem, y0, record_trace, scale, thermal) else {
+            break;
+        };
+        cost.add(&tighter.metrics);
+        let settled = agree(&best.metrics, &tighter.metrics);
+        best = tighter;
+        best_scale = scale;
+        if settled {
+            uncertain = false;
+            break;
+        }
+    }
+    cost.write(&mut best.metrics);
+    if uncertain {
+        best.metrics.numerically_uncertain = true;
+        best.metrics.warnings.push(ValidityWarning {
+            kind: WarningKind::NumericallyUncertain,
+            message: format!(
+                "runs with every tolerance {}x and {}x tighter disagree by more than {} % on \
+                 the peak force ({:.1} N) or on the whirl class ({}): the result is inside its \
+                 numerical noise",
+                1.0 / GUARD_SCALES[0],
+                1.0 / GUARD_SCALES[1],
+                GUARD_AGREEMENT * 100.0,
+                best.metrics.peak_contact_force_n,
+                best.metrics.whirl_class.as_str()
+            ),
+        });
+    }
+    Ok((best, best_scale))
+}
+
+/// The accuracy guard's re-runs: every tolerance (and the step floor) times these.
+const GUARD_SCALES: [f64; 2] = [0.1, 0.01];
+/// Two runs agree when their peak forces differ by at most this fraction and their whirl
+/// classes are the same: the rule that makes a design well-conditioned in docs/accuracy.md.
+const GUARD_AGREEMENT: f64 = 2e-3;
+/// A whirl window contact fraction this close to a class threshold (0.5, 0.9) is inside the
+/// numerical noise: misclassified drops were measured 0.065 off their converged fraction.
+const CONTACT_FRACTION_NOISE: f64 = 0.08;
+/// Whirl revolutions this close to the one-revolution threshold are inside the noise:
+/// bouncing drops were measured up to 0.9 revolutions off their converged count.
+const REVOLUTION_NOISE: f64 = 0.5;
+
+/// Whether a drop's figures may not be converged, from the drop alone: its peak lies after
+/// the first impact (in the bouncing that follows, where the trajectory depends on every
+/// earlier impact, so step errors grow), or its whirl window sits near a class threshold.
+/// Peaks within the first impact were measured within 0.1 % of the converged result over
+/// the paper's grid (docs/accuracy.md).
+pub fn needs_check(m: &Metrics) -> bool {
+    let late_peak = m.first_impact_peak_n < m.peak_contact_force_n;
+    let contact = m.whirl_window_contact_fraction;
+    let near_contact_threshold = [0.5, 0.9]
+        .iter()
+        .any(|threshold| (contact - threshold).abs() < CONTACT_FRACTION_NOISE);
+    let could_whirl = contact >= 0.5 - CONTACT_FRACTION_NOISE;
+    let near_one_revolution = (m.whirl_revolutions.abs() - 1.0).abs() < REVOLUTION_NOISE;
+    late_peak || near_contact_threshold || (could_whirl && near_one_revolution)
+}
+
+/// Whether two runs of one drop give the same peak force and whirl class.
+fn agree(a: &Metrics, b: &Metrics) -> bool {
+    let scale = a
+        .peak_contact_force_n
+        .abs()
+        .max(b.peak_contact_force_n.abs());
+    a.whirl_class == b.whirl_class
+        && (a.peak_contact_force_n - b.peak_contact_force_n).abs() <= GUARD_AGREEMENT * scale
+}
+
+/// The integration cost of every run of one drop.
+#[derive(Debug, Clone, Copy)]
+struct Cost {
+    accepted: u64,
+    rejected: u64,
+    rhs: u64,
+    wall: f64,
+}
+
+impl Cost {
+    fn of(m: &Metrics) -> Self {
+        Cost {
+            accepted: m.steps_accepted,
+            rejected: m.steps_rejected,
+            rhs: m.rhs_evaluations,
+            wall: m.wall_time_s,
+        }
+    }
+
+    fn add(&mut self, m: &Metrics) {
+        self.accepted += m.steps_accepted;
+        self.rejected += m.steps_rejected;
+        self.rhs += m.rhs_evaluations;
+        self.wall += m.wall_time_s;
+    }
+
+    fn write(&self, m: &mut Metrics) {
+        m.steps_accepted = self.accepted;
+        m.steps_rejected = self.rejected;
+        m.rhs_evaluations = self.rhs;
+        m.wall_time_s = self.wall;
+    }
+}
+
+/// One integration of the drop with every tolerance and the step floor times `scale`, the
+/// race and sleeve starting at the temperatures of `thermal`, and its metrics.
+fn measured_drop(
+    problem: &Problem,
+    y0: State,
+    record_trace: bool,
+    scale: f64,
+    thermal: Thermal,
+) -> Result<DropResult> {
+    let steady = SteadyState::of(problem);
+    let mut acc = Accumulator::new(problem);
+    let run = integrate_drop(problem, y0, record_trace, scale, thermal, &mut acc)?;
+    let mut metrics = acc.finish(
+        &run.end_state,
+        &steady.pre_drop(problem),
+        problem.simulation.duration_s,
+    );
+    metrics.steps_accepted = run.stats.accepted;
+    metrics.steps_rejected = run.stats.rejected;
+    metrics.rhs_evaluations = run.stats.rhs_evaluations;
+    metrics.energy = run.energy;
+    metrics.set_heating(problem, &run.thermal.heating());
+    metrics.wall_time_s = run.wall_time_s;
+    Ok(DropResult {
+        metrics,
+        steady,
+        trace: run.trace,
+        end_state: run.end_state,
+        thermal: run.thermal,
+        spin_down: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use nalgebra::Vector2;
+
+    use super::*;
+    use crate::model::idx;
+    use crate::problem::ProblemDoc;
+
+    /// A buffer so soft that the levitated sleeve sags 0.39 mm into a 0.125 mm race clearance.
+    fn sagging_sleeve() -> Problem {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.toml");
+        let mut doc = ProblemDoc::load(Path::new(path)).expect("bundled problem loads");
+        for (key, value) in [
+            ("buffer.stiffness_n_per_m", 1e4),
+            ("buffer.damping_n_s_per_m", 500.0),
+            ("rotor.speed_rpm", 20000.0),
+            ("simulation.duration_s", 0.01),
+        ] {
+            doc.set_f64(key, value, "test").expect("valid override");
+        }
+        doc.resolve().expect("valid problem")
+    }
+
+    #[test]
+    fn a_drop_that_starts_in_contact_peaks_at_the_initial_contact_force() {
+        let problem = sagging_sleeve();
+        let steady = SteadyState::of(&problem);
+        let y0 = initial_state(&problem, &steady);
+        // Eq. 10 written out afresh: K_c delta^(10/9) (1 + 1.5 alpha delta').
+        let d = Vector2::new(y0[idx::SLEEVE], y0[idx::SLEEVE + 1]);
+        let v = Vector2::new(y0[idx::SLEEVE_V], y0[idx::SLEEVE_V + 1]);
+        let delta = d.norm() - problem.sleeve.race_clearance_m;
+        let rate = v.dot(&d) / d.norm();
+        let contact = &problem.contact;
+        let f0 = contact.stiffness_n_per_m10_9
+            * delta.powf(10.0 / 9.0)
+            * (1.0 + 1.5 * contact.damping_alpha_s_per_m * rate);
+        assert!(delta > 3e-4, "the sleeve starts {delta:.3e} m deep");
+        let metrics = simulate(&problem, false).expect("drop runs").metrics;
+        assert!(metrics.pre_drop_contact);
+        // The peak is the force at t = 0 (82.39 kN), whatever the tolerance: without the
+        // initial state it was the force at the end of the first step, 78.1 kN.
+        assert!(
+            (metrics.peak_contact_force_n - f0).abs() <= 1e-9 * f0,
+            "peak {} N against F_n(0) = {f0} N",
+            metrics.peak_contact_force_n
+        );
+        assert_eq!(metrics.peak_contact_force_time_s, 0.0);
+        assert_eq!(metrics.first_impact_peak_n, metrics.peak_contact_force_n);
+    }
+}
