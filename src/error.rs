@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 /// Every way a rotordrop command can fail.
 ///
 /// Input errors (files, keys, options) exit with code 2; a simulation, optimiser or
-/// result-store failure exits with code 1. [`Error::Invalid`] means bad input only.
+/// result-store failure, or a broken check of rotordrop's own making, exits with code 1.
+/// [`Error::Invalid`] means bad input only, [`Error::Internal`] a fault of rotordrop.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -62,6 +63,22 @@ pub enum Error {
         /// Who holds it, as the holder wrote it (PID and host).
         holder: String,
     },
+    /// A check of what rotordrop itself built failed (a figure's data, a page's ids or
+    /// tables): a fault of rotordrop, never of its input.
+    #[error(
+        "internal error (a fault of rotordrop, not of its input): {origin}: `{key}` = \
+         {value}: {expected}"
+    )]
+    Internal {
+        /// The part that was built wrong.
+        origin: String,
+        /// The field that failed its check.
+        key: String,
+        /// The value it held.
+        value: String,
+        /// What it should have held.
+        expected: String,
+    },
     /// Stored results cannot be used as asked (other problem, missing cases, bad rows).
     #[error("{origin}: {message}")]
     Results {
@@ -74,14 +91,17 @@ pub enum Error {
 
 impl Error {
     /// Process exit code for this error: 2 for bad input (files, keys, options), 1 for a run
-    /// that failed or results that cannot be used.
+    /// that failed, results that cannot be used or an internal fault.
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Io { .. }
             | Error::Parse { .. }
             | Error::Invalid { .. }
             | Error::Locked { .. } => 2,
-            Error::Simulation(_) | Error::Optimiser { .. } | Error::Results { .. } => 1,
+            Error::Simulation(_)
+            | Error::Optimiser { .. }
+            | Error::Internal { .. }
+            | Error::Results { .. } => 1,
         }
     }
 
@@ -97,6 +117,21 @@ impl Error {
             key: key.into(),
             value: value.to_string(),
             allowed: allowed.into(),
+        }
+    }
+
+    /// Shorthand for an [`Error::Internal`].
+    pub fn internal(
+        origin: impl Into<String>,
+        key: impl Into<String>,
+        value: impl std::fmt::Display,
+        expected: impl Into<String>,
+    ) -> Self {
+        Error::Internal {
+            origin: origin.into(),
+            key: key.into(),
+            value: value.to_string(),
+            expected: expected.into(),
         }
     }
 }

@@ -386,12 +386,15 @@ fn bad_map_data_is_refused_with_the_key() {
     m.x.values.swap(0, 1);
     let err = render_map(&m).unwrap_err();
     assert!(
-        matches!(&err, Error::Invalid { key, .. } if key == "x.values"),
+        matches!(&err, Error::Internal { key, .. } if key == "x.values"),
         "{err}"
     );
+    // Figure data comes from the study, never straight from input: a broken figure is a
+    // fault of rotordrop, exit code 1, not "bad input".
+    assert_eq!(err.exit_code(), 1, "{err}");
     let mut m = force_map();
     m.values.pop();
-    assert!(matches!(render_map(&m).unwrap_err(), Error::Invalid { key, .. } if key == "values"));
+    assert!(matches!(render_map(&m).unwrap_err(), Error::Internal { key, .. } if key == "values"));
 }
 
 #[test]
@@ -475,7 +478,7 @@ fn time_figure_renders_both_panels_with_labels() {
     bad.panels[0].series[0].y.pop();
     assert!(matches!(
         render_time(&bad).unwrap_err(),
-        Error::Invalid { .. }
+        Error::Internal { .. }
     ));
 }
 
@@ -603,7 +606,7 @@ fn unsafe_figure_ids_and_ragged_tables_are_refused() {
     r.sections[0].figures[0].id = "../escape".into();
     assert!(matches!(
         write_report(&r, Path::new("/nonexistent")).unwrap_err(),
-        Error::Invalid { .. }
+        Error::Internal { .. }
     ));
     let mut r = report("1");
     r.sections[1].figures[0].id = "force-map".into();
@@ -722,6 +725,6 @@ fn speed_by_damping_map_is_drawn_with_its_own_axes() {
     let mut bad = m.clone();
     bad.y.values[0] = 0.0;
     assert!(
-        matches!(render_map(&bad).unwrap_err(), Error::Invalid { key, .. } if key == "y.values")
+        matches!(render_map(&bad).unwrap_err(), Error::Internal { key, .. } if key == "y.values")
     );
 }

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_path, draw_title, Mesh, TITLE_H};
 use super::colour::series_colour;
 use super::draw::{
-    draw_legend, invalid, legend_height, padded_range, svg, Axis, AxisMap, LegendEntry, Swatch,
+    broken, draw_legend, legend_height, padded_range, svg, Axis, AxisMap, LegendEntry, Swatch,
 };
 use super::time::{LINE_WIDTH, PANEL_H};
 
@@ -44,7 +44,7 @@ pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
             .filter(|v| v.is_finite())
     };
     if finite().next().is_none() {
-        return Err(invalid(
+        return Err(broken(
             &fig.title,
             "traces",
             "no finite objective value",

@@ -54,14 +54,15 @@ pub(crate) fn svg(
     Ok(out.replace("<rect ", "<rect shape-rendering=\"crispEdges\" "))
 }
 
-/// A figure-data error: the origin names the figure so the caller knows which input is wrong.
-pub(crate) fn invalid(
+/// A figure handed data it cannot show: the study gathers every figure's data checked, so
+/// this is a fault of rotordrop; the origin names the figure.
+pub(crate) fn broken(
     figure: &str,
     key: &str,
     value: impl std::fmt::Display,
-    allowed: &str,
+    expected: &str,
 ) -> Error {
-    Error::invalid(format!("figure `{figure}`"), key, value, allowed)
+    Error::internal(format!("figure `{figure}`"), key, value, expected)
 }
 
 /// How data values map onto a chart axis. Plotting happens in the mapped space so that every

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_title, Mesh, TITLE_H};
 use super::colour::{viridis, ColourScale, MISSING_COLOUR, MISSING_HATCH, ZERO_COLOUR};
 use super::draw::{
-    draw_dot, draw_legend, draw_star, format_number, invalid, legend_height, log_ticks, nice_ticks,
+    broken, draw_dot, draw_legend, draw_star, format_number, legend_height, log_ticks, nice_ticks,
     svg, Area, Axis, AxisMap, Drawn, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
 use crate::study::PAPER_WINDOW;
@@ -458,7 +458,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
             || v.windows(2).any(|w| w[1] <= w[0])
             || v.iter().any(|x| axis.misplaced(*x))
         {
-            return Err(invalid(
+            return Err(broken(
                 t,
                 key,
                 format!("{v:?}"),
@@ -475,7 +475,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
         rows.len() == fig.y.values.len() && rows.iter().all(|r| r.len() == fig.x.values.len())
     }
     if !shaped(&fig.values, fig) {
-        return Err(invalid(
+        return Err(broken(
             t,
             "values",
             format!("{} rows", fig.values.len()),
@@ -483,7 +483,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
         ));
     }
     if let Some(v) = fig.values.iter().flatten().find(|v| v.is_infinite()) {
-        return Err(invalid(
+        return Err(broken(
             t,
             "values",
             v,
@@ -492,12 +492,12 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
     }
     if let Some(f) = &fig.feasible {
         if !shaped(f, fig) {
-            return Err(invalid(t, "feasible", format!("{} rows", f.len()), &shape));
+            return Err(broken(t, "feasible", format!("{} rows", f.len()), &shape));
         }
     }
     if let Some(m) = &fig.optimum {
         if fig.x.misplaced(m.x) || fig.y.misplaced(m.y) {
-            return Err(invalid(
+            return Err(broken(
                 t,
                 "optimum",
                 format!("({}, {})", m.x, m.y),
@@ -512,7 +512,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
         let Some(w) = w else { continue };
         let bad = |a: &MapAxis, b: [f64; 2]| a.misplaced(b[0]) || a.misplaced(b[1]) || b[1] <= b[0];
         if bad(&fig.x, w.x) || bad(&fig.y, w.y) {
-            return Err(invalid(
+            return Err(broken(
                 t,
                 name,
                 format!("{:?} × {:?}", w.x, w.y),

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_path, draw_title, Mesh, MARGIN, TITLE_H, X_LABELS, Y_LABELS};
 use super::colour::series_colour;
 use super::draw::{
-    draw_legend, invalid, legend_height, svg, thin, Axis, AxisMap, LegendEntry, Swatch,
+    broken, draw_legend, legend_height, svg, thin, Axis, AxisMap, LegendEntry, Swatch,
 };
 
 /// Side of the square plotting area (px).
@@ -46,7 +46,7 @@ pub fn render_orbit(fig: &OrbitFigure) -> crate::Result<String> {
         ("air_gap_m", fig.air_gap_m),
     ] {
         if !(r.is_finite() && r > 0.0) {
-            return Err(invalid(&fig.title, key, r, "a positive radius in metres"));
+            return Err(broken(&fig.title, key, r, "a positive radius in metres"));
         }
     }
     // Plot coordinates in µm: horizontal = Y, vertical = X (negated by the axis so +X runs down).

@@ -268,7 +268,7 @@ fn validate(report: &Report) -> crate::Result<()> {
                     .chars()
                     .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
             if !ok {
-                return Err(Error::invalid(
+                return Err(Error::internal(
                     "report",
                     "figure.id",
                     &f.id,
@@ -276,7 +276,7 @@ fn validate(report: &Report) -> crate::Result<()> {
                 ));
             }
             if ids.contains(&f.id.as_str()) {
-                return Err(Error::invalid(
+                return Err(Error::internal(
                     "report",
                     "figure.id",
                     &f.id,
@@ -290,7 +290,7 @@ fn validate(report: &Report) -> crate::Result<()> {
                 || lower.contains("<script")
                 || lower.contains("<foreignobject")
             {
-                return Err(Error::invalid(
+                return Err(Error::internal(
                     "report",
                     format!("figure `{}`.svg", f.id),
                     "(document)",
@@ -302,7 +302,7 @@ fn validate(report: &Report) -> crate::Result<()> {
             if let Some(r) = t.rows.iter().find(|r| r.len() != t.header.len()) {
                 let value = format!("a row of {} cells", r.len());
                 let allowed = format!("{} cells per row, as in the header", t.header.len());
-                return Err(Error::invalid(
+                return Err(Error::internal(
                     "report",
                     format!("table `{}`", t.caption),
                     value,

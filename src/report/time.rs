@@ -5,8 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_path, draw_title, pixels_per_unit, Mesh, TITLE_H};
 use super::colour::series_colour;
 use super::draw::{
-    draw_legend, invalid, legend_height, padded_range, svg, thin, Axis, AxisMap, LegendEntry,
-    Swatch,
+    broken, draw_legend, legend_height, padded_range, svg, thin, Axis, AxisMap, LegendEntry, Swatch,
 };
 
 /// Width of line figures (px).
@@ -59,12 +58,12 @@ pub(super) fn render_lines(
     x_factor: f64,
 ) -> crate::Result<String> {
     if fig.panels.is_empty() {
-        return Err(invalid(&fig.title, "panels", 0, "at least one panel"));
+        return Err(broken(&fig.title, "panels", 0, "at least one panel"));
     }
     for s in fig.panels.iter().flat_map(|p| &p.series) {
         if s.t_s.len() != s.y.len() {
             let value = format!("{} times, {} values", s.t_s.len(), s.y.len());
-            return Err(invalid(
+            return Err(broken(
                 &fig.title,
                 &format!("series `{}`", s.label),
                 value,

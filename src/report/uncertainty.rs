@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_title, Mesh, TITLE_H};
 use super::colour::series_colour;
 use super::draw::{
-    draw_legend, invalid, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT, LABEL_SIZE,
+    broken, draw_legend, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
 use super::{format_number, Figure, Section, Table};
 use crate::study::{Distribution, SobolIndices, UncertaintySummary};
@@ -51,7 +51,7 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
         })
     };
     if fig.rows.is_empty() || !values().any(f64::is_finite) {
-        return Err(invalid(
+        return Err(broken(
             &fig.title,
             "rows",
             "no finite index",
