@@ -14,7 +14,7 @@ use rotordrop::problem::ProblemDoc;
 use rotordrop::progress::{Event, Observer};
 use rotordrop::study::{self, OptimiseOverrides, Study};
 use rotordrop::sweep::{Shard, ShardEnv};
-use rotordrop::{Error, Result};
+use rotordrop::Result;
 
 #[derive(Parser)]
 #[command(
@@ -198,16 +198,7 @@ fn merge(args: &MergeArgs, out: &mut String) -> Result<()> {
         summary.rows,
         summary.duplicates
     ));
-    if summary.missing.is_empty() {
-        return Ok(());
-    }
-    for case in &summary.missing {
-        eprintln!("missing: {case}");
-    }
-    Err(Error::Results {
-        origin: args.out.display().to_string(),
-        message: format!("{} cases are missing (listed above)", summary.missing.len()),
-    })
+    Ok(())
 }
 
 #[derive(Args)]
@@ -329,13 +320,12 @@ fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
         results: args.problem.results.clone(),
     };
     let study = problem.study()?;
-    let design = study::design_at(&study, &given)?;
     let options = study::UncertaintyOptions {
         samples: args.samples,
         out: args.out.clone(),
         shard: args.shard.resolve()?,
     };
-    let outcome = study::uncertainty(&study, &design, &options, &Bars::default())?;
+    let outcome = study::uncertainty_at(&study, &given, &options, &Bars::default())?;
     let Some(summary) = &outcome.summary else {
         out.push_str(&format!(
             "{}: {} of {} drops in shard {}: {} simulated, {} already done; merge the shards \

@@ -278,15 +278,20 @@ fn three_shards_merge_into_the_unsharded_sweep_and_a_missing_shard_is_listed() {
     assert_eq!(rows(&merged), rows(&reference));
 
     let partial = dir.path().join("partial.csv");
-    let summary = study::merge(&shards[..2], &partial, Some(&study)).unwrap();
-    let third: Vec<String> = shard(3, 3)
-        .select(&study::sweep_cases(&study).unwrap())
-        .iter()
-        .map(|c| c.id.clone())
-        .collect();
-    let missing: Vec<String> = summary.missing.iter().map(|c| c.id.clone()).collect();
-    assert_eq!(missing, third);
-    assert_eq!(summary.rows, 8);
+    let err = study::merge(&shards[..2], &partial, Some(&study)).unwrap_err();
+    assert_eq!(err.exit_code(), 1);
+    let message = err.to_string();
+    let cases = study::sweep_cases(&study).unwrap();
+    let third = shard(3, 3).select(&cases);
+    let listed: Vec<String> = third.iter().map(|c| format!("missing: {c}")).collect();
+    let lines: Vec<&str> = message.lines().skip(1).map(str::trim).collect();
+    assert_eq!(lines, listed, "{message}");
+    assert!(
+        message.contains("8 rows written") && message.contains("4 cases are missing"),
+        "{message}"
+    );
+    // The partial merge is written all the same, so that it may be repeated as shards end.
+    assert_eq!(rows(&partial).len(), 8);
 }
 
 #[test]

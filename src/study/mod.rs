@@ -65,7 +65,7 @@ pub use shown::{show, traced_problem, ShownDesign, ShownRun, TRACE_INTERVAL_S};
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
 pub use tolerance::{box_points, BoxPoints, MAX_TOLERANCED};
 pub use uncertainty::{
-    design_at, uncertainty, uncertainty_scenarios, ForceQuantiles, Reliability, SobolIndices,
+    uncertainty, uncertainty_at, uncertainty_scenarios, ForceQuantiles, Reliability, SobolIndices,
     Uncertainty, UncertaintyOptions, UncertaintyOutcome, UncertaintySpec, UncertaintySummary,
 };
 pub use window::{design_window, WindowEdge, EDGE_STEPS};

@@ -107,8 +107,9 @@ pub fn read_sweep(path: &Path) -> Result<Vec<SweepRecord>> {
         .collect()
 }
 
-/// Joins shard files into `out`, every row checked; with a study, checks them against its
-/// cases and lists the missing ones.
+/// Joins shard files into `out`, every row checked: the `merge` command. With a study, checks
+/// them against its cases; when some have no row, the merged file is still written (so that
+/// merging may be repeated while shards run) and the error lists the missing cases.
 pub fn merge(inputs: &[PathBuf], out: &Path, study: Option<&Study>) -> Result<MergeSummary> {
     let cases = study.map(sweep_cases).transpose()?;
     if let (Some(study), Some(first)) = (study, inputs.first()) {
@@ -126,5 +127,23 @@ pub fn merge(inputs: &[PathBuf], out: &Path, study: Option<&Study>) -> Result<Me
         }
     }
     create_parent(out)?;
-    sweep::merge(inputs, out, cases.as_deref(), Some(SweepRow::check))
+    let summary = sweep::merge(inputs, out, cases.as_deref(), Some(SweepRow::check))?;
+    if summary.missing.is_empty() {
+        return Ok(summary);
+    }
+    let listed: String = summary
+        .missing
+        .iter()
+        .map(|case| format!("\n  missing: {case}"))
+        .collect();
+    Err(Error::Results {
+        origin: out.display().to_string(),
+        message: format!(
+            "{} rows written ({} duplicates dropped), but {} cases are missing; run their \
+             shards and merge again:{listed}",
+            summary.rows,
+            summary.duplicates,
+            summary.missing.len()
+        ),
+    })
 }

@@ -502,7 +502,7 @@ impl Default for UncertaintyOptions {
 
 /// The design to verify: every design variable at its value in `given` (`--kf`, `--cf`, ...)
 /// or else at the problem's own value, and every other given key as well.
-pub fn design_at(study: &Study, given: &[(&str, Option<f64>)]) -> Result<Vec<(String, f64)>> {
+fn design_at(study: &Study, given: &[(&str, Option<f64>)]) -> Result<Vec<(String, f64)>> {
     let mut design = Vec::new();
     for variable in &study.design.variable {
         let key = variable.key.as_str();
@@ -624,8 +624,20 @@ struct SampleResult {
     uncertain: bool,
 }
 
-/// Runs (or resumes) the uncertainty study of `study` at `design` (values by key): what the
-/// `uncertainty` command does. The summary comes once every drop is in the file.
+/// The `uncertainty` command: runs (or resumes) the uncertainty study of `study` at the
+/// design `given` by key (`--kf`, `--cf`, ...), the problem's own values for the design
+/// variables not given.
+pub fn uncertainty_at(
+    study: &Study,
+    given: &[(&str, Option<f64>)],
+    options: &UncertaintyOptions,
+    observer: &dyn Observer,
+) -> Result<UncertaintyOutcome> {
+    uncertainty(study, &design_at(study, given)?, options, observer)
+}
+
+/// Runs (or resumes) the uncertainty study of `study` at `design` (values by key). The
+/// summary comes once every drop is in the file.
 pub fn uncertainty(
     study: &Study,
     design: &[(String, f64)],
