@@ -340,24 +340,9 @@ fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
         return Ok(());
     };
     if args.json {
-        /// The summary's keys, then where its drops are.
-        #[derive(serde::Serialize)]
-        struct Printed<'a> {
-            #[serde(flatten)]
-            summary: &'a study::UncertaintySummary,
-            results: &'a std::path::Path,
-            drops: usize,
-            simulated: usize,
-        }
-        let printed = Printed {
-            summary,
-            results: &outcome.path,
-            drops: outcome.cases,
-            simulated: outcome.evaluated,
-        };
         out.push_str(&format!(
             "{}\n",
-            serde_json::to_string_pretty(&printed).expect("summary serialises")
+            serde_json::to_string_pretty(&outcome.json()).expect("summary serialises")
         ));
     } else {
         out.push_str(&rotordrop::report::uncertainty_table(summary));

@@ -166,6 +166,37 @@ fn optimize(
     Ok(to_json(&report))
 }
 
+/// Runs (or resumes) one design under the `[uncertainty]` distributions (`uncertainty`);
+/// gives the `uncertainty --json` object as JSON.
+#[pyfunction]
+#[pyo3(signature = (doc, results, kf=None, cf=None, samples=None, out=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn uncertainty(
+    py: Python<'_>,
+    doc: &Doc,
+    results: PathBuf,
+    kf: Option<f64>,
+    cf: Option<f64>,
+    samples: Option<usize>,
+    out: Option<PathBuf>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let outcome = run(py, progress, |observer| {
+        let study = study_of(&doc.doc, results)?;
+        let options = study::UncertaintyOptions {
+            samples,
+            out,
+            shard: Shard::ALL,
+        };
+        let given = [
+            ("buffer.stiffness_n_per_m", kf),
+            ("buffer.damping_n_s_per_m", cf),
+        ];
+        study::uncertainty_at(&study, &given, &options, observer)
+    })?;
+    Ok(to_json(&outcome.json()))
+}
+
 /// Writes the design report (`report`) into `out`; gives the paths and recommendation as JSON:
 /// `{"html", "sweep", "log", "recommended", "warnings"}`.
 #[pyfunction]
@@ -413,6 +444,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(uncertainty, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;
     Ok(())
 }

@@ -227,6 +227,42 @@ class Problem:
             return json.loads(_core.optimize(
                 self._doc, os.fspath(results), method, seed, max_evals, _path(log), relay))
 
+    def uncertainty(
+        self,
+        kf: Optional[float] = None,
+        cf: Optional[float] = None,
+        samples: Optional[int] = None,
+        *,
+        out: Optional[PathLike] = None,
+        results: PathLike = "results",
+        progress: Progress = True,
+    ) -> Dict[str, Any]:
+        """Runs one buffer design under the ``[uncertainty]`` distributions: the command
+        line's ``uncertainty``. Every drop is appended to a CSV as it completes, so an
+        interrupted run resumes.
+
+        Args:
+            kf: buffer stiffness K_f (N/m) of the design; default the problem's.
+            cf: buffer damping C_f (N s/m) of the design; default the problem's.
+            samples: Sobol samples (default ``uncertainty.samples``).
+            out: the samples' CSV; default ``<results>/<problem>-<hash>.uncertainty.csv``.
+            results: directory of results files not named explicitly (``--results``).
+            progress: as for :meth:`sweep`.
+
+        Returns:
+            the ``uncertainty --json`` object: ``samples``, ``failure_probability`` (per
+            constraint and ``any``, each ``{estimate, ci_low, ci_high}``),
+            ``peak_contact_force_n`` (``{mean, p50, p95, p99, max}`` in N), ``sensitivity``
+            (``{first_order, total}`` by key), ``results``, ``drops`` and ``simulated``.
+
+        Raises:
+            InputError: bad problem, distribution or option.
+            KeyboardInterrupt: on Ctrl-C, leaving a resumable CSV.
+        """
+        with _progress(progress) as relay:
+            return json.loads(_core.uncertainty(
+                self._doc, os.fspath(results), kf, cf, samples, _path(out), relay))
+
     def report(
         self,
         out: PathLike,

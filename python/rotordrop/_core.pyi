@@ -31,6 +31,12 @@ def optimize(doc: Doc, results: str, method: Optional[str] = None, seed: Optiona
              progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
     """The optimisation (`optimize`); gives the `optimize --json` object as JSON."""
 
+def uncertainty(doc: Doc, results: str, kf: Optional[float] = None, cf: Optional[float] = None,
+                samples: Optional[int] = None, out: Optional[str] = None,
+                progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
+    """One design under `[uncertainty]` (`uncertainty`); gives the `uncertainty --json`
+    object as JSON."""
+
 def report(doc: Doc, results: str, out: str,
            progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
     """The report (`report`); gives `{"html", "sweep", "log", "recommended", "warnings"}` as

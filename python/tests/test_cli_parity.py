@@ -125,6 +125,25 @@ def test_optimize_takes_the_method_option(small, tmp_path):
     assert result["evaluations"] <= 6
 
 
+def test_uncertainty_gives_the_json_of_uncertainty(run_cli, small, tmp_path):
+    shown = run_cli("uncertainty", small, "--kf", "1e6", "--cf", "2000", "--out",
+                    tmp_path / "cli.csv", "--json")
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads(shown.stdout)
+    result = rotordrop.load(small).uncertainty(kf=1e6, cf=2000, out=tmp_path / "py.csv",
+                                               progress=False)
+    assert list(result) == list(expected)
+    assert result.pop("results") == str(tmp_path / "py.csv")
+    expected.pop("results")
+    assert result == expected
+    assert result["samples"] == 16
+    assert set(result["failure_probability"]["any"]) == {"estimate", "ci_low", "ci_high"}
+    # Run again, it reads every drop back from its file.
+    again = rotordrop.load(small).uncertainty(kf=1e6, cf=2000, out=tmp_path / "py.csv",
+                                              progress=False)
+    assert again["simulated"] == 0 and again["peak_contact_force_n"] == result["peak_contact_force_n"]
+
+
 def test_report_writes_the_command_lines_report(run_cli, small, tmp_path):
     shown = run_cli("report", small, "--results", tmp_path / "cli-results", "--out",
                     tmp_path / "cli")

@@ -544,6 +544,33 @@ pub struct UncertaintyOutcome {
     pub summary: Option<UncertaintySummary>,
 }
 
+/// The object `uncertainty --json` prints: the summary's keys, then the results file, the
+/// drops of the study and how many were simulated now.
+#[derive(Debug, Serialize)]
+pub struct UncertaintyJson<'a> {
+    /// The summary.
+    #[serde(flatten)]
+    pub summary: &'a UncertaintySummary,
+    /// The results file.
+    pub results: &'a std::path::Path,
+    /// Drops of the whole study.
+    pub drops: usize,
+    /// Drops simulated now.
+    pub simulated: usize,
+}
+
+impl UncertaintyOutcome {
+    /// What `uncertainty --json` prints; none while drops of other shards are missing.
+    pub fn json(&self) -> Option<UncertaintyJson<'_>> {
+        self.summary.as_ref().map(|summary| UncertaintyJson {
+            summary,
+            results: &self.path,
+            drops: self.cases,
+            simulated: self.evaluated,
+        })
+    }
+}
+
 /// Statistics of the peak CB contact force over the samples (N).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ForceQuantiles {
