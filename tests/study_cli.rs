@@ -418,3 +418,158 @@ fn unreadable_rows_are_refused_on_resume_and_merge_with_their_line() {
         );
     }
 }
+
+#[test]
+fn negative_magnitudes_are_refused_on_resume_and_merge_with_their_line() {
+    for (column, value) in [
+        ("peak_contact_force_n", "-3"),
+        ("max_rotor_radius_m", "-1e-4"),
+        ("peak_contact_force_time_s", "-0.01"),
+        ("contact_fraction", "1.5"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = results_with_bad_cell(dir.path(), column, value);
+        let file = path.display().to_string();
+        let context = format!("{column} = {value}");
+        let out = rotordrop_in(dir.path(), &["sweep", &paper(), "--out", &file]);
+        assert_input_failure(&out, &context, &[&file, "line 4", column, value]);
+        let merged = dir.path().join("merged.csv").display().to_string();
+        let out = rotordrop_in(dir.path(), &["merge", &file, "--out", &merged]);
+        assert_input_failure(&out, &context, &[&file, "line 4", column, value]);
+    }
+}
+
+/// `text` with line `line` (1-based) replaced by `edit` of it.
+fn edit_line(text: &str, line: usize, edit: impl Fn(&str) -> String) -> String {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i + 1 == line {
+                edit(l)
+            } else {
+                l.to_string()
+            }
+        })
+        .map(|l| l + "\n")
+        .collect()
+}
+
+/// `row` (a CSV line without quoted fields) with field `at` replaced by `value`.
+fn with_field(row: &str, at: usize, value: &str) -> String {
+    let mut fields: Vec<&str> = row.split(',').collect();
+    fields[at] = value;
+    fields.join(",")
+}
+
+#[test]
+fn rows_that_are_not_the_sweeps_own_are_refused_on_resume_and_merge_with_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.display().to_string();
+    let done = dir.path().join("done.csv");
+    let done_name = done.display().to_string();
+    let out = rotordrop_in(dir.path(), &["sweep", &problem, "--out", &done_name]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&done).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // Line 5 is the third row; its fields: case_id, K_f, C_f, scenario, objective, ...
+    let row: Vec<&str> = lines[4].split(',').collect();
+    let other_scenario = lines[2..]
+        .iter()
+        .map(|l| l.split(',').nth(3).unwrap())
+        .find(|s| *s != row[3])
+        .unwrap();
+    let id = row[0].to_string();
+    let force_at = lines[1]
+        .split(',')
+        .position(|c| c == "peak_contact_force_n")
+        .unwrap();
+    let cases: Vec<(&str, String, Vec<String>)> = vec![
+        (
+            "a missing field",
+            edit_line(&text, 5, |l| l.rsplit_once(',').unwrap().0.to_string()),
+            vec!["line 5".into(), "fields where the header has".into()],
+        ),
+        (
+            "an unknown case",
+            edit_line(&text, 5, |l| with_field(l, 0, "99-00ff00ff00ff00ff")),
+            vec![
+                "line 5".into(),
+                "99-00ff00ff00ff00ff".into(),
+                "not one of the 12 cases".into(),
+            ],
+        ),
+        (
+            "an axis value",
+            edit_line(&text, 5, |l| with_field(l, 1, "123456")),
+            vec![
+                "line 5".into(),
+                id.clone(),
+                "`buffer.stiffness_n_per_m`".into(),
+                "123456".into(),
+            ],
+        ),
+        (
+            "a scenario",
+            edit_line(&text, 5, |l| with_field(l, 3, other_scenario)),
+            vec![
+                "line 5".into(),
+                id.clone(),
+                format!("the row says `{other_scenario}`"),
+            ],
+        ),
+        (
+            "a negative force",
+            edit_line(&text, 5, |l| with_field(l, force_at, "-1")),
+            vec![
+                "line 5".into(),
+                "peak_contact_force_n".into(),
+                "negative".into(),
+            ],
+        ),
+        (
+            "a row twice",
+            format!("{text}{}\n", lines[4]),
+            vec![
+                "line 15".into(),
+                id.clone(),
+                "stored twice, first on line 5".into(),
+            ],
+        ),
+    ];
+    for (what, corrupt, needles) in cases {
+        let needles: Vec<&str> = needles.iter().map(String::as_str).collect();
+        let path = dir.path().join("corrupt.csv");
+        std::fs::write(&path, &corrupt).unwrap();
+        let file = path.display().to_string();
+        let out = rotordrop_in(dir.path(), &["sweep", &problem, "--out", &file]);
+        let stderr = assert_input_failure(&out, &format!("resume with {what}"), &needles);
+        assert!(stderr.contains(&file), "{what}: file not named: {stderr}");
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            corrupt,
+            "{what}: file changed"
+        );
+
+        let merged = dir.path().join("merged.csv");
+        let merged_name = merged.display().to_string();
+        let out = rotordrop_in(
+            dir.path(),
+            &[
+                "merge",
+                &done_name,
+                &file,
+                "--out",
+                &merged_name,
+                "--problem",
+                &problem,
+            ],
+        );
+        assert_input_failure(&out, &format!("merge with {what}"), &needles);
+        assert!(!merged.exists(), "{what}: merge wrote its output");
+    }
+}

@@ -67,7 +67,7 @@ fn evaluate(case: &Case) -> Row {
 }
 
 fn sweep_into(path: &Path, shard: Shard, eval: impl Fn(&Case) -> Row + Sync) -> usize {
-    let store = Store::open(path, header("abc123"), None).unwrap();
+    let store = Store::open(path, header("abc123"), None, None).unwrap();
     run_sweep(&cases(), shard, &store, eval, &Quiet)
         .unwrap()
         .evaluated
@@ -96,7 +96,7 @@ fn a_sweep_stores_every_case_once_in_loadable_order() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
     let all = cases();
-    let store = Store::open(&path, header("abc123"), None).unwrap();
+    let store = Store::open(&path, header("abc123"), None, None).unwrap();
     let summary = run_sweep(&all, Shard::ALL, &store, evaluate, &Quiet).unwrap();
     assert_eq!(
         (summary.shard_cases, summary.skipped, summary.evaluated),
@@ -194,7 +194,9 @@ fn resume_refuses_the_file_of_another_problem() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
     sweep_into(&path, Shard::ALL, evaluate);
-    let error = Store::open(&path, header("fff999"), None).err().unwrap();
+    let error = Store::open(&path, header("fff999"), None, None)
+        .err()
+        .unwrap();
     let (origin, message) = results_error(error);
     assert_eq!(origin, path.display().to_string());
     assert!(
@@ -206,7 +208,7 @@ fn resume_refuses_the_file_of_another_problem() {
         columns: vec!["peak_force_n".to_string()],
         ..header("abc123")
     };
-    let (_, message) = results_error(Store::open(&path, other_columns, None).err().unwrap());
+    let (_, message) = results_error(Store::open(&path, other_columns, None, None).err().unwrap());
     assert!(message.contains("columns"), "{message}");
 }
 
@@ -215,7 +217,11 @@ fn resume_refuses_a_file_that_is_not_a_sweep() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("data.csv");
     fs::write(&path, "a,b\n1,2\n").unwrap();
-    let (_, message) = results_error(Store::open(&path, header("abc123"), None).err().unwrap());
+    let (_, message) = results_error(
+        Store::open(&path, header("abc123"), None, None)
+            .err()
+            .unwrap(),
+    );
     assert!(message.contains("not a rotordrop sweep"), "{message}");
     assert_eq!(
         fs::read_to_string(&path).unwrap(),
@@ -228,7 +234,7 @@ fn resume_refuses_a_file_that_is_not_a_sweep() {
 fn append_refuses_rows_that_would_break_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
-    let store = Store::open(&path, header("abc123"), None).unwrap();
+    let store = Store::open(&path, header("abc123"), None, None).unwrap();
     let case = &cases()[0];
     let short = vec!["1".to_string()];
     assert!(matches!(
@@ -306,7 +312,7 @@ fn merge_refuses_files_of_different_problems() {
     let mine = dir.path().join("mine.csv");
     sweep_into(&mine, Shard::ALL, evaluate);
     let theirs = dir.path().join("theirs.csv");
-    let store = Store::open(&theirs, header("0ther"), None).unwrap();
+    let store = Store::open(&theirs, header("0ther"), None, None).unwrap();
     run_sweep(&cases(), Shard::ALL, &store, evaluate, &Quiet).unwrap();
     let out = dir.path().join("sweep.csv");
     let (origin, message) = results_error(merge(&[&mine, &theirs], &out, None, None).unwrap_err());
@@ -327,8 +333,30 @@ fn merge_refuses_rows_of_another_grid() {
     let edited = SweepSpec::from_toml(&PROBLEM.replace("3000.0", "4000.0"), "p.toml").unwrap();
     let expected = edited.cases("p.toml", &[Scenario::nominal()]).unwrap();
     let out = dir.path().join("sweep.csv");
-    let (_, message) = results_error(merge(&[&path], &out, Some(&expected), None).unwrap_err());
-    assert!(message.contains("not a case"), "{message}");
+    let error = merge(&[&path], &out, Some(&expected), None).unwrap_err();
+    assert_eq!(error.exit_code(), 2, "{error}");
+    let message = error.to_string();
+    assert!(
+        message.contains("line ") && message.contains("is not one of the 20 cases"),
+        "{message}"
+    );
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn resume_refuses_rows_of_another_grid_with_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.csv");
+    sweep_into(&path, Shard::ALL, evaluate);
+    let before = fs::read(&path).unwrap();
+    let edited = SweepSpec::from_toml(&PROBLEM.replace("3000.0", "4000.0"), "p.toml").unwrap();
+    let expected = edited.cases("p.toml", &[Scenario::nominal()]).unwrap();
+    let error = Store::open(&path, header("abc123"), None, Some(&expected))
+        .err()
+        .unwrap();
+    assert_eq!(error.exit_code(), 2, "{error}");
+    assert!(error.to_string().contains("line "), "{error}");
+    assert_eq!(fs::read(&path).unwrap(), before, "file untouched");
 }
 
 #[test]

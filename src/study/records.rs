@@ -219,7 +219,7 @@ impl SweepRow {
         let read = |cells: Vec<String>| {
             csv::StringRecord::from(cells).deserialize::<SweepRow>(Some(&headers))
         };
-        read(cells.to_vec()).map_err(|e| {
+        let row = read(cells.to_vec()).map_err(|e| {
             let csv::ErrorKind::Deserialize { err, .. } = e.kind() else {
                 return format!("{e}");
             };
@@ -236,7 +236,40 @@ impl SweepRow {
                 Some(i) => format!("{}: {}", at(i), err.kind()),
                 None => err.kind().to_string(),
             }
-        })
+        })?;
+        match row.impossible() {
+            Some((name, why)) => {
+                let i = columns.iter().position(|c| c == name).unwrap_or(usize::MAX);
+                Err(format!("{}: {why}", at(i)))
+            }
+            None => Ok(row),
+        }
+    }
+
+    /// The first cell no drop can produce, with why: a negative force, stress, radius,
+    /// depth or time, or a contact fraction outside [0, 1].
+    fn impossible(&self) -> Option<(&'static str, &'static str)> {
+        let magnitudes = [
+            ("peak_contact_force_n", self.peak_contact_force_n),
+            ("peak_contact_force_time_s", self.peak_contact_force_time_s),
+            ("first_impact_peak_n", self.first_impact_peak_n),
+            ("peak_rotor_sleeve_force_n", self.peak_rotor_sleeve_force_n),
+            ("max_rotor_radius_m", self.max_rotor_radius_m),
+            ("max_sleeve_radius_m", self.max_sleeve_radius_m),
+            ("rotor_radius_over_air_gap", self.rotor_radius_over_air_gap),
+            ("max_penetration_m", self.max_penetration_m),
+            ("peak_load_per_bearing_n", self.peak_load_per_bearing_n),
+            ("max_ball_load_n", self.max_ball_load_n),
+            ("max_contact_stress_pa", self.max_contact_stress_pa),
+            ("spin_down_time_s", self.spin_down_time_s),
+            ("whirl_onset_s", self.whirl_onset_s),
+        ];
+        if let Some((name, _)) = magnitudes.iter().find(|(_, v)| v.is_some_and(|v| v < 0.0)) {
+            return Some((name, "negative, and no drop makes this magnitude negative"));
+        }
+        self.contact_fraction
+            .is_some_and(|f| !(0.0..=1.0).contains(&f))
+            .then_some(("contact_fraction", "a fraction of the drop, within [0, 1]"))
     }
 
     /// The [`crate::sweep::CellCheck`] of sweep files: every row must read as a [`SweepRow`].

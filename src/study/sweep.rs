@@ -68,7 +68,7 @@ pub fn sweep(
     create_parent(&path)?;
     let axis_keys = study.sweep.as_ref().map(|s| s.keys()).unwrap_or_default();
     let header = TableHeader::new(&hash, study.doc.origin(), axis_keys, SweepRow::columns())?;
-    let store = Store::open(&path, header, Some(SweepRow::check))?;
+    let store = Store::open(&path, header, Some(SweepRow::check), Some(&cases[..]))?;
     let summary = sweep::run_sweep(
         &cases,
         shard,

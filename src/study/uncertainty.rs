@@ -647,7 +647,7 @@ pub fn uncertainty(
     let header = TableHeader::new(&hash, study.doc.origin(), uncertainty.keys(), columns)?;
     let cases = uncertainty.cases();
     let summary = {
-        let store = Store::open(&path, header, Some(check_cells))?;
+        let store = Store::open(&path, header, Some(check_cells), Some(&cases[..]))?;
         sweep::run_sweep(
             &cases,
             options.shard,
@@ -663,7 +663,7 @@ pub fn uncertainty(
             observer,
         )?
     };
-    let rows = read_rows(&path, cases.len())?;
+    let rows = read_rows(&path, &cases)?;
     let summary_result = rows.map(|rows| summarise(study, &uncertainty, &rows));
     Ok(UncertaintyOutcome {
         path,
@@ -679,10 +679,10 @@ pub fn uncertainty(
 type StoredRow = (SweepRow, Vec<String>);
 
 /// The typed rows of a results file by case index, when every one of `cases` is there.
-fn read_rows(path: &Path, cases: usize) -> Result<Option<Vec<StoredRow>>> {
-    let table = sweep::load_checked(path, Some(check_cells))?;
+fn read_rows(path: &Path, cases: &[Case]) -> Result<Option<Vec<StoredRow>>> {
+    let table = sweep::load_checked(path, Some(check_cells), Some(cases))?;
     let columns = &table.header.columns[DESIGN_COLUMNS.len()..];
-    let mut rows: Vec<Option<StoredRow>> = vec![None; cases];
+    let mut rows: Vec<Option<StoredRow>> = vec![None; cases.len()];
     for stored in table.rows {
         let cells = &stored.cells[DESIGN_COLUMNS.len()..];
         let row = SweepRow::from_cells(columns, cells).map_err(|what| Error::Parse {

@@ -1,10 +1,10 @@
 //! Joining the results files of the shards of one sweep into one file.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::path::Path;
 
 use super::grid::Case;
-use super::store::{load_checked, write_table, CellCheck, StoredRow};
+use super::store::{read_parsed, write_table, CellCheck, StoredRow};
 use crate::lock::FileLock;
 use crate::{Error, Result};
 
@@ -23,9 +23,10 @@ pub struct MergeSummary {
 
 /// Merges shard files into `output`, rows sorted by case index.
 ///
-/// All inputs must share problem hash and columns. With `expected_cases`, rows of cases not in
-/// that list are refused and the cases without a row are reported; with `check`, every row's
-/// cells are checked as they are read. The output may be one of the inputs: it is replaced in
+/// All inputs must share problem hash and columns. With `expected_cases`, rows that are not of a
+/// case in that list are refused and the cases without a row are reported; with `check`, every
+/// row's cells are checked as they are read; a case stored twice in one input is refused (in
+/// two inputs, the first is kept). The output may be one of the inputs: it is replaced in
 /// one step after every input has been read. The output's results lock is held throughout,
 /// so that no other merge or sweep writes it meanwhile.
 pub fn merge<P: AsRef<Path>>(
@@ -37,7 +38,7 @@ pub fn merge<P: AsRef<Path>>(
     let _lock = FileLock::acquire(output)?;
     let tables = inputs
         .iter()
-        .map(|input| load_checked(input.as_ref(), check).map(|table| (input.as_ref(), table)))
+        .map(|input| read_parsed(input.as_ref(), check).map(|parsed| (input.as_ref(), parsed)))
         .collect::<Result<Vec<_>>>()?;
     let Some((first, first_table)) = tables.first() else {
         return Err(Error::Results {
@@ -45,32 +46,24 @@ pub fn merge<P: AsRef<Path>>(
             message: "no results files to merge".to_string(),
         });
     };
-    let header = first_table.header.clone();
-    let expected: Option<HashSet<&str>> =
-        expected_cases.map(|cases| cases.iter().map(|c| c.id.as_str()).collect());
+    let header = first_table.table.header.clone();
 
     let mut rows: Vec<StoredRow> = Vec::new();
     let mut position: HashMap<String, usize> = HashMap::new();
     let (mut duplicates, mut conflicts) = (0, 0);
-    for (input, table) in &tables {
+    for (input, parsed) in &tables {
         let results = |message: String| Error::Results {
             origin: input.display().to_string(),
             message,
         };
         let (name, other_name) = (first.display().to_string(), input.display().to_string());
-        if let Some(why) = header.mismatch(&name, &table.header, &other_name) {
+        if let Some(why) = header.mismatch(&name, &parsed.table.header, &other_name) {
             return Err(results(format!("cannot be merged: {why}")));
         }
-        for row in &table.rows {
-            if expected
-                .as_ref()
-                .is_some_and(|ids| !ids.contains(row.case_id.as_str()))
-            {
-                return Err(results(format!(
-                    "case {} is not a case of the problem's sweep",
-                    row.case_id
-                )));
-            }
+        if let Some(cases) = expected_cases {
+            parsed.check_cases(input, cases)?;
+        }
+        for row in &parsed.table.rows {
             match position.get(&row.case_id) {
                 Some(&kept) => {
                     duplicates += 1;

@@ -80,7 +80,7 @@ mod tests {
         let cases = spec.cases("p.toml", &[Scenario::nominal()])?;
         let dir = tempfile::tempdir().unwrap();
         let header = TableHeader::new("h", "p.toml", spec.keys(), vec!["v".into()])?;
-        let store = Store::open(&dir.path().join("r.csv"), header, None)?;
+        let store = Store::open(&dir.path().join("r.csv"), header, None, None)?;
         let recorder = Recorder::default();
         run_sweep(&cases, Shard::ALL, &store, |_| vec!["1".into()], &recorder)?;
         let seen = recorder.0.into_inner().unwrap();

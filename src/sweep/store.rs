@@ -4,7 +4,7 @@
 //! Layout: a comment line `# rotordrop sweep format=1 problem_hash=<hash> problem=<label>`, a CSV
 //! header `case_id,<axis keys>,scenario,<columns>`, then one row per case in completion order.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::fs::{self, File, OpenOptions};
 use std::io::{ErrorKind, Write};
 use std::path::{Path, PathBuf};
@@ -158,22 +158,77 @@ pub struct SweepTable {
 
 /// Reads a results file; a final line cut short by an interrupted write is left out.
 pub fn load(path: &Path) -> Result<SweepTable> {
-    load_checked(path, None)
+    load_checked(path, None, None)
 }
 
-/// Reads a results file like [`load`], checking every row's cells with `check`; a row it
-/// refuses is a parse error naming the file and the line.
-pub fn load_checked(path: &Path, check: Option<CellCheck>) -> Result<SweepTable> {
+/// Reads a results file like [`load`], checking every row's cells with `check` and, with
+/// `cases`, that each row is of one of them (its id, axis values and scenario); a bad row
+/// (or a case stored twice) is a parse error naming the file and the line.
+pub fn load_checked(
+    path: &Path,
+    check: Option<CellCheck>,
+    cases: Option<&[Case]>,
+) -> Result<SweepTable> {
+    let parsed = read_parsed(path, check)?;
+    if let Some(cases) = cases {
+        parsed.check_cases(path, cases)?;
+    }
+    Ok(parsed.into_sorted())
+}
+
+/// Reads and parses a results file, every row's cells checked with `check`.
+pub(crate) fn read_parsed(path: &Path, check: Option<CellCheck>) -> Result<Parsed> {
     let bytes = fs::read(path).map_err(|source| io_error(path, source))?;
-    let mut parsed = parse(path, &bytes, check)?;
-    parsed.table.rows.sort_by_key(|row| row.index);
-    Ok(parsed.table)
+    parse(path, &bytes, check)
 }
 
-struct Parsed {
-    table: SweepTable,
+/// A results file as read, rows in file order.
+pub(crate) struct Parsed {
+    pub(crate) table: SweepTable,
+    /// The line of each row, in the order of `table.rows`.
+    lines: Vec<u64>,
     /// Length of the part of the file made of whole lines.
     complete_len: usize,
+}
+
+impl Parsed {
+    /// Refuses a row that is not of one of `cases`, or whose axis values or scenario
+    /// contradict its case, naming its line in `path`.
+    pub(crate) fn check_cases(&self, path: &Path, cases: &[Case]) -> Result<()> {
+        let by_id: HashMap<&str, &Case> = cases.iter().map(|c| (c.id.as_str(), c)).collect();
+        let axis_keys = &self.table.header.axis_keys;
+        for (row, line) in self.table.rows.iter().zip(&self.lines) {
+            let bad = |what: String| bad_row(path, *line, &format!("case {} {what}", row.case_id));
+            let Some(case) = by_id.get(row.case_id.as_str()) else {
+                return Err(bad(format!(
+                    "is not one of the {} cases of this sweep",
+                    cases.len()
+                )));
+            };
+            if let Some(what) = contradiction(case, axis_keys, row) {
+                return Err(bad(what));
+            }
+        }
+        Ok(())
+    }
+
+    /// The table, rows sorted by case index.
+    pub(crate) fn into_sorted(mut self) -> SweepTable {
+        self.table.rows.sort_by_key(|row| row.index);
+        self.table
+    }
+}
+
+/// The error of a bad row: bad input (exit code 2), naming the file and the line; the file is
+/// not touched.
+fn bad_row(path: &Path, line: u64, what: &str) -> Error {
+    Error::Parse {
+        origin: path.display().to_string(),
+        message: format!(
+            "line {line}: {what}; the file is left as it is: rerun the sweep into another file \
+             (or remove this one) to regenerate its results"
+        ),
+    }
 }
 
 fn parse(path: &Path, bytes: &[u8], check: Option<CellCheck>) -> Result<Parsed> {
@@ -232,12 +287,14 @@ fn parse(path: &Path, bytes: &[u8], check: Option<CellCheck>) -> Result<Parsed> 
         columns: columns.iter().map(|s| s.to_string()).collect(),
     };
 
+    let mut first_line: HashMap<String, u64> = HashMap::new();
     let mut rows = Vec::new();
+    let mut lines = Vec::new();
     for record in records {
         let record = record.map_err(csv_error)?;
         // +1 for the comment line the CSV reader never saw.
         let line = record.position().map_or(0, |p| p.line() + 1);
-        let bad = |what: String| results(format!("line {line}: {what}"));
+        let bad = |what: String| bad_row(path, line, &what);
         if record.len() != names.len() {
             return Err(bad(format!(
                 "{} fields where the header has {}",
@@ -250,39 +307,65 @@ fn parse(path: &Path, bytes: &[u8], check: Option<CellCheck>) -> Result<Parsed> 
             .split_once('-')
             .and_then(|(index, _)| index.parse().ok())
             .ok_or_else(|| bad(format!("case id `{case_id}` is not `<index>-<hash>`")))?;
-        let values = (1..=axis_keys.len())
+        let values: Vec<f64> = (1..=axis_keys.len())
             .map(|i| {
                 record[i]
                     .parse()
                     .map_err(|_| bad(format!("`{}` = `{}` is not a number", names[i], &record[i])))
             })
             .collect::<Result<_>>()?;
+        let scenario = &record[axis_keys.len() + 1];
+        if let Some(first) = first_line.insert(case_id.to_string(), line) {
+            return Err(bad(format!(
+                "case {case_id} is stored twice, first on line {first}"
+            )));
+        }
         let cells: Row = record
             .iter()
             .skip(axis_keys.len() + 2)
             .map(str::to_string)
             .collect();
         if let Some(check) = check {
-            check(&header.columns, &cells).map_err(|what| Error::Parse {
-                origin: origin.clone(),
-                message: format!(
-                    "line {line}: {what}; the file is left as it is: rerun the sweep into \
-                     another file (or remove this one) to regenerate its results"
-                ),
-            })?;
+            check(&header.columns, &cells).map_err(bad)?;
         }
         rows.push(StoredRow {
             index,
             case_id: case_id.to_string(),
             values,
-            scenario: record[axis_keys.len() + 1].to_string(),
+            scenario: scenario.to_string(),
             cells,
         });
+        lines.push(line);
     }
     Ok(Parsed {
         table: SweepTable { header, rows },
+        lines,
         complete_len,
     })
+}
+
+/// How a row's axis values (under `axis_keys`) or scenario contradict its case, if they do.
+fn contradiction(case: &Case, axis_keys: &[String], row: &StoredRow) -> Option<String> {
+    if !case.values.iter().map(|(key, _)| key).eq(axis_keys) {
+        return Some(format!(
+            "sweeps other keys than the file's columns {axis_keys:?}"
+        ));
+    }
+    let differs = case
+        .values
+        .iter()
+        .zip(&row.values)
+        .find(|((_, v), w)| v != *w);
+    if let Some(((key, v), w)) = differs {
+        return Some(format!("has `{key}` = {v}, but the row says {w}"));
+    }
+    if case.scenario != row.scenario {
+        return Some(format!(
+            "is of scenario `{}`, but the row says `{}`",
+            case.scenario, row.scenario
+        ));
+    }
+    None
 }
 
 /// Writes a complete results file in one step: readers see the old file or the new one, never
@@ -349,9 +432,15 @@ struct Appender {
 impl Store {
     /// Opens `path` to resume it if it holds results of the same problem, or creates it.
     ///
-    /// Refuses a file of another problem hash or other columns, or with a row that `check`
-    /// refuses; drops an interrupted last row.
-    pub fn open(path: &Path, header: TableHeader, check: Option<CellCheck>) -> Result<Store> {
+    /// Refuses a file of another problem hash or other columns, with a row that `check`
+    /// refuses, with a row that is not one of `cases` (when given) or with a case stored
+    /// twice; drops an interrupted last row.
+    pub fn open(
+        path: &Path,
+        header: TableHeader,
+        check: Option<CellCheck>,
+        cases: Option<&[Case]>,
+    ) -> Result<Store> {
         let lock = crate::lock::FileLock::acquire(path)?;
         let existing = match fs::read(path) {
             Ok(bytes) => bytes,
@@ -375,6 +464,9 @@ impl Store {
                         "holds other results: {why}; choose another output file or remove this one"
                     ),
                 });
+            }
+            if let Some(cases) = cases {
+                parsed.check_cases(path, cases)?;
             }
             if parsed.complete_len < existing.len() {
                 OpenOptions::new()
