@@ -279,6 +279,32 @@ fn duplicate_scenarios_are_refused() {
             "distinct scenarios",
         ],
     );
+    // An angle and the same angle a turn away drop the rotor alike.
+    for (list, repeat) in [
+        (
+            "[0.0, 360.0]",
+            "entry 2 (360) repeats an earlier one, entry 1 (0)",
+        ),
+        (
+            "[90.0, 45.0, -270.0]",
+            "entry 3 (-270) repeats an earlier one, entry 1 (90)",
+        ),
+    ] {
+        for command in ["optimize", "sweep"] {
+            assert_refused(
+                &[command],
+                &format!("[scenarios.vary]\n\"amb.drop_phase_deg\" = {list}\n"),
+                &["scenarios.vary.amb.drop_phase_deg", repeat, "modulo 360"],
+            );
+        }
+    }
+    assert_refused(
+        &["optimize"],
+        "[scenarios]\ncombine = \"zip\"\n[scenarios.vary]\n\
+         \"rotor.speed_rpm\" = [20000.0, 30000.0, 20000.0]\n\
+         \"amb.drop_phase_deg\" = [10.0, 10.0, 370.0]\n",
+        &["scenarios 1 and 3 both", "distinct scenarios"],
+    );
 }
 
 #[test]

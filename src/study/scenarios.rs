@@ -128,15 +128,22 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         // Zipped lists may repeat a value that the other lists tell apart; their whole
         // scenarios are checked once combined.
         let repeat = match spec.combine {
-            Combine::Product => first_repeat(values.iter().map(|v| value_bits(*v))),
+            Combine::Product => first_repeat(values.iter().map(|v| value_bits(key, *v))),
             Combine::Zip => None,
         };
-        if let Some((_, j)) = repeat {
+        if let Some((i, j)) = repeat {
+            let angle = if values[i] == values[j] {
+                ""
+            } else {
+                ", the same angle modulo 360°"
+            };
             return Err(bad(format!(
-                "distinct values: entry {} ({}) repeats an earlier one, which would run the same \
-                 scenario twice",
+                "distinct values: entry {} ({}) repeats an earlier one, entry {} ({}){angle}, \
+                 which would run the same scenario twice",
                 j + 1,
-                compact_number(values[j])
+                compact_number(values[j]),
+                i + 1,
+                compact_number(values[i]),
             )));
         }
     }
@@ -182,7 +189,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
     };
     let bits = combos
         .iter()
-        .map(|c| c.iter().map(|(_, v)| value_bits(*v)).collect::<Vec<_>>());
+        .map(|c| c.iter().map(|(k, v)| value_bits(k, *v)).collect::<Vec<_>>());
     if let Some((i, j)) = first_repeat(bits) {
         return Err(Error::invalid(
             doc.origin(),
@@ -238,8 +245,14 @@ pub(super) fn label(overrides: &[(String, f64)], fixed: &[&str]) -> String {
         .join(" ")
 }
 
-/// A value's identity for duplicate checks: `-0.0` is `0.0`.
-fn value_bits(v: f64) -> u64 {
+/// A value of `key` as the drop sees it, for duplicate checks: `-0.0` is `0.0`, and an angle
+/// (a `_deg` key) is taken modulo 360°, so that 0 and 360 or 90 and -270 are one scenario.
+fn value_bits(key: &str, v: f64) -> u64 {
+    let v = if key.ends_with("_deg") {
+        v.rem_euclid(360.0)
+    } else {
+        v
+    };
     (v + 0.0).to_bits()
 }
 
