@@ -132,11 +132,22 @@ impl Default for OptimiseOptions {
 }
 
 impl OptimiseOptions {
-    /// Checks the options on their own; `origin` names where they came from in errors.
-    pub fn validate(&self, origin: &str) -> Result<()> {
+    /// Checks the options on their own; `origin_of` names where a key (`optimise.max_evals`,
+    /// ...) came from, and an inconsistency between two keys names where each came from.
+    pub fn validate(&self, origin_of: &dyn Fn(&str) -> String) -> Result<()> {
+        let origin = |key: &str| origin_of(&format!("optimise.{key}"));
+        // Two keys at odds: either may be the one to change.
+        let both = |a: &str, b: &str| {
+            let (a, b) = (origin(a), origin(b));
+            if a == b {
+                a
+            } else {
+                format!("{a} and {b}")
+            }
+        };
         if !(1..=MAX_EVALS).contains(&self.max_evals) {
             return Err(Error::invalid(
-                origin,
+                origin("max_evals"),
                 "optimise.max_evals",
                 self.max_evals,
                 format!("from 1 to {MAX_EVALS} evaluations"),
@@ -149,7 +160,7 @@ impl OptimiseOptions {
             .filter(|&p| !(2..=self.max_evals.max(2)).contains(&p))
         {
             return Err(Error::invalid(
-                origin,
+                both("particles", "max_evals"),
                 "optimise.particles",
                 particles,
                 format!(
@@ -161,7 +172,7 @@ impl OptimiseOptions {
         }
         if !(self.global_fraction > 0.0 && self.global_fraction <= 1.0) {
             return Err(Error::invalid(
-                origin,
+                origin("global_fraction"),
                 "optimise.global_fraction",
                 self.global_fraction,
                 "a fraction in (0, 1]",
@@ -169,7 +180,7 @@ impl OptimiseOptions {
         }
         if self.start.is_some() && self.method != Method::NelderMead {
             return Err(Error::invalid(
-                origin,
+                both("start", "method"),
                 "optimise.start",
                 format!("(given, with method = \"{}\")", self.method),
                 "a start only with method = \"nelder-mead\": the swarm starts at random, and \
@@ -178,7 +189,7 @@ impl OptimiseOptions {
         }
         if !(self.initial_step > 0.0 && self.initial_step <= 0.5) {
             return Err(Error::invalid(
-                origin,
+                origin("initial_step"),
                 "optimise.initial_step",
                 self.initial_step,
                 "a fraction of the box width in (0, 0.5]",
@@ -189,7 +200,7 @@ impl OptimiseOptions {
 
     /// Checks the options against the box they will search.
     fn validate_for(&self, bounds: &Bounds, origin: &str) -> Result<()> {
-        self.validate(origin)?;
+        self.validate(&|_| origin.to_string())?;
         if let Some(start) = &self.start {
             if start.len() != bounds.dim() || !bounds.contains(start) {
                 return Err(Error::invalid(

@@ -60,19 +60,20 @@ pub struct OptimiseOverrides {
 /// The `[optimise]` section of the study's problem file, validated.
 pub fn optimise_options(study: &Study) -> Result<OptimiseOptions> {
     let options: OptimiseOptions = study.doc.deserialize_part("optimise")?;
-    options.validate(study.doc.origin())?;
+    options.validate(&|key| study.doc.origin_of(key))?;
     Ok(options)
 }
 
 /// Optimises `study` with its `[optimise]` section changed by `overrides`: what the `optimize`
-/// command does.
+/// command does. The options are checked once changed, each key blamed on the option or the
+/// line it came from.
 pub fn optimize_with(
     study: &Study,
     overrides: &OptimiseOverrides,
     log: Option<&Path>,
     observer: &dyn Observer,
 ) -> Result<OptimiseReport> {
-    let mut options = optimise_options(study)?;
+    let mut options: OptimiseOptions = study.doc.deserialize_part("optimise")?;
     if let Some(method) = &overrides.method {
         options.method = method.parse::<Method>().map_err(|_| {
             Error::invalid(
@@ -89,13 +90,17 @@ pub fn optimize_with(
     if let Some(max_evals) = overrides.max_evals {
         options.max_evals = max_evals;
     }
-    let origin = if overrides.max_evals.is_some() {
-        "--max-evals"
-    } else {
-        study.doc.origin()
+    let origin_of = |key: &str| {
+        let option = match key {
+            "optimise.method" => overrides.method.as_ref().map(|_| "--method"),
+            "optimise.seed" => overrides.seed.map(|_| "--seed"),
+            "optimise.max_evals" => overrides.max_evals.map(|_| "--max-evals"),
+            _ => None,
+        };
+        option.map_or_else(|| study.doc.origin_of(key), str::to_string)
     };
-    options.validate(origin)?;
-    check_budget(study, &options, origin)?;
+    options.validate(&origin_of)?;
+    check_budget(study, &options, &origin_of("optimise.max_evals"))?;
     optimize(study, &options, log, observer)
 }
 
