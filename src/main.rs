@@ -70,8 +70,9 @@ struct ProblemArgs {
 }
 
 impl ProblemArgs {
-    fn study(&self) -> Result<Study> {
-        let mut study = Study::from_doc(self.load()?)?;
+    /// The study `command` runs, refusing overrides of sections it does not read.
+    fn study(&self, command: study::Command) -> Result<Study> {
+        let mut study = Study::for_command(self.load()?, command)?;
         study.results_dir = self.results.clone();
         Ok(study)
     }
@@ -159,7 +160,7 @@ impl ShardArgs {
 }
 
 fn sweep(args: &SweepArgs, out: &mut String) -> Result<()> {
-    let study = args.problem.study()?;
+    let study = args.problem.study(study::Command::Sweep)?;
     let shard = args.shard.resolve()?;
     let outcome = study::sweep(&study, args.out.as_deref(), shard, &Bars::default())?;
     out.push_str(&format!(
@@ -233,7 +234,7 @@ struct OptimizeArgs {
 }
 
 fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
-    let study = args.problem.study()?;
+    let study = args.problem.study(study::Command::Optimize)?;
     let overrides = OptimiseOverrides {
         method: args.method.clone(),
         seed: args.seed,
@@ -283,7 +284,7 @@ struct ReportArgs {
 }
 
 fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
-    let study = args.problem.study()?;
+    let study = args.problem.study(study::Command::Report)?;
     let outcome = rotordrop::report::build_report(&study, &args.out, &Bars::default())?;
     out.push_str(&format!("{}\n", outcome.html.display()));
     for (key, value) in &outcome.recommended {
@@ -328,7 +329,7 @@ fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
         set: args.problem.set.clone(),
         results: args.problem.results.clone(),
     };
-    let study = problem.study()?;
+    let study = problem.study(study::Command::Uncertainty)?;
     let design = study::design_at(&study, &given)?;
     let options = study::UncertaintyOptions {
         samples: args.samples,

@@ -112,7 +112,7 @@ fn sweep(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let (outcome, axes, records) = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results)?;
+        let study = study_of(&doc.doc, results, study::Command::Sweep)?;
         let shard = Shard::resolve(shard.as_deref(), None, &ShardEnv::from_process())?;
         let outcome = study::sweep(&study, out.as_deref(), shard, observer)?;
         let records = study::read_sweep(&outcome.path)?;
@@ -155,7 +155,7 @@ fn optimize(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let report = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results)?;
+        let study = study_of(&doc.doc, results, study::Command::Optimize)?;
         let overrides = OptimiseOverrides {
             method,
             seed,
@@ -178,7 +178,8 @@ fn report(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let outcome = run(py, progress, |observer| {
-        crate::report::build_report(&study_of(&doc.doc, results)?, &out, observer)
+        let study = study_of(&doc.doc, results, study::Command::Report)?;
+        crate::report::build_report(&study, &out, observer)
     })?;
     Ok(to_json(&json!({
         "html": outcome.html,
@@ -189,9 +190,10 @@ fn report(
     })))
 }
 
-/// The study of `doc` with its unnamed results files under `results`, as `--results` gives.
-fn study_of(doc: &ProblemDoc, results: PathBuf) -> Result<Study> {
-    let mut study = Study::from_doc(doc.clone())?;
+/// The study `command` runs on `doc`, with its unnamed results files under `results`, as
+/// `--results` gives.
+fn study_of(doc: &ProblemDoc, results: PathBuf, command: study::Command) -> Result<Study> {
+    let mut study = Study::for_command(doc.clone(), command)?;
     study.results_dir = results;
     Ok(study)
 }

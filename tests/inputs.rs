@@ -267,6 +267,7 @@ fn a_bad_value_in_an_extended_file_names_that_file_and_line() {
 #[test]
 fn extends_errors_name_the_file_that_refers() {
     let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("a-directory")).unwrap();
     for (target, needles) in [
         ("\"\"", vec!["`extends` = \"\":", "leave the key out"]),
         (
@@ -275,6 +276,10 @@ fn extends_errors_name_the_file_that_refers() {
                 "`extends` = \"no-such.toml\":",
                 "no-such.toml: No such file",
             ],
+        ),
+        (
+            "\"a-directory\"",
+            vec!["`extends` = \"a-directory\":", "a directory, not a file"],
         ),
     ] {
         let top = dir.path().join("top.toml");
@@ -318,12 +323,128 @@ fn set_refuses_keys_it_cannot_apply() {
         (
             "simulate",
             "sweep.axis=1",
-            vec!["`sweep.axis`", "a study key acts in sweep"],
+            vec!["`sweep.axis`", "[sweep] is read by sweep, report"],
         ),
     ] {
         let out = rotordrop_in(root, &[command, "problems/paper.toml", "--set", assignment]);
         assert_input_failure(&out, assignment, &needles);
     }
+}
+
+#[test]
+fn set_of_a_section_a_command_does_not_read_is_refused_naming_its_readers() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.to_str().unwrap();
+    for (command, assignment, readers) in [
+        (
+            "sweep",
+            "optimise.seed=3",
+            "[optimise] is read by optimize, report",
+        ),
+        (
+            "sweep",
+            "uncertainty.samples=3",
+            "[uncertainty] is read by uncertainty, report",
+        ),
+        (
+            "sweep",
+            "report.no_buffer=false",
+            "[report] is read by report",
+        ),
+        (
+            "sweep",
+            "design.variable=[]",
+            "[design] is read by optimize, uncertainty, report",
+        ),
+        (
+            "optimize",
+            "sweep.axis=[]",
+            "[sweep] is read by sweep, report",
+        ),
+        (
+            "optimize",
+            "report.no_buffer=false",
+            "[report] is read by report",
+        ),
+        (
+            "optimize",
+            "uncertainty.samples=3",
+            "only with uncertainty.max_failure_probability",
+        ),
+        (
+            "uncertainty",
+            "optimise.seed=3",
+            "[optimise] is read by optimize, report",
+        ),
+        (
+            "uncertainty",
+            "sweep.axis=[]",
+            "[sweep] is read by sweep, report",
+        ),
+    ] {
+        let out = rotordrop_in(dir.path(), &[command, problem, "--set", assignment]);
+        let key = assignment.split('=').next().unwrap();
+        let context = format!("{command} --set {assignment}");
+        assert_input_failure(
+            &out,
+            &context,
+            &[
+                "--set",
+                &format!("`{key}`"),
+                &format!("`{command}` reads"),
+                readers,
+            ],
+        );
+        assert!(
+            !dir.path().join("results").exists(),
+            "{context}: wrote results"
+        );
+    }
+}
+
+#[test]
+fn set_of_a_section_a_command_reads_still_applies() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.to_str().unwrap();
+    // Two K_f points under both speeds: four cases, not the file's twelve.
+    let out = rotordrop_in(
+        dir.path(),
+        &[
+            "sweep",
+            problem,
+            "--set",
+            "sweep.axis=[{key = \"buffer.stiffness_n_per_m\", min = 1e6, max = 2e6, points = 2}]",
+            "--set",
+            "objective.required_margin=0.2",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("4 of 4 cases in shard 1/1: 4 simulated"),
+        "{stdout}"
+    );
+    // The objective scores every row: rows scored under another margin are not reused.
+    let out = rotordrop_in(
+        dir.path(),
+        &[
+            "sweep",
+            problem,
+            "--set",
+            "sweep.axis=[{key = \"buffer.stiffness_n_per_m\", min = 1e6, max = 2e6, points = 2}]",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("4 of 4 cases in shard 1/1: 4 simulated"),
+        "{stdout}"
+    );
 }
 
 #[test]
@@ -532,4 +653,122 @@ fn two_sweeps_on_one_file_neither_double_nor_lose_a_row() {
     assert!(half.status.success());
     second_writer_is_refused(dir.path(), problem, &resumed);
     assert_eq!(sorted_rows(&resumed), expected);
+}
+
+#[test]
+fn study_sections_given_by_set_are_blamed_on_set_with_compact_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.to_str().unwrap();
+    let kf = "key = \"buffer.stiffness_n_per_m\"";
+    for (command, assignment, needles) in [
+        (
+            "optimize",
+            format!("design.variable=[{{{kf}, min = 1e4, max = 1e13}}]"),
+            vec!["--set (design.variable[0].key): `buffer.stiffness_n_per_m` = 1e13:"],
+        ),
+        (
+            "optimize",
+            format!("design.variable=[{{{kf}, min = 1e9, max = 1e8}}]"),
+            vec!["--set: `design.variable[0].min` = 1e9 (max 1e8):"],
+        ),
+        (
+            "sweep",
+            format!("sweep.axis=[{{{kf}, min = 1e4, max = 1e13, points = 2}}]"),
+            vec!["--set (sweep.axis[0].key): `buffer.stiffness_n_per_m` = 1e13:"],
+        ),
+        (
+            "sweep",
+            format!("sweep.axis=[{{{kf}, min = 1e4, max = 1e6, points = 1}}]"),
+            vec!["--set: `sweep.axis[0].points` = 1:"],
+        ),
+        (
+            "sweep",
+            "scenarios.vary.rotor.speed_rpm=[1e9]".to_string(),
+            vec!["--set (scenarios.vary.rotor.speed_rpm): `rotor.speed_rpm` = 1e9:"],
+        ),
+        (
+            "sweep",
+            "scenarios.vary.amb.drop_phase_deg=[90, -270]".to_string(),
+            vec![
+                "--set: `scenarios.vary.amb.drop_phase_deg` = [90, -270]:",
+                "modulo 360",
+            ],
+        ),
+    ] {
+        let out = rotordrop_in(dir.path(), &[command, problem, "--set", &assignment]);
+        let stderr = assert_input_failure(&out, &assignment, &needles);
+        assert!(
+            !stderr.contains(problem),
+            "{assignment}: blames the file: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn crossed_design_bounds_in_the_file_print_compact_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(
+        dir.path(),
+        "crossed.toml",
+        "[[design.variable]]\nkey = \"buffer.stiffness_n_per_m\"\nmin = 1e9\nmax = 1e8\n",
+    );
+    let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
+    let stderr = assert_input_failure(
+        &out,
+        "crossed bounds",
+        &["`design.variable[0].min` = 1e9 (max 1e8):"],
+    );
+    assert!(
+        stderr.contains(&format!("{}, line ", problem.display())),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_scenario_key_given_by_set_is_one_dotted_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let out = rotordrop_in(
+        dir.path(),
+        &[
+            "sweep",
+            problem.to_str().unwrap(),
+            "--set",
+            "scenarios.vary.rotor.speed_rpm=[25000]",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The 3 x 2 grid under the one speed, not under paper.toml's two.
+    assert!(stdout.contains("6 of 6 cases"), "{stdout}");
+}
+
+#[test]
+fn an_optimiser_option_at_odds_with_the_file_blames_both() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(
+        dir.path(),
+        "start.toml",
+        "[optimise]\nmethod = \"nelder-mead\"\nstart = [1e6, 2000.0]\n",
+    );
+    let problem = problem.display().to_string();
+    for extra in [
+        &["--method", "pso", "--max-evals", "2"][..],
+        &["--method", "pso"],
+    ] {
+        let mut args = vec!["optimize", problem.as_str()];
+        args.extend(extra);
+        let out = rotordrop_in(dir.path(), &args);
+        let stderr = assert_input_failure(
+            &out,
+            &format!("{extra:?}"),
+            &[&format!("{problem}, line 4 and --method: `optimise.start`")],
+        );
+        assert!(!stderr.contains("--max-evals"), "{stderr}");
+    }
 }

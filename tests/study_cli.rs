@@ -42,9 +42,7 @@ fn design_bounds_out_of_order_are_rejected() {
         "optimize",
         &format!("[design]\n{KF_VARIABLE}min = 1e8\nmax = 1e4\n"),
         &[
-            "design.variable[0].min",
-            "100000000",
-            "max 10000",
+            "`design.variable[0].min` = 1e8 (max 10000)",
             "min < max",
         ],
     );

@@ -59,6 +59,9 @@ pub fn compact_number(v: f64) -> String {
     }
 }
 
+/// Sections whose `vary` table is keyed by dotted problem keys.
+const VARY_SECTIONS: [&str; 2] = ["scenarios", "uncertainty"];
+
 /// Longest chain of `extends` followed before the files are taken to loop.
 const MAX_EXTENDS_DEPTH: usize = 8;
 
@@ -112,7 +115,15 @@ impl ProblemDoc {
     ///
     /// [`resolve`]: ProblemDoc::resolve
     pub fn set(&mut self, key: &str, value: Value, origin: &str) -> Result<()> {
-        let parts: Vec<&str> = key.split('.').collect();
+        let mut parts: Vec<&str> = key.split('.').collect();
+        // A `vary` table is keyed by dotted problem keys: `scenarios.vary.rotor.speed_rpm` sets
+        // the entry `rotor.speed_rpm` of `[scenarios.vary]`.
+        if let [section, "vary", _, _, ..] = parts[..] {
+            if VARY_SECTIONS.contains(&section) {
+                let entry = &key[section.len() + ".vary.".len()..];
+                parts = vec![section, "vary", entry];
+            }
+        }
         if parts.iter().any(|p| p.is_empty()) {
             return Err(Error::invalid(
                 origin,
@@ -192,24 +203,6 @@ impl ProblemDoc {
         self.overrides.iter().map(|(k, o)| (k.as_str(), o.as_str()))
     }
 
-    /// Refuses any override of a study key (objective, design, sweep, ...): for commands that
-    /// run one drop, where such a key would be silently ignored.
-    pub fn refuse_study_overrides(&self, command: &str) -> Result<()> {
-        match self.overrides.iter().find(|(key, _)| !is_machine_key(key)) {
-            Some((key, origin)) => Err(Error::invalid(
-                origin.clone(),
-                key,
-                self.value_text(key),
-                format!(
-                    "`{command}` runs one drop and reads only the sections {}; \
-                     a study key acts in sweep, optimize and report",
-                    MACHINE_SECTIONS.join(", ")
-                ),
-            )),
-            None => Ok(()),
-        }
-    }
-
     /// Of `keys`, the one to blame when they are inconsistent with each other: the one
     /// changed last, i.e. overridden last, else written in the file that extends the others,
     /// else the first.
@@ -269,9 +262,14 @@ impl ProblemDoc {
         })
     }
 
-    /// The origin to name for `key`: the option that overrode it, or the file and line.
+    /// The origin to name for `key`: the option that overrode it (or a section or list it is
+    /// in, as `--set sweep.axis=[...]` overrides `sweep.axis[0].min`), or the file and line.
     pub fn origin_of(&self, key: &str) -> String {
-        if let Some((_, origin)) = self.overrides.iter().rev().find(|(k, _)| k == key) {
+        let covers = |k: &str| {
+            key.strip_prefix(k)
+                .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+        };
+        if let Some((_, origin)) = self.overrides.iter().rev().find(|(k, _)| covers(k)) {
             return origin.clone();
         }
         self.sources
@@ -388,13 +386,18 @@ fn read_table(path: &Path, sources: &mut Vec<(String, String)>) -> Result<Table>
         ));
     }
     let base_path: PathBuf = path.parent().unwrap_or(Path::new(".")).join(&base);
-    if let Err(e) = std::fs::metadata(&base_path) {
+    let found = match std::fs::metadata(&base_path) {
+        Ok(meta) if meta.is_dir() => Err("a directory, not a file".to_string()),
+        Ok(_) => Ok(()),
+        Err(e) => Err(e.to_string()),
+    };
+    if let Err(why) = found {
         return Err(Error::invalid(
             origin,
             "extends",
             format!("{base:?}"),
             format!(
-                "an existing problem file, relative to this file's directory; {}: {e}",
+                "an existing problem file, relative to this file's directory; {}: {why}",
                 base_path.display()
             ),
         ));

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use super::command::{refuse_unread_overrides, Command};
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
 use crate::simulation::{simulate, write_trace};
@@ -19,7 +20,7 @@ pub struct SingleDrop {
 /// Resolves `doc` (refusing overrides of study keys, which one drop would ignore), simulates
 /// its drop and, with `trace`, writes the sampled time history there.
 pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop> {
-    doc.refuse_study_overrides("simulate")?;
+    refuse_unread_overrides(doc, Command::Simulate)?;
     let problem = doc.resolve()?;
     let result = simulate(&problem, trace.is_some())?;
     if let Some(path) = trace {

@@ -3,6 +3,7 @@
 //! typed results files, and the analyses of those results that a report shows.
 //!
 //! Files by concern: `setup` (the [`Study`], its validation, hashes and results paths),
+//! `command` (which sections each command reads),
 //! `design` (design variables), `tolerance` (tolerance boxes), `scenarios` (expansion and
 //! aggregation), `range` (continuous scenario ranges: sampling and refinement), `evaluate`
 //! (one design over every scenario), `robust` (one design over its box and ranges, cached),
@@ -14,6 +15,7 @@
 //! `probability` (intervals, quantiles).
 
 mod bearing;
+mod command;
 mod convergence;
 mod design;
 mod distribution;
@@ -39,6 +41,7 @@ mod uncertainty;
 mod window;
 
 pub use bearing::{bearing_check, BearingRun};
+pub use command::{refuse_unread_overrides, Command};
 pub use convergence::{
     convergence, tightened, Convergence, ConvergenceRow, CONVERGENCE_LIMIT, TIGHTENING,
 };

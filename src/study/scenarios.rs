@@ -91,7 +91,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             .try_fold(1u128, |n, v| n.checked_mul(*v as u128))
             .map_or_else(|| "more than 2^128".to_string(), |n| n.to_string());
         return Err(Error::invalid(
-            doc.origin(),
+            doc.origin_of("scenarios.vary"),
             "scenarios.vary",
             format!("lists of {} values", lengths.join(", ")),
             match spec.combine {
@@ -109,7 +109,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
     for (key, values) in &vary {
         let bad = |allowed: String| {
             Error::invalid(
-                doc.origin(),
+                doc.origin_of(&format!("scenarios.vary.{key}")),
                 format!("scenarios.vary.{key}"),
                 list_text(values.as_slice()),
                 allowed,
@@ -170,7 +170,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
             let n = zip_length(&vary);
             if let Some((key, values)) = lists.iter().find(|(_, v)| v.len() != n && v.len() != 1) {
                 return Err(Error::invalid(
-                    doc.origin(),
+                    doc.origin_of(&format!("scenarios.vary.{key}")),
                     format!("scenarios.vary.{key}"),
                     format!("{} values", values.len()),
                     format!("{n} values, as many as the other lists (combine = \"zip\")"),
@@ -192,7 +192,7 @@ pub(super) fn expand(doc: &ProblemDoc, spec: &ScenarioSpec) -> Result<Vec<Scenar
         .map(|c| c.iter().map(|(k, v)| value_bits(k, *v)).collect::<Vec<_>>());
     if let Some((i, j)) = first_repeat(bits) {
         return Err(Error::invalid(
-            doc.origin(),
+            doc.origin_of("scenarios.vary"),
             "scenarios.vary",
             format!(
                 "scenarios {} and {} both {}",

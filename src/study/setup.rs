@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::command::{refuse_unread_overrides, Command};
 use super::design::DesignSpace;
 use super::range::{self, RangeAxis};
 use super::robust::DropCache;
@@ -56,6 +57,13 @@ pub struct Study {
 }
 
 impl Study {
+    /// Reads `doc` as the study `command` runs: refuses first an override of a section the
+    /// command does not read, which would be ignored ([`refuse_unread_overrides`]).
+    pub fn for_command(doc: ProblemDoc, command: Command) -> Result<Study> {
+        refuse_unread_overrides(&doc, command)?;
+        Study::from_doc(doc)
+    }
+
     /// Reads the study sections of `doc` and validates them against the problem.
     pub fn from_doc(doc: ProblemDoc) -> Result<Study> {
         let base = doc.resolve()?;
@@ -74,7 +82,7 @@ impl Study {
         let sweep = match doc.table().get("sweep") {
             Some(_) => {
                 let sweep: SweepSpec = doc.deserialize_part("sweep")?;
-                sweep.validate(doc.origin())?;
+                sweep.validate(&doc.origin_of("sweep.axis"))?;
                 Some(sweep)
             }
             None => None,
@@ -96,7 +104,7 @@ impl Study {
         study.check_design()?;
         study.check_robust()?;
         if let Some(sweep) = &study.sweep {
-            sweep.check_size(study.doc.origin(), study.scenarios.len())?;
+            sweep.check_size(&study.doc.origin_of("sweep.axis"), study.scenarios.len())?;
             for (i, axis) in sweep.axis.iter().enumerate() {
                 for bound in [axis.min, axis.max] {
                     study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, bound)?;
@@ -107,7 +115,12 @@ impl Study {
         for scenario in &study.scenarios {
             let mut doc = study.doc.clone();
             for (key, value) in &scenario.overrides {
-                let origin = format!("{}, scenarios.vary", study.doc.origin());
+                let entry = format!("scenarios.vary.{key}");
+                let origin = match study.doc.origin_of(&entry) {
+                    // Named in the file: which entry set the value.
+                    file if file == study.doc.origin() => format!("{file}, scenarios.vary"),
+                    option => format!("{option} ({entry})"),
+                };
                 doc.set_f64(key, *value, &origin)?;
             }
             doc.resolve()?;
@@ -128,19 +141,19 @@ impl Study {
         for (i, v) in self.design.variable.iter().enumerate() {
             let at = |field: &str| format!("design.variable[{i}].{field}");
             let bad = |field: &str, value: String, allowed: &str| {
-                Error::invalid(doc.origin(), at(field), value, allowed)
+                Error::invalid(doc.origin_of(&at(field)), at(field), value, allowed)
             };
             if !v.min.is_finite() || !v.max.is_finite() || v.min >= v.max {
                 return Err(bad(
                     "min",
-                    format!("{} (max {})", v.min, v.max),
+                    format!("{} (max {})", compact_number(v.min), compact_number(v.max)),
                     "finite bounds with min < max",
                 ));
             }
             if v.scale() == Scale::Log && v.min <= 0.0 {
                 return Err(bad(
                     "min",
-                    v.min.to_string(),
+                    compact_number(v.min),
                     "a log-scale variable needs min > 0",
                 ));
             }
@@ -165,11 +178,13 @@ impl Study {
             let Some(t) = v.tolerance else { continue };
             toleranced += 1;
             if !(t.is_finite() && t > 0.0 && t < 1.0) {
+                let key = format!("design.variable[{i}].tolerance");
                 return Err(Error::invalid(
-                    doc.origin(),
-                    format!("design.variable[{i}].tolerance"),
+                    doc.origin_of(&key),
+                    key,
                     compact_number(t),
-                    "a relative tolerance in (0, 1): 0.2 means the built value lies within                      ±20 % of the design",
+                    "a relative tolerance in (0, 1): 0.2 means the built value lies within \
+                     ±20 % of the design",
                 ));
             }
         }
@@ -384,7 +399,7 @@ impl Study {
     pub(super) fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
         if !is_machine_key(key) {
             return Err(Error::invalid(
-                self.doc.origin(),
+                self.doc.origin_of(field),
                 field,
                 key,
                 format!(
@@ -395,7 +410,11 @@ impl Study {
             ));
         }
         let mut doc = self.doc.clone();
-        doc.set_f64(key, value, &format!("{} ({field})", self.doc.origin()))?;
+        doc.set_f64(
+            key,
+            value,
+            &format!("{} ({field})", self.doc.origin_of(field)),
+        )?;
         doc.resolve().map(|_| ())
     }
 
@@ -431,10 +450,16 @@ impl Study {
         Ok(doc)
     }
 
-    /// Hash of everything a sweep's results depend on: the machine, the scenarios, the grid.
+    /// Hash of everything a sweep's results depend on: the machine, the scenarios, the grid
+    /// and the objective, which scores every row.
     pub fn sweep_hash(&self) -> String {
         let table = self.doc.table();
-        content_hash(&(&self.base, table.get("scenarios"), table.get("sweep")))
+        content_hash(&(
+            &self.base,
+            table.get("scenarios"),
+            table.get("sweep"),
+            table.get("objective"),
+        ))
     }
 
     /// Hash of everything an optimisation's evaluations depend on: the machine, the scenarios,

@@ -49,7 +49,7 @@ pub fn sweep_cases(study: &Study) -> Result<Vec<Case>> {
             "a [sweep] section with [[sweep.axis]] tables (key, min, max, points, scale)",
         )
     })?;
-    let cases = spec.cases(study.doc.origin(), &study.scenarios)?;
+    let cases = spec.cases(&study.doc.origin_of("sweep.axis"), &study.scenarios)?;
     study.check_cases(&cases)?;
     Ok(cases)
 }
