@@ -1,9 +1,11 @@
 //! Fault injection: `sweep` and `optimize` killed with SIGKILL at seeded random points, then
 //! resumed by running the same command again, give exactly the uninterrupted result.
 //!
-//! A kill point is a number of finished results (rows or log lines) to wait for, plus a random
-//! extra delay, so that kills land before the first result, between results and mid-write
-//! whatever the machine's speed.
+//! A kill point is a number of finished results (rows or log lines) to wait for, at least one
+//! and at most three quarters of the run, plus a random extra delay of up to 3 ms, so that
+//! kills land between results and mid-write whatever the machine's speed, and always mid-run:
+//! the quarter left takes tens of milliseconds (measured: the sweep's 48 cases take about 0.5
+//! s, the optimisation's 30 designs about 0.4 s, each on two loaded cores).
 
 mod common;
 
@@ -14,8 +16,12 @@ use std::time::{Duration, Instant};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-/// Kill points per command (the issue asks for at least 10).
-const KILLS: usize = 12;
+/// Kill points per command.
+const KILLS: usize = 14;
+
+/// Kills that must land mid-run (the process still running, with some but not all of its
+/// results written) for the test to check anything.
+const MID_RUN: usize = 10;
 
 /// The shared small sweep grown to 6 x 4 designs at two speeds, 48 cases of 0.05 s drops:
 /// about half a second in all.
@@ -59,13 +65,14 @@ fn lines_after(path: &Path, skip: usize) -> Vec<String> {
 }
 
 /// Starts `args`, waits until `path` holds `results` complete lines after its first `skip`,
-/// waits `extra` more and sends SIGKILL. Returns whether the run was still going when killed.
+/// waits `extra` more and sends SIGKILL. Returns whether the kill landed mid-run: the run was
+/// still going, and `path` held at least one but fewer than `total` results.
 fn kill_at(
     dir: &Path,
     args: &[&str],
     path: &Path,
     skip: usize,
-    results: usize,
+    (results, total): (usize, usize),
     extra: Duration,
 ) -> bool {
     let mut child = rotordrop(dir, args).stdout(Stdio::null()).spawn().unwrap();
@@ -80,7 +87,17 @@ fn kill_at(
     let running = child.try_wait().unwrap().is_none();
     child.kill().unwrap();
     child.wait().unwrap();
-    running
+    let written = lines_after(path, skip)
+        .iter()
+        .filter(|l| !l.is_empty())
+        .count();
+    running && (1..total).contains(&written)
+}
+
+/// A kill point: at least one result and at most three quarters of `total`, and up to 3 ms more.
+fn kill_point(rng: &mut Xoshiro256PlusPlus, total: usize) -> (usize, Duration) {
+    let results = rng.random_range(1..=total * 3 / 4);
+    (results, Duration::from_micros(rng.random_range(0..3000)))
 }
 
 fn sorted(mut rows: Vec<String>) -> Vec<String> {
@@ -106,9 +123,8 @@ fn sweeps_killed_at_random_points_resume_to_the_uninterrupted_rows() {
     for trial in 0..KILLS {
         let out = dir.path().join(format!("killed-{trial}.csv"));
         let args = ["sweep", problem, "--out", out.to_str().unwrap()];
-        let rows = rng.random_range(0..SWEEP_CASES);
-        let extra = Duration::from_micros(rng.random_range(0..3000));
-        if kill_at(dir.path(), &args, &out, 2, rows, extra) {
+        let (rows, extra) = kill_point(&mut rng, SWEEP_CASES);
+        if kill_at(dir.path(), &args, &out, 2, (rows, SWEEP_CASES), extra) {
             interrupted += 1;
         }
         complete(dir.path(), &args);
@@ -118,11 +134,31 @@ fn sweeps_killed_at_random_points_resume_to_the_uninterrupted_rows() {
             "trial {trial}: killed after {rows} rows + {extra:?}"
         );
     }
-    // Most kills must land mid-run, or the test checks nothing.
     assert!(
-        interrupted >= KILLS / 2,
-        "only {interrupted} runs interrupted"
+        interrupted >= MID_RUN,
+        "only {interrupted} of {KILLS} kills landed mid-run"
     );
+}
+
+/// The lines of an evaluation log, sorted, each without the drops' wall-clock times (the one
+/// figure that differs between two runs of the same drop).
+fn sorted_log(path: &Path) -> Vec<String> {
+    fn without_wall_time(value: &mut serde_json::Value) {
+        match value {
+            serde_json::Value::Object(map) => {
+                map.remove("wall_time_s");
+                map.values_mut().for_each(without_wall_time);
+            }
+            serde_json::Value::Array(items) => items.iter_mut().for_each(without_wall_time),
+            _ => {}
+        }
+    }
+    let lines = lines_after(path, 0).into_iter().map(|line| {
+        let mut value: serde_json::Value = serde_json::from_str(&line).unwrap();
+        without_wall_time(&mut value);
+        value.to_string()
+    });
+    sorted(lines.collect())
 }
 
 /// The parts of `optimize --json` that a resumed run must reproduce.
@@ -160,6 +196,12 @@ fn optimisations_killed_at_random_points_resume_to_the_uninterrupted_best() {
         expected.1.as_f64().is_some_and(f64::is_finite),
         "{expected:?}"
     );
+    let expected_log = sorted_log(&reference_log);
+    assert_eq!(
+        expected_log.len(),
+        1 + OPTIMIZE_EVALS,
+        "header and one line a design"
+    );
 
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(31);
     let mut interrupted = 0;
@@ -167,19 +209,17 @@ fn optimisations_killed_at_random_points_resume_to_the_uninterrupted_best() {
         let log = dir.path().join(format!("killed-{trial}.jsonl"));
         let args = run(&log);
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let lines = rng.random_range(0..OPTIMIZE_EVALS);
-        let extra = Duration::from_micros(rng.random_range(0..3000));
-        if kill_at(dir.path(), &args, &log, 1, lines, extra) {
+        let (lines, extra) = kill_point(&mut rng, OPTIMIZE_EVALS);
+        if kill_at(dir.path(), &args, &log, 1, (lines, OPTIMIZE_EVALS), extra) {
             interrupted += 1;
         }
         let resumed = outcome(&complete(dir.path(), &args));
-        assert_eq!(
-            resumed, expected,
-            "trial {trial}: killed after {lines} evaluations + {extra:?}"
-        );
+        let context = format!("trial {trial}: killed after {lines} evaluations + {extra:?}");
+        assert_eq!(resumed, expected, "{context}");
+        assert_eq!(sorted_log(&log), expected_log, "{context}: evaluation log");
     }
     assert!(
-        interrupted >= KILLS / 2,
-        "only {interrupted} runs interrupted"
+        interrupted >= MID_RUN,
+        "only {interrupted} of {KILLS} kills landed mid-run"
     );
 }

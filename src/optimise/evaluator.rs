@@ -47,7 +47,6 @@ struct State<R> {
     cache: HashMap<Key, Entry<R>>,
     loaded: usize,
     fresh: usize,
-    next_seq: u64,
     history: Vec<f64>,
     best: Option<(Vec<f64>, Evaluation<R>)>,
 }
@@ -58,7 +57,6 @@ impl<R> Default for State<R> {
             cache: HashMap::new(),
             loaded: 0,
             fresh: 0,
-            next_seq: 0,
             history: Vec::new(),
             best: None,
         }
@@ -131,7 +129,6 @@ where
         let (log, logged) = EvaluationLog::open(path.as_ref(), identity)?;
         let state = self.state.get_mut().unwrap_or_else(PoisonError::into_inner);
         for entry in logged {
-            state.next_seq = state.next_seq.max(entry.seq + 1);
             let fresh = state
                 .cache
                 .insert(
@@ -199,11 +196,12 @@ where
                 if requested >= limit {
                     continue;
                 }
-                requested += 1;
+                // A point is logged under its place in the order of requests: the place it
+                // had in an interrupted run too, so that the resumed log is the same log.
                 if known.is_none() {
-                    jobs.push((slot, state.next_seq));
-                    state.next_seq += 1;
+                    jobs.push((slot, requested as u64));
                 }
+                requested += 1;
             }
             admitted[slot] = true;
         }
@@ -472,6 +470,47 @@ mod tests {
         let one = run(1);
         assert_eq!(one.2, 13);
         assert_eq!(one, run(2));
+    }
+
+    #[test]
+    fn a_resumed_log_holds_each_point_under_its_place_in_the_requests() -> Result<()> {
+        let dir = tempfile::tempdir().unwrap();
+        let points = [vec![1.0], vec![2.0], vec![3.0], vec![4.0]];
+        let logged = |path: &Path| -> Vec<(u64, f64)> {
+            let text = std::fs::read_to_string(path).unwrap();
+            let mut lines: Vec<(u64, f64)> = text
+                .lines()
+                .skip(1)
+                .map(|line| {
+                    let line: serde_json::Value = serde_json::from_str(line).unwrap();
+                    (
+                        line["seq"].as_u64().unwrap(),
+                        line["x"][0].as_f64().unwrap(),
+                    )
+                })
+                .collect();
+            lines.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            lines
+        };
+        let full = dir.path().join("full.jsonl");
+        Evaluator::new(sphere)
+            .with_log(&full, "p")?
+            .evaluate_batch(&points)?;
+        // A kill while the second point ran: its line never reached the log.
+        let cut = dir.path().join("cut.jsonl");
+        let text = std::fs::read_to_string(&full).unwrap();
+        let kept: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.contains("\"x\":[2.0]"))
+            .collect();
+        assert_eq!(kept.len(), 4);
+        std::fs::write(&cut, kept.join("\n") + "\n").unwrap();
+        Evaluator::new(sphere)
+            .with_log(&cut, "p")?
+            .evaluate_batch(&points)?;
+        assert_eq!(logged(&cut), logged(&full));
+        assert_eq!(logged(&full), [(0, 1.0), (1, 2.0), (2, 3.0), (3, 4.0)]);
+        Ok(())
     }
 
     #[test]

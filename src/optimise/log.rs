@@ -30,6 +30,7 @@ struct Header {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Line<R> {
+    /// The point's place in the order of requests (0 first), the same in a resumed run.
     seq: u64,
     x: Vec<f64>,
     x_bits: Vec<String>,
@@ -42,7 +43,6 @@ struct Line<R> {
 /// An evaluation read back from a log.
 #[derive(Debug)]
 pub(crate) struct Logged<R> {
-    pub(crate) seq: u64,
     pub(crate) x: Vec<f64>,
     pub(crate) evaluation: Evaluation<R>,
 }
@@ -213,7 +213,6 @@ fn parse<R: DeserializeOwned>(path: &Path, bytes: &[u8], identity: &str) -> Resu
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| bad(format!("bad objective_bits `{}`", parsed.objective_bits)))?;
             Ok(Logged {
-                seq: parsed.seq,
                 x,
                 evaluation: Evaluation {
                     objective,
@@ -257,7 +256,6 @@ mod tests {
         }
         let (_, logged) = EvaluationLog::open::<Record>(&path, "p")?;
         assert_eq!(logged.len(), 1);
-        assert_eq!(logged[0].seq, 7);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&logged[0].x), bits(&x));
         assert_eq!(
