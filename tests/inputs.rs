@@ -403,69 +403,73 @@ fn set_of_a_section_a_command_does_not_read_is_refused_naming_its_readers() {
     }
 }
 
+/// `sweep` of `problem` in `dir` with each of `sets` as a `--set`; the run must succeed.
+/// Returns its summary line.
+fn sweep_with_sets(dir: &Path, problem: &Path, sets: &[&str]) -> String {
+    let mut args = vec!["sweep", problem.to_str().unwrap()];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
+    let out = rotordrop_in(dir, &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{sets:?}: {stderr}");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 #[test]
 fn set_of_a_section_a_command_reads_still_applies() {
     let dir = tempfile::tempdir().unwrap();
     let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
-    let problem = problem.to_str().unwrap();
     // Two K_f points under both speeds: four cases, not the file's twelve.
-    let out = rotordrop_in(
+    let axis =
+        "sweep.axis=[{key = \"buffer.stiffness_n_per_m\", min = 1e6, max = 2e6, points = 2}]";
+    let first = sweep_with_sets(
         dir.path(),
-        &[
-            "sweep",
-            problem,
-            "--set",
-            "sweep.axis=[{key = \"buffer.stiffness_n_per_m\", min = 1e6, max = 2e6, points = 2}]",
-            "--set",
-            "objective.required_margin=0.2",
-        ],
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        &problem,
+        &[axis, "objective.required_margin=0.2"],
     );
     assert!(
-        stdout.contains("4 of 4 cases in shard 1/1: 4 simulated"),
-        "{stdout}"
+        first.contains("4 of 4 cases in shard 1/1: 4 simulated"),
+        "{first}"
     );
     // The objective scores every row: rows scored under another margin are not reused.
-    let out = rotordrop_in(
-        dir.path(),
-        &[
-            "sweep",
-            problem,
-            "--set",
-            "sweep.axis=[{key = \"buffer.stiffness_n_per_m\", min = 1e6, max = 2e6, points = 2}]",
-        ],
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let second = sweep_with_sets(dir.path(), &problem, &[axis]);
     assert!(
-        stdout.contains("4 of 4 cases in shard 1/1: 4 simulated"),
-        "{stdout}"
+        second.contains("4 of 4 cases in shard 1/1: 4 simulated"),
+        "{second}"
     );
 }
 
 #[test]
-fn design_bounds_are_checked_against_the_other_keys() {
-    let dir = tempfile::tempdir().unwrap();
-    let problem = extending_paper(
-        dir.path(),
-        "design.toml",
-        "[[design.variable]]\nkey = \"contact.friction_dynamic\"\nmin = 0.1\nmax = 0.5\n",
-    );
-    let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
-    assert_input_failure(
-        &out,
-        "friction design bound",
-        &[
-            "design.variable[0]",
-            "`contact.friction_dynamic` = 0.5:",
-            "contact.friction_static = 0.3",
-        ],
-    );
-    assert!(!dir.path().join("results").exists());
+fn design_bounds_are_checked_against_the_other_keys_and_each_other() {
+    let variable = |key: &str, min: &str, max: &str| {
+        format!("[[design.variable]]\nkey = \"{key}\"\nmin = {min}\nmax = {max}\n")
+    };
+    for (body, needles) in [
+        (
+            variable("contact.friction_dynamic", "0.1", "0.5"),
+            vec![
+                "design.variable[0]",
+                "`contact.friction_dynamic` = 0.5:",
+                "contact.friction_static = 0.3",
+            ],
+        ),
+        (
+            variable("buffer.stiffness_n_per_m", "1e9", "1e8"),
+            vec!["`design.variable[0].min` = 1e9 (max 1e8):", "min < max"],
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let problem = extending_paper(dir.path(), "design.toml", &body);
+        let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
+        let stderr = assert_input_failure(&out, &body, &needles);
+        let line = format!("{}, line ", problem.display());
+        assert!(
+            stderr.contains(&line),
+            "{body}: file and line not named: {stderr}"
+        );
+        assert!(!dir.path().join("results").exists());
+    }
 }
 
 /// `simulate --json` of paper.toml with `args`, parsed.
@@ -706,43 +710,13 @@ fn study_sections_given_by_set_are_blamed_on_set_with_compact_numbers() {
 }
 
 #[test]
-fn crossed_design_bounds_in_the_file_print_compact_numbers() {
-    let dir = tempfile::tempdir().unwrap();
-    let problem = extending_paper(
-        dir.path(),
-        "crossed.toml",
-        "[[design.variable]]\nkey = \"buffer.stiffness_n_per_m\"\nmin = 1e9\nmax = 1e8\n",
-    );
-    let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
-    let stderr = assert_input_failure(
-        &out,
-        "crossed bounds",
-        &["`design.variable[0].min` = 1e9 (max 1e8):"],
-    );
-    assert!(
-        stderr.contains(&format!("{}, line ", problem.display())),
-        "{stderr}"
-    );
-}
-
-#[test]
 fn a_scenario_key_given_by_set_is_one_dotted_key() {
     let dir = tempfile::tempdir().unwrap();
     let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
-    let out = rotordrop_in(
+    let stdout = sweep_with_sets(
         dir.path(),
-        &[
-            "sweep",
-            problem.to_str().unwrap(),
-            "--set",
-            "scenarios.vary.rotor.speed_rpm=[25000]",
-        ],
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        &problem,
+        &["scenarios.vary.rotor.speed_rpm=[25000]"],
     );
     // The 3 x 2 grid under the one speed, not under paper.toml's two.
     assert!(stdout.contains("6 of 6 cases"), "{stdout}");

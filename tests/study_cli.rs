@@ -41,10 +41,7 @@ fn design_bounds_out_of_order_are_rejected() {
     assert_rejected(
         "optimize",
         &format!("[design]\n{KF_VARIABLE}min = 1e8\nmax = 1e4\n"),
-        &[
-            "`design.variable[0].min` = 1e8 (max 10000)",
-            "min < max",
-        ],
+        &["`design.variable[0].min` = 1e8 (max 10000)", "min < max"],
     );
 }
 
@@ -389,6 +386,11 @@ fn unreadable_rows_are_refused_on_resume_and_merge_with_their_line() {
         ("peak_contact_force_n", "garbage"),
         ("feasible", "maybe"),
         ("objective", "1e999"),
+        // Numbers no drop can give.
+        ("peak_contact_force_n", "-3"),
+        ("max_rotor_radius_m", "-1e-4"),
+        ("peak_contact_force_time_s", "-0.01"),
+        ("contact_fraction", "1.5"),
     ] {
         let dir = tempfile::tempdir().unwrap();
         let path = results_with_bad_cell(dir.path(), column, value);
@@ -414,26 +416,6 @@ fn unreadable_rows_are_refused_on_resume_and_merge_with_their_line() {
             before,
             "{context}: file changed"
         );
-    }
-}
-
-#[test]
-fn negative_magnitudes_are_refused_on_resume_and_merge_with_their_line() {
-    for (column, value) in [
-        ("peak_contact_force_n", "-3"),
-        ("max_rotor_radius_m", "-1e-4"),
-        ("peak_contact_force_time_s", "-0.01"),
-        ("contact_fraction", "1.5"),
-    ] {
-        let dir = tempfile::tempdir().unwrap();
-        let path = results_with_bad_cell(dir.path(), column, value);
-        let file = path.display().to_string();
-        let context = format!("{column} = {value}");
-        let out = rotordrop_in(dir.path(), &["sweep", &paper(), "--out", &file]);
-        assert_input_failure(&out, &context, &[&file, "line 4", column, value]);
-        let merged = dir.path().join("merged.csv").display().to_string();
-        let out = rotordrop_in(dir.path(), &["merge", &file, "--out", &merged]);
-        assert_input_failure(&out, &context, &[&file, "line 4", column, value]);
     }
 }
 

@@ -325,15 +325,20 @@ fn merge_refuses_files_of_different_problems() {
     assert!(!out.exists(), "nothing written");
 }
 
+/// The cases of the grid with its damping axis stretched to 4000 N s/m, under the nominal
+/// scenario alone: most of them differ from the file's.
+fn edited_grid_cases() -> Vec<Case> {
+    let edited = SweepSpec::from_toml(&PROBLEM.replace("3000.0", "4000.0"), "p.toml").unwrap();
+    edited.cases("p.toml", &[Scenario::nominal()]).unwrap()
+}
+
 #[test]
 fn merge_refuses_rows_of_another_grid() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.csv");
     sweep_into(&path, Shard::ALL, evaluate);
-    let edited = SweepSpec::from_toml(&PROBLEM.replace("3000.0", "4000.0"), "p.toml").unwrap();
-    let expected = edited.cases("p.toml", &[Scenario::nominal()]).unwrap();
     let out = dir.path().join("sweep.csv");
-    let error = merge(&[&path], &out, Some(&expected), None).unwrap_err();
+    let error = merge(&[&path], &out, Some(&edited_grid_cases()), None).unwrap_err();
     assert_eq!(error.exit_code(), 2, "{error}");
     let message = error.to_string();
     assert!(
@@ -349,9 +354,7 @@ fn resume_refuses_rows_of_another_grid_with_their_line() {
     let path = dir.path().join("out.csv");
     sweep_into(&path, Shard::ALL, evaluate);
     let before = fs::read(&path).unwrap();
-    let edited = SweepSpec::from_toml(&PROBLEM.replace("3000.0", "4000.0"), "p.toml").unwrap();
-    let expected = edited.cases("p.toml", &[Scenario::nominal()]).unwrap();
-    let error = Store::open(&path, header("abc123"), None, Some(&expected))
+    let error = Store::open(&path, header("abc123"), None, Some(&edited_grid_cases()))
         .err()
         .unwrap();
     assert_eq!(error.exit_code(), 2, "{error}");
