@@ -115,15 +115,7 @@ impl ProblemDoc {
     ///
     /// [`resolve`]: ProblemDoc::resolve
     pub fn set(&mut self, key: &str, value: Value, origin: &str) -> Result<()> {
-        let mut parts: Vec<&str> = key.split('.').collect();
-        // A `vary` table is keyed by dotted problem keys: `scenarios.vary.rotor.speed_rpm` sets
-        // the entry `rotor.speed_rpm` of `[scenarios.vary]`.
-        if let [section, "vary", _, _, ..] = parts[..] {
-            if VARY_SECTIONS.contains(&section) {
-                let entry = &key[section.len() + ".vary.".len()..];
-                parts = vec![section, "vary", entry];
-            }
-        }
+        let parts = key_parts(key);
         if parts.iter().any(|p| p.is_empty()) {
             return Err(Error::invalid(
                 origin,
@@ -284,7 +276,7 @@ impl ProblemDoc {
     pub fn value_text(&self, key: &str) -> String {
         let mut current: Option<&Value> = None;
         let mut table = Some(&self.table);
-        for part in key.split('.') {
+        for part in key_parts(key) {
             let (name, index) = split_index(part);
             current = table.and_then(|t| t.get(name));
             if let Some(i) = index {
@@ -466,6 +458,26 @@ fn locate_key(text: &str, key: &str) -> Option<usize> {
     None
 }
 
+/// The tables and key that `key` names, outermost first. A `vary` table is keyed by dotted
+/// problem keys, so `scenarios.vary.rotor.speed_rpm` is the entry `rotor.speed_rpm` of
+/// `[scenarios.vary]`, and `uncertainty.vary.contact.friction_dynamic.min` its `min`.
+fn key_parts(key: &str) -> Vec<&str> {
+    let parts: Vec<&str> = key.split('.').collect();
+    match parts[..] {
+        [section, "vary", _, _, ..] if VARY_SECTIONS.contains(&section) => {
+            let entry = &key[section.len() + ".vary.".len()..];
+            // A distribution's field follows the dotted key: `min`, `max`, ...
+            match entry.rsplit_once('.') {
+                Some((problem_key, field)) if problem_key.contains('.') => {
+                    vec![section, "vary", problem_key, field]
+                }
+                _ => vec![section, "vary", entry],
+            }
+        }
+        _ => parts,
+    }
+}
+
 /// `name[3]` -> (`name`, `Some(3)`); a plain name has no index.
 fn split_index(part: &str) -> (&str, Option<usize>) {
     match part.strip_suffix(']').and_then(|p| p.split_once('[')) {
@@ -552,6 +564,26 @@ mod tests {
         );
         assert_eq!(closest("stiffness", &keys), Some("stiffness_n_per_m"));
         assert_eq!(closest("zzzz", &keys), None);
+    }
+
+    #[test]
+    fn a_vary_table_is_keyed_by_dotted_problem_keys() {
+        assert_eq!(
+            key_parts("scenarios.vary.rotor.speed_rpm"),
+            ["scenarios", "vary", "rotor.speed_rpm"]
+        );
+        assert_eq!(
+            key_parts("uncertainty.vary.contact.friction_dynamic.min"),
+            ["uncertainty", "vary", "contact.friction_dynamic", "min"]
+        );
+        assert_eq!(key_parts("rotor.speed_rpm"), ["rotor", "speed_rpm"]);
+        let mut doc = ProblemDoc::from_text("[scenarios]\n", "t.toml").unwrap();
+        doc.set_assignment("scenarios.vary.rotor.speed_rpm=[1, 2]")
+            .unwrap();
+        let vary = doc.table()["scenarios"]["vary"].as_table().unwrap();
+        assert_eq!(vary.keys().collect::<Vec<_>>(), ["rotor.speed_rpm"]);
+        assert_eq!(doc.value_text("scenarios.vary.rotor.speed_rpm"), "[1, 2]");
+        assert_eq!(doc.origin_of("scenarios.vary.rotor.speed_rpm"), "--set");
     }
 
     #[test]
