@@ -49,7 +49,7 @@ pub fn sweep_cases(study: &Study) -> Result<Vec<Case>> {
             "a [sweep] section with [[sweep.axis]] tables (key, min, max, points, scale)",
         )
     })?;
-    let cases = spec.cases(study.doc.origin(), &study.scenarios)?;
+    let cases = spec.cases(&study.doc.origin_of("sweep.axis"), &study.scenarios)?;
     study.check_cases(&cases)?;
     Ok(cases)
 }
@@ -68,7 +68,7 @@ pub fn sweep(
     create_parent(&path)?;
     let axis_keys = study.sweep.as_ref().map(|s| s.keys()).unwrap_or_default();
     let header = TableHeader::new(&hash, study.doc.origin(), axis_keys, SweepRow::columns())?;
-    let store = Store::open(&path, header, Some(SweepRow::check))?;
+    let store = Store::open(&path, header, Some(SweepRow::check), Some(&cases[..]))?;
     let summary = sweep::run_sweep(
         &cases,
         shard,
