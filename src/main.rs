@@ -224,7 +224,8 @@ struct OptimizeArgs {
     #[arg(long, value_name = "N")]
     max_evals: Option<usize>,
     /// Evaluation log (JSON Lines); default `results/<problem>-<hash>.evals.jsonl`. An
-    /// existing log of the same problem is replayed, so an interrupted run resumes.
+    /// existing log of the same problem is replayed, so an interrupted run resumes. A robust
+    /// study's later rounds of scenario generation log beside it, to `FILE.roundN.jsonl`.
     #[arg(long, value_name = "FILE.jsonl")]
     log: Option<PathBuf>,
     /// Print one JSON object instead of the summary.
@@ -267,6 +268,13 @@ fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
         report.simulations,
         report.log.display()
     ));
+    if report.active_cases > 0 {
+        out.push_str(&format!(
+            "scenario generation: {} rounds, {} cases in the last active set, each round's best \
+             verified over its box and ranges; {} drops simulated by this run\n",
+            report.rounds, report.active_cases, report.drops_simulated
+        ));
+    }
     for (name, margin) in &report.constraints {
         out.push_str(&format!("  margin {name:<22} {margin:+.4}\n"));
     }

@@ -6,6 +6,7 @@
 //! `design` (design variables), `tolerance` (tolerance boxes), `scenarios` (expansion and
 //! aggregation), `range` (continuous scenario ranges: sampling and refinement), `evaluate`
 //! (one design over every scenario), `robust` (one design over its box and ranges, cached),
+//! `generation` (scenario generation, the outer approximation of the robust optimisation),
 //! `records` (the typed sweep row), `sweep` and `optimise` (the
 //! drivers), `drop` (one drop), `shown` (traced drops for figures), `window`, `sensitivity`,
 //! `convergence` and `grid` (the analyses), `paper` (the paper's window), `gather`
@@ -20,6 +21,7 @@ mod distribution;
 mod drop;
 mod evaluate;
 mod gather;
+mod generation;
 mod grid;
 mod optimise;
 mod paper;
@@ -47,6 +49,7 @@ pub use distribution::Distribution;
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
 pub use gather::{gather, ListedDesign, ReportSpec, StudyResults};
+pub use generation::{generate, Generated, RoundBest, Verified, ACTIVE_SET_TOLERANCE, MAX_ROUNDS};
 pub use grid::{GridPoint, SweepGrid};
 pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
@@ -56,7 +59,7 @@ pub use range::{
     DEFAULT_SAMPLES, REFINE_TOLERANCE, SAMPLES_PER_PERIOD,
 };
 pub use records::SweepRow;
-pub use robust::{DropCache, Quantity};
+pub use robust::{Case, DropCache, Quantity};
 pub use robustness::{robustness, speed_curve, Robustness, SpeedCurve, DENSE_SPEEDS};
 pub use scenarios::{aggregate, Aggregate, Combine, ScenarioSpec};
 pub use sensitivity::{sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP};

@@ -3,10 +3,13 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde::Serialize;
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
+use super::generation::{generate, RoundBest, Verified};
+use super::robust::Case;
 use super::setup::create_parent;
 use super::uncertainty::Reliability;
 use super::Study;
@@ -32,17 +35,26 @@ pub struct OptimiseReport {
     pub feasible: bool,
     /// The metrics of each scenario at the best design.
     pub per_scenario: Vec<ScenarioResult>,
-    /// Designs simulated (including those replayed from the log).
+    /// Designs simulated (including those replayed from the log), over every round.
     pub evaluations: usize,
-    /// Drops behind those designs.
+    /// Drops behind those designs (a drop two designs share counted twice), and behind a
+    /// robust study's verifications.
     pub simulations: usize,
     /// Designs simulated by this run (the rest came from the log).
     pub fresh_evaluations: usize,
-    /// Best objective after each evaluation.
+    /// Drops this run simulated: a robust study's each once whichever design or round asked
+    /// for it (the rest came from the drop cache or the logs).
+    pub drops_simulated: usize,
+    /// Optimiser runs: a robust study's rounds of scenario generation, 1 otherwise.
+    pub rounds: usize,
+    /// Cases in a robust study's last active set (0 for another study).
+    pub active_cases: usize,
+    /// Best objective after each evaluation; a robust study's rounds one after the other,
+    /// each on its own active set.
     pub history: Vec<f64>,
     /// The method, seed and budget used.
     pub options: OptimiseOptions,
-    /// The evaluation log.
+    /// The evaluation log (a robust study's first round; the later rounds' beside it).
     pub log: PathBuf,
 }
 
@@ -178,7 +190,8 @@ fn unit_start(study: &Study, options: &OptimiseOptions) -> Result<Option<Vec<f64
 
 /// Optimises the design of `study`, logging every evaluation to `log` (default under the
 /// results directory) so that an interrupted run resumes where it stopped, and telling
-/// `observer` of each batch of evaluations.
+/// `observer` of each batch of evaluations. A robust study (without a reliability target) is
+/// optimised by scenario generation ([`optimize_robust`]).
 pub fn optimize(
     study: &Study,
     options: &OptimiseOptions,
@@ -191,6 +204,9 @@ pub fn optimize(
         ..options.clone()
     };
     let reliability = Reliability::of(study)?;
+    if study.is_robust() && reliability.is_none() {
+        return optimize_robust(study, options, &unit_options, log, observer);
+    }
     let hash = match &reliability {
         Some(r) => content_hash(&(study.design_hash(), r.hash())),
         None => study.design_hash(),
@@ -199,15 +215,69 @@ pub fn optimize(
         || study.results_path(&hash, "evals.jsonl"),
         Path::to_path_buf,
     );
-    create_parent(&log)?;
+    let search = search(study, &unit_options, &log, &hash, observer, |design| {
+        let evaluation = study.evaluate(design);
+        match &reliability {
+            Some(reliability) => reliability.evaluate(study, evaluation),
+            None => evaluation,
+        }
+    });
+    observer.observe(&Event::Finished);
+    let search = search?;
+    Ok(summary(
+        search.best,
+        Tally {
+            evaluations: search.outcome.evaluations,
+            simulations: search.simulations,
+            fresh_evaluations: search.fresh_evaluations,
+            drops_simulated: search.drops_simulated,
+            rounds: 1,
+            active_cases: 0,
+        },
+        search.outcome.history,
+        options,
+        log,
+    ))
+}
+
+/// What one optimiser run over a study found, with its counts.
+struct Search {
+    /// The run's best design, as the run's objective evaluated it.
+    best: DesignEvaluation,
+    outcome: crate::optimise::OptimiseOutcome<DesignEvaluation>,
+    simulations: usize,
+    fresh_evaluations: usize,
+    drops_simulated: usize,
+}
+
+/// The counts an [`OptimiseReport`] gives.
+struct Tally {
+    evaluations: usize,
+    simulations: usize,
+    fresh_evaluations: usize,
+    drops_simulated: usize,
+    rounds: usize,
+    active_cases: usize,
+}
+
+/// Runs the optimiser of `options` (in the unit cube) on `evaluate`, logged to `log` under
+/// `identity`.
+fn search(
+    study: &Study,
+    options: &OptimiseOptions,
+    log: &Path,
+    identity: &str,
+    observer: &dyn Observer,
+    evaluate: impl Fn(&[(String, f64)]) -> DesignEvaluation + Sync,
+) -> Result<Search> {
+    create_parent(log)?;
     let design = &study.design;
     let penalty = study.objective.failure_penalty;
     let budget = options.max_evals;
+    let drops = AtomicUsize::new(0);
     let evaluator = Evaluator::new(|u: &[f64]| {
-        let mut evaluation = study.evaluate(&design.point(u));
-        if let Some(reliability) = &reliability {
-            evaluation = reliability.evaluate(study, evaluation);
-        }
+        let evaluation = evaluate(&design.point(u));
+        drops.fetch_add(evaluation.simulations, Ordering::Relaxed);
         let failures: Vec<String> = evaluation
             .per_scenario
             .iter()
@@ -220,7 +290,7 @@ pub fn optimize(
         }
     })
     .with_penalty(penalty)?
-    .with_log(&log, &hash)?
+    .with_log(log, identity)?
     .with_progress(|p| {
         observer.observe(&Event::Evaluations {
             requested: p.requested,
@@ -230,28 +300,143 @@ pub fn optimize(
     });
     let dim = design.variable.len();
     let bounds = Bounds::new(vec![0.0; dim], vec![1.0; dim])?;
-    let outcome = optimise(&evaluator, &bounds, &unit_options);
-    observer.observe(&Event::Finished);
-    let outcome = outcome?;
-    let best: DesignEvaluation = outcome.best.record;
+    let outcome = optimise(&evaluator, &bounds, options)?;
+    Ok(Search {
+        best: outcome.best.record.clone(),
+        simulations: evaluator.sum_requested(|r| r.simulations),
+        fresh_evaluations: evaluator.fresh_evaluations(),
+        drops_simulated: drops.load(Ordering::Relaxed),
+        outcome,
+    })
+}
+
+/// The report of `best` with the run's counts.
+fn summary(
+    best: DesignEvaluation,
+    tally: Tally,
+    history: Vec<f64>,
+    options: &OptimiseOptions,
+    log: PathBuf,
+) -> OptimiseReport {
     let ObjectiveValue {
         objective,
         components,
         constraints,
         feasible,
     } = best.value;
-    Ok(OptimiseReport {
+    OptimiseReport {
         best: best.design,
         objective,
         components,
         constraints,
         feasible,
         per_scenario: best.per_scenario,
-        evaluations: outcome.evaluations,
-        simulations: evaluator.sum_requested(|r| r.simulations),
-        fresh_evaluations: evaluator.fresh_evaluations(),
-        history: outcome.history,
+        evaluations: tally.evaluations,
+        simulations: tally.simulations,
+        fresh_evaluations: tally.fresh_evaluations,
+        drops_simulated: tally.drops_simulated,
+        rounds: tally.rounds,
+        active_cases: tally.active_cases,
+        history,
         options: options.clone(),
         log,
-    })
+    }
+}
+
+/// Robust optimisation by scenario generation ([`generate`], docs/robustness.md): the
+/// optimiser runs against an active set of cases (box point, listed scenario, range point),
+/// first every box point at the ranges' ends; its best design is verified over the full
+/// robust evaluation, whose deciding cases join the set, and later rounds run Nelder-Mead
+/// from the last best with the local share of the budget. The answer is always a fully
+/// verified design. Each round has its own log, named by the study and its active set, so an
+/// interrupted run replays every finished round and resumes.
+fn optimize_robust(
+    study: &Study,
+    options: &OptimiseOptions,
+    unit_options: &OptimiseOptions,
+    log: Option<&Path>,
+    observer: &dyn Observer,
+) -> Result<OptimiseReport> {
+    let drops_before = study.drops.simulated();
+    let mut logs = Vec::new();
+    let mut history = Vec::new();
+    let mut tally = Tally {
+        evaluations: 0,
+        simulations: 0,
+        fresh_evaluations: 0,
+        drops_simulated: 0,
+        rounds: 0,
+        active_cases: 0,
+    };
+    // Both closures count drops; the verifications' go through a cell.
+    let verifying = std::cell::Cell::new(0);
+    let generated = generate(
+        study.starting_cases(),
+        |round, cases: &[Case], start| {
+            let identity = content_hash(&(study.design_hash(), cases));
+            let path = match log {
+                Some(path) if round == 1 => path.to_path_buf(),
+                Some(path) => path.with_extension(format!("round{round}.jsonl")),
+                None => study.results_path(&identity, "evals.jsonl"),
+            };
+            let round_options = match start {
+                None => unit_options.clone(),
+                Some(x) => OptimiseOptions {
+                    method: Method::NelderMead,
+                    start: Some(x.to_vec()),
+                    max_evals: local_budget(options),
+                    ..unit_options.clone()
+                },
+            };
+            let search = search(study, &round_options, &path, &identity, observer, |d| {
+                study.evaluate_cases(d, cases)
+            })?;
+            logs.push(path);
+            tally.active_cases = cases.len();
+            tally.evaluations += search.outcome.evaluations;
+            tally.fresh_evaluations += search.fresh_evaluations;
+            tally.simulations += search.simulations;
+            history.extend(search.outcome.history);
+            Ok(RoundBest {
+                x: search.outcome.best_x,
+                objective: search.outcome.best.objective,
+            })
+        },
+        |found| {
+            let design = study.design.point(&found.x);
+            let drops = study.robust_drops(&design);
+            let full = study.summarise(&design, &drops);
+            verifying.set(verifying.get() + full.simulations);
+            Verified {
+                objective: full.value.objective,
+                feasible: full.value.feasible,
+                deciding: study.deciding_cases(&drops),
+                record: full,
+            }
+        },
+    );
+    observer.observe(&Event::Finished);
+    let generated = generated?;
+    tally.rounds = generated.rounds;
+    tally.simulations += verifying.get();
+    tally.drops_simulated = study.drops.simulated() - drops_before;
+    Ok(summary(
+        generated.best.record,
+        tally,
+        history,
+        options,
+        logs.swap_remove(0),
+    ))
+}
+
+/// The budget of a scenario-generation round after the first: the local share of
+/// global-local (and of a swarm's budget), all of a Nelder-Mead's.
+fn local_budget(options: &OptimiseOptions) -> usize {
+    match options.method {
+        Method::NelderMead => options.max_evals,
+        Method::Pso | Method::GlobalThenLocal => {
+            let global = (options.max_evals as f64 * options.global_fraction).round() as usize;
+            options.max_evals.saturating_sub(global).max(1)
+        }
+    }
 }

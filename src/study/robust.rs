@@ -4,9 +4,11 @@
 //! Every drop is simulated once, whichever design or analysis asks for it.
 
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
+use serde::Serialize;
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
 use super::range::{coarse_grid, refine, REFINE_PASSES, REFINE_TOLERANCE};
@@ -22,9 +24,15 @@ use crate::problem::{compact_number, Scenario};
 #[derive(Debug, Default)]
 pub struct DropCache {
     drops: Mutex<HashMap<String, ScenarioResult>>,
+    simulated: AtomicUsize,
 }
 
 impl DropCache {
+    /// Drops simulated through the cache so far (each a miss).
+    pub fn simulated(&self) -> usize {
+        self.simulated.load(Ordering::Relaxed)
+    }
+
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, ScenarioResult>> {
         // A panic elsewhere cannot leave a half-written entry: inserts are whole.
         self.drops.lock().unwrap_or_else(|e| e.into_inner())
@@ -114,11 +122,10 @@ impl Study {
         }
     }
 
-    /// Every listed scenario at every combination of the ranges' ends (a periodic range's one
-    /// end, its max being its min again): with the problem's monotone cross-key rules, these
-    /// bound every point a robust evaluation may run.
-    pub(super) fn bounding_scenarios(&self) -> Vec<Scenario> {
-        let ends: Vec<Vec<f64>> = self.ranges.iter().fold(vec![Vec::new()], |acc, axis| {
+    /// Every combination of the ranges' ends (a periodic range's one end, its max being its
+    /// min again), the first range slowest.
+    fn range_ends(&self) -> Vec<Vec<f64>> {
+        self.ranges.iter().fold(vec![Vec::new()], |acc, axis| {
             let ends: &[f64] = if axis.periodic {
                 &[axis.min]
             } else {
@@ -133,11 +140,74 @@ impl Study {
                     })
                 })
                 .collect()
-        });
+        })
+    }
+
+    /// Every listed scenario at every combination of the ranges' ends: with the problem's
+    /// monotone cross-key rules, these bound every point a robust evaluation may run.
+    pub(super) fn bounding_scenarios(&self) -> Vec<Scenario> {
+        let ends = self.range_ends();
         self.scenarios
             .iter()
             .flat_map(|s| ends.iter().map(move |e| self.range_scenario(s, e)))
             .collect()
+    }
+
+    /// Points of a design's tolerance box.
+    fn box_count(&self) -> usize {
+        let design: Vec<(String, f64)> = self
+            .design
+            .variable
+            .iter()
+            .map(|v| (v.key.clone(), 1.0))
+            .collect();
+        box_points(
+            &design,
+            &self.design.tolerances(),
+            self.design.tolerance_points,
+        )
+        .len()
+    }
+
+    /// The scenario generation's first active set: every box point under every listed
+    /// scenario at every combination of the ranges' ends.
+    pub(super) fn starting_cases(&self) -> Vec<Case> {
+        let ends = self.range_ends();
+        (0..self.scenarios.len())
+            .flat_map(|scenario| {
+                let ends = &ends;
+                (0..self.box_count()).flat_map(move |corner| {
+                    ends.iter().map(move |range| Case {
+                        scenario,
+                        corner,
+                        range: range.clone(),
+                    })
+                })
+            })
+            .collect()
+    }
+
+    /// The cases of `drops` (a robust evaluation's) that decide its verdict: the drops of the
+    /// worst objective and of the worst force term, and for each margin that falls short of
+    /// the required margin the drop of its smallest value.
+    pub(super) fn deciding_cases(&self, drops: &[(Case, ScenarioResult)]) -> Vec<Case> {
+        let mut cases: Vec<Case> = Vec::new();
+        let mut add = |found: Option<&(Case, ScenarioResult)>| {
+            if let Some((case, _)) = found {
+                if !cases.contains(case) {
+                    cases.push(case.clone());
+                }
+            }
+        };
+        add(worst_of(drops.iter(), |r| r.value.objective));
+        for q in self.quantities() {
+            let worst = worst_of(drops.iter(), |r| q.badness(r));
+            let short = |(_, r): &&(Case, ScenarioResult)| {
+                q == Quantity::Force || -q.badness(r) < self.objective.required_margin
+            };
+            add(worst.filter(short));
+        }
+        cases
     }
 
     /// Most drops one robust design evaluation may run: every box point under every listed
@@ -146,18 +216,7 @@ impl Study {
         if !self.is_robust() {
             return self.scenarios.len();
         }
-        let design: Vec<(String, f64)> = self
-            .design
-            .variable
-            .iter()
-            .map(|v| (v.key.clone(), 1.0))
-            .collect();
-        let boxes = box_points(
-            &design,
-            &self.design.tolerances(),
-            self.design.tolerance_points,
-        )
-        .len();
+        let boxes = self.box_count();
         let coarse: usize = self.ranges.iter().map(|a| a.samples).product();
         let refinement = if self.ranges.is_empty() {
             0
@@ -195,8 +254,44 @@ impl Study {
             };
         }
         let result = self.run(assignments, scenario);
+        self.drops.simulated.fetch_add(1, Ordering::Relaxed);
         self.drops.lock().insert(key, result.clone());
         result
+    }
+
+    /// The tolerance box of `design`, the centre first, each variable's tolerance found by key
+    /// (a design may list its values in any order).
+    fn box_of(&self, design: &[(String, f64)]) -> Vec<Vec<(String, f64)>> {
+        let tolerances: Vec<Option<f64>> = design
+            .iter()
+            .map(|(k, _)| {
+                self.design
+                    .variable
+                    .iter()
+                    .find(|v| v.key == *k)
+                    .and_then(|v| v.tolerance)
+            })
+            .collect();
+        box_points(design, &tolerances, self.design.tolerance_points)
+    }
+
+    /// The drop of `case` for a design whose box is `points`, labelled with its range point
+    /// and box point.
+    fn case_run(
+        &self,
+        design: &[(String, f64)],
+        points: &[Vec<(String, f64)>],
+        case: &Case,
+    ) -> ScenarioResult {
+        let mut scenario = self.range_scenario(&self.scenarios[case.scenario], &case.range);
+        if self.design.toleranced() {
+            scenario.label = format!(
+                "{} | {}",
+                scenario.label,
+                point_text(design, &points[case.corner])
+            );
+        }
+        self.cached_run(&points[case.corner], &scenario)
     }
 
     /// Evaluates `design` over its tolerance box, every listed scenario and every range: the
@@ -208,113 +303,126 @@ impl Study {
     /// and margins are then the worst of the drops run, bounds that the rest could only make
     /// worse.
     pub(super) fn evaluate_robust(&self, design: &[(String, f64)]) -> DesignEvaluation {
-        // By key: a design may list its values in any order.
-        let tolerances: Vec<Option<f64>> = design
-            .iter()
-            .map(|(k, _)| {
-                self.design
-                    .variable
-                    .iter()
-                    .find(|v| v.key == *k)
-                    .and_then(|v| v.tolerance)
-            })
-            .collect();
-        let points = box_points(design, &tolerances, self.design.tolerance_points);
+        self.summarise(design, &self.robust_drops(design))
+    }
+
+    /// Every drop of the robust evaluation of `design` ([`Study::evaluate_robust`]), each with
+    /// its case, in a fixed order.
+    pub(super) fn robust_drops(&self, design: &[(String, f64)]) -> Vec<(Case, ScenarioResult)> {
+        let points = self.box_of(design);
         let grid = coarse_grid(&self.ranges);
-        let at = |s: usize, b: usize, range_point: &[f64]| {
-            let mut scenario = self.range_scenario(&self.scenarios[s], range_point);
-            if self.design.toleranced() {
-                scenario.label = format!("{} | {}", scenario.label, point_text(design, &points[b]));
-            }
-            self.cached_run(&points[b], &scenario)
-        };
         let (boxes, samples) = (points.len(), grid.len());
         // The centre first, then the corners, then the refinement: once a drop breaks a hard
         // constraint the design is infeasible whatever the rest would show, and the rest is
         // not run.
-        let stage = |corners: bool| -> Vec<(usize, usize, usize)> {
+        let grid = &grid;
+        let stage = |corners: bool| -> Vec<Case> {
             (0..self.scenarios.len())
-                .flat_map(|s| {
+                .flat_map(|scenario| {
                     (0..boxes)
                         .filter(move |b| (*b > 0) == corners)
-                        .flat_map(move |b| (0..samples).map(move |g| (s, b, g)))
+                        .flat_map(move |corner| {
+                            grid.iter().map(move |range| Case {
+                                scenario,
+                                corner,
+                                range: range.clone(),
+                            })
+                        })
                 })
                 .collect()
         };
-        let run = |tasks: &[(usize, usize, usize)]| -> Vec<ScenarioResult> {
-            tasks
-                .par_iter()
-                .map(|&(s, b, g)| at(s, b, &grid[g]))
+        let run = |cases: Vec<Case>| -> Vec<(Case, ScenarioResult)> {
+            cases
+                .into_par_iter()
+                .map(|case| {
+                    let result = self.case_run(design, &points, &case);
+                    (case, result)
+                })
                 .collect()
         };
-        let mut tasks = stage(false);
-        let mut coarse = run(&tasks);
-        let holds = |results: &[ScenarioResult]| results.iter().all(|r| r.value.feasible);
+        let holds = |drops: &[(Case, ScenarioResult)]| drops.iter().all(|(_, r)| r.value.feasible);
+        let mut coarse = run(stage(false));
         if holds(&coarse) {
-            let corners = stage(true);
-            coarse.extend(run(&corners));
-            tasks.extend(corners);
+            coarse.extend(run(stage(true)));
         }
-        let refining = holds(&coarse);
-        let quantities = self.quantities();
+        debug_assert!(coarse.len() <= self.scenarios.len() * boxes * samples);
+        if !holds(&coarse) || self.ranges.is_empty() {
+            return coarse;
+        }
         let mut jobs = Vec::new();
         for s in 0..self.scenarios.len() {
-            for &q in &quantities {
-                let values: Vec<(usize, f64)> = tasks
+            for q in self.quantities() {
+                let values: Vec<(&Case, f64)> = coarse
                     .iter()
-                    .enumerate()
-                    .filter(|(_, t)| t.0 == s)
-                    .map(|(i, _)| (i, q.badness(&coarse[i])))
+                    .filter(|(c, _)| c.scenario == s)
+                    .map(|(c, r)| (c, q.badness(r)))
                     .collect();
-                let (worst, bad) = values.iter().copied().fold((0, f64::NEG_INFINITY), |a, b| {
-                    if b.1 > a.1 {
-                        b
-                    } else {
-                        a
-                    }
-                });
+                let Some(&(worst, bad)) =
+                    values
+                        .iter()
+                        .fold(None, |a: Option<&(&Case, f64)>, b| match a {
+                            Some(a) if a.1 >= b.1 => Some(a),
+                            _ => Some(b),
+                        })
+                else {
+                    continue;
+                };
                 let best = values.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
-                if refining
-                    && !self.ranges.is_empty()
-                    && bad.is_finite()
-                    && best < bad
-                    && self.may_bind(q, bad, bad - best)
-                {
-                    jobs.push((tasks[worst], q, bad));
+                if bad.is_finite() && best < bad && self.may_bind(q, bad, bad - best) {
+                    jobs.push((worst.clone(), q, bad));
                 }
             }
         }
-        let refined: Vec<Vec<(usize, ScenarioResult)>> = jobs
+        let refined: Vec<Vec<(Case, ScenarioResult)>> = jobs
             .par_iter()
-            .map(|&((s, b, g), q, bad)| {
+            .map(|(start, q, bad)| {
                 let mut drops = Vec::new();
-                refine(&self.ranges, &grid[g], bad, |p| {
-                    let result = at(s, b, p);
+                refine(&self.ranges, &start.range, *bad, |p| {
+                    let case = Case {
+                        range: p.to_vec(),
+                        ..start.clone()
+                    };
+                    let result = self.case_run(design, &points, &case);
                     let value = q.badness(&result);
-                    drops.push((s, result));
+                    drops.push((case, result));
                     value
                 });
                 drops
             })
             .collect();
-        let all: Vec<(usize, ScenarioResult)> = tasks
-            .iter()
-            .map(|t| t.0)
-            .zip(coarse)
-            .chain(refined.into_iter().flatten())
+        coarse.extend(refined.into_iter().flatten());
+        coarse
+    }
+
+    /// Evaluates `design` at `cases` alone (an active set of the scenario generation,
+    /// docs/robustness.md): the worst over those drops, as [`Study::evaluate_robust`] gives it
+    /// over all of its own.
+    pub(super) fn evaluate_cases(
+        &self,
+        design: &[(String, f64)],
+        cases: &[Case],
+    ) -> DesignEvaluation {
+        let points = self.box_of(design);
+        let drops: Vec<(Case, ScenarioResult)> = cases
+            .par_iter()
+            .map(|case| (case.clone(), self.case_run(design, &points, case)))
             .collect();
-        let values: Vec<ObjectiveValue> = all.iter().map(|(_, r)| r.value.clone()).collect();
+        self.summarise(design, &drops)
+    }
+
+    /// The worst of `drops` of `design`: the aggregate over every drop, and as per-scenario
+    /// results the worst drop of each quantity under each listed scenario.
+    pub(super) fn summarise(
+        &self,
+        design: &[(String, f64)],
+        drops: &[(Case, ScenarioResult)],
+    ) -> DesignEvaluation {
+        let values: Vec<ObjectiveValue> = drops.iter().map(|(_, r)| r.value.clone()).collect();
         let mut per_scenario: Vec<ScenarioResult> = Vec::new();
         for s in 0..self.scenarios.len() {
-            for &q in &quantities {
-                let worst = all.iter().filter(|(i, _)| *i == s).map(|(_, r)| r).fold(
-                    None::<&ScenarioResult>,
-                    |a, r| match a {
-                        Some(a) if q.badness(a) >= q.badness(r) => Some(a),
-                        _ => Some(r),
-                    },
-                );
-                if let Some(r) = worst {
+            for q in self.quantities() {
+                let listed = drops.iter().filter(|(c, _)| c.scenario == s);
+                if let Some((_, r)) = worst_of(listed, |r| q.badness(r)) {
                     if !per_scenario.iter().any(|p| p.scenario == r.scenario) {
                         per_scenario.push(r.clone());
                     }
@@ -324,8 +432,31 @@ impl Study {
         DesignEvaluation {
             design: design.iter().cloned().collect(),
             value: aggregate(Aggregate::Worst, &[], &values),
-            simulations: all.len(),
+            simulations: drops.len(),
             per_scenario,
         }
     }
+}
+
+/// One drop of a robust evaluation, relative to its design: a listed scenario, a point of the
+/// tolerance box (0 the centre) and a point of the ranges (one value per range, in order).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Case {
+    /// Index of the listed scenario.
+    pub scenario: usize,
+    /// Index of the box point ([`box_points`]' order).
+    pub corner: usize,
+    /// The ranges' values, in the keys' units.
+    pub range: Vec<f64>,
+}
+
+/// The first of `drops` with the largest `badness` (ties keep the first).
+pub(super) fn worst_of<'a>(
+    drops: impl Iterator<Item = &'a (Case, ScenarioResult)>,
+    badness: impl Fn(&ScenarioResult) -> f64,
+) -> Option<&'a (Case, ScenarioResult)> {
+    drops.fold(None, |a, d| match a {
+        Some(a) if badness(&a.1) >= badness(&d.1) => Some(a),
+        _ => Some(d),
+    })
 }
