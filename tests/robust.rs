@@ -179,6 +179,48 @@ fn a_robust_evaluation_is_identical_on_one_and_two_threads() {
     assert_eq!(labels(&one), labels(&two));
 }
 
+/// Scenario generation on real drops: a robust optimisation whose last round's log is cut
+/// short, as a kill leaves it, resumes to the same design, objective and rounds, replaying the
+/// finished rounds from their logs.
+#[test]
+fn an_interrupted_robust_optimisation_resumes_to_the_same_design() {
+    let body = format!(
+        "{}[simulation]\nduration_s = 0.02\n[optimise]\nmax_evals = 10\n",
+        design("tolerance = 0.2")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("run.jsonl");
+    let run = || {
+        let study = study(dir.path(), &body);
+        let options = rotordrop::study::optimise_options(&study).unwrap();
+        rotordrop::study::optimize(&study, &options, Some(&log), &rotordrop::progress::Quiet)
+            .unwrap()
+    };
+    let first = run();
+    eprintln!(
+        "{} rounds, {} cases, {} designs, {} drops simulated, feasible {}",
+        first.rounds, first.active_cases, first.evaluations, first.drops_simulated, first.feasible
+    );
+    let last = match first.rounds {
+        1 => log.clone(),
+        n => log.with_extension(format!("round{n}.jsonl")),
+    };
+    let text = std::fs::read_to_string(&last).unwrap();
+    let kept: Vec<&str> = text.lines().take(3).collect();
+    std::fs::write(&last, kept.join("\n") + "\n").unwrap();
+    let resumed = run();
+    assert_eq!(resumed.best, first.best);
+    assert_eq!(resumed.objective.to_bits(), first.objective.to_bits());
+    assert_eq!(resumed.constraints, first.constraints);
+    assert_eq!(resumed.rounds, first.rounds);
+    assert_eq!(resumed.evaluations, first.evaluations);
+    assert!(
+        resumed.fresh_evaluations < first.fresh_evaluations,
+        "{} fresh on resume",
+        resumed.fresh_evaluations
+    );
+}
+
 /// Every bad range or tolerance: exit code 2, the file, the key, the value and what is
 /// allowed, and nothing written.
 #[test]

@@ -225,11 +225,14 @@ pub(super) fn robustness_section(study: &Study, r: &Robustness) -> Result<Sectio
         })
         .collect();
     let method = format!(
-        "Every design is evaluated at the centre and the corners of its tolerance box \
+        "A design is evaluated at the centre and the corners of its tolerance box \
          ({} points), under every listed scenario, over {}. The worst coarse sample of the \
          peak force and of every margin that could bind is refined by golden-section search \
          between its neighbours (docs/robustness.md). A design is feasible only if every drop \
-         meets every hard constraint; its objective is the worst drop's.",
+         meets every hard constraint; its objective is the worst drop's. The optimiser runs \
+         against an active set of those drops that grows until the full evaluation of its \
+         best design agrees with it (scenario generation); both designs below are evaluated \
+         in full.",
         crate::study::box_points(
             &study
                 .design

@@ -700,6 +700,19 @@ pub(super) fn optimisation_section(
         vec!["drops simulated".into(), optimum.simulations.to_string()],
         vec!["best objective".into(), format_number(optimum.objective)],
     ];
+    if optimum.active_cases > 0 {
+        rows.insert(
+            2,
+            vec![
+                "rounds of scenario generation".into(),
+                format!(
+                    "{} ({} cases in the last active set; each round's best evaluated over \
+                     its whole box and ranges)",
+                    optimum.rounds, optimum.active_cases
+                ),
+            ],
+        );
+    }
     if let Some(b) = grid_best {
         rows.push(vec![
             "best feasible sweep-grid point".into(),

@@ -173,8 +173,7 @@ mod tests {
             },
         )
         .unwrap();
-        // The full robust optimum by a dense scan of the design: the max of two bowls
-        // crossing, 0.5 +- 0.001 in x.
+        // The full robust optimum by a dense scan of the design, 1e-4 apart.
         let full: Vec<usize> = scenarios();
         let (x_best, f_best) = (0..=10_000)
             .map(|i| {
@@ -183,16 +182,25 @@ mod tests {
             })
             .fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
         let x = generated.best.record;
+        eprintln!(
+            "{} rounds, cases {:?}, {evaluated} scenario evaluations: {} at x {x}; dense {f_best} \
+             at {x_best}",
+            generated.rounds, generated.cases, generated.best.objective
+        );
+        // Measured: 3 rounds, cases [0, 200, 42, 46], 576 scenario evaluations; worst
+        // 0.1071154 at x 0.432499 against 0.1071156 at 0.4325 for the dense scan (2e-6 apart,
+        // within the scan's spacing).
         assert!(generated.converged, "{generated:?}");
         assert!(generated.rounds <= 4, "{} rounds", generated.rounds);
         assert!(
-            (generated.best.objective - f_best).abs() <= 1e-4 * f_best.abs().max(1.0),
+            (generated.best.objective - f_best).abs() <= 1e-5 * f_best.abs(),
             "found {} at x {x}, dense {f_best} at {x_best}",
             generated.best.objective
         );
-        assert!((x - x_best).abs() < 2e-3, "x {x} vs {x_best}");
-        // Far fewer scenario evaluations than the full evaluation of every design.
-        assert!(generated.cases.len() < 10, "{:?}", generated.cases);
+        assert!((x - x_best).abs() < 1e-4, "x {x} vs {x_best}");
+        // Far fewer scenario evaluations than the full evaluation of every design (120
+        // designs x 201 scenarios).
+        assert!(generated.cases.len() <= 6, "{:?}", generated.cases);
         assert!(evaluated < 120 * 201 / 10, "{evaluated} evaluations");
     }
 }
