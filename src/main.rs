@@ -225,7 +225,8 @@ struct OptimizeArgs {
     max_evals: Option<usize>,
     /// Evaluation log (JSON Lines); default `results/<problem>-<hash>.evals.jsonl`. An
     /// existing log of the same problem is replayed, so an interrupted run resumes. A robust
-    /// study's later rounds of scenario generation log beside it, to `FILE.roundN.jsonl`.
+    /// study's later rounds of scenario generation log beside it, to `FILE.roundN.jsonl`, and
+    /// its verifications to `FILE.verified.jsonl`.
     #[arg(long, value_name = "FILE.jsonl")]
     log: Option<PathBuf>,
     /// Print one JSON object instead of the summary.

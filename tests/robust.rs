@@ -181,7 +181,8 @@ fn a_robust_evaluation_is_identical_on_one_and_two_threads() {
 
 /// Scenario generation on real drops: a robust optimisation whose last round's log is cut
 /// short, as a kill leaves it, resumes to the same design, objective and rounds, replaying the
-/// finished rounds from their logs.
+/// finished rounds and the verifications from their logs; once finished, it replays without
+/// a drop.
 #[test]
 fn an_interrupted_robust_optimisation_resumes_to_the_same_design() {
     let body = format!(
@@ -218,6 +219,13 @@ fn an_interrupted_robust_optimisation_resumes_to_the_same_design() {
         resumed.fresh_evaluations < first.fresh_evaluations,
         "{} fresh on resume",
         resumed.fresh_evaluations
+    );
+    assert!(resumed.drops_simulated < first.drops_simulated);
+    let replayed = run();
+    assert_eq!(replayed.best, first.best);
+    assert_eq!(
+        (replayed.fresh_evaluations, replayed.drops_simulated),
+        (0, 0)
     );
 }
 

@@ -63,7 +63,7 @@ pub struct Generated<C, V> {
 pub fn generate<C: Clone + PartialEq, V>(
     mut cases: Vec<C>,
     mut search: impl FnMut(usize, &[C], Option<&[f64]>) -> Result<RoundBest>,
-    mut verify: impl FnMut(&RoundBest) -> Verified<C, V>,
+    mut verify: impl FnMut(&RoundBest) -> Result<Verified<C, V>>,
 ) -> Result<Generated<C, V>> {
     let mut best: Option<Verified<C, V>> = None;
     let mut start: Option<Vec<f64>> = None;
@@ -72,7 +72,7 @@ pub fn generate<C: Clone + PartialEq, V>(
     while rounds < MAX_ROUNDS {
         rounds += 1;
         let found = search(rounds, &cases, start.as_deref())?;
-        let verified = verify(&found);
+        let verified = verify(&found)?;
         converged = verified.feasible
             && verified.objective <= found.objective + ACTIVE_SET_TOLERANCE * found.objective.abs();
         let added: Vec<C> = verified
@@ -164,12 +164,12 @@ mod tests {
             },
             |found| {
                 let (objective, case) = worst(found.x[0], &scenarios());
-                Verified {
+                Ok(Verified {
                     objective,
                     feasible: true,
                     deciding: vec![case],
                     record: found.x[0],
-                }
+                })
             },
         )
         .unwrap();

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
 use super::generation::{generate, RoundBest, Verified};
@@ -370,6 +370,29 @@ fn optimize_robust(
     };
     // Both closures count drops; the verifications' go through a cell.
     let verifying = std::cell::Cell::new(0);
+    // The verifications are logged too, so that a resumed or repeated run replays them.
+    let identity = content_hash(&(study.design_hash(), "verified"));
+    let verified_log = match log {
+        Some(path) => path.with_extension("verified.jsonl"),
+        None => study.results_path(&identity, "verified.jsonl"),
+    };
+    create_parent(&verified_log)?;
+    let verifier = Evaluator::new(|x: &[f64]| {
+        let design = study.design.point(x);
+        let drops = study.robust_drops(&design);
+        let evaluation = study.summarise(&design, &drops);
+        let objective = evaluation.value.objective;
+        let deciding = study.deciding_cases(&drops);
+        Evaluation::success(
+            objective,
+            Verification {
+                evaluation,
+                deciding,
+            },
+        )
+    })
+    .with_penalty(study.objective.failure_penalty)?
+    .with_log(&verified_log, &identity)?;
     let generated = generate(
         study.starting_cases(),
         |round, cases: &[Case], start| {
@@ -403,16 +426,18 @@ fn optimize_robust(
             })
         },
         |found| {
-            let design = study.design.point(&found.x);
-            let drops = study.robust_drops(&design);
-            let full = study.summarise(&design, &drops);
+            let mut done = verifier.evaluate_batch(std::slice::from_ref(&found.x))?;
+            let Verification {
+                evaluation: full,
+                deciding,
+            } = done.remove(0).record;
             verifying.set(verifying.get() + full.simulations);
-            Verified {
+            Ok(Verified {
                 objective: full.value.objective,
                 feasible: full.value.feasible,
-                deciding: study.deciding_cases(&drops),
+                deciding,
                 record: full,
-            }
+            })
         },
     );
     observer.observe(&Event::Finished);
@@ -427,6 +452,14 @@ fn optimize_robust(
         options,
         logs.swap_remove(0),
     ))
+}
+
+/// A design's full robust evaluation and the cases that decided it, as the verification log
+/// keeps them.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Verification {
+    evaluation: DesignEvaluation,
+    deciding: Vec<Case>,
 }
 
 /// The budget of a scenario-generation round after the first: the local share of

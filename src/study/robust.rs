@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
 use super::range::{coarse_grid, refine, REFINE_PASSES, REFINE_TOLERANCE};
@@ -440,7 +440,7 @@ impl Study {
 
 /// One drop of a robust evaluation, relative to its design: a listed scenario, a point of the
 /// tolerance box (0 the centre) and a point of the ranges (one value per range, in order).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Case {
     /// Index of the listed scenario.
     pub scenario: usize,
