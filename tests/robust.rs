@@ -309,7 +309,7 @@ fn bad_ranges_and_tolerances_are_refused_naming_file_key_value_and_rule() {
 /// log it replays; `cargo test --test robust -- --ignored --nocapture`): the robust optimum of
 /// the bundled problem against the best robustly feasible point of a 7 x 6 grid around the
 /// feasible region (K_f 4e5-2e6 log, C_f 500-3000), every grid point evaluated over its box
-/// and both ranges as the optimiser evaluates a design.
+/// and both ranges as the optimiser verifies a design.
 #[test]
 #[ignore = "about 12000 drops: minutes on two cores"]
 fn the_robust_optimum_is_close_to_the_best_robust_grid_point() {
