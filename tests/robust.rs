@@ -179,6 +179,56 @@ fn a_robust_evaluation_is_identical_on_one_and_two_threads() {
     assert_eq!(labels(&one), labels(&two));
 }
 
+/// Scenario generation on real drops: a robust optimisation whose last round's log is cut
+/// short, as a kill leaves it, resumes to the same design, objective and rounds, replaying the
+/// finished rounds and the verifications from their logs; once finished, it replays without
+/// a drop.
+#[test]
+fn an_interrupted_robust_optimisation_resumes_to_the_same_design() {
+    let body = format!(
+        "{}[simulation]\nduration_s = 0.02\n[optimise]\nmax_evals = 10\n",
+        design("tolerance = 0.2")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("run.jsonl");
+    let run = || {
+        let study = study(dir.path(), &body);
+        let options = rotordrop::study::optimise_options(&study).unwrap();
+        rotordrop::study::optimize(&study, &options, Some(&log), &rotordrop::progress::Quiet)
+            .unwrap()
+    };
+    let first = run();
+    eprintln!(
+        "{} rounds, {} cases, {} designs, {} drops simulated, feasible {}",
+        first.rounds, first.active_cases, first.evaluations, first.drops_simulated, first.feasible
+    );
+    let last = match first.rounds {
+        1 => log.clone(),
+        n => log.with_extension(format!("round{n}.jsonl")),
+    };
+    let text = std::fs::read_to_string(&last).unwrap();
+    let kept: Vec<&str> = text.lines().take(3).collect();
+    std::fs::write(&last, kept.join("\n") + "\n").unwrap();
+    let resumed = run();
+    assert_eq!(resumed.best, first.best);
+    assert_eq!(resumed.objective.to_bits(), first.objective.to_bits());
+    assert_eq!(resumed.constraints, first.constraints);
+    assert_eq!(resumed.rounds, first.rounds);
+    assert_eq!(resumed.evaluations, first.evaluations);
+    assert!(
+        resumed.fresh_evaluations < first.fresh_evaluations,
+        "{} fresh on resume",
+        resumed.fresh_evaluations
+    );
+    assert!(resumed.drops_simulated < first.drops_simulated);
+    let replayed = run();
+    assert_eq!(replayed.best, first.best);
+    assert_eq!(
+        (replayed.fresh_evaluations, replayed.drops_simulated),
+        (0, 0)
+    );
+}
+
 /// Every bad range or tolerance: exit code 2, the file, the key, the value and what is
 /// allowed, and nothing written.
 #[test]
@@ -259,7 +309,7 @@ fn bad_ranges_and_tolerances_are_refused_naming_file_key_value_and_rule() {
 /// log it replays; `cargo test --test robust -- --ignored --nocapture`): the robust optimum of
 /// the bundled problem against the best robustly feasible point of a 7 x 6 grid around the
 /// feasible region (K_f 4e5-2e6 log, C_f 500-3000), every grid point evaluated over its box
-/// and both ranges as the optimiser evaluates a design.
+/// and both ranges as the optimiser verifies a design.
 #[test]
 #[ignore = "about 12000 drops: minutes on two cores"]
 fn the_robust_optimum_is_close_to_the_best_robust_grid_point() {
