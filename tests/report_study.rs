@@ -117,6 +117,8 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
     ] {
         assert!(md.contains(criterion), "no `{criterion}` row: {md}");
     }
+    // Every margin is a finite fraction, the clearances' of their cold values.
+    assert!(!md.contains("inf %") && !md.contains("NaN"), "{md}");
     // The bundled bearing is rated, so its fatigue life is estimated, against 10 drops.
     let drops = md
         .lines()

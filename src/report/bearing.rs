@@ -21,15 +21,19 @@ struct Criterion {
     unit: &'static str,
     /// The value must stay below the limit (else above it).
     below: bool,
+    /// What the margin is a fraction of when the limit is zero (a clearance that must stay
+    /// open: its cold value); the limit itself otherwise.
+    scale: Option<f64>,
 }
 
 impl Criterion {
-    /// Margin as a fraction of the limit, positive when the criterion holds.
+    /// Margin as a fraction of the limit (of the cold clearance for a clearance), positive when
+    /// the criterion holds.
     fn margin(&self) -> f64 {
-        if self.below {
-            1.0 - self.value / self.limit
-        } else {
-            self.value / self.limit.abs().max(f64::MIN_POSITIVE) - 1.0
+        match (self.below, self.scale) {
+            (_, Some(scale)) => (self.value - self.limit) / scale,
+            (true, None) => 1.0 - self.value / self.limit,
+            (false, None) => self.value / self.limit - 1.0,
         }
     }
 
@@ -62,6 +66,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             limit: p.catcher_bearing.static_load_rating_n,
             unit: "N",
             below: true,
+            scale: None,
         },
         Criterion {
             name: "contact stress of the most loaded ball",
@@ -69,6 +74,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             limit: o.contact_stress_limit_pa * 1e-9,
             unit: "GPa",
             below: true,
+            scale: None,
         },
         Criterion {
             name: "temperature rise (race or sleeve)",
@@ -78,6 +84,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             limit: o.temperature_rise_limit_k,
             unit: "K",
             below: true,
+            scale: None,
         },
         Criterion {
             name: "internal clearance after thermal growth",
@@ -85,6 +92,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             limit: 0.0,
             unit: "um",
             below: false,
+            scale: Some(p.catcher_bearing.radial_clearance_m * 1e6),
         },
         Criterion {
             name: "sleeve - race clearance after thermal growth",
@@ -92,6 +100,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             limit: 0.0,
             unit: "um",
             below: false,
+            scale: Some(p.sleeve.race_clearance_m * 1e6),
         },
         Criterion {
             name: "rotor orbit inside the AMB gap",
@@ -99,6 +108,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             limit: o.orbit_limit_m.unwrap_or(p.amb.air_gap_m) * 1e6,
             unit: "um",
             below: true,
+            scale: None,
         },
     ]
 }
@@ -229,7 +239,8 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
     }
     let mut compliance = Table {
         caption: "Compliance of the recommended design, worst over the scenarios: value, \
-                  limit, margin (fraction of the limit) and verdict."
+                  limit, margin (a fraction of the limit; of the cold clearance for the \
+                  clearances) and verdict."
             .into(),
         header: ["criterion", "value", "limit", "margin", "verdict"]
             .map(String::from)
