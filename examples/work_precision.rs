@@ -169,7 +169,7 @@ fn svg(points: &[Point]) -> String {
             x_left + 4.0,
             y_target - 4.0
         );
-        for d in 0..DESIGNS.len() {
+        for (d, colour) in colours.iter().enumerate().take(DESIGNS.len()) {
             for g in 0..GUARDS.len() {
                 let line: Vec<&Point> = points
                     .iter()
@@ -185,7 +185,7 @@ fn svg(points: &[Point]) -> String {
                     "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" \
                      stroke-dasharray=\"{dash}\"/>",
                     path.join(" "),
-                    colours[d]
+                    colour
                 );
                 for p in &line {
                     let _ = writeln!(
@@ -194,7 +194,7 @@ fn svg(points: &[Point]) -> String {
                         px((axis.cost)(p)),
                         py(p.error),
                         if p.scale == 1.0 { 5.0 } else { 3.0 },
-                        colours[d]
+                        colour
                     );
                 }
             }
