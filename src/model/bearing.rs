@@ -328,11 +328,7 @@ mod tests {
     use super::*;
 
     fn bundled() -> CatcherBearing {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
-        crate::problem::ProblemDoc::load(&path)
-            .and_then(|doc| doc.resolve())
-            .expect("bundled problem loads")
-            .catcher_bearing
+        crate::problem::bundled(&[]).catcher_bearing
     }
 
     #[test]

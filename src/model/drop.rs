@@ -301,12 +301,7 @@ mod tests {
 
     /// The bundled problem with full slip kinematics and no unbalance.
     fn full_slip() -> Problem {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
-        let mut doc = crate::problem::ProblemDoc::load(&path).expect("bundled problem loads");
-        for set in ["model.slip=\"full\"", "rotor.eccentricity_m=0"] {
-            doc.set_assignment(set).expect("a valid override");
-        }
-        doc.resolve().expect("bundled problem resolves")
+        crate::problem::bundled(&["model.slip=\"full\"", "rotor.eccentricity_m=0"])
     }
 
     /// `v_slip` from its definition: the surface speeds plus the sleeve's motion along the

@@ -259,17 +259,12 @@ mod tests {
     fn a_soft_buffer_in_a_wide_race_touches_the_rotor_first() {
         // No unbalance: the sleeve hangs m_s g / K_f below the rotor, so the buffer's margin
         // is 1 - m_s g / (K_f s); with a 0.8 mm race clearance the race is far away.
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
-        let mut doc = crate::problem::ProblemDoc::load(&path).expect("bundled problem loads");
-        for set in [
+        let problem = crate::problem::bundled(&[
             "rotor.eccentricity_m=0",
             "sleeve.race_clearance_m=0.8e-3",
             "amb.air_gap_m=1.2e-3",
             "buffer.stiffness_n_per_m=3e4",
-        ] {
-            doc.set_assignment(set).expect("a valid override");
-        }
-        let problem = doc.resolve().expect("problem resolves");
+        ]);
         let pre = SteadyState::of(&problem).pre_drop(&problem);
         let expected = 1.0
             - problem.sleeve.mass_kg * problem.model.gravity_m_per_s2

@@ -58,3 +58,14 @@ impl Problem {
         self.rotor.speed_rpm * std::f64::consts::PI / 30.0
     }
 }
+
+/// The bundled `problems/paper.toml` with `overrides` (`--set` assignments), for unit tests.
+#[cfg(test)]
+pub(crate) fn bundled(overrides: &[&str]) -> Problem {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+    let mut doc = ProblemDoc::load(&path).expect("bundled problem loads");
+    for set in overrides {
+        doc.set_assignment(set).expect("a valid override");
+    }
+    doc.resolve().expect("bundled problem resolves")
+}
