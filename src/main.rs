@@ -14,7 +14,7 @@ use rotordrop::problem::ProblemDoc;
 use rotordrop::progress::{Event, Observer};
 use rotordrop::study::{self, OptimiseOverrides, Study};
 use rotordrop::sweep::{Shard, ShardEnv};
-use rotordrop::{Error, Result};
+use rotordrop::Result;
 
 #[derive(Parser)]
 #[command(
@@ -39,6 +39,9 @@ enum Command {
     Optimize(OptimizeArgs),
     /// Write the design report (HTML and Markdown), reusing existing results.
     Report(ReportArgs),
+    /// Run one design under the [uncertainty] distributions: failure probabilities,
+    /// peak-force quantiles and Sobol indices; resumable and shardable like sweeps.
+    Uncertainty(UncertaintyArgs),
 }
 
 /// Options that change a problem before it is resolved.
@@ -67,8 +70,9 @@ struct ProblemArgs {
 }
 
 impl ProblemArgs {
-    fn study(&self) -> Result<Study> {
-        let mut study = Study::from_doc(self.load()?)?;
+    /// The study `command` runs, refusing overrides of sections it does not read.
+    fn study(&self, command: study::Command) -> Result<Study> {
+        let mut study = Study::for_command(self.load()?, command)?;
         study.results_dir = self.results.clone();
         Ok(study)
     }
@@ -128,6 +132,13 @@ struct SweepArgs {
     /// the same problem is resumed.
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+/// Which shard of the cases to run.
+#[derive(Args)]
+struct ShardArgs {
     /// Run only shard I of N (1-based); default from SLURM_ARRAY_TASK_ID/COUNT or
     /// JOB_COMPLETION_INDEX with --shard-count.
     #[arg(long, value_name = "I/N")]
@@ -138,13 +149,19 @@ struct SweepArgs {
     shard_count: Option<usize>,
 }
 
+impl ShardArgs {
+    fn resolve(&self) -> Result<Shard> {
+        Shard::resolve(
+            self.shard.as_deref(),
+            self.shard_count,
+            &ShardEnv::from_process(),
+        )
+    }
+}
+
 fn sweep(args: &SweepArgs, out: &mut String) -> Result<()> {
-    let study = args.problem.study()?;
-    let shard = Shard::resolve(
-        args.shard.as_deref(),
-        args.shard_count,
-        &ShardEnv::from_process(),
-    )?;
+    let study = args.problem.study(study::Command::Sweep)?;
+    let shard = args.shard.resolve()?;
     let outcome = study::sweep(&study, args.out.as_deref(), shard, &Bars::default())?;
     out.push_str(&format!(
         "{}: {} of {} cases in shard {shard}: {} simulated, {} already done\n",
@@ -182,16 +199,7 @@ fn merge(args: &MergeArgs, out: &mut String) -> Result<()> {
         summary.rows,
         summary.duplicates
     ));
-    if summary.missing.is_empty() {
-        return Ok(());
-    }
-    for case in &summary.missing {
-        eprintln!("missing: {case}");
-    }
-    Err(Error::Results {
-        origin: args.out.display().to_string(),
-        message: format!("{} cases are missing (listed above)", summary.missing.len()),
-    })
+    Ok(())
 }
 
 #[derive(Args)]
@@ -208,7 +216,9 @@ struct OptimizeArgs {
     #[arg(long, value_name = "N")]
     max_evals: Option<usize>,
     /// Evaluation log (JSON Lines); default `results/<problem>-<hash>.evals.jsonl`. An
-    /// existing log of the same problem is replayed, so an interrupted run resumes.
+    /// existing log of the same problem is replayed, so an interrupted run resumes. A robust
+    /// study's later rounds of scenario generation log beside it, to `FILE.roundN.jsonl`, and
+    /// its verifications to `FILE.verified.jsonl`.
     #[arg(long, value_name = "FILE.jsonl")]
     log: Option<PathBuf>,
     /// Print one JSON object instead of the summary.
@@ -217,7 +227,7 @@ struct OptimizeArgs {
 }
 
 fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
-    let study = args.problem.study()?;
+    let study = args.problem.study(study::Command::Optimize)?;
     let overrides = OptimiseOverrides {
         method: args.method.clone(),
         seed: args.seed,
@@ -251,6 +261,13 @@ fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
         report.simulations,
         report.log.display()
     ));
+    if report.active_cases > 0 {
+        out.push_str(&format!(
+            "scenario generation: {} rounds, {} cases in the last active set, each round's best \
+             verified over its box and ranges; {} drops simulated by this run\n",
+            report.rounds, report.active_cases, report.drops_simulated
+        ));
+    }
     for (name, margin) in &report.constraints {
         out.push_str(&format!("  margin {name:<22} {margin:+.4}\n"));
     }
@@ -267,7 +284,7 @@ struct ReportArgs {
 }
 
 fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
-    let study = args.problem.study()?;
+    let study = args.problem.study(study::Command::Report)?;
     let outcome = rotordrop::report::build_report(&study, &args.out, &Bars::default())?;
     out.push_str(&format!("{}\n", outcome.html.display()));
     for (key, value) in &outcome.recommended {
@@ -275,6 +292,71 @@ fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
     }
     for warning in &outcome.warnings {
         out.push_str(&format!("  warning: {warning}\n"));
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+struct UncertaintyArgs {
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Samples instead of the file's uncertainty.samples.
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Results file (CSV); default `results/<problem>-<hash>.uncertainty.csv`. An existing file
+    /// of the same study is resumed.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    shard: ShardArgs,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
+    // --kf and --cf name the design to verify, not overrides of the study's design variables.
+    let given = [
+        ("buffer.stiffness_n_per_m", args.problem.kf),
+        ("buffer.damping_n_s_per_m", args.problem.cf),
+    ];
+    let problem = ProblemArgs {
+        kf: None,
+        cf: None,
+        problem: args.problem.problem.clone(),
+        rpm: args.problem.rpm,
+        duration: args.problem.duration,
+        set: args.problem.set.clone(),
+        results: args.problem.results.clone(),
+    };
+    let study = problem.study(study::Command::Uncertainty)?;
+    let options = study::UncertaintyOptions {
+        samples: args.samples,
+        out: args.out.clone(),
+        shard: args.shard.resolve()?,
+    };
+    let outcome = study::uncertainty_at(&study, &given, &options, &Bars::default())?;
+    let Some(summary) = &outcome.summary else {
+        out.push_str(&format!(
+            "{}: {} of {} drops in shard {}: {} simulated, {} already done; merge the shards \
+             (rotordrop merge ... --out FILE.csv) and rerun with --out FILE.csv for the summary\n",
+            outcome.path.display(),
+            outcome.shard_cases,
+            outcome.cases,
+            options.shard,
+            outcome.evaluated,
+            outcome.skipped
+        ));
+        return Ok(());
+    };
+    if args.json {
+        out.push_str(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&outcome.json()).expect("summary serialises")
+        ));
+    } else {
+        out.push_str(&rotordrop::report::uncertainty_table(summary));
+        out.push_str(&format!("results {}\n", outcome.path.display()));
     }
     Ok(())
 }
@@ -341,6 +423,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => merge(args, &mut out),
         Command::Optimize(args) => optimize(args, &mut out),
         Command::Report(args) => report(args, &mut out),
+        Command::Uncertainty(args) => uncertainty(args, &mut out),
     };
     // A reader that closes the pipe early (`| head`) has what it wanted: not an error.
     if let Err(e) = std::io::stdout().write_all(out.as_bytes()) {

@@ -3,9 +3,17 @@
 
 use serde::{Deserialize, Serialize};
 
+use nalgebra::Vector2;
+
+use crate::model::bearing::BallSet;
+use crate::model::energy::Energy;
+use crate::model::fatigue::FatigueLife;
+use crate::model::hertz_stress::RaceContact;
 use crate::model::levitated::PreDrop;
+use crate::model::thermal::Heating;
 use crate::model::{idx, Observables, State};
 use crate::problem::Problem;
+use crate::simulation::StepObserver;
 
 /// How the sleeve moves in the race over the classification window (MODEL.md 7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -135,11 +143,55 @@ pub struct Metrics {
     pub peak_load_per_bearing_n: f64,
     /// The load per bearing exceeded the static load rating `C_0`.
     pub cb_overloaded: bool,
+    /// Largest load on one ball of one bearing (N), from the ball-load distribution.
+    pub max_ball_load_n: f64,
+    /// Largest Hertz peak pressure of the most loaded ball on either race (Pa).
+    pub max_contact_stress_pa: f64,
+    /// Largest Hertz peak pressure of the most loaded ball on the inner race (Pa).
+    pub max_inner_race_stress_pa: f64,
+    /// Largest Hertz peak pressure of the most loaded ball on the outer race (Pa).
+    pub max_outer_race_stress_pa: f64,
+    /// Revolutions of the catcher bearings' inner races over the drop.
+    #[serde(default)]
+    pub race_revolutions: f64,
+    /// Fraction of the catcher bearing's L10 fatigue life the drop uses: the Palmgren-Miner
+    /// sum of the most loaded ball's Lundberg-Palmgren damage (docs/model.md, "Drops
+    /// survived"); `None` without `catcher_bearing.dynamic_load_rating_n`.
+    #[serde(default)]
+    pub fatigue_damage: Option<f64>,
+    /// Drops like this one the bearing survives at 90 % reliability by fatigue alone:
+    /// `1 / fatigue_damage`; `None` when not estimated or when the race never turns.
+    #[serde(default)]
+    pub drops_to_failure: Option<f64>,
     /// The levitated orbit already reached a contact (MODEL.md 2).
     pub pre_drop_contact: bool,
     /// Smallest fraction of a clearance (`c`, or `s` with a buffer) the levitated orbit
     /// leaves free; negative when it reaches a contact.
     pub pre_drop_clearance_margin: f64,
+    /// Where the energy went: at the drop, at the end and per mechanism (J).
+    #[serde(default)]
+    pub energy: Energy,
+    /// Largest temperature rise of the catcher bearings' inner races (K).
+    #[serde(default)]
+    pub max_race_temperature_rise_k: f64,
+    /// Largest temperature rise of the sleeve (K).
+    #[serde(default)]
+    pub max_sleeve_temperature_rise_k: f64,
+    /// Smallest sleeve - race clearance `c` left after thermal growth (m).
+    #[serde(default)]
+    pub min_race_clearance_m: f64,
+    /// Smallest radial internal clearance of the bearing left after the inner race's thermal
+    /// growth (m; negative: the balls would be pinched).
+    #[serde(default)]
+    pub min_internal_clearance_m: f64,
+    /// Time from the drop until the rotor fell to `simulation.rest_speed_rpm` (s); only with
+    /// `simulation.until = "rest"`.
+    #[serde(default)]
+    pub spin_down_time_s: Option<f64>,
+    /// When forward or backward whirl first set in (s): the start of the first window that
+    /// classified it; `None` when it never did.
+    #[serde(default)]
+    pub whirl_onset_s: Option<f64>,
     /// Rotor spin speed at the end (rad/s).
     pub final_rotor_speed_rad_per_s: f64,
     /// Inner-race spin speed at the end (rad/s).
@@ -161,6 +213,145 @@ pub struct Metrics {
     /// Every way this result lies outside the model's validity; empty for a trustworthy drop.
     #[serde(default)]
     pub warnings: Vec<ValidityWarning>,
+    /// Each bearing plane's figures (one entry for the planar model); the figures above are
+    /// the worst over them. Empty inside an entry.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bearings: Vec<BearingMetrics>,
+}
+
+/// One bearing plane's figures of a drop: its contact, orbit, whirl, load, heat and fatigue
+/// as the planar metrics define them, with the whole drop's energy and cost.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BearingMetrics {
+    /// The plane: `a` or `b`, or `planar` for the paper's one lumped plane.
+    pub plane: String,
+    /// Its figures.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+}
+
+impl WhirlClass {
+    /// How much worse than the others the class is for the machine: backward whirl most,
+    /// then forward whirl, repeated impacts and rocking.
+    pub fn severity(self) -> u8 {
+        match self {
+            WhirlClass::Rocking => 0,
+            WhirlClass::Bouncing => 1,
+            WhirlClass::ForwardWhirl => 2,
+            WhirlClass::BackwardWhirl => 3,
+        }
+    }
+}
+
+impl Metrics {
+    /// The drop's figures from its bearing planes' (at least one): each figure the worst
+    /// over them (largest force, orbit, penetration, heat, damage; smallest margin, gap and
+    /// clearance; the most severe whirl with its window), the warnings of every plane named
+    /// by it, and the planes kept in `bearings`. The energy and the cost are the whole drop's,
+    /// which every plane holds.
+    pub fn worst_of(bearings: Vec<BearingMetrics>) -> Metrics {
+        let planes: Vec<&Metrics> = bearings.iter().map(|b| &b.metrics).collect();
+        let max = |f: fn(&Metrics) -> f64| planes.iter().map(|m| f(m)).fold(f64::MIN, f64::max);
+        let min = |f: fn(&Metrics) -> f64| planes.iter().map(|m| f(m)).fold(f64::MAX, f64::min);
+        let any = |f: fn(&Metrics) -> bool| planes.iter().any(|m| f(m));
+        let most = |f: fn(&Metrics) -> u32| planes.iter().map(|m| f(m)).max().unwrap_or(0);
+        let least_of =
+            |f: fn(&Metrics) -> Option<f64>| planes.iter().filter_map(|m| f(m)).reduce(f64::min);
+        let peak = planes
+            .iter()
+            .max_by(|a, b| a.peak_contact_force_n.total_cmp(&b.peak_contact_force_n))
+            .expect("a drop has a bearing plane");
+        // The plane whose whirl is worst, the one turning most on a tie, gives the window.
+        let whirl = planes
+            .iter()
+            .max_by(|a, b| {
+                (a.whirl_class.severity(), a.whirl_revolutions.abs())
+                    .partial_cmp(&(b.whirl_class.severity(), b.whirl_revolutions.abs()))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .expect("a drop has a bearing plane");
+        let named = bearings.len() > 1;
+        let warnings = bearings
+            .iter()
+            .flat_map(|b| {
+                b.metrics.warnings.iter().map(|w| ValidityWarning {
+                    kind: w.kind,
+                    message: if named {
+                        format!("bearing {}: {}", b.plane.to_uppercase(), w.message)
+                    } else {
+                        w.message.clone()
+                    },
+                })
+            })
+            .collect();
+        Metrics {
+            peak_contact_force_n: peak.peak_contact_force_n,
+            peak_contact_force_time_s: peak.peak_contact_force_time_s,
+            first_impact_peak_n: max(|m| m.first_impact_peak_n),
+            peak_rotor_sleeve_force_n: max(|m| m.peak_rotor_sleeve_force_n),
+            rotor_sleeve_collisions: most(|m| m.rotor_sleeve_collisions),
+            max_rotor_radius_m: max(|m| m.max_rotor_radius_m),
+            max_sleeve_radius_m: max(|m| m.max_sleeve_radius_m),
+            rotor_radius_over_air_gap: max(|m| m.rotor_radius_over_air_gap),
+            contact_fraction: max(|m| m.contact_fraction),
+            impacts: most(|m| m.impacts),
+            max_penetration_m: max(|m| m.max_penetration_m),
+            max_rotor_sleeve_penetration_m: max(|m| m.max_rotor_sleeve_penetration_m),
+            min_rotor_sleeve_gap_m: least_of(|m| m.min_rotor_sleeve_gap_m),
+            contact_out_of_range: any(|m| m.contact_out_of_range),
+            whirl_class: whirl.whirl_class,
+            whirl_ratio: whirl.whirl_ratio,
+            whirl_revolutions: whirl.whirl_revolutions,
+            whirl_window_contact_fraction: whirl.whirl_window_contact_fraction,
+            peak_load_per_bearing_n: max(|m| m.peak_load_per_bearing_n),
+            cb_overloaded: any(|m| m.cb_overloaded),
+            max_ball_load_n: max(|m| m.max_ball_load_n),
+            max_contact_stress_pa: max(|m| m.max_contact_stress_pa),
+            max_inner_race_stress_pa: max(|m| m.max_inner_race_stress_pa),
+            max_outer_race_stress_pa: max(|m| m.max_outer_race_stress_pa),
+            race_revolutions: max(|m| m.race_revolutions),
+            fatigue_damage: planes
+                .iter()
+                .filter_map(|m| m.fatigue_damage)
+                .reduce(f64::max),
+            drops_to_failure: least_of(|m| m.drops_to_failure),
+            pre_drop_contact: any(|m| m.pre_drop_contact),
+            pre_drop_clearance_margin: min(|m| m.pre_drop_clearance_margin),
+            energy: peak.energy,
+            max_race_temperature_rise_k: max(|m| m.max_race_temperature_rise_k),
+            max_sleeve_temperature_rise_k: max(|m| m.max_sleeve_temperature_rise_k),
+            min_race_clearance_m: min(|m| m.min_race_clearance_m),
+            min_internal_clearance_m: min(|m| m.min_internal_clearance_m),
+            spin_down_time_s: least_of(|m| m.spin_down_time_s),
+            whirl_onset_s: least_of(|m| m.whirl_onset_s),
+            final_rotor_speed_rad_per_s: peak.final_rotor_speed_rad_per_s,
+            final_race_speed_rad_per_s: whirl.final_race_speed_rad_per_s,
+            duration_s: peak.duration_s,
+            steps_accepted: peak.steps_accepted,
+            steps_rejected: peak.steps_rejected,
+            rhs_evaluations: peak.rhs_evaluations,
+            wall_time_s: peak.wall_time_s,
+            numerically_uncertain: any(|m| m.numerically_uncertain),
+            warnings,
+            bearings,
+        }
+    }
+
+    /// Takes in the fatigue damage of the whole run, and the drops to failure it implies.
+    pub fn set_fatigue_damage(&mut self, damage: Option<f64>) {
+        self.fatigue_damage = damage;
+        self.drops_to_failure = damage.filter(|d| *d > 0.0).map(|d| 1.0 / d);
+    }
+
+    /// Takes in the temperature figures of the drop of `problem`.
+    pub fn set_heating(&mut self, problem: &Problem, heating: &Heating) {
+        self.max_race_temperature_rise_k = heating.max_race_rise_k;
+        self.max_sleeve_temperature_rise_k = heating.max_sleeve_rise_k;
+        self.min_race_clearance_m =
+            problem.sleeve.race_clearance_m + heating.min_race_clearance_change_m;
+        self.min_internal_clearance_m =
+            problem.catcher_bearing.radial_clearance_m - heating.max_internal_clearance_loss_m;
+    }
 }
 
 /// The turn from angle `from` to angle `to` (rad), taken the short way round: unwraps a
@@ -184,7 +375,16 @@ pub struct Accumulator {
     window_start: f64,
     rocking_gap: f64,
     spin_sign: f64,
+    balls: BallSet,
+    race_clearance: f64,
+    internal_clearance: f64,
+    inner_race: RaceContact,
+    outer_race: RaceContact,
+    fatigue: Option<FatigueLife>,
 
+    max_ball_load: f64,
+    race_revolutions: f64,
+    fatigue_damage: f64,
     peak: f64,
     peak_time: f64,
     first_full_load: Option<f64>,
@@ -250,6 +450,15 @@ impl Accumulator {
             } else {
                 1.0
             },
+            balls: BallSet::new(&problem.catcher_bearing, problem.model.catcher_bearing),
+            race_clearance: problem.sleeve.race_clearance_m,
+            internal_clearance: problem.catcher_bearing.radial_clearance_m,
+            inner_race: RaceContact::of(&problem.catcher_bearing, true),
+            outer_race: RaceContact::of(&problem.catcher_bearing, false),
+            fatigue: FatigueLife::of(&problem.catcher_bearing),
+            max_ball_load: 0.0,
+            race_revolutions: 0.0,
+            fatigue_damage: 0.0,
             peak: 0.0,
             peak_time: 0.0,
             first_full_load: None,
@@ -273,52 +482,9 @@ impl Accumulator {
         }
     }
 
-    /// Takes in the accepted step `[t0, t1]` ending in state `y` with forces `obs`.
-    pub fn step(&mut self, t0: f64, t1: f64, y: &State, obs: &Observables) {
-        let dt = t1 - t0;
-        let f_n = obs.race_force;
-        let touching = f_n > 0.0;
-        if self.first_full_load.is_none() && f_n >= self.weight {
-            self.first_full_load = Some(t1);
-        }
-        self.force_at(t1, f_n);
-        self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
-        let radius = |i: usize| y[i].hypot(y[i + 1]);
-        self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
-        self.max_sleeve_radius = self.max_sleeve_radius.max(radius(idx::SLEEVE));
-        self.max_penetration = self.max_penetration.max(obs.race_gap.penetration);
-        if let Some(gap) = obs.buffer_gap {
-            self.max_buffer_penetration = self.max_buffer_penetration.max(gap.penetration);
-        }
-        if touching {
-            self.contact_time += dt;
-        }
-        self.race.update(t0, t1, touching, self.merge_window);
-        self.buffer
-            .update(t0, t1, obs.buffer_contact_force > 0.0, self.merge_window);
-
-        if t0 >= self.window_start {
-            self.window_time += dt;
-            if touching {
-                self.window_contact_time += dt;
-            }
-            self.window_max_flight = self.window_max_flight.max(-obs.race_gap.penetration);
-            let angle = self.spin_sign * obs.race_gap.normal.y.atan2(obs.race_gap.normal.x);
-            if let Some(last) = self.window_angle {
-                self.window_whirl += angle_change(last, angle);
-            }
-            self.window_angle = Some(angle);
-            if self.window_spin_start.is_none() {
-                self.window_spin_start = Some(self.last_spin_angle);
-            }
-        }
-        self.last_spin_angle = y[idx::ROTOR_ANGLE];
-        self.elapsed = t1;
-    }
-
     /// Takes in the force `F_n` at time `t`, at a step end or between step ends (where the
     /// caller has located a peak on the continuous extension), for the peaks.
-    pub fn force_at(&mut self, t: f64, f_n: f64) {
+    fn force_at(&mut self, t: f64, f_n: f64) {
         if f_n > self.peak {
             self.peak = f_n;
             self.peak_time = t;
@@ -330,13 +496,15 @@ impl Accumulator {
         }
     }
 
-    /// Whether the force `f_n` taken in at time `t` holds a peak: only then is it worth
-    /// locating exactly.
-    pub fn holds_peak(&self, t: f64, f_n: f64) -> bool {
-        let in_first_impact = self
-            .first_full_load
-            .is_some_and(|start| t <= start + self.first_impact_window);
-        f_n >= self.peak || (in_first_impact && f_n >= self.first_impact_peak)
+    /// Takes in the ball loads in state `y` with forces `obs`, at a step end or at a peak the
+    /// caller has located between step ends; returns the most loaded ball's load (N).
+    fn ball_load_at(&mut self, y: &State, obs: &Observables) -> f64 {
+        let p_b = Vector2::new(y[idx::RACE], y[idx::RACE + 1]);
+        let load =
+            self.balls
+                .max_ball_load(p_b, obs.race_gap.normal, y[idx::RACE_ANGLE], obs.ball_force);
+        self.max_ball_load = self.max_ball_load.max(load);
+        load
     }
 
     /// The metrics once the drop has ended in state `y`.
@@ -365,6 +533,9 @@ impl Accumulator {
             WhirlClass::Bouncing
         };
         let peak_load = self.peak / self.bearings;
+        // The peak pressure grows with the ball load (as Q^(1/3)): the largest load gives it.
+        let inner_stress = self.inner_race.ellipse(self.max_ball_load).max_pressure_pa;
+        let outer_stress = self.outer_race.ellipse(self.max_ball_load).max_pressure_pa;
         let mut metrics = Metrics {
             peak_contact_force_n: self.peak,
             peak_contact_force_time_s: self.peak_time,
@@ -394,8 +565,26 @@ impl Accumulator {
             whirl_window_contact_fraction: window_contact,
             peak_load_per_bearing_n: peak_load,
             cb_overloaded: peak_load > self.load_rating,
+            max_ball_load_n: self.max_ball_load,
+            max_contact_stress_pa: inner_stress.max(outer_stress),
+            max_inner_race_stress_pa: inner_stress,
+            max_outer_race_stress_pa: outer_stress,
+            race_revolutions: self.race_revolutions,
+            fatigue_damage: self.fatigue.map(|_| self.fatigue_damage),
+            drops_to_failure: None,
             pre_drop_contact: steady.contact,
             pre_drop_clearance_margin: steady.margin,
+            energy: Energy::default(),
+            max_race_temperature_rise_k: 0.0,
+            max_sleeve_temperature_rise_k: 0.0,
+            min_race_clearance_m: self.race_clearance,
+            min_internal_clearance_m: self.internal_clearance,
+            spin_down_time_s: None,
+            whirl_onset_s: matches!(
+                whirl_class,
+                WhirlClass::ForwardWhirl | WhirlClass::BackwardWhirl
+            )
+            .then_some(self.window_start),
             final_rotor_speed_rad_per_s: y[idx::ROTOR_SPIN],
             final_race_speed_rad_per_s: y[idx::RACE_SPIN],
             duration_s: duration,
@@ -405,7 +594,9 @@ impl Accumulator {
             wall_time_s: 0.0,
             numerically_uncertain: false,
             warnings: Vec::new(),
+            bearings: Vec::new(),
         };
+        metrics.set_fatigue_damage(metrics.fatigue_damage);
         metrics.warnings = self.warnings(&metrics, duration);
         metrics
     }
@@ -488,19 +679,108 @@ impl Accumulator {
     }
 }
 
+/// The accumulator takes in every accepted step of a drop, and every peak located between
+/// step ends, as the simulation hands them over.
+impl StepObserver for Accumulator {
+    fn step(&mut self, t0: f64, t1: f64, y: &State, obs: &Observables) {
+        let dt = t1 - t0;
+        let f_n = obs.race_force;
+        let touching = f_n > 0.0;
+        if self.first_full_load.is_none() && f_n >= self.weight {
+            self.first_full_load = Some(t1);
+        }
+        self.force_at(t1, f_n);
+        let ball_load = self.ball_load_at(y, obs);
+        // Each step's revolutions at its end load: the steps resolve every contact pulse
+        // (the accuracy guard sees to that), so the sum converges with the drop.
+        let revolutions = dt * y[idx::RACE_SPIN].abs() / std::f64::consts::TAU;
+        self.race_revolutions += revolutions;
+        if let Some(life) = &self.fatigue {
+            self.fatigue_damage += revolutions * life.damage_per_revolution(ball_load);
+        }
+        self.peak_buffer = self.peak_buffer.max(obs.buffer_contact_force);
+        let radius = |i: usize| y[i].hypot(y[i + 1]);
+        self.max_rotor_radius = self.max_rotor_radius.max(radius(idx::ROTOR));
+        self.max_sleeve_radius = self.max_sleeve_radius.max(radius(idx::SLEEVE));
+        self.max_penetration = self.max_penetration.max(obs.race_gap.penetration);
+        if let Some(gap) = obs.buffer_gap {
+            self.max_buffer_penetration = self.max_buffer_penetration.max(gap.penetration);
+        }
+        if touching {
+            self.contact_time += dt;
+        }
+        self.race.update(t0, t1, touching, self.merge_window);
+        self.buffer
+            .update(t0, t1, obs.buffer_contact_force > 0.0, self.merge_window);
+
+        if t0 >= self.window_start {
+            self.window_time += dt;
+            if touching {
+                self.window_contact_time += dt;
+            }
+            self.window_max_flight = self.window_max_flight.max(-obs.race_gap.penetration);
+            let angle = self.spin_sign * obs.race_gap.normal.y.atan2(obs.race_gap.normal.x);
+            if let Some(last) = self.window_angle {
+                self.window_whirl += angle_change(last, angle);
+            }
+            self.window_angle = Some(angle);
+            if self.window_spin_start.is_none() {
+                self.window_spin_start = Some(self.last_spin_angle);
+            }
+        }
+        self.last_spin_angle = y[idx::ROTOR_ANGLE];
+        self.elapsed = t1;
+    }
+
+    fn holds_peak(&self, t: f64, f_n: f64) -> bool {
+        let in_first_impact = self
+            .first_full_load
+            .is_some_and(|start| t <= start + self.first_impact_window);
+        f_n >= self.peak || (in_first_impact && f_n >= self.first_impact_peak)
+    }
+
+    fn peak(&mut self, t: f64, f_n: f64, y: &State, obs: &Observables) {
+        self.force_at(t, f_n);
+        self.ball_load_at(y, obs);
+    }
+}
+
 /// A short human-readable table of a drop's metrics, with units.
 pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
-    let yes_no = |b: bool| if b { "YES" } else { "no" };
-    let rows: Vec<(String, String)> = vec![
-        (
-            "buffer K_f / C_f".into(),
-            format!(
-                "{:.4e} N/m / {:.1} N s/m ({:?})",
-                problem.buffer.stiffness_n_per_m,
-                problem.buffer.damping_n_s_per_m,
-                problem.model.buffer
+    let Some(machine) = problem.two_plane.as_ref().filter(|_| m.bearings.len() == 2) else {
+        return table(problem, m, "drop");
+    };
+    let mut out = table(problem, m, "worst over the bearings of the drop");
+    for (k, b) in m.bearings.iter().enumerate() {
+        let plane = machine.planes()[k];
+        out.push_str(&table(
+            &machine.plane_problem(problem, k),
+            &b.metrics,
+            &format!(
+                "bearing {} (catcher bearing at {} m), drop",
+                b.plane.to_uppercase(),
+                crate::problem::compact_number(plane.cb_position_m)
             ),
+        ));
+    }
+    out
+}
+
+/// One summary table of figures `m` of a drop of the planar machine `problem` (or, with its
+/// `two_plane`, of the worst over its bearings), under the heading `title`.
+fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
+    let yes_no = |b: bool| if b { "YES" } else { "no" };
+    let buffer = match problem.two_plane {
+        Some(_) => "per bearing below".into(),
+        None => format!(
+            "{:.4e} N/m / {:.1} N s/m ({:?})",
+            problem.buffer.stiffness_n_per_m,
+            problem.buffer.damping_n_s_per_m,
+            problem.model.buffer
         ),
+    };
+    let rows: Vec<(String, String)> = vec![
+        ("buffer K_f / C_f".into(), buffer),
         (
             "initial speed".into(),
             format!("{:.0} rpm", problem.rotor.speed_rpm),
@@ -525,6 +805,30 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
                 problem.catcher_bearing.static_load_rating_n,
                 yes_no(m.cb_overloaded)
             ),
+        ),
+        (
+            "most loaded ball, contact stress".into(),
+            format!(
+                "{:.1} N, {:.2} GPa inner / {:.2} GPa outer race",
+                m.max_ball_load_n,
+                m.max_inner_race_stress_pa * 1e-9,
+                m.max_outer_race_stress_pa * 1e-9
+            ),
+        ),
+        (
+            "race fatigue (ISO 281 L10, Miner)".into(),
+            match (m.fatigue_damage, m.drops_to_failure) {
+                (Some(d), Some(n)) => format!(
+                    "{:.0} race revolutions, {d:.3e} of the life, {n:.3e} drops to failure",
+                    m.race_revolutions
+                ),
+                (Some(_), None) => format!("{:.0} race revolutions, no damage", m.race_revolutions),
+                (None, _) => format!(
+                    "{:.0} race revolutions; not estimated without \
+                     catcher_bearing.dynamic_load_rating_n",
+                    m.race_revolutions
+                ),
+            },
         ),
         (
             "rotor-sleeve collisions".into(),
@@ -569,6 +873,45 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
         ),
         ("pre-drop contact".into(), yes_no(m.pre_drop_contact).into()),
         (
+            "energy at drop / end".into(),
+            format!(
+                "{:.2} / {:.2} J (balance error {:.2e} J)",
+                m.energy.initial_j, m.energy.final_j, m.energy.balance_error_j
+            ),
+        ),
+        (
+            "temperature rise race / sleeve".into(),
+            format!(
+                "{:.3} / {:.3} K (clearance left c {:.2} um, internal {:.3} um)",
+                m.max_race_temperature_rise_k,
+                m.max_sleeve_temperature_rise_k,
+                m.min_race_clearance_m * 1e6,
+                m.min_internal_clearance_m * 1e6
+            ),
+        ),
+        (
+            "spin-down to rest".into(),
+            m.spin_down_time_s.map_or("not simulated".into(), |t| {
+                format!(
+                    "{t:.2} s, whirl onset {}",
+                    m.whirl_onset_s
+                        .map_or("none".into(), |w| format!("at {w:.3} s"))
+                )
+            }),
+        ),
+        (
+            "dissipated".into(),
+            format!(
+                "friction {:.3} J, contact damping {:.3} J, buffer damping {:.3} J, drag \
+                 {:.3} J, support damping {:.3} J",
+                m.energy.friction_j,
+                m.energy.contact_damping_j,
+                m.energy.buffer_damping_j,
+                m.energy.drag_j,
+                m.energy.support_damping_j
+            ),
+        ),
+        (
             "final spin rotor / race".into(),
             format!(
                 "{:.0} / {:.0} rpm",
@@ -588,7 +931,7 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
         ),
     ];
     let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
-    let mut out = format!("drop of {:.3} s\n", m.duration_s);
+    let mut out = format!("{title} of {:.3} s\n", m.duration_s);
     for (k, v) in rows {
         out.push_str(&format!("  {k:<width$}  {v}\n"));
     }
@@ -629,6 +972,26 @@ mod tests {
     /// Replays a synthetic drop in 1 us steps: the race force `force(t)` (N, touching where
     /// positive), the sleeve's direction in the race `angle(t)` (rad) and `flight` (m) clear of
     /// the race between contacts, the rotor spinning at the bundled speed.
+    /// What a step sees: race force `f_n` along `normal` at `penetration`, nothing else.
+    fn observed(f_n: f64, normal: Vector2<f64>, penetration: f64) -> Observables {
+        Observables {
+            race_gap: Gap {
+                normal,
+                distance: 0.0,
+                penetration,
+                penetration_rate: 0.0,
+            },
+            buffer_gap: None,
+            race_force: f_n,
+            buffer_contact_force: 0.0,
+            friction_force: 0.0,
+            slip_velocity: 0.0,
+            stick: false,
+            bearing_stiffness: Vector2::zeros(),
+            ball_force: Vector2::zeros(),
+        }
+    }
+
     fn replay(force: impl Fn(f64) -> f64, angle: impl Fn(f64) -> f64, flight: f64) -> Metrics {
         let problem = paper();
         let omega = problem.spin_speed_rad_per_s();
@@ -642,23 +1005,8 @@ mod tests {
             let phi = angle(t1);
             let normal = Vector2::new(phi.cos(), phi.sin());
             y[idx::ROTOR_ANGLE] = omega * t1;
-            let obs = Observables {
-                race_gap: Gap {
-                    normal,
-                    distance: 0.0,
-                    penetration: if f_n > 0.0 { 1e-6 } else { -flight },
-                    penetration_rate: 0.0,
-                },
-                buffer_gap: None,
-                race_force: f_n,
-                buffer_contact_force: 0.0,
-                friction_force: 0.0,
-                slip_velocity: 0.0,
-                stick: false,
-                bearing_stiffness: Vector2::zeros(),
-                ball_force: Vector2::zeros(),
-            };
-            acc.step(t0, t1, &y, &obs);
+            let penetration = if f_n > 0.0 { 1e-6 } else { -flight };
+            acc.step(t0, t1, &y, &observed(f_n, normal, penetration));
         }
         let pre_drop = PreDrop {
             contact: false,
@@ -801,5 +1149,81 @@ mod tests {
             e.update(t, t + 0.1e-3, touching, 1e-3);
         }
         assert_eq!(e.count, 2);
+    }
+
+    #[test]
+    fn orbit_radii_are_the_largest_distances_from_the_centre() {
+        let problem = paper();
+        let mut acc = Accumulator::new(&problem);
+        let obs = observed(0.0, Vector2::new(1.0, 0.0), -1e-5);
+        // The rotor 3 um down and 4 um across, then the sleeve 12 um across and 5 um up: the
+        // radii are 5 um and 13 um, whatever the step's order.
+        let mut y = State::zeros();
+        y[idx::ROTOR] = 3e-6;
+        y[idx::ROTOR + 1] = 4e-6;
+        acc.step(0.0, 1e-6, &y, &obs);
+        let mut y = State::zeros();
+        y[idx::SLEEVE] = -5e-6;
+        y[idx::SLEEVE + 1] = 12e-6;
+        acc.step(1e-6, 2e-6, &y, &obs);
+        let pre_drop = PreDrop {
+            contact: false,
+            margin: 1.0,
+        };
+        let m = acc.finish(&y, &pre_drop, 2e-6);
+        assert!(
+            (m.max_rotor_radius_m - 5e-6).abs() < 1e-18,
+            "{}",
+            m.max_rotor_radius_m
+        );
+        assert!(
+            (m.max_sleeve_radius_m - 13e-6).abs() < 1e-18,
+            "{}",
+            m.max_sleeve_radius_m
+        );
+        // 5 um of the bundled 0.5 mm air gap.
+        assert!(
+            (m.rotor_radius_over_air_gap - 0.01).abs() < 1e-15,
+            "{}",
+            m.rotor_radius_over_air_gap
+        );
+    }
+
+    #[test]
+    fn the_ball_load_reads_the_race_displacement_across_as_well_as_down() {
+        // The race pushed 4 um sideways (+Y) against 100 N along +Y: the most loaded ball
+        // is the one nearest +Y, loaded; read as the race at the centre, no ball would be.
+        let problem = paper();
+        let mut acc = Accumulator::new(&problem);
+        let mut y = State::zeros();
+        y[idx::RACE + 1] = 4e-6;
+        let mut obs = observed(100.0, Vector2::new(0.0, 1.0), 1e-6);
+        obs.ball_force = Vector2::new(0.0, 100.0);
+        let load = acc.ball_load_at(&y, &obs);
+        let expected = acc.balls.max_ball_load(
+            Vector2::new(0.0, 4e-6),
+            Vector2::new(0.0, 1.0),
+            0.0,
+            obs.ball_force,
+        );
+        assert!(load > 10.0 && load == expected, "{load} N, {expected} N");
+    }
+
+    #[test]
+    fn only_a_force_at_or_above_the_running_peak_is_worth_locating_after_the_first_impact() {
+        let problem = paper();
+        let mut acc = Accumulator::new(&problem);
+        let obs = |f_n: f64| observed(f_n, Vector2::new(1.0, 0.0), 1e-6);
+        let y = State::zeros();
+        // The weight is reached at 1 us; the first-impact window closes 2 ms later.
+        acc.step(0.0, 1e-6, &y, &obs(300.0));
+        let late = 0.01;
+        acc.step(late - 1e-6, late, &y, &obs(200.0));
+        assert!(acc.holds_peak(late, 300.0));
+        assert!(acc.holds_peak(late, 400.0));
+        assert!(!acc.holds_peak(late, 250.0));
+        // Inside the window, a force above the first impact's running peak counts too.
+        assert!(acc.holds_peak(1e-3, 300.0));
+        assert!(!acc.holds_peak(1e-3, 299.0));
     }
 }

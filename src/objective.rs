@@ -15,14 +15,30 @@ use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
 /// The constraints, by the names their margins are reported under.
-pub const CONSTRAINTS: [&str; 6] = [
+pub const CONSTRAINTS: [&str; 9] = [
     "collision",
     "orbit",
     "backward_whirl",
     "pre_drop_contact",
     "contact_out_of_range",
     "cb_overload",
+    "contact_stress",
+    "temperature_rise",
+    "drops_survived",
 ];
+
+/// Default limit of the race and sleeve temperature rise (K): bearing steel with the standard
+/// heat treatment (the manufacturers' stabilisation class SN) keeps its dimensions to
+/// 120 deg C, 80 K above a 40 deg C machine.
+pub const TEMPERATURE_RISE_LIMIT_K: f64 = 80.0;
+
+/// Default number of drops the catcher bearing must survive by fatigue: no standard sets
+/// one, so a machine's specification should.
+pub const REQUIRED_DROPS: f64 = 10.0;
+
+/// ISO 76's static-capacity contact stress of ball bearings (Pa): the Hertz pressure at the
+/// most loaded ball under the static load rating `C_0`.
+pub const ISO_76_BALL_STRESS_PA: f64 = 4.2e9;
 
 /// How a constraint enters the objective.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -86,6 +102,28 @@ pub struct ObjectiveSpec {
     pub cb_overload: Mode,
     /// Weight of a soft overload violation.
     pub cb_overload_weight: f64,
+    /// Hertz pressure of the most loaded ball below `contact_stress_limit_pa` (margin:
+    /// `1 - stress / limit`).
+    pub contact_stress: Mode,
+    /// Contact stress limit (Pa); default ISO 76's 4.2 GPa for ball bearings.
+    pub contact_stress_limit_pa: f64,
+    /// Weight of a soft contact-stress violation.
+    pub contact_stress_weight: f64,
+    /// Race and sleeve temperature rise below `temperature_rise_limit_k` (margin:
+    /// `1 - largest rise / limit`).
+    pub temperature_rise: Mode,
+    /// Temperature rise limit (K); default 80.
+    pub temperature_rise_limit_k: f64,
+    /// Weight of a soft temperature-rise violation.
+    pub temperature_rise_weight: f64,
+    /// The bearing survives `required_drops` such drops by fatigue (margin: `1 - required
+    /// drops x fatigue damage`, 1 when the problem gives no dynamic load rating and no damage
+    /// is counted). Needs `catcher_bearing.dynamic_load_rating_n` unless off.
+    pub drops_survived: Mode,
+    /// Drops the bearing must survive; default 10.
+    pub required_drops: f64,
+    /// Weight of a soft drops-survived violation.
+    pub drops_survived_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -114,6 +152,15 @@ impl Default for ObjectiveSpec {
             contact_out_of_range_weight: 1.0,
             cb_overload: Mode::Off,
             cb_overload_weight: 1.0,
+            contact_stress: Mode::Off,
+            contact_stress_limit_pa: ISO_76_BALL_STRESS_PA,
+            contact_stress_weight: 1.0,
+            temperature_rise: Mode::Off,
+            temperature_rise_limit_k: TEMPERATURE_RISE_LIMIT_K,
+            temperature_rise_weight: 1.0,
+            drops_survived: Mode::Off,
+            required_drops: REQUIRED_DROPS,
+            drops_survived_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -175,11 +222,47 @@ impl ObjectiveSpec {
                 spec.contact_out_of_range_weight,
             ),
             ("objective.cb_overload_weight", spec.cb_overload_weight),
+            (
+                "objective.contact_stress_weight",
+                spec.contact_stress_weight,
+            ),
+            (
+                "objective.temperature_rise_weight",
+                spec.temperature_rise_weight,
+            ),
+            (
+                "objective.drops_survived_weight",
+                spec.drops_survived_weight,
+            ),
             ("objective.infeasible_penalty", spec.infeasible_penalty),
         ] {
             non_negative(key, w)?;
         }
         positive("objective.failure_penalty", spec.failure_penalty)?;
+        positive(
+            "objective.contact_stress_limit_pa",
+            spec.contact_stress_limit_pa,
+        )?;
+        positive(
+            "objective.temperature_rise_limit_k",
+            spec.temperature_rise_limit_k,
+        )?;
+        if !(spec.required_drops.is_finite() && spec.required_drops >= 1.0) {
+            return Err(doc.invalid("objective.required_drops", "must be a finite number >= 1"));
+        }
+        if spec.drops_survived != Mode::Off
+            && doc
+                .table()
+                .get("catcher_bearing")
+                .and_then(|cb| cb.get("dynamic_load_rating_n"))
+                .is_none()
+        {
+            return Err(doc.invalid(
+                "objective.drops_survived",
+                "needs catcher_bearing.dynamic_load_rating_n (N), the bearing's basic dynamic \
+                 load rating, to estimate the drops the bearing survives",
+            ));
+        }
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
@@ -187,7 +270,7 @@ impl ObjectiveSpec {
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
-    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 6] {
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 9] {
         [
             (CONSTRAINTS[0], self.collision, self.collision_weight),
             (CONSTRAINTS[1], self.orbit, self.orbit_weight),
@@ -207,6 +290,21 @@ impl ObjectiveSpec {
                 self.contact_out_of_range_weight,
             ),
             (CONSTRAINTS[5], self.cb_overload, self.cb_overload_weight),
+            (
+                CONSTRAINTS[6],
+                self.contact_stress,
+                self.contact_stress_weight,
+            ),
+            (
+                CONSTRAINTS[7],
+                self.temperature_rise,
+                self.temperature_rise_weight,
+            ),
+            (
+                CONSTRAINTS[8],
+                self.drops_survived,
+                self.drops_survived_weight,
+            ),
         ]
     }
 
@@ -230,6 +328,12 @@ impl ObjectiveSpec {
             m.pre_drop_clearance_margin,
             1.0 - penetration / problem.contact.penetration_limit_m,
             1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
+            1.0 - m.max_contact_stress_pa / self.contact_stress_limit_pa,
+            1.0 - m
+                .max_race_temperature_rise_k
+                .max(m.max_sleeve_temperature_rise_k)
+                / self.temperature_rise_limit_k,
+            1.0 - self.required_drops * m.fatigue_damage.unwrap_or(0.0),
         ];
         self.constraint_modes()
             .into_iter()
@@ -327,8 +431,22 @@ mod tests {
             whirl_window_contact_fraction: 1.0,
             peak_load_per_bearing_n: 230.0,
             cb_overloaded: false,
+            max_ball_load_n: 80.0,
+            max_contact_stress_pa: 2.1e9,
+            max_inner_race_stress_pa: 2.1e9,
+            max_outer_race_stress_pa: 1.7e9,
+            race_revolutions: 30.0,
+            fatigue_damage: Some(2e-3),
+            drops_to_failure: Some(500.0),
             pre_drop_contact: false,
             pre_drop_clearance_margin: 0.2,
+            energy: Default::default(),
+            max_race_temperature_rise_k: 2.0,
+            max_sleeve_temperature_rise_k: 0.5,
+            min_race_clearance_m: 124.9e-6,
+            min_internal_clearance_m: 2.2e-6,
+            spin_down_time_s: None,
+            whirl_onset_s: None,
             final_rotor_speed_rad_per_s: 2000.0,
             final_race_speed_rad_per_s: 1900.0,
             duration_s: 0.1,
@@ -338,6 +456,7 @@ mod tests {
             wall_time_s: 0.0,
             numerically_uncertain: false,
             warnings: Vec::new(),
+            bearings: Vec::new(),
         }
     }
 
@@ -363,6 +482,11 @@ mod tests {
         assert!((v.constraints["orbit"] - 0.5).abs() < 1e-12);
         assert!((v.constraints["contact_out_of_range"] - 0.6).abs() < 1e-12);
         assert!((v.constraints["cb_overload"] - 0.9).abs() < 1e-12);
+        assert!((v.constraints["contact_stress"] - 0.5).abs() < 1e-12);
+        // 2 K of the race against 80 K.
+        assert!((v.constraints["temperature_rise"] - 0.975).abs() < 1e-12);
+        // 10 required drops of 500.
+        assert!((v.constraints["drops_survived"] - 0.98).abs() < 1e-12);
         assert_eq!(v.components.len(), 1);
     }
 
@@ -379,6 +503,43 @@ mod tests {
         assert!((v.objective - 51.1).abs() < 1e-9);
         let sum: f64 = v.components.values().sum();
         assert_eq!(sum, v.objective);
+    }
+
+    #[test]
+    fn contact_stress_counts_against_its_limit_hard_or_soft() {
+        let mut m = calm();
+        m.max_contact_stress_pa = 4.62e9;
+        // Off by default: reported, never penalised.
+        let v = ObjectiveSpec::default().evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!(
+            (v.constraints["contact_stress"] + 0.1).abs() < 1e-12,
+            "{v:?}"
+        );
+        let hard = ObjectiveSpec {
+            contact_stress: Mode::Hard,
+            ..ObjectiveSpec::default()
+        };
+        let v = hard.evaluate(&paper(), &m);
+        assert!(!v.feasible);
+        assert!(
+            (v.components["infeasibility"] - 10.0 * 1.1).abs() < 1e-9,
+            "{v:?}"
+        );
+        let soft = ObjectiveSpec {
+            contact_stress: Mode::Soft,
+            contact_stress_weight: 3.0,
+            contact_stress_limit_pa: 5.0e9,
+            required_margin: 0.1,
+            ..ObjectiveSpec::default()
+        };
+        // 4.62 GPa against 5 GPa: margin 0.076, 0.024 short of the 0.1 required.
+        let v = soft.evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!(
+            (v.components["contact_stress"] - 3.0 * 0.024).abs() < 1e-9,
+            "{v:?}"
+        );
     }
 
     #[test]

@@ -112,7 +112,7 @@ fn sweep(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let (outcome, axes, records) = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results)?;
+        let study = study_of(&doc.doc, results, study::Command::Sweep)?;
         let shard = Shard::resolve(shard.as_deref(), None, &ShardEnv::from_process())?;
         let outcome = study::sweep(&study, out.as_deref(), shard, observer)?;
         let records = study::read_sweep(&outcome.path)?;
@@ -155,7 +155,7 @@ fn optimize(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let report = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results)?;
+        let study = study_of(&doc.doc, results, study::Command::Optimize)?;
         let overrides = OptimiseOverrides {
             method,
             seed,
@@ -164,6 +164,37 @@ fn optimize(
         study::optimize_with(&study, &overrides, log.as_deref(), observer)
     })?;
     Ok(to_json(&report))
+}
+
+/// Runs (or resumes) one design under the `[uncertainty]` distributions (`uncertainty`);
+/// gives the `uncertainty --json` object as JSON.
+#[pyfunction]
+#[pyo3(signature = (doc, results, kf=None, cf=None, samples=None, out=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn uncertainty(
+    py: Python<'_>,
+    doc: &Doc,
+    results: PathBuf,
+    kf: Option<f64>,
+    cf: Option<f64>,
+    samples: Option<usize>,
+    out: Option<PathBuf>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let outcome = run(py, progress, |observer| {
+        let study = study_of(&doc.doc, results, study::Command::Uncertainty)?;
+        let options = study::UncertaintyOptions {
+            samples,
+            out,
+            shard: Shard::ALL,
+        };
+        let given = [
+            ("buffer.stiffness_n_per_m", kf),
+            ("buffer.damping_n_s_per_m", cf),
+        ];
+        study::uncertainty_at(&study, &given, &options, observer)
+    })?;
+    Ok(to_json(&outcome.json()))
 }
 
 /// Writes the design report (`report`) into `out`; gives the paths and recommendation as JSON:
@@ -178,7 +209,8 @@ fn report(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let outcome = run(py, progress, |observer| {
-        crate::report::build_report(&study_of(&doc.doc, results)?, &out, observer)
+        let study = study_of(&doc.doc, results, study::Command::Report)?;
+        crate::report::build_report(&study, &out, observer)
     })?;
     Ok(to_json(&json!({
         "html": outcome.html,
@@ -189,9 +221,10 @@ fn report(
     })))
 }
 
-/// The study of `doc` with its unnamed results files under `results`, as `--results` gives.
-fn study_of(doc: &ProblemDoc, results: PathBuf) -> Result<Study> {
-    let mut study = Study::from_doc(doc.clone())?;
+/// The study `command` runs on `doc`, with its unnamed results files under `results`, as
+/// `--results` gives.
+fn study_of(doc: &ProblemDoc, results: PathBuf, command: study::Command) -> Result<Study> {
+    let mut study = Study::for_command(doc.clone(), command)?;
     study.results_dir = results;
     Ok(study)
 }
@@ -413,6 +446,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(uncertainty, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;
     Ok(())
 }

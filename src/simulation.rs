@@ -1,19 +1,27 @@
-//! One rotor drop end to end: levitated steady state, drop instant, integration of the drop
-//! phase with metrics from every accepted step and an optional sampled time history.
+//! One rotor drop integrated: the drop's initial state from the levitated steady state, the
+//! drop phase integrated with its divergence check, energy account and temperatures, every
+//! accepted step and every located force peak handed to a [`StepObserver`], and an optional
+//! sampled time history with its CSV.
+//!
+//! What is made of the steps (the drop's metrics) is the observer's business: this module
+//! knows nothing of it.
 
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
-use nalgebra::Vector2;
+use nalgebra::{SVector, Vector2};
 
 use crate::error::StopCause;
-use crate::integrator::{integrate, Dense, StepLimits, Tolerances};
-use crate::metrics::{Accumulator, Metrics, ValidityWarning, WarningKind};
+use crate::integrator::{integrate, Dense, OdeSystem, Stats, StepLimits, Tolerances};
+use crate::model::energy::{Energy, Ledger, Powers};
 use crate::model::levitated::SteadyState;
-use crate::model::{idx, state_kind, DropModel, State, StateKind, N};
-use crate::problem::{AccuracyGuard, Problem, Simulation};
+use crate::model::thermal::Thermal;
+use crate::model::{idx, Observables, State, StateKind, N};
+use crate::problem::{Problem, Simulation};
 use crate::{Error, Result};
+
+mod ode;
 
 /// A penetration this many clearances deep means the run has left any physical meaning.
 const DIVERGED_PENETRATION_CLEARANCES: f64 = 10.0;
@@ -39,17 +47,6 @@ pub struct Sample {
     pub bearing_stiffness: Vector2<f64>,
 }
 
-/// The result of one drop.
-#[derive(Debug, Clone)]
-pub struct DropResult {
-    /// The drop's metrics.
-    pub metrics: Metrics,
-    /// The levitated steady state it started from.
-    pub steady: SteadyState,
-    /// Samples at the output interval (empty unless asked for).
-    pub trace: Vec<Sample>,
-}
-
 /// The drop's initial state (MODEL.md 2): rotor and sleeve at the drop instant, spinning at
 /// the levitated speed; the race at rest at the origin.
 pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
@@ -69,6 +66,63 @@ pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
     y
 }
 
+/// What is told of a drop while it is integrated: every accepted step, and every race-force
+/// peak located between step ends.
+pub trait StepObserver {
+    /// The accepted step `[t0, t1]` ends in state `y` with forces `obs`; the initial state
+    /// comes as the step `[0, 0]`.
+    fn step(&mut self, t0: f64, t1: f64, y: &State, obs: &Observables);
+
+    /// Whether the race force `f_n` at the step end `t` may be a peak that matters: only then
+    /// is the peak located on the continuous extension around it.
+    fn holds_peak(&self, t: f64, f_n: f64) -> bool;
+
+    /// The race-force peak `f_n` located at time `t` between two step ends, in state `y`
+    /// with forces `obs`.
+    fn peak(&mut self, t: f64, f_n: f64, y: &State, obs: &Observables);
+}
+
+/// A drop's equations as the simulation integrates them: a state of `M` entries carried on
+/// `P` bearing planes, each of which the observers see as a planar drop.
+pub trait DropSystem<const M: usize, const P: usize>: OdeSystem<M> {
+    /// The state derivative and each plane's forces.
+    fn forces(&self, y: &SVector<f64, M>) -> (SVector<f64, M>, [Observables; P]);
+
+    /// Plane `k` of state `y` as a planar drop state: the rotor axis, sleeve and race at that
+    /// plane, with the rotor's spin.
+    fn plane_state(&self, y: &SVector<f64, M>, k: usize) -> State;
+
+    /// Total mechanical energy (J).
+    fn mechanical_energy(&self, y: &SVector<f64, M>) -> f64;
+
+    /// Each plane's dissipations and unstored works (W), with `dy` and `obs` what
+    /// [`DropSystem::forces`] gives for `y`; the rotor's unbalance power goes to the first.
+    fn powers(
+        &self,
+        y: &SVector<f64, M>,
+        dy: &SVector<f64, M>,
+        obs: &[Observables; P],
+    ) -> [Powers; P];
+}
+
+/// What one integration of the drop phase leaves besides what its observers took in.
+#[derive(Debug, Clone)]
+pub struct Integration<const M: usize, const P: usize> {
+    /// The state at the end of the drop.
+    pub end_state: SVector<f64, M>,
+    /// Each plane's samples at the output interval (empty unless asked for).
+    pub trace: [Vec<Sample>; P],
+    /// The energy account of the whole drop.
+    pub energy: Energy,
+    /// Each plane's race and sleeve temperatures at the end of the drop.
+    pub thermal: [Thermal; P],
+    /// Steps accepted and rejected, and right-hand sides evaluated, counting each force
+    /// evaluation that locates a peak or weighs the energy as one.
+    pub stats: Stats,
+    /// Wall-clock time of the integration (s).
+    pub wall_time_s: f64,
+}
+
 /// The error tolerances of `sim` for a state whose entry `i` is of kind `kind(i)`.
 pub fn tolerances<const M: usize>(
     sim: &Simulation,
@@ -76,7 +130,7 @@ pub fn tolerances<const M: usize>(
 ) -> Tolerances<M> {
     Tolerances {
         rtol: sim.rtol,
-        atol: nalgebra::SVector::from_fn(|i, _| match kind(i) {
+        atol: SVector::from_fn(|i, _| match kind(i) {
             StateKind::Position => sim.atol_position_m,
             StateKind::Angle => sim.atol_angle_rad,
             StateKind::Velocity => sim.atol_velocity_m_per_s,
@@ -95,206 +149,130 @@ pub fn step_limits(sim: &Simulation) -> StepLimits {
     }
 }
 
-/// Simulates the drop of `problem` from its levitated steady state.
-pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
-    let steady = SteadyState::of(problem);
-    simulate_from(problem, initial_state(problem, &steady), record_trace)
-}
-
-/// Simulates the drop phase of `problem` from an arbitrary state `y0` (for studies that
-/// start elsewhere than the levitated orbit); the pre-drop flags describe the problem's
-/// levitated orbit.
-///
-/// With `simulation.accuracy_guard = "rerun"`, a drop whose figures may not be converged
-/// (see [`needs_check`]) is run again with every tolerance 10x tighter; when those two
-/// disagree, 100x tighter, and the result is `numerically_uncertain` when the 10x and 100x
-/// runs still disagree. The returned metrics are those of the tightest run, with the cost of
-/// every run.
-pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result<DropResult> {
-    let first = integrate_drop(problem, y0, record_trace, 1.0)?;
-    if problem.simulation.accuracy_guard == AccuracyGuard::Off || !needs_check(&first.metrics) {
-        return Ok(first);
-    }
-    let mut cost = Cost::of(&first.metrics);
-    let mut best = first;
-    let mut uncertain = true;
-    for scale in GUARD_SCALES {
-        // A tighter run that fails (its step budget) leaves the result unsettled.
-        let Ok(tighter) = integrate_drop(problem, y0, record_trace, scale) else {
-            break;
-        };
-        cost.add(&tighter.metrics);
-        let settled = agree(&best.metrics, &tighter.metrics);
-        best = tighter;
-        if settled {
-            uncertain = false;
-            break;
-        }
-    }
-    cost.write(&mut best.metrics);
-    if uncertain {
-        best.metrics.numerically_uncertain = true;
-        best.metrics.warnings.push(ValidityWarning {
-            kind: WarningKind::NumericallyUncertain,
-            message: format!(
-                "runs with every tolerance {}x and {}x tighter disagree by more than {} % on \
-                 the peak force ({:.1} N) or on the whirl class ({}): the result is inside its \
-                 numerical noise",
-                1.0 / GUARD_SCALES[0],
-                1.0 / GUARD_SCALES[1],
-                GUARD_AGREEMENT * 100.0,
-                best.metrics.peak_contact_force_n,
-                best.metrics.whirl_class.as_str()
-            ),
-        });
-    }
-    Ok(best)
-}
-
-/// The accuracy guard's re-runs: every tolerance (and the step floor) times these.
-const GUARD_SCALES: [f64; 2] = [0.1, 0.01];
-/// Two runs agree when their peak forces differ by at most this fraction and their whirl
-/// classes are the same: the rule that makes a design well-conditioned in docs/accuracy.md.
-const GUARD_AGREEMENT: f64 = 2e-3;
-/// A whirl window contact fraction this close to a class threshold (0.5, 0.9) is inside the
-/// numerical noise: misclassified drops were measured 0.065 off their converged fraction.
-const CONTACT_FRACTION_NOISE: f64 = 0.08;
-/// Whirl revolutions this close to the one-revolution threshold are inside the noise:
-/// bouncing drops were measured up to 0.9 revolutions off their converged count.
-const REVOLUTION_NOISE: f64 = 0.5;
-
-/// Whether a drop's figures may not be converged, from the drop alone: its peak lies after
-/// the first impact (in the bouncing that follows, where the trajectory depends on every
-/// earlier impact, so step errors grow), or its whirl window sits near a class threshold.
-/// Peaks within the first impact were measured within 0.1 % of the converged result over
-/// the paper's grid (docs/accuracy.md).
-pub fn needs_check(m: &Metrics) -> bool {
-    let late_peak = m.first_impact_peak_n < m.peak_contact_force_n;
-    let contact = m.whirl_window_contact_fraction;
-    let near_contact_threshold = [0.5, 0.9]
-        .iter()
-        .any(|threshold| (contact - threshold).abs() < CONTACT_FRACTION_NOISE);
-    let could_whirl = contact >= 0.5 - CONTACT_FRACTION_NOISE;
-    let near_one_revolution = (m.whirl_revolutions.abs() - 1.0).abs() < REVOLUTION_NOISE;
-    late_peak || near_contact_threshold || (could_whirl && near_one_revolution)
-}
-
-/// Whether two runs of one drop give the same peak force and whirl class.
-fn agree(a: &Metrics, b: &Metrics) -> bool {
-    let scale = a
-        .peak_contact_force_n
-        .abs()
-        .max(b.peak_contact_force_n.abs());
-    a.whirl_class == b.whirl_class
-        && (a.peak_contact_force_n - b.peak_contact_force_n).abs() <= GUARD_AGREEMENT * scale
-}
-
-/// The integration cost of every run of one drop.
-#[derive(Debug, Clone, Copy)]
-struct Cost {
-    accepted: u64,
-    rejected: u64,
-    rhs: u64,
-    wall: f64,
-}
-
-impl Cost {
-    fn of(m: &Metrics) -> Self {
-        Cost {
-            accepted: m.steps_accepted,
-            rejected: m.steps_rejected,
-            rhs: m.rhs_evaluations,
-            wall: m.wall_time_s,
-        }
-    }
-
-    fn add(&mut self, m: &Metrics) {
-        self.accepted += m.steps_accepted;
-        self.rejected += m.steps_rejected;
-        self.rhs += m.rhs_evaluations;
-        self.wall += m.wall_time_s;
-    }
-
-    fn write(&self, m: &mut Metrics) {
-        m.steps_accepted = self.accepted;
-        m.steps_rejected = self.rejected;
-        m.rhs_evaluations = self.rhs;
-        m.wall_time_s = self.wall;
-    }
-}
-
-/// One integration of the drop with every tolerance and the step floor times `scale`.
-fn integrate_drop(
-    problem: &Problem,
-    y0: State,
+/// Integrates the drop phase of `system` from `y0` with the settings of `sim` (tolerances
+/// and step limits for a state of kinds `kind`), plane `k` being the planar machine
+/// `planes[k]` with its race and sleeve starting at the temperatures of `thermal[k]`, and
+/// telling `observers[k]` of its accepted steps and located peaks.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_drop<const M: usize, const P: usize, S, O>(
+    system: &S,
+    planes: [&Problem; P],
+    sim: &Simulation,
+    kind: impl Fn(usize) -> StateKind,
+    y0: SVector<f64, M>,
     record_trace: bool,
-    scale: f64,
-) -> Result<DropResult> {
-    let steady = SteadyState::of(problem);
-    let model = DropModel::new(problem);
-    let sim = &problem.simulation.scaled(scale);
+    thermal: [Thermal; P],
+    observers: &mut [O; P],
+) -> Result<Integration<M, P>>
+where
+    S: DropSystem<M, P>,
+    O: StepObserver,
+{
     let duration = sim.duration_s;
-    let tolerances = tolerances(sim, state_kind);
+    let tolerances = tolerances(sim, kind);
     let limits = step_limits(sim);
-    let diverged_race = DIVERGED_PENETRATION_CLEARANCES * problem.sleeve.race_clearance_m;
-    let diverged_buffer = DIVERGED_PENETRATION_CLEARANCES * problem.buffer.rotor_clearance_m;
+    let diverged = planes.map(|p| {
+        (
+            DIVERGED_PENETRATION_CLEARANCES * p.sleeve.race_clearance_m,
+            DIVERGED_PENETRATION_CLEARANCES * p.buffer.rotor_clearance_m,
+        )
+    });
 
-    let mut acc = Accumulator::new(problem);
-    let mut trace = Vec::new();
-    let sample = |t: f64, y: &State| {
-        let obs = model.evaluate(y).1;
-        Sample {
-            t,
-            y: *y,
-            race_force: obs.race_force,
-            rotor_sleeve_force: obs.buffer_contact_force,
-            friction_force: obs.friction_force,
-            slip_velocity: obs.slip_velocity,
-            stick: obs.stick,
-            bearing_stiffness: obs.bearing_stiffness,
+    let mut trace: [Vec<Sample>; P] = std::array::from_fn(|_| Vec::new());
+    let sample = |t: f64, y: &SVector<f64, M>, trace: &mut [Vec<Sample>; P]| {
+        let obs = system.forces(y).1;
+        for (k, plane) in trace.iter_mut().enumerate() {
+            let o = &obs[k];
+            plane.push(Sample {
+                t,
+                y: system.plane_state(y, k),
+                race_force: o.race_force,
+                rotor_sleeve_force: o.buffer_contact_force,
+                friction_force: o.friction_force,
+                slip_velocity: o.slip_velocity,
+                stick: o.stick,
+                bearing_stiffness: o.bearing_stiffness,
+            });
         }
     };
     let mut next_sample = 0usize;
     if record_trace {
-        trace.push(sample(0.0, &y0));
+        sample(0.0, &y0, &mut trace);
         next_sample = 1;
     }
     // The drop starts in contact when the levitated sleeve already sags into the race
     // (pre-drop contact): the force is then largest at t = 0 itself, before any step ends.
-    let f0 = model.evaluate(&y0).1;
-    acc.step(0.0, 0.0, &y0, &f0);
-    // F_n at the last two step ends and the last step's extension: a step end where F_n
-    // rose and then falls brackets a peak between the step ends around it.
-    let mut forces = (0.0, f0.race_force);
-    let mut previous: Option<Dense<N>> = None;
+    let (dy0, f0) = system.forces(&y0);
+    for (k, observer) in observers.iter_mut().enumerate() {
+        observer.step(0.0, 0.0, &system.plane_state(&y0, k), &f0[k]);
+    }
+    let start_powers = system.powers(&y0, &dy0, &f0);
+    // One ledger per plane, for its heat; the first holds the machine's energy.
+    let mut ledgers: [Ledger; P] = std::array::from_fn(|k| {
+        let initial = if k == 0 {
+            system.mechanical_energy(&y0)
+        } else {
+            0.0
+        };
+        Ledger::new(initial, start_powers[k])
+    });
+    let mut thermal = thermal;
+    // F_n at the last two step ends of each plane and the last step's extension: a step end
+    // where F_n rose and then falls brackets a peak between the step ends around it.
+    let mut forces: [(f64, f64); P] = std::array::from_fn(|k| (0.0, f0[k].race_force));
+    let mut previous: Option<Dense<M>> = None;
     let mut peak_evaluations = 0u64;
+    // One force evaluation per step, at its midpoint, for the energy account's quadrature.
+    let mut energy_evaluations = 0u64;
     let started = Instant::now();
-    let outcome = integrate(&model, 0.0, y0, duration, limits, &tolerances, |step| {
-        let obs = model.evaluate(step.y1).1;
-        let (before, at_t0) = forces;
-        if let Some(prev) = previous
-            .filter(|_| at_t0 > before && at_t0 >= obs.race_force && acc.holds_peak(step.t0, at_t0))
-        {
-            let here = step.dense();
-            let (t, f_n) = locate_peak(&prev, &here, |y| {
-                peak_evaluations += 1;
-                model.evaluate(y).1.race_force
-            });
-            acc.force_at(t, f_n);
+    let outcome = integrate(system, 0.0, y0, duration, limits, &tolerances, |step| {
+        let (dy1, obs) = system.forces(step.y1);
+        let y_mid = step.interpolate(0.5 * (step.t0 + step.t1));
+        let (dy_mid, obs_mid) = system.forces(&y_mid);
+        energy_evaluations += 1;
+        let middle = system.powers(&y_mid, &dy_mid, &obs_mid);
+        let end = system.powers(step.y1, &dy1, &obs);
+        for k in 0..P {
+            let work = ledgers[k].step(step.t1 - step.t0, &middle[k], &end[k]);
+            thermal[k].step(step.t1 - step.t0, &work);
         }
-        forces = (at_t0, obs.race_force);
-        previous = Some(step.dense());
-        let buffer_penetration = obs.buffer_gap.map_or(0.0, |g| g.penetration);
-        for (penetration_m, limit_m) in [
-            (obs.race_gap.penetration, diverged_race),
-            (buffer_penetration, diverged_buffer),
-        ] {
-            if penetration_m > limit_m {
-                return Err(StopCause::Diverged {
-                    t: step.t1,
-                    penetration_m,
-                    limit_m,
+        for k in 0..P {
+            let (before, at_t0) = forces[k];
+            if let Some(prev) = previous.as_ref().filter(|_| {
+                at_t0 > before
+                    && at_t0 >= obs[k].race_force
+                    && observers[k].holds_peak(step.t0, at_t0)
+            }) {
+                let here = step.dense();
+                let (t, f_n) = locate_peak(prev, &here, |y| {
+                    peak_evaluations += 1;
+                    system.forces(y).1[k].race_force
                 });
+                let y_peak = if t < here.t0 {
+                    prev.interpolate(t)
+                } else {
+                    here.interpolate(t)
+                };
+                peak_evaluations += 1;
+                let at_peak = system.forces(&y_peak).1;
+                observers[k].peak(t, f_n, &system.plane_state(&y_peak, k), &at_peak[k]);
+            }
+            forces[k] = (at_t0, obs[k].race_force);
+        }
+        previous = Some(step.dense());
+        for (o, (diverged_race, diverged_buffer)) in obs.iter().zip(diverged) {
+            let buffer_penetration = o.buffer_gap.map_or(0.0, |g| g.penetration);
+            for (penetration_m, limit_m) in [
+                (o.race_gap.penetration, diverged_race),
+                (buffer_penetration, diverged_buffer),
+            ] {
+                if penetration_m > limit_m {
+                    return Err(StopCause::Diverged {
+                        t: step.t1,
+                        penetration_m,
+                        limit_m,
+                    });
+                }
             }
         }
         if record_trace {
@@ -303,25 +281,34 @@ fn integrate_drop(
                 if t > step.t1 || t > duration {
                     break;
                 }
-                trace.push(sample(t, &step.interpolate(t)));
+                sample(t, &step.interpolate(t), &mut trace);
                 next_sample += 1;
             }
         }
-        acc.step(step.t0, step.t1, step.y1, &obs);
+        for (k, observer) in observers.iter_mut().enumerate() {
+            observer.step(step.t0, step.t1, &system.plane_state(step.y1, k), &obs[k]);
+        }
         Ok(())
     });
-    let wall = started.elapsed().as_secs_f64();
-    let (y_end, stats) = outcome.map_err(Error::Simulation)?;
-    let mut metrics = acc.finish(&y_end, &steady.pre_drop(problem), duration);
-    metrics.steps_accepted = stats.accepted;
-    metrics.steps_rejected = stats.rejected;
-    // Each force evaluation locating a peak costs about one right-hand side.
-    metrics.rhs_evaluations = stats.rhs_evaluations + peak_evaluations;
-    metrics.wall_time_s = wall;
-    Ok(DropResult {
-        metrics,
-        steady,
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let (end_state, stats) = outcome.map_err(Error::Simulation)?;
+    let (first, others) = ledgers
+        .split_first_mut()
+        .expect("a drop has a bearing plane");
+    for other in others.iter() {
+        first.absorb(other);
+    }
+    Ok(Integration {
+        end_state,
         trace,
+        energy: first.finish(system.mechanical_energy(&end_state)),
+        thermal,
+        stats: Stats {
+            // Each force evaluation locating a peak costs about one right-hand side.
+            rhs_evaluations: stats.rhs_evaluations + peak_evaluations + energy_evaluations,
+            ..stats
+        },
+        wall_time_s,
     })
 }
 
@@ -332,10 +319,10 @@ const PEAK_ITERATIONS: usize = 40;
 /// The largest `force` on the continuous extension over the two steps `first` and `second`
 /// (consecutive: `first.t1 == second.t0`), by golden-section search: the time and the force.
 /// Never below the force at their common end, where the search starts.
-fn locate_peak(
-    first: &Dense<N>,
-    second: &Dense<N>,
-    mut force: impl FnMut(&State) -> f64,
+fn locate_peak<const M: usize>(
+    first: &Dense<M>,
+    second: &Dense<M>,
+    mut force: impl FnMut(&SVector<f64, M>) -> f64,
 ) -> (f64, f64) {
     let mut at = |t: f64| {
         let y = if t < second.t0 {
@@ -401,9 +388,11 @@ pub const TRACE_HEADER: [&str; 25] = [
     "sleeve_angle_rad",
 ];
 
-/// Writes the trace as CSV; the file appears complete or not at all (written beside, then
+/// Writes the traces of a drop's bearing planes (each with its plane name, sampled at the
+/// same times) as CSV: one plane's under [`TRACE_HEADER`], more with every column but `t_s`
+/// named `{plane}_{column}`. The file appears complete or not at all (written beside, then
 /// renamed).
-pub fn write_trace(path: &Path, trace: &[Sample]) -> Result<()> {
+pub fn write_trace(path: &Path, planes: &[(&str, &[Sample])]) -> Result<()> {
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
@@ -411,28 +400,21 @@ pub fn write_trace(path: &Path, trace: &[Sample]) -> Result<()> {
     let partial = path.with_extension("csv.partial");
     let file = std::fs::File::create(&partial).map_err(io)?;
     let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "{}", TRACE_HEADER.join(",")).map_err(io)?;
-    for s in trace {
-        let mut row = String::with_capacity(400);
-        row.push_str(&format!("{:.9e}", s.t));
-        for i in 0..N {
-            row.push_str(&format!(",{:.9e}", s.y[i]));
+    let mut header = vec![TRACE_HEADER[0].to_string()];
+    for (plane, _) in planes {
+        header.extend(TRACE_HEADER[1..].iter().map(|c| match planes.len() {
+            1 => c.to_string(),
+            _ => format!("{plane}_{c}"),
+        }));
+    }
+    writeln!(out, "{}", header.join(",")).map_err(io)?;
+    let rows = planes.iter().map(|(_, t)| t.len()).min().unwrap_or(0);
+    for i in 0..rows {
+        let mut row = String::with_capacity(400 * planes.len());
+        row.push_str(&format!("{:.9e}", planes[0].1[i].t));
+        for (_, trace) in planes {
+            push_sample(&mut row, &trace[i]);
         }
-        let d = Vector2::new(
-            s.y[idx::SLEEVE] - s.y[idx::RACE],
-            s.y[idx::SLEEVE + 1] - s.y[idx::RACE + 1],
-        );
-        row.push_str(&format!(
-            ",{:.9e},{:.9e},{:.9e},{:.9e},{},{:.9e},{:.9e},{:.9e}",
-            s.race_force,
-            s.rotor_sleeve_force,
-            s.friction_force,
-            s.slip_velocity,
-            u8::from(s.stick),
-            s.bearing_stiffness.x,
-            s.bearing_stiffness.y,
-            d.y.atan2(d.x),
-        ));
         writeln!(out, "{row}").map_err(io)?;
     }
     out.flush().map_err(io)?;
@@ -440,51 +422,24 @@ pub fn write_trace(path: &Path, trace: &[Sample]) -> Result<()> {
     std::fs::rename(&partial, path).map_err(io)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::problem::ProblemDoc;
-
-    /// A buffer so soft that the levitated sleeve sags 0.39 mm into a 0.125 mm race clearance.
-    fn sagging_sleeve() -> Problem {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.toml");
-        let mut doc = ProblemDoc::load(Path::new(path)).expect("bundled problem loads");
-        for (key, value) in [
-            ("buffer.stiffness_n_per_m", 1e4),
-            ("buffer.damping_n_s_per_m", 500.0),
-            ("rotor.speed_rpm", 20000.0),
-            ("simulation.duration_s", 0.01),
-        ] {
-            doc.set_f64(key, value, "test").expect("valid override");
-        }
-        doc.resolve().expect("valid problem")
+/// Appends the columns of sample `s` after `t_s` to a CSV row.
+fn push_sample(row: &mut String, s: &Sample) {
+    for i in 0..N {
+        row.push_str(&format!(",{:.9e}", s.y[i]));
     }
-
-    #[test]
-    fn a_drop_that_starts_in_contact_peaks_at_the_initial_contact_force() {
-        let problem = sagging_sleeve();
-        let steady = SteadyState::of(&problem);
-        let y0 = initial_state(&problem, &steady);
-        // Eq. 10 written out afresh: K_c delta^(10/9) (1 + 1.5 alpha delta').
-        let d = Vector2::new(y0[idx::SLEEVE], y0[idx::SLEEVE + 1]);
-        let v = Vector2::new(y0[idx::SLEEVE_V], y0[idx::SLEEVE_V + 1]);
-        let delta = d.norm() - problem.sleeve.race_clearance_m;
-        let rate = v.dot(&d) / d.norm();
-        let contact = &problem.contact;
-        let f0 = contact.stiffness_n_per_m10_9
-            * delta.powf(10.0 / 9.0)
-            * (1.0 + 1.5 * contact.damping_alpha_s_per_m * rate);
-        assert!(delta > 3e-4, "the sleeve starts {delta:.3e} m deep");
-        let metrics = simulate(&problem, false).expect("drop runs").metrics;
-        assert!(metrics.pre_drop_contact);
-        // The peak is the force at t = 0 (82.39 kN), whatever the tolerance: without the
-        // initial state it was the force at the end of the first step, 78.1 kN.
-        assert!(
-            (metrics.peak_contact_force_n - f0).abs() <= 1e-9 * f0,
-            "peak {} N against F_n(0) = {f0} N",
-            metrics.peak_contact_force_n
-        );
-        assert_eq!(metrics.peak_contact_force_time_s, 0.0);
-        assert_eq!(metrics.first_impact_peak_n, metrics.peak_contact_force_n);
-    }
+    let d = Vector2::new(
+        s.y[idx::SLEEVE] - s.y[idx::RACE],
+        s.y[idx::SLEEVE + 1] - s.y[idx::RACE + 1],
+    );
+    row.push_str(&format!(
+        ",{:.9e},{:.9e},{:.9e},{:.9e},{},{:.9e},{:.9e},{:.9e}",
+        s.race_force,
+        s.rotor_sleeve_force,
+        s.friction_force,
+        s.slip_velocity,
+        u8::from(s.stick),
+        s.bearing_stiffness.x,
+        s.bearing_stiffness.y,
+        d.y.atan2(d.x),
+    ));
 }

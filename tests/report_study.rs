@@ -11,15 +11,22 @@ use rotordrop::progress::Quiet;
 use rotordrop::report::{build_report, format_number};
 use rotordrop::study::Study;
 
-/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations) with its
-/// results under `dir`.
+/// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations, 32
+/// uncertainty samples) with its results under `dir`.
 fn small_study(dir: &Path) -> Study {
     let text = format!(
         r#"extends = "{}"
 [simulation]
 duration_s = 0.05
+# The catcher-bearing section spins the recommended design down: to 19000 rpm, not to rest,
+# so that the report stays a test of the page rather than of a 300 s spin-down.
+rest_speed_rpm = 19000.0
 [optimise]
 max_evals = 12
+[uncertainty]
+samples = 32
+sensitivity_samples = 16
+bootstrap = 200
 [sweep]
 [[sweep.axis]]
 key = "buffer.stiffness_n_per_m"
@@ -33,7 +40,7 @@ min = 0.0
 max = 10000.0
 points = 3
 "#,
-        common::problem_path("paper.toml").display()
+        common::two_speed_paper(dir).display()
     );
     let path = dir.join("small.toml");
     std::fs::write(&path, text).unwrap();
@@ -42,7 +49,7 @@ points = 3
     study
 }
 
-const FIGURES: [&str; 11] = [
+const FIGURES: [&str; 14] = [
     "force-map-1",
     "force-map-2",
     "collision-map-1",
@@ -54,6 +61,9 @@ const FIGURES: [&str; 11] = [
     "time-1",
     "time-2",
     "convergence",
+    "cb-spin-down",
+    "cb-energy",
+    "uncertainty-sensitivity",
 ];
 
 #[test]
@@ -90,9 +100,34 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         "Sensitivity",
         "Comparison with the paper",
         "Numerical convergence",
+        "Catcher bearing",
+        "Robustness: uncertainty",
     ] {
         assert!(md.contains(heading), "no {heading} section");
     }
+    // The catcher-bearing compliance table lists every criterion with a verdict.
+    for criterion in [
+        "| peak load per bearing against C\\_0 |",
+        "| contact stress of the most loaded ball |",
+        "| temperature rise (race or sleeve) |",
+        "| internal clearance after thermal growth |",
+        "| rotor orbit inside the AMB gap |",
+        "| no whirl over the spin-down |",
+        "| drops survived (fatigue, L10) |",
+    ] {
+        assert!(md.contains(criterion), "no `{criterion}` row: {md}");
+    }
+    // Every margin is a finite fraction, the clearances' of their cold values.
+    assert!(!md.contains("inf %") && !md.contains("NaN"), "{md}");
+    // The bundled bearing is rated, so its fatigue life is estimated, against 10 drops.
+    let drops = md
+        .lines()
+        .find(|l| l.starts_with("| drops survived"))
+        .expect("the drops row");
+    assert!(
+        !drops.contains("not estimated") && drops.contains("| &gt; 10 |"),
+        "{drops}"
+    );
     // Without a buffer the catcher bearing takes some 15 x its static rating at 30000 rpm
     // (33.6 kN against C_0 = 2.3 kN measured): a drop outside the elastic ball law's validity,
     // listed beside its orbit.
@@ -207,7 +242,7 @@ fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
     let path = dir.path().join("bad.toml");
     let text = format!(
         "extends = \"{}\"\n[[report.design]]\nlabel = \"typo\"\n\"buffer.stifness_n_per_m\" = 1e6\n",
-        common::problem_path("paper.toml").display()
+        common::two_speed_paper(dir.path()).display()
     );
     std::fs::write(&path, text).unwrap();
     let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();

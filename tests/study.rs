@@ -26,9 +26,12 @@ fn study_of(path: &Path, sets: &[&str]) -> Study {
     Study::from_doc(doc).expect("study is valid")
 }
 
-/// `problems/paper.toml` as a study, with overrides.
+/// The paper's two-speed study on `problems/paper.toml` ([`common::TWO_SPEEDS`]), with
+/// overrides.
 fn paper_study(sets: &[&str]) -> Study {
-    study_of(&common::problem_path("paper.toml"), sets)
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    let dir = DIR.get_or_init(|| tempfile::tempdir().expect("temp dir"));
+    study_of(&common::two_speed_paper(dir.path()), sets)
 }
 
 /// paper.toml's study on 0.02 s drops: cheap, and still two scenarios.
@@ -275,15 +278,20 @@ fn three_shards_merge_into_the_unsharded_sweep_and_a_missing_shard_is_listed() {
     assert_eq!(rows(&merged), rows(&reference));
 
     let partial = dir.path().join("partial.csv");
-    let summary = study::merge(&shards[..2], &partial, Some(&study)).unwrap();
-    let third: Vec<String> = shard(3, 3)
-        .select(&study::sweep_cases(&study).unwrap())
-        .iter()
-        .map(|c| c.id.clone())
-        .collect();
-    let missing: Vec<String> = summary.missing.iter().map(|c| c.id.clone()).collect();
-    assert_eq!(missing, third);
-    assert_eq!(summary.rows, 8);
+    let err = study::merge(&shards[..2], &partial, Some(&study)).unwrap_err();
+    assert_eq!(err.exit_code(), 1);
+    let message = err.to_string();
+    let cases = study::sweep_cases(&study).unwrap();
+    let third = shard(3, 3).select(&cases);
+    let listed: Vec<String> = third.iter().map(|c| format!("missing: {c}")).collect();
+    let lines: Vec<&str> = message.lines().skip(1).map(str::trim).collect();
+    assert_eq!(lines, listed, "{message}");
+    assert!(
+        message.contains("8 rows written") && message.contains("4 cases are missing"),
+        "{message}"
+    );
+    // The partial merge is written all the same, so that it may be repeated as shards end.
+    assert_eq!(rows(&partial).len(), 8);
 }
 
 #[test]
@@ -342,11 +350,18 @@ fn scenarios_combine_and_aggregate_as_declared() {
     let vary = "[scenarios.vary]\n\"rotor.speed_rpm\" = [20000.0, 30000.0]\n\
                 \"contact.friction_dynamic\" = [0.1, 0.2]\n";
     let design = [(KF.to_string(), 1e6), (CF.to_string(), 2000.0)];
+    // The base's one-value drop phase list is a setting of every scenario, not compared here.
     let overrides = |study: &Study| -> Vec<Vec<(String, f64)>> {
         study
             .scenarios
             .iter()
-            .map(|s| s.overrides.clone())
+            .map(|s| {
+                s.overrides
+                    .iter()
+                    .filter(|(k, _)| k != "amb.drop_phase_deg")
+                    .cloned()
+                    .collect()
+            })
             .collect()
     };
     let pair = |mu: f64, rpm: f64| {
@@ -595,7 +610,7 @@ fn stopped_drops_carry_their_numbers() {
             doc.set_assignment(s).unwrap();
         }
         let problem = doc.resolve().unwrap();
-        let err = rotordrop::simulation::simulate(&problem, false).unwrap_err();
+        let err = rotordrop::measure::simulate(&problem, false).unwrap_err();
         (problem, err)
     };
     let (problem, err) = simulate(&[

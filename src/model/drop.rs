@@ -5,9 +5,9 @@ use nalgebra::Vector2;
 
 use super::bearing::{BallSet, Drag};
 use super::contact::{ContactLaw, Gap};
+use super::energy::Powers;
 use super::friction::FrictionModel;
 use super::{idx, State};
-use crate::integrator::OdeSystem;
 use crate::problem::{BufferKind, Problem, SlipKinematics};
 
 /// Everything the drop's right-hand side computes besides the derivative, for metrics and
@@ -221,6 +221,46 @@ impl DropModel {
         (dy, obs)
     }
 
+    /// The power of every dissipation and of every force without a potential in state `y`,
+    /// with `dy` and `obs` what [`DropModel::evaluate`] gives for it (docs/model.md, "Energy
+    /// accounting").
+    pub fn powers(&self, y: &State, dy: &State, obs: &Observables) -> Powers {
+        let v_r = vec(y, idx::ROTOR_V);
+        let v_s = vec(y, idx::SLEEVE_V);
+        let v_b = vec(y, idx::RACE_V);
+        let (omega_r, omega_b) = (y[idx::ROTOR_SPIN], y[idx::RACE_SPIN]);
+        let n = obs.race_gap.normal;
+        let t = Vector2::new(-n.y, n.x);
+        let full_slip = self.r_s * omega_r - self.r_b * omega_b + (v_s - v_b).dot(&t);
+        let (sin_r, cos_r) = y[idx::ROTOR_ANGLE].sin_cos();
+        let u = (Vector2::new(cos_r, sin_r) * (omega_r * omega_r)
+            + Vector2::new(sin_r, -cos_r) * dy[idx::ROTOR_SPIN])
+            * (self.m_r * self.e_r);
+        let (buffer_damping, buffer_contact, carrier) = match (self.buffer, obs.buffer_gap) {
+            (BufferKind::Elastic, Some(gap)) => (
+                self.c_f * (v_r - v_s).norm_squared(),
+                self.contact.damping_power(&gap),
+                v_r,
+            ),
+            _ => (0.0, 0.0, v_s),
+        };
+        Powers {
+            friction: obs.friction_force * full_slip,
+            contact_damping: self.contact.damping_power(&obs.race_gap) + buffer_contact,
+            buffer_damping,
+            drag: self.drag.torque(obs.race_force, omega_b) * omega_b,
+            support_damping: self.c_b * v_b.norm_squared(),
+            unbalance: u.dot(&carrier),
+            ball_set: self.balls.unstored_power(
+                vec(y, idx::RACE),
+                v_b,
+                y[idx::RACE_ANGLE],
+                omega_b,
+                obs.ball_force,
+            ),
+        }
+    }
+
     /// Total mechanical energy (J): kinetic, buffer spring, both contacts, Hertz balls and
     /// gravity. It is conserved when damping, friction, drag and unbalance are off and the
     /// catcher bearing has the Hertz form, which is what checks the integration.
@@ -255,9 +295,57 @@ impl DropModel {
     }
 }
 
-impl OdeSystem<{ super::N }> for DropModel {
-    #[inline]
-    fn rhs(&self, _t: f64, y: &State) -> State {
-        self.evaluate(y).0
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bundled problem with full slip kinematics and no unbalance.
+    fn full_slip() -> Problem {
+        crate::problem::bundled(&["model.slip=\"full\"", "rotor.eccentricity_m=0"])
+    }
+
+    /// `v_slip` from its definition: the surface speeds plus the sleeve's motion along the
+    /// contact's tangent, `t` a quarter turn from `n = (p_s - p_b) / |p_s - p_b|`.
+    fn slip(problem: &Problem, y: &State) -> f64 {
+        let r_b = problem.catcher_bearing.bore_diameter_m / 2.0;
+        let r_s = r_b - problem.sleeve.race_clearance_m;
+        let d = vec(y, idx::SLEEVE) - vec(y, idx::RACE);
+        let n = d / d.norm();
+        let t = Vector2::new(-n.y, n.x);
+        let dv = vec(y, idx::SLEEVE_V) - vec(y, idx::RACE_V);
+        r_s * y[idx::ROTOR_SPIN] - r_b * y[idx::RACE_SPIN] + dv.dot(&t)
+    }
+
+    #[test]
+    fn in_stick_under_full_slip_the_slip_stays_zero_while_the_contact_turns() {
+        // The sleeve pressed 1 um into the race at the bottom and moving across it, both
+        // along and into the contact, so that the contact direction turns; the spins are set
+        // so that the surfaces roll. The stick force must hold the slip at zero: its rate
+        // along the trajectory, by central differences, vanishes.
+        let problem = full_slip();
+        let model = DropModel::new(&problem);
+        let c = problem.sleeve.race_clearance_m;
+        let mut y = State::zeros();
+        y[idx::SLEEVE] = c + 1e-6;
+        y[idx::ROTOR] = c + 1e-6;
+        y[idx::SLEEVE_V] = 2e-3;
+        y[idx::SLEEVE_V + 1] = 0.01;
+        y[idx::ROTOR_V] = 2e-3;
+        y[idx::ROTOR_V + 1] = 0.01;
+        y[idx::ROTOR_SPIN] = 2000.0;
+        let r_b = problem.catcher_bearing.bore_diameter_m / 2.0;
+        y[idx::RACE_SPIN] = (slip(&problem, &y) + r_b * y[idx::RACE_SPIN]) / r_b;
+        assert!(slip(&problem, &y).abs() < 1e-12);
+        let (dy, obs) = model.evaluate(&y);
+        assert!(obs.stick, "{obs:?}");
+        let h = 1e-9;
+        let rate = (slip(&problem, &(y + dy * h)) - slip(&problem, &(y - dy * h))) / (2.0 * h);
+        // The contact's turning alone would change the slip at (dv.t)(dv.n) / |d| =
+        // 0.16 m/s^2; measured: 2.3e-6 m/s^2, the differences' rounding.
+        let turning = 0.01 * 2e-3 / (c + 1e-6);
+        assert!(
+            rate.abs() < 1e-4 * turning,
+            "{rate} m/s^2 against {turning}"
+        );
     }
 }

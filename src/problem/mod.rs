@@ -8,12 +8,14 @@
 mod load;
 mod scenario;
 mod schema;
+mod thermal;
 mod two_plane;
 mod validate;
 
 pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
 pub use scenario::Scenario;
 pub use schema::*;
+pub use thermal::ThermalProperties;
 pub use two_plane::{Plane, PlaneAmb, RigidRotor, TwoPlane};
 
 use serde::{Deserialize, Serialize};
@@ -47,6 +49,9 @@ pub struct Problem {
     pub simulation: Simulation,
     /// Metric windows.
     pub metrics: MetricsOptions,
+    /// Heat capacities and conductances of the race and sleeve (optional section).
+    #[serde(default)]
+    pub thermal: ThermalProperties,
     /// The two-plane rotor, resolved from the `[two_plane]` section and the shared sections
     /// when `model.rotor = "two_plane"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -58,4 +63,15 @@ impl Problem {
     pub fn spin_speed_rad_per_s(&self) -> f64 {
         self.rotor.speed_rpm * std::f64::consts::PI / 30.0
     }
+}
+
+/// The bundled `problems/paper.toml` with `overrides` (`--set` assignments), for unit tests.
+#[cfg(test)]
+pub(crate) fn bundled(overrides: &[&str]) -> Problem {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+    let mut doc = ProblemDoc::load(&path).expect("bundled problem loads");
+    for set in overrides {
+        doc.set_assignment(set).expect("a valid override");
+    }
+    doc.resolve().expect("bundled problem resolves")
 }

@@ -97,6 +97,10 @@ pub struct CatcherBearing {
     pub damping_n_s_per_m: f64,
     /// `C_0` (N): static load rating of one bearing, for the overload flag. MODEL.md 6: 2.3 kN.
     pub static_load_rating_n: f64,
+    /// `C` (N): basic dynamic load rating of one bearing (ISO 281), for the fatigue estimate
+    /// of the drops the bearing survives; that estimate is not made when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamic_load_rating_n: Option<f64>,
     /// Palmgren load factor `f_l`. MODEL.md 6: 0.001.
     pub palmgren_f_l: f64,
     /// Palmgren lubrication factor `f_0`. MODEL.md 6: 2.0.
@@ -243,6 +247,35 @@ pub struct Simulation {
     /// What a drop does when its own figures may not be converged (docs/accuracy.md).
     #[serde(default)]
     pub accuracy_guard: AccuracyGuard,
+    /// Where the run ends: after `duration_s`, or when the rotor comes to rest.
+    #[serde(default)]
+    pub until: Until,
+    /// Rotor speed (rpm, magnitude) at which a spin-down counts as at rest. Default 100.
+    #[serde(default = "default_rest_speed_rpm")]
+    pub rest_speed_rpm: f64,
+    /// Longest stretch of a spin-down the averaged model takes between two full-dynamics
+    /// checks (s). Default 2.
+    #[serde(default = "default_check_interval_s")]
+    pub check_interval_s: f64,
+}
+
+fn default_rest_speed_rpm() -> f64 {
+    100.0
+}
+
+fn default_check_interval_s() -> f64 {
+    2.0
+}
+
+/// Where a run ends (docs/model.md, "Spin-down").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Until {
+    /// After `simulation.duration_s`: the drop alone.
+    #[default]
+    Duration,
+    /// The drop, then the spin-down until the rotor falls to `simulation.rest_speed_rpm`.
+    Rest,
 }
 
 impl Simulation {

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 use toml::{Table, Value};
 
-use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve};
+use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve, Until};
 use super::{Problem, ProblemDoc};
 use crate::Result;
 
@@ -94,6 +94,13 @@ impl ProblemDoc {
                 ))
             }
             (RotorKind::TwoPlane, true) => {}
+        }
+        if problem.simulation.until == Until::Rest {
+            return Err(self.invalid(
+                "simulation.until",
+                "\"drop\" for a two-plane rotor: the spin-down model (docs/model.md, \
+                 \"Spin-down\") averages one bearing plane's rolling and rocking",
+            ));
         }
         let section: Section = self.deserialize_part(SECTION)?;
         let mut planes = Vec::with_capacity(2);
@@ -231,6 +238,35 @@ impl TwoPlane {
     /// Planes A and B.
     pub fn planes(&self) -> [&Plane; 2] {
         [&self.a, &self.b]
+    }
+
+    /// The share of the rotor's weight the catcher bearing of plane `k` carries at rest, by
+    /// the lever rule about the other plane's bearing; 0 or 1 when the mass centre lies
+    /// outside the bearings, where one bearing would carry it all.
+    pub fn rest_share(&self, k: usize) -> f64 {
+        let [here, other] = [self.planes()[k], self.planes()[1 - k]];
+        ((other.cb_position_m - self.rotor.mass_centre_m)
+            / (other.cb_position_m - here.cb_position_m))
+            .clamp(0.0, 1.0)
+    }
+
+    /// The planar machine bearing plane `k` stands for, for its metrics and its heat
+    /// (docs/model.md, "Two bearing planes"): `problem` with the plane's own AMB, sleeve,
+    /// buffer, catcher bearing and contact, and as rotor mass the share of it the plane's
+    /// bearing carries at rest.
+    pub fn plane_problem(&self, problem: &Problem, k: usize) -> Problem {
+        let plane = self.planes()[k];
+        let mut seen = problem.clone();
+        seen.two_plane = None;
+        seen.rotor.mass_kg = self.rotor.mass_kg * self.rest_share(k);
+        seen.amb.stiffness_n_per_m = plane.amb.stiffness_n_per_m;
+        seen.amb.damping_n_s_per_m = plane.amb.damping_n_s_per_m;
+        seen.amb.air_gap_m = plane.amb.air_gap_m;
+        seen.sleeve = plane.sleeve.clone();
+        seen.buffer = plane.buffer.clone();
+        seen.catcher_bearing = plane.catcher_bearing.clone();
+        seen.contact = plane.contact.clone();
+        seen
     }
 }
 

@@ -4,11 +4,14 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use super::bearing::bearing_section;
+use super::robustness::robustness_section;
 use super::sections::{
     collision_section, convergence_section, optimisation_section, orbit_section, paper_section,
     provenance_section, recommendation_section, recommendation_warnings, sensitivity_section,
     time_section, window_section,
 };
+use super::uncertainty::uncertainty_section;
 use super::Report;
 use crate::progress::Observer;
 use crate::study::{gather, Study, SENSITIVITY_STEP};
@@ -53,20 +56,38 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             SENSITIVITY_STEP * 100.0
         ));
     }
+    let mut sections = vec![recommendation_section(
+        study,
+        optimum,
+        &results.window,
+        grid,
+        &warnings,
+    )];
+    if let Some(r) = &results.robustness {
+        sections.push(robustness_section(study, r)?);
+    }
+    if let Some(summary) = results
+        .uncertainty
+        .as_ref()
+        .and_then(|u| u.summary.as_ref())
+    {
+        sections.push(uncertainty_section(summary)?);
+    }
+    sections.extend([
+        window_section(study, optimum, &results.window, grid, paper)?,
+        collision_section(study, optimum, grid, paper)?,
+        orbit_section(study, &results.shown)?,
+        time_section(study, &results.shown)?,
+        bearing_section(study, &results.bearing)?,
+        sensitivity_section(&results.sensitivity),
+        optimisation_section(optimum, grid)?,
+        convergence_section(&results.convergence),
+        paper_section(optimum, grid, paper),
+        provenance_section(study, &results.swept.path, &optimum.log),
+    ]);
     let report = Report {
         title: format!("Elastic-buffer design report: {}", study.doc.origin()),
-        sections: vec![
-            recommendation_section(study, optimum, &results.window, grid, &warnings),
-            window_section(study, optimum, &results.window, grid, paper)?,
-            collision_section(study, optimum, grid, paper)?,
-            orbit_section(study, &results.shown)?,
-            time_section(study, &results.shown)?,
-            sensitivity_section(&results.sensitivity),
-            optimisation_section(optimum, grid)?,
-            convergence_section(&results.convergence),
-            paper_section(optimum, grid, paper),
-            provenance_section(study, &results.swept.path, &optimum.log),
-        ],
+        sections,
     };
     super::write_report(&report, dir)?;
     Ok(ReportOutcome {

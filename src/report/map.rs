@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_title, Mesh, TITLE_H};
 use super::colour::{viridis, ColourScale, MISSING_COLOUR, MISSING_HATCH, ZERO_COLOUR};
 use super::draw::{
-    draw_dot, draw_legend, draw_star, format_number, invalid, legend_height, log_ticks, nice_ticks,
+    broken, draw_dot, draw_legend, draw_star, format_number, legend_height, log_ticks, nice_ticks,
     svg, Area, Axis, AxisMap, Drawn, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
 use crate::study::PAPER_WINDOW;
@@ -47,6 +47,9 @@ pub struct MapFigure {
     pub optimum: Option<MapMarker>,
     /// A reference design window, drawn as a dashed rectangle.
     pub reference: Option<MapWindow>,
+    /// The tolerance box of the optimum, drawn as a solid rectangle.
+    #[serde(default)]
+    pub tolerance_box: Option<MapWindow>,
 }
 
 /// One axis of a map: what it shows, in which unit, on which scale, at which grid values.
@@ -242,7 +245,8 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
 
         let (xr, yr) = (chart.x_range(), chart.y_range());
         let clip = |p: (f64, f64)| (p.0.clamp(xr.start, xr.end), p.1.clamp(yr.start, yr.end));
-        if let Some(w) = &fig.reference {
+        for (w, dashed) in [(&fig.reference, true), (&fig.tolerance_box, false)] {
+            let Some(w) = w else { continue };
             let (a, b) = (
                 clip((x.to_plot(w.x[0]), y.to_plot(w.y[0]))),
                 clip((x.to_plot(w.x[1]), y.to_plot(w.y[1]))),
@@ -252,12 +256,19 @@ pub fn render_map(fig: &MapFigure) -> crate::Result<String> {
                 corners.clone(),
                 WHITE.stroke_width(4),
             )))?;
-            chart.draw_series(std::iter::once(DashedPathElement::new(
-                corners,
-                9,
-                6,
-                BLACK.stroke_width(2),
-            )))?;
+            if dashed {
+                chart.draw_series(std::iter::once(DashedPathElement::new(
+                    corners,
+                    9,
+                    6,
+                    BLACK.stroke_width(2),
+                )))?;
+            } else {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    corners,
+                    BLACK.stroke_width(2),
+                )))?;
+            }
         }
         if let Some(m) = fig.optimum.as_ref().filter(|_| optimum_inside) {
             draw_star(root, chart.backend_coord(&(x.to_plot(m.x), y.to_plot(m.y))))?;
@@ -374,6 +385,9 @@ fn legend_entries(fig: &MapFigure, fills: &[Vec<Fill>], optimum_inside: bool) ->
     if let Some(w) = &fig.reference {
         push(Swatch::Dashed(BLACK), w.label.clone());
     }
+    if let Some(w) = &fig.tolerance_box {
+        push(Swatch::Line(BLACK), w.label.clone());
+    }
     if let Some(m) = &fig.optimum {
         let at = format!("{}, {}", fig.x.at(m.x), fig.y.at(m.y));
         let label = if optimum_inside {
@@ -444,7 +458,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
             || v.windows(2).any(|w| w[1] <= w[0])
             || v.iter().any(|x| axis.misplaced(*x))
         {
-            return Err(invalid(
+            return Err(broken(
                 t,
                 key,
                 format!("{v:?}"),
@@ -461,7 +475,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
         rows.len() == fig.y.values.len() && rows.iter().all(|r| r.len() == fig.x.values.len())
     }
     if !shaped(&fig.values, fig) {
-        return Err(invalid(
+        return Err(broken(
             t,
             "values",
             format!("{} rows", fig.values.len()),
@@ -469,7 +483,7 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
         ));
     }
     if let Some(v) = fig.values.iter().flatten().find(|v| v.is_infinite()) {
-        return Err(invalid(
+        return Err(broken(
             t,
             "values",
             v,
@@ -478,12 +492,12 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
     }
     if let Some(f) = &fig.feasible {
         if !shaped(f, fig) {
-            return Err(invalid(t, "feasible", format!("{} rows", f.len()), &shape));
+            return Err(broken(t, "feasible", format!("{} rows", f.len()), &shape));
         }
     }
     if let Some(m) = &fig.optimum {
         if fig.x.misplaced(m.x) || fig.y.misplaced(m.y) {
-            return Err(invalid(
+            return Err(broken(
                 t,
                 "optimum",
                 format!("({}, {})", m.x, m.y),
@@ -491,12 +505,16 @@ fn validate(fig: &MapFigure) -> crate::Result<()> {
             ));
         }
     }
-    if let Some(w) = &fig.reference {
+    for (w, name) in [
+        (&fig.reference, "reference"),
+        (&fig.tolerance_box, "tolerance_box"),
+    ] {
+        let Some(w) = w else { continue };
         let bad = |a: &MapAxis, b: [f64; 2]| a.misplaced(b[0]) || a.misplaced(b[1]) || b[1] <= b[0];
         if bad(&fig.x, w.x) || bad(&fig.y, w.y) {
-            return Err(invalid(
+            return Err(broken(
                 t,
-                "reference",
+                name,
                 format!("{:?} × {:?}", w.x, w.y),
                 "finite bounds [low, high] with low < high, positive on a log axis",
             ));

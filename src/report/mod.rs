@@ -6,6 +6,7 @@
 //! SVG `<text>` elements naming `sans-serif`, and the browser that opens the report lays them
 //! out (details in `draw.rs`).
 
+mod bearing;
 mod build;
 mod chart;
 mod colour;
@@ -15,8 +16,10 @@ mod map;
 mod nan;
 mod orbit;
 mod page;
+mod robustness;
 mod sections;
 mod time;
+mod uncertainty;
 
 pub use build::{build_report, ReportOutcome};
 pub use colour::ColourScale;
@@ -26,3 +29,6 @@ pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
 pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
 pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};
+pub use uncertainty::{
+    render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars,
+};

@@ -32,6 +32,30 @@ fn optimum_marker(optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapMarke
     })
 }
 
+/// The tolerance box of the optimum on a map whose two axes both carry a tolerance.
+fn tolerance_box(study: &Study, optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapWindow> {
+    let tolerance = |key: &str| {
+        study
+            .design
+            .variable
+            .iter()
+            .find(|v| v.key == key)
+            .and_then(|v| v.tolerance)
+    };
+    let (tx, ty) = (tolerance(&grid.x.key)?, tolerance(&grid.y.key)?);
+    let m = optimum_marker(optimum, grid)?;
+    Some(MapWindow {
+        x: [m.x * (1.0 - tx), m.x * (1.0 + tx)],
+        y: [m.y * (1.0 - ty), m.y * (1.0 + ty)],
+        label: format!(
+            "tolerance box of the recommended design (±{} %, ±{} %)",
+            format_number(tx * 100.0),
+            format_number(ty * 100.0)
+        ),
+    })
+    .filter(|w| w.y[0] < w.y[1])
+}
+
 /// The unit a problem key's name ends in, as printed (`_n_s_per_m` is N s/m, `_rpm` is rpm).
 fn unit_of(key: &str) -> &'static str {
     const UNITS: [(&str, &str); 9] = [
@@ -106,6 +130,7 @@ fn maps(
                 feasible: Some(grid.feasible(&s.label)),
                 optimum: optimum_marker(optimum, grid),
                 reference: (paper_window && is_buffer_grid(grid)).then(MapWindow::paper),
+                tolerance_box: tolerance_box(study, optimum, grid),
             };
             Ok(Figure {
                 id: format!("{id}-{}", n + 1),
@@ -478,14 +503,43 @@ pub(super) fn collision_section(
     })
 }
 
+/// The name of bearing plane `k` of a drop with metrics `m` in figure titles and legends:
+/// nothing for the planar model's one plane, else "bearing A" and "bearing B".
+fn plane_name(m: &Metrics, k: usize) -> Option<String> {
+    match m.bearings.get(k).map(|b| b.plane.as_str()) {
+        Some(crate::measure::PLANAR) | None => None,
+        Some(plane) => Some(format!("bearing {}", plane.to_uppercase())),
+    }
+}
+
+/// The catcher-bearing clearance and the AMB air gap of bearing plane `k` of the study's
+/// machine (m).
+fn plane_limits(study: &Study, k: usize) -> (f64, f64) {
+    match &study.base.two_plane {
+        Some(machine) => {
+            let plane = machine.planes()[k];
+            (plane.sleeve.race_clearance_m, plane.amb.air_gap_m)
+        }
+        None => (study.base.sleeve.race_clearance_m, study.base.amb.air_gap_m),
+    }
+}
+
+/// The number of bearing planes the study's machine has.
+fn plane_count(study: &Study) -> usize {
+    if study.base.two_plane.is_some() {
+        2
+    } else {
+        1
+    }
+}
+
 pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Section> {
     let mut figures = Vec::new();
     let mut warnings = Vec::new();
     for (n, design) in shown.iter().enumerate() {
-        let mut series = Vec::new();
         for run in &design.runs {
-            if let Ok((metrics, _)) = &run.drop {
-                warnings.extend(metrics.warnings.iter().map(|w| {
+            match &run.drop {
+                Ok((metrics, _)) => warnings.extend(metrics.warnings.iter().map(|w| {
                     format!(
                         "{} at {}: outside the model's validity ({}): {}",
                         design.label,
@@ -493,10 +547,24 @@ pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Sect
                         w.kind.as_str(),
                         w.message
                     )
-                }));
+                })),
+                Err(e) => warnings.push(format!(
+                    "{} at {}: {e}",
+                    design.label,
+                    speed_label(&run.scenario)
+                )),
             }
-            match &run.drop {
-                Ok((_, trace)) => series.push(OrbitSeries {
+        }
+        for k in 0..plane_count(study) {
+            let mut series = Vec::new();
+            let mut plane = None;
+            for run in &design.runs {
+                let Ok((metrics, traces)) = &run.drop else {
+                    continue;
+                };
+                plane = plane_name(metrics, k);
+                let trace = &traces[k];
+                series.push(OrbitSeries {
                     label: speed_label(&run.scenario),
                     rotor_m: trace
                         .iter()
@@ -510,29 +578,26 @@ pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Sect
                             .map(|s| [s.y[idx::SLEEVE], s.y[idx::SLEEVE + 1]])
                             .collect()
                     },
-                }),
-                Err(e) => warnings.push(format!(
-                    "{} at {}: {e}",
-                    design.label,
-                    speed_label(&run.scenario)
-                )),
+                });
             }
+            let (clearance_m, air_gap_m) = plane_limits(study, k);
+            let named = plane.map_or(design.label.clone(), |p| format!("{}, {p}", design.label));
+            let fig = OrbitFigure {
+                title: format!("Orbits: {named}"),
+                series,
+                clearance_m,
+                air_gap_m,
+            };
+            figures.push(Figure {
+                id: format!("orbit-{}{}", n + 1, ["", "-b"][k.min(1)]),
+                caption: format!("Rotor and sleeve orbits over the drop, {named}, with the CB clearance circle and the AMB air-gap circle."),
+                svg: render_orbit(&fig)?,
+            });
         }
-        let fig = OrbitFigure {
-            title: format!("Orbits: {}", design.label),
-            series,
-            clearance_m: study.base.sleeve.race_clearance_m,
-            air_gap_m: study.base.amb.air_gap_m,
-        };
-        figures.push(Figure {
-            id: format!("orbit-{}", n + 1),
-            caption: format!("Rotor and sleeve orbits over the drop, {}, with the CB clearance circle and the AMB air-gap circle.", design.label),
-            svg: render_orbit(&fig)?,
-        });
     }
     Ok(Section {
         heading: "Orbits".into(),
-        paragraphs: vec!["X points down (gravity), Y to the side; the circles are the catcher-bearing clearance c and the AMB air gap.".into()],
+        paragraphs: vec!["X points down (gravity), Y to the side; the circles are the catcher-bearing clearance c and the AMB air gap. A two-plane rotor's orbits are drawn at each catcher-bearing plane.".into()],
         tables: vec![],
         figures,
         warnings,
@@ -565,7 +630,7 @@ pub(super) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Secti
         let mut force = Vec::new();
         let mut whirl = Vec::new();
         for design in shown {
-            let Some(Ok((_, trace))) = design
+            let Some(Ok((metrics, traces))) = design
                 .runs
                 .iter()
                 .find(|r| r.scenario == scenario.label)
@@ -573,17 +638,21 @@ pub(super) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Secti
             else {
                 continue;
             };
-            let t_s: Vec<f64> = trace.iter().map(|s| s.t).collect();
-            force.push(TimeSeries {
-                label: design.label.clone(),
-                t_s: t_s.clone(),
-                y: trace.iter().map(|s| s.race_force).collect(),
-            });
-            whirl.push(TimeSeries {
-                label: design.label.clone(),
-                t_s,
-                y: whirl_revolutions(trace, spin_sign),
-            });
+            for (k, trace) in traces.iter().enumerate() {
+                let label = plane_name(metrics, k)
+                    .map_or(design.label.clone(), |p| format!("{}, {p}", design.label));
+                let t_s: Vec<f64> = trace.iter().map(|s| s.t).collect();
+                force.push(TimeSeries {
+                    label: label.clone(),
+                    t_s: t_s.clone(),
+                    y: trace.iter().map(|s| s.race_force).collect(),
+                });
+                whirl.push(TimeSeries {
+                    label,
+                    t_s,
+                    y: whirl_revolutions(trace, spin_sign),
+                });
+            }
         }
         let fig = TimeFigure {
             title: format!("Contact force and whirl, {}", speed_label(&scenario.label)),
@@ -600,7 +669,7 @@ pub(super) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Secti
         };
         figures.push(Figure {
             id: format!("time-{}", n + 1),
-            caption: format!("Sleeve-race contact force and the whirl angle of the sleeve in the race against time, {}; a falling whirl angle is backward whirl.", speed_label(&scenario.label)),
+            caption: format!("Sleeve-race contact force of each catcher bearing and the whirl angle of the sleeve in its race against time, {}; a falling whirl angle is backward whirl.", speed_label(&scenario.label)),
             svg: render_time(&fig)?,
         });
     }
@@ -675,6 +744,19 @@ pub(super) fn optimisation_section(
         vec!["drops simulated".into(), optimum.simulations.to_string()],
         vec!["best objective".into(), format_number(optimum.objective)],
     ];
+    if optimum.active_cases > 0 {
+        rows.insert(
+            2,
+            vec![
+                "rounds of scenario generation".into(),
+                format!(
+                    "{} ({} cases in the last active set; each round's best evaluated over \
+                     its whole box and ranges)",
+                    optimum.rounds, optimum.active_cases
+                ),
+            ],
+        );
+    }
     if let Some(b) = grid_best {
         rows.push(vec![
             "best feasible sweep-grid point".into(),

@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
+use super::command::{refuse_unread_overrides, Command};
+use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
-use crate::simulation::{simulate, write_trace};
+use crate::simulation::{write_trace, Sample};
 use crate::Result;
 
 /// The resolved problem and the metrics of its drop.
@@ -19,11 +21,18 @@ pub struct SingleDrop {
 /// Resolves `doc` (refusing overrides of study keys, which one drop would ignore), simulates
 /// its drop and, with `trace`, writes the sampled time history there.
 pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop> {
-    doc.refuse_study_overrides("simulate")?;
+    refuse_unread_overrides(doc, Command::Simulate)?;
     let problem = doc.resolve()?;
     let result = simulate(&problem, trace.is_some())?;
     if let Some(path) = trace {
-        write_trace(path, &result.trace)?;
+        let planes: Vec<(&str, &[Sample])> = result
+            .metrics
+            .bearings
+            .iter()
+            .zip(&result.traces)
+            .map(|(b, t)| (b.plane.as_str(), t.as_slice()))
+            .collect();
+        write_trace(path, &planes)?;
     }
     Ok(SingleDrop {
         problem,

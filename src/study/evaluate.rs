@@ -8,10 +8,10 @@ use serde::{Deserialize, Serialize};
 use super::scenarios::aggregate;
 use super::Study;
 use crate::error::StopCause;
+use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::objective::ObjectiveValue;
 use crate::problem::Scenario;
-use crate::simulation::simulate;
 use crate::Error;
 
 /// One drop of a design under a scenario.
@@ -90,8 +90,19 @@ impl Study {
         }
     }
 
-    /// Evaluates a design (values by key) over every scenario, in parallel, and aggregates.
+    /// Evaluates a design (values by key) over every scenario, in parallel, and aggregates;
+    /// over its tolerance box and scenario ranges too when the study has them
+    /// ([`Study::is_robust`]).
     pub fn evaluate(&self, design: &[(String, f64)]) -> DesignEvaluation {
+        if self.is_robust() {
+            return self.evaluate_robust(design);
+        }
+        self.evaluate_listed(design)
+    }
+
+    /// Evaluates a design exactly as given under the listed scenarios only, the ranged keys
+    /// at the problem file's values: the nominal evaluation of a robust study.
+    pub fn evaluate_listed(&self, design: &[(String, f64)]) -> DesignEvaluation {
         let per_scenario: Vec<ScenarioResult> = self
             .scenarios
             .par_iter()

@@ -6,12 +6,15 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use super::bearing::{bearing_check, BearingRun};
 use super::convergence::{convergence, Convergence};
 use super::grid::SweepGrid;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
+use super::robustness::{robustness, Robustness};
 use super::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
+use super::uncertainty::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::window::{design_window, WindowEdge};
 use super::Study;
 use crate::objective::Mode;
@@ -65,12 +68,18 @@ pub struct StudyResults {
     pub recommended: Vec<(String, f64)>,
     /// The recommended design, the listed ones and (if asked) the machine without buffer.
     pub shown: Vec<ShownDesign>,
+    /// The recommended design's drop and spin-down to rest under every scenario.
+    pub bearing: Vec<BearingRun>,
     /// The design window through the recommendation.
     pub window: Vec<WindowEdge>,
     /// The recommendation's sensitivity.
     pub sensitivity: Sensitivity,
     /// The recommendation's convergence check.
     pub convergence: Convergence,
+    /// The recommendation against the nominal optimum, when the study is robust.
+    pub robustness: Option<Robustness>,
+    /// The recommendation under the `[uncertainty]` distributions, when the file has them.
+    pub uncertainty: Option<UncertaintyOutcome>,
 }
 
 /// Runs what the report of `study` needs and is not already in its results files, telling
@@ -106,13 +115,12 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         .and_then(|s| SweepGrid::new(s, &study.scenarios, &records));
     stage("optimisation (replays the existing log)");
     let optimum = optimize(study, &optimise_options(study)?, None, observer)?;
-    let recommended: Vec<(String, f64)> = study
-        .design
-        .variable
-        .iter()
-        .map(|v| (v.key.clone(), optimum.best[&v.key]))
-        .collect();
+    let recommended = study.design.values_of(&optimum.best);
 
+    if study.is_robust() {
+        stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
+    }
+    let robustness = robustness(study, &recommended, observer)?;
     stage("drops of the designs shown");
     let mut shown = vec![show(study, "recommended", &recommended, false)];
     for listed in &spec.design {
@@ -122,10 +130,20 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     if spec.no_buffer {
         shown.push(show(study, "no buffer", &recommended, true));
     }
+    stage("spin-down of the recommended design");
+    let bearing = bearing_check(study, &recommended);
     stage("design window, sensitivity and convergence checks");
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
     let convergence = convergence(study, &recommended)?;
+    let uncertainty = match study.doc.table().get("uncertainty") {
+        Some(_) => {
+            stage("uncertainty of the recommendation (resumes from existing results)");
+            let options = UncertaintyOptions::default();
+            Some(uncertainty(study, &recommended, &options, observer)?)
+        }
+        None => None,
+    };
     Ok(StudyResults {
         spec,
         swept,
@@ -133,15 +151,18 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         optimum,
         recommended,
         shown,
+        bearing,
         window,
         sensitivity,
         convergence,
+        robustness,
+        uncertainty,
     })
 }
 
 impl Study {
     /// Whether `design` meets every hard constraint physically (margin >= 0, whatever margin
-    /// is required) at every scenario.
+    /// is required) at every listed scenario, built exactly (the nominal evaluation).
     pub fn holds(&self, design: &[(String, f64)]) -> bool {
         let hard: Vec<&str> = self
             .objective
@@ -150,7 +171,7 @@ impl Study {
             .filter(|(_, mode, _)| *mode == Mode::Hard)
             .map(|(name, _, _)| *name)
             .collect();
-        self.evaluate(design).per_scenario.iter().all(|r| {
+        self.evaluate_listed(design).per_scenario.iter().all(|r| {
             r.failure.is_none()
                 && hard
                     .iter()
@@ -158,9 +179,10 @@ impl Study {
         })
     }
 
-    /// The worst-case peak force of `design` over the scenarios and whether it is feasible.
+    /// The worst-case peak force of `design` over the listed scenarios and whether it is
+    /// feasible there (the nominal evaluation).
     pub fn probe(&self, design: &[(String, f64)]) -> Probe {
-        let eval = self.evaluate(design);
+        let eval = self.evaluate_listed(design);
         let peak_n = eval
             .per_scenario
             .iter()

@@ -79,9 +79,69 @@ pub struct SweepRow {
     pub margin_contact_out_of_range: Option<f64>,
     /// Margin of the `cb_overload` constraint.
     pub margin_cb_overload: Option<f64>,
+    /// See [`Metrics::max_ball_load_n`] (N).
+    pub max_ball_load_n: Option<f64>,
+    /// See [`Metrics::max_contact_stress_pa`] (Pa).
+    pub max_contact_stress_pa: Option<f64>,
+    /// Margin of the `contact_stress` constraint.
+    pub margin_contact_stress: Option<f64>,
+    /// See [`Metrics::max_race_temperature_rise_k`] (K).
+    pub max_race_temperature_rise_k: Option<f64>,
+    /// See [`Metrics::max_sleeve_temperature_rise_k`] (K).
+    pub max_sleeve_temperature_rise_k: Option<f64>,
+    /// See [`Metrics::min_race_clearance_m`] (m).
+    pub min_race_clearance_m: Option<f64>,
+    /// See [`Metrics::min_internal_clearance_m`] (m).
+    pub min_internal_clearance_m: Option<f64>,
+    /// Margin of the `temperature_rise` constraint.
+    pub margin_temperature_rise: Option<f64>,
+    /// See [`Metrics::race_revolutions`].
+    pub race_revolutions: Option<f64>,
+    /// See [`Metrics::fatigue_damage`]; empty when not estimated.
+    pub fatigue_damage: Option<f64>,
+    /// See [`Metrics::drops_to_failure`]; empty when not estimated.
+    pub drops_to_failure: Option<f64>,
+    /// Margin of the `drops_survived` constraint.
+    pub margin_drops_survived: Option<f64>,
+    /// See [`Metrics::spin_down_time_s`] (s); empty without a spin-down.
+    pub spin_down_time_s: Option<f64>,
+    /// See [`Metrics::whirl_onset_s`] (s); empty when the rotor never whirls.
+    pub whirl_onset_s: Option<f64>,
     /// The kinds of [`Metrics::warnings`], joined by `;`; empty when the drop is within the
     /// model's validity or failed.
     pub warnings: Option<String>,
+    /// [`Metrics::peak_contact_force_n`] (N) of bearing plane A; empty for a planar rotor.
+    pub bearing_a_peak_contact_force_n: Option<f64>,
+    /// [`Metrics::first_impact_peak_n`] (N) of bearing plane A; empty for a planar rotor.
+    pub bearing_a_first_impact_peak_n: Option<f64>,
+    /// [`Metrics::rotor_sleeve_collisions`] of bearing plane A; empty for a planar rotor.
+    pub bearing_a_rotor_sleeve_collisions: Option<u32>,
+    /// [`Metrics::min_rotor_sleeve_gap_m`] (m) of bearing plane A; empty for a planar rotor.
+    pub bearing_a_min_rotor_sleeve_gap_m: Option<f64>,
+    /// [`Metrics::max_rotor_radius_m`] (m) of bearing plane A; empty for a planar rotor.
+    pub bearing_a_max_rotor_radius_m: Option<f64>,
+    /// [`Metrics::whirl_class`] of bearing plane A; empty for a planar rotor.
+    pub bearing_a_whirl_class: Option<WhirlClass>,
+    /// [`Metrics::max_contact_stress_pa`] (Pa) of bearing plane A; empty for a planar rotor.
+    pub bearing_a_max_contact_stress_pa: Option<f64>,
+    /// [`Metrics::max_race_temperature_rise_k`] (K) of bearing plane A; empty for a planar rotor.
+    pub bearing_a_max_race_temperature_rise_k: Option<f64>,
+    /// [`Metrics::peak_contact_force_n`] (N) of bearing plane B; empty for a planar rotor.
+    pub bearing_b_peak_contact_force_n: Option<f64>,
+    /// [`Metrics::first_impact_peak_n`] (N) of bearing plane B; empty for a planar rotor.
+    pub bearing_b_first_impact_peak_n: Option<f64>,
+    /// [`Metrics::rotor_sleeve_collisions`] of bearing plane B; empty for a planar rotor.
+    pub bearing_b_rotor_sleeve_collisions: Option<u32>,
+    /// [`Metrics::min_rotor_sleeve_gap_m`] (m) of bearing plane B; empty for a planar rotor.
+    pub bearing_b_min_rotor_sleeve_gap_m: Option<f64>,
+    /// [`Metrics::max_rotor_radius_m`] (m) of bearing plane B; empty for a planar rotor.
+    pub bearing_b_max_rotor_radius_m: Option<f64>,
+    /// [`Metrics::whirl_class`] of bearing plane B; empty for a planar rotor.
+    pub bearing_b_whirl_class: Option<WhirlClass>,
+    /// [`Metrics::max_contact_stress_pa`] (Pa) of bearing plane B; empty for a planar rotor.
+    pub bearing_b_max_contact_stress_pa: Option<f64>,
+    /// [`Metrics::max_race_temperature_rise_k`] (K) of bearing plane B; empty for a planar rotor.
+    pub bearing_b_max_race_temperature_rise_k: Option<f64>,
 }
 
 /// A float cell: empty when not finite (JSON and CSV have no NaN a reader can rely on).
@@ -95,6 +155,10 @@ impl SweepRow {
         let m: Option<&Metrics> = result.metrics.as_ref();
         let f = |get: fn(&Metrics) -> f64| m.map(get).and_then(finite);
         let margin = |name: &str| result.value.constraints.get(name).copied().and_then(finite);
+        let plane = |name: &str| {
+            m.and_then(|m| m.bearings.iter().find(|b| b.plane == name))
+                .map(|b| &b.metrics)
+        };
         SweepRow {
             objective: result.value.objective,
             feasible: result.value.feasible,
@@ -131,6 +195,20 @@ impl SweepRow {
             margin_pre_drop_contact: margin(CONSTRAINTS[3]),
             margin_contact_out_of_range: margin(CONSTRAINTS[4]),
             margin_cb_overload: margin(CONSTRAINTS[5]),
+            max_ball_load_n: f(|m| m.max_ball_load_n),
+            max_contact_stress_pa: f(|m| m.max_contact_stress_pa),
+            margin_contact_stress: margin(CONSTRAINTS[6]),
+            max_race_temperature_rise_k: f(|m| m.max_race_temperature_rise_k),
+            max_sleeve_temperature_rise_k: f(|m| m.max_sleeve_temperature_rise_k),
+            min_race_clearance_m: f(|m| m.min_race_clearance_m),
+            min_internal_clearance_m: f(|m| m.min_internal_clearance_m),
+            margin_temperature_rise: margin(CONSTRAINTS[7]),
+            race_revolutions: f(|m| m.race_revolutions),
+            fatigue_damage: m.and_then(|m| m.fatigue_damage).and_then(finite),
+            drops_to_failure: m.and_then(|m| m.drops_to_failure).and_then(finite),
+            margin_drops_survived: margin(CONSTRAINTS[8]),
+            spin_down_time_s: m.and_then(|m| m.spin_down_time_s).and_then(finite),
+            whirl_onset_s: m.and_then(|m| m.whirl_onset_s).and_then(finite),
             warnings: m.map(|m| {
                 m.warnings
                     .iter()
@@ -138,6 +216,42 @@ impl SweepRow {
                     .collect::<Vec<_>>()
                     .join(";")
             }),
+            bearing_a_peak_contact_force_n: plane("a")
+                .map(|m| m.peak_contact_force_n)
+                .and_then(finite),
+            bearing_a_first_impact_peak_n: plane("a")
+                .map(|m| m.first_impact_peak_n)
+                .and_then(finite),
+            bearing_a_rotor_sleeve_collisions: plane("a").map(|m| m.rotor_sleeve_collisions),
+            bearing_a_min_rotor_sleeve_gap_m: plane("a")
+                .and_then(|m| m.min_rotor_sleeve_gap_m)
+                .and_then(finite),
+            bearing_a_max_rotor_radius_m: plane("a").map(|m| m.max_rotor_radius_m).and_then(finite),
+            bearing_a_whirl_class: plane("a").map(|m| m.whirl_class),
+            bearing_a_max_contact_stress_pa: plane("a")
+                .map(|m| m.max_contact_stress_pa)
+                .and_then(finite),
+            bearing_a_max_race_temperature_rise_k: plane("a")
+                .map(|m| m.max_race_temperature_rise_k)
+                .and_then(finite),
+            bearing_b_peak_contact_force_n: plane("b")
+                .map(|m| m.peak_contact_force_n)
+                .and_then(finite),
+            bearing_b_first_impact_peak_n: plane("b")
+                .map(|m| m.first_impact_peak_n)
+                .and_then(finite),
+            bearing_b_rotor_sleeve_collisions: plane("b").map(|m| m.rotor_sleeve_collisions),
+            bearing_b_min_rotor_sleeve_gap_m: plane("b")
+                .and_then(|m| m.min_rotor_sleeve_gap_m)
+                .and_then(finite),
+            bearing_b_max_rotor_radius_m: plane("b").map(|m| m.max_rotor_radius_m).and_then(finite),
+            bearing_b_whirl_class: plane("b").map(|m| m.whirl_class),
+            bearing_b_max_contact_stress_pa: plane("b")
+                .map(|m| m.max_contact_stress_pa)
+                .and_then(finite),
+            bearing_b_max_race_temperature_rise_k: plane("b")
+                .map(|m| m.max_race_temperature_rise_k)
+                .and_then(finite),
         }
     }
 
@@ -189,7 +303,7 @@ impl SweepRow {
         let read = |cells: Vec<String>| {
             csv::StringRecord::from(cells).deserialize::<SweepRow>(Some(&headers))
         };
-        read(cells.to_vec()).map_err(|e| {
+        let row = read(cells.to_vec()).map_err(|e| {
             let csv::ErrorKind::Deserialize { err, .. } = e.kind() else {
                 return format!("{e}");
             };
@@ -206,7 +320,72 @@ impl SweepRow {
                 Some(i) => format!("{}: {}", at(i), err.kind()),
                 None => err.kind().to_string(),
             }
-        })
+        })?;
+        match row.impossible() {
+            Some((name, why)) => {
+                let i = columns.iter().position(|c| c == name).unwrap_or(usize::MAX);
+                Err(format!("{}: {why}", at(i)))
+            }
+            None => Ok(row),
+        }
+    }
+
+    /// The first cell no drop can produce, with why: a negative force, stress, radius,
+    /// depth or time, or a contact fraction outside [0, 1].
+    fn impossible(&self) -> Option<(&'static str, &'static str)> {
+        let magnitudes = [
+            ("peak_contact_force_n", self.peak_contact_force_n),
+            ("peak_contact_force_time_s", self.peak_contact_force_time_s),
+            ("first_impact_peak_n", self.first_impact_peak_n),
+            ("peak_rotor_sleeve_force_n", self.peak_rotor_sleeve_force_n),
+            ("max_rotor_radius_m", self.max_rotor_radius_m),
+            ("max_sleeve_radius_m", self.max_sleeve_radius_m),
+            ("rotor_radius_over_air_gap", self.rotor_radius_over_air_gap),
+            ("max_penetration_m", self.max_penetration_m),
+            ("peak_load_per_bearing_n", self.peak_load_per_bearing_n),
+            ("max_ball_load_n", self.max_ball_load_n),
+            ("max_contact_stress_pa", self.max_contact_stress_pa),
+            ("spin_down_time_s", self.spin_down_time_s),
+            ("whirl_onset_s", self.whirl_onset_s),
+            (
+                "bearing_a_peak_contact_force_n",
+                self.bearing_a_peak_contact_force_n,
+            ),
+            (
+                "bearing_b_peak_contact_force_n",
+                self.bearing_b_peak_contact_force_n,
+            ),
+            (
+                "bearing_a_first_impact_peak_n",
+                self.bearing_a_first_impact_peak_n,
+            ),
+            (
+                "bearing_b_first_impact_peak_n",
+                self.bearing_b_first_impact_peak_n,
+            ),
+            (
+                "bearing_a_max_rotor_radius_m",
+                self.bearing_a_max_rotor_radius_m,
+            ),
+            (
+                "bearing_b_max_rotor_radius_m",
+                self.bearing_b_max_rotor_radius_m,
+            ),
+            (
+                "bearing_a_max_contact_stress_pa",
+                self.bearing_a_max_contact_stress_pa,
+            ),
+            (
+                "bearing_b_max_contact_stress_pa",
+                self.bearing_b_max_contact_stress_pa,
+            ),
+        ];
+        if let Some((name, _)) = magnitudes.iter().find(|(_, v)| v.is_some_and(|v| v < 0.0)) {
+            return Some((name, "negative, and no drop makes this magnitude negative"));
+        }
+        self.contact_fraction
+            .is_some_and(|f| !(0.0..=1.0).contains(&f))
+            .then_some(("contact_fraction", "a fraction of the drop, within [0, 1]"))
     }
 
     /// The [`crate::sweep::CellCheck`] of sweep files: every row must read as a [`SweepRow`].
@@ -229,11 +408,29 @@ mod tests {
         pre_drop_contact,steps_accepted,steps_rejected,rhs_evaluations,numerically_uncertain,\
         margin_collision,\
         margin_orbit,margin_backward_whirl,margin_pre_drop_contact,margin_contact_out_of_range,\
-        margin_cb_overload,warnings";
+        margin_cb_overload,max_ball_load_n,max_contact_stress_pa,margin_contact_stress,\
+        max_race_temperature_rise_k,max_sleeve_temperature_rise_k,min_race_clearance_m,\
+        min_internal_clearance_m,margin_temperature_rise,race_revolutions,fatigue_damage,\
+        drops_to_failure,margin_drops_survived,spin_down_time_s,whirl_onset_s,warnings,\
+        bearing_a_peak_contact_force_n,bearing_a_first_impact_peak_n,\
+        bearing_a_rotor_sleeve_collisions,bearing_a_min_rotor_sleeve_gap_m,\
+        bearing_a_max_rotor_radius_m,bearing_a_whirl_class,\
+        bearing_a_max_contact_stress_pa,bearing_a_max_race_temperature_rise_k,\
+        bearing_b_peak_contact_force_n,bearing_b_first_impact_peak_n,\
+        bearing_b_rotor_sleeve_collisions,bearing_b_min_rotor_sleeve_gap_m,\
+        bearing_b_max_rotor_radius_m,bearing_b_whirl_class,\
+        bearing_b_max_contact_stress_pa,bearing_b_max_race_temperature_rise_k";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
-    /// constraints it has, speeds and counts that describe the run rather than the design.
-    const NOT_COLUMNS: [&str; 7] = [
+    /// constraints it has, speeds and counts that describe the run rather than the design,
+    /// the per-race stresses behind `max_contact_stress_pa`, the energy account (an object),
+    /// and the bearing planes' list, whose main figures are the `bearing_a_`/`bearing_b_`
+    /// columns.
+    const NOT_COLUMNS: [&str; 11] = [
+        "energy",
+        "bearings",
+        "max_inner_race_stress_pa",
+        "max_outer_race_stress_pa",
         "max_rotor_sleeve_penetration_m",
         "whirl_window_contact_fraction",
         "pre_drop_clearance_margin",
@@ -248,7 +445,7 @@ mod tests {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.toml");
         let mut doc = crate::problem::ProblemDoc::load(std::path::Path::new(path)).unwrap();
         doc.set_f64("simulation.duration_s", 0.01, "test").unwrap();
-        let m = crate::simulation::simulate(&doc.resolve().unwrap(), false)
+        let m = crate::measure::simulate(&doc.resolve().unwrap(), false)
             .expect("drop runs")
             .metrics;
         let json = serde_json::to_value(&m).expect("metrics serialise");

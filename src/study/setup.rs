@@ -2,9 +2,14 @@
 //! results paths that tie results files to it.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
+use super::command::{refuse_unread_overrides, Command};
 use super::design::DesignSpace;
+use super::range::{self, RangeAxis};
+use super::robust::DropCache;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
+use super::tolerance::MAX_TOLERANCED;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{
@@ -32,8 +37,15 @@ pub struct Study {
     pub objective: ObjectiveSpec,
     /// The design space.
     pub design: DesignSpace,
-    /// The scenarios, in order.
+    /// The listed scenarios, in order (from `[scenarios.vary]` lists; one when none).
     pub scenarios: Vec<Scenario>,
+    /// The continuous ranges of `[scenarios.vary]`, every listed scenario run over all of
+    /// them.
+    pub ranges: Vec<RangeAxis>,
+    /// Drops already simulated by robust evaluations, by the hash of their problem.
+    pub drops: Arc<DropCache>,
+    /// This study is another's nominal twin ([`Study::nominal`]): its results files differ.
+    pub nominal_twin: bool,
     /// How scenarios combine.
     pub aggregate: Aggregate,
     /// Normalised scenario weights (equal unless weighted).
@@ -45,6 +57,13 @@ pub struct Study {
 }
 
 impl Study {
+    /// Reads `doc` as the study `command` runs: refuses first an override of a section the
+    /// command does not read, which would be ignored ([`refuse_unread_overrides`]).
+    pub fn for_command(doc: ProblemDoc, command: Command) -> Result<Study> {
+        refuse_unread_overrides(&doc, command)?;
+        Study::from_doc(doc)
+    }
+
     /// Reads the study sections of `doc` and validates them against the problem.
     pub fn from_doc(doc: ProblemDoc) -> Result<Study> {
         let base = doc.resolve()?;
@@ -53,10 +72,17 @@ impl Study {
         let spec: ScenarioSpec = doc.deserialize_part("scenarios")?;
         let scenarios = scenarios::expand(&doc, &spec)?;
         let weights = scenarios::weights(&doc, &spec, scenarios.len())?;
+        let ranges = range::axes(
+            &doc,
+            &spec.vary,
+            &base,
+            scenarios.len(),
+            scenarios::MAX_SCENARIOS,
+        )?;
         let sweep = match doc.table().get("sweep") {
             Some(_) => {
                 let sweep: SweepSpec = doc.deserialize_part("sweep")?;
-                sweep.validate(doc.origin())?;
+                sweep.validate(&doc.origin_of("sweep.axis"))?;
                 Some(sweep)
             }
             None => None,
@@ -66,6 +92,9 @@ impl Study {
             objective,
             design,
             scenarios,
+            ranges,
+            drops: Arc::default(),
+            nominal_twin: false,
             aggregate: spec.aggregate,
             weights,
             sweep,
@@ -73,8 +102,9 @@ impl Study {
             results_dir: "results".into(),
         };
         study.check_design()?;
+        study.check_robust()?;
         if let Some(sweep) = &study.sweep {
-            sweep.check_size(study.doc.origin(), study.scenarios.len())?;
+            sweep.check_size(&study.doc.origin_of("sweep.axis"), study.scenarios.len())?;
             for (i, axis) in sweep.axis.iter().enumerate() {
                 for bound in [axis.min, axis.max] {
                     study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, bound)?;
@@ -85,7 +115,12 @@ impl Study {
         for scenario in &study.scenarios {
             let mut doc = study.doc.clone();
             for (key, value) in &scenario.overrides {
-                let origin = format!("{}, scenarios.vary", study.doc.origin());
+                let entry = format!("scenarios.vary.{key}");
+                let origin = match study.doc.origin_of(&entry) {
+                    // Named in the file: which entry set the value.
+                    file if file == study.doc.origin() => format!("{file}, scenarios.vary"),
+                    option => format!("{option} ({entry})"),
+                };
                 doc.set_f64(key, *value, &origin)?;
             }
             doc.resolve()?;
@@ -106,19 +141,19 @@ impl Study {
         for (i, v) in self.design.variable.iter().enumerate() {
             let at = |field: &str| format!("design.variable[{i}].{field}");
             let bad = |field: &str, value: String, allowed: &str| {
-                Error::invalid(doc.origin(), at(field), value, allowed)
+                Error::invalid(doc.origin_of(&at(field)), at(field), value, allowed)
             };
             if !v.min.is_finite() || !v.max.is_finite() || v.min >= v.max {
                 return Err(bad(
                     "min",
-                    format!("{} (max {})", v.min, v.max),
+                    format!("{} (max {})", compact_number(v.min), compact_number(v.max)),
                     "finite bounds with min < max",
                 ));
             }
             if v.scale() == Scale::Log && v.min <= 0.0 {
                 return Err(bad(
                     "min",
-                    v.min.to_string(),
+                    compact_number(v.min),
                     "a log-scale variable needs min > 0",
                 ));
             }
@@ -131,6 +166,43 @@ impl Study {
             }
             self.check_key(&at("key"), &v.key, v.min)?;
             self.check_key(&at("key"), &v.key, v.max)?;
+        }
+        Ok(())
+    }
+
+    /// Checks the tolerances and that a robust study takes the worst over its points.
+    fn check_robust(&self) -> Result<()> {
+        let doc = &self.doc;
+        let mut toleranced = 0;
+        for (i, v) in self.design.variable.iter().enumerate() {
+            let Some(t) = v.tolerance else { continue };
+            toleranced += 1;
+            if !(t.is_finite() && t > 0.0 && t < 1.0) {
+                let key = format!("design.variable[{i}].tolerance");
+                return Err(Error::invalid(
+                    doc.origin_of(&key),
+                    key,
+                    compact_number(t),
+                    "a relative tolerance in (0, 1): 0.2 means the built value lies within \
+                     ±20 % of the design",
+                ));
+            }
+        }
+        if toleranced > MAX_TOLERANCED {
+            return Err(doc.invalid(
+                "design.variable",
+                format!(
+                    "at most {MAX_TOLERANCED} variables with a tolerance: {toleranced} make a box \
+                     of 2^{toleranced} corners"
+                ),
+            ));
+        }
+        if self.is_robust() && self.aggregate != Aggregate::Worst {
+            return Err(doc.invalid(
+                "scenarios.aggregate",
+                "\"worst\" when a [scenarios.vary] key is a range or a design variable has a \
+                     tolerance: a range and a tolerance box have no weights, only a worst point",
+            ));
         }
         Ok(())
     }
@@ -169,11 +241,11 @@ impl Study {
             }
         }
         for (setter, key) in setters {
-            if let Some(values) = spec.vary.get(key) {
+            if let Some(varied) = spec.vary.get(key) {
                 return Err(Error::invalid(
                     self.doc.origin(),
                     format!("scenarios.vary.{key}"),
-                    scenarios::list_text(values),
+                    varied.text(),
                     format!(
                         "a key that no design variable or sweep axis sets: {setter} sets \
                          `{key}` too, and a case cannot take two values for it; vary it in one \
@@ -224,32 +296,58 @@ impl Study {
     /// only beyond [`CORNER_VARIABLES`] variables): the problem's cross-key rules compare keys
     /// monotonically, so a box whose corners are valid problems holds no invalid design.
     fn check_design_corners(&self) -> Result<()> {
-        let variables = &self.design.variable;
-        let corners: Vec<u64> = if variables.len() <= CORNER_VARIABLES {
-            (0..1u64 << variables.len()).collect()
+        let bounds: Vec<(String, f64, f64)> = self
+            .design
+            .variable
+            .iter()
+            .map(|v| {
+                // A built design may lie up to its tolerance beyond the bounds.
+                let t = v.tolerance.unwrap_or(0.0);
+                (v.key.clone(), v.min * (1.0 - t), v.max * (1.0 + t))
+            })
+            .collect();
+        let scenarios = self.bounding_scenarios();
+        self.check_box_corners(&bounds, &[], &scenarios, "design", "[design] bounds")
+    }
+
+    /// Checks every corner of a box of keys, `(key, low, high)`, with the `fixed` values beside
+    /// it, under each of `scenarios` (the two extreme corners only beyond
+    /// [`CORNER_VARIABLES`] keys); a bad one is named `<what> corner (...)` and the message asks
+    /// to narrow `narrow`.
+    pub(super) fn check_box_corners(
+        &self,
+        bounds: &[(String, f64, f64)],
+        fixed: &[(String, f64)],
+        scenarios: &[Scenario],
+        what: &str,
+        narrow: &str,
+    ) -> Result<()> {
+        let corners: Vec<u64> = if bounds.len() <= CORNER_VARIABLES {
+            (0..1u64 << bounds.len()).collect()
         } else {
             vec![0, u64::MAX]
         };
-        for scenario in &self.scenarios {
+        for scenario in scenarios {
             for &corner in &corners {
-                let values: Vec<(String, f64)> = variables
+                let values: Vec<(String, f64)> = bounds
                     .iter()
                     .enumerate()
-                    .map(|(i, v)| {
-                        let high = (corner >> i.min(63)) & 1 == 1;
-                        (v.key.clone(), if high { v.max } else { v.min })
+                    .map(|(i, (key, low, high))| {
+                        let high_end = (corner >> i.min(63)) & 1 == 1;
+                        (key.clone(), if high_end { *high } else { *low })
                     })
                     .collect();
                 let text: Vec<String> = values
                     .iter()
                     .map(|(k, v)| format!("{k} = {}", compact_number(*v)))
                     .collect();
-                let what = format!(
-                    "design corner ({}, scenario {})",
+                let named = format!(
+                    "{what} corner ({}, scenario {})",
                     text.join(", "),
                     scenario.label
                 );
-                self.check_point(&values, scenario, &what, "[design] bounds")?;
+                let point: Vec<(String, f64)> = fixed.iter().cloned().chain(values).collect();
+                self.check_point(&point, scenario, &named, narrow)?;
             }
         }
         Ok(())
@@ -257,7 +355,7 @@ impl Study {
 
     /// Resolves `values` under `scenario`; an invalid result names the point as `what` and
     /// asks to narrow `narrow`.
-    fn check_point(
+    pub(super) fn check_point(
         &self,
         values: &[(String, f64)],
         scenario: &Scenario,
@@ -298,10 +396,10 @@ impl Study {
     }
 
     /// Checks that `key` is a numeric problem key and that `value` is valid for it.
-    fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
+    pub(super) fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
         if !is_machine_key(key) {
             return Err(Error::invalid(
-                self.doc.origin(),
+                self.doc.origin_of(field),
                 field,
                 key,
                 format!(
@@ -312,7 +410,11 @@ impl Study {
             ));
         }
         let mut doc = self.doc.clone();
-        doc.set_f64(key, value, &format!("{} ({field})", self.doc.origin()))?;
+        doc.set_f64(
+            key,
+            value,
+            &format!("{} ({field})", self.doc.origin_of(field)),
+        )?;
         doc.resolve().map(|_| ())
     }
 
@@ -348,22 +450,33 @@ impl Study {
         Ok(doc)
     }
 
-    /// Hash of everything a sweep's results depend on: the machine, the scenarios, the grid.
+    /// Hash of everything a sweep's results depend on: the machine, the scenarios, the grid
+    /// and the objective, which scores every row.
     pub fn sweep_hash(&self) -> String {
         let table = self.doc.table();
-        content_hash(&(&self.base, table.get("scenarios"), table.get("sweep")))
+        content_hash(&(
+            &self.base,
+            table.get("scenarios"),
+            table.get("sweep"),
+            table.get("objective"),
+        ))
     }
 
     /// Hash of everything an optimisation's evaluations depend on: the machine, the scenarios,
     /// the objective and the design space.
     pub fn design_hash(&self) -> String {
         let table = self.doc.table();
-        content_hash(&(
+        let inputs = (
             &self.base,
             table.get("scenarios"),
             table.get("objective"),
             table.get("design"),
-        ))
+        );
+        if self.nominal_twin {
+            content_hash(&(inputs, "nominal"))
+        } else {
+            content_hash(&inputs)
+        }
     }
 
     /// Where results of this study go by default: `<results_dir>/<stem>-<hash>.<kind>`, the

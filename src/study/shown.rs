@@ -4,9 +4,10 @@
 use rayon::prelude::*;
 
 use super::Study;
+use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::problem::{Problem, Scenario};
-use crate::simulation::{simulate, Sample};
+use crate::simulation::Sample;
 use crate::Result;
 
 /// Output interval of the traces drawn in the report (s).
@@ -17,8 +18,9 @@ pub const TRACE_INTERVAL_S: f64 = 2e-5;
 pub struct ShownRun {
     /// The scenario's label.
     pub scenario: String,
-    /// The drop, or the error that stopped it.
-    pub drop: Result<(Metrics, Vec<Sample>)>,
+    /// The drop, or the error that stopped it: its metrics and each bearing plane's samples,
+    /// in the order of `metrics.bearings`.
+    pub drop: Result<(Metrics, Vec<Vec<Sample>>)>,
 }
 
 /// A design's drops under every scenario.
@@ -62,7 +64,7 @@ pub fn show(
             scenario: s.label.clone(),
             drop: traced_problem(study, design, s, without_buffer)
                 .and_then(|p| simulate(&p, true))
-                .map(|r| (r.metrics, r.trace)),
+                .map(|r| (r.metrics, r.traces)),
         })
         .collect();
     ShownDesign {

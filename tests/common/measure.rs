@@ -11,12 +11,13 @@ use std::path::PathBuf;
 
 use nalgebra::SVector;
 use rotordrop::integrator::{integrate, StepLimits, Tolerances};
+use rotordrop::measure::{simulate, simulate_from, DropResult};
 use rotordrop::metrics::Metrics;
 use rotordrop::model::bearing::ball_stiffness as k_n_of;
 use rotordrop::model::levitated::{LevitatedSystem, SteadyState};
 use rotordrop::model::{idx, DropModel, State};
 use rotordrop::problem::{CatcherBearing, Problem, ProblemDoc};
-use rotordrop::simulation::{initial_state, simulate, simulate_from, DropResult, Sample};
+use rotordrop::simulation::{initial_state, Sample};
 
 /// Path of a bundled problem file.
 pub fn problem_path(name: &str) -> PathBuf {
@@ -130,7 +131,7 @@ pub fn settle(form: &str) -> (Problem, State) {
         &format!("model.catcher_bearing=\"{form}\""),
     ]);
     let result = simulate(&problem, true).expect("rest drop runs");
-    let y = result.trace.last().expect("trace recorded").y;
+    let y = result.trace().last().expect("trace recorded").y;
     (problem, y)
 }
 
@@ -284,7 +285,7 @@ pub fn energy_drift(rtol: f64, atol_position: f64) -> EnergyDrift {
     let e0 = model.mechanical_energy(&y0);
     let result = simulate_from(&problem, y0, true).expect("conservative drop runs");
     let drift = result
-        .trace
+        .trace()
         .iter()
         .map(|s| (model.mechanical_energy(&s.y) - e0).abs())
         .fold(0.0, f64::max);
@@ -374,7 +375,7 @@ pub fn spin_up() -> SpinUp {
     let (mu_d, j_b) = (problem.contact.friction_dynamic, cb.race_inertia_kg_m2);
     let r_b = cb.bore_diameter_m / 2.0;
     let r_s = r_b - problem.sleeve.race_clearance_m;
-    let trace = &result.trace;
+    let trace = result.trace();
     let rolls_at_sample = trace
         .iter()
         .position(|s| s.stick)
@@ -440,7 +441,7 @@ pub struct FrictionVariants {
 /// Spin-up with spin-only and full slip (stick-slip) and with the regularised law.
 pub fn friction_variants() -> FrictionVariants {
     let rolls_at = |r: &DropResult, limit: f64| {
-        r.trace
+        r.trace()
             .iter()
             .find(|s| s.slip_velocity.abs() < limit)
             .map(|s| s.t)
@@ -451,7 +452,7 @@ pub fn friction_variants() -> FrictionVariants {
     let (full_problem, full) = spin_up_drop(&["model.slip=\"full\""]);
     let (tanh_problem, tanh) = spin_up_drop(&["model.friction=\"regularised\""]);
     let v_reg = tanh_problem.contact.regularisation_speed_m_per_s;
-    let last = |r: &DropResult| *r.trace.last().expect("trace recorded");
+    let last = |r: &DropResult| *r.trace().last().expect("trace recorded");
     let (f, t) = (last(&full), last(&tanh));
     FrictionVariants {
         rolls_spin_only_s: rolls_at(&base, window),
@@ -460,7 +461,7 @@ pub fn friction_variants() -> FrictionVariants {
         full_slip_sticks_at_end: f.stick && f.slip_velocity.abs() <= window,
         full_slip_eq16_error: rel(f.friction_force, eq16(&full_problem, &f)),
         full_slip_mean_eq16_error: {
-            let late = full.trace.iter().filter(|s| s.t >= 0.4);
+            let late = full.trace().iter().filter(|s| s.t >= 0.4);
             let (force, rolling) = late.fold((0.0, 0.0), |(a, b), s| {
                 (a + s.friction_force, b + eq16(&full_problem, s))
             });
@@ -501,7 +502,7 @@ pub fn mirror(extra: &[&str]) -> Mirror {
     let forward = run("rotor.speed_rpm=20000");
     let backward = run("rotor.speed_rpm=-20000");
     let mut worst: f64 = 0.0;
-    for (f, b) in forward.trace.iter().zip(&backward.trace) {
+    for (f, b) in forward.trace().iter().zip(backward.trace()) {
         for i in [idx::ROTOR, idx::SLEEVE] {
             worst = worst
                 .max((f.y[i] - b.y[i]).abs())
@@ -558,7 +559,7 @@ pub struct Fig5b {
 pub fn fig5b() -> Fig5b {
     let result = simulate(&paper(&[]), true).expect("Fig. 5(b) drop runs");
     let max_side_over_depth = result
-        .trace
+        .trace()
         .iter()
         .filter(|s| s.t > 0.08)
         .map(|s| {
@@ -591,7 +592,7 @@ pub fn fig6() -> Fig6 {
     let result = simulate(&problem("no-buffer.toml", &[]), true).expect("Fig. 6 drop runs");
     let peak_in = |from: f64, to: f64| {
         result
-            .trace
+            .trace()
             .iter()
             .filter(|s| s.t >= from && s.t < to)
             .map(|s| radius(s, idx::ROTOR))
@@ -764,7 +765,7 @@ pub fn buffer_rest(k_f: f64) -> BufferRest {
         "simulation.duration_s=1.0",
     ]);
     let result = simulate(&problem, true).expect("rest drop runs");
-    let y = result.trace.last().expect("trace recorded").y;
+    let y = result.trace().last().expect("trace recorded").y;
     let d = (y[idx::ROTOR] - y[idx::SLEEVE]).hypot(y[idx::ROTOR + 1] - y[idx::SLEEVE + 1]);
     BufferRest {
         k_f,

@@ -9,9 +9,9 @@ use nalgebra::{SVector, Vector2};
 
 use super::bearing::{BallSet, Drag};
 use super::contact::{ContactLaw, Gap};
+use super::energy::Powers;
 use super::friction::{Friction, FrictionModel};
-use super::{Observables, StateKind};
-use crate::integrator::OdeSystem;
+use super::{Observables, State as PlanarState, StateKind};
 use crate::problem::{BufferKind, ModelOptions, Plane, SlipKinematics, TwoPlane};
 
 /// Number of first-order states of the two-plane drop.
@@ -294,6 +294,24 @@ impl TwoPlaneModel {
         }
     }
 
+    /// The static unbalance's force and the couple unbalance's moment on the rotor (N, N m)
+    /// in state `y` at spin acceleration `spin_rate` (rad/s^2): both turn with the spin as
+    /// `(omega^2 - i omega') e^(i (theta + phase))` (MODEL.md 3), the phase added by rotation
+    /// so that one sine serves both.
+    fn unbalance(&self, y: &State, spin_rate: f64) -> [Vector2<f64>; 2] {
+        let omega = y[idx::ROTOR_SPIN];
+        let (sin, cos) = y[idx::ROTOR_ANGLE].sin_cos();
+        let rotating = |amount: f64, (sin_p, cos_p): (f64, f64)| {
+            let (sin, cos) = (sin * cos_p + cos * sin_p, cos * cos_p - sin * sin_p);
+            (Vector2::new(cos, sin) * (omega * omega) + Vector2::new(sin, -cos) * spin_rate)
+                * amount
+        };
+        [
+            rotating(self.static_unbalance, self.static_phase),
+            rotating(self.couple_unbalance, self.couple_phase),
+        ]
+    }
+
     /// Every acceleration, for friction forces `f_t` (N) at the two sleeve - race contacts.
     fn accelerations(
         &self,
@@ -305,20 +323,12 @@ impl TwoPlaneModel {
         let [a, b] = &self.planes;
         let rotor_spin = -(f_t[0] * a.r_s + f_t[1] * b.r_s) / self.i_p;
         let omega = y[idx::ROTOR_SPIN];
-        let (sin, cos) = y[idx::ROTOR_ANGLE].sin_cos();
-        // Unbalances turning with the spin: (omega^2 - i omega') e^(i (theta + phase)),
-        // MODEL.md 3, the phase added by rotation so that one sine serves both.
-        let rotating = |amount: f64, (sin_p, cos_p): (f64, f64)| {
-            let (sin, cos) = (sin * cos_p + cos * sin_p, cos * cos_p - sin * sin_p);
-            (Vector2::new(cos, sin) * (omega * omega) + Vector2::new(sin, -cos) * rotor_spin)
-                * amount
-        };
-        let mut force = Vector2::new(self.g * self.body.mass, 0.0)
-            + rotating(self.static_unbalance, self.static_phase);
+        let [static_force, couple_moment] = self.unbalance(y, rotor_spin);
+        let mut force = Vector2::new(self.g * self.body.mass, 0.0) + static_force;
         // Gyroscopic moments on the slope equations: I_t a'' + I_p w b' = M_a and
         // I_t b'' - I_p w a' = M_b (docs/model.md).
         let mut moment = Vector2::new(self.g * self.body.moment, 0.0)
-            + rotating(self.couple_unbalance, self.couple_phase)
+            + couple_moment
             + Vector2::new(-slope_v.y, slope_v.x) * (self.i_p * omega);
         let mut sleeve = [Vector2::zeros(); 2];
         let mut race = [Vector2::zeros(); 2];
@@ -447,7 +457,7 @@ impl TwoPlaneModel {
 
     /// The state derivative and each plane's forces.
     pub fn evaluate(&self, y: &State) -> (State, [Observables; 2]) {
-        let (dy, forces, friction) = self.derivative(y);
+        let (dy, forces, friction) = self.solve(y);
         let observe = |k: usize| Observables {
             race_gap: forces[k].race_gap,
             buffer_gap: forces[k].buffer_gap,
@@ -462,8 +472,82 @@ impl TwoPlaneModel {
         (dy, [observe(0), observe(1)])
     }
 
+    /// The state derivative alone.
     #[inline]
-    fn derivative(&self, y: &State) -> (State, [PlaneForces; 2], [Friction; 2]) {
+    pub fn derivative(&self, y: &State) -> State {
+        self.solve(y).0
+    }
+
+    /// Plane `k` of state `y` as a planar drop state ([`crate::model::idx`]): the rotor
+    /// axis, sleeve and race at that plane, the rotor's spin and the plane's race spin.
+    pub fn plane_state(&self, y: &State, k: usize) -> PlanarState {
+        use crate::model::idx as planar;
+        let mut p = PlanarState::zeros();
+        for (to, from) in [
+            (planar::ROTOR, idx::ROTOR[k]),
+            (planar::SLEEVE, idx::SLEEVE[k]),
+            (planar::RACE, idx::RACE[k]),
+        ] {
+            for j in 0..2 {
+                p[to + j] = y[from + j];
+                p[to + planar::ROTOR_V + j] = y[from + idx::RATE + j];
+            }
+        }
+        p[planar::ROTOR_ANGLE] = y[idx::ROTOR_ANGLE];
+        p[planar::RACE_ANGLE] = y[idx::RACE_ANGLE[k]];
+        p[planar::ROTOR_SPIN] = y[idx::ROTOR_SPIN];
+        p[planar::RACE_SPIN] = y[idx::RACE_SPIN[k]];
+        p
+    }
+
+    /// Each plane's dissipations and unstored works (W) in state `y`, with `dy` and `obs`
+    /// what [`TwoPlaneModel::evaluate`] gives for it, as the planar model's (docs/model.md,
+    /// "Energy accounting"); the unbalance's power, on the rotor as a whole, goes to plane A.
+    pub fn powers(&self, y: &State, dy: &State, obs: &[Observables; 2]) -> [Powers; 2] {
+        let [_, _, centre_v, slope_v] = self.axis(y);
+        let [static_force, couple_moment] = self.unbalance(y, dy[idx::ROTOR_SPIN]);
+        let unbalance = static_force.dot(&centre_v) + couple_moment.dot(&slope_v);
+        [0, 1].map(|k| {
+            let plane = &self.planes[k];
+            let o = &obs[k];
+            let v_r = vec(y, idx::ROTOR[k] + idx::RATE);
+            let v_s = match self.buffer {
+                BufferKind::Elastic => vec(y, idx::SLEEVE[k] + idx::RATE),
+                BufferKind::None => v_r,
+            };
+            let v_b = vec(y, idx::RACE[k] + idx::RATE);
+            let omega_b = y[idx::RACE_SPIN[k]];
+            let n = o.race_gap.normal;
+            let t = Vector2::new(-n.y, n.x);
+            let full_slip =
+                plane.r_s * y[idx::ROTOR_SPIN] - plane.r_b * omega_b + (v_s - v_b).dot(&t);
+            let (buffer_damping, buffer_contact) = match o.buffer_gap {
+                Some(gap) => (
+                    plane.c_f * (v_r - v_s).norm_squared(),
+                    plane.contact.damping_power(&gap),
+                ),
+                None => (0.0, 0.0),
+            };
+            Powers {
+                friction: o.friction_force * full_slip,
+                contact_damping: plane.contact.damping_power(&o.race_gap) + buffer_contact,
+                buffer_damping,
+                drag: plane.drag.torque(o.race_force, omega_b) * omega_b,
+                support_damping: plane.c_b * v_b.norm_squared(),
+                unbalance: if k == 0 { unbalance } else { 0.0 },
+                ball_set: plane.balls.unstored_power(
+                    vec(y, idx::RACE[k]),
+                    v_b,
+                    y[idx::RACE_ANGLE[k]],
+                    omega_b,
+                    o.ball_force,
+                ),
+            }
+        })
+    }
+
+    #[inline]
+    fn solve(&self, y: &State) -> (State, [PlaneForces; 2], [Friction; 2]) {
         let slope_v = (vec(y, idx::ROTOR[1] + idx::RATE) - vec(y, idx::ROTOR[0] + idx::RATE))
             / (self.planes[1].z - self.planes[0].z);
         let forces = [self.plane_forces(y, 0), self.plane_forces(y, 1)];
@@ -540,13 +624,6 @@ impl TwoPlaneModel {
             }
         }
         energy
-    }
-}
-
-impl OdeSystem<N> for TwoPlaneModel {
-    #[inline]
-    fn rhs(&self, _t: f64, y: &State) -> State {
-        self.derivative(y).0
     }
 }
 

@@ -1,0 +1,462 @@
+//! A design evaluated robustly: at every point of its tolerance box, under every listed
+//! scenario, over every scenario range, the ranges sampled coarsely and then refined around
+//! the worst sample of the peak force and of each constraint margin (docs/robustness.md).
+//! Every drop is simulated once, whichever design or analysis asks for it.
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::evaluate::{DesignEvaluation, ScenarioResult};
+use super::range::{coarse_grid, refine, REFINE_PASSES, REFINE_TOLERANCE};
+use super::scenarios::{aggregate, Aggregate};
+use super::tolerance::{box_points, point_text};
+use super::Study;
+use crate::hash::content_hash;
+use crate::objective::{Mode, ObjectiveValue};
+use crate::problem::{compact_number, Scenario};
+
+/// Drops already simulated, keyed by the hash of their exact problem: a box point two
+/// designs share, or a sample a later analysis asks for again, is simulated once.
+#[derive(Debug, Default)]
+pub struct DropCache {
+    drops: Mutex<HashMap<String, ScenarioResult>>,
+    simulated: AtomicUsize,
+}
+
+impl DropCache {
+    /// Drops simulated through the cache so far (each a miss).
+    pub fn simulated(&self) -> usize {
+        self.simulated.load(Ordering::Relaxed)
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, ScenarioResult>> {
+        // A panic elsewhere cannot leave a half-written entry: inserts are whole.
+        self.drops.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// What the refinement looks for the worst of: the force term, or one constraint's margin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    /// The force term of the objective (peak CB load over its reference).
+    Force,
+    /// A constraint's margin, by name.
+    Margin(&'static str),
+}
+
+impl Quantity {
+    /// How bad `result` is for this quantity: larger is worse; a failed drop is the worst.
+    pub fn badness(self, result: &ScenarioResult) -> f64 {
+        if result.metrics.is_none() {
+            return f64::INFINITY;
+        }
+        let value = &result.value;
+        match self {
+            Quantity::Force => value.components.get("force").copied(),
+            Quantity::Margin(name) => value.constraints.get(name).map(|m| -m),
+        }
+        .unwrap_or(f64::INFINITY)
+    }
+}
+
+/// Golden-section evaluations of one axis in one pass at most: two to start, then one per
+/// bracket shrink by the golden ratio from two spacings down to [`REFINE_TOLERANCE`] of one.
+fn golden_evaluations() -> usize {
+    2 + ((2.0 / REFINE_TOLERANCE).ln() / 1.618_033_988_749_895_f64.ln()).ceil() as usize
+}
+
+impl Study {
+    /// Whether designs are evaluated robustly: a scenario range or a design tolerance.
+    pub fn is_robust(&self) -> bool {
+        !self.ranges.is_empty() || self.design.toleranced()
+    }
+
+    /// The quantities refined: the force term and every constraint that is not off.
+    pub fn quantities(&self) -> Vec<Quantity> {
+        let margins = self
+            .objective
+            .constraint_modes()
+            .into_iter()
+            .filter(|(_, mode, _)| *mode != Mode::Off)
+            .map(|(name, _, _)| Quantity::Margin(name));
+        std::iter::once(Quantity::Force).chain(margins).collect()
+    }
+
+    /// The same study with no tolerance and no range: the ranged keys at the values the
+    /// problem file gives them. Its results files are its own.
+    pub fn nominal(&self) -> Study {
+        let mut twin = self.clone();
+        twin.ranges.clear();
+        for v in &mut twin.design.variable {
+            v.tolerance = None;
+        }
+        twin.nominal_twin = true;
+        twin
+    }
+
+    /// `listed` with each range at `point` (one value per range, in order).
+    pub fn range_scenario(&self, listed: &Scenario, point: &[f64]) -> Scenario {
+        let mut overrides = listed.overrides.clone();
+        let mut parts: Vec<String> = if listed.overrides.is_empty() {
+            Vec::new()
+        } else {
+            vec![listed.label.clone()]
+        };
+        for (axis, value) in self.ranges.iter().zip(point) {
+            overrides.push((axis.key.clone(), *value));
+            // Labels name the point to 0.01 of the key's unit; the overrides are exact.
+            let shown = compact_number((value * 100.0).round() / 100.0);
+            parts.push(format!("{}={shown}", axis.key));
+        }
+        Scenario {
+            label: if parts.is_empty() {
+                listed.label.clone()
+            } else {
+                parts.join(" ")
+            },
+            overrides,
+        }
+    }
+
+    /// Every combination of the ranges' ends (a periodic range's one end, its max being its
+    /// min again), the first range slowest.
+    fn range_ends(&self) -> Vec<Vec<f64>> {
+        self.ranges.iter().fold(vec![Vec::new()], |acc, axis| {
+            let ends: &[f64] = if axis.periodic {
+                &[axis.min]
+            } else {
+                &[axis.min, axis.max]
+            };
+            acc.iter()
+                .flat_map(|p| {
+                    ends.iter().map(|&end| {
+                        let mut next = p.clone();
+                        next.push(end);
+                        next
+                    })
+                })
+                .collect()
+        })
+    }
+
+    /// Every listed scenario at every combination of the ranges' ends: with the problem's
+    /// monotone cross-key rules, these bound every point a robust evaluation may run.
+    pub(super) fn bounding_scenarios(&self) -> Vec<Scenario> {
+        let ends = self.range_ends();
+        self.scenarios
+            .iter()
+            .flat_map(|s| ends.iter().map(move |e| self.range_scenario(s, e)))
+            .collect()
+    }
+
+    /// Points of a design's tolerance box.
+    fn box_count(&self) -> usize {
+        let design: Vec<(String, f64)> = self
+            .design
+            .variable
+            .iter()
+            .map(|v| (v.key.clone(), 1.0))
+            .collect();
+        box_points(
+            &design,
+            &self.design.tolerances(),
+            self.design.tolerance_points,
+        )
+        .len()
+    }
+
+    /// The scenario generation's first active set: every box point under every listed
+    /// scenario at every combination of the ranges' ends.
+    pub(super) fn starting_cases(&self) -> Vec<Case> {
+        let ends = self.range_ends();
+        (0..self.scenarios.len())
+            .flat_map(|scenario| {
+                let ends = &ends;
+                (0..self.box_count()).flat_map(move |corner| {
+                    ends.iter().map(move |range| Case {
+                        scenario,
+                        corner,
+                        range: range.clone(),
+                    })
+                })
+            })
+            .collect()
+    }
+
+    /// The cases of `drops` (a robust evaluation's) that decide its verdict: the drops of the
+    /// worst objective and of the worst force term, and for each margin that falls short of
+    /// the required margin the drop of its smallest value.
+    pub(super) fn deciding_cases(&self, drops: &[(Case, ScenarioResult)]) -> Vec<Case> {
+        let mut cases: Vec<Case> = Vec::new();
+        let mut add = |found: Option<&(Case, ScenarioResult)>| {
+            if let Some((case, _)) = found {
+                if !cases.contains(case) {
+                    cases.push(case.clone());
+                }
+            }
+        };
+        add(worst_of(drops.iter(), |r| r.value.objective));
+        for q in self.quantities() {
+            let worst = worst_of(drops.iter(), |r| q.badness(r));
+            let short = |(_, r): &&(Case, ScenarioResult)| {
+                q == Quantity::Force || -q.badness(r) < self.objective.required_margin
+            };
+            add(worst.filter(short));
+        }
+        cases
+    }
+
+    /// Most drops one robust design evaluation may run: every box point under every listed
+    /// scenario at every coarse sample, and a refinement per quantity per listed scenario.
+    pub fn drops_per_design(&self) -> usize {
+        if !self.is_robust() {
+            return self.scenarios.len();
+        }
+        let boxes = self.box_count();
+        let coarse: usize = self.ranges.iter().map(|a| a.samples).product();
+        let refinement = if self.ranges.is_empty() {
+            0
+        } else {
+            self.quantities().len() * golden_evaluations() * self.ranges.len() * REFINE_PASSES
+        };
+        self.scenarios.len() * (boxes * coarse + refinement)
+    }
+
+    /// Whether refining quantity `q` could change the verdict: always for the force (it is
+    /// the objective); for a margin whose worst sample is `-bad`, only if the true worst could
+    /// fall below the required margin. With at least [`super::range::SAMPLES_PER_PERIOD`]
+    /// samples to a period, an oscillation's true extreme lies within `1 - cos 45°` (0.29) of
+    /// its sampled spread `spread` beyond the worst sample; a margin that clears the
+    /// requirement by the whole spread cannot bind, and its refinement would be spent for
+    /// nothing.
+    fn may_bind(&self, q: Quantity, bad: f64, spread: f64) -> bool {
+        match q {
+            Quantity::Force => true,
+            Quantity::Margin(_) => -bad - spread < self.objective.required_margin,
+        }
+    }
+
+    /// One drop of `assignments` under `scenario`, from the cache when the same problem was
+    /// dropped before.
+    pub fn cached_run(&self, assignments: &[(String, f64)], scenario: &Scenario) -> ScenarioResult {
+        let Ok(problem) = self.problem(assignments, scenario) else {
+            return self.run(assignments, scenario);
+        };
+        let key = content_hash(&problem);
+        if let Some(hit) = self.drops.lock().get(&key) {
+            return ScenarioResult {
+                scenario: scenario.label.clone(),
+                ..hit.clone()
+            };
+        }
+        let result = self.run(assignments, scenario);
+        self.drops.simulated.fetch_add(1, Ordering::Relaxed);
+        self.drops.lock().insert(key, result.clone());
+        result
+    }
+
+    /// The tolerance box of `design`, the centre first, each variable's tolerance found by key
+    /// (a design may list its values in any order).
+    fn box_of(&self, design: &[(String, f64)]) -> Vec<Vec<(String, f64)>> {
+        let tolerances: Vec<Option<f64>> = design
+            .iter()
+            .map(|(k, _)| {
+                self.design
+                    .variable
+                    .iter()
+                    .find(|v| v.key == *k)
+                    .and_then(|v| v.tolerance)
+            })
+            .collect();
+        box_points(design, &tolerances, self.design.tolerance_points)
+    }
+
+    /// The drop of `case` for a design whose box is `points`, labelled with its range point
+    /// and box point.
+    fn case_run(
+        &self,
+        design: &[(String, f64)],
+        points: &[Vec<(String, f64)>],
+        case: &Case,
+    ) -> ScenarioResult {
+        let mut scenario = self.range_scenario(&self.scenarios[case.scenario], &case.range);
+        if self.design.toleranced() {
+            scenario.label = format!(
+                "{} | {}",
+                scenario.label,
+                point_text(design, &points[case.corner])
+            );
+        }
+        self.cached_run(&points[case.corner], &scenario)
+    }
+
+    /// Evaluates `design` over its tolerance box, every listed scenario and every range: the
+    /// worst objective and the smallest margin of every drop, feasible only if every drop is.
+    /// The per-scenario results are the worst drop of each quantity under each listed
+    /// scenario, labelled with its range point and box point. A margin that cannot bind
+    /// ([`Study::may_bind`]) is its worst coarse sample, not refined. An infeasible design
+    /// stops at the first stage (centre, corners, refinement) that shows it: its objective
+    /// and margins are then the worst of the drops run, bounds that the rest could only make
+    /// worse.
+    pub(super) fn evaluate_robust(&self, design: &[(String, f64)]) -> DesignEvaluation {
+        self.summarise(design, &self.robust_drops(design))
+    }
+
+    /// Every drop of the robust evaluation of `design` ([`Study::evaluate_robust`]), each with
+    /// its case, in a fixed order.
+    pub(super) fn robust_drops(&self, design: &[(String, f64)]) -> Vec<(Case, ScenarioResult)> {
+        let points = self.box_of(design);
+        let grid = coarse_grid(&self.ranges);
+        let (boxes, samples) = (points.len(), grid.len());
+        // The centre first, then the corners, then the refinement: once a drop breaks a hard
+        // constraint the design is infeasible whatever the rest would show, and the rest is
+        // not run.
+        let grid = &grid;
+        let stage = |corners: bool| -> Vec<Case> {
+            (0..self.scenarios.len())
+                .flat_map(|scenario| {
+                    (0..boxes)
+                        .filter(move |b| (*b > 0) == corners)
+                        .flat_map(move |corner| {
+                            grid.iter().map(move |range| Case {
+                                scenario,
+                                corner,
+                                range: range.clone(),
+                            })
+                        })
+                })
+                .collect()
+        };
+        let run = |cases: Vec<Case>| -> Vec<(Case, ScenarioResult)> {
+            cases
+                .into_par_iter()
+                .map(|case| {
+                    let result = self.case_run(design, &points, &case);
+                    (case, result)
+                })
+                .collect()
+        };
+        let holds = |drops: &[(Case, ScenarioResult)]| drops.iter().all(|(_, r)| r.value.feasible);
+        let mut coarse = run(stage(false));
+        if holds(&coarse) {
+            coarse.extend(run(stage(true)));
+        }
+        debug_assert!(coarse.len() <= self.scenarios.len() * boxes * samples);
+        if !holds(&coarse) || self.ranges.is_empty() {
+            return coarse;
+        }
+        let mut jobs = Vec::new();
+        for s in 0..self.scenarios.len() {
+            for q in self.quantities() {
+                let values: Vec<(&Case, f64)> = coarse
+                    .iter()
+                    .filter(|(c, _)| c.scenario == s)
+                    .map(|(c, r)| (c, q.badness(r)))
+                    .collect();
+                let Some(&(worst, bad)) =
+                    values
+                        .iter()
+                        .fold(None, |a: Option<&(&Case, f64)>, b| match a {
+                            Some(a) if a.1 >= b.1 => Some(a),
+                            _ => Some(b),
+                        })
+                else {
+                    continue;
+                };
+                let best = values.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
+                if bad.is_finite() && best < bad && self.may_bind(q, bad, bad - best) {
+                    jobs.push((worst.clone(), q, bad));
+                }
+            }
+        }
+        let refined: Vec<Vec<(Case, ScenarioResult)>> = jobs
+            .par_iter()
+            .map(|(start, q, bad)| {
+                let mut drops = Vec::new();
+                refine(&self.ranges, &start.range, *bad, |p| {
+                    let case = Case {
+                        range: p.to_vec(),
+                        ..start.clone()
+                    };
+                    let result = self.case_run(design, &points, &case);
+                    let value = q.badness(&result);
+                    drops.push((case, result));
+                    value
+                });
+                drops
+            })
+            .collect();
+        coarse.extend(refined.into_iter().flatten());
+        coarse
+    }
+
+    /// Evaluates `design` at `cases` alone (an active set of the scenario generation,
+    /// docs/robustness.md): the worst over those drops, as [`Study::evaluate_robust`] gives it
+    /// over all of its own.
+    pub(super) fn evaluate_cases(
+        &self,
+        design: &[(String, f64)],
+        cases: &[Case],
+    ) -> DesignEvaluation {
+        let points = self.box_of(design);
+        let drops: Vec<(Case, ScenarioResult)> = cases
+            .par_iter()
+            .map(|case| (case.clone(), self.case_run(design, &points, case)))
+            .collect();
+        self.summarise(design, &drops)
+    }
+
+    /// The worst of `drops` of `design`: the aggregate over every drop, and as per-scenario
+    /// results the worst drop of each quantity under each listed scenario.
+    pub(super) fn summarise(
+        &self,
+        design: &[(String, f64)],
+        drops: &[(Case, ScenarioResult)],
+    ) -> DesignEvaluation {
+        let values: Vec<ObjectiveValue> = drops.iter().map(|(_, r)| r.value.clone()).collect();
+        let mut per_scenario: Vec<ScenarioResult> = Vec::new();
+        for s in 0..self.scenarios.len() {
+            for q in self.quantities() {
+                let listed = drops.iter().filter(|(c, _)| c.scenario == s);
+                if let Some((_, r)) = worst_of(listed, |r| q.badness(r)) {
+                    if !per_scenario.iter().any(|p| p.scenario == r.scenario) {
+                        per_scenario.push(r.clone());
+                    }
+                }
+            }
+        }
+        DesignEvaluation {
+            design: design.iter().cloned().collect(),
+            value: aggregate(Aggregate::Worst, &[], &values),
+            simulations: drops.len(),
+            per_scenario,
+        }
+    }
+}
+
+/// One drop of a robust evaluation, relative to its design: a listed scenario, a point of the
+/// tolerance box (0 the centre) and a point of the ranges (one value per range, in order).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    /// Index of the listed scenario.
+    pub scenario: usize,
+    /// Index of the box point ([`box_points`]' order).
+    pub corner: usize,
+    /// The ranges' values, in the keys' units.
+    pub range: Vec<f64>,
+}
+
+/// The first of `drops` with the largest `badness` (ties keep the first).
+pub(super) fn worst_of<'a>(
+    drops: impl Iterator<Item = &'a (Case, ScenarioResult)>,
+    badness: impl Fn(&ScenarioResult) -> f64,
+) -> Option<&'a (Case, ScenarioResult)> {
+    drops.fold(None, |a, d| match a {
+        Some(a) if badness(&a.1) >= badness(&d.1) => Some(a),
+        _ => Some(d),
+    })
+}
