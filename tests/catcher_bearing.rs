@@ -227,7 +227,7 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
     ]);
     let long_drop = simulate(&long, true).expect("long drop runs");
     let trace = long_drop.trace();
-    let t_full = crossing(&trace, rest_rpm * std::f64::consts::PI / 30.0);
+    let t_full = crossing(trace, rest_rpm * std::f64::consts::PI / 30.0);
     let to_rest = format!("simulation.duration_s={t_full}");
     let full = simulate(
         &paper(&[&to_rest, "simulation.accuracy_guard=\"off\""]),

@@ -260,3 +260,102 @@ fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
         "work was done before the check"
     );
 }
+
+/// The realistic two-plane machine's study, shortened (0.04 s drops at its running speed, the
+/// designs built exactly, a 3 x 2 grid of plane B's buffer, 16 optimiser evaluations).
+fn small_two_plane_study(dir: &Path) -> Study {
+    let text = format!(
+        r#"extends = "{}"
+[simulation]
+duration_s = 0.04
+[scenarios.vary]
+"rotor.speed_rpm" = [20000.0]
+"amb.drop_phase_deg" = [0.0]
+[optimise]
+max_evals = 16
+[design]
+[[design.variable]]
+key = "two_plane.a.buffer.stiffness_n_per_m"
+min = 1.0e5
+max = 1.0e8
+[[design.variable]]
+key = "two_plane.a.buffer.damping_n_s_per_m"
+min = 0.0
+max = 10000.0
+[[design.variable]]
+key = "two_plane.b.buffer.stiffness_n_per_m"
+min = 1.0e5
+max = 1.0e8
+[[design.variable]]
+key = "two_plane.b.buffer.damping_n_s_per_m"
+min = 0.0
+max = 10000.0
+[sweep]
+[[sweep.axis]]
+key = "two_plane.b.buffer.stiffness_n_per_m"
+min = 1.0e6
+max = 1.0e7
+points = 3
+scale = "log"
+[[sweep.axis]]
+key = "two_plane.b.buffer.damping_n_s_per_m"
+min = 2000.0
+max = 8000.0
+points = 2
+"#,
+        common::problem_path("two-plane.toml").display()
+    );
+    let path = dir.join("small-two-plane.toml");
+    std::fs::write(&path, text).unwrap();
+    let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
+    study.results_dir = dir.join("results");
+    study
+}
+
+#[test]
+fn a_two_plane_report_recommends_a_buffer_for_each_plane_and_draws_both() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_two_plane_study(dir.path());
+    let out = dir.path().join("report");
+    let built = build_report(&study, &out, &Quiet).unwrap();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // A recommendation for each plane's K_f and C_f, inside its bounds.
+    for plane in ["a", "b"] {
+        for (key, max) in [("stiffness_n_per_m", 1e8), ("damping_n_s_per_m", 1e4)] {
+            let key = format!("two_plane.{plane}.buffer.{key}");
+            let value = built.recommended[&key];
+            assert!((0.0..=max).contains(&value), "{key} = {value}");
+            assert!(
+                md.contains(&format_number(value)),
+                "{key} not in the report"
+            );
+        }
+    }
+    // Each plane's orbits, and each bearing's force in the time histories and the tables.
+    for design in 1..=3 {
+        for id in [format!("orbit-{design}"), format!("orbit-{design}-b")] {
+            assert!(
+                out.join("figures").join(format!("{id}.svg")).exists(),
+                "{id}"
+            );
+        }
+    }
+    let time = std::fs::read_to_string(out.join("figures/time-1.svg")).unwrap();
+    for legend in ["recommended, bearing A", "recommended, bearing B"] {
+        assert!(time.contains(legend), "no `{legend}` force history");
+    }
+    for row in [
+        "| bearing A: peak contact force (N) |",
+        "| bearing B: peak contact force (N) |",
+        "| bearing B: whirl class |",
+        "| no whirl over the drop |",
+    ] {
+        assert!(md.contains(row), "no `{row}` row: {md}");
+    }
+    // The static collision border of each plane, from its lever-rule share of the 30 kg rotor:
+    // 25.75 % and 74.25 % of 294.3 N over s = 0.15 mm.
+    for border in ["5.05×10⁵ N/m at bearing A", "1.46×10⁶ N/m at bearing B"] {
+        assert!(md.contains(border), "no `{border}`: {md}");
+    }
+    assert!(!md.contains("NaN") && !md.contains("inf %"), "{md}");
+}

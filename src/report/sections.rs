@@ -199,40 +199,78 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
             (-m.whirl_revolutions).max(0.0)
         }),
     ];
+    let row = |name: String, get: &dyn Fn(&Metrics) -> Option<f64>| {
+        let values: Vec<Option<f64>> = results
+            .iter()
+            .map(|r| r.metrics.as_ref().and_then(get))
+            .collect();
+        let worst = values
+            .iter()
+            .flatten()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let mut row = vec![name];
+        row.extend(
+            values
+                .iter()
+                .map(|v| v.map_or("failed".into(), format_number)),
+        );
+        row.push(if worst.is_finite() {
+            format_number(worst)
+        } else {
+            "n/a".into()
+        });
+        row
+    };
     let mut rows: Vec<Vec<String>> = numeric
         .iter()
-        .map(|(name, get)| {
-            let values: Vec<Option<f64>> = results
-                .iter()
-                .map(|r| r.metrics.as_ref().map(get))
-                .collect();
-            let worst = values
-                .iter()
-                .flatten()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max);
-            let mut row = vec![name.to_string()];
-            row.extend(
-                values
-                    .iter()
-                    .map(|v| v.map_or("failed".into(), format_number)),
-            );
-            row.push(if worst.is_finite() {
-                format_number(worst)
-            } else {
-                "n/a".into()
-            });
-            row
-        })
+        .map(|(name, get)| row(name.to_string(), &|m| Some(get(m))))
         .collect();
-    let mut whirl = vec!["whirl class".to_string()];
-    whirl.extend(results.iter().map(|r| {
-        r.metrics
-            .as_ref()
-            .map_or("failed".into(), |m| m.whirl_class.as_str().into())
+    let whirl_row = |name: String, get: &dyn Fn(&Metrics) -> Option<&'static str>| {
+        let mut cells = vec![name];
+        cells.extend(results.iter().map(|r| {
+            r.metrics
+                .as_ref()
+                .and_then(get)
+                .map_or("failed".into(), String::from)
+        }));
+        cells.push("-".into());
+        cells
+    };
+    rows.push(whirl_row("whirl class".into(), &|m| {
+        Some(m.whirl_class.as_str())
     }));
-    whirl.push("-".into());
-    rows.push(whirl);
+    // A two-plane rotor's bearings, each on its own rows.
+    let planes: Vec<String> = results
+        .iter()
+        .find_map(|r| r.metrics.as_ref())
+        .filter(|m| m.bearings.len() > 1)
+        .map(|m| m.bearings.iter().map(|b| b.plane.clone()).collect())
+        .unwrap_or_default();
+    for plane in &planes {
+        let of = |m: &Metrics| {
+            m.bearings
+                .iter()
+                .find(|b| &b.plane == plane)
+                .map(|b| b.metrics.clone())
+        };
+        let name = plane.to_uppercase();
+        rows.push(row(
+            format!("bearing {name}: peak contact force (N)"),
+            &|m| of(m).map(|b| b.peak_contact_force_n),
+        ));
+        rows.push(row(
+            format!("bearing {name}: rotor-sleeve collisions"),
+            &|m| of(m).map(|b| f64::from(b.rotor_sleeve_collisions)),
+        ));
+        rows.push(row(
+            format!("bearing {name}: max rotor radius (um)"),
+            &|m| of(m).map(|b| b.max_rotor_radius_m * 1e6),
+        ));
+        rows.push(whirl_row(format!("bearing {name}: whirl class"), &|m| {
+            of(m).map(|b| b.whirl_class.as_str())
+        }));
+    }
     let mut validity = vec!["validity warnings".to_string()];
     validity.extend(results.iter().map(warning_kinds));
     validity.push("-".into());
@@ -493,10 +531,7 @@ pub(super) fn collision_section(
     };
     Ok(Section {
         heading: "Rotor-sleeve collisions".into(),
-        paragraphs: vec![format!(
-            "Statics alone bring the rotor onto the sleeve after the drop when K_f < m_r g / s = {} N/m; light damping adds the dynamic overshoot.",
-            format_number(study.base.rotor.mass_kg * study.base.model.gravity_m_per_s2 / study.base.buffer.rotor_clearance_m)
-        )],
+        paragraphs: vec![collision_statics(study)],
         tables: vec![],
         figures,
         warnings: vec![],
@@ -531,6 +566,37 @@ fn plane_count(study: &Study) -> usize {
     } else {
         1
     }
+}
+
+/// The buffer stiffness below which statics alone bring the rotor onto the sleeve after the
+/// drop: `m g / s`, of each bearing plane's share of the rotor for a two-plane rotor.
+fn collision_statics(study: &Study) -> String {
+    let g = study.base.model.gravity_m_per_s2;
+    let least = match &study.base.two_plane {
+        None => format!(
+            "K_f < m_r g / s = {} N/m",
+            format_number(study.base.rotor.mass_kg * g / study.base.buffer.rotor_clearance_m)
+        ),
+        Some(machine) => (0..2)
+            .map(|k| {
+                let plane = machine.planes()[k];
+                format!(
+                    "K_f < m_r g / s = {} N/m at bearing {} (it carries {} % of the rotor at rest)",
+                    format_number(
+                        machine.rest_share(k) * machine.rotor.mass_kg * g
+                            / plane.buffer.rotor_clearance_m
+                    ),
+                    ["A", "B"][k],
+                    format_number(100.0 * machine.rest_share(k))
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", and "),
+    };
+    format!(
+        "Statics alone bring the rotor onto the sleeve after the drop when {least}; light \
+         damping adds the dynamic overshoot."
+    )
 }
 
 pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Section> {
