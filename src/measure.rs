@@ -6,7 +6,6 @@ use std::time::Instant;
 
 use crate::metrics::{Accumulator, BearingMetrics, Metrics, ValidityWarning, WarningKind};
 use crate::model::levitated::SteadyState;
-use crate::model::state_kind;
 use crate::model::thermal::Thermal;
 use crate::model::{DropModel, State};
 use crate::problem::{AccuracyGuard, Problem, TwoPlane, Until};
@@ -150,6 +149,9 @@ fn guarded<T>(
     cost.write(m);
     if uncertain {
         m.numerically_uncertain = true;
+        for b in &mut m.bearings {
+            b.metrics.numerically_uncertain = true;
+        }
         m.warnings.push(ValidityWarning {
             kind: WarningKind::NumericallyUncertain,
             message: format!(
@@ -181,10 +183,13 @@ const REVOLUTION_NOISE: f64 = 0.5;
 
 /// Whether a drop's figures may not be converged, from the drop alone: its peak lies after
 /// the first impact (in the bouncing that follows, where the trajectory depends on every
-/// earlier impact, so step errors grow), or its whirl window sits near a class threshold.
-/// Peaks within the first impact were measured within 0.1 % of the converged result over
-/// the paper's grid (docs/accuracy.md).
+/// earlier impact, so step errors grow), or its whirl window sits near a class threshold;
+/// of a two-plane rotor, at either bearing. Peaks within the first impact were measured
+/// within 0.1 % of the converged result over the paper's grid (docs/accuracy.md).
 pub fn needs_check(m: &Metrics) -> bool {
+    if !m.bearings.is_empty() {
+        return m.bearings.iter().any(|b| needs_check(&b.metrics));
+    }
     let late_peak = m.first_impact_peak_n < m.peak_contact_force_n;
     let contact = m.whirl_window_contact_fraction;
     let near_contact_threshold = [0.5, 0.9]
@@ -195,13 +200,19 @@ pub fn needs_check(m: &Metrics) -> bool {
     late_peak || near_contact_threshold || (could_whirl && near_one_revolution)
 }
 
-/// Whether two runs of one drop give the same peak force and whirl class.
+/// Whether two runs of one drop give the same peak force and whirl class, at every bearing.
 fn agree(a: &Metrics, b: &Metrics) -> bool {
+    let bearings = a
+        .bearings
+        .iter()
+        .zip(&b.bearings)
+        .all(|(a, b)| agree(&a.metrics, &b.metrics));
     let scale = a
         .peak_contact_force_n
         .abs()
         .max(b.peak_contact_force_n.abs());
-    a.whirl_class == b.whirl_class
+    bearings
+        && a.whirl_class == b.whirl_class
         && (a.peak_contact_force_n - b.peak_contact_force_n).abs() <= GUARD_AGREEMENT * scale
 }
 
@@ -231,7 +242,11 @@ impl Cost {
         self.wall += m.wall_time_s;
     }
 
+    /// Writes the cost into `m` and each of its bearings'.
     fn write(&self, m: &mut Metrics) {
+        for b in &mut m.bearings {
+            self.write(&mut b.metrics);
+        }
         m.steps_accepted = self.accepted;
         m.steps_rejected = self.rejected;
         m.rhs_evaluations = self.rhs;
@@ -268,7 +283,6 @@ fn measured_drop(
         &DropModel::new(problem),
         [problem],
         &problem.simulation.scaled(scale),
-        state_kind,
         y0,
         record_trace,
         [thermal],

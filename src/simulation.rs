@@ -95,6 +95,9 @@ pub trait DropSystem<const M: usize, const P: usize>: OdeSystem<M> {
     /// Total mechanical energy (J).
     fn mechanical_energy(&self, y: &SVector<f64, M>) -> f64;
 
+    /// The kind of state entry `i`, for its absolute tolerance.
+    fn state_kind(i: usize) -> StateKind;
+
     /// Each plane's dissipations and unstored works (W), with `dy` and `obs` what
     /// [`DropSystem::forces`] gives for `y`; the rotor's unbalance power goes to the first.
     fn powers(
@@ -149,16 +152,14 @@ pub fn step_limits(sim: &Simulation) -> StepLimits {
     }
 }
 
-/// Integrates the drop phase of `system` from `y0` with the settings of `sim` (tolerances
-/// and step limits for a state of kinds `kind`), plane `k` being the planar machine
-/// `planes[k]` with its race and sleeve starting at the temperatures of `thermal[k]`, and
-/// telling `observers[k]` of its accepted steps and located peaks.
-#[allow(clippy::too_many_arguments)]
+/// Integrates the drop phase of `system` from `y0` with the tolerances and step limits of
+/// `sim`, plane `k` being the planar machine `planes[k]` with its race and sleeve starting at
+/// the temperatures of `thermal[k]`, and telling `observers[k]` of its accepted steps and
+/// located peaks.
 pub fn integrate_drop<const M: usize, const P: usize, S, O>(
     system: &S,
     planes: [&Problem; P],
     sim: &Simulation,
-    kind: impl Fn(usize) -> StateKind,
     y0: SVector<f64, M>,
     record_trace: bool,
     thermal: [Thermal; P],
@@ -169,7 +170,7 @@ where
     O: StepObserver,
 {
     let duration = sim.duration_s;
-    let tolerances = tolerances(sim, kind);
+    let tolerances = tolerances(sim, S::state_kind);
     let limits = step_limits(sim);
     let diverged = planes.map(|p| {
         (

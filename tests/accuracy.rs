@@ -144,3 +144,38 @@ fn the_designs_the_bundled_tolerances_once_called_wrong_are_now_reported_right()
         tight100.peak_contact_force_n
     );
 }
+
+#[test]
+fn a_two_plane_drop_at_the_bundled_tolerances_is_the_drop_at_100x_tighter() {
+    // The overhung compressor at its file's design (K_f 1e6, C_f 1000 at both planes), which
+    // bounces its heavier plane B into the buffer nine times, and the paper's symmetric
+    // rotor. Measured against 100x tighter: peaks within 4e-7 (compressor, guarded) and 2.1e-4
+    // (symmetric, a first-impact peak the guard trusts), the same whirl and collisions.
+    for file in ["two-plane.toml", "two-plane-paper.toml"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("problems")
+            .join(file);
+        let doc = ProblemDoc::load(&path).expect("bundled problem loads");
+        let problem = doc.resolve().expect("valid problem");
+        let bundled = simulate(&problem, false).expect("drop runs").metrics;
+        let mut tight = problem.clone();
+        tight.simulation = tight.simulation.scaled(0.01);
+        let tight = simulate(&tight, false).expect("tight drop runs").metrics;
+        assert_eq!(bundled.bearings.len(), 2);
+        for (b, t) in bundled.bearings.iter().zip(&tight.bearings) {
+            let (b, t) = (&b.metrics, &t.metrics);
+            let error = relative(b.peak_contact_force_n, t.peak_contact_force_n);
+            assert!(
+                error < 1e-3,
+                "{file}: {} N against {} N",
+                b.peak_contact_force_n,
+                t.peak_contact_force_n
+            );
+            assert_eq!(b.whirl_class, t.whirl_class, "{file}");
+            assert_eq!(
+                b.rotor_sleeve_collisions, t.rotor_sleeve_collisions,
+                "{file}"
+            );
+        }
+    }
+}

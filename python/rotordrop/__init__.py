@@ -297,7 +297,9 @@ class Drop:
             ``max_rotor_radius_m``, ``warnings``.
         trace: the sampled time history when simulated with ``trace``, else ``None``: one
             numpy array per column of the trace CSV (``t_s``, ``rotor_x_m``, ``rotor_y_m``,
-            ..., ``race_force_n``, ``friction_force_n``, ``stick`` (bool), ...).
+            ..., ``race_force_n``, ``friction_force_n``, ``stick`` (bool), ...); for a
+            two-plane rotor each plane's, named ``a_rotor_x_m``, ``b_rotor_x_m``, ... .
+            ``metrics["bearings"]`` lists each bearing plane's figures.
     """
 
     __slots__ = ("problem", "metrics", "trace")
@@ -375,7 +377,10 @@ def _read_trace(path: str) -> Dict[str, np.ndarray]:
         names = f.readline().strip().split(",")
     table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     columns = {name: table[:, i].copy() for i, name in enumerate(names)}
-    columns["stick"] = columns["stick"].astype(bool)
+    # A two-plane rotor's columns are each plane's, named `a_stick`, `b_stick`, ...
+    for name in names:
+        if name == "stick" or name.endswith("_stick"):
+            columns[name] = columns[name].astype(bool)
     return columns
 
 

@@ -68,3 +68,22 @@ def test_the_trace_as_a_dataframe_is_indexed_by_time(drop):
     assert len(frame) == len(drop.trace["t_s"])
     with pytest.raises(ValueError, match="trace=True"):
         rotordrop.load(PAPER).simulate(duration=0.001).to_pandas()
+
+
+def test_a_two_plane_drop_traces_each_plane_and_lists_each_bearing():
+    # The paper's rotor as a symmetric two-plane rotor: both planes carry the same half of
+    # the planar drop, so their traces agree sample by sample and each bearing's peak is the
+    # same; the top-level peak is the worse (here: either) bearing's.
+    path = PAPER.parent / "two-plane-paper.toml"
+    drop = rotordrop.load(path).simulate(duration=0.02, trace=True)
+    trace, metrics = drop.trace, drop.metrics
+    assert [b["plane"] for b in metrics["bearings"]] == ["a", "b"]
+    assert len(trace) == 1 + 2 * 24
+    for plane in "ab":
+        assert trace[f"{plane}_stick"].dtype == np.bool_
+        assert trace[f"{plane}_race_force_n"].shape == trace["t_s"].shape
+    np.testing.assert_allclose(trace["a_race_force_n"], trace["b_race_force_n"], rtol=1e-9, atol=1e-9)
+    peaks = [b["peak_contact_force_n"] for b in metrics["bearings"]]
+    assert metrics["peak_contact_force_n"] == max(peaks)
+    assert peaks[0] == pytest.approx(peaks[1], rel=1e-9)
+    assert trace["a_race_force_n"].max() == pytest.approx(peaks[0], rel=5e-3)

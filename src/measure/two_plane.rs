@@ -5,7 +5,7 @@ use crate::metrics::{Accumulator, BearingMetrics, Metrics};
 use crate::model::levitated::PreDrop;
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
-use crate::model::two_plane::{state_kind, TwoPlaneModel};
+use crate::model::two_plane::TwoPlaneModel;
 use crate::problem::{Problem, TwoPlane};
 use crate::simulation::{integrate_drop, Sample};
 use crate::Result;
@@ -32,7 +32,6 @@ pub(super) fn measured(
         &model,
         seen,
         &problem.simulation.scaled(scale),
-        state_kind,
         y0,
         record_trace,
         seen.map(Thermal::new),

@@ -8,7 +8,7 @@ use crate::integrator::OdeSystem;
 use crate::model::energy::Powers;
 use crate::model::levitated::LevitatedSystem;
 use crate::model::two_plane::{self, TwoPlaneModel};
-use crate::model::{DropModel, Observables, State, N};
+use crate::model::{DropModel, Observables, State, StateKind, N};
 
 impl OdeSystem<N> for DropModel {
     #[inline]
@@ -31,6 +31,10 @@ impl DropSystem<N, 1> for DropModel {
 
     fn mechanical_energy(&self, y: &State) -> f64 {
         DropModel::mechanical_energy(self, y)
+    }
+
+    fn state_kind(i: usize) -> StateKind {
+        crate::model::state_kind(i)
     }
 
     fn powers(&self, y: &State, dy: &State, obs: &[Observables; 1]) -> [Powers; 1] {
@@ -58,6 +62,10 @@ impl DropSystem<{ two_plane::N }, 2> for TwoPlaneModel {
 
     fn mechanical_energy(&self, y: &two_plane::State) -> f64 {
         TwoPlaneModel::mechanical_energy(self, y)
+    }
+
+    fn state_kind(i: usize) -> StateKind {
+        two_plane::state_kind(i)
     }
 
     fn powers(
