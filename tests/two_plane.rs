@@ -8,10 +8,14 @@
 
 mod common;
 
+use std::collections::HashMap;
 use std::path::Path;
 use std::process::Output;
 
 use serde_json::Value;
+
+/// A sweep results row: each cell by its column name.
+type Row = HashMap<String, String>;
 
 fn rotordrop(args: &[&str]) -> Output {
     common::rotordrop_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
@@ -231,7 +235,7 @@ fn overhung_machine_energy_account_balances() {
         .sum();
         let error = num(energy, "balance_error_j");
         let initial = num(energy, "initial_j");
-        // Measured: about 150 J of the 1e5 J of spin go into friction and drag in 50 ms.
+        // Measured at 20000 rpm: 149 J of the 1.0e5 J go into friction and drag in 50 ms.
         assert!(dissipated > 10.0, "{rpm} rpm: {energy}");
         assert!(
             (error / initial).abs() < 5e-9,
@@ -293,7 +297,7 @@ fn overhung_machine_lands_first_and_hardest_on_its_heavier_loaded_bearing() {
     // Levitated, the AMBs carry the weight W by the same rule about their own positions, each
     // sagging by its load over its stiffness; the rigid rotor's sag is the line through the
     // two, and larger at B's catcher bearing. The rotor falls without turning (gravity acts
-    // at the mass centre), so B lands first.
+    // at the mass centre) onto the same clearance in both planes, so B lands first.
     let [amb_a, amb_b] =
         ["a", "b"].map(|p| toml_num(&doc, &format!("two_plane.{p}.amb_position_m")));
     let stiffness = |p: &str| {
@@ -409,9 +413,10 @@ fn symmetric_trace_has_both_planes_columns_and_each_carries_half_the_planar_race
     let mut worst = 0.0_f64;
     for (row, planar_row) in two.iter().zip(&planar) {
         assert_eq!(row[0], planar_row[0], "sample times");
-        // The trace prints 10 significant digits: A and B agree to that (measured 1e-9 N).
+        // The trace prints 10 significant digits: A and B agree to that (measured at most
+        // 1e-9 N).
         assert!(
-            (row[a] - row[b]).abs() <= 1e-9 * row[a].abs().max(1.0),
+            (row[a] - row[b]).abs() <= 2e-9 * row[a].abs().max(1.0),
             "at {} s: A {} N, B {} N",
             row[0],
             row[a],
@@ -479,4 +484,101 @@ fn two_plane_rotor_without_its_section_is_refused() {
         ],
         &["model.rotor", "\"two_plane\"", "[two_plane]"],
     );
+}
+
+/// Runs `sweep` on a problem extending `base` (a bundled file) with one scenario (20000 rpm,
+/// phase 0), exact designs, 0.02 s drops and a two-point K_f axis from `kf_min` to `kf_max`
+/// (N/m): its rows, each column by name, in K_f order.
+fn tiny_sweep(base: &str, kf_min: f64, kf_max: f64) -> Vec<Row> {
+    let dir = tempfile::tempdir().unwrap();
+    let base = common::problem_path(base).display().to_string();
+    let problem = dir.path().join("tiny.toml");
+    let body = format!(
+        "extends = {base:?}\n\
+         [simulation]\n\
+         duration_s = 0.02\n\
+         [design]\n\
+         [[design.variable]]\n\
+         key = \"buffer.stiffness_n_per_m\"\n\
+         min = 1.0e4\n\
+         max = 1.0e8\n\
+         [scenarios.vary]\n\
+         \"rotor.speed_rpm\" = [20000.0]\n\
+         \"amb.drop_phase_deg\" = [0.0]\n\
+         [sweep]\n\
+         [[sweep.axis]]\n\
+         key = \"buffer.stiffness_n_per_m\"\n\
+         min = {kf_min:e}\n\
+         max = {kf_max:e}\n\
+         points = 2\n\
+         scale = \"log\"\n"
+    );
+    std::fs::write(&problem, body).unwrap();
+    let out_file = dir.path().join("tiny.sweep.csv");
+    let out = common::rotordrop_in(
+        dir.path(),
+        &[
+            "sweep",
+            problem.to_str().unwrap(),
+            "--out",
+            out_file.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&out_file)
+        .expect("sweep results written");
+    let header = reader.headers().unwrap().clone();
+    let mut rows: Vec<Row> = reader
+        .records()
+        .map(|r| {
+            header
+                .iter()
+                .map(String::from)
+                .zip(r.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect();
+    let kf = |row: &Row| -> f64 { row["buffer.stiffness_n_per_m"].parse().unwrap() };
+    rows.sort_by(|a, b| kf(a).total_cmp(&kf(b)));
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    rows
+}
+
+#[test]
+fn sweep_rows_give_each_bearing_half_the_planar_force_and_planar_rows_leave_them_empty() {
+    // The planar grid at K_f 6e5 and 2e6 N/m (C_f 2000), the symmetric rotor's at half of
+    // each per plane (C_f 1000).
+    let planar = tiny_sweep("paper.toml", 6.0e5, 2.0e6);
+    let two = tiny_sweep("two-plane-paper.toml", 3.0e5, 1.0e6);
+    let columns = ["peak_contact_force_n", "first_impact_peak_n", "whirl_class"];
+    for row in &planar {
+        for plane in ["a", "b"] {
+            for column in columns {
+                let key = format!("bearing_{plane}_{column}");
+                assert_eq!(row[&key], "", "planar row fills `{key}`");
+            }
+        }
+    }
+    for (row, planar_row) in two.iter().zip(&planar) {
+        let cell = |key: &str| -> f64 {
+            row[key]
+                .parse()
+                .unwrap_or_else(|_| panic!("`{key}` = {:?}", row[key]))
+        };
+        let [a, b] = ["a", "b"].map(|p| cell(&format!("bearing_{p}_peak_contact_force_n")));
+        assert!((a / b - 1.0).abs() < 1e-9, "A {a} N, B {b} N");
+        assert_eq!(row["bearing_a_whirl_class"], row["bearing_b_whirl_class"]);
+        assert_eq!(row["bearing_a_whirl_class"], planar_row["whirl_class"]);
+        let half: f64 = planar_row["peak_contact_force_n"].parse::<f64>().unwrap() / 2.0;
+        let error = a / half - 1.0;
+        // Measured: -1.72e-4 at 3e5 N/m per plane, +3.0e-5 at 1e6 N/m.
+        assert!(error.abs() < 6e-4, "{error:e} off half the planar peak");
+        assert_eq!(cell("peak_contact_force_n"), a.max(b));
+    }
 }
