@@ -551,9 +551,9 @@ fn tiny_sweep(base: &str, kf_min: f64, kf_max: f64) -> Vec<Row> {
 }
 
 #[test]
-fn sweep_rows_give_each_bearing_half_the_planar_force_and_planar_rows_leave_them_empty() {
+fn symmetric_sweep_gives_each_bearing_half_the_planar_force_and_the_planar_objective() {
     // The planar grid at K_f 6e5 and 2e6 N/m (C_f 2000), the symmetric rotor's at half of
-    // each per plane (C_f 1000).
+    // each per plane (C_f 1000). The planar rows leave the per-bearing columns empty.
     let planar = tiny_sweep("paper.toml", 6.0e5, 2.0e6);
     let two = tiny_sweep("two-plane-paper.toml", 3.0e5, 1.0e6);
     let columns = ["peak_contact_force_n", "first_impact_peak_n", "whirl_class"];
@@ -580,5 +580,19 @@ fn sweep_rows_give_each_bearing_half_the_planar_force_and_planar_rows_leave_them
         // Measured: -1.72e-4 at 3e5 N/m per plane, +3.0e-5 at 1e6 N/m.
         assert!(error.abs() < 6e-4, "{error:e} off half the planar peak");
         assert_eq!(cell("peak_contact_force_n"), a.max(b));
+        // The same machine, so the same design figures: the load per bearing over its C_0,
+        // and every constraint's margin. Measured: objectives 1.7e-4 and 3.0e-5 apart
+        // (relative), margins at most 4.0e-4 apart (contact_out_of_range's).
+        let planar_cell = |key: &str| -> f64 { planar_row[key].parse().unwrap() };
+        let objective = cell("objective") / planar_cell("objective") - 1.0;
+        assert!(objective.abs() < 6e-4, "objectives {objective:e} apart");
+        assert_eq!(row["feasible"], planar_row["feasible"]);
+        for key in row.keys().filter(|k| k.starts_with("margin_")) {
+            if row[key] == planar_row[key] {
+                continue;
+            }
+            let gap = cell(key) - planar_cell(key);
+            assert!(gap.abs() < 1.5e-3, "`{key}`: {gap:e} off the planar margin");
+        }
     }
 }
