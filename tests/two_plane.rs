@@ -10,30 +10,42 @@ mod common;
 
 use std::collections::HashMap;
 use std::path::Path;
-use std::process::Output;
 
 use serde_json::Value;
 
 /// A sweep results row: each cell by its column name.
 type Row = HashMap<String, String>;
 
-fn rotordrop(args: &[&str]) -> Output {
-    common::rotordrop_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
+/// The repository, where the commands run so that `problems/...` paths resolve.
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// `rotordrop simulate PROBLEM --json` with `--set` for each of `sets`: its JSON object.
-fn simulate(problem: &str, sets: &[&str]) -> Value {
-    let mut args = vec!["simulate", problem, "--json"];
-    for set in sets {
-        args.extend(["--set", set]);
-    }
-    let out = rotordrop(&args);
+/// Runs `rotordrop ARGS` in `cwd` and checks that it succeeds: its standard output.
+fn succeeded(cwd: &Path, args: &[&str]) -> Vec<u8> {
+    let out = common::rotordrop_in(cwd, args);
     assert!(
         out.status.success(),
         "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
+    out.stdout
+}
+
+/// `rotordrop simulate PROBLEM --json` with `--set` for each of `sets`: its JSON object.
+fn simulate(problem: &str, sets: &[&str]) -> Value {
+    simulate_with(problem, sets, &[])
+}
+
+/// [`simulate`] with the further options `extra`.
+fn simulate_with(problem: &str, sets: &[&str], extra: &[&str]) -> Value {
+    let mut args = vec!["simulate", problem, "--json"];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
+    args.extend_from_slice(extra);
+    let stdout = succeeded(root(), &args);
+    serde_json::from_slice(&stdout).expect("one JSON object")
 }
 
 /// The number under `key` of a JSON object.
@@ -170,11 +182,7 @@ fn bearings_list_has_planes_a_and_b_and_the_top_level_is_the_worst_of_them() {
     // 3290 N (B), collisions 1 and 4; at 30000 rpm over 0.05 s, A rocks and B bounces, so
     // the top-level class is B's.
     for rpm in ["20000", "30000"] {
-        let speed = format!("rotor.speed_rpm={rpm}");
-        let json = simulate(
-            "problems/two-plane.toml",
-            &["simulation.duration_s=0.05", &speed],
-        );
+        let json = overhung(rpm, "0", &[]);
         let context = format!("two-plane.toml at {rpm} rpm");
         assert_worst_over_two_bearings(&json, &context);
         let [a, b] = bearings(&json) else {
@@ -207,6 +215,20 @@ fn planar_drop_has_one_bearing_entry_planar_equal_to_the_top_level() {
     }
 }
 
+/// The overhung machine of `problems/two-plane.toml` dropped for 0.05 s at `rpm` and drop
+/// phase `phase` (deg), with the further options `extra`: its JSON.
+fn overhung(rpm: &str, phase: &str, extra: &[&str]) -> Value {
+    simulate_with(
+        "problems/two-plane.toml",
+        &[
+            "simulation.duration_s=0.05",
+            &format!("rotor.speed_rpm={rpm}"),
+            &format!("amb.drop_phase_deg={phase}"),
+        ],
+        extra,
+    )
+}
+
 #[test]
 fn overhung_machine_energy_account_balances() {
     // Energy in = energy out over the whole drop: the two-plane friction, damping, drag and
@@ -214,14 +236,7 @@ fn overhung_machine_energy_account_balances() {
     // 0.05 s over 10000-30000 rpm and four drop phases: |error| / initial at most 9.1e-10,
     // |error| / dissipated at most 4.1e-7.
     for (rpm, phase) in [("10000", "180"), ("20000", "0"), ("30000", "270")] {
-        let json = simulate(
-            "problems/two-plane.toml",
-            &[
-                "simulation.duration_s=0.05",
-                &format!("rotor.speed_rpm={rpm}"),
-                &format!("amb.drop_phase_deg={phase}"),
-            ],
-        );
+        let json = overhung(rpm, phase, &[]);
         let energy = &json["energy"];
         let dissipated: f64 = [
             "friction_j",
@@ -328,25 +343,7 @@ fn overhung_machine_lands_first_and_hardest_on_its_heavier_loaded_bearing() {
     // first-impact peak does not follow the load: A's is larger in 9 of those 12 drops, as
     // B's landing pivots the rotor onto A.
     for (rpm, phase) in [("10000", "0"), ("20000", "180"), ("30000", "90")] {
-        let out = rotordrop(&[
-            "simulate",
-            "problems/two-plane.toml",
-            "--json",
-            "--trace",
-            trace_arg,
-            "--set",
-            "simulation.duration_s=0.05",
-            "--set",
-            &format!("rotor.speed_rpm={rpm}"),
-            "--set",
-            &format!("amb.drop_phase_deg={phase}"),
-        ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let json = overhung(rpm, phase, &["--trace", trace_arg]);
         let [pa, pb] = bearings(&json) else {
             panic!("two bearings expected")
         };
@@ -366,20 +363,12 @@ fn overhung_machine_lands_first_and_hardest_on_its_heavier_loaded_bearing() {
     }
 }
 
-/// Runs `simulate PROBLEM --duration 0.02 --trace PATH`: the trace's header and rows.
+/// Runs `simulate PROBLEM` for 0.02 s with `--trace PATH`: the trace's header and rows.
 fn traced(problem: &str, path: &Path) -> (String, Vec<Vec<f64>>) {
-    let out = rotordrop(&[
-        "simulate",
+    simulate_with(
         problem,
-        "--duration",
-        "0.02",
-        "--trace",
-        path.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        &["simulation.duration_s=0.02"],
+        &["--trace", path.to_str().unwrap()],
     );
     read_trace(path)
 }
@@ -434,7 +423,11 @@ fn symmetric_trace_has_both_planes_columns_and_each_carries_half_the_planar_race
 
 /// Checks that `simulate` of `args` is refused as bad input naming every `needle`.
 fn assert_refused(args: &[&str], needles: &[&str]) {
-    common::assert_input_failure(&rotordrop(args), &format!("{args:?}"), needles);
+    common::assert_input_failure(
+        &common::rotordrop_in(root(), args),
+        &format!("{args:?}"),
+        needles,
+    );
 }
 
 #[test]
@@ -515,7 +508,7 @@ fn tiny_sweep(base: &str, kf_min: f64, kf_max: f64) -> Vec<Row> {
     );
     std::fs::write(&problem, body).unwrap();
     let out_file = dir.path().join("tiny.sweep.csv");
-    let out = common::rotordrop_in(
+    succeeded(
         dir.path(),
         &[
             "sweep",
@@ -523,11 +516,6 @@ fn tiny_sweep(base: &str, kf_min: f64, kf_max: f64) -> Vec<Row> {
             "--out",
             out_file.to_str().unwrap(),
         ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
     );
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
