@@ -77,7 +77,7 @@ fn severity(class: &Value) -> usize {
 fn symmetric_rotor_carries_half_the_planar_peak_force_on_each_bearing_with_its_whirl() {
     // Measured (two-plane vs planar / 2): -7.44e-5 at 20000 rpm, +2.29e-5 at 30000 rpm, both
     // drops rocking at the bottom; bearings A and B agree to 4e-15. The issue asks 0.5 %; the
-    // bound is 4 times the larger measured error.
+    // bound, tighter, is 4 times the larger measured error.
     for rpm in ["20000", "30000"] {
         let speed = format!("rotor.speed_rpm={rpm}");
         let two = simulate("problems/two-plane-paper.toml", &[&speed]);
@@ -89,7 +89,6 @@ fn symmetric_rotor_carries_half_the_planar_peak_force_on_each_bearing_with_its_w
         for bearing in [a, b] {
             let error = num(bearing, "peak_contact_force_n") / half - 1.0;
             assert!(error.abs() < 3e-4, "{rpm} rpm: {error:e} off half planar");
-            assert!(error.abs() < 5e-3, "{rpm} rpm: the issue's 0.5 %");
             assert_eq!(bearing["whirl_class"], planar["whirl_class"], "{rpm} rpm");
         }
         let mirror = num(a, "peak_contact_force_n") / num(b, "peak_contact_force_n") - 1.0;
