@@ -147,10 +147,10 @@ fn the_designs_the_bundled_tolerances_once_called_wrong_are_now_reported_right()
 
 #[test]
 fn a_two_plane_drop_at_the_bundled_tolerances_is_the_drop_at_100x_tighter() {
-    // The overhung compressor at its file's design (K_f 1e6, C_f 1000 at both planes), which
-    // bounces its heavier plane B into the buffer nine times, and the paper's symmetric
-    // rotor. Measured against 100x tighter: peaks within 4e-7 (compressor, guarded) and 2.1e-4
-    // (symmetric, a first-impact peak the guard trusts), the same whirl and collisions.
+    // The overhung compressor at its file's design, whose heavier plane B peaks after its
+    // first impact (so the guard re-runs it), and the paper's symmetric rotor. Measured
+    // against 100x tighter: peaks within 1.8e-5 (compressor, plane A's first-impact peak) and
+    // 2.1e-4 (symmetric, a first-impact peak the guard trusts), the same whirl and collisions.
     for file in ["two-plane.toml", "two-plane-paper.toml"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("problems")

@@ -187,20 +187,38 @@ fn every_rule_names_file_line_key_value_and_what_is_allowed() {
     }
 }
 
-#[test]
-fn every_number_of_the_machine_and_the_run_is_bounded_on_both_sides() {
-    let path = common::problem_path("paper.toml");
-    let doc = rotordrop::problem::ProblemDoc::load(&path).unwrap();
-    let mut keys = Vec::new();
-    for section in rotordrop::problem::MACHINE_SECTIONS {
-        for (key, value) in doc.table()[section].as_table().unwrap() {
-            if value.is_float() || value.is_integer() {
-                keys.push(format!("{section}.{key}"));
-            }
+/// Every numeric leaf of `table` under the dotted `prefix`.
+fn numeric_keys(table: &toml::Table, prefix: &str, keys: &mut Vec<String>) {
+    for (key, value) in table {
+        let key = format!("{prefix}.{key}");
+        match value {
+            toml::Value::Table(inner) => numeric_keys(inner, &key, keys),
+            v if v.is_float() || v.is_integer() => keys.push(key),
+            _ => {}
         }
     }
-    assert!(keys.len() > 50, "{keys:?}");
-    for key in &keys {
+}
+
+#[test]
+fn every_number_of_the_machine_and_the_run_is_bounded_on_both_sides() {
+    // The planar paper's numbers, and the two-plane machine's (its [two_plane] section and
+    // each plane's positions among them).
+    for (file, least) in [("paper.toml", 50), ("two-plane.toml", 55)] {
+        let doc = rotordrop::problem::ProblemDoc::load(&common::problem_path(file)).unwrap();
+        let mut keys = Vec::new();
+        for section in rotordrop::problem::MACHINE_SECTIONS {
+            if let Some(table) = doc.table().get(section).and_then(|v| v.as_table()) {
+                numeric_keys(table, section, &mut keys);
+            }
+        }
+        assert!(keys.len() > least, "{file}: {keys:?}");
+        assert_bounded(&doc, &keys);
+    }
+}
+
+/// Setting each of `keys` of `doc` to +-1e300 is refused, naming the key and the value.
+fn assert_bounded(doc: &rotordrop::problem::ProblemDoc, keys: &[String]) {
+    for key in keys {
         for value in ["1e300", "-1e300"] {
             let mut doc = doc.clone();
             doc.set_assignment(&format!("{key}={value}")).unwrap();
@@ -219,7 +237,13 @@ fn every_number_of_the_machine_and_the_run_is_bounded_on_both_sides() {
 
 #[test]
 fn the_paper_problems_pass_every_rule() {
-    for name in ["paper.toml", "paper-sweep.toml", "no-buffer.toml"] {
+    for name in [
+        "paper.toml",
+        "paper-sweep.toml",
+        "no-buffer.toml",
+        "two-plane-paper.toml",
+        "two-plane.toml",
+    ] {
         let doc = rotordrop::problem::ProblemDoc::load(&common::problem_path(name)).unwrap();
         doc.resolve().unwrap_or_else(|e| panic!("{name}: {e}"));
     }

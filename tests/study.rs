@@ -88,6 +88,14 @@ fn per_scenario_without_wall_time(report: &OptimiseReport) -> Vec<serde_json::Va
             let mut value = serde_json::to_value(r).unwrap();
             if let Some(metrics) = value["metrics"].as_object_mut() {
                 metrics.remove("wall_time_s");
+                for bearing in metrics
+                    .get_mut("bearings")
+                    .and_then(|b| b.as_array_mut())
+                    .into_iter()
+                    .flatten()
+                {
+                    bearing.as_object_mut().map(|b| b.remove("wall_time_s"));
+                }
             }
             value
         })

@@ -300,7 +300,7 @@ fn read_trace(path: &Path) -> (String, Vec<Vec<f64>>) {
 }
 
 #[test]
-fn overhung_machine_lands_first_and_hardest_on_its_heavier_loaded_bearing() {
+fn overhung_machine_lands_first_on_its_heavier_loaded_bearing_and_collides_there_first() {
     let path = common::problem_path("two-plane.toml");
     let doc: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
     // The lever rule about the other catcher bearing: the rest share of each bearing.
@@ -337,20 +337,36 @@ fn overhung_machine_lands_first_and_hardest_on_its_heavier_loaded_bearing() {
     let dir = tempfile::tempdir().unwrap();
     let trace = dir.path().join("trace.csv");
     let trace_arg = trace.to_str().unwrap();
-    // Measured over 10000-30000 rpm and drop phases 0, 90, 180, 270: B's peak is 2.5 to 4.9
-    // times A's (its buffer reaches its stop), and B touches 0.14-0.65 ms before A. The
-    // first-impact peak does not follow the load: A's is larger in 9 of those 12 drops, as
-    // B's landing pivots the rotor onto A.
+    // Statics alone put the rotor on its sleeve where K_f < share m g / s: 5.05e5 N/m at A,
+    // 1.46e6 N/m at B. With K_f 1e6 N/m and C_f 4000 N s/m in both planes, between the two,
+    // B's rotor reaches its sleeve and A's does not. Measured over 10000-30000 rpm: B collides
+    // five times, 8-10 um into its stop, while A keeps 33-37 um of its 150 um clearance.
+    let buffers: Vec<String> = ["a", "b"]
+        .iter()
+        .flat_map(|p| {
+            [
+                format!("two_plane.{p}.buffer.stiffness_n_per_m=1e6"),
+                format!("two_plane.{p}.buffer.damping_n_s_per_m=4000"),
+            ]
+        })
+        .flat_map(|set| ["--set".to_string(), set])
+        .collect();
     for (rpm, phase) in [("10000", "0"), ("20000", "180"), ("30000", "90")] {
-        let json = overhung(rpm, phase, &["--trace", trace_arg]);
+        let mut extra: Vec<&str> = buffers.iter().map(String::as_str).collect();
+        extra.extend(["--trace", trace_arg]);
+        let json = overhung(rpm, phase, &extra);
         let [pa, pb] = bearings(&json) else {
             panic!("two bearings expected")
         };
-        let ratio = num(pb, "peak_contact_force_n") / num(pa, "peak_contact_force_n");
-        assert!(
-            ratio > 1.5,
-            "{rpm} rpm, {phase} deg: B's peak / A's = {ratio}"
+        assert_eq!(
+            pa["rotor_sleeve_collisions"], 0,
+            "{rpm} rpm, {phase} deg: {pa}"
         );
+        assert!(
+            pb["rotor_sleeve_collisions"].as_u64().unwrap() > 0,
+            "{rpm} rpm, {phase} deg: {pb}"
+        );
+        // B, which sags more while levitated, touches its catcher bearing first.
         let (header, rows) = read_trace(&trace);
         let header: Vec<&str> = header.split(',').collect();
         let lands_a = first_positive(&header, &rows, "a_race_force_n");

@@ -98,7 +98,7 @@ impl ProblemDoc {
         if problem.simulation.until == Until::Rest {
             return Err(self.invalid(
                 "simulation.until",
-                "\"drop\" for a two-plane rotor: the spin-down model (docs/model.md, \
+                "\"duration\" for a two-plane rotor: the spin-down model (docs/model.md, \
                  \"Spin-down\") averages one bearing plane's rolling and rocking",
             ));
         }
