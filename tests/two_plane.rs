@@ -459,6 +459,21 @@ fn spin_down_to_rest_is_refused_for_a_two_plane_rotor() {
 }
 
 #[test]
+fn a_shared_key_both_planes_set_for_themselves_is_refused_rather_than_ignored() {
+    // problems/two-plane.toml gives each plane its own K_f: `--kf` (the shared
+    // buffer.stiffness_n_per_m) would change neither plane.
+    assert_refused(
+        &["simulate", "problems/two-plane.toml", "--kf", "5e6"],
+        &[
+            "--kf",
+            "`buffer.stiffness_n_per_m` = 5000000",
+            "two_plane.a.buffer.stiffness_n_per_m",
+            "two_plane.b.buffer.stiffness_n_per_m",
+        ],
+    );
+}
+
+#[test]
 fn two_plane_section_on_a_planar_rotor_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = common::extending_robust_paper(

@@ -103,6 +103,23 @@ impl ProblemDoc {
             ));
         }
         let section: Section = self.deserialize_part(SECTION)?;
+        // A shared key both planes override acts on neither: changing it would be ignored.
+        for (key, _) in self.overridden() {
+            let Some((shared, leaf)) = key.split_once('.') else {
+                continue;
+            };
+            let own = |plane: &PlaneSection| plane.own(shared).contains_key(leaf);
+            if PLANE_SECTIONS.contains(&shared) && own(&section.a) && own(&section.b) {
+                return Err(self.invalid(
+                    key,
+                    format!(
+                        "a key both bearing planes set for themselves \
+                         ({SECTION}.a.{key}, {SECTION}.b.{key}), so that changing it would \
+                         change neither: change the planes' own keys"
+                    ),
+                ));
+            }
+        }
         let mut planes = Vec::with_capacity(2);
         for (name, plane) in [("a", &section.a), ("b", &section.b)] {
             let prefix = format!("{SECTION}.{name}");
