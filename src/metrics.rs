@@ -322,7 +322,7 @@ impl Metrics {
             max_sleeve_temperature_rise_k: max(|m| m.max_sleeve_temperature_rise_k),
             min_race_clearance_m: min(|m| m.min_race_clearance_m),
             min_internal_clearance_m: min(|m| m.min_internal_clearance_m),
-            spin_down_time_s: least_of(|m| m.spin_down_time_s),
+            spin_down_time_s: peak.spin_down_time_s,
             whirl_onset_s: least_of(|m| m.whirl_onset_s),
             final_rotor_speed_rad_per_s: peak.final_rotor_speed_rad_per_s,
             final_race_speed_rad_per_s: whirl.final_race_speed_rad_per_s,

@@ -144,6 +144,37 @@ pub struct SweepRow {
     pub bearing_b_max_race_temperature_rise_k: Option<f64>,
 }
 
+/// The cells of one bearing plane's figures; all empty for a plane the drop does not have.
+#[derive(Debug, Default)]
+struct PlaneCells {
+    peak_contact_force_n: Option<f64>,
+    first_impact_peak_n: Option<f64>,
+    rotor_sleeve_collisions: Option<u32>,
+    min_rotor_sleeve_gap_m: Option<f64>,
+    max_rotor_radius_m: Option<f64>,
+    whirl_class: Option<WhirlClass>,
+    max_contact_stress_pa: Option<f64>,
+    max_race_temperature_rise_k: Option<f64>,
+}
+
+impl PlaneCells {
+    fn of(m: Option<&Metrics>) -> Self {
+        let Some(m) = m else {
+            return PlaneCells::default();
+        };
+        PlaneCells {
+            peak_contact_force_n: finite(m.peak_contact_force_n),
+            first_impact_peak_n: finite(m.first_impact_peak_n),
+            rotor_sleeve_collisions: Some(m.rotor_sleeve_collisions),
+            min_rotor_sleeve_gap_m: m.min_rotor_sleeve_gap_m.and_then(finite),
+            max_rotor_radius_m: finite(m.max_rotor_radius_m),
+            whirl_class: Some(m.whirl_class),
+            max_contact_stress_pa: finite(m.max_contact_stress_pa),
+            max_race_temperature_rise_k: finite(m.max_race_temperature_rise_k),
+        }
+    }
+}
+
 /// A float cell: empty when not finite (JSON and CSV have no NaN a reader can rely on).
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
@@ -155,10 +186,12 @@ impl SweepRow {
         let m: Option<&Metrics> = result.metrics.as_ref();
         let f = |get: fn(&Metrics) -> f64| m.map(get).and_then(finite);
         let margin = |name: &str| result.value.constraints.get(name).copied().and_then(finite);
-        let plane = |name: &str| {
-            m.and_then(|m| m.bearings.iter().find(|b| b.plane == name))
-                .map(|b| &b.metrics)
-        };
+        let planes = ["a", "b"].map(|name| {
+            PlaneCells::of(
+                m.and_then(|m| m.bearings.iter().find(|b| b.plane == name))
+                    .map(|b| &b.metrics),
+            )
+        });
         SweepRow {
             objective: result.value.objective,
             feasible: result.value.feasible,
@@ -216,42 +249,22 @@ impl SweepRow {
                     .collect::<Vec<_>>()
                     .join(";")
             }),
-            bearing_a_peak_contact_force_n: plane("a")
-                .map(|m| m.peak_contact_force_n)
-                .and_then(finite),
-            bearing_a_first_impact_peak_n: plane("a")
-                .map(|m| m.first_impact_peak_n)
-                .and_then(finite),
-            bearing_a_rotor_sleeve_collisions: plane("a").map(|m| m.rotor_sleeve_collisions),
-            bearing_a_min_rotor_sleeve_gap_m: plane("a")
-                .and_then(|m| m.min_rotor_sleeve_gap_m)
-                .and_then(finite),
-            bearing_a_max_rotor_radius_m: plane("a").map(|m| m.max_rotor_radius_m).and_then(finite),
-            bearing_a_whirl_class: plane("a").map(|m| m.whirl_class),
-            bearing_a_max_contact_stress_pa: plane("a")
-                .map(|m| m.max_contact_stress_pa)
-                .and_then(finite),
-            bearing_a_max_race_temperature_rise_k: plane("a")
-                .map(|m| m.max_race_temperature_rise_k)
-                .and_then(finite),
-            bearing_b_peak_contact_force_n: plane("b")
-                .map(|m| m.peak_contact_force_n)
-                .and_then(finite),
-            bearing_b_first_impact_peak_n: plane("b")
-                .map(|m| m.first_impact_peak_n)
-                .and_then(finite),
-            bearing_b_rotor_sleeve_collisions: plane("b").map(|m| m.rotor_sleeve_collisions),
-            bearing_b_min_rotor_sleeve_gap_m: plane("b")
-                .and_then(|m| m.min_rotor_sleeve_gap_m)
-                .and_then(finite),
-            bearing_b_max_rotor_radius_m: plane("b").map(|m| m.max_rotor_radius_m).and_then(finite),
-            bearing_b_whirl_class: plane("b").map(|m| m.whirl_class),
-            bearing_b_max_contact_stress_pa: plane("b")
-                .map(|m| m.max_contact_stress_pa)
-                .and_then(finite),
-            bearing_b_max_race_temperature_rise_k: plane("b")
-                .map(|m| m.max_race_temperature_rise_k)
-                .and_then(finite),
+            bearing_a_peak_contact_force_n: planes[0].peak_contact_force_n,
+            bearing_a_first_impact_peak_n: planes[0].first_impact_peak_n,
+            bearing_a_rotor_sleeve_collisions: planes[0].rotor_sleeve_collisions,
+            bearing_a_min_rotor_sleeve_gap_m: planes[0].min_rotor_sleeve_gap_m,
+            bearing_a_max_rotor_radius_m: planes[0].max_rotor_radius_m,
+            bearing_a_whirl_class: planes[0].whirl_class,
+            bearing_a_max_contact_stress_pa: planes[0].max_contact_stress_pa,
+            bearing_a_max_race_temperature_rise_k: planes[0].max_race_temperature_rise_k,
+            bearing_b_peak_contact_force_n: planes[1].peak_contact_force_n,
+            bearing_b_first_impact_peak_n: planes[1].first_impact_peak_n,
+            bearing_b_rotor_sleeve_collisions: planes[1].rotor_sleeve_collisions,
+            bearing_b_min_rotor_sleeve_gap_m: planes[1].min_rotor_sleeve_gap_m,
+            bearing_b_max_rotor_radius_m: planes[1].max_rotor_radius_m,
+            bearing_b_whirl_class: planes[1].whirl_class,
+            bearing_b_max_contact_stress_pa: planes[1].max_contact_stress_pa,
+            bearing_b_max_race_temperature_rise_k: planes[1].max_race_temperature_rise_k,
         }
     }
 

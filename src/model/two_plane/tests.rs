@@ -50,6 +50,12 @@ fn run<const M: usize, S: OdeSystem<M>>(
     .0
 }
 
+/// Integrates the two-plane `model` from `y0` to `t_end` with the settings of `sim`: the end
+/// state.
+fn run_to(model: &TwoPlaneModel, y0: State, t_end: f64, sim: &Simulation) -> State {
+    run(model, y0, t_end, sim, state_kind, 0, |_, _| {})
+}
+
 #[test]
 fn symmetric_rotor_reproduces_the_planar_drop_with_half_the_force_on_each_bearing() {
     for rpm in [20000.0, 30000.0] {
@@ -244,15 +250,7 @@ fn a_free_spinning_rotor_nutates_forward_at_ip_omega_over_it() {
     y[idx::ROTOR[1] + idx::RATE] = slope_rate * zb;
     y[idx::ROTOR_SPIN] = omega;
     let t_end = 2e-3;
-    let y1 = run(
-        &model,
-        y,
-        t_end,
-        &problem.simulation,
-        state_kind,
-        0,
-        |_, _| {},
-    );
+    let y1 = run_to(&model, y, t_end, &problem.simulation);
     let rate = |i: usize| {
         (y1[idx::ROTOR[1] + idx::RATE + i] - y1[idx::ROTOR[0] + idx::RATE + i]) / (zb - za)
     };
@@ -381,15 +379,7 @@ fn mirror_image_of_a_drop_is_a_drop() {
         let y0 = LevitatedTwoPlane::new(m, &problem.model)
             .steady_state()
             .initial_state(0.3);
-        run(
-            &model,
-            y0,
-            0.02,
-            &problem.simulation,
-            state_kind,
-            0,
-            |_, _| {},
-        )
+        run_to(&model, y0, 0.02, &problem.simulation)
     };
     let (y, ym) = (run_of(&machine), run_of(&mirrored));
     // Exact: every force is summed in an order that mirrors with the drop (see
@@ -438,15 +428,7 @@ fn a_free_rotor_spins_about_its_principal_axes() {
     }
     y[idx::ROTOR_SPIN] = omega;
     let t_end = 5e-3;
-    let y1 = run(
-        &model,
-        y,
-        t_end,
-        &problem.simulation,
-        state_kind,
-        0,
-        |_, _| {},
-    );
+    let y1 = run_to(&model, y, t_end, &problem.simulation);
     for (k, z) in [za, zb].into_iter().enumerate() {
         let (p, _) = axis(omega * t_end, z);
         let found = Complex::new(y1[idx::ROTOR[k]], y1[idx::ROTOR[k] + 1]);
