@@ -6,6 +6,7 @@
 //! seeing a cliff. A hard constraint that fails makes the design infeasible and adds
 //! `infeasible_penalty * (1 + violation)`; a soft one adds `weight * violation`.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
@@ -309,8 +310,23 @@ impl ObjectiveSpec {
     }
 
     /// The constraints' margins for a drop of `problem` with metrics `m`, with each one's mode
-    /// and weight, in the order of [`CONSTRAINTS`].
+    /// and weight, in the order of [`CONSTRAINTS`]; of a two-plane rotor, the smallest over
+    /// its bearings, each judged against its own plane's limits.
     pub fn margins(&self, problem: &Problem, m: &Metrics) -> Vec<(&'static str, Mode, f64, f64)> {
+        let values = judged(problem, m)
+            .iter()
+            .map(|(p, m)| self.plane_margins(p, m))
+            .reduce(|a, b| std::array::from_fn(|i| a[i].min(b[i])))
+            .expect("a drop has a bearing plane");
+        self.constraint_modes()
+            .into_iter()
+            .zip(values)
+            .map(|((name, mode, weight), margin)| (name, mode, weight, margin))
+            .collect()
+    }
+
+    /// The margins of one bearing plane, the planar machine `problem`, with figures `m`.
+    fn plane_margins(&self, problem: &Problem, m: &Metrics) -> [f64; 9] {
         let orbit_limit = self.orbit_limit_m.unwrap_or(problem.amb.air_gap_m);
         let collision = m
             .min_rotor_sleeve_gap_m
@@ -335,24 +351,27 @@ impl ObjectiveSpec {
                 / self.temperature_rise_limit_k,
             1.0 - self.required_drops * m.fatigue_damage.unwrap_or(0.0),
         ];
-        self.constraint_modes()
-            .into_iter()
-            .zip(values)
-            .map(|((name, mode, weight), margin)| (name, mode, weight, margin))
-            .collect()
+        values
     }
 
     /// The objective of one drop.
     pub fn evaluate(&self, problem: &Problem, m: &Metrics) -> ObjectiveValue {
-        let reference = self
-            .reference_force_n
-            .unwrap_or(problem.catcher_bearing.static_load_rating_n);
-        let force = match self.force_metric {
-            ForceMetric::Peak => m.peak_contact_force_n,
-            ForceMetric::FirstImpact => m.first_impact_peak_n,
-        } / f64::from(problem.catcher_bearing.count);
+        // The load per bearing over the reference, the worst over the bearing planes.
+        let force = judged(problem, m)
+            .iter()
+            .map(|(p, m)| {
+                let reference = self
+                    .reference_force_n
+                    .unwrap_or(p.catcher_bearing.static_load_rating_n);
+                let force = match self.force_metric {
+                    ForceMetric::Peak => m.peak_contact_force_n,
+                    ForceMetric::FirstImpact => m.first_impact_peak_n,
+                };
+                force / f64::from(p.catcher_bearing.count) / reference
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
         let mut components = BTreeMap::new();
-        components.insert("force".to_string(), self.force_weight * force / reference);
+        components.insert("force".to_string(), self.force_weight * force);
         let mut constraints = BTreeMap::new();
         let mut feasible = true;
         let mut infeasibility = 0.0;
@@ -395,6 +414,20 @@ impl ObjectiveSpec {
             constraints: BTreeMap::new(),
             feasible: false,
         }
+    }
+}
+
+/// The planar machines a drop's figures are judged against, each with its figures: `problem`
+/// and `m` themselves, or each bearing plane of a two-plane rotor with its own.
+fn judged<'p, 'm>(problem: &'p Problem, m: &'m Metrics) -> Vec<(Cow<'p, Problem>, &'m Metrics)> {
+    match &problem.two_plane {
+        Some(machine) if m.bearings.len() == 2 => m
+            .bearings
+            .iter()
+            .enumerate()
+            .map(|(k, b)| (Cow::Owned(machine.plane_problem(problem, k)), &b.metrics))
+            .collect(),
+        _ => vec![(Cow::Borrowed(problem), m)],
     }
 }
 
@@ -470,6 +503,35 @@ mod tests {
         let v = spec.evaluate(&paper(), &m);
         assert!(!v.feasible, "{v:?}");
         assert!((v.components["infeasibility"] - spec.infeasible_penalty).abs() < 1e-12);
+    }
+
+    #[test]
+    fn each_bearing_of_a_two_plane_rotor_is_judged_against_its_own_limits() {
+        // problems/two-plane.toml with plane B's bearings rated at half of A's C_0 and B's
+        // buffer stop at 180 um against A's 150 um, both planes dropping the same calm figures
+        // (460 N on two bearings, 50 um of rotor - sleeve gap left): B decides both margins
+        // it has its own limit for, and the force term.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/two-plane.toml");
+        let mut doc = ProblemDoc::load(&path).unwrap();
+        doc.set_assignment("two_plane.b.catcher_bearing.static_load_rating_n=8000")
+            .unwrap();
+        doc.set_assignment("two_plane.b.buffer.rotor_clearance_m=1.8e-4")
+            .unwrap();
+        let problem = doc.resolve().unwrap();
+        let plane = |name: &str| crate::metrics::BearingMetrics {
+            plane: name.into(),
+            metrics: Metrics {
+                min_rotor_sleeve_gap_m: Some(50e-6),
+                ..calm()
+            },
+        };
+        let m = Metrics::worst_of(vec![plane("a"), plane("b")]);
+        let v = ObjectiveSpec::default().evaluate(&problem, &m);
+        // 230 N per bearing over B's C_0 = 8000 N, not A's (or the shared) 16000 N.
+        assert!((v.objective - 230.0 / 8000.0).abs() < 1e-12, "{v:?}");
+        assert!((v.constraints["cb_overload"] - (1.0 - 230.0 / 8000.0)).abs() < 1e-12);
+        // 50 um of B's 180 um stop, not of the shared 150 um.
+        assert!((v.constraints["collision"] - 50.0 / 180.0).abs() < 1e-12, "{v:?}");
     }
 
     #[test]
