@@ -337,7 +337,7 @@ impl ObjectiveSpec {
             1.0 - (-m.whirl_revolutions).clamp(0.0, 1.0)
         };
         let penetration = m.max_penetration_m.max(m.max_rotor_sleeve_penetration_m);
-        let values = [
+        [
             collision,
             1.0 - m.max_rotor_radius_m / orbit_limit,
             whirl,
@@ -350,8 +350,7 @@ impl ObjectiveSpec {
                 .max(m.max_sleeve_temperature_rise_k)
                 / self.temperature_rise_limit_k,
             1.0 - self.required_drops * m.fatigue_damage.unwrap_or(0.0),
-        ];
-        values
+        ]
     }
 
     /// The objective of one drop.
