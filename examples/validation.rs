@@ -51,14 +51,18 @@ fn load_average() -> f64 {
 }
 
 /// Median, smallest and largest of `samples` (s), in milliseconds, as a table cell.
-fn spread_ms(b: &Block, mut samples: Vec<f64>) -> String {
-    samples.sort_by(f64::total_cmp);
+fn spread_ms(b: &Block, samples: &[f64]) -> String {
     let ms = |s: f64| b.fixed(s * 1e3, 1, Tol::Exact);
+    let (low, high) = samples
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &s| {
+            (lo.min(s), hi.max(s))
+        });
     format!(
         "median {} ms (from {} to {} ms)",
-        ms(samples[samples.len() / 2]),
-        ms(samples[0]),
-        ms(samples[samples.len() - 1])
+        ms(median(samples)),
+        ms(low),
+        ms(high)
     )
 }
 
@@ -80,6 +84,46 @@ fn children_cpu_s() -> Option<f64> {
     Some((ticks(16)? + ticks(17)?) / 100.0)
 }
 
+/// The middle of `samples`.
+fn median(samples: &[f64]) -> f64 {
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted[sorted.len() / 2]
+}
+
+/// `runs` drops of one problem file in this process: wall and CPU times (s) and the
+/// right-hand-side evaluations of one drop.
+struct DropTimes {
+    wall: Vec<f64>,
+    cpu: Vec<f64>,
+    rhs_evaluations: u64,
+}
+
+fn drop_times(path: &Path, runs: usize) -> DropTimes {
+    let problem = rotordrop::problem::ProblemDoc::load(path)
+        .and_then(|d| d.resolve())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut rhs_evaluations = 0;
+    // simulate runs on the calling thread, so this thread's CPU time is the drop's.
+    let (wall, cpu) = (0..runs)
+        .map(|_| {
+            let (started, cpu0) = (Instant::now(), thread_cpu_s());
+            let drop = rotordrop::measure::simulate(&problem, false)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let cpu = thread_cpu_s()
+                .zip(cpu0)
+                .map_or(f64::NAN, |(c1, c0)| c1 - c0);
+            rhs_evaluations = drop.metrics.rhs_evaluations;
+            (started.elapsed().as_secs_f64(), cpu)
+        })
+        .unzip();
+    DropTimes {
+        wall,
+        cpu,
+        rhs_evaluations,
+    }
+}
+
 /// Wall and CPU times of this machine: one drop in this process and in fresh processes, and
 /// the study's throughput. Measured figures: the tests never compare them.
 fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
@@ -87,20 +131,8 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     let b = Block::measured("speed");
     let shown = Tol::Exact;
     let paper = root().join("problems/paper.toml");
-    let problem = rotordrop::problem::ProblemDoc::load(&paper)
-        .and_then(|d| d.resolve())
-        .expect("paper.toml");
-    // simulate runs on the calling thread, so this thread's CPU time is the drop's.
-    let (wall, cpu): (Vec<f64>, Vec<f64>) = (0..RUNS)
-        .map(|_| {
-            let (started, cpu0) = (Instant::now(), thread_cpu_s());
-            rotordrop::measure::simulate(&problem, false).expect("the paper drop");
-            let cpu = thread_cpu_s()
-                .zip(cpu0)
-                .map_or(f64::NAN, |(c1, c0)| c1 - c0);
-            (started.elapsed().as_secs_f64(), cpu)
-        })
-        .unzip();
+    let planar = drop_times(&paper, RUNS);
+    let two_plane = drop_times(&root().join("problems/two-plane-paper.toml"), RUNS);
     let children0 = children_cpu_s();
     let fresh: Vec<f64> = (0..RUNS)
         .map(|_| {
@@ -145,14 +177,23 @@ fn speed_block(bin: &Rotordrop, exe: &Path) -> Block {
     b.line(format!(
         "| one 0.1 s drop of `problems/paper.toml` (Fig. 5(b)) in one process, on one thread, {} runs | CPU time {}; wall time {} |",
         b.count(RUNS as u64),
-        spread_ms(&b, cpu),
-        spread_ms(&b, wall),
+        spread_ms(&b, &planar.cpu),
+        spread_ms(&b, &planar.wall),
+    ));
+    b.line(format!(
+        "| the same drop on the symmetric two-plane rotor, `problems/two-plane-paper.toml`, in one process, on one thread, {} runs | CPU time {}; wall time {}; CPU time median {} times the planar drop's per simulated second (at most 2.5 wanted); {} right-hand-side evaluations against the planar {} |",
+        b.count(RUNS as u64),
+        spread_ms(&b, &two_plane.cpu),
+        spread_ms(&b, &two_plane.wall),
+        b.fixed(median(&two_plane.cpu) / median(&planar.cpu), 2, shown),
+        b.count(two_plane.rhs_evaluations),
+        b.count(planar.rhs_evaluations),
     ));
     b.line(format!(
         "| `rotordrop simulate problems/paper.toml` in a fresh process (start, problem file, drop, table), {} runs | CPU time {} ms per run (mean); wall time {} |",
         b.count(RUNS as u64),
         b.fixed(fresh_cpu * 1e3, 1, shown),
-        spread_ms(&b, fresh),
+        spread_ms(&b, &fresh),
     ));
     b.line(format!(
         "| the paper's study, `rotordrop sweep problems/paper-sweep.toml` ({} drops, every core) | wall time {} s, {} drops/s |",

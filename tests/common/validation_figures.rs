@@ -11,7 +11,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Vector2;
 use rotordrop::integrator::{integrate, OdeSystem, StepLimits, Tolerances};
-use rotordrop::problem::{Problem, ProblemDoc};
+use rotordrop::metrics::WhirlClass;
+use rotordrop::model::bearing::Drag;
+use rotordrop::model::idx as model_idx;
+use rotordrop::model::two_plane::{self, levitated::LevitatedTwoPlane, TwoPlaneModel};
+use rotordrop::problem::{BufferKind, Problem, ProblemDoc, TwoPlane};
+use rotordrop::simulation::{step_limits, tolerances};
 
 #[path = "doc_blocks.rs"]
 pub mod doc_blocks;
@@ -26,9 +31,18 @@ pub fn root() -> PathBuf {
 
 /// A bundled problem file, resolved.
 fn bundled(name: &str) -> Problem {
+    bundled_with(name, &[])
+}
+
+/// A bundled problem file with the `key=value` assignments `sets`, resolved.
+fn bundled_with(name: &str, sets: &[&str]) -> Problem {
     let path = root().join("problems").join(name);
-    ProblemDoc::load(&path)
-        .and_then(|doc| doc.resolve())
+    let mut doc = ProblemDoc::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for set in sets {
+        doc.set_assignment(set)
+            .unwrap_or_else(|e| panic!("{}: {set}: {e}", path.display()));
+    }
+    doc.resolve()
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -744,11 +758,11 @@ pub fn measured_blocks() -> Vec<Block> {
 
 /// Every checked block of the document.
 pub fn all_blocks(bin: &Rotordrop) -> Vec<Block> {
-    let ((physics, (borders, paper)), (integrator, study)) = rayon::join(
+    let ((physics, (borders, paper)), ((integrator, two_plane), study)) = rayon::join(
         || rayon::join(physics_block, || rayon::join(borders_block, paper_block)),
-        || (integrator_block(), study_blocks(bin)),
+        || ((integrator_block(), two_plane_block()), study_blocks(bin)),
     );
-    let mut blocks = vec![physics, borders, integrator, paper];
+    let mut blocks = vec![physics, borders, integrator, two_plane, paper];
     blocks.extend(study);
     blocks
 }
@@ -1204,6 +1218,631 @@ pub fn paper_block() -> Block {
         b.fixed(0.1, 1, Tol::Exact),
         b.count(2u32),
         b.fixed(50.0, 0, Tol::Exact),
+    ));
+    b
+}
+
+/// The two-plane machine of a resolved problem.
+fn machine_of(problem: &Problem) -> TwoPlane {
+    problem.two_plane.clone().expect("a two-plane problem")
+}
+
+/// `problems/two-plane-paper.toml` against `problems/paper.toml` at one speed, both through
+/// `rotordrop::measure::simulate` as `rotordrop simulate` runs them.
+struct SymmetricDrop {
+    rpm: f64,
+    planar_peak_n: f64,
+    planar_class: WhirlClass,
+    /// Peak contact force and whirl class of bearings A and B.
+    bearings: Vec<(f64, WhirlClass)>,
+}
+
+fn symmetric_drop(rpm: f64) -> SymmetricDrop {
+    let speed = format!("rotor.speed_rpm={rpm}");
+    let drop = |name: &str| {
+        rotordrop::measure::simulate(&bundled_with(name, &[&speed]), false)
+            .unwrap_or_else(|e| panic!("{name} at {rpm} rpm: {e}"))
+            .metrics
+    };
+    let (planar, two) = rayon::join(|| drop("paper.toml"), || drop("two-plane-paper.toml"));
+    SymmetricDrop {
+        rpm,
+        planar_peak_n: planar.peak_contact_force_n,
+        planar_class: planar.whirl_class,
+        bearings: two
+            .bearings
+            .iter()
+            .map(|b| (b.metrics.peak_contact_force_n, b.metrics.whirl_class))
+            .collect(),
+    }
+}
+
+/// Shares of a total load carried by supports at axial positions `za` and `zb` (m) under
+/// loads `(position, force)` (m, N), by the lever rule: moments about the other support.
+fn lever_rule(loads: &[(f64, f64)], za: f64, zb: f64) -> [f64; 2] {
+    let b: f64 = loads.iter().map(|&(z, f)| f * (z - za) / (zb - za)).sum();
+    let total: f64 = loads.iter().map(|&(_, f)| f).sum();
+    [total - b, b]
+}
+
+/// The overhung machine's static loads: the AMB reactions of its levitated sag, and the
+/// catcher-bearing reactions once it has come to rest in them, each against the lever rule.
+struct RestLoads {
+    /// AMB reactions `K (sag at the AMB)` (N), planes A and B.
+    amb_n: [f64; 2],
+    /// The lever rule about the AMB positions: rotor at its mass centre, sleeves at their
+    /// catcher bearings (N).
+    amb_lever_n: [f64; 2],
+    /// Sleeve - race contact force at rest (N).
+    cb_n: [f64; 2],
+    /// The lever rule about the catcher bearings, plus each plane's sleeve weight (N).
+    cb_lever_n: [f64; 2],
+    /// Largest rotor speed left at the end of the settling (m/s).
+    speed_left_m_per_s: f64,
+}
+
+/// Settling time of the rest in the catcher bearings (s).
+const REST_SETTLING_S: f64 = 1.0;
+
+fn rest_loads() -> RestLoads {
+    let problem = bundled("two-plane.toml");
+    let machine = machine_of(&problem);
+    let g = problem.model.gravity_m_per_s2;
+    let from_centre = |position: f64| position - machine.rotor.mass_centre_m;
+    let planes = machine.planes();
+    let rotor_weight = (0.0, machine.rotor.mass_kg * g);
+    let sleeve_weights = planes.map(|p| (from_centre(p.cb_position_m), p.sleeve.mass_kg * g));
+    // Levitated: the closed-form steady state's sag, on the straight rigid axis through its
+    // sags at the catcher bearings, taken at each AMB and times its stiffness.
+    let steady = LevitatedTwoPlane::new(&machine, &problem.model).steady_state();
+    let [(sag_a, _), (sag_b, _)] = [0, 1].map(|k| steady.rotor_at(k));
+    let [za, zb] = steady.planes;
+    let sag_at = |z: f64| sag_a + (sag_b - sag_a) * (z - za) / (zb - za);
+    let amb_z = planes.map(|p| from_centre(p.amb.position_m));
+    let amb_n = [0, 1].map(|k| planes[k].amb.stiffness_n_per_m * sag_at(amb_z[k]));
+    let amb_lever_n = lever_rule(
+        &[rotor_weight, sleeve_weights[0], sleeve_weights[1]],
+        amb_z[0],
+        amb_z[1],
+    );
+    // At rest: no spin or unbalance, from the bearing centre; the contact damped more so that
+    // the bouncing dies within the settling time (statics do not depend on it).
+    let mut resting = machine.clone();
+    resting.rotor.speed_rpm = 0.0;
+    resting.rotor.eccentricity_m = 0.0;
+    resting.rotor.couple_unbalance_rad = 0.0;
+    for plane in [&mut resting.a, &mut resting.b] {
+        plane.contact.damping_alpha_s_per_m = 1.0;
+    }
+    let model = TwoPlaneModel::new(&resting, &problem.model);
+    let sim = &problem.simulation;
+    let (y, _) = integrate(
+        &model,
+        0.0,
+        two_plane::State::zeros(),
+        REST_SETTLING_S,
+        step_limits(sim),
+        &tolerances(sim, two_plane::state_kind),
+        |_| Ok(()),
+    )
+    .expect("the rest integrates");
+    let obs = model.evaluate(&y).1;
+    let cb_z = planes.map(|p| from_centre(p.cb_position_m));
+    let rotor_share = lever_rule(&[rotor_weight], cb_z[0], cb_z[1]);
+    let cb_lever_n = [0, 1].map(|k| rotor_share[k] + planes[k].sleeve.mass_kg * g);
+    let speed_left_m_per_s = two_plane::idx::ROTOR
+        .iter()
+        .map(|&i| Vector2::new(y[i + two_plane::idx::RATE], y[i + two_plane::idx::RATE + 1]).norm())
+        .fold(0.0, f64::max);
+    RestLoads {
+        amb_n,
+        amb_lever_n,
+        cb_n: obs.map(|o| o.race_force),
+        cb_lever_n,
+        speed_left_m_per_s,
+    }
+}
+
+/// The levitated whirl frequencies of a rotor on two undamped springs, found as the real roots
+/// of the dynamic stiffness's determinant, against the gyroscopic closed form.
+struct Whirl {
+    /// AMB stiffness of each plane (N/m).
+    k: f64,
+    /// Distance of each AMB from the mass centre (m).
+    l: f64,
+    /// Rotor mass (kg).
+    m: f64,
+    /// Transverse inertia (kg m^2).
+    i_t: f64,
+    /// Polar inertia (kg m^2).
+    i_p: f64,
+    /// Per speed (rpm): the closed-form frequencies (rad/s; cylindrical backward and forward,
+    /// conical backward and forward) and the roots found, in ascending order.
+    rows: Vec<(f64, [f64; 4], Vec<f64>)>,
+}
+
+/// Real roots of `f` on `[lo, hi]`, bracketed on `points` even samples and bisected.
+fn real_roots(f: impl Fn(f64) -> f64, lo: f64, hi: f64, points: usize) -> Vec<f64> {
+    let at = |i: usize| lo + (hi - lo) * i as f64 / points as f64;
+    let mut roots = Vec::new();
+    for i in 0..points {
+        let (mut a, mut b) = (at(i), at(i + 1));
+        if f(a) * f(b) > 0.0 {
+            continue;
+        }
+        for _ in 0..100 {
+            let mid = 0.5 * (a + b);
+            if f(a) * f(mid) <= 0.0 {
+                b = mid;
+            } else {
+                a = mid;
+            }
+        }
+        roots.push(0.5 * (a + b));
+    }
+    roots
+}
+
+fn conical_whirl() -> Whirl {
+    // The paper's 5 kg rotor, its planes 0.2 m either side of the mass centre on 1e6 N/m
+    // springs, without buffers, damping or sleeve mass, with a disc-like I_p / I_t of 0.4 so
+    // that the spin splits the conical whirl wide.
+    let mut problem = bundled("paper.toml");
+    problem.model.buffer = BufferKind::None;
+    let (k, l, i_t, i_p) = (1.0e6, 0.2, 0.05, 0.02);
+    let mut machine = TwoPlane::symmetric(&problem, l, i_t);
+    machine.rotor.polar_inertia_kg_m2 = i_p;
+    for plane in [&mut machine.a, &mut machine.b] {
+        plane.amb.stiffness_n_per_m = k;
+        plane.amb.damping_n_s_per_m = 0.0;
+        plane.sleeve.mass_kg = 0.0;
+    }
+    let m = machine.rotor.mass_kg;
+    let rows = [-30000.0, 0.0, 10000.0, 20000.0, 30000.0]
+        .into_iter()
+        .map(|rpm: f64| {
+            machine.rotor.speed_rpm = rpm;
+            let omega = rpm * std::f64::consts::PI / 30.0;
+            let levitated = LevitatedTwoPlane::new(&machine, &problem.model);
+            let det = |nu: f64| levitated.dynamic_stiffness(nu, omega).determinant().re;
+            // m nu^2 = 2 k, and I_t nu^2 - I_p Omega nu - 2 k l^2 = 0 on the slope.
+            let cylindrical = (2.0 * k / m).sqrt();
+            let disc = ((i_p * omega).powi(2) + 8.0 * i_t * k * l * l).sqrt();
+            let mut expected = [
+                -cylindrical,
+                cylindrical,
+                (i_p * omega - disc) / (2.0 * i_t),
+                (i_p * omega + disc) / (2.0 * i_t),
+            ];
+            expected.sort_by(f64::total_cmp);
+            let reach = 1.5 * expected[3].abs().max(expected[0].abs());
+            (rpm, expected, real_roots(det, -reach, reach, 4001))
+        })
+        .collect();
+    Whirl {
+        k,
+        l,
+        m,
+        i_t,
+        i_p,
+        rows,
+    }
+}
+
+/// The overhung machine under the conservative options (Hertz balls; no damping, friction,
+/// drag or unbalance), thrown sideways and tilting: energy drift at two tolerances.
+struct TwoPlaneEnergy {
+    /// Largest drift of the mechanical energy over the initial translational and tilt kinetic
+    /// energy, at each tolerance.
+    drift: [f64; 2],
+    /// Sleeve - race impacts of planes A and B at the tighter tolerance.
+    impacts: [u64; 2],
+}
+
+const ENERGY_RTOLS: [f64; 2] = [1e-6, 1e-9];
+
+/// The overhung machine's rotor and sleeves moving sideways and tilting at the drop, so that
+/// both planes and the conical motion take part.
+fn thrown(model: &TwoPlaneModel, spin: f64) -> two_plane::State {
+    use two_plane::idx;
+    let mut y = two_plane::State::zeros();
+    for (k, z) in model.plane_positions().into_iter().enumerate() {
+        for i in [idx::ROTOR[k], idx::SLEEVE[k]] {
+            y[i + idx::RATE] = 0.02 + 0.1 * z;
+            y[i + idx::RATE + 1] = 0.03 - 0.2 * z;
+        }
+    }
+    y[idx::ROTOR_SPIN] = spin;
+    y
+}
+
+fn two_plane_energy() -> TwoPlaneEnergy {
+    let problem = bundled("two-plane.toml");
+    let mut machine = machine_of(&problem);
+    machine.rotor.eccentricity_m = 0.0;
+    machine.rotor.couple_unbalance_rad = 0.0;
+    for plane in [&mut machine.a, &mut machine.b] {
+        plane.contact.damping_alpha_s_per_m = 0.0;
+        plane.contact.friction_dynamic = 0.0;
+        plane.contact.friction_static = 0.0;
+        plane.buffer.damping_n_s_per_m = 0.0;
+        plane.catcher_bearing.damping_n_s_per_m = 0.0;
+        plane.catcher_bearing.palmgren_f_l = 0.0;
+        plane.catcher_bearing.palmgren_f_0 = 0.0;
+    }
+    let model = TwoPlaneModel::new(&machine, &problem.model);
+    let y0 = thrown(&model, machine.spin_speed_rad_per_s());
+    let e0 = model.mechanical_energy(&y0);
+    let mut still = y0;
+    for i in two_plane::idx::RATE..two_plane::idx::ROTOR_SPIN {
+        still[i] = 0.0;
+    }
+    let kinetic = e0 - model.mechanical_energy(&still);
+    let run = |rtol: f64| {
+        let mut sim = problem.simulation.clone();
+        sim.rtol = rtol;
+        sim.atol_position_m = rtol * 1e-5;
+        sim.atol_velocity_m_per_s = rtol * 1e-1;
+        let mut drift = 0.0f64;
+        let mut impacts = [0u64; 2];
+        let mut touching = [false; 2];
+        integrate(
+            &model,
+            0.0,
+            y0,
+            0.05,
+            step_limits(&sim),
+            &tolerances(&sim, two_plane::state_kind),
+            |step| {
+                drift = drift.max((model.mechanical_energy(step.y1) - e0).abs());
+                let obs = model.evaluate(step.y1).1;
+                for k in 0..2 {
+                    let now = obs[k].race_force > 0.0;
+                    impacts[k] += u64::from(now && !touching[k]);
+                    touching[k] = now;
+                }
+                Ok(())
+            },
+        )
+        .expect("the conservative drop integrates");
+        (drift / kinetic, impacts)
+    };
+    let (loose, (tight, impacts)) = rayon::join(|| run(ENERGY_RTOLS[0]).0, || run(ENERGY_RTOLS[1]));
+    TwoPlaneEnergy {
+        drift: [loose, tight],
+        impacts,
+    }
+}
+
+/// The bundled overhung drop's energy account.
+fn overhung_energy() -> rotordrop::model::energy::Energy {
+    rotordrop::measure::simulate(&bundled("two-plane.toml"), false)
+        .expect("the overhung drop runs")
+        .metrics
+        .energy
+}
+
+/// The overhung machine without unbalance dropped from its levitated state with its friction
+/// and drag: the change of the axial angular momentum against the integrated torques.
+struct AxialMomentum {
+    change: f64,
+    impulse: f64,
+}
+
+/// Length of the axial angular momentum check (s).
+const MOMENTUM_S: f64 = 0.05;
+
+fn axial_momentum() -> AxialMomentum {
+    use two_plane::idx;
+    let problem = bundled("two-plane.toml");
+    let mut machine = machine_of(&problem);
+    machine.rotor.eccentricity_m = 0.0;
+    machine.rotor.couple_unbalance_rad = 0.0;
+    let model = TwoPlaneModel::new(&machine, &problem.model);
+    let drags = machine.planes().map(|p| Drag::new(&p.catcher_bearing));
+    let lever = machine.planes().map(|p| p.sleeve.race_clearance_m);
+    // About the axis: friction acts at the sleeve radius on the rotor and at the bore radius
+    // on the race, so the pair turns the whole by F_t (R_b - R_s) = F_t c; drag brakes the
+    // race.
+    let torque = |y: &two_plane::State| {
+        let obs = model.evaluate(y).1;
+        (0..2)
+            .map(|k| {
+                obs[k].friction_force * lever[k]
+                    - drags[k].torque(obs[k].race_force, y[idx::RACE_SPIN[k]])
+            })
+            .sum::<f64>()
+    };
+    let y0 = LevitatedTwoPlane::new(&machine, &problem.model)
+        .steady_state()
+        .initial_state(0.0);
+    let sim = &problem.simulation;
+    let mut impulse = 0.0;
+    let mut start = torque(&y0);
+    let (y1, _) = integrate(
+        &model,
+        0.0,
+        y0,
+        MOMENTUM_S,
+        step_limits(sim),
+        &tolerances(sim, two_plane::state_kind),
+        |step| {
+            // Simpson's rule on the step's ends and its midpoint (the dense output).
+            let (mid, end) = (
+                torque(&step.interpolate(0.5 * (step.t0 + step.t1))),
+                torque(step.y1),
+            );
+            impulse += (step.t1 - step.t0) / 6.0 * (start + 4.0 * mid + end);
+            start = end;
+            Ok(())
+        },
+    )
+    .expect("the drop integrates");
+    AxialMomentum {
+        change: model.axial_momentum(&y1) - model.axial_momentum(&y0),
+        impulse,
+    }
+}
+
+/// The overhung drop with the spin reversed: the mirror image `Y -> -Y` of the drop.
+struct TwoPlaneMirror {
+    /// Largest `|X - X'|`, `|Y + Y'|` of the rotor and sleeve in either plane (m).
+    mismatch_m: f64,
+    /// Largest rotor radius in either plane (m).
+    orbit_m: f64,
+    /// Per plane: peak forces (N) and whirl classes of the drop and its mirror.
+    bearings: Vec<([f64; 2], [WhirlClass; 2])>,
+}
+
+fn two_plane_mirror() -> TwoPlaneMirror {
+    let drop = |rpm: &str, sign: f64| {
+        let mut problem = bundled_with("two-plane.toml", &[rpm, "simulation.duration_s=0.03"]);
+        let rotor = &mut problem
+            .two_plane
+            .as_mut()
+            .expect("a two-plane problem")
+            .rotor;
+        // The model adds the unbalance phases to the spin angle in the X-to-Y sense
+        // (docs/model.md, "Unbalance"): the mirror image's phases are the negated ones.
+        rotor.eccentricity_phase_deg *= sign;
+        rotor.couple_unbalance_phase_deg *= sign;
+        rotordrop::measure::simulate(&problem, true).expect("the mirror drop runs")
+    };
+    let (ahead, back) = rayon::join(
+        || drop("rotor.speed_rpm=20000", 1.0),
+        || drop("rotor.speed_rpm=-20000", -1.0),
+    );
+    let mut mismatch_m = 0.0f64;
+    for (plane, mirrored) in ahead.traces.iter().zip(&back.traces) {
+        for (f, b) in plane.iter().zip(mirrored) {
+            for i in [model_idx::ROTOR, model_idx::SLEEVE] {
+                mismatch_m = mismatch_m
+                    .max((f.y[i] - b.y[i]).abs())
+                    .max((f.y[i + 1] + b.y[i + 1]).abs());
+            }
+        }
+    }
+    let bearings = ahead
+        .metrics
+        .bearings
+        .iter()
+        .zip(&back.metrics.bearings)
+        .map(|(f, b)| {
+            (
+                [
+                    f.metrics.peak_contact_force_n,
+                    b.metrics.peak_contact_force_n,
+                ],
+                [f.metrics.whirl_class, b.metrics.whirl_class],
+            )
+        })
+        .collect();
+    TwoPlaneMirror {
+        mismatch_m,
+        orbit_m: ahead.metrics.max_rotor_radius_m,
+        bearings,
+    }
+}
+
+/// The two-plane rotor (docs/model.md, "Two bearing planes") against the planar model, the
+/// lever rule, the gyroscopic whirl of a rigid rotor on two springs, energy, axial angular
+/// momentum and mirror symmetry.
+pub fn two_plane_block() -> Block {
+    let b = Block::generated("two_plane");
+    let (((slow, fast), rest), ((whirl, energy), (account, (momentum, mirror)))) = rayon::join(
+        || {
+            rayon::join(
+                || rayon::join(|| symmetric_drop(20000.0), || symmetric_drop(30000.0)),
+                rest_loads,
+            )
+        },
+        || {
+            rayon::join(
+                || rayon::join(conical_whirl, two_plane_energy),
+                || {
+                    rayon::join(overhung_energy, || {
+                        rayon::join(axial_momentum, two_plane_mirror)
+                    })
+                },
+            )
+        },
+    );
+    let newtons = |f: f64| b.fixed(f, 2, VALUE_TOL);
+    let pair =
+        |v: [f64; 2], unit: &str| format!("A {} {unit}, B {} {unit}", newtons(v[0]), newtons(v[1]));
+    let off = |found: [f64; 2], expected: [f64; 2]| {
+        let e = [0, 1].map(|k| found[k] / expected[k] - 1.0);
+        format!("{} and {}", small(&b, e[0]), small(&b, e[1]))
+    };
+    b.line("| check | known independently | measured |");
+    b.line("| --- | --- | --- |");
+    let symmetric: Vec<String> = [slow, fast]
+        .iter()
+        .map(|d| {
+            let half = d.planar_peak_n / 2.0;
+            let bearings: Vec<String> = d
+                .bearings
+                .iter()
+                .map(|(peak, _)| small(&b, peak / half - 1.0))
+                .collect();
+            let classes: Vec<String> = d
+                .bearings
+                .iter()
+                .map(|(_, c)| format!("`{}`", c.as_str()))
+                .collect();
+            format!(
+                "{} rpm: planar peak {} N, bearings A and B {} N and {} N, off half the planar \
+                 by {}; classes `{}` (planar), {} (A and B)",
+                b.fixed(d.rpm, 0, Tol::Exact),
+                newtons(d.planar_peak_n),
+                newtons(d.bearings[0].0),
+                newtons(d.bearings[1].0),
+                bearings.join(" and "),
+                d.planar_class.as_str(),
+                classes.join(" and "),
+            )
+        })
+        .collect();
+    b.line(format!(
+        "| symmetric rotor against the planar drop | `problems/two-plane-paper.toml` is \
+         `problems/paper.toml` with half of every lumped value in each of two planes \
+         (docs/model.md): each bearing carries half the planar peak with the same whirl class \
+         (the issue asks {} %) | `rotordrop::measure::simulate` of both files, 0.1 s: {} |",
+        b.fixed(0.5, 1, Tol::Exact),
+        symmetric.join("; "),
+    ));
+    b.line(format!(
+        "| levitated loads by the lever rule | `problems/two-plane.toml`: the AMBs carry the \
+         rotor's weight at its mass centre and each sleeve's at its catcher bearing, by \
+         moments about the other AMB: {} | AMB stiffness times the closed-form levitated sag \
+         at each AMB: {}, off by {} |",
+        pair(rest.amb_lever_n, "N"),
+        pair(rest.amb_n, "N"),
+        off(rest.amb_n, rest.amb_lever_n),
+    ));
+    b.line(format!(
+        "| rest in both catcher bearings | the same machine at rest (no spin or unbalance, \
+         contact damping `alpha` {} s/m so that it settles in {} s): each bearing carries the \
+         rotor's weight by moments about the other bearing, plus its own sleeve: {} | \
+         sleeve - race forces after the settling: {}, off by {}; rotor speed left {} m/s |",
+        b.fixed(1.0, 0, Tol::Exact),
+        b.fixed(REST_SETTLING_S, 0, Tol::Exact),
+        pair(rest.cb_lever_n, "N"),
+        pair(rest.cb_n, "N"),
+        off(rest.cb_n, rest.cb_lever_n),
+        b.sci(rest.speed_left_m_per_s, 1, ERROR_TOL),
+    ));
+    let hz = |nu: f64| b.fixed(nu / std::f64::consts::TAU, 1, VALUE_TOL);
+    let mut worst = 0.0f64;
+    let speeds: Vec<String> = whirl
+        .rows
+        .iter()
+        .map(|(rpm, expected, found)| {
+            assert_eq!(found.len(), expected.len(), "{rpm} rpm: roots {found:?}");
+            for (f, e) in found.iter().zip(expected) {
+                worst = worst.max((f / e - 1.0).abs());
+            }
+            // The conical roots are the outer pair at every speed: the cylindrical pair
+            // +-sqrt(2 k / m) lies inside them here.
+            assert!(expected[1].abs() < expected[0].abs().min(expected[3]));
+            format!(
+                "{} rpm: {} and {} Hz ({} and {} Hz closed form)",
+                b.fixed(*rpm, 0, Tol::Exact),
+                hz(found[0]),
+                hz(found[3]),
+                hz(expected[0]),
+                hz(expected[3]),
+            )
+        })
+        .collect();
+    b.line(format!(
+        "| conical whirl against speed | the paper's {} kg rotor on two undamped springs \
+         `k` = {} N/m at `l` = {} m either side of the mass centre, `I_t` {}, `I_p` {} kg m^2, \
+         no buffer: cylindrical `m nu^2 = 2 k`, conical `I_t nu^2 - I_p Omega nu - 2 k l^2 = \
+         0`, forward rising and backward falling in size with the spin | the real roots of \
+         `det` of `LevitatedTwoPlane::dynamic_stiffness`, bracketed on a scan and bisected; the \
+         conical pair (negative whirl, positive whirl): {}; all {} roots within {} of the \
+         closed form |",
+        b.fixed(whirl.m, 0, Tol::Exact),
+        b.sci(whirl.k, 0, Tol::Exact),
+        b.fixed(whirl.l, 1, Tol::Exact),
+        b.fixed(whirl.i_t, 2, Tol::Exact),
+        b.fixed(whirl.i_p, 2, Tol::Exact),
+        speeds.join("; "),
+        b.count((whirl.rows.len() * 4) as u64),
+        small(&b, worst),
+    ));
+    b.line(format!(
+        "| energy conservation | `problems/two-plane.toml` under the conservative options \
+         (Hertz balls; no damping, friction, drag or unbalance), thrown sideways and tilting: \
+         energy is constant (gyroscopic moments do no work); {} and {} impacts at A and B in \
+         {} s | largest drift {} of the initial translational and tilt kinetic energy at \
+         rtol {}, {} at rtol {} |",
+        b.count(energy.impacts[0]),
+        b.count(energy.impacts[1]),
+        b.fixed(0.05, 2, Tol::Exact),
+        b.sci(energy.drift[0], 1, ERROR_TOL),
+        b.sci(ENERGY_RTOLS[0], 0, Tol::Exact),
+        b.sci(energy.drift[1], 1, ERROR_TOL),
+        b.sci(ENERGY_RTOLS[1], 0, Tol::Exact),
+    ));
+    b.line(format!(
+        "| energy account of the overhung drop | `problems/two-plane.toml` as bundled: energy at \
+         the drop plus the unbalance's and the ball set's work = energy at the end plus \
+         everything dissipated | {} J dissipated of {} J at the drop; `balance_error_j` {} J, \
+         {} of the dissipated |",
+        b.fixed(account.dissipated_j(), 2, VALUE_TOL),
+        b.sci(account.initial_j, 4, VALUE_TOL),
+        b.sci(account.balance_error_j, 1, ERROR_TOL),
+        b.sci(
+            account.balance_error_j / account.dissipated_j(),
+            1,
+            ERROR_TOL
+        ),
+    ));
+    b.line(format!(
+        "| axial angular momentum | the same machine without unbalance, dropped for {} s: \
+         `I_p Omega + J_b,A omega_b,A + J_b,B omega_b,B` changes by the integral of each \
+         plane's `F_t c - T_b` (friction at the sleeve - race contact, Palmgren drag) | change \
+         {} kg m^2/s, torque impulse {} kg m^2/s (Simpson's rule on the dense output): {} of \
+         the change apart |",
+        b.fixed(MOMENTUM_S, 2, Tol::Exact),
+        b.sci(momentum.change, 4, VALUE_TOL),
+        b.sci(momentum.impulse, 4, VALUE_TOL),
+        small(&b, (momentum.impulse / momentum.change - 1.0).abs()),
+    ));
+    let planes: Vec<String> = mirror
+        .bearings
+        .iter()
+        .zip(["A", "B"])
+        .map(|((peaks, classes), plane)| {
+            format!(
+                "{plane}: peaks {} N and {} N, classes `{}` and `{}`",
+                newtons(peaks[0]),
+                newtons(peaks[1]),
+                classes[0].as_str(),
+                classes[1].as_str(),
+            )
+        })
+        .collect();
+    b.line(format!(
+        "| mirror symmetry | `problems/two-plane.toml` over {} s at {} and {} rpm, the second \
+         with its unbalance phases negated (docs/model.md adds them to the spin angle from X \
+         towards Y): reversing the spin maps `Y -> -Y`, in both planes to the last bit | \
+         mismatch {} m on a {} um orbit; {} |",
+        b.fixed(0.03, 2, Tol::Exact),
+        b.fixed(20000.0, 0, Tol::Exact),
+        b.fixed(-20000.0, 0, Tol::Exact),
+        small(&b, mirror.mismatch_m),
+        b.fixed(mirror.orbit_m * 1e6, 1, VALUE_TOL),
+        planes.join("; "),
+    ));
+    b.line("");
+    b.line(format!(
+        "*Checked: physical values within {} %, errors and mismatches within a factor of {}, \
+         counts and classes exact.*",
+        b.fixed(0.1, 1, Tol::Exact),
+        b.count(2u32),
     ));
     b
 }
