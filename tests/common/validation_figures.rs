@@ -873,6 +873,17 @@ const VALUE_TOL: Tol = Tol::Rel(1e-3);
 /// Measured errors and mismatches: numerical noise, meaningful as a size only.
 const ERROR_TOL: Tol = Tol::Rel(1.0);
 
+/// The closing line of a block checked to [`VALUE_TOL`] and [`ERROR_TOL`].
+fn value_and_error_tolerances(b: &Block) {
+    b.line("");
+    b.line(format!(
+        "*Checked: physical values within {} %, errors and mismatches within a factor of {}, \
+         counts and classes exact.*",
+        b.fixed(0.1, 1, Tol::Exact),
+        b.count(2u32),
+    ));
+}
+
 /// The largest of `values`.
 fn largest(values: impl IntoIterator<Item = f64>) -> f64 {
     values.into_iter().fold(0.0, f64::max)
@@ -1008,13 +1019,7 @@ pub fn physics_block() -> Block {
          be the same to the last bit, over 0.03 s at rtol 1e-8 | {} |",
         mirrored.join("; ")
     ));
-    b.line("");
-    b.line(format!(
-        "*Checked: physical values within {} %, errors and mismatches within a factor of {}, \
-         counts and classes exact.*",
-        b.fixed(0.1, 1, Tol::Exact),
-        b.count(2u32),
-    ));
+    value_and_error_tolerances(&b);
     b
 }
 
@@ -1307,14 +1312,10 @@ fn rest_loads() -> RestLoads {
     );
     // At rest: no spin or unbalance, from the bearing centre; the contact damped more so that
     // the bouncing dies within the settling time (statics do not depend on it).
-    let mut resting = machine.clone();
-    resting.rotor.speed_rpm = 0.0;
-    resting.rotor.eccentricity_m = 0.0;
-    resting.rotor.couple_unbalance_rad = 0.0;
-    for plane in [&mut resting.a, &mut resting.b] {
-        plane.contact.damping_alpha_s_per_m = 1.0;
-    }
-    let model = TwoPlaneModel::new(&resting, &problem.model);
+    let mut sets = BALANCED.to_vec();
+    sets.extend(["rotor.speed_rpm=0", "contact.damping_alpha_s_per_m=1"]);
+    let resting = bundled_with("two-plane.toml", &sets);
+    let model = TwoPlaneModel::new(&machine_of(&resting), &resting.model);
     let sim = &problem.simulation;
     let (y, _) = integrate(
         &model,
@@ -1456,20 +1457,20 @@ fn thrown(model: &TwoPlaneModel, spin: f64) -> two_plane::State {
     y
 }
 
+/// Overrides that take the unbalance out of `problems/two-plane.toml`.
+const BALANCED: [&str; 2] = ["rotor.eccentricity_m=0", "two_plane.couple_unbalance_rad=0"];
+
 fn two_plane_energy() -> TwoPlaneEnergy {
-    let problem = bundled("two-plane.toml");
-    let mut machine = machine_of(&problem);
-    machine.rotor.eccentricity_m = 0.0;
-    machine.rotor.couple_unbalance_rad = 0.0;
-    for plane in [&mut machine.a, &mut machine.b] {
-        plane.contact.damping_alpha_s_per_m = 0.0;
-        plane.contact.friction_dynamic = 0.0;
-        plane.contact.friction_static = 0.0;
-        plane.buffer.damping_n_s_per_m = 0.0;
-        plane.catcher_bearing.damping_n_s_per_m = 0.0;
-        plane.catcher_bearing.palmgren_f_l = 0.0;
-        plane.catcher_bearing.palmgren_f_0 = 0.0;
-    }
+    // The planar check's conservative options, with the planes' own buffer damping and the
+    // couple unbalance too.
+    let mut sets = measure::CONSERVATIVE.to_vec();
+    sets.extend(BALANCED);
+    sets.extend([
+        "two_plane.a.buffer.damping_n_s_per_m=0",
+        "two_plane.b.buffer.damping_n_s_per_m=0",
+    ]);
+    let problem = bundled_with("two-plane.toml", &sets);
+    let machine = machine_of(&problem);
     let model = TwoPlaneModel::new(&machine, &problem.model);
     let y0 = thrown(&model, machine.spin_speed_rad_per_s());
     let e0 = model.mechanical_energy(&y0);
@@ -1534,10 +1535,8 @@ const MOMENTUM_S: f64 = 0.05;
 
 fn axial_momentum() -> AxialMomentum {
     use two_plane::idx;
-    let problem = bundled("two-plane.toml");
-    let mut machine = machine_of(&problem);
-    machine.rotor.eccentricity_m = 0.0;
-    machine.rotor.couple_unbalance_rad = 0.0;
+    let problem = bundled_with("two-plane.toml", &BALANCED);
+    let machine = machine_of(&problem);
     let model = TwoPlaneModel::new(&machine, &problem.model);
     let drags = machine.planes().map(|p| Drag::new(&p.catcher_bearing));
     let lever = machine.planes().map(|p| p.sleeve.race_clearance_m);
@@ -1837,12 +1836,6 @@ pub fn two_plane_block() -> Block {
         b.fixed(mirror.orbit_m * 1e6, 1, VALUE_TOL),
         planes.join("; "),
     ));
-    b.line("");
-    b.line(format!(
-        "*Checked: physical values within {} %, errors and mismatches within a factor of {}, \
-         counts and classes exact.*",
-        b.fixed(0.1, 1, Tol::Exact),
-        b.count(2u32),
-    ));
+    value_and_error_tolerances(&b);
     b
 }
