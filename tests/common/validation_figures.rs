@@ -1357,8 +1357,8 @@ struct Whirl {
     i_t: f64,
     /// Polar inertia (kg m^2).
     i_p: f64,
-    /// Per speed (rpm): the closed-form frequencies (rad/s; cylindrical backward and forward,
-    /// conical backward and forward) and the roots found, in ascending order.
+    /// Per speed (rpm): the closed-form whirl frequencies (rad/s, the cylindrical pair and the
+    /// conical pair) and the roots found, each in ascending order.
     rows: Vec<(f64, [f64; 4], Vec<f64>)>,
 }
 
