@@ -530,7 +530,10 @@ mod tests {
         assert!((v.objective - 230.0 / 8000.0).abs() < 1e-12, "{v:?}");
         assert!((v.constraints["cb_overload"] - (1.0 - 230.0 / 8000.0)).abs() < 1e-12);
         // 50 um of B's 180 um stop, not of the shared 150 um.
-        assert!((v.constraints["collision"] - 50.0 / 180.0).abs() < 1e-12, "{v:?}");
+        assert!(
+            (v.constraints["collision"] - 50.0 / 180.0).abs() < 1e-12,
+            "{v:?}"
+        );
     }
 
     #[test]

@@ -246,6 +246,19 @@ pub struct TwoPlane {
     pub b: Plane,
 }
 
+impl RigidRotor {
+    /// The angles of the static and the couple unbalance from the spin reference (rad), each
+    /// measured in the spin sense: negative for a rotor that spins from Y to X, so that the
+    /// rotor spun the other way is the mirror image of the same rotor.
+    pub fn unbalance_angles_rad(&self) -> (f64, f64) {
+        let sense = self.speed_rpm.signum();
+        (
+            sense * self.eccentricity_phase_deg.to_radians(),
+            sense * self.couple_unbalance_phase_deg.to_radians(),
+        )
+    }
+}
+
 impl TwoPlane {
     /// Spin speed at the drop (rad/s).
     pub fn spin_speed_rad_per_s(&self) -> f64 {

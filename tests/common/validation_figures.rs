@@ -1461,9 +1461,13 @@ fn thrown(model: &TwoPlaneModel, spin: f64) -> two_plane::State {
 const BALANCED: [&str; 2] = ["rotor.eccentricity_m=0", "two_plane.couple_unbalance_rad=0"];
 
 fn two_plane_energy() -> TwoPlaneEnergy {
-    // The planar check's conservative options, with the planes' own buffer damping and the
-    // couple unbalance too.
-    let mut sets = measure::CONSERVATIVE.to_vec();
+    // The planar check's conservative options, with the planes' own buffer damping in place
+    // of the shared one (which both planes override) and the couple unbalance too.
+    let mut sets: Vec<&str> = measure::CONSERVATIVE
+        .iter()
+        .copied()
+        .filter(|set| !set.starts_with("buffer.damping_n_s_per_m"))
+        .collect();
     sets.extend(BALANCED);
     sets.extend([
         "two_plane.a.buffer.damping_n_s_per_m=0",
@@ -1594,22 +1598,15 @@ struct TwoPlaneMirror {
 }
 
 fn two_plane_mirror() -> TwoPlaneMirror {
-    let drop = |rpm: &str, sign: f64| {
-        let mut problem = bundled_with("two-plane.toml", &[rpm, "simulation.duration_s=0.03"]);
-        let rotor = &mut problem
-            .two_plane
-            .as_mut()
-            .expect("a two-plane problem")
-            .rotor;
-        // The model adds the unbalance phases to the spin angle in the X-to-Y sense
-        // (docs/model.md, "Unbalance"): the mirror image's phases are the negated ones.
-        rotor.eccentricity_phase_deg *= sign;
-        rotor.couple_unbalance_phase_deg *= sign;
+    // The unbalance phases are measured in the spin sense: the file as written, spun either
+    // way, is the drop and its mirror image.
+    let drop = |rpm: &str| {
+        let problem = bundled_with("two-plane.toml", &[rpm, "simulation.duration_s=0.03"]);
         rotordrop::measure::simulate(&problem, true).expect("the mirror drop runs")
     };
     let (ahead, back) = rayon::join(
-        || drop("rotor.speed_rpm=20000", 1.0),
-        || drop("rotor.speed_rpm=-20000", -1.0),
+        || drop("rotor.speed_rpm=20000"),
+        || drop("rotor.speed_rpm=-20000"),
     );
     let mut mismatch_m = 0.0f64;
     for (plane, mirrored) in ahead.traces.iter().zip(&back.traces) {
@@ -1825,9 +1822,9 @@ pub fn two_plane_block() -> Block {
         })
         .collect();
     b.line(format!(
-        "| mirror symmetry | `problems/two-plane.toml` over {} s at {} and {} rpm, the second \
-         with its unbalance phases negated (docs/model.md adds them to the spin angle from X \
-         towards Y): reversing the spin maps `Y -> -Y`, in both planes to the last bit | \
+        "| mirror symmetry | `problems/two-plane.toml` over {} s at {} and {} rpm, its \
+         unbalance phases measured in the spin sense: reversing the spin maps `Y -> -Y`, in \
+         both planes to the last bit | \
          mismatch {} m on a {} um orbit; {} |",
         b.fixed(0.03, 2, Tol::Exact),
         b.fixed(20000.0, 0, Tol::Exact),

@@ -83,12 +83,12 @@ impl LevitatedTwoPlane {
             gravity: options.gravity_m_per_s2,
             static_unbalance: Complex::from_polar(
                 rotor.mass_kg * rotor.eccentricity_m,
-                rotor.eccentricity_phase_deg.to_radians(),
+                rotor.unbalance_angles_rad().0,
             ),
             couple_unbalance: Complex::from_polar(
                 (rotor.transverse_inertia_kg_m2 - rotor.polar_inertia_kg_m2)
                     * rotor.couple_unbalance_rad,
-                rotor.couple_unbalance_phase_deg.to_radians(),
+                rotor.unbalance_angles_rad().1,
             ),
             omega: machine.spin_speed_rad_per_s(),
         }

@@ -210,10 +210,10 @@ impl TwoPlaneModel {
             body,
             i_p: rotor.polar_inertia_kg_m2,
             static_unbalance: rotor.mass_kg * rotor.eccentricity_m,
-            static_phase: rotor.eccentricity_phase_deg.to_radians().sin_cos(),
+            static_phase: rotor.unbalance_angles_rad().0.sin_cos(),
             couple_unbalance: (rotor.transverse_inertia_kg_m2 - rotor.polar_inertia_kg_m2)
                 * rotor.couple_unbalance_rad,
-            couple_phase: rotor.couple_unbalance_phase_deg.to_radians().sin_cos(),
+            couple_phase: rotor.unbalance_angles_rad().1.sin_cos(),
             planes,
         }
     }
