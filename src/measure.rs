@@ -7,7 +7,7 @@ use std::time::Instant;
 use crate::metrics::{Accumulator, BearingMetrics, Metrics, ValidityWarning, WarningKind};
 use crate::model::levitated::SteadyState;
 use crate::model::thermal::Thermal;
-use crate::model::{DropModel, State};
+use crate::model::{idx, DropModel, State, N};
 use crate::problem::{AccuracyGuard, Problem, TwoPlane, Until};
 use crate::simulation::{initial_state, integrate_drop, Sample};
 use crate::Result;
@@ -48,8 +48,8 @@ pub const PLANAR: &str = "planar";
 /// runs still disagree. The returned metrics are those of the tightest run, with the cost of
 /// every run.
 ///
-/// With `simulation.until = "rest"` the spin-down of a planar rotor follows, from the end of
-/// the returned run at its tolerances (see [`spindown`]).
+/// With `simulation.until = "rest"` the spin-down follows, from the end of the returned run
+/// at its tolerances (see [`spindown`]).
 pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
     if let Some(machine) = &problem.two_plane {
         return simulate_two_plane(problem, machine, record_trace);
@@ -81,8 +81,17 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
     let mut spin_down = None;
     if problem.simulation.until == Until::Rest {
         let wall = Instant::now();
-        let spin =
-            spindown::spin_down(problem, run.end_state, run.thermal, scale, &mut run.metrics)?;
+        let mut planes = [run.metrics];
+        let spin = spindown::spin_down(
+            &Planar(problem),
+            problem,
+            run.end_state,
+            [run.thermal],
+            scale,
+            &mut planes,
+        )?;
+        let [metrics] = planes;
+        run.metrics = metrics;
         // The windows' own wall times are inside this.
         run.metrics.wall_time_s += wall.elapsed().as_secs_f64();
         spin_down = Some(spin);
@@ -98,21 +107,50 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
     })
 }
 
-/// The two-plane drop of `problem`, the rotor `machine`, with the accuracy guard.
+/// The two-plane drop of `problem`, the rotor `machine`, with the accuracy guard, and its
+/// spin-down with `simulation.until = "rest"`.
 fn simulate_two_plane(
     problem: &Problem,
     machine: &TwoPlane,
     record_trace: bool,
 ) -> Result<DropResult> {
-    let ((metrics, traces), _) = guarded(
-        |scale| two_plane::measured(problem, machine, record_trace, scale),
-        |(metrics, _)| metrics,
+    let (mut run, scale) = guarded(
+        |scale| two_plane::measured(problem, machine, None, None, record_trace, scale),
+        |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
+    let mut spin_down = None;
+    if problem.simulation.until == Until::Rest {
+        let wall = Instant::now();
+        let mut planes = run.plane_metrics();
+        let spin = spindown::spin_down(
+            &two_plane::Spun::new(problem, machine),
+            problem,
+            run.end_state,
+            run.thermal,
+            scale,
+            &mut planes,
+        )?;
+        let elapsed = wall.elapsed().as_secs_f64();
+        let bearings = planes
+            .into_iter()
+            .zip(two_plane::PLANES)
+            .map(|(mut metrics, plane)| {
+                // The windows' own wall times are inside this.
+                metrics.wall_time_s += elapsed;
+                BearingMetrics {
+                    plane: plane.to_string(),
+                    metrics,
+                }
+            })
+            .collect();
+        run.metrics = Metrics::worst_of(bearings);
+        spin_down = Some(spin);
+    }
     Ok(DropResult {
-        metrics,
-        traces,
-        spin_down: None,
+        metrics: run.metrics,
+        traces: run.traces,
+        spin_down,
     })
 }
 
@@ -254,6 +292,44 @@ impl Cost {
     }
 }
 
+/// The planar rotor of a problem, as its spin-down carries it on.
+struct Planar<'a>(&'a Problem);
+
+impl spindown::Spinning<N, 1> for Planar<'_> {
+    const ROTOR_SPIN: usize = idx::ROTOR_SPIN;
+    const RACE_SPIN: [usize; 1] = [idx::RACE_SPIN];
+
+    fn plane(&self, _k: usize) -> &Problem {
+        self.0
+    }
+
+    fn polar_inertia(&self) -> f64 {
+        self.0.rotor.polar_inertia_kg_m2
+    }
+
+    fn mechanical_energy(&self, y: &State) -> f64 {
+        DropModel::new(self.0).mechanical_energy(y)
+    }
+
+    fn window(
+        &self,
+        y: State,
+        length: f64,
+        scale: f64,
+        [thermal]: [Thermal; 1],
+    ) -> Result<spindown::Window<N, 1>> {
+        let mut windowed = self.0.clone();
+        windowed.simulation.duration_s = length;
+        let w = measured_drop(&windowed, y, false, scale, thermal)?;
+        Ok(spindown::Window {
+            drag_j: [w.metrics.energy.drag_j],
+            metrics: [w.metrics],
+            end_state: w.end_state,
+            thermal: [w.thermal],
+        })
+    }
+}
+
 /// One integration of a planar drop: its metrics and trace, and where it left the machine.
 #[derive(Debug, Clone)]
 pub(crate) struct PlanarRun {
@@ -317,7 +393,6 @@ mod tests {
     use nalgebra::Vector2;
 
     use super::*;
-    use crate::model::idx;
     use crate::problem::ProblemDoc;
 
     /// A buffer so soft that the levitated sleeve sags 0.39 mm into a 0.125 mm race clearance.

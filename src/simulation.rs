@@ -117,6 +117,9 @@ pub struct Integration<const M: usize, const P: usize> {
     pub trace: [Vec<Sample>; P],
     /// The energy account of the whole drop.
     pub energy: Energy,
+    /// Each plane's dissipations and unstored works over the drop (J), the rotor's unbalance
+    /// work in the first.
+    pub plane_work: [Powers; P],
     /// Each plane's race and sleeve temperatures at the end of the drop.
     pub thermal: [Thermal; P],
     /// Steps accepted and rejected, and right-hand sides evaluated, counting each force
@@ -293,6 +296,7 @@ where
     });
     let wall_time_s = started.elapsed().as_secs_f64();
     let (end_state, stats) = outcome.map_err(Error::Simulation)?;
+    let plane_work = ledgers.map(|l| l.work());
     let (first, others) = ledgers
         .split_first_mut()
         .expect("a drop has a bearing plane");
@@ -303,6 +307,7 @@ where
         end_state,
         trace,
         energy: first.finish(system.mechanical_energy(&end_state)),
+        plane_work,
         thermal,
         stats: Stats {
             // Each force evaluation locating a peak costs about one right-hand side.

@@ -262,12 +262,14 @@ fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
 }
 
 /// The realistic two-plane machine's study, shortened (0.04 s drops at its running speed, the
-/// designs built exactly, a 3 x 2 grid of plane B's buffer, 16 optimiser evaluations).
+/// designs built exactly, a 3 x 2 grid of plane B's buffer, 16 optimiser evaluations, the
+/// catcher-bearing check spun down to 19900 rpm rather than to rest).
 fn small_two_plane_study(dir: &Path) -> Study {
     let text = format!(
         r#"extends = "{}"
 [simulation]
 duration_s = 0.04
+rest_speed_rpm = 19900.0
 [scenarios.vary]
 "rotor.speed_rpm" = [20000.0]
 "amb.drop_phase_deg" = [0.0]
@@ -348,9 +350,14 @@ fn a_two_plane_report_recommends_a_buffer_for_each_plane_and_draws_both() {
         "| bearing A: peak contact force (N) |",
         "| bearing B: peak contact force (N) |",
         "| bearing B: whirl class |",
-        "| no whirl over the drop |",
+        "| no whirl over the spin-down |",
     ] {
         assert!(md.contains(row), "no `{row}` row: {md}");
+    }
+    // The spin-down figure draws each bearing's race.
+    let spin = std::fs::read_to_string(out.join("figures/cb-spin-down.svg")).unwrap();
+    for legend in ["rotor, ", "race A, ", "race B, ", "sleeve A, ", "sleeve B, "] {
+        assert!(spin.contains(legend), "no `{legend}` spin-down curve");
     }
     // The static collision border of each plane, from its lever-rule share of the 30 kg rotor:
     // 25.75 % and 74.25 % of 294.3 N over s = 0.15 mm.

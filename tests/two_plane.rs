@@ -446,19 +446,6 @@ fn assert_refused(args: &[&str], needles: &[&str]) {
 }
 
 #[test]
-fn spin_down_to_rest_is_refused_for_a_two_plane_rotor() {
-    assert_refused(
-        &[
-            "simulate",
-            "problems/two-plane-paper.toml",
-            "--set",
-            "simulation.until=\"rest\"",
-        ],
-        &["simulation.until", "\"rest\"", "two-plane"],
-    );
-}
-
-#[test]
 fn a_shared_key_both_planes_set_for_themselves_is_refused_rather_than_ignored() {
     // problems/two-plane.toml gives each plane its own K_f: `--kf` (the shared
     // buffer.stiffness_n_per_m) would change neither plane.

@@ -10,14 +10,13 @@
 //! check interval, or at the rest speed. A check whose motion is not steady (whirl, bouncing)
 //! is followed by more full dynamics instead of an averaged interval.
 
+use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use super::measured_drop;
 use crate::error::StopCause;
 use crate::metrics::{Metrics, WhirlClass};
 use crate::model::energy::{Energy, Powers};
 use crate::model::thermal::Thermal;
-use crate::model::{idx, DropModel, State};
 use crate::problem::Problem;
 use crate::Result;
 
@@ -38,20 +37,27 @@ const SLIP_MARGIN: f64 = 0.8;
 const MAX_SPIN_DOWN_S: f64 = 36_000.0;
 
 /// One point of the spin-down curve.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpinPoint {
     /// Time after the drop (s).
     pub t_s: f64,
     /// Rotor speed (rad/s).
     pub rotor_rad_per_s: f64,
+    /// Each bearing plane's race, in the order of the drop's `bearings`.
+    pub races: Vec<RacePoint>,
+    /// Whether the stretch ending here was averaged (false: full dynamics).
+    pub averaged: bool,
+}
+
+/// One bearing plane's race at a point of the spin-down curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RacePoint {
     /// Inner-race speed (rad/s).
     pub race_rad_per_s: f64,
     /// Race temperature rise (K).
     pub race_rise_k: f64,
     /// Sleeve temperature rise (K).
     pub sleeve_rise_k: f64,
-    /// Whether the stretch ending here was averaged (false: full dynamics).
-    pub averaged: bool,
 }
 
 /// What the spin-down adds to a drop's metrics.
@@ -68,128 +74,203 @@ pub struct SpinDown {
     pub curve: Vec<SpinPoint>,
 }
 
+/// One full-dynamics window of a spin-down on `P` bearing planes, its state of `M` entries.
+pub(super) struct Window<const M: usize, const P: usize> {
+    /// Each plane's metrics over the window, the machine's energy account in each.
+    pub metrics: [Metrics; P],
+    /// Each plane's Palmgren drag work over the window (J).
+    pub drag_j: [f64; P],
+    /// The state at the window's end.
+    pub end_state: SVector<f64, M>,
+    /// Each plane's race and sleeve temperatures at the window's end.
+    pub thermal: [Thermal; P],
+}
+
+/// A rotor whose spin-down the averaged model carries on: one rotor spin shared by `P`
+/// bearing planes, each with its own race spin, in a state of `M` entries.
+pub(super) trait Spinning<const M: usize, const P: usize> {
+    /// Index of the rotor spin speed in the state.
+    const ROTOR_SPIN: usize;
+    /// Index of each plane's race spin speed in the state.
+    const RACE_SPIN: [usize; P];
+
+    /// The planar machine plane `k` stands for: its sleeve, race, contact and heat.
+    fn plane(&self, k: usize) -> &Problem;
+
+    /// The rotor's polar moment of inertia (kg m^2).
+    fn polar_inertia(&self) -> f64;
+
+    /// Total mechanical energy of state `y` (J).
+    fn mechanical_energy(&self, y: &SVector<f64, M>) -> f64;
+
+    /// A full-dynamics window of `length` (s) from `y` at tolerances times `scale`, the
+    /// planes' races and sleeves starting at the temperatures of `thermal`.
+    fn window(
+        &self,
+        y: SVector<f64, M>,
+        length: f64,
+        scale: f64,
+        thermal: [Thermal; P],
+    ) -> Result<Window<M, P>>;
+}
+
 /// A spin-down under way: where it is, and what it has added up.
-struct Run<'a> {
-    problem: &'a Problem,
+struct Run<const M: usize, const P: usize> {
     scale: f64,
     t: f64,
-    y: State,
-    thermal: Thermal,
+    y: SVector<f64, M>,
+    thermal: [Thermal; P],
     energy: Energy,
     spin: SpinDown,
     rest: f64,
 }
 
-impl Run<'_> {
-    /// Adds the present speeds and temperatures to the curve.
-    fn point(&mut self, averaged: bool) {
-        let (race_rise_k, sleeve_rise_k) = self.thermal.rises();
+impl<const M: usize, const P: usize> Run<M, P> {
+    /// Adds the present speeds and temperatures of a `R` rotor to the curve.
+    fn point<R: Spinning<M, P>>(&mut self, averaged: bool) {
+        let races = (0..P)
+            .map(|k| {
+                let (race_rise_k, sleeve_rise_k) = self.thermal[k].rises();
+                RacePoint {
+                    race_rad_per_s: self.y[R::RACE_SPIN[k]],
+                    race_rise_k,
+                    sleeve_rise_k,
+                }
+            })
+            .collect();
         self.spin.curve.push(SpinPoint {
             t_s: self.t,
-            rotor_rad_per_s: self.y[idx::ROTOR_SPIN],
-            race_rad_per_s: self.y[idx::RACE_SPIN],
-            race_rise_k,
-            sleeve_rise_k,
+            rotor_rad_per_s: self.y[R::ROTOR_SPIN],
+            races,
             averaged,
         });
     }
 
-    /// A full-dynamics window of `length` (s); returns its metrics and the state it started
-    /// from.
-    fn full(&mut self, length: f64, metrics: &mut Metrics) -> Result<(Metrics, State)> {
+    /// A full-dynamics window of `rotor` of `length` (s), its peaks, revolutions and damage
+    /// taken into each plane's `metrics`; returns the window and the state it started from.
+    fn full<R: Spinning<M, P>>(
+        &mut self,
+        rotor: &R,
+        length: f64,
+        metrics: &mut [Metrics; P],
+    ) -> Result<(Window<M, P>, SVector<f64, M>)> {
         let start = self.y;
-        let mut windowed = self.problem.clone();
-        windowed.simulation.duration_s = length;
-        let w = measured_drop(&windowed, self.y, false, self.scale, self.thermal)?;
-        add(&mut self.energy, &w.metrics.energy);
-        fold_peaks(metrics, &w.metrics);
-        let whirl = matches!(
-            w.metrics.whirl_class,
-            WhirlClass::BackwardWhirl | WhirlClass::ForwardWhirl
-        );
+        let w = rotor.window(self.y, length, self.scale, self.thermal)?;
+        add(&mut self.energy, &w.metrics[0].energy);
+        let mut whirl = false;
+        for (m, wm) in metrics.iter_mut().zip(&w.metrics) {
+            fold_peaks(m, wm);
+            whirl |= matches!(
+                wm.whirl_class,
+                WhirlClass::BackwardWhirl | WhirlClass::ForwardWhirl
+            );
+        }
         if whirl && self.spin.whirl_onset_s.is_none() {
             self.spin.whirl_onset_s = Some(self.t);
         }
         self.t += length;
         self.y = w.end_state;
         self.thermal = w.thermal;
-        self.point(false);
-        Ok((w.metrics, start))
+        self.point::<R>(false);
+        Ok((w, start))
     }
 
     /// Whether the rotor has fallen to the rest speed.
-    fn at_rest(&self) -> bool {
-        self.y[idx::ROTOR_SPIN].abs() <= self.rest
+    fn at_rest<R: Spinning<M, P>>(&self) -> bool {
+        self.y[R::ROTOR_SPIN].abs() <= self.rest
     }
 }
 
-/// Continues the drop that ended (at `simulation.duration_s`) in state `y_end` with the
-/// thermal state `thermal`, at tolerances times `scale`, until the rotor falls to
-/// `simulation.rest_speed_rpm`, taking the whole run's energy, temperatures, peaks and whirl
-/// into `metrics`.
-pub fn spin_down(
+/// Continues the drop of `rotor` (the machine of `problem`) that ended (at
+/// `simulation.duration_s`) in state `y_end` with its planes' thermal states `thermal`, at
+/// tolerances times `scale`, until the rotor falls to `simulation.rest_speed_rpm`, taking the
+/// whole run's energy, temperatures, peaks and whirl into each plane's `metrics` (whose
+/// energy accounts are the machine's).
+pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
+    rotor: &R,
     problem: &Problem,
-    y_end: State,
-    thermal: Thermal,
+    y_end: SVector<f64, M>,
+    thermal: [Thermal; P],
     scale: f64,
-    metrics: &mut Metrics,
+    metrics: &mut [Metrics; P],
 ) -> Result<SpinDown> {
     let sim = &problem.simulation;
     let spin_sign = problem.rotor.speed_rpm.signum();
-    let cb = &problem.catcher_bearing;
-    let r_b = cb.bore_diameter_m / 2.0;
-    let r_s = r_b - problem.sleeve.race_clearance_m;
-    let (j_r, j_b) = (problem.rotor.polar_inertia_kg_m2, cb.race_inertia_kg_m2);
+    let radii = std::array::from_fn::<_, P, _>(|k| {
+        let plane = rotor.plane(k);
+        let r_b = plane.catcher_bearing.bore_diameter_m / 2.0;
+        (r_b - plane.sleeve.race_clearance_m, r_b)
+    });
+    let j_b = std::array::from_fn::<_, P, _>(|k| rotor.plane(k).catcher_bearing.race_inertia_kg_m2);
+    let j_r = rotor.polar_inertia();
+    let (rotor_spin, race_spin) = (R::ROTOR_SPIN, R::RACE_SPIN);
     let mut run = Run {
-        problem,
         scale,
         t: sim.duration_s,
         y: y_end,
         thermal,
-        energy: metrics.energy,
+        energy: metrics[0].energy,
         spin: SpinDown {
-            whirl_onset_s: metrics.whirl_onset_s,
+            whirl_onset_s: metrics
+                .iter()
+                .filter_map(|m| m.whirl_onset_s)
+                .reduce(f64::min),
             ..SpinDown::default()
         },
         rest: sim.rest_speed_rpm * std::f64::consts::PI / 30.0,
     };
-    run.point(false);
-    while !run.at_rest() {
+    run.point::<R>(false);
+    while !run.at_rest::<R>() {
         if run.t > MAX_SPIN_DOWN_S {
             return Err(crate::Error::Simulation(StopCause::NoRest {
                 t: run.t,
-                speed_rpm: run.y[idx::ROTOR_SPIN] * 30.0 / std::f64::consts::PI,
+                speed_rpm: run.y[rotor_spin] * 30.0 / std::f64::consts::PI,
             }));
         }
-        run.full(SETTLE_S, metrics)?;
-        if run.at_rest() {
+        run.full(rotor, SETTLE_S, metrics)?;
+        if run.at_rest::<R>() {
             break;
         }
-        let (window, start) = run.full(MEASURE_S, metrics)?;
-        if run.at_rest() {
+        let (window, start) = run.full(rotor, MEASURE_S, metrics)?;
+        if run.at_rest::<R>() {
             break;
         }
-        // Steady: rocking at the bottom, sliding or rolling throughout the window, and
-        // decelerating.
-        let slip_at = |y: &State| r_s * y[idx::ROTOR_SPIN] - r_b * y[idx::RACE_SPIN];
-        let stick = problem.contact.stick_window_m_per_s;
-        let sliding = slip_at(&run.y).abs() > stick;
-        let a_r = (run.y[idx::ROTOR_SPIN] - start[idx::ROTOR_SPIN]) / MEASURE_S;
-        if window.whirl_class != WhirlClass::Rocking
-            || sliding != (slip_at(&start).abs() > stick)
-            || a_r * spin_sign >= 0.0
-        {
+        // Steady: every plane rocking at the bottom, sliding or rolling throughout the window,
+        // and the rotor decelerating.
+        let slip_at = |y: &SVector<f64, M>, k: usize| {
+            let (r_s, r_b) = radii[k];
+            r_s * y[rotor_spin] - r_b * y[race_spin[k]]
+        };
+        let sliding = std::array::from_fn::<_, P, _>(|k| {
+            slip_at(&run.y, k).abs() > rotor.plane(k).contact.stick_window_m_per_s
+        });
+        let steady = (0..P).all(|k| {
+            let stick = rotor.plane(k).contact.stick_window_m_per_s;
+            window.metrics[k].whirl_class == WhirlClass::Rocking
+                && sliding[k] == (slip_at(&start, k).abs() > stick)
+        });
+        let a_r = (run.y[rotor_spin] - start[rotor_spin]) / MEASURE_S;
+        if !steady || a_r * spin_sign >= 0.0 {
             continue;
         }
-        // The window's mean decelerations; rolling, the race keeps the rotor's surface speed.
-        let a_b = if sliding {
-            (run.y[idx::RACE_SPIN] - start[idx::RACE_SPIN]) / MEASURE_S
-        } else {
-            a_r * r_s / r_b
+        // Each race's measured mean deceleration over the window, and the one the averaged
+        // interval carries on: rolling, the race keeps the rotor's surface speed.
+        let measured = std::array::from_fn::<_, P, _>(|k| {
+            (run.y[race_spin[k]] - start[race_spin[k]]) / MEASURE_S
+        });
+        let a_b = std::array::from_fn::<_, P, _>(|k| {
+            if sliding[k] {
+                measured[k]
+            } else {
+                a_r * radii[k].0 / radii[k].1
+            }
+        });
+        let Some(shares) =
+            torque_shares(&window, &start, &run.y, &race_spin, &radii, &j_b, &measured)
+        else {
+            continue;
         };
-        let (w_r, w_b) = (run.y[idx::ROTOR_SPIN], run.y[idx::RACE_SPIN]);
-        let slip = slip_at(&run.y);
-        let slip_rate = r_s * a_r - r_b * a_b;
+        let w_r = run.y[rotor_spin];
         // Neither speed may change by more than MAX_SPEED_CHANGE of the rotor's, the rotor
         // may not pass the rest speed, and a sliding contact stops short of rolling.
         let scale = MAX_SPEED_CHANGE * w_r.abs();
@@ -197,61 +278,104 @@ pub fn spin_down(
             .check_interval_s
             .min(scale / a_r.abs())
             .min((w_r.abs() - run.rest) / a_r.abs());
-        if a_b != 0.0 {
-            dt = dt.min(scale / a_b.abs());
-        }
-        if sliding && slip * slip_rate < 0.0 {
-            dt = dt.min(SLIP_MARGIN * slip.abs() / slip_rate.abs());
+        for k in 0..P {
+            if a_b[k] != 0.0 {
+                dt = dt.min(scale / a_b[k].abs());
+            }
+            let slip = slip_at(&run.y, k);
+            let slip_rate = radii[k].0 * a_r - radii[k].1 * a_b[k];
+            if sliding[k] && slip * slip_rate < 0.0 {
+                dt = dt.min(SLIP_MARGIN * slip.abs() / slip_rate.abs());
+            }
         }
         if dt < MEASURE_S {
             continue;
         }
-        let friction_force = -j_r * a_r / r_s;
-        let drag_torque = friction_force * r_b - j_b * a_b;
-        let (w_r1, w_b1) = (w_r + a_r * dt, w_b + a_b * dt);
-        let mean_slip = slip + 0.5 * slip_rate * dt;
-        let mean_race = 0.5 * (w_b + w_b1);
-        // The spin energy the interval takes is exactly what these two dissipate: J w dw =
-        // -F_t R_s w_r dt and (F_t R_b - T_b) w_b dt with speeds linear in time. The spin
-        // angles stay: the unbalance phase and the cage position are arbitrary after
-        // seconds of spin, and turning the cage would change the Hertz ball potential.
-        let work = Powers {
-            friction: friction_force * mean_slip * dt,
-            drag: drag_torque * mean_race * dt,
-            ..Powers::default()
-        };
-        run.energy.friction_j += work.friction;
-        run.energy.drag_j += work.drag;
-        // Rolling or rocking steadily, the most loaded ball's load holds at the window's:
-        // each race revolution does the window's mean damage.
-        let revolutions = mean_race.abs() * dt / std::f64::consts::TAU;
-        if window.race_revolutions > 0.0 {
-            metrics.fatigue_damage = metrics
-                .fatigue_damage
-                .zip(window.fatigue_damage)
-                .map(|(total, w)| total + w / window.race_revolutions * revolutions);
+        for k in 0..P {
+            let (r_s, r_b) = radii[k];
+            let w_b = run.y[race_spin[k]];
+            let slip = slip_at(&run.y, k);
+            let slip_rate = r_s * a_r - r_b * a_b[k];
+            // The plane's share of the torque that decelerates the rotor.
+            let friction_force = -j_r * a_r * shares[k] / r_s;
+            let drag_torque = friction_force * r_b - j_b[k] * a_b[k];
+            let mean_slip = slip + 0.5 * slip_rate * dt;
+            let w_b1 = w_b + a_b[k] * dt;
+            let mean_race = 0.5 * (w_b + w_b1);
+            // The spin energy the interval takes is exactly what these dissipate: J w dw =
+            // -sum F_t R_s w_r dt and (F_t R_b - T_b) w_b dt with speeds linear in time. The
+            // spin angles stay: the unbalance phase and the cage position are arbitrary after
+            // seconds of spin, and turning the cage would change the Hertz ball potential.
+            let work = Powers {
+                friction: friction_force * mean_slip * dt,
+                drag: drag_torque * mean_race * dt,
+                ..Powers::default()
+            };
+            run.energy.friction_j += work.friction;
+            run.energy.drag_j += work.drag;
+            // Rolling or rocking steadily, the most loaded ball's load holds at the window's:
+            // each race revolution does the window's mean damage.
+            let revolutions = mean_race.abs() * dt / std::f64::consts::TAU;
+            let (m, wm) = (&mut metrics[k], &window.metrics[k]);
+            if wm.race_revolutions > 0.0 {
+                m.fatigue_damage = m
+                    .fatigue_damage
+                    .zip(wm.fatigue_damage)
+                    .map(|(total, w)| total + w / wm.race_revolutions * revolutions);
+            }
+            m.race_revolutions += revolutions;
+            run.thermal[k].step(dt, &work);
+            run.y[race_spin[k]] = w_b1;
         }
-        metrics.race_revolutions += revolutions;
-        run.thermal.step(dt, &work);
-        run.y[idx::ROTOR_SPIN] = w_r1;
-        run.y[idx::RACE_SPIN] = w_b1;
+        run.y[rotor_spin] = w_r + a_r * dt;
         run.t += dt;
         run.spin.averaged_time_s += dt;
-        run.point(true);
+        run.point::<R>(true);
     }
     run.spin.spin_down_time_s = run.t;
     let e = &mut run.energy;
-    e.final_j = DropModel::new(problem).mechanical_energy(&run.y);
+    e.final_j = rotor.mechanical_energy(&run.y);
     e.balance_error_j =
         e.initial_j + e.unbalance_work_j + e.ball_set_work_j - e.final_j - e.dissipated_j();
-    metrics.energy = run.energy;
-    metrics.set_heating(problem, &run.thermal.heating());
-    metrics.set_fatigue_damage(metrics.fatigue_damage);
-    metrics.spin_down_time_s = Some(run.spin.spin_down_time_s);
-    metrics.final_rotor_speed_rad_per_s = run.y[idx::ROTOR_SPIN];
-    metrics.final_race_speed_rad_per_s = run.y[idx::RACE_SPIN];
-    metrics.whirl_onset_s = run.spin.whirl_onset_s;
+    for (k, m) in metrics.iter_mut().enumerate() {
+        m.energy = run.energy;
+        m.set_heating(rotor.plane(k), &run.thermal[k].heating());
+        m.set_fatigue_damage(m.fatigue_damage);
+        m.spin_down_time_s = Some(run.spin.spin_down_time_s);
+        m.final_rotor_speed_rad_per_s = run.y[rotor_spin];
+        m.final_race_speed_rad_per_s = run.y[race_spin[k]];
+        m.whirl_onset_s = run.spin.whirl_onset_s;
+    }
     Ok(run.spin)
+}
+
+/// Each plane's share of the friction torque on the rotor over the measuring `window` from
+/// `start` to `end`, whose race spins are at `race_spin` and radii `(R_s, R_b)`, race inertias
+/// `j_b` and measured race decelerations `a_b`: the rotor's deceleration alone cannot split
+/// it. Each race's mean drag torque is its drag work over its mean speed, and its friction
+/// force what, with that drag, gives its deceleration. `None` when the window does not fix
+/// the split (a race at rest, or no torque). One plane carries it all.
+fn torque_shares<const M: usize, const P: usize>(
+    window: &Window<M, P>,
+    start: &SVector<f64, M>,
+    end: &SVector<f64, M>,
+    race_spin: &[usize; P],
+    radii: &[(f64, f64); P],
+    j_b: &[f64; P],
+    a_b: &[f64; P],
+) -> Option<[f64; P]> {
+    if P == 1 {
+        return Some([1.0; P]);
+    }
+    let torques = std::array::from_fn::<_, P, _>(|k| {
+        let (r_s, r_b) = radii[k];
+        let mean_race = 0.5 * (start[race_spin[k]] + end[race_spin[k]]);
+        let drag_torque = window.drag_j[k] / (mean_race * MEASURE_S);
+        r_s * (j_b[k] * a_b[k] + drag_torque) / r_b
+    });
+    let total: f64 = torques.iter().sum();
+    let shares = torques.map(|t| t / total);
+    shares.iter().all(|s| s.is_finite()).then_some(shares)
 }
 
 /// Adds window `w`'s dissipations and works to `total`; its final energy becomes the total's.

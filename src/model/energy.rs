@@ -116,6 +116,11 @@ impl Ledger {
         simpson
     }
 
+    /// The works integrated so far (J).
+    pub fn work(&self) -> Powers {
+        self.work
+    }
+
     /// Takes in the works `other` integrated: another bearing plane's, over the same steps.
     pub fn absorb(&mut self, other: &Ledger) {
         self.work = self.work.combine(1.0, &other.work, 1.0);

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 use toml::{Table, Value};
 
-use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve, Until};
+use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve};
 use super::{Problem, ProblemDoc};
 use crate::Result;
 
@@ -94,13 +94,6 @@ impl ProblemDoc {
                 ))
             }
             (RotorKind::TwoPlane, true) => {}
-        }
-        if problem.simulation.until == Until::Rest {
-            return Err(self.invalid(
-                "simulation.until",
-                "\"duration\" for a two-plane rotor: the spin-down model (docs/model.md, \
-                 \"Spin-down\") averages one bearing plane's rolling and rocking",
-            ));
         }
         let section: Section = self.deserialize_part(SECTION)?;
         // A shared key both planes override acts on neither: changing it would be ignored.

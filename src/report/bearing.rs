@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use super::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
-use crate::measure::SpinDown;
+use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::Metrics;
 use crate::model::energy::Energy;
 use crate::report::format_number;
@@ -217,25 +217,13 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
              loaded ball's contacts (Lundberg-Palmgren, ISO 281 L10: 90 % of bearings \
              survive them) used up by Palmgren-Miner's sum over the drop and its spin-down; \
              it leaves out wear, skidding damage, lubricant loss and heat, which usually end a \
-             catcher bearing first (docs/model.md, \"Drops survived\")."
+             catcher bearing first (docs/model.md, \"Drops survived\"). On a two-plane \
+             rotor each figure is the worst over the two bearings, each with its own race, \
+             heat and fatigue."
                 .into(),
         ],
         ..Section::default()
     };
-    let two_plane = study.base.two_plane.is_some();
-    if two_plane {
-        section.paragraphs = vec![
-            "The recommended design dropped under every scenario, each catcher bearing of the \
-             two-plane rotor checked over the drop alone: the spin-down model averages one \
-             bearing plane's rolling and rocking, so the two-plane rotor's spin-down to rest \
-             is not simulated, and its heat and fatigue are the drop's. Every figure is the \
-             worst over the two bearings. Stresses are Hertz peak pressures of the most loaded \
-             ball (Hamrock-Brewe contact ellipse); drops survived are the Lundberg-Palmgren \
-             fatigue life (ISO 281 L10) used up by Palmgren-Miner's sum over the drop \
-             (docs/model.md, \"Drops survived\")."
-                .into(),
-        ];
-    }
     let done: Vec<(&str, &Metrics, &SpinDown)> = runs
         .iter()
         .filter_map(|r| match &r.result {
@@ -275,12 +263,7 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
         .filter_map(|(s, m, _)| m.whirl_onset_s.map(|t| (s, t)))
         .min_by(|a, b| a.1.total_cmp(&b.1));
     compliance.rows.push(vec![
-        if two_plane {
-            "no whirl over the drop"
-        } else {
-            "no whirl over the spin-down"
-        }
-        .into(),
+        "no whirl over the spin-down".into(),
         onset.map_or("none".into(), |(s, t)| {
             format!("onset at {} s ({s})", format_number(t))
         }),
@@ -320,26 +303,36 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
         ]);
     }
     section.tables = vec![compliance, stress];
-    if two_plane {
-        return Ok(section);
-    }
-    let series =
-        |label: String, spin: &SpinDown, get: fn(&crate::measure::SpinPoint) -> f64| TimeSeries {
-            label,
-            t_s: spin.curve.iter().map(|p| p.t_s).collect(),
-            y: spin.curve.iter().map(get).collect(),
-        };
+    let series = |label: String, spin: &SpinDown, get: &dyn Fn(&SpinPoint) -> f64| TimeSeries {
+        label,
+        t_s: spin.curve.iter().map(|p| p.t_s).collect(),
+        y: spin.curve.iter().map(get).collect(),
+    };
+    let rpm = 30.0 / std::f64::consts::PI;
     let mut speeds = Vec::new();
     let mut temperatures = Vec::new();
-    for (s, _, spin) in &done {
-        speeds.push(series(format!("rotor, {s}"), spin, |p| {
-            p.rotor_rad_per_s.abs() * 30.0 / std::f64::consts::PI
+    for (s, m, spin) in &done {
+        speeds.push(series(format!("rotor, {s}"), spin, &|p| {
+            p.rotor_rad_per_s.abs() * rpm
         }));
-        speeds.push(series(format!("race, {s}"), spin, |p| {
-            p.race_rad_per_s.abs() * 30.0 / std::f64::consts::PI
-        }));
-        temperatures.push(series(format!("race, {s}"), spin, |p| p.race_rise_k));
-        temperatures.push(series(format!("sleeve, {s}"), spin, |p| p.sleeve_rise_k));
+        let planes = spin.curve.first().map_or(0, |p| p.races.len());
+        for k in 0..planes {
+            // A two-plane rotor's races are named by their bearing.
+            let race = match &m.bearings[..] {
+                [_, _, ..] => format!("race {}", m.bearings[k].plane.to_uppercase()),
+                _ => "race".to_string(),
+            };
+            let sleeve = race.replacen("race", "sleeve", 1);
+            speeds.push(series(format!("{race}, {s}"), spin, &|p| {
+                p.races[k].race_rad_per_s.abs() * rpm
+            }));
+            temperatures.push(series(format!("{race}, {s}"), spin, &|p| {
+                p.races[k].race_rise_k
+            }));
+            temperatures.push(series(format!("{sleeve}, {s}"), spin, &|p| {
+                p.races[k].sleeve_rise_k
+            }));
+        }
     }
     section.figures = vec![
         Figure {

@@ -30,15 +30,11 @@ pub fn bearing_check(study: &Study, design: &[(String, f64)]) -> Vec<BearingRun>
             result: study
                 .doc_at(design, s)
                 .and_then(|mut doc| {
-                    // The spin-down model is planar: a two-plane rotor is checked over its
-                    // drop alone.
-                    if study.base.two_plane.is_none() {
-                        doc.set(
-                            "simulation.until",
-                            toml::Value::String("rest".into()),
-                            "report",
-                        )?;
-                    }
+                    doc.set(
+                        "simulation.until",
+                        toml::Value::String("rest".into()),
+                        "report",
+                    )?;
                     doc.resolve()
                 })
                 .and_then(|p| simulate(&p, false))
