@@ -2,8 +2,6 @@
 //! taken in by the metrics' [`Accumulator`], with the accuracy guard that re-runs a drop
 //! whose figures may not be converged, and the spin-down to rest after it ([`spindown`]).
 
-use std::time::Instant;
-
 use crate::metrics::{Accumulator, BearingMetrics, Metrics, ValidityWarning, WarningKind};
 use crate::model::levitated::SteadyState;
 use crate::model::thermal::Thermal;
@@ -73,32 +71,23 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
         });
     }
     let thermal = Thermal::new(problem);
-    let (mut run, scale) = guarded(
+    let (run, scale) = guarded(
         |scale| measured_drop(problem, y0, record_trace, scale, thermal),
         |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
-    let mut spin_down = None;
-    if problem.simulation.until == Until::Rest {
-        let wall = Instant::now();
-        let mut planes = [run.metrics];
-        let spin = spindown::spin_down(
-            &Planar(problem),
-            problem,
-            run.end_state,
-            [run.thermal],
-            scale,
-            &mut planes,
-        )?;
-        let [metrics] = planes;
-        run.metrics = metrics;
-        // The windows' own wall times are inside this.
-        run.metrics.wall_time_s += wall.elapsed().as_secs_f64();
-        spin_down = Some(spin);
-    }
+    let mut planes = [run.metrics];
+    let spin_down = (problem.simulation.until == Until::Rest)
+        .then(|| {
+            let rotor = Planar(problem);
+            let thermal = [run.thermal];
+            spindown::spin_down(&rotor, problem, run.end_state, thermal, scale, &mut planes)
+        })
+        .transpose()?;
+    let [metrics] = planes;
     let metrics = Metrics::worst_of(vec![BearingMetrics {
         plane: PLANAR.to_string(),
-        metrics: run.metrics,
+        metrics,
     }]);
     Ok(DropResult {
         metrics,
@@ -114,43 +103,40 @@ fn simulate_two_plane(
     machine: &TwoPlane,
     record_trace: bool,
 ) -> Result<DropResult> {
-    let (mut run, scale) = guarded(
+    let (run, scale) = guarded(
         |scale| two_plane::measured(problem, machine, None, None, record_trace, scale),
         |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
-    let mut spin_down = None;
     if problem.simulation.until == Until::Rest {
-        let wall = Instant::now();
         let mut planes = run.plane_metrics();
+        let rotor = two_plane::Spun::new(problem, machine);
         let spin = spindown::spin_down(
-            &two_plane::Spun::new(problem, machine),
+            &rotor,
             problem,
             run.end_state,
             run.thermal,
             scale,
             &mut planes,
         )?;
-        let elapsed = wall.elapsed().as_secs_f64();
         let bearings = planes
             .into_iter()
             .zip(two_plane::PLANES)
-            .map(|(mut metrics, plane)| {
-                // The windows' own wall times are inside this.
-                metrics.wall_time_s += elapsed;
-                BearingMetrics {
-                    plane: plane.to_string(),
-                    metrics,
-                }
+            .map(|(metrics, plane)| BearingMetrics {
+                plane: plane.to_string(),
+                metrics,
             })
             .collect();
-        run.metrics = Metrics::worst_of(bearings);
-        spin_down = Some(spin);
+        return Ok(DropResult {
+            metrics: Metrics::worst_of(bearings),
+            traces: run.traces,
+            spin_down: Some(spin),
+        });
     }
     Ok(DropResult {
         metrics: run.metrics,
         traces: run.traces,
-        spin_down,
+        spin_down: None,
     })
 }
 

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::measure::{paper, CONSERVATIVE};
+use common::measure::{crossing, paper, CONSERVATIVE};
 use rotordrop::measure::simulate;
 
 /// The balance error of a drop over what it dissipated, with the energy account printed.
@@ -190,18 +190,6 @@ fn a_bad_load_rating_or_a_drops_constraint_without_one_is_refused() {
         let out = common::rotordrop_in(root, &["optimize", unrated, "--set", set]);
         common::assert_input_failure(&out, set, expected);
     }
-}
-
-/// The first time the rotor speed of `trace` falls to `rest` (rad/s), between samples by
-/// linear interpolation.
-fn crossing(trace: &[rotordrop::simulation::Sample], rest: f64) -> f64 {
-    let spin = |s: &rotordrop::simulation::Sample| s.y[rotordrop::model::idx::ROTOR_SPIN];
-    let i = trace
-        .iter()
-        .position(|s| spin(s) <= rest)
-        .expect("the rotor reaches the rest speed");
-    let (a, b) = (&trace[i - 1], &trace[i]);
-    a.t + (b.t - a.t) * (spin(a) - rest) / (spin(a) - spin(b))
 }
 
 #[test]

@@ -356,7 +356,13 @@ fn a_two_plane_report_recommends_a_buffer_for_each_plane_and_draws_both() {
     }
     // The spin-down figure draws each bearing's race.
     let spin = std::fs::read_to_string(out.join("figures/cb-spin-down.svg")).unwrap();
-    for legend in ["rotor, ", "race A, ", "race B, ", "sleeve A, ", "sleeve B, "] {
+    for legend in [
+        "rotor, ",
+        "race A, ",
+        "race B, ",
+        "sleeve A, ",
+        "sleeve B, ",
+    ] {
         assert!(spin.contains(legend), "no `{legend}` spin-down curve");
     }
     // The static collision border of each plane, from its lever-rule share of the 30 kg rotor:

@@ -7,10 +7,9 @@
 
 mod common;
 
-use common::measure::{problem, rel};
+use common::measure::{crossing, problem, rel};
 use rotordrop::measure::{simulate, DropResult};
 use rotordrop::metrics::Metrics;
-use rotordrop::simulation::Sample;
 
 /// The run of `name` with `overrides`, the accuracy guard off so that one integration is
 /// compared with another.
@@ -144,18 +143,6 @@ fn the_overhung_rotor_spin_down_balances_its_energy_and_heats_each_race_by_its_o
             plane.final_race_speed_rad_per_s
         );
     }
-}
-
-/// The first time the rotor speed of `trace` falls to `rest` (rad/s), between samples by
-/// linear interpolation.
-fn crossing(trace: &[Sample], rest: f64) -> f64 {
-    let spin = |s: &Sample| s.y[rotordrop::model::idx::ROTOR_SPIN];
-    let i = trace
-        .iter()
-        .position(|s| spin(s) <= rest)
-        .expect("the rotor reaches the rest speed");
-    let (a, b) = (&trace[i - 1], &trace[i]);
-    a.t + (b.t - a.t) * (spin(a) - rest) / (spin(a) - spin(b))
 }
 
 #[test]

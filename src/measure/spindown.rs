@@ -10,6 +10,8 @@
 //! check interval, or at the rest speed. A check whose motion is not steady (whirl, bouncing)
 //! is followed by more full dynamics instead of an averaged interval.
 
+use std::time::Instant;
+
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
@@ -184,8 +186,8 @@ impl<const M: usize, const P: usize> Run<M, P> {
 /// Continues the drop of `rotor` (the machine of `problem`) that ended (at
 /// `simulation.duration_s`) in state `y_end` with its planes' thermal states `thermal`, at
 /// tolerances times `scale`, until the rotor falls to `simulation.rest_speed_rpm`, taking the
-/// whole run's energy, temperatures, peaks and whirl into each plane's `metrics` (whose
-/// energy accounts are the machine's).
+/// whole run's energy, temperatures, peaks, whirl and wall time into each plane's `metrics`
+/// (whose energy accounts are the machine's).
 pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     rotor: &R,
     problem: &Problem,
@@ -194,6 +196,7 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     scale: f64,
     metrics: &mut [Metrics; P],
 ) -> Result<SpinDown> {
+    let wall = Instant::now();
     let sim = &problem.simulation;
     let spin_sign = problem.rotor.speed_rpm.signum();
     let radii = std::array::from_fn::<_, P, _>(|k| {
@@ -337,7 +340,10 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     e.final_j = rotor.mechanical_energy(&run.y);
     e.balance_error_j =
         e.initial_j + e.unbalance_work_j + e.ball_set_work_j - e.final_j - e.dissipated_j();
+    // The windows' own wall times are inside this.
+    let elapsed = wall.elapsed().as_secs_f64();
     for (k, m) in metrics.iter_mut().enumerate() {
+        m.wall_time_s += elapsed;
         m.energy = run.energy;
         m.set_heating(rotor.plane(k), &run.thermal[k].heating());
         m.set_fatigue_damage(m.fatigue_damage);

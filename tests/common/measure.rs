@@ -55,6 +55,18 @@ pub const CONSERVATIVE: &[&str] = &[
     "model.catcher_bearing=\"hertz\"",
 ];
 
+/// The first time the rotor speed of `trace` falls to `rest` (rad/s), between samples by
+/// linear interpolation.
+pub fn crossing(trace: &[Sample], rest: f64) -> f64 {
+    let spin = |s: &Sample| s.y[idx::ROTOR_SPIN];
+    let i = trace
+        .iter()
+        .position(|s| spin(s) <= rest)
+        .expect("the rotor reaches the rest speed");
+    let (a, b) = (&trace[i - 1], &trace[i]);
+    a.t + (b.t - a.t) * (spin(a) - rest) / (spin(a) - spin(b))
+}
+
 /// Relative difference `|a - b| / |b|`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
