@@ -83,11 +83,19 @@ fn the_symmetric_rotor_spins_down_as_the_planar_paper_machine() {
             b.final_race_speed_rad_per_s,
             p.final_race_speed_rad_per_s,
         );
+        // Measured 1.0e-5 from the planar damage; the 0.1 s drop alone already differs by
+        // 3.0e-5 there (its race revolutions by 6e-7), so it is the drop's damage sum, not the
+        // spin-down, that sets this figure apart from the others.
+        let damage = |m: &Metrics| m.fatigue_damage.expect("a rating");
+        let d = rel(damage(b), damage(p));
+        eprintln!("plane {k} fatigue damage: {d:.2e} apart");
+        assert!(d < 5e-5, "plane {k} fatigue damage {d:e} from the planar");
     }
     // Measured: 4.4757798 s against 4.4757796 s (5.7e-8), race rise 34.671022 K against
-    // 34.671023 K (1.8e-8); at most 1e-7 apart in any of these: the two planes integrate the
-    // planar equations twice over, with the steps the 30-entry state's error norm picks.
-    assert!(worst < 1e-6, "{worst:e}");
+    // 34.671023 K (1.8e-8); at most 9e-8 apart in any of these (race revolutions): the two
+    // planes integrate the planar equations twice over, with the steps the 30-entry state's
+    // error norm picks.
+    assert!(worst < 5e-7, "{worst:e}");
     assert_eq!(t.whirl_onset_s.is_some(), p.whirl_onset_s.is_some());
     assert!(balance(t) < 1e-6, "{:?}", t.energy);
 }
