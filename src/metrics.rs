@@ -1,6 +1,8 @@
 //! Metrics of one drop (MODEL.md section 7), accumulated from every accepted step so that no
 //! peak falls between output samples.
 
+use std::borrow::Cow;
+
 use serde::{Deserialize, Serialize};
 
 use nalgebra::Vector2;
@@ -228,6 +230,41 @@ pub struct BearingMetrics {
     /// Its figures.
     #[serde(flatten)]
     pub metrics: Metrics,
+}
+
+/// A bearing plane a drop's figures are judged on: its name (`None` for the planar rotor's
+/// one plane), the planar machine it stands for and its figures.
+#[derive(Debug)]
+pub struct JudgedPlane<'p, 'm> {
+    /// `a` or `b` of a two-plane rotor.
+    pub name: Option<&'m str>,
+    /// The machine whose limits the plane's figures are held to.
+    pub machine: Cow<'p, Problem>,
+    /// The plane's figures.
+    pub metrics: &'m Metrics,
+}
+
+/// The bearing planes of a drop of `problem` with figures `m`: the problem and its figures
+/// themselves, or each plane of a two-plane rotor with its own machine
+/// (`TwoPlane::plane_problem`) and figures.
+pub fn bearing_planes<'p, 'm>(problem: &'p Problem, m: &'m Metrics) -> Vec<JudgedPlane<'p, 'm>> {
+    match &problem.two_plane {
+        Some(machine) if m.bearings.len() == 2 => m
+            .bearings
+            .iter()
+            .enumerate()
+            .map(|(k, b)| JudgedPlane {
+                name: Some(b.plane.as_str()),
+                machine: Cow::Owned(machine.plane_problem(problem, k)),
+                metrics: &b.metrics,
+            })
+            .collect(),
+        _ => vec![JudgedPlane {
+            name: None,
+            machine: Cow::Borrowed(problem),
+            metrics: m,
+        }],
+    }
 }
 
 impl WhirlClass {

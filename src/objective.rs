@@ -6,12 +6,11 @@
 //! seeing a cliff. A hard constraint that fails makes the design infeasible and adds
 //! `infeasible_penalty * (1 + violation)`; a soft one adds `weight * violation`.
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::metrics::{Metrics, WhirlClass};
+use crate::metrics::{bearing_planes, Metrics, WhirlClass};
 use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
@@ -313,9 +312,9 @@ impl ObjectiveSpec {
     /// and weight, in the order of [`CONSTRAINTS`]; of a two-plane rotor, the smallest over
     /// its bearings, each judged against its own plane's limits.
     pub fn margins(&self, problem: &Problem, m: &Metrics) -> Vec<(&'static str, Mode, f64, f64)> {
-        let values = judged(problem, m)
+        let values = bearing_planes(problem, m)
             .iter()
-            .map(|(p, m)| self.plane_margins(p, m))
+            .map(|b| self.plane_margins(&b.machine, b.metrics))
             .reduce(|a, b| std::array::from_fn(|i| a[i].min(b[i])))
             .expect("a drop has a bearing plane");
         self.constraint_modes()
@@ -356,17 +355,16 @@ impl ObjectiveSpec {
     /// The objective of one drop.
     pub fn evaluate(&self, problem: &Problem, m: &Metrics) -> ObjectiveValue {
         // The load per bearing over the reference, the worst over the bearing planes.
-        let force = judged(problem, m)
+        let force = bearing_planes(problem, m)
             .iter()
-            .map(|(p, m)| {
-                let reference = self
-                    .reference_force_n
-                    .unwrap_or(p.catcher_bearing.static_load_rating_n);
+            .map(|b| {
+                let cb = &b.machine.catcher_bearing;
+                let reference = self.reference_force_n.unwrap_or(cb.static_load_rating_n);
                 let force = match self.force_metric {
-                    ForceMetric::Peak => m.peak_contact_force_n,
-                    ForceMetric::FirstImpact => m.first_impact_peak_n,
+                    ForceMetric::Peak => b.metrics.peak_contact_force_n,
+                    ForceMetric::FirstImpact => b.metrics.first_impact_peak_n,
                 };
-                force / f64::from(p.catcher_bearing.count) / reference
+                force / f64::from(cb.count) / reference
             })
             .fold(f64::NEG_INFINITY, f64::max);
         let mut components = BTreeMap::new();
@@ -413,20 +411,6 @@ impl ObjectiveSpec {
             constraints: BTreeMap::new(),
             feasible: false,
         }
-    }
-}
-
-/// The planar machines a drop's figures are judged against, each with its figures: `problem`
-/// and `m` themselves, or each bearing plane of a two-plane rotor with its own.
-fn judged<'p, 'm>(problem: &'p Problem, m: &'m Metrics) -> Vec<(Cow<'p, Problem>, &'m Metrics)> {
-    match &problem.two_plane {
-        Some(machine) if m.bearings.len() == 2 => m
-            .bearings
-            .iter()
-            .enumerate()
-            .map(|(k, b)| (Cow::Owned(machine.plane_problem(problem, k)), &b.metrics))
-            .collect(),
-        _ => vec![(Cow::Borrowed(problem), m)],
     }
 }
 

@@ -354,6 +354,15 @@ fn a_two_plane_report_recommends_a_buffer_for_each_plane_and_draws_both() {
     ] {
         assert!(md.contains(row), "no `{row}` row: {md}");
     }
+    // Each compliance row names the bearing its worst value is of.
+    let compliance = md
+        .lines()
+        .find(|l| l.starts_with("| peak load per bearing against C\\_0 |"))
+        .expect("the C_0 row");
+    assert!(
+        compliance.contains("(bearing A)") || compliance.contains("(bearing B)"),
+        "{compliance}"
+    );
     // The spin-down figure draws each bearing's race.
     let spin = std::fs::read_to_string(out.join("figures/cb-spin-down.svg")).unwrap();
     for legend in [

@@ -6,8 +6,9 @@ use std::fmt::Write as _;
 
 use super::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::measure::{SpinDown, SpinPoint};
-use crate::metrics::Metrics;
+use crate::metrics::{bearing_planes, Metrics};
 use crate::model::energy::Energy;
+use crate::problem::Problem;
 use crate::report::format_number;
 use crate::study::{BearingRun, Study};
 use crate::Result;
@@ -16,6 +17,8 @@ use crate::Result;
 /// the safe side.
 struct Criterion {
     name: &'static str,
+    /// The bearing plane the value is of, for a two-plane rotor.
+    plane: Option<String>,
     value: f64,
     limit: f64,
     unit: &'static str,
@@ -42,7 +45,15 @@ impl Criterion {
         let margin = self.margin();
         vec![
             self.name.into(),
-            format!("{} {}", format_number(self.value), self.unit),
+            match &self.plane {
+                Some(plane) => format!(
+                    "{} {} (bearing {})",
+                    format_number(self.value),
+                    self.unit,
+                    plane.to_uppercase()
+                ),
+                None => format!("{} {}", format_number(self.value), self.unit),
+            },
             format!(
                 "{} {} {}",
                 if self.below { "<" } else { ">" },
@@ -55,12 +66,29 @@ impl Criterion {
     }
 }
 
-/// The compliance criteria of one scenario's run of `study`'s machine.
+/// The compliance criteria of one scenario's run of `study`'s machine: of each bearing plane
+/// against its own plane's limits, all planes' in one list.
 fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
-    let p = &study.base;
+    bearing_planes(&study.base, m)
+        .iter()
+        .flat_map(|b| {
+            plane_criteria(study, &b.machine, b.metrics)
+                .into_iter()
+                .map(|c| Criterion {
+                    plane: b.name.map(String::from),
+                    ..c
+                })
+        })
+        .collect()
+}
+
+/// The compliance criteria of the planar machine `p` (a bearing plane of `study`'s machine)
+/// with figures `m`.
+fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
     let o = &study.objective;
     vec![
         Criterion {
+            plane: None,
             name: "peak load per bearing against C_0",
             value: m.peak_load_per_bearing_n,
             limit: p.catcher_bearing.static_load_rating_n,
@@ -69,6 +97,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             scale: None,
         },
         Criterion {
+            plane: None,
             name: "contact stress of the most loaded ball",
             value: m.max_contact_stress_pa * 1e-9,
             limit: o.contact_stress_limit_pa * 1e-9,
@@ -77,6 +106,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             scale: None,
         },
         Criterion {
+            plane: None,
             name: "temperature rise (race or sleeve)",
             value: m
                 .max_race_temperature_rise_k
@@ -87,6 +117,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             scale: None,
         },
         Criterion {
+            plane: None,
             name: "internal clearance after thermal growth",
             value: m.min_internal_clearance_m * 1e6,
             limit: 0.0,
@@ -95,6 +126,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             scale: Some(p.catcher_bearing.radial_clearance_m * 1e6),
         },
         Criterion {
+            plane: None,
             name: "sleeve - race clearance after thermal growth",
             value: m.min_race_clearance_m * 1e6,
             limit: 0.0,
@@ -103,6 +135,7 @@ fn criteria(study: &Study, m: &Metrics) -> Vec<Criterion> {
             scale: Some(p.sleeve.race_clearance_m * 1e6),
         },
         Criterion {
+            plane: None,
             name: "rotor orbit inside the AMB gap",
             value: m.max_rotor_radius_m * 1e6,
             limit: o.orbit_limit_m.unwrap_or(p.amb.air_gap_m) * 1e6,
@@ -249,11 +282,21 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
             .to_vec(),
         rows: Vec::new(),
     };
-    let per_run: Vec<Vec<Criterion>> = done.iter().map(|(_, m, _)| criteria(study, m)).collect();
-    for i in 0..per_run[0].len() {
-        let worst = per_run
+    // Each criterion's worst over the runs and the bearing planes.
+    let all: Vec<Criterion> = done
+        .iter()
+        .flat_map(|(_, m, _)| criteria(study, m))
+        .collect();
+    let mut names: Vec<&str> = Vec::new();
+    for c in &all {
+        if !names.contains(&c.name) {
+            names.push(c.name);
+        }
+    }
+    for name in names {
+        let worst = all
             .iter()
-            .map(|c| &c[i])
+            .filter(|c| c.name == name)
             .min_by(|a, b| a.margin().total_cmp(&b.margin()))
             .expect("one run at least");
         compliance.rows.push(worst.row());
