@@ -3,11 +3,11 @@
 //! whose figures may not be converged, and the spin-down to rest after it ([`spindown`]).
 
 use crate::metrics::{Accumulator, BearingMetrics, Metrics, ValidityWarning, WarningKind};
-use crate::model::levitated::SteadyState;
+use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
 use crate::model::{idx, DropModel, State, N};
 use crate::problem::{AccuracyGuard, Problem, TwoPlane, Until};
-use crate::simulation::{initial_state, integrate_drop, Sample};
+use crate::simulation::{initial_state, integrate_drop, Integration, Sample};
 use crate::Result;
 
 pub mod spindown;
@@ -350,26 +350,43 @@ fn measured_drop(
         [thermal],
         &mut acc,
     )?;
-    let [acc] = acc;
-    let [trace] = run.trace;
-    let [thermal] = run.thermal;
-    let mut metrics = acc.finish(
+    let metrics = plane_metrics(
+        &run,
+        0,
+        &acc[0],
         &run.end_state,
         &steady.pre_drop(problem),
-        problem.simulation.duration_s,
+        problem,
     );
-    metrics.steps_accepted = run.stats.accepted;
-    metrics.steps_rejected = run.stats.rejected;
-    metrics.rhs_evaluations = run.stats.rhs_evaluations;
-    metrics.energy = run.energy;
-    metrics.set_heating(problem, &thermal.heating());
-    metrics.wall_time_s = run.wall_time_s;
+    let [trace] = run.trace;
+    let [thermal] = run.thermal;
     Ok(PlanarRun {
         metrics,
         trace,
         end_state: run.end_state,
         thermal,
     })
+}
+
+/// Bearing plane `k`'s metrics once `run` has ended, from its accumulator `acc`, the plane's
+/// end state `end` and levitated flags `pre_drop`, `plane` the planar machine it stands for:
+/// with the whole drop's cost and energy and the plane's own heat.
+fn plane_metrics<const M: usize, const P: usize>(
+    run: &Integration<M, P>,
+    k: usize,
+    acc: &Accumulator,
+    end: &State,
+    pre_drop: &PreDrop,
+    plane: &Problem,
+) -> Metrics {
+    let mut m = acc.finish(end, pre_drop, plane.simulation.duration_s);
+    m.steps_accepted = run.stats.accepted;
+    m.steps_rejected = run.stats.rejected;
+    m.rhs_evaluations = run.stats.rhs_evaluations;
+    m.energy = run.energy;
+    m.set_heating(plane, &run.thermal[k].heating());
+    m.wall_time_s = run.wall_time_s;
+    m
 }
 
 #[cfg(test)]

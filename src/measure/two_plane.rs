@@ -71,16 +71,9 @@ pub(super) fn measured(
             margin: margins[k],
         };
         let end = model.plane_state(&run.end_state, k);
-        let mut m = acc.finish(&end, &pre_drop, problem.simulation.duration_s);
-        m.steps_accepted = run.stats.accepted;
-        m.steps_rejected = run.stats.rejected;
-        m.rhs_evaluations = run.stats.rhs_evaluations;
-        m.energy = run.energy;
-        m.set_heating(seen[k], &run.thermal[k].heating());
-        m.wall_time_s = run.wall_time_s;
         bearings.push(BearingMetrics {
             plane: PLANES[k].to_string(),
-            metrics: m,
+            metrics: super::plane_metrics(&run, k, acc, &end, &pre_drop, seen[k]),
         });
     }
     Ok(TwoPlaneRun {

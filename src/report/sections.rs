@@ -177,6 +177,14 @@ fn warning_kinds(result: &ScenarioResult) -> String {
     }
 }
 
+/// The figures of bearing plane `plane` of a drop with figures `m`, if it has that plane.
+fn bearing<'m>(m: &'m Metrics, plane: &str) -> Option<&'m Metrics> {
+    m.bearings
+        .iter()
+        .find(|b| b.plane == plane)
+        .map(|b| &b.metrics)
+}
+
 fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
     type Get = fn(&Metrics) -> f64;
     let numeric: [(&str, Get); 10] = [
@@ -248,27 +256,21 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
         .map(|m| m.bearings.iter().map(|b| b.plane.clone()).collect())
         .unwrap_or_default();
     for plane in &planes {
-        let of = |m: &Metrics| {
-            m.bearings
-                .iter()
-                .find(|b| &b.plane == plane)
-                .map(|b| b.metrics.clone())
-        };
         let name = plane.to_uppercase();
         rows.push(row(
             format!("bearing {name}: peak contact force (N)"),
-            &|m| of(m).map(|b| b.peak_contact_force_n),
+            &|m| bearing(m, plane).map(|b| b.peak_contact_force_n),
         ));
         rows.push(row(
             format!("bearing {name}: rotor-sleeve collisions"),
-            &|m| of(m).map(|b| f64::from(b.rotor_sleeve_collisions)),
+            &|m| bearing(m, plane).map(|b| f64::from(b.rotor_sleeve_collisions)),
         ));
         rows.push(row(
             format!("bearing {name}: max rotor radius (um)"),
-            &|m| of(m).map(|b| b.max_rotor_radius_m * 1e6),
+            &|m| bearing(m, plane).map(|b| b.max_rotor_radius_m * 1e6),
         ));
         rows.push(whirl_row(format!("bearing {name}: whirl class"), &|m| {
-            of(m).map(|b| b.whirl_class.as_str())
+            bearing(m, plane).map(|b| b.whirl_class.as_str())
         }));
     }
     let mut validity = vec!["validity warnings".to_string()];
