@@ -1,4 +1,4 @@
-//! Metrics of one drop (MODEL.md section 7), accumulated from every accepted step so that no
+//! Metrics of one drop (docs/model.md "Metrics and whirl classes"), accumulated from every accepted step so that no
 //! peak falls between output samples.
 
 use std::borrow::Cow;
@@ -17,7 +17,7 @@ use crate::model::{idx, Observables, State};
 use crate::problem::Problem;
 use crate::simulation::StepObserver;
 
-/// How the sleeve moves in the race over the classification window (MODEL.md 7).
+/// How the sleeve moves in the race over the classification window (docs/model.md "Metrics and whirl classes").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WhirlClass {
@@ -165,7 +165,7 @@ pub struct Metrics {
     /// `1 / fatigue_damage`; `None` when not estimated or when the race never turns.
     #[serde(default)]
     pub drops_to_failure: Option<f64>,
-    /// The levitated orbit already reached a contact (MODEL.md 2).
+    /// The levitated orbit already reached a contact (docs/model.md "Levitated phase").
     pub pre_drop_contact: bool,
     /// Smallest fraction of a clearance (`c`, or `s` with a buffer) the levitated orbit
     /// leaves free; negative when it reaches a contact.

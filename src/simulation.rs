@@ -47,7 +47,7 @@ pub struct Sample {
     pub bearing_stiffness: Vector2<f64>,
 }
 
-/// The drop's initial state (MODEL.md 2): rotor and sleeve at the drop instant, spinning at
+/// The drop's initial state (docs/model.md "Levitated phase"): rotor and sleeve at the drop instant, spinning at
 /// the levitated speed; the race at rest at the origin.
 pub fn initial_state(problem: &Problem, steady: &SteadyState) -> State {
     let instant = steady.drop_instant(problem.amb.drop_phase_deg.to_radians());

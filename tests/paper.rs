@@ -36,7 +36,7 @@ fn fig5b_buffer_settles_and_rocks_at_the_bottom_without_collision() {
 fn fig5a_soft_undamped_buffer_bounces_then_whirls_backward() {
     let m = measure::fig5a();
     eprintln!("{m:?}");
-    // With C_f = 0 the drop is chaotic (MODEL.md 7): the counts change with the tolerance,
+    // With C_f = 0 the drop is chaotic (docs/model.md "Metrics and whirl classes"): the counts change with the tolerance,
     // so they are checked in bands. Measured at the bundled tolerance: 15 to 16 impacts and
     // as many rotor-sleeve collisions, backward whirl with -7.9 to -8.0 revolutions in the
     // last 50 ms (contact 68-70 % of it), the spread from rounding-level changes to the
@@ -45,9 +45,9 @@ fn fig5a_soft_undamped_buffer_bounces_then_whirls_backward() {
     assert!((8..=20).contains(&m.impacts), "{m:?}");
     assert!((-40.0..=-4.0).contains(&m.whirl_revolutions), "{m:?}");
     assert!(m.rotor_sleeve_collisions >= 5, "{m:?}");
-    // MODEL.md 2: K_f = 5e4 N/m sits on the border where the levitated sleeve rests on the race.
+    // docs/model.md "Levitated phase": K_f = 5e4 N/m sits on the border where the levitated sleeve rests on the race.
     assert!(m.pre_drop_contact);
-    // It bounces first (MODEL.md 8: "for some tens of milliseconds, then whirls"): over
+    // It bounces first (docs/model.md "What the paper reports": "for some tens of milliseconds, then whirls"): over
     // 20-40 ms it is bouncing (measured: 10 impacts by 40 ms, in contact 35 % of the window,
     // 0.14 revolutions).
     let early = measure::fig5a_first_40ms();

@@ -52,7 +52,7 @@ fn static_rest_matches_hertz_contact_and_ball_loads() {
 #[test]
 fn static_race_deflection_matches_independent_ball_sums() {
     let d = measure::race_deflection();
-    // MODEL.md 5 quotes 2.9 um and 4.1 um.
+    // docs/model.md "Catcher bearing" quotes 2.9 um and 4.1 um.
     assert!((d[0].ball_sum_m - 2.9e-6).abs() < 0.1e-6, "{:?}", d[0]);
     assert!((d[1].ball_sum_m - 4.1e-6).abs() < 0.1e-6, "{:?}", d[1]);
     for r in d {
@@ -68,7 +68,7 @@ fn static_race_deflection_matches_independent_ball_sums() {
 fn ball_stiffness_of_the_model_md_ball_is_7_26e9() {
     let k_n = measure::ball_stiffness();
     eprintln!("K_n = {k_n:e} N/m^1.5");
-    // MODEL.md 6 quotes 7.26e9 to three digits (half a unit of the last: 7e-4); measured
+    // docs/model.md "Assumed values" quotes 7.26e9 to three digits (half a unit of the last: 7e-4); measured
     // 7.2590e9, 1.4e-4 from it.
     assert!(rel(k_n, 7.26e9) < 5e-4, "K_n = {k_n:e}");
 }
@@ -157,7 +157,7 @@ fn reversing_the_spin_mirrors_the_orbit_exactly() {
 
 #[test]
 fn pre_drop_flag_flips_at_the_static_border_from_both_sides() {
-    // MODEL.md 2: the levitated sleeve rests on the race when its static sag, rotor sag
+    // docs/model.md "Levitated phase": the levitated sleeve rests on the race when its static sag, rotor sag
     // (m_r + m_s) g / K_mb plus buffer sag m_s g / K_f, exceeds c.
     let p = common::paper(&[]);
     let g = p.model.gravity_m_per_s2;
@@ -169,7 +169,7 @@ fn pre_drop_flag_flips_at_the_static_border_from_both_sides() {
     assert!(rel(m.border_n_per_m, border) < 1e-12, "{m:?}");
     assert!(
         rel(border, 5.0e4) < 2e-3,
-        "MODEL.md 2 quotes about 5.0e4 N/m: {border}"
+        "docs/model.md, Levitated phase, quotes about 5.0e4 N/m: {border}"
     );
     // Balanced, the margin is the statics alone: 1 - (rotor sag + m_s g / K_f) / c.
     let statics = |k_f: f64| 1.0 - (rotor_sag + m_s * g / k_f) / c;
@@ -196,7 +196,7 @@ fn pre_drop_flag_flips_at_the_static_border_from_both_sides() {
 
 #[test]
 fn rotor_rests_on_the_buffer_stop_below_the_static_collision_border_only() {
-    // MODEL.md 2: the buffer spring alone holds the rotor's weight off the stop when
+    // docs/model.md "Levitated phase": the buffer spring alone holds the rotor's weight off the stop when
     // K_f s > m_r g.
     let p = common::paper(&[]);
     let (m_r, g, s) = (
@@ -254,7 +254,10 @@ fn undamped_buffer_resonance_near_ms_omega_squared_is_flagged_pre_drop() {
     let m = measure::buffer_resonance();
     eprintln!("{m:?}; m_s omega^2 = {k_r:e} N/m");
     assert!(rel(m.k_resonance_n_per_m, k_r) < 1e-12);
-    assert!(rel(k_r, 2.2e6) < 0.01, "MODEL.md 2 quotes 2.2e6 N/m: {k_r}");
+    assert!(
+        rel(k_r, 2.2e6) < 0.01,
+        "docs/model.md, Levitated phase, quotes 2.2e6 N/m: {k_r}"
+    );
     // The sleeve orbit peaks near m_s omega^2: measured 2.126e6 N/m, 3.1 % below it, since
     // the sleeve drives the rotor on its AMB (the rotor is not fixed).
     assert!(rel(m.orbit_peak_k_n_per_m, k_r) < 0.05, "{m:?}");

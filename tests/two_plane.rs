@@ -62,7 +62,7 @@ fn bearings(json: &Value) -> &[Value] {
         .unwrap_or_else(|| panic!("no `bearings` list in {json}"))
 }
 
-/// The severity order of the whirl classes, as the machine suffers them (MODEL.md 7 and the
+/// The severity order of the whirl classes, as the machine suffers them (docs/model.md "Metrics and whirl classes" and the
 /// paper's conclusion 3): backward whirl is the worst, then forward whirl, repeated impacts,
 /// and rocking at the bottom.
 fn severity(class: &Value) -> usize {

@@ -73,7 +73,7 @@ fn the_check_catches_a_drifted_value_a_changed_count_and_a_changed_class() {
 fn the_check_rejects_figures_in_the_prose_but_not_references() {
     let b = sample_block();
     let allowed = format!(
-        "{}See Fig. 5(a), eqs. 14-16, Figs. 3 and 4, MODEL.md 7 and `rtol = 1e-6`.\n",
+        "{}See Fig. 5(a), eqs. 14-16, Figs. 3 and 4, docs/model.md, Metrics and whirl classes and `rtol = 1e-6`.\n",
         sample_doc(&b.render())
     );
     assert!(check(&allowed, &[sample_block()]).is_empty());

@@ -1,6 +1,6 @@
 //! The catcher bearing: ball-race stiffness from Hertz theory, the ball force on the inner
 //! race (paper eqs. 7-9, or the Hertz law they linearise) and Palmgren's drag torque (eqs.
-//! 5-6). MODEL.md section 5.
+//! 5-6). docs/model.md "Catcher bearing".
 
 use std::f64::consts::PI;
 
@@ -247,7 +247,7 @@ impl BallSet {
     }
 
     /// Elastic energy in the balls (J) under the Hertz law; the paper-linearised force has no
-    /// potential (MODEL.md 5).
+    /// potential (docs/model.md "Catcher bearing").
     pub fn hertz_potential(&self, p_b: Vector2<f64>, theta_b: f64) -> f64 {
         let beta0 = PI / 2.0 - self.cage_ratio * theta_b;
         (0..self.count)
@@ -272,7 +272,7 @@ fn mirror_order(count: usize) -> impl Iterator<Item = i64> {
     (0..count).map(move |i| if i % 2 == 1 { i / 2 + 1 } else { -(i / 2) })
 }
 
-/// Palmgren's drag torque of the `n_cb` bearings (eqs. 5-6, corrected as in MODEL.md 5).
+/// Palmgren's drag torque of the `n_cb` bearings (eqs. 5-6, corrected as in docs/model.md "Catcher bearing").
 #[derive(Debug, Clone, Copy)]
 pub struct Drag {
     f_l_d_m: f64,
@@ -309,7 +309,7 @@ impl Drag {
             let c = product.cbrt();
             self.viscous * c * c
         } else {
-            // 160e-7 = 1e-7 x 160 (MODEL.md 5; the paper's 320e-7 already holds n_cb = 2).
+            // 160e-7 = 1e-7 x 160 (docs/model.md "Catcher bearing"; the paper's 320e-7 already holds n_cb = 2).
             self.viscous * 160.0
         };
         load + viscous

@@ -1,5 +1,5 @@
 //! Circle-in-circle penalty contacts: sleeve in inner race (paper eqs. 10-11) and rotor in
-//! sleeve (eqs. 12-13), MODEL.md section 4.
+//! sleeve (eqs. 12-13), docs/model.md "Contacts".
 
 use nalgebra::Vector2;
 

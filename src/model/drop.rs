@@ -1,4 +1,4 @@
-//! The drop phase (paper eqs. 2-4 as corrected in MODEL.md section 3): rotor, sleeve and
+//! The drop phase (paper eqs. 2-4 as corrected in docs/model.md "Drop phase"): rotor, sleeve and
 //! inner race after the AMBs fail, with both contacts, friction, ball forces and drag.
 
 use nalgebra::Vector2;
@@ -123,7 +123,7 @@ impl DropModel {
         let balls = self.balls.reaction(p_b, n, theta_b);
         let torque_b = self.drag.torque(f_n, omega_b);
 
-        // Unbalance (MODEL.md 3): u = u0 + theta_r'' m_r e_r (sin, -cos).
+        // Unbalance (docs/model.md "Drop phase"): u = u0 + theta_r'' m_r e_r (sin, -cos).
         let (sin_r, cos_r) = theta_r.sin_cos();
         let u0 = Vector2::new(cos_r, sin_r) * (self.m_r * self.e_r * omega_r * omega_r);
         let u_arm = Vector2::new(sin_r, -cos_r) * (self.m_r * self.e_r);

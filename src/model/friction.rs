@@ -1,5 +1,5 @@
 //! Friction at the sleeve - inner race contact: sliding (eq. 14), rolling (eqs. 15-16) as a
-//! Karnopp stick-slip law, and the regularised alternative (MODEL.md section 4).
+//! Karnopp stick-slip law, and the regularised alternative (docs/model.md "Friction").
 
 use crate::problem::FrictionLaw;
 

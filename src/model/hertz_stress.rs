@@ -29,7 +29,7 @@ pub struct Ellipse {
 
 impl RaceContact {
     /// The contact of a ball with the inner (`inner`) or the outer race of `cb`: `R_x =
-    /// D_b (d_m -/+ D_b) / (2 d_m)`, `R_y = f D_b / (2 f - 1)` (MODEL.md 5).
+    /// D_b (d_m -/+ D_b) / (2 d_m)`, `R_y = f D_b / (2 f - 1)` (docs/model.md "Catcher bearing").
     pub fn of(cb: &CatcherBearing, inner: bool) -> Self {
         let (d_b, d_m) = (cb.ball_diameter_m, cb.pitch_diameter_m);
         let sign = if inner { -1.0 } else { 1.0 };

@@ -1,4 +1,4 @@
-//! The levitated phase (paper eq. 1, MODEL.md section 2): closed-form steady state, the drop
+//! The levitated phase (paper eq. 1, docs/model.md "Levitated phase"): closed-form steady state, the drop
 //! instant, and the pre-drop contact check.
 
 use nalgebra::{Complex, SVector, Vector2};
@@ -92,7 +92,7 @@ impl SteadyState {
         }
     }
 
-    /// State at the drop instant of MODEL.md 2: the lowest point of the rotor's orbit
+    /// State at the drop instant of docs/model.md "Levitated phase": the lowest point of the rotor's orbit
     /// (largest `X_r`, `Y_r = 0`, spin phase `-arg Z_r`), or `phase_offset` (rad) further
     /// along the orbit in the spin sense.
     pub fn drop_instant(&self, phase_offset: f64) -> DropInstant {
@@ -132,7 +132,7 @@ impl SteadyState {
         (self.rotor_sag_m - self.sleeve_sag_m).abs() + (self.rotor_orbit - self.sleeve_orbit).norm()
     }
 
-    /// Whether the levitated orbit already reaches a contact (MODEL.md 2): the sleeve beyond
+    /// Whether the levitated orbit already reaches a contact (docs/model.md "Levitated phase"): the sleeve beyond
     /// the CB clearance, or the rotor beyond the buffer's hard stop; and by how much it
     /// misses them.
     pub fn pre_drop(&self, problem: &Problem) -> PreDrop {

@@ -1,4 +1,4 @@
-//! The equations of the rotor-drop model (MODEL.md): contacts, friction, the catcher
+//! The equations of the rotor-drop model (docs/model.md): contacts, friction, the catcher
 //! bearing, the levitated phase and the drop phase.
 
 pub mod bearing;

@@ -1,6 +1,6 @@
 //! The problem file's sections, one struct each. Every field carries its unit in its name and
-//! says where its default comes from (Table 1 of the paper or an assumption of MODEL.md
-//! section 6).
+//! says where its default comes from (Table 1 of the paper or an assumption of
+//! docs/model.md "Assumed values").
 
 use serde::{Deserialize, Serialize};
 
@@ -12,7 +12,7 @@ pub struct Rotor {
     pub mass_kg: f64,
     /// `J_r` (kg m^2): polar inertia of the rotor assembly (rotor and sleeve). Table 1: 0.005.
     pub polar_inertia_kg_m2: f64,
-    /// `e_r` (m): mass-centre eccentricity. MODEL.md 6 assumption: 10 um.
+    /// `e_r` (m): mass-centre eccentricity. docs/model.md "Assumed values" assumption: 10 um.
     pub eccentricity_m: f64,
     /// Spin speed while levitated, i.e. at the drop (rpm). Negative spins the other way.
     /// The paper's studies: 20000 and 30000.
@@ -49,7 +49,7 @@ pub struct Amb {
     pub stiffness_n_per_m: f64,
     /// `C_mb` (N s/m): AMB support damping. Table 1: 15e3.
     pub damping_n_s_per_m: f64,
-    /// Radial air gap between rotor and AMB stator (m), for orbit checks. MODEL.md 6: 0.5 mm.
+    /// Radial air gap between rotor and AMB stator (m), for orbit checks. docs/model.md "Assumed values": 0.5 mm.
     pub air_gap_m: f64,
     /// Angle of the rotor's orbit past its lowest point at which the AMBs are cut (deg, in the
     /// spin sense). Default 0: the paper's drop at the lowest point. A robustness scenario.
@@ -73,17 +73,17 @@ pub struct CatcherBearing {
     pub pitch_diameter_m: f64,
     /// `Z`: number of balls. Table 1: 12.
     pub ball_count: u32,
-    /// `D_b` (m): ball diameter. MODEL.md 6: 4.762 mm (3/16 in, 61905 size).
+    /// `D_b` (m): ball diameter. docs/model.md "Assumed values": 4.762 mm (3/16 in, 61905 size).
     pub ball_diameter_m: f64,
     /// `f`: inner and outer race conformity (groove radius / ball diameter). Table 1: 0.52.
     pub conformity: f64,
-    /// `gamma_r` (m): radial internal clearance. MODEL.md 6: 2.5 um (Table 1's 5 um is diametral).
+    /// `gamma_r` (m): radial internal clearance. docs/model.md "Assumed values": 2.5 um (Table 1's 5 um is diametral).
     pub radial_clearance_m: f64,
     /// `E` (Pa): Young's modulus of balls and races. Table 1: 207 GPa.
     pub youngs_modulus_pa: f64,
     /// `nu`: Poisson's ratio. Table 1: 0.3.
     pub poisson_ratio: f64,
-    /// `K_n` (N/m^1.5): ball-race contact stiffness; computed from the geometry (MODEL.md 5)
+    /// `K_n` (N/m^1.5): ball-race contact stiffness; computed from the geometry (docs/model.md "Catcher bearing")
     /// when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ball_stiffness_n_per_m1_5: Option<f64>,
@@ -95,20 +95,20 @@ pub struct CatcherBearing {
     pub race_inertia_kg_m2: f64,
     /// `C_b` (N s/m): support damping of the inner race. Table 1: 200.
     pub damping_n_s_per_m: f64,
-    /// `C_0` (N): static load rating of one bearing, for the overload flag. MODEL.md 6: 2.3 kN.
+    /// `C_0` (N): static load rating of one bearing, for the overload flag. docs/model.md "Assumed values": 2.3 kN.
     pub static_load_rating_n: f64,
     /// `C` (N): basic dynamic load rating of one bearing (ISO 281), for the fatigue estimate
     /// of the drops the bearing survives; that estimate is not made when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dynamic_load_rating_n: Option<f64>,
-    /// Palmgren load factor `f_l`. MODEL.md 6: 0.001.
+    /// Palmgren load factor `f_l`. docs/model.md "Assumed values": 0.001.
     pub palmgren_f_l: f64,
-    /// Palmgren lubrication factor `f_0`. MODEL.md 6: 2.0.
+    /// Palmgren lubrication factor `f_0`. docs/model.md "Assumed values": 2.0.
     pub palmgren_f_0: f64,
     /// `nu_0` (cSt): lubricant kinematic viscosity. Table 1: 25.
     pub oil_viscosity_cst: f64,
     /// Race speed (rad/s) over which the drag torque's sign is ramped, so it is 0 at rest
-    /// (MODEL.md 4). Default 0.01.
+    /// (docs/model.md "Catcher bearing"). Default 0.01.
     pub drag_sign_speed_rad_per_s: f64,
 }
 
@@ -128,11 +128,11 @@ pub struct Contact {
     pub stick_window_m_per_s: f64,
     /// `v_reg` of the regularised law `tanh(v_slip / v_reg)` (m/s). Default 1e-2.
     pub regularisation_speed_m_per_s: f64,
-    /// Penetration beyond which the contact law is flagged out of range (m). MODEL.md 5: 10 um.
+    /// Penetration beyond which the contact law is flagged out of range (m). docs/model.md "Catcher bearing": 10 um.
     pub penetration_limit_m: f64,
 }
 
-/// Friction law at the sleeve - inner race contact (MODEL.md 4).
+/// Friction law at the sleeve - inner race contact (docs/model.md "Friction").
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FrictionLaw {
@@ -143,7 +143,7 @@ pub enum FrictionLaw {
     Regularised,
 }
 
-/// Which motions enter the slip velocity (MODEL.md 4).
+/// Which motions enter the slip velocity (docs/model.md "Friction").
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SlipKinematics {
@@ -154,7 +154,7 @@ pub enum SlipKinematics {
     Full,
 }
 
-/// Form of the catcher bearing's ball force (MODEL.md 5).
+/// Form of the catcher bearing's ball force (docs/model.md "Catcher bearing").
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BearingForm {
@@ -180,7 +180,7 @@ pub enum BufferKind {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RotorKind {
-    /// One plane: the paper's rotor, sleeve and lumped catcher bearings (MODEL.md).
+    /// One plane: the paper's rotor, sleeve and lumped catcher bearings (docs/model.md).
     #[default]
     Planar,
     /// A rigid rotor with gyroscopics on two bearing planes, from `[two_plane]`
@@ -224,7 +224,7 @@ fn is_planar(kind: &RotorKind) -> bool {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Simulation {
-    /// Simulated time after the AMBs fail (s). MODEL.md 6: 0.1.
+    /// Simulated time after the AMBs fail (s). docs/model.md "Assumed values": 0.1.
     pub duration_s: f64,
     /// Relative tolerance of the embedded Runge-Kutta pair.
     pub rtol: f64,
@@ -308,7 +308,7 @@ pub enum AccuracyGuard {
     Off,
 }
 
-/// Windows and thresholds of the drop metrics (MODEL.md 7).
+/// Windows and thresholds of the drop metrics (docs/model.md "Metrics and whirl classes").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsOptions {
@@ -316,6 +316,6 @@ pub struct MetricsOptions {
     pub first_impact_window_s: f64,
     /// Contact episodes closer than this are one impact (s).
     pub impact_merge_window_s: f64,
-    /// Trailing fraction of the run over which the whirl is classified. MODEL.md 7: 0.5.
+    /// Trailing fraction of the run over which the whirl is classified. docs/model.md "Metrics and whirl classes": 0.5.
     pub whirl_window_fraction: f64,
 }

@@ -7,7 +7,7 @@ use super::{compact_number, BufferKind, Problem, ProblemDoc, TwoPlane, Until};
 use crate::Result;
 
 /// Largest clearance or gap as a fraction of the inner-race bore radius `R_b`. The contact
-/// geometry (MODEL.md 4: `R_s = R_b - c`, rolling at `R_b`) takes the sleeve, the rotor and the
+/// geometry (docs/model.md "Contacts": `R_s = R_b - c`, rolling at `R_b`) takes the sleeve, the rotor and the
 /// race as nearly equal circles, which only holds while the gaps are thin against the radii.
 const THIN_GAP: f64 = 0.1;
 

@@ -264,7 +264,7 @@ pub fn check(doc: &str, blocks: &[Block]) -> Vec<String> {
 
 /// Words after which numbers name a figure, equation, table or section rather than state a
 /// value.
-const REFERENCES: [&str; 6] = ["Fig. ", "Figs. ", "eq. ", "eqs. ", "Table ", "MODEL.md "];
+const REFERENCES: [&str; 5] = ["Fig. ", "Figs. ", "eq. ", "eqs. ", "Table "];
 
 /// `line` without code spans and references: what is left must hold no digit.
 fn without_references(line: &str) -> String {

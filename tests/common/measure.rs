@@ -308,7 +308,7 @@ pub fn energy_drift(rtol: f64, atol_position: f64) -> EnergyDrift {
 }
 
 /// Palmgren's load and viscous drag terms of the catcher bearings, eqs. 5-6 with the
-/// corrections of MODEL.md 5, written out afresh (N m each).
+/// corrections of docs/model.md "Catcher bearing", written out afresh (N m each).
 pub fn palmgren_terms(cb: &CatcherBearing, f_n: f64, omega: f64) -> (f64, f64) {
     let n = omega.abs() * 60.0 / TAU;
     let d_m_mm = cb.pitch_diameter_m * 1000.0;
@@ -400,7 +400,7 @@ pub fn spin_up() -> SpinUp {
     let mut min_load_term_share = f64::INFINITY;
     for w in trace[1..rolls_at_sample - 1].chunks_exact(3) {
         let (a, b, c) = (&w[0], &w[1], &w[2]);
-        // Below 1 rad/s the drag's sign ramp (MODEL.md 4) is not Palmgren's law.
+        // Below 1 rad/s the drag's sign ramp (docs/model.md "Friction") is not Palmgren's law.
         if a.y[idx::RACE_SPIN] < 1.0 {
             continue;
         }
@@ -683,7 +683,7 @@ pub fn peak_force_convergence() -> Convergence {
     }
 }
 
-/// The pre-drop border `K_f = m_s g / (c - (m_r + m_s) g / K_mb)` of MODEL.md 2, and the
+/// The pre-drop border `K_f = m_s g / (c - (m_r + m_s) g / K_mb)` of docs/model.md "Levitated phase", and the
 /// levitated orbit's clearance margin either side of it.
 #[derive(Debug, Clone, Copy)]
 pub struct PreDropBorder {
@@ -752,7 +752,7 @@ pub struct BufferRest {
     pub min_gap_m: f64,
 }
 
-/// The static collision border `K_f = m_r g / s` of MODEL.md 2 and rest either side of it.
+/// The static collision border `K_f = m_r g / s` of docs/model.md "Levitated phase" and rest either side of it.
 #[derive(Debug, Clone, Copy)]
 pub struct CollisionBorder {
     /// The border (N/m) from the bundled problem's parameters.
@@ -801,7 +801,7 @@ pub fn collision_border() -> CollisionBorder {
     }
 }
 
-/// The levitated sleeve mode's resonance near `K_f = m_s omega^2` with `C_f` = 0 (MODEL.md 2).
+/// The levitated sleeve mode's resonance near `K_f = m_s omega^2` with `C_f` = 0 (docs/model.md "Levitated phase").
 #[derive(Debug, Clone, Copy)]
 pub struct BufferResonance {
     /// `m_s omega^2` at the bundled 20000 rpm (N/m).

@@ -250,7 +250,7 @@ fn speed_of(label: &str) -> f64 {
         .unwrap_or_else(|| panic!("scenario {label} is not a speed"))
 }
 
-/// The paper's design window (MODEL.md 8): `K_f` 7e5-5e6 N/m, `C_f` 2000-8000 N s/m.
+/// The paper's design window (docs/model.md "What the paper reports"): `K_f` 7e5-5e6 N/m, `C_f` 2000-8000 N s/m.
 const WINDOW_KF: (f64, f64) = (7e5, 5e6);
 const WINDOW_CF: (f64, f64) = (2000.0, 8000.0);
 /// The force the paper's Fig. 3 calls low (N).
@@ -258,7 +258,7 @@ const LOW_FORCE_N: f64 = 600.0;
 
 /// Values of well-conditioned drops: peaks, margins, objectives.
 const STUDY_TOL: Tol = Tol::Rel(1e-3);
-/// Peaks of undamped drops, which are chaotic (MODEL.md 7): only their size is a claim.
+/// Peaks of undamped drops, which are chaotic (docs/model.md "Metrics and whirl classes"): only their size is a claim.
 const CHAOTIC_TOL: Tol = Tol::Rel(0.5);
 /// Constraint margins, fractions near zero at the edge of feasibility.
 const MARGIN_TOL: Tol = Tol::Abs(5e-3);
@@ -950,11 +950,11 @@ pub fn physics_block() -> Block {
         .collect();
     b.line(format!(
         "| race deflection under the weight | `race_deflection` | ball sums solved by bisection; \
-         MODEL.md 5 quotes 2.9 and 4.1 um | {} |",
+         docs/model.md, Catcher bearing, quotes 2.9 and 4.1 um | {} |",
         deflections.join("; ")
     ));
     b.line(format!(
-        "| `K_n` of the 4.762 mm ball | `ball_stiffness` | MODEL.md 6: 7.26e9 N/m^1.5 | {} \
+        "| `K_n` of the 4.762 mm ball | `ball_stiffness` | docs/model.md, Assumed values: 7.26e9 N/m^1.5 | {} \
          N/m^1.5 |",
         b.sci(measure::ball_stiffness(), 4, VALUE_TOL)
     ));
@@ -1048,7 +1048,7 @@ fn small(b: &Block, value: f64) -> String {
     }
 }
 
-/// The physics borders of MODEL.md 2 and the whirl classes the paper's figures do not reach.
+/// The physics borders of docs/model.md "Levitated phase" and the whirl classes the paper's figures do not reach.
 pub fn borders_block() -> Block {
     let b = Block::generated("borders");
     let ((pre, collision), (resonance, (bouncing, forward))) = rayon::join(
@@ -1067,7 +1067,7 @@ pub fn borders_block() -> Block {
     b.line("| --- | --- | --- | --- |");
     b.line(format!(
         "| pre-drop contact | `pre_drop_border` | `K_f = m_s g / (c - (m_r + m_s) g / K_mb)` = {} \
-         N/m from the problem's parameters (MODEL.md 2) | balanced rotor, `C_f` 0: margin {} at \
+         N/m from the problem's parameters (docs/model.md, Levitated phase) | balanced rotor, `C_f` 0: margin {} at \
          0.1 % below the border, {} at 0.1 % above; the Fig. 5(a) design lies {} below it, \
          margin {}; with the bundled unbalance, margin {} at 1 % above |",
         b.sci(pre.border_n_per_m, 4, VALUE_TOL),
@@ -1085,7 +1085,7 @@ pub fn borders_block() -> Block {
         )
     };
     b.line(format!(
-        "| static collision | `collision_border` | `K_f = m_r g / s` = {} N/m (MODEL.md 2) | \
+        "| static collision | `collision_border` | `K_f = m_r g / s` = {} N/m (docs/model.md, Levitated phase) | \
          at rest on an overdamped buffer: 2 % below, {}; 2 % above, {}; the bundled drop 10 % \
          below: {} collisions |",
         b.sci(collision.border_n_per_m, 4, VALUE_TOL),
@@ -1095,7 +1095,7 @@ pub fn borders_block() -> Block {
     ));
     b.line(format!(
         "| buffer resonance | `buffer_resonance` | `K_f = m_s omega^2` = {} N/m at 20000 rpm \
-         (MODEL.md 2) | undamped, the levitated sleeve orbit peaks at `K_f` = {} N/m; margins \
+         (docs/model.md, Levitated phase) | undamped, the levitated sleeve orbit peaks at `K_f` = {} N/m; margins \
          {}, {} and {} at 0.5, 1 and 2 times `m_s omega^2`; with `C_f` 2000, {} at the \
          resonance |",
         b.sci(resonance.k_resonance_n_per_m, 4, VALUE_TOL),
@@ -1166,7 +1166,7 @@ pub fn paper_block() -> Block {
         b.fixed(f5b.max_side_over_depth, 3, VALUE_TOL),
     ));
     b.line(format!(
-        "| Fig. 5(a): `K_f` 5e4, `C_f` 0 does not settle: it bounces for some tens of milliseconds, then whirls backward (MODEL.md 8) | `fig5a`, `fig5a_first_40ms` | cut at \
+        "| Fig. 5(a): `K_f` 5e4, `C_f` 0 does not settle: it bounces for some tens of milliseconds, then whirls backward (docs/model.md, What the paper reports) | `fig5a`, `fig5a_first_40ms` | cut at \
          40 ms (window 20-40 ms): `{}`, {} impacts, window contact fraction {}; over 0.1 s: \
          `{}`, {} impacts, {} whirl revolutions in the last 50 ms (whirl ratio {}); pre-drop \
          contact flagged: {} (clearance margin {}: the design sits on the pre-drop border) |",

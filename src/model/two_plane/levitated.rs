@@ -220,7 +220,7 @@ impl SteadyTwoPlane {
 
     /// The smallest free fraction of each plane's clearances over the levitated orbit: the
     /// sleeve's in the race (`clearances[k].0`) and the rotor's in the sleeve
-    /// (`clearances[k].1`). At or below 0 the orbit already touches (MODEL.md 2).
+    /// (`clearances[k].1`). At or below 0 the orbit already touches (docs/model.md "Levitated phase").
     pub fn margins(&self, clearances: [(f64, f64); 2]) -> [f64; 2] {
         [0, 1].map(|k| {
             let (rotor_sag, rotor_orbit) = self.rotor_at(k);

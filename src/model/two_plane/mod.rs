@@ -296,7 +296,7 @@ impl TwoPlaneModel {
 
     /// The static unbalance's force and the couple unbalance's moment on the rotor (N, N m)
     /// in state `y` at spin acceleration `spin_rate` (rad/s^2): both turn with the spin as
-    /// `(omega^2 - i omega') e^(i (theta + phase))` (MODEL.md 3), the phase added by rotation
+    /// `(omega^2 - i omega') e^(i (theta + phase))` (docs/model.md "Drop phase"), the phase added by rotation
     /// so that one sine serves both.
     fn unbalance(&self, y: &State, spin_rate: f64) -> [Vector2<f64>; 2] {
         let omega = y[idx::ROTOR_SPIN];
