@@ -22,6 +22,7 @@ pub mod problem;
 pub mod progress;
 pub mod report;
 pub mod simulation;
+pub mod stats;
 pub mod study;
 pub mod sweep;
 

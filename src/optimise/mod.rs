@@ -19,6 +19,7 @@
 
 mod evaluation;
 mod evaluator;
+mod generation;
 mod log;
 mod solvers;
 
@@ -30,6 +31,7 @@ use serde::{Deserialize, Serialize};
 
 pub use evaluation::Evaluation;
 pub use evaluator::{Evaluator, Progress, DEFAULT_PENALTY};
+pub use generation::{generate, Generated, RoundBest, Verified, ACTIVE_SET_TOLERANCE, MAX_ROUNDS};
 
 use crate::{Error, Result};
 

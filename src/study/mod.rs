@@ -19,15 +19,12 @@ mod bearing;
 mod command;
 mod convergence;
 mod design;
-mod distribution;
 mod drop;
 mod evaluate;
 mod gather;
-mod generation;
 mod grid;
 mod optimise;
 mod paper;
-mod probability;
 mod range;
 mod records;
 mod robust;
@@ -36,27 +33,25 @@ mod scenarios;
 mod sensitivity;
 mod setup;
 mod shown;
-mod sobol;
 mod sweep;
 mod tolerance;
 mod uncertainty;
 mod window;
 
+pub use crate::stats::Distribution;
+pub use crate::stats::{clopper_pearson, Proportion};
 pub use bearing::{bearing_check, BearingRun};
 pub use command::{refuse_unread_overrides, Command};
 pub use convergence::{
     convergence, tightened, Convergence, ConvergenceRow, CONVERGENCE_LIMIT, TIGHTENING,
 };
 pub use design::{DesignSpace, Variable};
-pub use distribution::Distribution;
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
 pub use gather::{gather, ListedDesign, ReportSpec, StudyResults};
-pub use generation::{generate, Generated, RoundBest, Verified, ACTIVE_SET_TOLERANCE, MAX_ROUNDS};
 pub use grid::{GridPoint, SweepGrid};
 pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
-pub use probability::{clopper_pearson, Proportion};
 pub use range::{
     coarse_grid, impact_time_bound_s, min_samples, refine, RangeAxis, RangeSpec, Varied,
     DEFAULT_SAMPLES, REFINE_TOLERANCE, SAMPLES_PER_PERIOD,

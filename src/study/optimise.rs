@@ -8,13 +8,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use serde::{Deserialize, Serialize};
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
-use super::generation::{generate, RoundBest, Verified};
 use super::robust::Case;
 use super::setup::create_parent;
 use super::uncertainty::Reliability;
 use super::Study;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveValue;
+use crate::optimise::{generate, RoundBest, Verified};
 use crate::optimise::{optimise, Bounds, Evaluation, Evaluator, Method, OptimiseOptions};
 use crate::problem::compact_number;
 use crate::progress::{Event, Observer};

@@ -9,18 +9,18 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::distribution::Distribution;
 use super::evaluate::DesignEvaluation;
-use super::probability::{clopper_pearson, quantile, Proportion};
 use super::records::SweepRow;
 use super::scenarios::{label, Aggregate};
 use super::setup::create_parent;
-use super::sobol::{self, SaltelliOutputs, MAX_INPUTS, MAX_POINTS};
 use super::Study;
 use crate::hash::content_hash;
 use crate::objective::{Mode, ObjectiveValue};
 use crate::problem::{compact_number, is_machine_key, Scenario, MACHINE_SECTIONS};
 use crate::progress::Observer;
+use crate::stats::probability::{clopper_pearson, quantile, Proportion};
+use crate::stats::sobol::{self, SaltelliOutputs, MAX_INPUTS, MAX_POINTS};
+use crate::stats::Distribution;
 use crate::sweep::{self, Case, Shard, Store, TableHeader, MAX_CASES};
 use crate::{Error, Result};
 
