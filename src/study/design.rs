@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use super::tolerance::BoxPoints;
+use super::robust::tolerance::BoxPoints;
 use crate::sweep::Scale;
 
 /// One design variable: a numeric problem key searched between bounds.

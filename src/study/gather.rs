@@ -6,16 +6,16 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use super::analyses::convergence::{convergence, Convergence};
+use super::analyses::grid::SweepGrid;
+use super::analyses::robustness::{robustness, Robustness};
+use super::analyses::sensitivity::{sensitivity, Probe, Sensitivity};
+use super::analyses::window::{design_window, WindowEdge};
 use super::bearing::{bearing_check, BearingRun};
-use super::convergence::{convergence, Convergence};
-use super::grid::SweepGrid;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
-use super::robustness::{robustness, Robustness};
-use super::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
-use super::uncertainty::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
-use super::window::{design_window, WindowEdge};
+use super::uncertainty::section::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::Study;
 use crate::objective::Mode;
 use crate::problem::{compact_number, is_machine_key};

@@ -8,9 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use serde::{Deserialize, Serialize};
 
 use super::evaluate::{DesignEvaluation, ScenarioResult};
-use super::robust::Case;
+use super::robust::cases::Case;
 use super::setup::create_parent;
-use super::uncertainty::Reliability;
+use super::uncertainty::section::Reliability;
 use super::Study;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveValue;

@@ -6,8 +6,8 @@ use std::hash::Hash;
 
 use serde::{Deserialize, Serialize};
 
-use super::range::list_text;
-use super::range::Varied;
+use super::robust::range::list_text;
+use super::robust::range::Varied;
 use crate::objective::ObjectiveValue;
 use crate::problem::{compact_number, is_machine_key, ProblemDoc, Scenario, MACHINE_SECTIONS};
 use crate::{Error, Result};
@@ -48,7 +48,7 @@ pub enum Combine {
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
     /// Problem key -> the values it takes, e.g. `"rotor.speed_rpm" = [20000, 30000]`, or a
-    /// continuous range, e.g. `{ min = 10000, max = 30000 }` (`super::range`). A list of one
+    /// continuous range, e.g. `{ min = 10000, max = 30000 }` (`super::robust::range`). A list of one
     /// value sets the key for every scenario without naming it in their labels.
     #[serde(default)]
     pub vary: BTreeMap<String, Varied>,

@@ -6,10 +6,10 @@ use std::sync::Arc;
 
 use super::command::{refuse_unread_overrides, Command};
 use super::design::DesignSpace;
-use super::range::{self, RangeAxis};
-use super::robust::DropCache;
+use super::robust::cases::DropCache;
+use super::robust::range::{self, RangeAxis};
+use super::robust::tolerance::MAX_TOLERANCED;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
-use super::tolerance::MAX_TOLERANCED;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{

@@ -9,11 +9,6 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::evaluate::DesignEvaluation;
-use super::records::SweepRow;
-use super::scenarios::{label, Aggregate};
-use super::setup::create_parent;
-use super::Study;
 use crate::hash::content_hash;
 use crate::objective::{Mode, ObjectiveValue};
 use crate::problem::{compact_number, is_machine_key, Scenario, MACHINE_SECTIONS};
@@ -21,6 +16,11 @@ use crate::progress::Observer;
 use crate::stats::probability::{clopper_pearson, quantile, Proportion};
 use crate::stats::sobol::{self, SaltelliOutputs, MAX_INPUTS, MAX_POINTS};
 use crate::stats::Distribution;
+use crate::study::evaluate::DesignEvaluation;
+use crate::study::records::SweepRow;
+use crate::study::scenarios::{label, Aggregate};
+use crate::study::setup::create_parent;
+use crate::study::Study;
 use crate::sweep::{self, Case, Shard, Store, TableHeader, MAX_CASES};
 use crate::{Error, Result};
 
@@ -1089,7 +1089,7 @@ mod tests {
 
     /// A drop's row with every margin `margin` and peak force `force`.
     fn row(force: f64, margin: f64) -> (SweepRow, Vec<String>) {
-        let mut row = SweepRow::new(&super::super::evaluate::ScenarioResult::blank());
+        let mut row = SweepRow::new(&crate::study::evaluate::ScenarioResult::blank());
         row.peak_contact_force_n = Some(force);
         row.numerically_uncertain = Some(false);
         row.margin_collision = Some(margin);

@@ -3,10 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use super::records::SweepRow;
-use super::sweep::SweepRecord;
 use crate::metrics::WarningKind;
 use crate::problem::Scenario;
+use crate::study::records::SweepRow;
+use crate::study::sweep::SweepRecord;
 use crate::sweep::{Axis, SweepSpec};
 
 /// The rows of a two-axis sweep by grid cell: `[row][column]` for the second axis's point

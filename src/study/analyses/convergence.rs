@@ -3,9 +3,9 @@
 
 use rayon::prelude::*;
 
-use super::Study;
 use crate::measure::simulate;
 use crate::problem::Problem;
+use crate::study::Study;
 use crate::Result;
 
 /// Tolerances are divided by this for the check.

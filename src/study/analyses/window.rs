@@ -1,7 +1,7 @@
 //! The design window: along each design variable through a design, with the others held, how
 //! far the design can move before a requirement fails, located by bisection.
 
-use super::design::Variable;
+use crate::study::design::Variable;
 
 /// Bisection steps when locating an edge of the design window (each halves the bracket:
 /// 8 steps pin an edge to 0.4 % of the design range).

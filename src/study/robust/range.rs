@@ -184,7 +184,7 @@ pub fn min_samples(key: &str, min: f64, max: f64, periodic: bool, problem: &Prob
 }
 
 /// A list of values as written, compact, for messages.
-pub(super) fn list_text(values: &[f64]) -> String {
+pub(in crate::study) fn list_text(values: &[f64]) -> String {
     let items: Vec<String> = values.iter().map(|v| compact_number(*v)).collect();
     format!("[{}]", items.join(", "))
 }
@@ -193,7 +193,7 @@ pub(super) fn list_text(values: &[f64]) -> String {
 /// of `doc`: a machine key, finite ends with `min < max`, both ends valid values of the key,
 /// `samples` no fewer than the physics asks and at most [`MAX_RANGE_SAMPLES`], and every
 /// coarse sample of every range together with the `listed` scenarios at most `limit`.
-pub(super) fn axes(
+pub(in crate::study) fn axes(
     doc: &ProblemDoc,
     vary: &BTreeMap<String, Varied>,
     base: &Problem,

@@ -6,12 +6,12 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 
-use super::evaluate::DesignEvaluation;
-use super::optimise::{optimise_options, optimize, OptimiseReport};
-use super::range::{coarse_grid, SPEED_KEY};
-use super::robust::Quantity;
-use super::Study;
 use crate::progress::Observer;
+use crate::study::evaluate::DesignEvaluation;
+use crate::study::optimise::{optimise_options, optimize, OptimiseReport};
+use crate::study::robust::cases::Quantity;
+use crate::study::robust::range::{coarse_grid, SPEED_KEY};
+use crate::study::Study;
 use crate::Result;
 
 /// Speeds of a dense curve: 250 rpm apart over the bundled 10000-30000 rpm, some 28 to the

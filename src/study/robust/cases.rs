@@ -10,14 +10,14 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::evaluate::{DesignEvaluation, ScenarioResult};
 use super::range::{coarse_grid, refine, REFINE_PASSES, REFINE_TOLERANCE};
-use super::scenarios::{aggregate, Aggregate};
 use super::tolerance::{box_points, point_text};
-use super::Study;
 use crate::hash::content_hash;
 use crate::objective::{Mode, ObjectiveValue};
 use crate::problem::{compact_number, Scenario};
+use crate::study::evaluate::{DesignEvaluation, ScenarioResult};
+use crate::study::scenarios::{aggregate, Aggregate};
+use crate::study::Study;
 
 /// Drops already simulated, keyed by the hash of their exact problem: a box point two
 /// designs share, or a sample a later analysis asks for again, is simulated once.
@@ -145,7 +145,7 @@ impl Study {
 
     /// Every listed scenario at every combination of the ranges' ends: with the problem's
     /// monotone cross-key rules, these bound every point a robust evaluation may run.
-    pub(super) fn bounding_scenarios(&self) -> Vec<Scenario> {
+    pub(in crate::study) fn bounding_scenarios(&self) -> Vec<Scenario> {
         let ends = self.range_ends();
         self.scenarios
             .iter()
@@ -171,7 +171,7 @@ impl Study {
 
     /// The scenario generation's first active set: every box point under every listed
     /// scenario at every combination of the ranges' ends.
-    pub(super) fn starting_cases(&self) -> Vec<Case> {
+    pub(in crate::study) fn starting_cases(&self) -> Vec<Case> {
         let ends = self.range_ends();
         (0..self.scenarios.len())
             .flat_map(|scenario| {
@@ -190,7 +190,7 @@ impl Study {
     /// The cases of `drops` (a robust evaluation's) that decide its verdict: the drops of the
     /// worst objective and of the worst force term, and for each margin that falls short of
     /// the required margin the drop of its smallest value.
-    pub(super) fn deciding_cases(&self, drops: &[(Case, ScenarioResult)]) -> Vec<Case> {
+    pub(in crate::study) fn deciding_cases(&self, drops: &[(Case, ScenarioResult)]) -> Vec<Case> {
         let mut cases: Vec<Case> = Vec::new();
         let mut add = |found: Option<&(Case, ScenarioResult)>| {
             if let Some((case, _)) = found {
@@ -302,13 +302,16 @@ impl Study {
     /// stops at the first stage (centre, corners, refinement) that shows it: its objective
     /// and margins are then the worst of the drops run, bounds that the rest could only make
     /// worse.
-    pub(super) fn evaluate_robust(&self, design: &[(String, f64)]) -> DesignEvaluation {
+    pub(in crate::study) fn evaluate_robust(&self, design: &[(String, f64)]) -> DesignEvaluation {
         self.summarise(design, &self.robust_drops(design))
     }
 
     /// Every drop of the robust evaluation of `design` ([`Study::evaluate_robust`]), each with
     /// its case, in a fixed order.
-    pub(super) fn robust_drops(&self, design: &[(String, f64)]) -> Vec<(Case, ScenarioResult)> {
+    pub(in crate::study) fn robust_drops(
+        &self,
+        design: &[(String, f64)],
+    ) -> Vec<(Case, ScenarioResult)> {
         let points = self.box_of(design);
         let grid = coarse_grid(&self.ranges);
         let (boxes, samples) = (points.len(), grid.len());
@@ -397,7 +400,7 @@ impl Study {
     /// Evaluates `design` at `cases` alone (an active set of the scenario generation,
     /// docs/robustness.md): the worst over those drops, as [`Study::evaluate_robust`] gives it
     /// over all of its own.
-    pub(super) fn evaluate_cases(
+    pub(in crate::study) fn evaluate_cases(
         &self,
         design: &[(String, f64)],
         cases: &[Case],
@@ -412,7 +415,7 @@ impl Study {
 
     /// The worst of `drops` of `design`: the aggregate over every drop, and as per-scenario
     /// results the worst drop of each quantity under each listed scenario.
-    pub(super) fn summarise(
+    pub(in crate::study) fn summarise(
         &self,
         design: &[(String, f64)],
         drops: &[(Case, ScenarioResult)],
@@ -451,7 +454,7 @@ pub struct Case {
 }
 
 /// The first of `drops` with the largest `badness` (ties keep the first).
-pub(super) fn worst_of<'a>(
+pub(in crate::study) fn worst_of<'a>(
     drops: impl Iterator<Item = &'a (Case, ScenarioResult)>,
     badness: impl Fn(&ScenarioResult) -> f64,
 ) -> Option<&'a (Case, ScenarioResult)> {
