@@ -15,7 +15,7 @@ use super::bearing::{bearing_check, BearingRun};
 use super::optimise::{optimise_options, optimize, OptimiseReport};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
-use super::uncertainty::section::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
+use super::uncertainty::run::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::Study;
 use crate::objective::Mode;
 use crate::problem::{compact_number, is_machine_key};

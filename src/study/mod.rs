@@ -59,7 +59,8 @@ pub use scenarios::{aggregate, Aggregate, Combine, ScenarioSpec};
 pub use setup::Study;
 pub use shown::{show, traced_problem, ShownDesign, ShownRun, TRACE_INTERVAL_S};
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
-pub use uncertainty::section::{
-    uncertainty, uncertainty_at, uncertainty_scenarios, ForceQuantiles, Reliability, SobolIndices,
-    Uncertainty, UncertaintyOptions, UncertaintyOutcome, UncertaintySpec, UncertaintySummary,
-};
+pub use uncertainty::reliability::Reliability;
+pub use uncertainty::run::{uncertainty, uncertainty_at, UncertaintyOptions, UncertaintyOutcome};
+pub use uncertainty::sampling::uncertainty_scenarios;
+pub use uncertainty::section::{Uncertainty, UncertaintySpec};
+pub use uncertainty::summary::{ForceQuantiles, SobolIndices, UncertaintySummary};

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::evaluate::{DesignEvaluation, ScenarioResult};
 use super::robust::cases::Case;
 use super::setup::create_parent;
-use super::uncertainty::section::Reliability;
+use super::uncertainty::reliability::Reliability;
 use super::Study;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveValue;

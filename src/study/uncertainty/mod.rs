@@ -1,5 +1,11 @@
-//! The uncertainty study: one design under the `[uncertainty]` distributions, sampled on
-//! scrambled Sobol points, run through the sweep engine's store, and summarised into failure
-//! probabilities, force quantiles and Sobol indices; its reliability bound in a robust study.
+//! The uncertainty study: one design under the `[uncertainty]` distributions. `section` (the
+//! section and its checks), `sampling` (the scenario points each sample meets and the samples
+//! on scrambled Sobol points), `run` (the drops through the sweep engine's store), `summary`
+//! (failure probabilities, force quantiles, Sobol indices) and `reliability` (the bound a
+//! robust study holds a design to).
 
+pub(super) mod reliability;
+pub(super) mod run;
+pub(super) mod sampling;
 pub(super) mod section;
+pub(super) mod summary;
