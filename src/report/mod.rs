@@ -8,27 +8,21 @@
 
 mod bearing;
 mod build;
-mod chart;
-mod colour;
-mod convergence;
-mod draw;
-mod map;
+mod figures;
 mod nan;
-mod orbit;
 mod page;
 mod robustness;
 mod sections;
-mod time;
 mod uncertainty;
 
 pub use build::{build_report, ReportOutcome};
-pub use colour::ColourScale;
-pub use convergence::{render_convergence, ConvergenceFigure, ConvergenceTrace};
-pub use draw::format_number;
-pub use map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
-pub use orbit::{render_orbit, OrbitFigure, OrbitSeries};
+pub use figures::colour::ColourScale;
+pub use figures::convergence::{render_convergence, ConvergenceFigure, ConvergenceTrace};
+pub use figures::draw::format_number;
+pub use figures::map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
+pub use figures::orbit::{render_orbit, OrbitFigure, OrbitSeries};
+pub use figures::time::{render_time, TimeFigure, TimePanel, TimeSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
-pub use time::{render_time, TimeFigure, TimePanel, TimeSeries};
 pub use uncertainty::{
     render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars,
 };

@@ -3,9 +3,9 @@
 
 use std::collections::BTreeMap;
 
-use super::draw::format_number;
+use super::figures::draw::format_number;
+use super::figures::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
 use super::page::{Figure, Section, Table};
-use super::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{DesignEvaluation, Quantity, Robustness, SpeedCurve, Study, DENSE_SPEEDS};
 use crate::Result;
 

@@ -5,9 +5,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
-use super::chart::{chart, draw_title, Mesh, TITLE_H};
-use super::colour::series_colour;
-use super::draw::{
+use super::figures::chart::{chart, draw_title, Mesh, TITLE_H};
+use super::figures::colour::series_colour;
+use super::figures::draw::{
     broken, draw_legend, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
 use super::{format_number, Figure, Section, Table};

@@ -9,20 +9,21 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::draw::{Area, Axis, Drawn, FONT, LABEL_SIZE, TITLE_SIZE};
 
 /// Height of the title strip (px).
-pub(super) const TITLE_H: u32 = 44;
+pub(in crate::report) const TITLE_H: u32 = 44;
 /// Margin around a chart (px).
-pub(super) const MARGIN: u32 = 12;
+pub(in crate::report) const MARGIN: u32 = 12;
 /// Width of the vertical axis's labels and description (px).
-pub(super) const Y_LABELS: u32 = 82;
+pub(in crate::report) const Y_LABELS: u32 = 82;
 /// Height of the horizontal axis's labels and description (px).
-pub(super) const X_LABELS: u32 = 58;
+pub(in crate::report) const X_LABELS: u32 = 58;
 
 /// A chart on the SVG backend, both axes ours.
-pub(super) type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<Axis, Axis>>;
+pub(in crate::report) type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<Axis, Axis>>;
 
 /// What is drawn behind the data.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Mesh {
+pub(in crate::report) enum Mesh {
     /// Light grid lines at the ticks.
     Grid,
     /// No grid lines: the data fill the chart (maps).
@@ -33,7 +34,7 @@ pub(super) enum Mesh {
 }
 
 /// Draws `title` centred at the top of a figure `width` pixels wide.
-pub(super) fn draw_title(root: &Area, title: &str, width: u32) -> Drawn {
+pub(in crate::report) fn draw_title(root: &Area, title: &str, width: u32) -> Drawn {
     root.draw(&Text::new(
         title.to_string(),
         (width as i32 / 2, 14),
@@ -46,7 +47,7 @@ pub(super) fn draw_title(root: &Area, title: &str, width: u32) -> Drawn {
 
 /// A chart on `area` with our tick labels and axis descriptions (an empty `x_desc` leaves
 /// the horizontal axis undescribed, for stacked panels).
-pub(super) fn chart<'a, 'b>(
+pub(in crate::report) fn chart<'a, 'b>(
     area: &'a Area<'b>,
     (x, y): (&Axis, &Axis),
     (x_desc, y_desc): (&str, &str),
@@ -85,7 +86,7 @@ pub(super) fn chart<'a, 'b>(
 }
 
 /// Draws a polyline in plot coordinates, solid or dashed, breaking it at non-finite points.
-pub(super) fn draw_path(
+pub(in crate::report) fn draw_path(
     chart: &mut Chart,
     points: Vec<(f64, f64)>,
     colour: RGBColor,
@@ -112,7 +113,7 @@ pub(super) fn draw_path(
 }
 
 /// Pixels per plot unit along each axis, for thinning paths to what the screen can show.
-pub(super) fn pixels_per_unit(chart: &Chart, (dx, dy): (f64, f64)) -> (f64, f64) {
+pub(in crate::report) fn pixels_per_unit(chart: &Chart, (dx, dy): (f64, f64)) -> (f64, f64) {
     let (px, py) = chart.plotting_area().get_pixel_range();
     (
         f64::from(px.end - px.start) / dx.max(f64::MIN_POSITIVE),

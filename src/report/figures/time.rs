@@ -9,9 +9,9 @@ use super::draw::{
 };
 
 /// Width of line figures (px).
-pub(super) const LINE_WIDTH: u32 = 900;
+pub(in crate::report) const LINE_WIDTH: u32 = 900;
 /// Height of one panel (px).
-pub(super) const PANEL_H: u32 = 300;
+pub(in crate::report) const PANEL_H: u32 = 300;
 
 /// One or more stacked panels of quantities against time, sharing the time axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -41,7 +41,7 @@ pub struct TimeSeries {
     pub t_s: Vec<f64>,
     /// Values at those times, in the unit of the panel's `y_label`; non-finite values (`null` in
     /// JSON) break the curve.
-    #[serde(with = "super::nan::seq")]
+    #[serde(with = "crate::report::nan::seq")]
     pub y: Vec<f64>,
 }
 
@@ -52,7 +52,7 @@ pub fn render_time(fig: &TimeFigure) -> crate::Result<String> {
 
 /// Renders `fig`'s panels against a shared horizontal axis labelled `x_label`, each series'
 /// `t_s` times `x_factor`: time in ms, or (factor 1) any other abscissa such as a speed.
-pub(super) fn render_lines(
+pub(in crate::report) fn render_lines(
     fig: &TimeFigure,
     x_label: &str,
     x_factor: f64,

@@ -27,7 +27,7 @@ pub struct ConvergenceTrace {
     pub label: String,
     /// `best[i]`: best objective after evaluation `i + 1`; NaN (`null` in JSON) until a first
     /// valid evaluation.
-    #[serde(with = "super::nan::seq")]
+    #[serde(with = "crate::report::nan::seq")]
     pub best: Vec<f64>,
     /// 1-based evaluation numbers at which a new stage of the method begins (e.g. global search
     /// hands over to local refinement); drawn as dashed vertical lines.

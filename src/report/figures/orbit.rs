@@ -88,7 +88,7 @@ pub fn render_orbit(fig: &OrbitFigure) -> crate::Result<String> {
         };
         legend.push(LegendEntry {
             swatch,
-            label: format!("{name} (r = {} µm)", super::format_number(r * 1e6)),
+            label: format!("{name} (r = {} µm)", crate::report::format_number(r * 1e6)),
         });
     }
     // A square plotting area with equal ranges gives equal µm per pixel on both axes.

@@ -386,12 +386,12 @@ fn draw_swatch(area: &Area, swatch: Swatch, (x, y): (i32, i32)) -> Drawn {
         Swatch::Hatched => {
             area.draw(&Rectangle::new(
                 square,
-                crate::report::colour::MISSING_COLOUR.filled(),
+                super::colour::MISSING_COLOUR.filled(),
             ))?;
             for k in [0, 8] {
                 area.draw(&PathElement::new(
                     [(x + 7 + k, y + 8), (x + 15 + k, y - 8)],
-                    crate::report::colour::MISSING_HATCH.stroke_width(1),
+                    super::colour::MISSING_HATCH.stroke_width(1),
                 ))?;
             }
             area.draw(&Rectangle::new(square, BLACK.stroke_width(1)))
@@ -410,7 +410,7 @@ fn draw_swatch(area: &Area, swatch: Swatch, (x, y): (i32, i32)) -> Drawn {
 }
 
 fn viridis_mid() -> RGBColor {
-    crate::report::colour::viridis(0.4)
+    super::colour::viridis(0.4)
 }
 
 /// Draws the optimum marker centred on pixel `at` of `area`: a red star with a white edge,

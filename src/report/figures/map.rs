@@ -30,7 +30,7 @@ pub struct MapFigure {
     /// The mapped quantity, `values[row][column]` for `y.values[row]`, `x.values[column]`, in the unit of
     /// `colour_label` (e.g. N). NaN marks a design with no result (drawn grey and hatched;
     /// `null` in JSON).
-    #[serde(with = "super::nan::grid")]
+    #[serde(with = "crate::report::nan::grid")]
     pub values: Vec<Vec<f64>>,
     /// Linear or logarithmic colour scale.
     pub scale: ColourScale,
