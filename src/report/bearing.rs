@@ -7,10 +7,9 @@ use std::fmt::Write as _;
 use super::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, Metrics};
-use crate::model::energy::Energy;
 use crate::problem::Problem;
 use crate::report::format_number;
-use crate::study::{BearingRun, Study};
+use crate::study::{dissipation, BearingRun, Dissipation, Study, DISSIPATION_TERMS};
 use crate::Result;
 
 /// One criterion of the compliance table: its value, its limit and whether a larger value is
@@ -179,22 +178,13 @@ fn drops_survived(study: &Study, done: &[(&str, &Metrics, &SpinDown)]) -> Vec<St
     }
 }
 
-/// A dissipation mechanism's name and its energy in an account.
-type EnergyTerm = (&'static str, fn(&Energy) -> f64);
-
 /// The energy split as a horizontal bar chart: each mechanism's share of the total, one bar
-/// per scenario.
-fn energy_bars(runs: &[(&str, &Energy)]) -> String {
-    let terms: [EnergyTerm; 5] = [
-        ("sleeve - race friction", |e| e.friction_j),
-        ("Palmgren drag", |e| e.drag_j),
-        ("buffer damping", |e| e.buffer_damping_j),
-        ("contact damping", |e| e.contact_damping_j),
-        ("race support damping", |e| e.support_damping_j),
-    ];
+/// per scenario; `runs` holds each scenario's dissipated total and its terms (J).
+fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
+    let terms = DISSIPATION_TERMS;
     let (label_w, bar_w, row_h) = (190.0, 420.0, 18.0);
-    let rows = terms.len() * runs.len();
-    let height = 50.0 + row_h * rows as f64 + 10.0 * terms.len() as f64;
+    let rows = terms * runs.len();
+    let height = 50.0 + row_h * rows as f64 + 10.0 * terms as f64;
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{height}\" \
          viewBox=\"0 0 {w} {height}\" font-family=\"sans-serif\" font-size=\"12\">\
@@ -205,16 +195,18 @@ fn energy_bars(runs: &[(&str, &Energy)]) -> String {
     );
     let colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"];
     let mut y = 40.0;
-    for (name, get) in terms {
+    for j in 0..terms {
+        let name = runs.first().map_or("", |(_, _, split)| split[j].0);
         let _ = write!(
             svg,
             "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{name}</text>",
             label_w - 8.0,
             y + row_h * runs.len() as f64 / 2.0 + 4.0
         );
-        for (i, (scenario, e)) in runs.iter().enumerate() {
-            let total = e.dissipated_j().max(f64::MIN_POSITIVE);
-            let share = (get(e) / total).clamp(0.0, 1.0);
+        for (i, (scenario, dissipated, split)) in runs.iter().enumerate() {
+            let energy = split[j].1;
+            let total = dissipated.max(f64::MIN_POSITIVE);
+            let share = (energy / total).clamp(0.0, 1.0);
             let _ = write!(
                 svg,
                 "<rect x=\"{label_w}\" y=\"{y}\" width=\"{:.2}\" height=\"{:.1}\" fill=\"{}\"/>\
@@ -224,7 +216,7 @@ fn energy_bars(runs: &[(&str, &Energy)]) -> String {
                 colours[i % colours.len()],
                 label_w + share * bar_w + 4.0,
                 y + row_h - 6.0,
-                format_number(get(e)),
+                format_number(energy),
                 share * 100.0,
                 super::page::escape(scenario)
             );
@@ -405,7 +397,7 @@ pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Sect
             svg: energy_bars(
                 &done
                     .iter()
-                    .map(|(s, m, _)| (*s, &m.energy))
+                    .map(|(s, m, _)| (*s, m.energy.dissipated_j(), dissipation(&m.energy)))
                     .collect::<Vec<_>>(),
             ),
         },

@@ -8,13 +8,11 @@ use super::{
     ConvergenceFigure, ConvergenceTrace, Figure, MapAxis, MapFigure, MapMarker, MapWindow,
     OrbitFigure, OrbitSeries, Section, Table, TimeFigure, TimePanel, TimeSeries,
 };
-use crate::metrics::{angle_change, Metrics, WhirlClass};
-use crate::model::idx;
-use crate::simulation::Sample;
+use crate::metrics::{Metrics, WhirlClass};
 use crate::study::{
-    Convergence, OptimiseReport, ScenarioResult, Sensitivity, ShownDesign, Study, SweepGrid,
-    SweepRow, WindowEdge, CONVERGENCE_LIMIT, DAMPING_KEY, PAPER_WINDOW, SENSITIVITY_STEP,
-    STIFFNESS_KEY, TIGHTENING,
+    planes, Convergence, OptimiseReport, ScenarioResult, Sensitivity, ShownDesign, Study,
+    SweepGrid, SweepRow, WindowEdge, CONVERGENCE_LIMIT, DAMPING_KEY, PAPER_WINDOW,
+    SENSITIVITY_STEP, STIFFNESS_KEY, TIGHTENING,
 };
 use crate::sweep::Axis;
 use crate::Result;
@@ -549,47 +547,22 @@ fn plane_name(m: &Metrics, k: usize) -> Option<String> {
     }
 }
 
-/// The catcher-bearing clearance and the AMB air gap of bearing plane `k` of the study's
-/// machine (m).
-fn plane_limits(study: &Study, k: usize) -> (f64, f64) {
-    match &study.base.two_plane {
-        Some(machine) => {
-            let plane = machine.planes()[k];
-            (plane.sleeve.race_clearance_m, plane.amb.air_gap_m)
-        }
-        None => (study.base.sleeve.race_clearance_m, study.base.amb.air_gap_m),
-    }
-}
-
-/// The number of bearing planes the study's machine has.
-fn plane_count(study: &Study) -> usize {
-    if study.base.two_plane.is_some() {
-        2
-    } else {
-        1
-    }
-}
-
 /// The buffer stiffness below which statics alone bring the rotor onto the sleeve after the
-/// drop: `m g / s`, of each bearing plane's share of the rotor for a two-plane rotor.
+/// drop, of each bearing plane's share of the rotor.
 fn collision_statics(study: &Study) -> String {
-    let g = study.base.model.gravity_m_per_s2;
-    let least = match &study.base.two_plane {
-        None => format!(
+    let least = match planes(study).as_slice() {
+        [one] if one.name.is_none() => format!(
             "K_f < m_r g / s = {} N/m",
-            format_number(study.base.rotor.mass_kg * g / study.base.buffer.rotor_clearance_m)
+            format_number(one.statics_stiffness_n_per_m)
         ),
-        Some(machine) => (0..2)
-            .map(|k| {
-                let plane = machine.planes()[k];
+        several => several
+            .iter()
+            .map(|plane| {
                 format!(
                     "K_f < m_r g / s = {} N/m at bearing {} (it carries {} % of the rotor at rest)",
-                    format_number(
-                        machine.rest_share(k) * machine.rotor.mass_kg * g
-                            / plane.buffer.rotor_clearance_m
-                    ),
-                    ["A", "B"][k],
-                    format_number(100.0 * machine.rest_share(k))
+                    format_number(plane.statics_stiffness_n_per_m),
+                    plane.name.unwrap_or_default(),
+                    format_number(100.0 * plane.rest_share)
                 )
             })
             .collect::<Vec<_>>()
@@ -623,7 +596,7 @@ pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Sect
                 )),
             }
         }
-        for k in 0..plane_count(study) {
+        for (k, limits) in planes(study).iter().enumerate() {
             let mut series = Vec::new();
             let mut plane = None;
             for run in &design.runs {
@@ -634,27 +607,20 @@ pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Sect
                 let trace = &traces[k];
                 series.push(OrbitSeries {
                     label: speed_label(&run.scenario),
-                    rotor_m: trace
-                        .iter()
-                        .map(|s| [s.y[idx::ROTOR], s.y[idx::ROTOR + 1]])
-                        .collect(),
+                    rotor_m: trace.rotor_m.clone(),
                     sleeve_m: if design.without_buffer {
                         vec![]
                     } else {
-                        trace
-                            .iter()
-                            .map(|s| [s.y[idx::SLEEVE], s.y[idx::SLEEVE + 1]])
-                            .collect()
+                        trace.sleeve_m.clone()
                     },
                 });
             }
-            let (clearance_m, air_gap_m) = plane_limits(study, k);
             let named = plane.map_or(design.label.clone(), |p| format!("{}, {p}", design.label));
             let fig = OrbitFigure {
                 title: format!("Orbits: {named}"),
                 series,
-                clearance_m,
-                air_gap_m,
+                clearance_m: limits.race_clearance_m,
+                air_gap_m: limits.air_gap_m,
             };
             figures.push(Figure {
                 id: format!("orbit-{}{}", n + 1, ["", "-b"][k.min(1)]),
@@ -672,29 +638,9 @@ pub(super) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> Result<Sect
     })
 }
 
-fn whirl_revolutions(trace: &[Sample], spin_sign: f64) -> Vec<f64> {
-    let mut total = 0.0;
-    let mut last: Option<f64> = None;
-    trace
-        .iter()
-        .map(|s| {
-            let angle = (s.y[idx::SLEEVE + 1] - s.y[idx::RACE + 1])
-                .atan2(s.y[idx::SLEEVE] - s.y[idx::RACE]);
-            if let Some(prev) = last {
-                total += angle_change(prev, angle);
-            }
-            last = Some(angle);
-            spin_sign * total / std::f64::consts::TAU
-        })
-        .collect()
-}
-
 pub(super) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Section> {
     let mut figures = Vec::new();
     for (n, scenario) in study.scenarios.iter().enumerate() {
-        let spin_sign = study
-            .problem(&[], scenario)
-            .map_or(1.0, |p| p.rotor.speed_rpm.signum());
         let mut force = Vec::new();
         let mut whirl = Vec::new();
         for design in shown {
@@ -709,16 +655,15 @@ pub(super) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Secti
             for (k, trace) in traces.iter().enumerate() {
                 let label = plane_name(metrics, k)
                     .map_or(design.label.clone(), |p| format!("{}, {p}", design.label));
-                let t_s: Vec<f64> = trace.iter().map(|s| s.t).collect();
                 force.push(TimeSeries {
                     label: label.clone(),
-                    t_s: t_s.clone(),
-                    y: trace.iter().map(|s| s.race_force).collect(),
+                    t_s: trace.t_s.clone(),
+                    y: trace.race_force_n.clone(),
                 });
                 whirl.push(TimeSeries {
                     label,
-                    t_s,
-                    y: whirl_revolutions(trace, spin_sign),
+                    t_s: trace.t_s.clone(),
+                    y: trace.whirl_revolutions.clone(),
                 });
             }
         }

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use super::Study;
 use crate::measure::{simulate, SpinDown};
 use crate::metrics::Metrics;
+use crate::model::energy::Energy;
 use crate::Result;
 
 /// One scenario's drop and spin-down, or why it failed.
@@ -41,4 +42,21 @@ pub fn bearing_check(study: &Study, design: &[(String, f64)]) -> Vec<BearingRun>
                 .map(|r| (r.metrics, r.spin_down.unwrap_or_default())),
         })
         .collect()
+}
+
+/// The dissipation mechanisms of an energy account.
+pub const DISSIPATION_TERMS: usize = 5;
+
+/// Each dissipation mechanism's name and its energy (J).
+pub type Dissipation = [(&'static str, f64); DISSIPATION_TERMS];
+
+/// Where a run's dissipated energy went.
+pub fn dissipation(energy: &Energy) -> Dissipation {
+    [
+        ("sleeve - race friction", energy.friction_j),
+        ("Palmgren drag", energy.drag_j),
+        ("buffer damping", energy.buffer_damping_j),
+        ("contact damping", energy.contact_damping_j),
+        ("race support damping", energy.support_damping_j),
+    ]
 }

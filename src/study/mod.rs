@@ -35,12 +35,13 @@ pub use analyses::convergence::{
     convergence, tightened, Convergence, ConvergenceRow, CONVERGENCE_LIMIT, TIGHTENING,
 };
 pub use analyses::grid::{GridPoint, SweepGrid};
+pub use analyses::planes::{planes, PlaneView};
 pub use analyses::robustness::{robustness, speed_curve, Robustness, SpeedCurve, DENSE_SPEEDS};
 pub use analyses::sensitivity::{
     sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP,
 };
 pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS};
-pub use bearing::{bearing_check, BearingRun};
+pub use bearing::{bearing_check, dissipation, BearingRun, Dissipation, DISSIPATION_TERMS};
 pub use command::{refuse_unread_overrides, Command};
 pub use design::{DesignSpace, Variable};
 pub use drop::{single_drop, SingleDrop};
@@ -57,7 +58,7 @@ pub use robust::range::{
 pub use robust::tolerance::{box_points, BoxPoints, MAX_TOLERANCED};
 pub use scenarios::{aggregate, Aggregate, Combine, ScenarioSpec};
 pub use setup::Study;
-pub use shown::{show, traced_problem, ShownDesign, ShownRun, TRACE_INTERVAL_S};
+pub use shown::{show, traced_problem, PlaneTrace, ShownDesign, ShownRun, TRACE_INTERVAL_S};
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
 pub use uncertainty::reliability::Reliability;
 pub use uncertainty::run::{uncertainty, uncertainty_at, UncertaintyOptions, UncertaintyOutcome};

@@ -5,6 +5,7 @@
 
 pub(super) mod convergence;
 pub(super) mod grid;
+pub(super) mod planes;
 pub(super) mod robustness;
 pub(super) mod sensitivity;
 pub(super) mod window;
