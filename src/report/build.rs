@@ -4,14 +4,19 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::bearing::bearing_section;
-use super::robustness::robustness_section;
-use super::sections::{
-    collision_section, convergence_section, optimisation_section, orbit_section, paper_section,
-    provenance_section, recommendation_section, recommendation_warnings, sensitivity_section,
-    time_section, window_section,
-};
-use super::uncertainty::uncertainty_section;
+use super::sections::bearing::bearing_section;
+use super::sections::collision::collision_section;
+use super::sections::convergence::convergence_section;
+use super::sections::optimisation::optimisation_section;
+use super::sections::orbit::orbit_section;
+use super::sections::paper::paper_section;
+use super::sections::provenance::provenance_section;
+use super::sections::recommendation::{recommendation_section, recommendation_warnings};
+use super::sections::robustness::robustness_section;
+use super::sections::sensitivity::sensitivity_section;
+use super::sections::time::time_section;
+use super::sections::uncertainty::uncertainty_section;
+use super::sections::window::window_section;
 use super::Report;
 use crate::progress::Observer;
 use crate::study::{gather, Study, SENSITIVITY_STEP};

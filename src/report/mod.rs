@@ -6,14 +6,11 @@
 //! SVG `<text>` elements naming `sans-serif`, and the browser that opens the report lays them
 //! out (details in `draw.rs`).
 
-mod bearing;
 mod build;
 mod figures;
 mod nan;
 mod page;
-mod robustness;
 mod sections;
-mod uncertainty;
 
 pub use build::{build_report, ReportOutcome};
 pub use figures::colour::ColourScale;
@@ -23,6 +20,6 @@ pub use figures::map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
 pub use figures::orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use figures::time::{render_time, TimeFigure, TimePanel, TimeSeries};
 pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
-pub use uncertainty::{
+pub use sections::uncertainty::{
     render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars,
 };

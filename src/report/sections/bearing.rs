@@ -4,11 +4,11 @@
 
 use std::fmt::Write as _;
 
-use super::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, Metrics};
 use crate::problem::Problem;
 use crate::report::format_number;
+use crate::report::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{dissipation, BearingRun, Dissipation, Study, DISSIPATION_TERMS};
 use crate::Result;
 
@@ -218,7 +218,7 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
                 y + row_h - 6.0,
                 format_number(energy),
                 share * 100.0,
-                super::page::escape(scenario)
+                crate::report::page::escape(scenario)
             );
             y += row_h;
         }
@@ -229,7 +229,7 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
 }
 
 /// The section for the runs of `study`'s recommended design.
-pub(super) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Section> {
+pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Section> {
     let mut section = Section {
         heading: "Catcher bearing".into(),
         paragraphs: vec![

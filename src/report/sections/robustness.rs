@@ -3,9 +3,9 @@
 
 use std::collections::BTreeMap;
 
-use super::figures::draw::format_number;
-use super::figures::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
-use super::page::{Figure, Section, Table};
+use crate::report::figures::draw::format_number;
+use crate::report::figures::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
+use crate::report::page::{Figure, Section, Table};
 use crate::study::{DesignEvaluation, Quantity, Robustness, SpeedCurve, Study, DENSE_SPEEDS};
 use crate::Result;
 
@@ -208,7 +208,7 @@ fn speed_figure(study: &Study, curves: &[SpeedCurve]) -> Result<Figure> {
 }
 
 /// The "Robustness" section of a robust study.
-pub(super) fn robustness_section(study: &Study, r: &Robustness) -> Result<Section> {
+pub(in crate::report) fn robustness_section(study: &Study, r: &Robustness) -> Result<Section> {
     let ranges: Vec<String> = study
         .ranges
         .iter()

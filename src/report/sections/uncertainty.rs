@@ -5,12 +5,12 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
-use super::figures::chart::{chart, draw_title, Mesh, TITLE_H};
-use super::figures::colour::series_colour;
-use super::figures::draw::{
+use crate::report::figures::chart::{chart, draw_title, Mesh, TITLE_H};
+use crate::report::figures::colour::series_colour;
+use crate::report::figures::draw::{
     broken, draw_legend, legend_height, svg, Axis, AxisMap, LegendEntry, Swatch, FONT, LABEL_SIZE,
 };
-use super::{format_number, Figure, Section, Table};
+use crate::report::{format_number, Figure, Section, Table};
 use crate::study::{Distribution, SobolIndices, UncertaintySummary};
 
 /// Width of the sensitivity chart (px).
@@ -250,7 +250,7 @@ fn summary_tables(s: &UncertaintySummary) -> Vec<Table> {
 }
 
 /// The section of the report: what was drawn, the tables and the sensitivity chart.
-pub(super) fn uncertainty_section(s: &UncertaintySummary) -> crate::Result<Section> {
+pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::Result<Section> {
     let drawn: Vec<String> = s
         .distributions
         .iter()

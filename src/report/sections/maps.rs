@@ -1,0 +1,194 @@
+//! The maps over the sweep grid that several sections show, and the helpers they share: axes with
+//! their units, the optimum's marker and tolerance box, speed labels.
+
+use crate::report::{
+    format_number, render_map, ColourScale, Figure, MapAxis, MapFigure, MapMarker, MapWindow,
+};
+use crate::study::{OptimiseReport, Study, SweepGrid, SweepRow, DAMPING_KEY, STIFFNESS_KEY};
+use crate::sweep::Axis;
+use crate::Result;
+
+/// Whether the grid's axes are the buffer's stiffness and damping, as in the paper's maps.
+pub(super) fn is_buffer_grid(grid: &SweepGrid) -> bool {
+    grid.x.key == STIFFNESS_KEY && grid.y.key == DAMPING_KEY
+}
+
+fn optimum_marker(optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapMarker> {
+    Some(MapMarker {
+        x: *optimum.best.get(&grid.x.key)?,
+        y: *optimum.best.get(&grid.y.key)?,
+        label: "recommended design".into(),
+    })
+}
+
+/// The tolerance box of the optimum on a map whose two axes both carry a tolerance.
+fn tolerance_box(study: &Study, optimum: &OptimiseReport, grid: &SweepGrid) -> Option<MapWindow> {
+    let tolerance = |key: &str| {
+        study
+            .design
+            .variable
+            .iter()
+            .find(|v| v.key == key)
+            .and_then(|v| v.tolerance)
+    };
+    let (tx, ty) = (tolerance(&grid.x.key)?, tolerance(&grid.y.key)?);
+    let m = optimum_marker(optimum, grid)?;
+    Some(MapWindow {
+        x: [m.x * (1.0 - tx), m.x * (1.0 + tx)],
+        y: [m.y * (1.0 - ty), m.y * (1.0 + ty)],
+        label: format!(
+            "tolerance box of the recommended design (±{} %, ±{} %)",
+            format_number(tx * 100.0),
+            format_number(ty * 100.0)
+        ),
+    })
+    .filter(|w| w.y[0] < w.y[1])
+}
+
+/// The unit a problem key's name ends in, as printed (`_n_s_per_m` is N s/m, `_rpm` is rpm).
+fn unit_of(key: &str) -> &'static str {
+    const UNITS: [(&str, &str); 9] = [
+        ("_n_s_per_m", "N s/m"),
+        ("_n_per_m", "N/m"),
+        ("_rpm", "rpm"),
+        ("_deg", "deg"),
+        ("_kg", "kg"),
+        ("_m", "m"),
+        ("_s", "s"),
+        ("_n", "N"),
+        ("_k", "K"),
+    ];
+    UNITS
+        .iter()
+        .find(|(suffix, _)| key.ends_with(suffix))
+        .map_or("-", |(_, unit)| unit)
+}
+
+/// A map axis for a swept key: the paper's names for the buffer's stiffness and damping and
+/// the spin speed, the key itself otherwise; the unit from the key, the scale from the sweep.
+fn map_axis(axis: &Axis, values: &[f64]) -> MapAxis {
+    let (label, symbol) = match axis.key.as_str() {
+        STIFFNESS_KEY => ("buffer stiffness K_f".to_string(), "K_f".to_string()),
+        DAMPING_KEY => ("buffer damping C_f".to_string(), "C_f".to_string()),
+        "rotor.speed_rpm" => ("spin speed".to_string(), "speed".to_string()),
+        key => (key.to_string(), key.to_string()),
+    };
+    MapAxis {
+        label,
+        symbol,
+        unit: unit_of(&axis.key).to_string(),
+        scale: axis.scale,
+        values: values.to_vec(),
+    }
+}
+
+/// A scenario's name for legends: `20000 rpm` for a speed alone, the label otherwise.
+pub(super) fn speed_label(label: &str) -> String {
+    match label.strip_prefix("rotor.speed_rpm=") {
+        Some(speed) if !speed.contains(' ') => format!("{speed} rpm"),
+        _ => label.to_string(),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn maps(
+    study: &Study,
+    optimum: &OptimiseReport,
+    grid: &SweepGrid,
+    quantity: fn(&SweepRow) -> Option<f64>,
+    title: &str,
+    colour_label: &str,
+    zero_label: Option<&str>,
+    id: &str,
+    paper_window: bool,
+) -> Result<Vec<Figure>> {
+    study
+        .scenarios
+        .iter()
+        .enumerate()
+        .map(|(n, s)| {
+            let fig = MapFigure {
+                title: title.into(),
+                speed_label: speed_label(&s.label),
+                x: map_axis(&grid.x, &grid.xs),
+                y: map_axis(&grid.y, &grid.ys),
+                values: grid.values(&s.label, quantity),
+                scale: ColourScale::Log,
+                colour_label: colour_label.into(),
+                zero_label: zero_label.map(String::from),
+                feasible: Some(grid.feasible(&s.label)),
+                optimum: optimum_marker(optimum, grid),
+                reference: (paper_window && is_buffer_grid(grid)).then(MapWindow::paper),
+                tolerance_box: tolerance_box(study, optimum, grid),
+            };
+            Ok(Figure {
+                id: format!("{id}-{}", n + 1),
+                caption: format!(
+                    "{title} over the sweep grid at {}; the outline encloses the designs that meet \
+                     every requirement at this speed, the star is the recommended design. {}",
+                    speed_label(&s.label),
+                    validity_text(grid, &s.label)
+                ),
+                svg: render_map(&fig)?,
+            })
+        })
+        .collect()
+}
+
+/// How many of a map's drops lie outside the model's validity, by warning kind.
+fn validity_text(grid: &SweepGrid, scenario: &str) -> String {
+    let counts = grid.warning_counts(scenario);
+    if counts.is_empty() {
+        return "No drop of this map carries a validity warning.".into();
+    }
+    let drops = grid.xs.len() * grid.ys.len();
+    let kinds: Vec<String> = counts
+        .iter()
+        .map(|(kind, n)| format!("{} in {n}", kind.as_str()))
+        .collect();
+    format!(
+        "Validity warnings among its {drops} drops (kind in how many): {}.",
+        kinds.join(", ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Scale;
+
+    fn axis(key: &str, scale: Scale) -> Axis {
+        Axis {
+            key: key.into(),
+            min: 1.0,
+            max: 3.0,
+            points: 3,
+            scale,
+        }
+    }
+
+    #[test]
+    fn map_axes_take_label_unit_and_scale_from_the_swept_key() {
+        let speed = map_axis(&axis("rotor.speed_rpm", Scale::Linear), &[1.0, 2.0, 3.0]);
+        assert_eq!(
+            (speed.label.as_str(), speed.unit.as_str(), speed.scale),
+            ("spin speed", "rpm", Scale::Linear)
+        );
+        let damping = map_axis(&axis(DAMPING_KEY, Scale::Log), &[1.0, 2.0, 3.0]);
+        assert_eq!(
+            (
+                damping.symbol.as_str(),
+                damping.unit.as_str(),
+                damping.scale
+            ),
+            ("C_f", "N s/m", Scale::Log)
+        );
+        let phase = map_axis(&axis("amb.drop_phase_deg", Scale::Linear), &[1.0]);
+        assert_eq!(
+            (phase.label.as_str(), phase.unit.as_str()),
+            ("amb.drop_phase_deg", "deg")
+        );
+        assert_eq!(unit_of("buffer.stiffness_n_per_m"), "N/m");
+        assert_eq!(unit_of("simulation.duration_s"), "s");
+    }
+}
