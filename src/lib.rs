@@ -9,6 +9,7 @@
 //! `docs/architecture.md` says which file owns what.
 #![warn(missing_docs)]
 
+pub mod command;
 pub mod error;
 pub mod hash;
 pub mod integrator;

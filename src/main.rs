@@ -10,6 +10,7 @@ use std::sync::Mutex;
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use rotordrop::command::Shorthands;
 use rotordrop::problem::ProblemDoc;
 use rotordrop::progress::{Event, Observer};
 use rotordrop::study::{self, OptimiseOverrides, Study};
@@ -77,18 +78,18 @@ impl ProblemArgs {
         Ok(study)
     }
 
+    fn shorthands(&self) -> Shorthands {
+        Shorthands {
+            kf: self.kf,
+            cf: self.cf,
+            rpm: self.rpm,
+            duration: self.duration,
+        }
+    }
+
     fn load(&self) -> Result<ProblemDoc> {
         let mut doc = ProblemDoc::load(&self.problem)?;
-        for (value, key, option) in [
-            (self.kf, "buffer.stiffness_n_per_m", "--kf"),
-            (self.cf, "buffer.damping_n_s_per_m", "--cf"),
-            (self.rpm, "rotor.speed_rpm", "--rpm"),
-            (self.duration, "simulation.duration_s", "--duration"),
-        ] {
-            if let Some(v) = value {
-                doc.set_f64(key, v, option)?;
-            }
-        }
+        self.shorthands().apply(&mut doc)?;
         for assignment in &self.set {
             doc.set_assignment(assignment)?;
         }
@@ -315,11 +316,7 @@ struct UncertaintyArgs {
 }
 
 fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
-    // --kf and --cf name the design to verify, not overrides of the study's design variables.
-    let given = [
-        ("buffer.stiffness_n_per_m", args.problem.kf),
-        ("buffer.damping_n_s_per_m", args.problem.cf),
-    ];
+    let given = args.problem.shorthands().design();
     let problem = ProblemArgs {
         kf: None,
         cf: None,

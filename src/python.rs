@@ -21,6 +21,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde::Serialize;
 use serde_json::json;
 
+use crate::command::{Shorthands, SHORTHANDS};
 use crate::problem::ProblemDoc;
 use crate::progress::{Event, Observer};
 use crate::study::{self, OptimiseOverrides, Study};
@@ -29,14 +30,6 @@ use crate::{Error, Result};
 
 /// How often the calling thread wakes during a run to let Python handle signals.
 const POLL: Duration = Duration::from_millis(50);
-
-/// The command line's shorthand options: keyword, problem key, and the option named in errors.
-const SHORTHANDS: [(&str, &str, &str); 4] = [
-    ("kf", "buffer.stiffness_n_per_m", "--kf"),
-    ("cf", "buffer.damping_n_s_per_m", "--cf"),
-    ("rpm", "rotor.speed_rpm", "--rpm"),
-    ("duration", "simulation.duration_s", "--duration"),
-];
 
 /// A problem as written, with its overrides: the parsed problem file the Python `Problem`
 /// holds. Immutable: every change gives a new one.
@@ -188,10 +181,12 @@ fn uncertainty(
             out,
             shard: Shard::ALL,
         };
-        let given = [
-            ("buffer.stiffness_n_per_m", kf),
-            ("buffer.damping_n_s_per_m", cf),
-        ];
+        let given = Shorthands {
+            kf,
+            cf,
+            ..Shorthands::default()
+        }
+        .design();
         study::uncertainty_at(&study, &given, &options, observer)
     })?;
     Ok(to_json(&outcome.json()))

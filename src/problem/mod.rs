@@ -5,6 +5,7 @@
 //! struct the model reads. [`ProblemDoc::resolve`] turns the first into the second and
 //! validates every value.
 
+pub mod keys;
 mod load;
 mod scenario;
 mod schema;

@@ -1,9 +1,7 @@
 //! The paper's recommended design window, written once for the report's text, tables and maps.
 
 /// The buffer keys the paper's window is stated in.
-pub const STIFFNESS_KEY: &str = "buffer.stiffness_n_per_m";
-/// See [`STIFFNESS_KEY`].
-pub const DAMPING_KEY: &str = "buffer.damping_n_s_per_m";
+pub use crate::problem::keys::{BUFFER_DAMPING as DAMPING_KEY, BUFFER_STIFFNESS as STIFFNESS_KEY};
 
 /// A rectangle of buffer designs.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -30,7 +30,7 @@ pub const REFINE_TOLERANCE: f64 = 0.05;
 pub const REFINE_PASSES: usize = 2;
 
 /// The key of the drop speed, whose spacing follows from the unbalance phase at impact.
-pub const SPEED_KEY: &str = "rotor.speed_rpm";
+pub const SPEED_KEY: &str = crate::problem::keys::ROTOR_SPEED;
 
 /// One `[scenarios.vary]` entry: a list of values, or a continuous range.
 #[derive(Debug, Clone, PartialEq)]
