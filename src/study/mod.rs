@@ -62,6 +62,5 @@ pub use shown::{show, traced_problem, PlaneTrace, ShownDesign, ShownRun, TRACE_I
 pub use sweep::{merge, read_sweep, sweep, sweep_cases, SweepOutcome, SweepRecord};
 pub use uncertainty::reliability::Reliability;
 pub use uncertainty::run::{uncertainty, uncertainty_at, UncertaintyOptions, UncertaintyOutcome};
-pub use uncertainty::sampling::uncertainty_scenarios;
-pub use uncertainty::section::{Uncertainty, UncertaintySpec};
+pub use uncertainty::section::{uncertainty_scenarios, Uncertainty, UncertaintySpec};
 pub use uncertainty::summary::{ForceQuantiles, SobolIndices, UncertaintySummary};

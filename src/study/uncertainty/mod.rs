@@ -1,6 +1,6 @@
 //! The uncertainty study: one design under the `[uncertainty]` distributions. `section` (the
-//! section and its checks), `sampling` (the scenario points each sample meets and the samples
-//! on scrambled Sobol points), `run` (the drops through the sweep engine's store), `summary`
+//! section, its checks and the scenario points each sample meets), `sampling` (the samples on
+//! scrambled Sobol points), `run` (the drops through the sweep engine's store), `summary`
 //! (failure probabilities, force quantiles, Sobol indices) and `reliability` (the bound a
 //! robust study holds a design to).
 

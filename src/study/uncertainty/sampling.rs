@@ -1,13 +1,10 @@
-//! Where an uncertainty study draws and drops: the scenario points each sample meets, and the
-//! samples themselves, the rows of the Saltelli design on scrambled Sobol points mapped
-//! through each key's distribution.
+//! The samples of an uncertainty study: the rows of the Saltelli design on scrambled Sobol
+//! points, mapped through each key's distribution, and the cases they make in a results file.
 
 use super::section::Uncertainty;
-
 use crate::hash::content_hash;
 use crate::problem::Scenario;
-use crate::stats::sobol::{self};
-use crate::study::scenarios::label;
+use crate::stats::sobol;
 use crate::study::Study;
 use crate::sweep::Case;
 
@@ -20,43 +17,6 @@ enum Matrix {
     B,
     /// A with the column of input `i` taken from B.
     Ab(usize),
-}
-
-/// The scenario points each sample is dropped under: the study's scenarios with every key the
-/// `[uncertainty]` section draws taken out (the drawn value overrides that axis), the points
-/// that become the same merged and their weights added. A sample's result is then the study's
-/// aggregate over these points, exactly as for a design's scenarios.
-///
-/// This is the one place that says how `[scenarios]` and `[uncertainty]` combine.
-pub fn uncertainty_scenarios(study: &Study, drawn: &[&str]) -> (Vec<Scenario>, Vec<f64>) {
-    let mut points: Vec<Scenario> = Vec::new();
-    let mut weights: Vec<f64> = Vec::new();
-    for (scenario, weight) in study.scenarios.iter().zip(&study.weights) {
-        let overrides: Vec<(String, f64)> = scenario
-            .overrides
-            .iter()
-            .filter(|(key, _)| !drawn.contains(&key.as_str()))
-            .cloned()
-            .collect();
-        match points.iter().position(|p| p.overrides == overrides) {
-            Some(i) => weights[i] += weight,
-            None => {
-                points.push(if overrides.is_empty() {
-                    Scenario::nominal()
-                } else if overrides == scenario.overrides {
-                    // Nothing drawn out of it: it keeps its own label.
-                    scenario.clone()
-                } else {
-                    Scenario {
-                        label: label(&overrides, &[]),
-                        overrides,
-                    }
-                });
-                weights.push(*weight);
-            }
-        }
-    }
-    (points, weights)
 }
 
 impl Uncertainty {

@@ -2,7 +2,6 @@
 //! which distributions and how many samples, read and checked against the study (counts,
 //! keys, every distribution's reach). `docs/uncertainty.md` gives the method.
 
-use super::sampling::uncertainty_scenarios;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
@@ -11,7 +10,7 @@ use crate::problem::{compact_number, is_machine_key, Scenario, MACHINE_SECTIONS}
 use crate::stats::probability::clopper_pearson;
 use crate::stats::sobol::{MAX_INPUTS, MAX_POINTS};
 use crate::stats::Distribution;
-use crate::study::scenarios::Aggregate;
+use crate::study::scenarios::{label, Aggregate};
 use crate::study::Study;
 use crate::sweep::MAX_CASES;
 use crate::{Error, Result};
@@ -74,6 +73,43 @@ pub struct Uncertainty {
     pub weights: Vec<f64>,
     /// How a sample's drops combine (the study's aggregate).
     pub aggregate: Aggregate,
+}
+
+/// The scenario points each sample is dropped under: the study's scenarios with every key the
+/// `[uncertainty]` section draws taken out (the drawn value overrides that axis), the points
+/// that become the same merged and their weights added. A sample's result is then the study's
+/// aggregate over these points, exactly as for a design's scenarios.
+///
+/// This is the one place that says how `[scenarios]` and `[uncertainty]` combine.
+pub fn uncertainty_scenarios(study: &Study, drawn: &[&str]) -> (Vec<Scenario>, Vec<f64>) {
+    let mut points: Vec<Scenario> = Vec::new();
+    let mut weights: Vec<f64> = Vec::new();
+    for (scenario, weight) in study.scenarios.iter().zip(&study.weights) {
+        let overrides: Vec<(String, f64)> = scenario
+            .overrides
+            .iter()
+            .filter(|(key, _)| !drawn.contains(&key.as_str()))
+            .cloned()
+            .collect();
+        match points.iter().position(|p| p.overrides == overrides) {
+            Some(i) => weights[i] += weight,
+            None => {
+                points.push(if overrides.is_empty() {
+                    Scenario::nominal()
+                } else if overrides == scenario.overrides {
+                    // Nothing drawn out of it: it keeps its own label.
+                    scenario.clone()
+                } else {
+                    Scenario {
+                        label: label(&overrides, &[]),
+                        overrides,
+                    }
+                });
+                weights.push(*weight);
+            }
+        }
+    }
+    (points, weights)
 }
 
 impl Uncertainty {
