@@ -3,7 +3,6 @@
 
 use super::section::Uncertainty;
 use crate::hash::content_hash;
-use crate::problem::Scenario;
 use crate::stats::sobol;
 use crate::study::Study;
 use crate::sweep::Case;
