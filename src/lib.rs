@@ -9,6 +9,7 @@
 //! `docs/architecture.md` says which file owns what.
 #![warn(missing_docs)]
 
+pub mod command;
 pub mod error;
 pub mod hash;
 pub mod integrator;
@@ -22,6 +23,7 @@ pub mod problem;
 pub mod progress;
 pub mod report;
 pub mod simulation;
+pub mod stats;
 pub mod study;
 pub mod sweep;
 
