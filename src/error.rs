@@ -6,8 +6,9 @@ use serde::{Deserialize, Serialize};
 
 /// Every way a rotordrop command can fail.
 ///
-/// Input errors (files, keys, options) exit with code 2; a simulation, optimiser or
-/// result-store failure, or a broken check of rotordrop's own making, exits with code 1.
+/// Input errors (files, keys, options, unusable results files) exit with code 2; a
+/// simulation or optimiser failure, or a broken check of rotordrop's own making, exits with
+/// code 1.
 /// [`Error::Invalid`] means bad input only, [`Error::Internal`] a fault of rotordrop.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -63,6 +64,19 @@ pub enum Error {
         /// Who holds it, as the holder wrote it (PID and host).
         holder: String,
     },
+    /// A file rotordrop was asked to read or write is one it must not touch: not a regular
+    /// file, too large, or a file that rotordrop did not write.
+    #[error("{}: {reason}", path.display())]
+    Refused {
+        /// The file as it was named.
+        path: PathBuf,
+        /// Why it is refused, and what to do instead.
+        reason: String,
+    },
+    /// The caller asked a run to stop (Ctrl-C in Python, a progress callback that raised);
+    /// what was finished is stored, and running again resumes.
+    #[error("stopped on request; the finished cases are stored, and running again resumes")]
+    Stopped,
     /// A check of what rotordrop itself built failed (a figure's data, a page's ids or
     /// tables): a fault of rotordrop, never of its input.
     #[error(
@@ -79,7 +93,8 @@ pub enum Error {
         /// What it should have held.
         expected: String,
     },
-    /// Stored results cannot be used as asked (other problem, missing cases, bad rows).
+    /// Stored results cannot be used as asked (other problem, missing cases, bad rows): the
+    /// results file is an input of the command, so this is bad input.
     #[error("{origin}: {message}")]
     Results {
         /// The results file concerned.
@@ -90,18 +105,21 @@ pub enum Error {
 }
 
 impl Error {
-    /// Process exit code for this error: 2 for bad input (files, keys, options), 1 for a run
-    /// that failed, results that cannot be used or an internal fault.
+    /// Process exit code for this error: 2 for bad input (files, keys, options, and results
+    /// files or logs given to a command that cannot use them, which are inputs too), 1 for a
+    /// run that failed or an internal fault.
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Io { .. }
             | Error::Parse { .. }
             | Error::Invalid { .. }
-            | Error::Locked { .. } => 2,
+            | Error::Locked { .. }
+            | Error::Refused { .. }
+            | Error::Results { .. } => 2,
             Error::Simulation(_)
             | Error::Optimiser { .. }
             | Error::Internal { .. }
-            | Error::Results { .. } => 1,
+            | Error::Stopped => 1,
         }
     }
 

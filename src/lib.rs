@@ -10,9 +10,9 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod files;
 pub mod hash;
 pub mod integrator;
-pub mod lock;
 pub mod measure;
 pub mod metrics;
 pub mod model;

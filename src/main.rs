@@ -193,12 +193,7 @@ fn merge(args: &MergeArgs, out: &mut String) -> Result<()> {
         None => None,
     };
     let summary = study::merge(&args.files, &args.out, study.as_ref())?;
-    out.push_str(&format!(
-        "{}: {} rows ({} duplicates dropped)\n",
-        args.out.display(),
-        summary.rows,
-        summary.duplicates
-    ));
+    out.push_str(&format!("{}: {summary}\n", args.out.display()));
     Ok(())
 }
 
@@ -210,10 +205,10 @@ struct OptimizeArgs {
     #[arg(long)]
     method: Option<String>,
     /// Random seed of the swarm.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<u64>)]
     seed: Option<u64>,
     /// Most designs to evaluate.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     max_evals: Option<usize>,
     /// Evaluation log (JSON Lines); default `results/<problem>-<hash>.evals.jsonl`. An
     /// existing log of the same problem is replayed, so an interrupted run resumes. A robust
@@ -387,7 +382,7 @@ impl Bars {
 impl Observer for Bars {
     fn observe(&self, event: &Event<'_>) {
         match *event {
-            Event::Stage(name) => eprintln!("report: {name}"),
+            Event::Stage(name) => report_error(format_args!("report: {name}")),
             Event::Cases { done, total } => self.update(
                 total,
                 "{elapsed_precise} [{bar:40}] {pos}/{len} cases, {eta} left",
@@ -414,6 +409,18 @@ impl Observer for Bars {
     }
 }
 
+/// A whole-number option, with a message saying what is allowed instead of clap's guess that a
+/// negative number is another option.
+fn whole_number<T: std::str::FromStr>(text: &str) -> std::result::Result<T, String> {
+    text.parse()
+        .map_err(|_| format!("`{text}` is not a whole number of 0 or more (nor too large)"))
+}
+
+/// Writes an error to stderr; a closed stderr leaves only the exit code to say it.
+fn report_error(message: std::fmt::Arguments<'_>) {
+    let _ = writeln!(std::io::stderr(), "{message}");
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let mut out = String::new();
@@ -428,14 +435,14 @@ fn main() -> ExitCode {
     // A reader that closes the pipe early (`| head`) has what it wanted: not an error.
     if let Err(e) = std::io::stdout().write_all(out.as_bytes()) {
         if e.kind() != std::io::ErrorKind::BrokenPipe {
-            eprintln!("error: standard output: {e}");
+            report_error(format_args!("error: standard output: {e}"));
             return ExitCode::FAILURE;
         }
     }
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            report_error(format_args!("error: {e}"));
             ExitCode::from(e.exit_code() as u8)
         }
     }

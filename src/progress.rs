@@ -31,6 +31,12 @@ pub enum Event<'a> {
 pub trait Observer: Sync {
     /// Takes one event.
     fn observe(&self, event: &Event<'_>);
+
+    /// Whether the caller wants the run to stop: a run asks before each case it starts, and
+    /// stops with [`crate::Error::Stopped`] once the cases under way are stored.
+    fn should_stop(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that ignores everything: for tests, benches and batch use.

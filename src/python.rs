@@ -63,7 +63,7 @@ impl Doc {
         let mut doc = self.doc.clone();
         for (key, value) in &assignments {
             let value = toml_value(key, value).map_err(|e| to_py(py, e))?;
-            doc.set_assignment(&format!("{key}={value}"))
+            doc.set_text(key, &value.to_string())
                 .map_err(|e| to_py(py, e))?;
         }
         doc.resolve().map_err(|e| to_py(py, e))?;
@@ -236,7 +236,23 @@ fn to_json(value: &impl Serialize) -> String {
 
 /// A Python value as the TOML value `--set` would read: numbers, booleans, strings, lists
 /// and dicts (inline tables, e.g. a `[[sweep.axis]]` list).
+/// Most nested lists and dicts in an override's value: deeper than any value of the schema, far
+/// shallower than what would exhaust the stack.
+const MAX_VALUE_NESTING: usize = 8;
+
 fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> Result<toml::Value> {
+    toml_value_at(key, value, 0)
+}
+
+fn toml_value_at(key: &str, value: &Bound<'_, PyAny>, depth: usize) -> Result<toml::Value> {
+    if depth > MAX_VALUE_NESTING {
+        return Err(Error::invalid(
+            "--set",
+            key,
+            "(a deeply nested value)",
+            format!("a value nested at most {MAX_VALUE_NESTING} deep in lists and dicts"),
+        ));
+    }
     let refuse = || {
         Error::invalid(
             "--set",
@@ -261,7 +277,7 @@ fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> Result<toml::Value> {
         let items: Vec<Bound<'_, PyAny>> = value.extract().map_err(|_| refuse())?;
         return items
             .iter()
-            .map(|item| toml_value(key, item))
+            .map(|item| toml_value_at(key, item, depth + 1))
             .collect::<Result<_>>()
             .map(toml::Value::Array);
     }
@@ -269,7 +285,7 @@ fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> Result<toml::Value> {
         let mut table = toml::Table::new();
         for (name, item) in dict.iter() {
             let name: String = name.extract().map_err(|_| refuse())?;
-            table.insert(name, toml_value(key, &item)?);
+            table.insert(name, toml_value_at(key, &item, depth + 1)?);
         }
         return Ok(toml::Value::Table(table));
     }
@@ -344,6 +360,10 @@ impl Observer for Relay {
             }
         });
         self.unwind_if_stopped();
+    }
+
+    fn should_stop(&self) -> bool {
+        self.stop.load(Ordering::SeqCst)
     }
 }
 

@@ -6,7 +6,6 @@
 //! What is made of the steps (the drop's metrics) is the observer's business: this module
 //! knows nothing of it.
 
-use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
@@ -394,38 +393,43 @@ pub const TRACE_HEADER: [&str; 25] = [
     "sleeve_angle_rad",
 ];
 
+/// What every trace CSV begins with (its first column), so that only a trace is replaced by
+/// one.
+const TRACE_KIND: crate::files::Kind = crate::files::Kind {
+    name: "a rotordrop trace CSV",
+    begins_with: "t_s,",
+};
+
+/// Begins writing a trace CSV at `path`: refused unless it is missing, empty or a trace; its
+/// lock is held until [`write_trace`] is done, so that two runs never write one trace.
+pub fn begin_trace(path: &Path) -> Result<crate::files::Replacement> {
+    crate::files::Replacement::begin(path, TRACE_KIND)
+}
+
 /// Writes the traces of a drop's bearing planes (each with its plane name, sampled at the
 /// same times) as CSV: one plane's under [`TRACE_HEADER`], more with every column but `t_s`
-/// named `{plane}_{column}`. The file appears complete or not at all (written beside, then
-/// renamed).
-pub fn write_trace(path: &Path, planes: &[(&str, &[Sample])]) -> Result<()> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let partial = path.with_extension("csv.partial");
-    let file = std::fs::File::create(&partial).map_err(io)?;
-    let mut out = std::io::BufWriter::new(file);
-    let mut header = vec![TRACE_HEADER[0].to_string()];
-    for (plane, _) in planes {
-        header.extend(TRACE_HEADER[1..].iter().map(|c| match planes.len() {
-            1 => c.to_string(),
-            _ => format!("{plane}_{c}"),
-        }));
-    }
-    writeln!(out, "{}", header.join(",")).map_err(io)?;
-    let rows = planes.iter().map(|(_, t)| t.len()).min().unwrap_or(0);
-    for i in 0..rows {
-        let mut row = String::with_capacity(400 * planes.len());
-        row.push_str(&format!("{:.9e}", planes[0].1[i].t));
-        for (_, trace) in planes {
-            push_sample(&mut row, &trace[i]);
+/// named `{plane}_{column}`. The file appears complete or not at all.
+pub fn write_trace(out: crate::files::Replacement, planes: &[(&str, &[Sample])]) -> Result<()> {
+    out.commit(|out| {
+        let mut header = vec![TRACE_HEADER[0].to_string()];
+        for (plane, _) in planes {
+            header.extend(TRACE_HEADER[1..].iter().map(|c| match planes.len() {
+                1 => c.to_string(),
+                _ => format!("{plane}_{c}"),
+            }));
         }
-        writeln!(out, "{row}").map_err(io)?;
-    }
-    out.flush().map_err(io)?;
-    drop(out);
-    std::fs::rename(&partial, path).map_err(io)
+        writeln!(out, "{}", header.join(","))?;
+        let rows = planes.iter().map(|(_, t)| t.len()).min().unwrap_or(0);
+        for i in 0..rows {
+            let mut row = String::with_capacity(400 * planes.len());
+            row.push_str(&format!("{:.9e}", planes[0].1[i].t));
+            for (_, trace) in planes {
+                push_sample(&mut row, &trace[i]);
+            }
+            writeln!(out, "{row}")?;
+        }
+        Ok(())
+    })
 }
 
 /// Appends the columns of sample `s` after `t_s` to a CSV row.

@@ -620,7 +620,7 @@ fn sorted_rows(path: &Path) -> Vec<String> {
 /// Starts a sweep of `problem` into `out`, waits until it holds the lock, then runs a second
 /// sweep on the same file and checks it is refused; returns after the first has finished.
 fn second_writer_is_refused(dir: &Path, problem: &str, out: &Path) {
-    let lock = rotordrop::lock::lock_path(out);
+    let lock = rotordrop::files::lock_path(out);
     let mut first = Command::new(env!("CARGO_BIN_EXE_rotordrop"))
         .args(["sweep", problem, "--out", out.to_str().unwrap()])
         .current_dir(dir)

@@ -347,7 +347,7 @@ fn merge_into_a_file_another_process_writes_is_refused() {
     let args = ["merge", shard.to_str().unwrap(), "--out", &out_name];
     // flock conflicts between open file descriptions, so this process can stand in for the
     // other writer.
-    let held = rotordrop::lock::FileLock::acquire(&out).unwrap();
+    let held = rotordrop::files::FileLock::acquire(&out).unwrap();
     let refused = rotordrop_in(dir.path(), &args);
     assert_input_failure(
         &refused,
@@ -360,7 +360,7 @@ fn merge_into_a_file_another_process_writes_is_refused() {
     assert!(merged.status.success(), "{merged:?}");
     assert!(std::fs::read_to_string(&out).unwrap().contains("1-bb"));
     assert!(
-        !rotordrop::lock::lock_path(&out).exists(),
+        !rotordrop::files::lock_path(&out).exists(),
         "the merge left its lock file"
     );
 }

@@ -272,10 +272,8 @@ fn merged_shards_equal_the_unsharded_sweep() {
     let out = dir.path().join("sweep.csv");
     let all = cases();
     let summary = merge(&shards, &out, Some(&all), None).unwrap();
-    assert_eq!(
-        (summary.rows, summary.duplicates, summary.conflicts),
-        (40, 0, 0)
-    );
+    assert_eq!((summary.rows, summary.duplicates), (40, 0));
+    assert!(summary.cut_short.is_empty());
     assert!(summary.missing.is_empty());
     assert_eq!(load(&out).unwrap().header, header("abc123"));
     assert_eq!(rows(&out), reference(dir.path()));
@@ -299,7 +297,6 @@ fn merge_drops_duplicates_and_reports_missing_cases() {
     let summary = merge(&inputs, &out, Some(&all), None).unwrap();
     let third = Shard::new(3, 3, "t").unwrap();
     assert_eq!(summary.duplicates, 14);
-    assert_eq!(summary.conflicts, 0);
     assert_eq!(summary.rows, 40 - third.select(&all).len());
     let missing: Vec<&Case> = summary.missing.iter().collect();
     assert_eq!(missing, third.select(&all));

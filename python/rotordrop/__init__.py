@@ -225,7 +225,8 @@ class Problem:
         """
         with _progress(progress) as relay:
             return json.loads(_core.optimize(
-                self._doc, os.fspath(results), method, seed, max_evals, _path(log), relay))
+                self._doc, os.fspath(results), method, _count("seed", seed),
+                _count("max_evals", max_evals), _path(log), relay))
 
     def uncertainty(
         self,
@@ -261,7 +262,8 @@ class Problem:
         """
         with _progress(progress) as relay:
             return json.loads(_core.uncertainty(
-                self._doc, os.fspath(results), kf, cf, samples, _path(out), relay))
+                self._doc, os.fspath(results), kf, cf, _count("samples", samples),
+                _path(out), relay))
 
     def report(
         self,
@@ -382,6 +384,17 @@ def _read_trace(path: str) -> Dict[str, np.ndarray]:
         if name == "stick" or name.endswith("_stick"):
             columns[name] = columns[name].astype(bool)
     return columns
+
+
+def _count(name: str, value: Optional[int]) -> Optional[int]:
+    """A whole-number argument checked here, so that a bad one names its parameter."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{name} = {value!r}: a whole number of 0 or more")
+    if not 0 <= int(value) < 2**64:
+        raise InputError(f"{name} = {value}: a whole number from 0 to {2**64 - 1}")
+    return int(value)
 
 
 def _path(path: Optional[PathLike]) -> Optional[str]:

@@ -73,6 +73,8 @@ impl<R> Default for State<R> {
 pub struct Evaluator<'a, F, R> {
     function: F,
     penalty: f64,
+    /// The least objective `function` can return; a logged one below it is refused.
+    least: f64,
     /// Held for a whole batch, which keeps concurrent batches from evaluating a point twice.
     state: Mutex<State<R>>,
     log: Option<Mutex<EvaluationLog>>,
@@ -103,6 +105,7 @@ where
         Evaluator {
             function,
             penalty: DEFAULT_PENALTY,
+            least: f64::NEG_INFINITY,
             state: Mutex::new(State::default()),
             log: None,
             progress: None,
@@ -123,10 +126,45 @@ where
         Ok(self)
     }
 
+    /// Sets the least objective the function can return (0 for a sum of non-negative terms),
+    /// so that a log holding a smaller one, which the function cannot have written, is
+    /// refused rather than replayed; set it before [`Evaluator::with_log`].
+    pub fn with_least_objective(mut self, least: f64) -> Self {
+        self.least = least;
+        self
+    }
+
     /// Appends every evaluation to the JSON Lines log at `path`, first loading the evaluations
     /// it already holds into the cache; `identity` names the problem and must match the log's.
+    /// A logged objective below the least one, or a failure not at the penalty, is refused.
     pub fn with_log(mut self, path: impl AsRef<Path>, identity: &str) -> Result<Self> {
         let (log, logged) = EvaluationLog::open(path.as_ref(), identity)?;
+        for entry in &logged {
+            let objective = entry.evaluation.objective;
+            let why = if objective < self.least {
+                Some(format!(
+                    "below {}, the least this objective can be",
+                    self.least
+                ))
+            } else if entry.evaluation.failed.is_some() && objective != self.penalty {
+                Some(format!(
+                    "a failed evaluation, whose objective is the penalty {}",
+                    self.penalty
+                ))
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(Error::Parse {
+                    origin: format!("{}:{}", path.as_ref().display(), entry.line),
+                    message: format!(
+                        "objective {objective} cannot have been logged by this run: {why}; \
+                         the log was edited or damaged: delete it (or pass another --log) to \
+                         evaluate its designs again"
+                    ),
+                });
+            }
+        }
         let state = self.state.get_mut().unwrap_or_else(PoisonError::into_inner);
         for entry in logged {
             let fresh = state

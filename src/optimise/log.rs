@@ -5,8 +5,8 @@
 //! serde_json's default float parser is not always correctly rounded, and a resumed run must see
 //! bit-for-bit the values the interrupted one saw, or it would leave the original path.
 
-use std::fs::{File, OpenOptions};
-use std::io::{Read, Write};
+use std::fs::File;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
@@ -43,6 +43,8 @@ struct Line<R> {
 /// An evaluation read back from a log.
 #[derive(Debug)]
 pub(crate) struct Logged<R> {
+    /// Its line in the log (1 is the header).
+    pub(crate) line: usize,
     pub(crate) x: Vec<f64>,
     pub(crate) evaluation: Evaluation<R>,
 }
@@ -52,7 +54,7 @@ pub(crate) struct Logged<R> {
 pub(crate) struct EvaluationLog {
     path: PathBuf,
     file: File,
-    _lock: crate::lock::FileLock,
+    _lock: crate::files::FileLock,
 }
 
 impl EvaluationLog {
@@ -65,19 +67,13 @@ impl EvaluationLog {
         path: &Path,
         identity: &str,
     ) -> Result<(Self, Vec<Logged<R>>)> {
-        let lock = crate::lock::FileLock::acquire(path)?;
+        let mut output = crate::files::Exclusive::open(path)?;
         let io = |source| Error::Io {
             path: path.to_path_buf(),
             source,
         };
-        let mut file = OpenOptions::new()
-            .read(true)
-            .append(true)
-            .create(true)
-            .open(path)
-            .map_err(io)?;
-        let mut bytes = Vec::new();
-        file.read_to_end(&mut bytes).map_err(io)?;
+        let bytes = output.read_all(crate::files::RESULTS_LIMIT_BYTES)?;
+        let (mut file, lock) = output.into_parts();
         let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         let header = header_line(identity);
 
@@ -188,6 +184,7 @@ fn parse<R: DeserializeOwned>(path: &Path, bytes: &[u8], identity: &str) -> Resu
             ),
         });
     }
+    let mut seen = std::collections::HashSet::new();
     lines
         .enumerate()
         .filter(|(_, line)| !line.trim().is_empty())
@@ -212,7 +209,28 @@ fn parse<R: DeserializeOwned>(path: &Path, bytes: &[u8], identity: &str) -> Resu
             let objective = bits_value(&parsed.objective_bits)
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| bad(format!("bad objective_bits `{}`", parsed.objective_bits)))?;
+            // The readable numbers are written from the same values as the bits.
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+            if !same(parsed.objective, objective)
+                || parsed.x.len() != x.len()
+                || !parsed.x.iter().zip(&x).all(|(a, b)| same(*a, *b))
+            {
+                return Err(bad(
+                    "its numbers differ from their bit patterns (`x` from `x_bits` or \
+                     `objective` from `objective_bits`): the line was edited; delete the log \
+                     (or pass another --log) to evaluate its designs again"
+                        .into(),
+                ));
+            }
+            if !seen.insert(parsed.seq) {
+                return Err(bad(format!(
+                    "sequence number {} is logged twice: two runs wrote this log; delete it \
+                     (or pass another --log) to evaluate its designs again",
+                    parsed.seq
+                )));
+            }
             Ok(Logged {
+                line: index + 2,
                 x,
                 evaluation: Evaluation {
                     objective,

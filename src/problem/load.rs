@@ -122,6 +122,17 @@ impl ProblemDoc {
     /// [`resolve`]: ProblemDoc::resolve
     pub fn set(&mut self, key: &str, value: Value, origin: &str) -> Result<()> {
         let parts = key_parts(key);
+        if parts.len() > MAX_KEY_PARTS {
+            return Err(Error::invalid(
+                origin,
+                shortened(key),
+                format_value(&value),
+                format!(
+                    "a key of {} dotted parts; no problem key has more than {MAX_KEY_PARTS}",
+                    parts.len()
+                ),
+            ));
+        }
         if parts.iter().any(|p| p.is_empty()) {
             return Err(Error::invalid(
                 origin,
@@ -172,8 +183,50 @@ impl ProblemDoc {
                 "write `--set section.key=value`, e.g. `--set buffer.damping_n_s_per_m=3000`",
             ));
         };
+        self.set_text(key, raw)
+    }
+
+    /// Applies `--set key=value` given as its two parts: `key` is taken whole, so that a key
+    /// holding `=` or `#` is refused rather than split or read as a comment.
+    pub fn set_text(&mut self, key: &str, raw: &str) -> Result<()> {
         let key = key.trim();
         let raw = raw.trim();
+        let bare = |part: &str| {
+            part.chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
+        };
+        if !key.split('.').all(bare) {
+            return Err(Error::invalid(
+                "--set",
+                shortened(key),
+                shortened(raw),
+                "a key is parts of letters, digits, `_` and `-` joined by `.`, e.g. \
+                 `buffer.damping_n_s_per_m`",
+            ));
+        }
+        if nesting(raw) > MAX_VALUE_NESTING {
+            return Err(Error::invalid(
+                "--set",
+                shortened(key),
+                shortened(raw),
+                format!(
+                    "a value nested at most {MAX_VALUE_NESTING} deep in arrays and tables; \
+                     no problem key holds a deeper one"
+                ),
+            ));
+        }
+        // TOML reads a number beyond f64 as no number at all, and the value would become text.
+        if raw.parse::<f64>().is_ok_and(f64::is_infinite) && !raw.to_lowercase().contains("inf") {
+            return Err(Error::invalid(
+                "--set",
+                key,
+                raw,
+                format!(
+                    "a number too large for a 64-bit float (magnitude at most {:e})",
+                    f64::MAX
+                ),
+            ));
+        }
         let value = format!("v = {raw}")
             .parse::<Table>()
             .ok()
@@ -194,6 +247,23 @@ impl ProblemDoc {
             ));
         }
         self.set(key, value, "--set")
+    }
+
+    /// Refuses an override that the resolved `problem` would ignore: a buffer key of a machine
+    /// without a buffer, which would change nothing it computes.
+    pub fn refuse_idle_overrides(&self, problem: &Problem) -> Result<()> {
+        if problem.model.buffer != super::BufferKind::None {
+            return Ok(());
+        }
+        match self.overrides.iter().find(|(key, _)| is_buffer_key(key)) {
+            Some((key, origin)) => Err(Error::invalid(
+                origin.clone(),
+                key,
+                self.value_text(key),
+                NO_BUFFER_IGNORES,
+            )),
+            None => Ok(()),
+        }
     }
 
     /// Every key overridden since loading (by `--set` or an option), with the option's name.
@@ -300,11 +370,19 @@ impl ProblemDoc {
         if let Some((_, origin)) = self.overrides.iter().rev().find(|(k, _)| covers(k)) {
             return origin.clone();
         }
-        self.sources
-            .iter()
-            .find_map(|(origin, text)| {
-                locate_key(text, key).map(|line| format!("{origin}, line {line}"))
+        let written = self.sources.iter().find_map(|(origin, text)| {
+            locate_key(text, key).map(|line| format!("{origin}, line {line}"))
+        });
+        // A key no file writes, inside an override's key, is a table that override created.
+        let created = || {
+            self.overrides.iter().rev().find_map(|(k, origin)| {
+                k.strip_prefix(key)
+                    .is_some_and(|rest| rest.starts_with('.'))
+                    .then(|| origin.clone())
             })
+        };
+        written
+            .or_else(created)
             .unwrap_or_else(|| self.origin.clone())
     }
 
@@ -382,14 +460,63 @@ impl ProblemDoc {
     }
 }
 
+/// Most dotted parts of a key that `set` accepts: the deepest schema key
+/// (`two_plane.b.buffer.stiffness_n_per_m`) has four; a longer key can only be a mistake, and a
+/// table nested that deep would exhaust the stack of everything that walks it.
+const MAX_KEY_PARTS: usize = 8;
+
+/// Most nested arrays and inline tables in a `--set` value: deeper than any value of the schema
+/// (a list of tables of lists), far shallower than what would exhaust the stack.
+const MAX_VALUE_NESTING: usize = 8;
+
+/// A key cut to a length a message can show.
+fn shortened(key: &str) -> String {
+    const SHOWN: usize = 80;
+    match key.char_indices().nth(SHOWN) {
+        Some((cut, _)) => format!("{}...", &key[..cut]),
+        None => key.to_string(),
+    }
+}
+
+/// How deep arrays and inline tables nest in the TOML value `raw` (outside strings).
+fn nesting(raw: &str) -> usize {
+    let (mut depth, mut deepest, mut quote) = (0usize, 0, None);
+    let mut chars = raw.chars();
+    while let Some(c) = chars.next() {
+        match (quote, c) {
+            (Some('"'), '\\') => {
+                chars.next();
+            }
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '[' | '{') => {
+                depth += 1;
+                deepest = deepest.max(depth);
+            }
+            (None, ']' | '}') => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    deepest
+}
+
+/// Why a buffer key is refused on a machine without a buffer.
+pub const NO_BUFFER_IGNORES: &str = "changes nothing: with model.buffer = \"none\" the machine \
+     has no buffer; remove it, or set model.buffer = \"elastic\"";
+
+/// Whether `key` is a key of a buffer: `buffer.*`, or a bearing plane's `two_plane.<p>.buffer.*`.
+pub fn is_buffer_key(key: &str) -> bool {
+    let parts = key_parts(key);
+    parts.first() == Some(&"buffer")
+        || (parts.len() > 2 && parts[0] == "two_plane" && parts[2] == "buffer")
+}
+
 /// Reads `path` and the chain of files it extends, pushing each (path, text) on `sources`;
 /// returns the merged table.
 fn read_table(path: &Path, sources: &mut Vec<(String, String)>) -> Result<Table> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::files::read_text(path, crate::files::PROBLEM_LIMIT_BYTES)?;
     let mut table = parse_table(&text, &origin)?;
     let line = locate_key(&text, "extends").map_or(String::new(), |l| format!(", line {l}"));
     let depth = sources.len();

@@ -12,7 +12,10 @@ mod thermal;
 mod two_plane;
 mod validate;
 
-pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
+pub use load::{
+    compact_number, is_buffer_key, is_machine_key, ProblemDoc, MACHINE_SECTIONS, NO_BUFFER_IGNORES,
+    STUDY_SECTIONS,
+};
 pub use scenario::Scenario;
 pub use schema::*;
 pub use thermal::ThermalProperties;

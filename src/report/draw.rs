@@ -43,9 +43,8 @@ pub(crate) fn svg(
         root.fill(&WHITE)
             .and_then(|()| draw(&root))
             .and_then(|()| root.present())
-            .map_err(|e| Error::Results {
-                origin: format!("figure `{title}`"),
-                message: format!("cannot draw: {e}"),
+            .map_err(|e| {
+                Error::internal(format!("figure `{title}`"), "svg", e, "a drawn figure")
             })?;
     }
     // Heat-map cells and colour-bar steps are rectangles that share edges; anti-aliasing both

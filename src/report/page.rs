@@ -3,14 +3,11 @@
 //! as SVG files beside it.
 
 use std::fmt::Write as _;
-use std::fs;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::Error;
+use crate::{files, Error};
 
 /// A whole report: a title and its sections, in reading order.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -65,18 +62,24 @@ pub struct Figure {
 pub fn write_report(report: &Report, dir: &Path) -> crate::Result<()> {
     validate(report)?;
     let figures_dir = dir.join("figures");
-    fs::create_dir_all(&figures_dir).map_err(|source| Error::Io {
-        path: figures_dir.clone(),
-        source,
-    })?;
+    files::create_dir(&figures_dir)?;
     for fig in report.sections.iter().flat_map(|s| &s.figures) {
         write_atomic(
             &figures_dir.join(format!("{}.svg", fig.id)),
+            SVG_KIND,
             svg_body(&fig.svg).as_bytes(),
         )?;
     }
-    write_atomic(&dir.join("report.md"), render_markdown(report)?.as_bytes())?;
-    write_atomic(&dir.join("index.html"), render_html(report)?.as_bytes())
+    write_atomic(
+        &dir.join("report.md"),
+        MARKDOWN_KIND,
+        render_markdown(report)?.as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("index.html"),
+        HTML_KIND,
+        render_html(report)?.as_bytes(),
+    )
 }
 
 /// The report as Markdown, with figures referenced as `figures/<id>.svg`.
@@ -364,39 +367,25 @@ fn md_cell(s: &str) -> String {
     md_line(s)
 }
 
-/// Writes through a temporary file in the same directory and renames it into place, so readers
-/// never see a partial file. The counter keeps two writers in one process apart.
-fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp: PathBuf = path.with_file_name(format!(
-        ".{name}.{}-{}.tmp",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let written = fs::File::create(&tmp).and_then(|mut f| {
-        f.write_all(bytes)?;
-        f.sync_all()
-    });
-    let result = written
-        .map_err(|source| Error::Io {
-            path: tmp.clone(),
-            source,
-        })
-        .and_then(|()| {
-            fs::rename(&tmp, path).map_err(|source| Error::Io {
-                path: path.to_path_buf(),
-                source,
-            })
-        });
-    if result.is_err() {
-        // Best effort: the error about the real file matters more than a leftover temporary.
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+/// The files of a report, each by what every such file begins with: only a report's own file
+/// is replaced by a report (`crate::files`).
+const HTML_KIND: files::Kind = files::Kind {
+    name: "a rotordrop report page",
+    begins_with: "<!DOCTYPE html>\n<html lang=\"en\">",
+};
+const MARKDOWN_KIND: files::Kind = files::Kind {
+    name: "a rotordrop report in Markdown",
+    begins_with: "# ",
+};
+const SVG_KIND: files::Kind = files::Kind {
+    name: "a rotordrop figure",
+    begins_with: "<svg",
+};
+
+/// Writes through a temporary file beside `path` and renames it into place, so readers never
+/// see a partial file.
+fn write_atomic(path: &Path, kind: files::Kind, bytes: &[u8]) -> crate::Result<()> {
+    files::replace(path, kind, |out| out.write_all(bytes))
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ use super::command::{refuse_unread_overrides, Command};
 use crate::measure::simulate;
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
-use crate::simulation::{write_trace, Sample};
+use crate::simulation::{begin_trace, write_trace, Sample};
 use crate::Result;
 
 /// The resolved problem and the metrics of its drop.
@@ -23,8 +23,11 @@ pub struct SingleDrop {
 pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop> {
     refuse_unread_overrides(doc, Command::Simulate)?;
     let problem = doc.resolve()?;
+    doc.refuse_idle_overrides(&problem)?;
+    // Before the drop, so that a trace that may not be written is refused at once.
+    let trace = trace.map(begin_trace).transpose()?;
     let result = simulate(&problem, trace.is_some())?;
-    if let Some(path) = trace {
+    if let Some(out) = trace {
         let planes: Vec<(&str, &[Sample])> = result
             .metrics
             .bearings
@@ -32,7 +35,7 @@ pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop>
             .zip(&result.traces)
             .map(|(b, t)| (b.plane.as_str(), t.as_slice()))
             .collect();
-        write_trace(path, &planes)?;
+        write_trace(out, &planes)?;
     }
     Ok(SingleDrop {
         problem,

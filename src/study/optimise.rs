@@ -295,6 +295,8 @@ fn search(
         }
     })
     .with_penalty(penalty)?
+    // The objective is a load ratio plus non-negative penalties.
+    .with_least_objective(0.0)
     .with_log(log, identity)?
     .with_progress(|p| {
         observer.observe(&Event::Evaluations {
@@ -397,6 +399,7 @@ fn optimize_robust(
         )
     })
     .with_penalty(study.objective.failure_penalty)?
+    .with_least_objective(0.0)
     .with_log(&verified_log, &identity)?;
     let generated = generate(
         study.starting_cases(),

@@ -235,9 +235,21 @@ pub(super) fn axes(
             at.set_f64(key, end, &format!("{}, {field}", doc.origin()))?;
             at.resolve()?;
         }
-        let periodic = range
-            .periodic
-            .unwrap_or_else(|| periodic_by_default(key, range.min, range.max));
+        let one_turn = periodic_by_default(key, range.min, range.max);
+        if range.periodic == Some(true) && !one_turn {
+            return Err(bad(
+                ".periodic",
+                "true".into(),
+                format!(
+                    "true only for an angle (a `_deg` key) over one whole turn (max - min = \
+                     360): a periodic range wraps its end onto its start, which `{key}` over \
+                     [{}, {}] does not repeat; leave it out",
+                    compact_number(range.min),
+                    compact_number(range.max)
+                ),
+            ));
+        }
+        let periodic = range.periodic.unwrap_or(one_turn);
         let least = min_samples(key, range.min, range.max, periodic, base);
         let samples = range.samples.unwrap_or(least);
         if samples < least || samples > MAX_RANGE_SAMPLES {

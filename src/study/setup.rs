@@ -13,7 +13,8 @@ use super::tolerance::MAX_TOLERANCED;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{
-    compact_number, is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS,
+    compact_number, is_buffer_key, is_machine_key, BufferKind, Problem, ProblemDoc, Scenario,
+    MACHINE_SECTIONS, NO_BUFFER_IGNORES,
 };
 use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
@@ -101,6 +102,7 @@ impl Study {
             doc,
             results_dir: "results".into(),
         };
+        study.refuse_idle_keys(&spec)?;
         study.check_design()?;
         study.check_robust()?;
         if let Some(sweep) = &study.sweep {
@@ -128,6 +130,36 @@ impl Study {
         // After each scenario alone, so that a bad scenario value is blamed on itself.
         study.check_design_corners()?;
         Ok(study)
+    }
+
+    /// Refuses overrides, design variables, sweep axes and scenario keys that change nothing
+    /// of this machine (a buffer key without a buffer).
+    fn refuse_idle_keys(&self, spec: &ScenarioSpec) -> Result<()> {
+        self.doc.refuse_idle_overrides(&self.base)?;
+        if self.base.model.buffer != BufferKind::None {
+            return Ok(());
+        }
+        let design = self.design.variable.iter().enumerate();
+        let design = design.map(|(i, v)| (format!("design.variable[{i}].key"), v.key.as_str()));
+        let axes = self.sweep.iter().flat_map(|s| s.axis.iter().enumerate());
+        let axes = axes.map(|(i, a)| (format!("sweep.axis[{i}].key"), a.key.as_str()));
+        let varied = spec
+            .vary
+            .keys()
+            .map(|k| (format!("scenarios.vary.{k}"), k.as_str()));
+        match design
+            .chain(axes)
+            .chain(varied)
+            .find(|(_, key)| is_buffer_key(key))
+        {
+            Some((field, key)) => Err(Error::invalid(
+                self.doc.origin_of(&field),
+                field,
+                key,
+                NO_BUFFER_IGNORES,
+            )),
+            None => Ok(()),
+        }
     }
 
     fn check_design(&self) -> Result<()> {
@@ -492,12 +524,7 @@ impl Study {
 /// Creates the directory a results file goes in.
 pub(super) fn create_parent(path: &Path) -> Result<()> {
     match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => {
-            std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-                path: dir.to_path_buf(),
-                source,
-            })
-        }
+        Some(dir) if !dir.as_os_str().is_empty() => crate::files::create_dir(dir),
         _ => Ok(()),
     }
 }

@@ -8,7 +8,7 @@ use super::grid::Case;
 use super::shard::Shard;
 use super::store::{Row, Store};
 use crate::progress::{Event, Observer};
-use crate::Result;
+use crate::{Error, Result};
 
 /// What a run did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,6 +51,10 @@ where
         total,
     });
     let outcome = pending.par_iter().try_for_each(|case| {
+        // An error ends the parallel loop at once: no worker starts another case after it.
+        if observer.should_stop() {
+            return Err(Error::Stopped);
+        }
         store.append(case, evaluate(case))?;
         let done = done.fetch_add(1, Ordering::Relaxed) + 1;
         observer.observe(&Event::Cases { done, total });

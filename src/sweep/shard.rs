@@ -153,10 +153,20 @@ impl ShardEnv {
                 Some(text) => number("SLURM_ARRAY_TASK_MIN", text)?,
                 None => 1,
             };
-            let step = match &self.slurm_task_step {
-                Some(text) => number("SLURM_ARRAY_TASK_STEP", text)?.max(1),
-                None => 1,
-            };
+            let step =
+                match &self.slurm_task_step {
+                    Some(text) => match number("SLURM_ARRAY_TASK_STEP", text)? {
+                        0 => return Err(Error::invalid(
+                            ENV_ORIGIN,
+                            "SLURM_ARRAY_TASK_STEP",
+                            text,
+                            "the stride of the array's task ids, 1 or more (Slurm sets it only \
+                             for `--array=A-B:STEP`); unset it, or pass --shard I/N",
+                        )),
+                        step => step,
+                    },
+                    None => 1,
+                };
             let offset = id
                 .checked_sub(min)
                 .filter(|o| o % step == 0)

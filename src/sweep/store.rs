@@ -5,13 +5,13 @@
 //! header `case_id,<axis keys>,scenario,<columns>`, then one row per case in completion order.
 
 use std::collections::{HashMap, HashSet};
-use std::fs::{self, File, OpenOptions};
-use std::io::{ErrorKind, Write};
+use std::fs::File;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use super::grid::{check_label, Case, RESERVED_COLUMNS};
-use crate::{Error, Result};
+use crate::{files, Error, Result};
 
 /// What the caller computed for one case: one cell per column, in column order.
 ///
@@ -178,7 +178,7 @@ pub fn load_checked(
 
 /// Reads and parses a results file, every row's cells checked with `check`.
 pub(crate) fn read_parsed(path: &Path, check: Option<CellCheck>) -> Result<Parsed> {
-    let bytes = fs::read(path).map_err(|source| io_error(path, source))?;
+    let bytes = files::read(path, files::RESULTS_LIMIT_BYTES)?;
     parse(path, &bytes, check)
 }
 
@@ -189,6 +189,8 @@ pub(crate) struct Parsed {
     lines: Vec<u64>,
     /// Length of the part of the file made of whole lines.
     complete_len: usize,
+    /// Whether the file ends in a row cut short (by a run killed mid-write), left out above.
+    pub(crate) cut_short: bool,
 }
 
 impl Parsed {
@@ -341,6 +343,7 @@ fn parse(path: &Path, bytes: &[u8], check: Option<CellCheck>) -> Result<Parsed> 
         table: SweepTable { header, rows },
         lines,
         complete_len,
+        cut_short: complete_len < bytes.len(),
     })
 }
 
@@ -368,35 +371,37 @@ fn contradiction(case: &Case, axis_keys: &[String], row: &StoredRow) -> Option<S
     None
 }
 
-/// Writes a complete results file in one step: readers see the old file or the new one, never
-/// a part.
-pub(crate) fn write_table(path: &Path, header: &TableHeader, rows: &[StoredRow]) -> Result<()> {
-    let file_name = path.file_name().map_or_else(
-        || "results".into(),
-        |name| name.to_string_lossy().into_owned(),
-    );
-    let partial = path.with_file_name(format!(".{file_name}.partial"));
-    let mut file = File::create(&partial).map_err(|source| io_error(&partial, source))?;
-    file.write_all(header.comment_line().as_bytes())
-        .map_err(|source| io_error(&partial, source))?;
-    let mut writer = csv_writer(file);
-    writer
-        .write_record(header.csv_fields())
-        .map_err(|e| csv_write_error(&partial, e))?;
-    for row in rows {
-        writer
-            .write_record(row.record())
-            .map_err(|e| csv_write_error(&partial, e))?;
-    }
-    let file = writer
-        .into_inner()
-        .map_err(|e| io_error(&partial, e.into_error()))?;
-    file.sync_all()
-        .map_err(|source| io_error(&partial, source))?;
-    fs::rename(&partial, path).map_err(|source| io_error(path, source))
+/// What every results file begins with, so that only a results file is ever replaced by one.
+const RESULTS_KIND: files::Kind = files::Kind {
+    name: "a rotordrop sweep results file",
+    begins_with: MAGIC,
+};
+
+/// Begins replacing the results file `path`: refused unless it is missing, empty or a results
+/// file; its lock is held until [`write_table`] is done.
+pub(crate) fn begin_table(path: &Path) -> Result<files::Replacement> {
+    files::Replacement::begin(path, RESULTS_KIND)
 }
 
-fn csv_writer(file: File) -> csv::Writer<File> {
+/// Writes a complete results file in one step: readers see the old file or the new one, never
+/// a part.
+pub(crate) fn write_table(
+    output: files::Replacement,
+    header: &TableHeader,
+    rows: &[StoredRow],
+) -> Result<()> {
+    output.commit(|out| {
+        out.write_all(header.comment_line().as_bytes())?;
+        let mut writer = csv_writer(out);
+        writer.write_record(header.csv_fields())?;
+        for row in rows {
+            writer.write_record(row.record())?;
+        }
+        writer.flush()
+    })
+}
+
+fn csv_writer<W: Write>(file: W) -> csv::Writer<W> {
     csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(file)
@@ -421,7 +426,7 @@ pub struct Store {
     path: PathBuf,
     header: TableHeader,
     inner: Mutex<Appender>,
-    _lock: crate::lock::FileLock,
+    _lock: files::FileLock,
 }
 
 struct Appender {
@@ -441,14 +446,20 @@ impl Store {
         check: Option<CellCheck>,
         cases: Option<&[Case]>,
     ) -> Result<Store> {
-        let lock = crate::lock::FileLock::acquire(path)?;
-        let existing = match fs::read(path) {
-            Ok(bytes) => bytes,
-            Err(e) if e.kind() == ErrorKind::NotFound => Vec::new(),
-            Err(source) => return Err(io_error(path, source)),
-        };
+        let mut output = files::Exclusive::open(path)?;
+        let existing = output.read_all(files::RESULTS_LIMIT_BYTES)?;
+        let io = |source| io_error(path, source);
         let done = if existing.is_empty() {
-            write_table(path, &header, &[])?;
+            // Written in place, not renamed over: the lock is on this very file.
+            output
+                .file()
+                .write_all(header.comment_line().as_bytes())
+                .map_err(io)?;
+            let mut writer = csv_writer(output.file());
+            writer
+                .write_record(header.csv_fields())
+                .and_then(|()| writer.flush().map_err(csv::Error::from))
+                .map_err(|e| csv_write_error(path, e))?;
             HashSet::new()
         } else {
             let parsed = parse(path, &existing, check)?;
@@ -469,11 +480,10 @@ impl Store {
                 parsed.check_cases(path, cases)?;
             }
             if parsed.complete_len < existing.len() {
-                OpenOptions::new()
-                    .write(true)
-                    .open(path)
-                    .and_then(|file| file.set_len(parsed.complete_len as u64))
-                    .map_err(|source| io_error(path, source))?;
+                output
+                    .file()
+                    .set_len(parsed.complete_len as u64)
+                    .map_err(io)?;
             }
             parsed
                 .table
@@ -482,10 +492,7 @@ impl Store {
                 .map(|row| row.case_id)
                 .collect()
         };
-        let file = OpenOptions::new()
-            .append(true)
-            .open(path)
-            .map_err(|source| io_error(path, source))?;
+        let (file, lock) = output.into_parts();
         Ok(Store {
             path: path.to_path_buf(),
             header,
