@@ -5,9 +5,14 @@
 use crate::metrics::{Accumulator, BearingMetrics, Metrics, ValidityWarning, WarningKind};
 use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
+use crate::model::two_plane::levitated::LevitatedTwoPlane;
 use crate::model::{idx, DropModel, State, N};
-use crate::problem::{AccuracyGuard, Problem, TwoPlane, Until};
-use crate::simulation::{initial_state, integrate_drop, Integration, Sample};
+use crate::problem::{
+    compact_number, AccuracyGuard, BufferKind, Problem, ProblemDoc, TwoPlane, Until,
+};
+use crate::simulation::{
+    initial_state, integrate_drop, Integration, Sample, DIVERGED_PENETRATION_CLEARANCES,
+};
 use crate::Result;
 
 pub mod spindown;
@@ -54,6 +59,91 @@ pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
     }
     let steady = SteadyState::of(problem);
     simulate_from(problem, initial_state(problem, &steady), record_trace)
+}
+
+/// Refuses a machine that cannot be levitated, naming its keys (exit code 2): the AMBs cannot
+/// hold the rotor's weight inside its travel to the catcher bearing (the static sag of eq. 1
+/// reaches the clearances `c` + `s`), or the levitated orbit reaches so far beyond them that
+/// the drop would start diverged (`simulation::DIVERGED_PENETRATION_CLEARANCES`). A levitated
+/// orbit that only touches is a design's fault, judged by the `pre_drop_contact` constraint,
+/// not an input error.
+pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
+    // (plane, the rotor's static sag, its sag and orbit, its travel to the catcher bearing,
+    // the key of that travel's first clearance) at every bearing plane.
+    let mut gaps: Vec<(String, f64, f64, f64, String)> = Vec::new();
+    let travel = |plane: &Problem| match plane.model.buffer {
+        BufferKind::Elastic => plane.sleeve.race_clearance_m + plane.buffer.rotor_clearance_m,
+        BufferKind::None => plane.sleeve.race_clearance_m,
+    };
+    match &problem.two_plane {
+        None => {
+            let steady = SteadyState::of(problem);
+            gaps.push((
+                String::new(),
+                steady.rotor_sag_m.abs(),
+                steady.rotor_sag_m.abs() + steady.rotor_orbit.norm(),
+                travel(problem),
+                "sleeve.race_clearance_m".into(),
+            ));
+        }
+        Some(machine) => {
+            let steady = LevitatedTwoPlane::new(machine, &problem.model).steady_state();
+            for (k, name) in ["a", "b"].into_iter().enumerate() {
+                let plane = machine.plane_problem(problem, k);
+                let (sag, orbit) = steady.rotor_at(k);
+                gaps.push((
+                    format!("bearing plane {name}: "),
+                    sag.abs(),
+                    sag.abs() + orbit.norm(),
+                    travel(&plane),
+                    format!("two_plane.{name}.sleeve.race_clearance_m"),
+                ));
+            }
+        }
+    }
+    let holding = if problem.two_plane.is_some() {
+        "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m"
+    } else {
+        "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m"
+    };
+    for (plane, sag, reach, clearance, key) in gaps {
+        let limit = (1.0 + DIVERGED_PENETRATION_CLEARANCES) * clearance;
+        let why = if !sag.is_finite() || sag >= clearance {
+            format!(
+                "{plane}the AMBs cannot levitate the rotor: its static sag under gravity, {} m \
+                 (from {holding}), reaches its travel to the catcher bearing, {} m, so the rotor would rest on \
+                 the catcher bearing before any drop; stiffen the AMB, lighten the rotor or \
+                 check the units",
+                compact_number(sag),
+                compact_number(clearance)
+            )
+        } else if !reach.is_finite() || reach >= limit {
+            format!(
+                "{plane}the levitated orbit (static sag and unbalance response) reaches {} m, \
+                 more than {DIVERGED_PENETRATION_CLEARANCES} times beyond its travel to the \
+                 catcher bearing, {} m, so no drop can start from it; check rotor.eccentricity_m, rotor.speed_rpm \
+                 and the AMB's stiffness and damping",
+                compact_number(reach),
+                compact_number(clearance)
+            )
+        } else {
+            continue;
+        };
+        // What holds the rotor up, and the clearance: the one changed last is blamed.
+        let mut keys = vec![key.as_str(), "rotor.mass_kg", "amb.stiffness_n_per_m"];
+        match problem.two_plane {
+            None => keys.push("sleeve.mass_kg"),
+            Some(_) => keys.extend([
+                "two_plane.a.amb_position_m",
+                "two_plane.b.amb_position_m",
+                "two_plane.a.amb.stiffness_n_per_m",
+                "two_plane.b.amb.stiffness_n_per_m",
+                "two_plane.mass_centre_m",
+            ]),
+        }
+        return Err(doc.invalid(doc.blame(&keys), why));
+    }
+    Ok(())
 }
 
 /// Simulates the drop phase of the planar rotor of `problem` from an arbitrary state `y0`

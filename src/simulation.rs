@@ -23,7 +23,7 @@ use crate::{Error, Result};
 mod ode;
 
 /// A penetration this many clearances deep means the run has left any physical meaning.
-const DIVERGED_PENETRATION_CLEARANCES: f64 = 10.0;
+pub const DIVERGED_PENETRATION_CLEARANCES: f64 = 10.0;
 
 /// One sample of the time history.
 #[derive(Debug, Clone, Copy)]

@@ -48,7 +48,26 @@ fn wrong_type_names_the_key_and_value() {
     });
     assert_input_error(
         &["simulate", &path],
-        &[&path, "line 6", "rotor.mass_kg", "\"heavy\"", "f64"],
+        &[
+            &path,
+            "line 6",
+            "rotor.mass_kg",
+            "\"heavy\"",
+            "must be a number",
+        ],
+    );
+    // In the words of a problem file, not of the deserialiser.
+    let out = rotordrop(&["simulate", &path]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("f64"));
+    let paper = common::problem_path("paper.toml");
+    assert_input_error(
+        &[
+            "simulate",
+            paper.to_str().unwrap(),
+            "--set",
+            "model.friction=5",
+        ],
+        &["model.friction", "must be one of its names"],
     );
 }
 
@@ -355,4 +374,92 @@ fn a_reader_closing_the_pipe_early_is_not_a_crash() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{:?}: {stderr}", output.status);
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn an_error_on_a_closed_stderr_exits_with_its_code_and_no_panic() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(["simulate", "no/such/problem.toml"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Closing the read end makes every write to stderr fail with a broken pipe.
+    drop(child.stderr.take());
+    assert_eq!(child.wait().unwrap().code(), Some(2));
+}
+
+#[test]
+fn negative_counts_are_named_as_not_whole_numbers() {
+    let paper = common::problem_path("paper.toml");
+    for option in ["--seed", "--max-evals"] {
+        assert_input_error(
+            &["optimize", paper.to_str().unwrap(), option, "-1"],
+            &[option, "`-1` is not a whole number"],
+        );
+    }
+}
+
+#[test]
+fn outputs_under_a_file_or_onto_a_file_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("f");
+    std::fs::write(&file, "mine").unwrap();
+    let paper = common::problem_path("paper.toml");
+    let paper = paper.to_str().unwrap();
+    let under = file.join("x.csv");
+    assert_input_error(
+        &["simulate", paper, "--trace", under.to_str().unwrap()],
+        &["is a file, not a directory"],
+    );
+    // The report's directory is a file: refused at once, not after the whole study.
+    let start = std::time::Instant::now();
+    assert_input_error(
+        &["report", paper, "--out", file.to_str().unwrap()],
+        &["is a file, not a directory"],
+    );
+    assert!(start.elapsed() < std::time::Duration::from_secs(20));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+}
+
+#[test]
+fn results_files_that_cannot_be_used_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = dir.path().join("empty.csv");
+    std::fs::write(&empty, "").unwrap();
+    let notes = dir.path().join("notes.txt");
+    std::fs::write(&notes, "my notes\n").unwrap();
+    let out = dir.path().join("out.csv");
+    for input in [&notes, &empty] {
+        assert_input_error(
+            &[
+                "merge",
+                input.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[&input.display().to_string()],
+        );
+    }
+    // A results file may not replace a file that is not one.
+    let small = common::extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let shard = dir.path().join("shard.csv");
+    let run = rotordrop(&[
+        "sweep",
+        small.to_str().unwrap(),
+        "--out",
+        shard.to_str().unwrap(),
+    ]);
+    assert!(run.status.success());
+    assert_input_error(
+        &[
+            "merge",
+            shard.to_str().unwrap(),
+            "--out",
+            notes.to_str().unwrap(),
+        ],
+        &["not a rotordrop sweep results file"],
+    );
+    assert_eq!(std::fs::read_to_string(&notes).unwrap(), "my notes\n");
 }

@@ -9,6 +9,7 @@
 
 mod common;
 
+use std::os::unix::fs::FileTypeExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -222,4 +223,180 @@ fn optimisations_killed_at_random_points_resume_to_the_uninterrupted_best() {
         interrupted >= MID_RUN,
         "only {interrupted} of {KILLS} kills landed mid-run"
     );
+}
+
+/// Runs `simulate` with `args` in `dir` with a deadline, so that a blocking open fails the
+/// test instead of hanging it; returns the exit code and stderr.
+fn simulate_within(dir: &Path, args: &[&str], deadline: Duration) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .arg("simulate")
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > deadline {
+            child.kill().unwrap();
+            panic!("simulate {args:?} still running after {deadline:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A short drop of the paper's problem, cheap enough to run many times.
+fn short_drop(dir: &Path) -> String {
+    common::extending_paper(dir, "short.toml", "[simulation]\nduration_s = 0.01\n")
+        .display()
+        .to_string()
+}
+
+#[test]
+fn a_fifo_or_a_never_ending_device_as_problem_file_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("p.toml");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let extends = dir.path().join("extends-fifo.toml");
+    std::fs::write(&extends, "extends = \"p.toml\"\n").unwrap();
+    for problem in [
+        fifo.to_str().unwrap(),
+        "/dev/zero",
+        extends.to_str().unwrap(),
+    ] {
+        let (code, stderr) = simulate_within(dir.path(), &[problem], Duration::from_secs(20));
+        assert_eq!(code, Some(2), "{problem}: {stderr}");
+        assert!(stderr.contains("not a regular file"), "{problem}: {stderr}");
+    }
+}
+
+#[test]
+fn a_trace_is_written_through_a_link_and_never_over_a_device_an_input_or_a_stranger() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = short_drop(dir.path());
+    let run = |trace: &Path| {
+        simulate_within(
+            dir.path(),
+            &[&problem, "--trace", trace.to_str().unwrap()],
+            Duration::from_secs(60),
+        )
+    };
+
+    // Through a symbolic link: the target is written, the link stays a link.
+    let target = dir.path().join("target.csv");
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink("target.csv", &link).unwrap();
+    assert_eq!(run(&link).0, Some(0));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&target)
+        .unwrap()
+        .starts_with("t_s,"));
+
+    // An unrelated `.partial` beside the trace is neither used nor removed.
+    let partial = dir.path().join("target.csv.partial");
+    std::fs::write(&partial, "keep me").unwrap();
+    assert_eq!(run(&target).0, Some(0));
+    assert_eq!(std::fs::read_to_string(&partial).unwrap(), "keep me");
+
+    // The problem file itself, and a file that is not a trace, are left as they were.
+    let problem_text = std::fs::read_to_string(&problem).unwrap();
+    let (code, stderr) = run(Path::new(&problem));
+    assert_eq!(code, Some(2), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&problem).unwrap(), problem_text);
+    let notes = dir.path().join("notes.csv");
+    std::fs::write(&notes, "my notes\n").unwrap();
+    let (code, stderr) = run(&notes);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("not a rotordrop trace CSV"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&notes).unwrap(), "my notes\n");
+
+    // A FIFO and, as root, a device node of its own (never the system's /dev/full).
+    let fifo = dir.path().join("fifo.csv");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let (code, stderr) = run(&fifo);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    let full = dir.path().join("full");
+    let made = Command::new("mknod")
+        .arg(&full)
+        .args(["c", "1", "7"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if made {
+        let (code, stderr) = run(&full);
+        assert_eq!(code, Some(2), "{stderr}");
+        assert!(stderr.contains("character device"), "{stderr}");
+        assert!(std::fs::symlink_metadata(&full)
+            .unwrap()
+            .file_type()
+            .is_char_device());
+    }
+    let leftovers: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".partial") && n != "target.csv.partial")
+        .collect();
+    assert!(leftovers.is_empty(), "temporaries left: {leftovers:?}");
+}
+
+#[test]
+fn two_simulations_tracing_one_file_leave_one_whole_trace() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = short_drop(dir.path());
+    let trace = dir.path().join("t.csv");
+    let spawn = |kf: &str| {
+        Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+            .args([
+                "simulate",
+                &problem,
+                "--kf",
+                kf,
+                "--trace",
+                trace.to_str().unwrap(),
+            ])
+            .current_dir(dir.path())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    for _ in 0..5 {
+        let (a, b) = (spawn("1e6"), spawn("2e6"));
+        for child in [a, b] {
+            let out = child.wait_with_output().unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                out.status.success() || (out.status.code() == Some(2) && stderr.contains("in use")),
+                "{stderr}"
+            );
+        }
+        let text = std::fs::read_to_string(&trace).unwrap();
+        let columns = text.lines().next().unwrap().split(',').count();
+        assert!(text.ends_with('\n'));
+        assert!(
+            text.lines().all(|l| l.split(',').count() == columns),
+            "a torn line"
+        );
+    }
 }

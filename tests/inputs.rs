@@ -620,6 +620,19 @@ fn sorted_rows(path: &Path) -> Vec<String> {
 /// Starts a sweep of `problem` into `out`, waits until it holds the lock, then runs a second
 /// sweep on the same file and checks it is refused; returns after the first has finished.
 fn second_writer_is_refused(dir: &Path, problem: &str, out: &Path) {
+    second_writer_by_another_name_is_refused(dir, problem, out, out, None);
+}
+
+/// As [`second_writer_is_refused`], the second sweep writing through `other`, another name of
+/// `out` (itself, a symbolic link or a hard link), made by `link` once the first holds `out`;
+/// the second's message names the file in use (a link's target) and the holder.
+fn second_writer_by_another_name_is_refused(
+    dir: &Path,
+    problem: &str,
+    out: &Path,
+    other: &Path,
+    link: Option<&dyn Fn()>,
+) {
     let lock = rotordrop::files::lock_path(out);
     let mut first = Command::new(env!("CARGO_BIN_EXE_rotordrop"))
         .args(["sweep", problem, "--out", out.to_str().unwrap()])
@@ -633,15 +646,24 @@ fn second_writer_is_refused(dir: &Path, problem: &str, out: &Path) {
         assert!(start.elapsed() < Duration::from_secs(20), "no lock taken");
         std::thread::sleep(Duration::from_millis(2));
     }
-    let second = rotordrop_in(dir, &["sweep", problem, "--out", out.to_str().unwrap()]);
+    if let Some(link) = link {
+        link();
+    }
+    let second = rotordrop_in(dir, &["sweep", problem, "--out", other.to_str().unwrap()]);
     assert!(first.wait().unwrap().success());
+    let symlink = std::fs::symlink_metadata(other).is_ok_and(|m| m.file_type().is_symlink());
+    let (named, holder) = if symlink || other == out {
+        (out, format!("in use by rotordrop pid {}", first.id()))
+    } else {
+        (
+            other,
+            "in use by another process, through another name of this file".to_string(),
+        )
+    };
     assert_input_failure(
         &second,
         "second writer",
-        &[
-            &out.display().to_string(),
-            &format!("in use by rotordrop pid {}", first.id()),
-        ],
+        &[&named.display().to_string(), &holder],
     );
     assert!(!lock.exists(), "the finished sweep left its lock file");
 }
@@ -681,6 +703,121 @@ fn two_sweeps_on_one_file_neither_double_nor_lose_a_row() {
     assert!(half.status.success());
     second_writer_is_refused(dir.path(), problem, &resumed);
     assert_eq!(sorted_rows(&resumed), expected);
+}
+
+#[test]
+fn a_second_sweep_through_a_link_or_a_hard_link_meets_the_first_ones_lock() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "slow.toml", &slow_sweep());
+    let problem = problem.to_str().unwrap();
+    let reference = dir.path().join("reference.csv");
+    let run = rotordrop_in(
+        dir.path(),
+        &["sweep", problem, "--out", reference.to_str().unwrap()],
+    );
+    assert!(run.status.success());
+    let expected = sorted_rows(&reference);
+
+    let out = dir.path().join("by-link.csv");
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink(&out, &link).unwrap();
+    second_writer_by_another_name_is_refused(dir.path(), problem, &out, &link, None);
+    assert_eq!(sorted_rows(&out), expected);
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+
+    // A hard link can only be made once the file exists: once the first sweep holds it.
+    let out = dir.path().join("by-hard-link.csv");
+    let hard = dir.path().join("hard.csv");
+    let make = || std::fs::hard_link(&out, &hard).unwrap();
+    second_writer_by_another_name_is_refused(dir.path(), problem, &out, &hard, Some(&make));
+    assert_eq!(sorted_rows(&out), expected);
+    assert_eq!(sorted_rows(&hard), expected, "one file under two names");
+}
+
+#[test]
+fn a_buffer_key_on_a_machine_without_a_buffer_is_refused_as_doing_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "none.toml", "[model]\nbuffer = \"none\"\n");
+    let problem = problem.to_str().unwrap();
+    for option in [
+        &["--kf", "1e6"][..],
+        &["--cf", "100"],
+        &["--set", "buffer.rotor_clearance_m=1e-4"],
+    ] {
+        let mut args = vec!["simulate", problem];
+        args.extend_from_slice(option);
+        let out = rotordrop_in(dir.path(), &args);
+        assert_input_failure(&out, &format!("{option:?}"), &["model.buffer = \"none\""]);
+    }
+    // paper.toml's design variables and sweep axes are the buffer's: they would change nothing.
+    for command in ["sweep", "optimize"] {
+        let out = rotordrop_in(dir.path(), &[command, problem]);
+        assert_input_failure(
+            &out,
+            command,
+            &["buffer.stiffness_n_per_m", "changes nothing"],
+        );
+    }
+}
+
+#[test]
+fn deep_set_keys_and_values_are_refused_without_a_crash() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::problem_path("paper.toml");
+    let paper = paper.to_str().unwrap();
+    let deep_key = format!("--set=rotor{}=1", ".x".repeat(50_000));
+    let deep_value = format!(
+        "--set=rotor.mass_kg={}1{}",
+        "[".repeat(50_000),
+        "]".repeat(50_000)
+    );
+    for (what, option, needle) in [
+        ("key", deep_key.as_str(), "dotted parts"),
+        ("value", deep_value.as_str(), "nested at most"),
+        ("comment", "--set=rotor.mass_kg #=5", "a key is parts of"),
+        (
+            "huge",
+            "--set=rotor.mass_kg=1e400",
+            "too large for a 64-bit float",
+        ),
+    ] {
+        let out = rotordrop_in(dir.path(), &["simulate", paper, option]);
+        assert_input_failure(&out, what, &[needle]);
+    }
+}
+
+#[test]
+fn a_set_key_that_creates_a_table_is_blamed_on_the_option() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::problem_path("paper.toml");
+    let out = rotordrop_in(
+        dir.path(),
+        &[
+            "simulate",
+            paper.to_str().unwrap(),
+            "--set",
+            "buffer.foo.bar=1",
+        ],
+    );
+    let stderr = assert_input_failure(&out, "new table", &["--set", "buffer.foo"]);
+    assert!(!stderr.contains("paper.toml"), "{stderr}");
+}
+
+#[test]
+fn a_machine_the_ambs_cannot_levitate_is_refused_naming_its_keys() {
+    for body in ["[amb]\nstiffness_n_per_m = 1e4", "[rotor]\nmass_kg = 1e5"] {
+        let dir = tempfile::tempdir().unwrap();
+        let problem = extending_paper(dir.path(), "sag.toml", body);
+        let out = rotordrop_in(dir.path(), &["simulate", problem.to_str().unwrap()]);
+        assert_input_failure(
+            &out,
+            body,
+            &["cannot levitate", "static sag", "amb.stiffness_n_per_m"],
+        );
+    }
 }
 
 #[test]

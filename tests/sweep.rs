@@ -373,3 +373,50 @@ fn thread_count_does_not_change_the_results() {
     };
     assert_eq!(by_threads(1), by_threads(2));
 }
+
+#[test]
+fn merge_refuses_inputs_that_disagree_and_names_a_cut_short_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let mine = dir.path().join("mine.csv");
+    sweep_into(&mine, Shard::ALL, evaluate);
+    let text = fs::read_to_string(&mine).unwrap();
+    let out = dir.path().join("out.csv");
+
+    // The same cases with other numbers: a conflict, counted and named, and nothing written.
+    let other = dir.path().join("other.csv");
+    let changed = |cells: &str| {
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        for line in lines.iter_mut().skip(2).take(3) {
+            let (row, _) = line.rsplit_once(',').unwrap();
+            *line = format!("{row},{cells}");
+        }
+        lines.join("\n") + "\n"
+    };
+    fs::write(&other, changed("edited")).unwrap();
+    let (_, message) = results_error(merge(&[&mine, &other], &out, None, None).unwrap_err());
+    assert!(
+        message.contains("3 cases are stored with different numbers"),
+        "{message}"
+    );
+    let first_id = text.lines().nth(2).unwrap().split(',').next().unwrap();
+    assert!(message.contains(first_id), "{message}");
+    assert!(!out.exists());
+
+    // One case index under two ids: files of different grids.
+    let renamed = dir.path().join("renamed.csv");
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let (id, rest) = lines[2].split_once(',').unwrap();
+    let (index, _) = id.split_once('-').unwrap();
+    lines[2] = format!("{index}-deadbeefdeadbeef,{rest}");
+    let kept: Vec<String> = lines[..3].to_vec();
+    fs::write(&renamed, kept.join("\n") + "\n").unwrap();
+    let (_, message) = results_error(merge(&[&mine, &renamed], &out, None, None).unwrap_err());
+    assert!(message.contains("different grids"), "{message}");
+
+    // A last row cut short is left out and said, even without the case list.
+    let cut = dir.path().join("cut.csv");
+    fs::write(&cut, format!("{text}{}", &lines[3][..10])).unwrap();
+    let summary = merge(&[&cut], &out, None, None).unwrap();
+    assert_eq!(summary.cut_short, vec![cut.clone()]);
+    assert!(summary.to_string().contains("cut short"), "{summary}");
+}

@@ -1,6 +1,7 @@
 """Errors reach Python as the command line reports them: bad input as `InputError` (a
 `ValueError`) with the exit-2 message, a failed drop as `SimulationError` with its cause."""
 
+import os
 import re
 
 import pytest
@@ -75,12 +76,53 @@ def test_a_failed_drop_raises_simulation_error_with_its_cause_and_time(run_cli):
     assert 0 < error.time_s < 0.1
 
 
-def test_an_unusable_results_file_raises_an_error_naming_it(small, tmp_path):
+@pytest.mark.parametrize("text", ["not a sweep file\n", "# rotordrop sweep format=1 junk\n"])
+def test_an_unusable_results_file_is_an_input_error_naming_it(small, tmp_path, text):
     rows = tmp_path / "s.csv"
-    rows.write_text("not a sweep file\n", encoding="utf-8")
-    with pytest.raises(rotordrop.RotordropError) as raised:
+    rows.write_text(text, encoding="utf-8")
+    with pytest.raises(rotordrop.InputError) as raised:
         rotordrop.load(small).sweep(out=rows, progress=False)
     assert str(rows) in str(raised.value)
+
+
+@pytest.mark.parametrize("overrides", [
+    {"rotor" + ".x" * 50_000: 1},
+    {"rotor.mass_kg=6 #": 5},
+    {"rotor.mass_kg": [[[[[[[[[[[[1]]]]]]]]]]]]},
+])
+def test_deep_or_malformed_overrides_are_input_errors_not_crashes(overrides):
+    with pytest.raises(rotordrop.InputError):
+        rotordrop.load(PAPER).with_(**overrides)
+
+
+def test_a_deeply_nested_value_is_an_input_error_not_a_crash():
+    value = 1
+    for _ in range(100_000):
+        value = [value]
+    with pytest.raises(rotordrop.InputError, match="nested at most"):
+        rotordrop.load(PAPER).with_(**{"rotor.mass_kg": value})
+
+
+@pytest.mark.parametrize("name, value", [("seed", -1), ("seed", 2**64), ("max_evals", -1)])
+def test_an_integer_argument_out_of_range_names_its_parameter(small, tmp_path, name, value):
+    with pytest.raises(ValueError, match=name):
+        rotordrop.load(small).optimize(**{name: value}, log=tmp_path / "o.jsonl")
+
+
+def test_a_raising_callback_stops_the_sweep_at_the_cases_under_way(small, tmp_path):
+    class Enough(Exception):
+        pass
+
+    def callback(event):
+        if event["kind"] == "cases" and event["done"] >= 1:
+            raise Enough()
+
+    out = tmp_path / "s.csv"
+    with pytest.raises(Enough):
+        rotordrop.load(small).sweep(out=out, progress=callback)
+    rows = out.read_text(encoding="utf-8").splitlines()[2:]
+    # One case finished, and at most one more per worker thread was under way.
+    assert 1 <= len(rows) <= 1 + os.cpu_count()
 
 
 def test_an_exception_in_the_progress_callback_stops_the_run_and_is_raised(small, tmp_path):

@@ -187,15 +187,24 @@ pub fn output_target(path: &Path) -> Result<PathBuf> {
 /// Creates the directory `dir` and its parents, with a clear message when a part of it is a
 /// file.
 pub fn create_dir(dir: &Path) -> Result<()> {
-    if let Ok(m) = std::fs::metadata(dir) {
-        if !m.is_dir() {
-            return Err(refused(
-                dir,
-                "is a file, not a directory: give a directory, or remove the file",
-            ));
-        }
+    if is_dir_or_missing(dir)? {
+        return Ok(());
     }
     std::fs::create_dir_all(dir).map_err(|e| path_error(dir, e))
+}
+
+/// Whether `dir` is an existing directory (`true`) or nothing yet (`false`); refuses a file,
+/// and a path under a file.
+pub fn is_dir_or_missing(dir: &Path) -> Result<bool> {
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => Ok(true),
+        Ok(_) => Err(refused(
+            dir,
+            "is a file, not a directory: give a directory, or remove the file",
+        )),
+        Err(e) if e.kind() == ErrorKind::NotFound => Ok(false),
+        Err(e) => Err(path_error(dir, e)),
+    }
 }
 
 /// Takes the one-writer lock on an existing regular file itself, so that another name of the

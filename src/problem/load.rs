@@ -456,7 +456,41 @@ impl ProblemDoc {
                 "this key is required: add it to the problem file",
             );
         }
-        self.invalid(key, message.trim().to_string())
+        self.invalid(key, plain_type_error(message.trim()))
+    }
+}
+
+/// A type error of the deserialiser in the words of a problem file: `invalid type: string
+/// "fast", expected f64` becomes `must be a number, not a string`.
+fn plain_type_error(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("invalid type: ") else {
+        return message.to_string();
+    };
+    let (found, expected) = rest.split_once(", expected ").unwrap_or((rest, ""));
+    let found = match found.split_whitespace().next().unwrap_or(found) {
+        "string" => "a string",
+        "integer" | "floating" => "a number",
+        "boolean" => "a boolean",
+        "sequence" => "an array",
+        "map" => "a table",
+        // An enum read from anything but a string reports itself as a unit variant: the value
+        // itself is shown beside the key.
+        "unit" => "",
+        _ => found,
+    };
+    let expected = match expected {
+        "f64" | "f32" => "must be a number, in the key's unit".to_string(),
+        "u64" | "u32" | "usize" | "u8" | "u16" | "i64" | "i32" => {
+            "must be a whole number".to_string()
+        }
+        "a boolean" => "must be true or false".to_string(),
+        "string only" => "must be one of its names, as a quoted string".to_string(),
+        other => format!("must be {other}"),
+    };
+    if found.is_empty() {
+        expected
+    } else {
+        format!("{expected}, not {found}")
     }
 }
 

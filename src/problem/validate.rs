@@ -63,6 +63,9 @@ impl Rule {
     }
 }
 
+/// Slowest rest speed (rpm) a spin-down may run to: its cost rises steeply below it.
+const MIN_REST_SPEED_RPM: f64 = 1.0;
+
 /// An angle (deg): within one turn either way. A larger angle is refused rather than reduced:
 /// far beyond a turn its remainder has lost its digits (1e300 deg has no meaningful remainder).
 const ANGLE: Rule = Rule::Within(-360.0, 360.0);
@@ -415,11 +418,18 @@ impl Problem {
             (10..=10_000_000_000).contains(&sim.max_steps),
             "must be a whole number of steps from 10 to 1e10",
         )?;
-        c.num(
+        // The cost of the last revolutions rises steeply: on the paper's machine a spin-down to
+        // 1 rpm took 5 s, to 0.7 rpm more than 40 s and to 0.3 rpm more than 60 s (release
+        // build, two loaded cores; 10 and 30 rpm took 4 to 5 s).
+        c.require(
             "simulation.rest_speed_rpm",
-            sim.rest_speed_rpm,
-            Positive(2e5),
-            "rpm",
+            Rule::Within(MIN_REST_SPEED_RPM, 2e5).holds(sim.rest_speed_rpm),
+            format!(
+                "{}; below {MIN_REST_SPEED_RPM} rpm a spin-down's cost rises steeply (to 0.7 \
+                 rpm it takes ten times as long as to 1 rpm) for a rotor already at rest in \
+                 all but name",
+                Rule::Within(MIN_REST_SPEED_RPM, 2e5).describe("rpm")
+            ),
         )?;
         // The averaged model needs a check (30 ms of full dynamics) shorter than its interval.
         c.num(

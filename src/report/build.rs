@@ -40,6 +40,7 @@ pub struct ReportOutcome {
 /// optimiser evaluations not already in its results files, and telling `observer` how far
 /// it has got.
 pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Result<ReportOutcome> {
+    super::page::check_report_dir(dir)?;
     let results = gather(study, observer)?;
     let grid = results.grid.as_ref();
     let optimum = &results.optimum;

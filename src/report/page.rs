@@ -56,6 +56,17 @@ pub struct Figure {
     pub svg: String,
 }
 
+/// Checks that a report can be written into `dir` (a directory or nothing yet, its pages
+/// missing or a report's own), so that one that could not be is refused before its study
+/// runs; creates nothing.
+pub fn check_report_dir(dir: &Path) -> crate::Result<()> {
+    if !files::is_dir_or_missing(dir)? {
+        return Ok(());
+    }
+    files::Replacement::begin(&dir.join("report.md"), MARKDOWN_KIND)?;
+    files::Replacement::begin(&dir.join("index.html"), HTML_KIND).map(drop)
+}
+
 /// Writes `dir/index.html`, `dir/report.md` and `dir/figures/<id>.svg`, creating `dir` as
 /// needed. Every file is written to a temporary name and renamed into place, and the pages come
 /// last, so an interrupted run leaves either the previous page or the new one, never half of one.

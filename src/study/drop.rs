@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::command::{refuse_unread_overrides, Command};
-use crate::measure::simulate;
+use crate::measure::{check_levitation, simulate};
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
 use crate::simulation::{begin_trace, write_trace, Sample};
@@ -24,6 +24,7 @@ pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop>
     refuse_unread_overrides(doc, Command::Simulate)?;
     let problem = doc.resolve()?;
     doc.refuse_idle_overrides(&problem)?;
+    check_levitation(&problem, doc)?;
     // Before the drop, so that a trace that may not be written is refused at once.
     let trace = trace.map(begin_trace).transpose()?;
     let result = simulate(&problem, trace.is_some())?;

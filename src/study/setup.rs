@@ -11,6 +11,7 @@ use super::robust::DropCache;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
 use super::tolerance::MAX_TOLERANCED;
 use crate::hash::content_hash;
+use crate::measure::check_levitation;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{
     compact_number, is_buffer_key, is_machine_key, BufferKind, Problem, ProblemDoc, Scenario,
@@ -68,6 +69,7 @@ impl Study {
     /// Reads the study sections of `doc` and validates them against the problem.
     pub fn from_doc(doc: ProblemDoc) -> Result<Study> {
         let base = doc.resolve()?;
+        check_levitation(&base, &doc)?;
         let objective = ObjectiveSpec::from_doc(&doc)?;
         let design: DesignSpace = doc.deserialize_part("design")?;
         let spec: ScenarioSpec = doc.deserialize_part("scenarios")?;
@@ -125,7 +127,7 @@ impl Study {
                 };
                 doc.set_f64(key, *value, &origin)?;
             }
-            doc.resolve()?;
+            check_levitation(&doc.resolve()?, &doc)?;
         }
         // After each scenario alone, so that a bad scenario value is blamed on itself.
         study.check_design_corners()?;
@@ -395,7 +397,8 @@ impl Study {
         narrow: &str,
     ) -> Result<()> {
         let doc = self.doc_named(values, scenario, what)?;
-        doc.resolve().map(|_| ()).map_err(|e| match e {
+        let checked = doc.resolve().and_then(|p| check_levitation(&p, &doc));
+        checked.map_err(|e| match e {
             Error::Invalid {
                 origin,
                 key,
@@ -447,7 +450,7 @@ impl Study {
             value,
             &format!("{} ({field})", self.doc.origin_of(field)),
         )?;
-        doc.resolve().map(|_| ())
+        check_levitation(&doc.resolve()?, &doc)
     }
 
     /// The problem with `assignments` (design values) under `scenario`.
