@@ -418,3 +418,17 @@ fn option_of_a_key_the_study_sets_itself_is_refused() {
         assert!(!dir.path().join("results").exists());
     }
 }
+
+#[test]
+fn a_periodic_range_that_is_not_a_whole_turn_is_refused() {
+    for range in [
+        "\"rotor.speed_rpm\" = { min = 10000.0, max = 30000.0, periodic = true }",
+        "\"amb.drop_phase_deg\" = { min = 0.0, max = 180.0, periodic = true }",
+    ] {
+        assert_refused(
+            &["optimize"],
+            &format!("[scenarios.vary]\n{range}\n"),
+            &["periodic", "one whole turn"],
+        );
+    }
+}

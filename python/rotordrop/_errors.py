@@ -4,12 +4,13 @@ from typing import Any, Dict, Optional
 
 
 class RotordropError(Exception):
-    """A rotordrop run failed: results that cannot be used, an optimiser that stopped, or an
-    internal error (which is a bug: please report it). The base of every rotordrop error."""
+    """A rotordrop run failed: an optimiser that stopped, or an internal error (which is a
+    bug: please report it). The base of every rotordrop error."""
 
 
 class InputError(RotordropError, ValueError):
-    """Bad input: a problem file, key, override or option that is not allowed. The message is
+    """Bad input: a problem file, key, override or option that is not allowed, or a results
+    file or log that the run cannot use. The message is
     the command line's (exit code 2): the file or option, the key, the value and what is
     allowed."""
 

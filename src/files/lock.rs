@@ -36,9 +36,17 @@ impl FileLock {
     /// the file and the holder (its PID and host, as it wrote them into the lock file).
     pub fn acquire(path: &Path) -> Result<FileLock> {
         let lock = lock_path(path);
-        let io = |source| Error::Io {
-            path: lock.clone(),
-            source,
+        let io = |source: std::io::Error| match path.parent() {
+            Some(dir) if source.kind() == std::io::ErrorKind::NotFound && !dir.exists() => {
+                Error::Refused {
+                    path: path.to_path_buf(),
+                    reason: format!("its directory `{}` does not exist", dir.display()),
+                }
+            }
+            _ => Error::Io {
+                path: lock.clone(),
+                source,
+            },
         };
         for _ in 0..RETRIES {
             let mut file = OpenOptions::new()

@@ -468,6 +468,43 @@ mod tests {
     }
 
     #[test]
+    fn a_logged_objective_the_function_cannot_give_is_refused_with_its_line() -> Result<()> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("log.jsonl");
+        Evaluator::new(sphere)
+            .with_least_objective(0.0)
+            .with_log(&path, "p")?
+            .evaluate_batch(&[vec![1.0], vec![2.0]])?;
+        let text = std::fs::read_to_string(&path).unwrap();
+        let minus_one = format!("{:016x}", (-1.0f64).to_bits());
+        let edit = |objective: &str, bits: &str| {
+            let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+            let line: &mut serde_json::Value = &mut serde_json::from_str(&lines[2]).unwrap();
+            line["objective"] = serde_json::from_str(objective).unwrap();
+            line["objective_bits"] = json!(bits);
+            lines[2] = line.to_string();
+            std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        };
+        // Both numbers edited alike: below the least objective of the function.
+        edit("-1.0", &minus_one);
+        let err = Evaluator::new(sphere)
+            .with_least_objective(0.0)
+            .with_log(&path, "p")
+            .unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().contains("log.jsonl:3"), "{err}");
+        assert!(err.to_string().contains("cannot have been logged"), "{err}");
+        // Only the readable number edited: it no longer matches its bits.
+        edit("-1.0", &format!("{:016x}", 4.0f64.to_bits()));
+        let err = Evaluator::new(sphere).with_log(&path, "p").unwrap_err();
+        assert!(
+            err.to_string().contains("differ from their bit patterns"),
+            "{err}"
+        );
+        Ok(())
+    }
+
+    #[test]
     fn infinite_penalty_is_refused() {
         let err = Evaluator::new(sphere)
             .with_penalty(f64::INFINITY)

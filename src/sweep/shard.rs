@@ -287,6 +287,12 @@ mod tests {
             ..slurm("5", "16", Some("1"))
         };
         assert_eq!(shard(stepped), Shard::new(3, 16, "t").unwrap());
+        let no_stride = ShardEnv {
+            slurm_task_step: Some("0".to_string()),
+            ..slurm("5", "16", Some("1"))
+        };
+        let err = no_stride.shard(None).unwrap_err().to_string();
+        assert!(err.contains("SLURM_ARRAY_TASK_STEP` = 0"), "{err}");
         assert!(
             slurm("0", "16", None).shard(None).is_err(),
             "0 with ids from 1"
