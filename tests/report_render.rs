@@ -585,13 +585,13 @@ fn writing_leaves_no_temporary_files_even_when_it_fails() {
         .unwrap()
         .contains("| peak CB force | 2 | N |"));
 
-    // index.html cannot replace a directory: the write fails with the path, and the previous
-    // report.md is replaced whole, with nothing half-written beside it.
+    // index.html cannot replace a directory: the write is refused naming the path, and the
+    // previous report.md is replaced whole, with nothing half-written beside it.
     let blocked = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(blocked.path().join("index.html").join("x")).unwrap();
     let err = write_report(&report("3"), blocked.path()).unwrap_err();
     assert!(
-        matches!(&err, Error::Io { path, .. } if path.ends_with("index.html")),
+        matches!(&err, Error::Refused { path, .. } if path.ends_with("index.html")),
         "{err}"
     );
     assert_eq!(

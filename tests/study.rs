@@ -287,7 +287,7 @@ fn three_shards_merge_into_the_unsharded_sweep_and_a_missing_shard_is_listed() {
 
     let partial = dir.path().join("partial.csv");
     let err = study::merge(&shards[..2], &partial, Some(&study)).unwrap_err();
-    assert_eq!(err.exit_code(), 1);
+    assert_eq!(err.exit_code(), 2, "missing cases are incomplete inputs");
     let message = err.to_string();
     let cases = study::sweep_cases(&study).unwrap();
     let third = shard(3, 3).select(&cases);

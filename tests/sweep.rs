@@ -384,15 +384,17 @@ fn merge_refuses_inputs_that_disagree_and_names_a_cut_short_row() {
 
     // The same cases with other numbers: a conflict, counted and named, and nothing written.
     let other = dir.path().join("other.csv");
-    let changed = |cells: &str| {
+    let changed = |force: &str| {
         let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
         for line in lines.iter_mut().skip(2).take(3) {
-            let (row, _) = line.rsplit_once(',').unwrap();
-            *line = format!("{row},{cells}");
+            // case_id, the two axis values, scenario, then the peak force.
+            let mut fields: Vec<&str> = line.splitn(6, ',').collect();
+            fields[4] = force;
+            *line = fields.join(",");
         }
         lines.join("\n") + "\n"
     };
-    fs::write(&other, changed("edited")).unwrap();
+    fs::write(&other, changed("12345")).unwrap();
     let (_, message) = results_error(merge(&[&mine, &other], &out, None, None).unwrap_err());
     assert!(
         message.contains("3 cases are stored with different numbers"),
