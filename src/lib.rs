@@ -11,9 +11,9 @@
 
 pub mod command;
 pub mod error;
+pub mod files;
 pub mod hash;
 pub mod integrator;
-pub mod lock;
 pub mod measure;
 pub mod metrics;
 pub mod model;

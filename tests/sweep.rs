@@ -272,10 +272,8 @@ fn merged_shards_equal_the_unsharded_sweep() {
     let out = dir.path().join("sweep.csv");
     let all = cases();
     let summary = merge(&shards, &out, Some(&all), None).unwrap();
-    assert_eq!(
-        (summary.rows, summary.duplicates, summary.conflicts),
-        (40, 0, 0)
-    );
+    assert_eq!((summary.rows, summary.duplicates), (40, 0));
+    assert!(summary.cut_short.is_empty());
     assert!(summary.missing.is_empty());
     assert_eq!(load(&out).unwrap().header, header("abc123"));
     assert_eq!(rows(&out), reference(dir.path()));
@@ -299,7 +297,6 @@ fn merge_drops_duplicates_and_reports_missing_cases() {
     let summary = merge(&inputs, &out, Some(&all), None).unwrap();
     let third = Shard::new(3, 3, "t").unwrap();
     assert_eq!(summary.duplicates, 14);
-    assert_eq!(summary.conflicts, 0);
     assert_eq!(summary.rows, 40 - third.select(&all).len());
     let missing: Vec<&Case> = summary.missing.iter().collect();
     assert_eq!(missing, third.select(&all));
@@ -375,4 +372,53 @@ fn thread_count_does_not_change_the_results() {
         rows(&path)
     };
     assert_eq!(by_threads(1), by_threads(2));
+}
+
+#[test]
+fn merge_refuses_inputs_that_disagree_and_names_a_cut_short_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let mine = dir.path().join("mine.csv");
+    sweep_into(&mine, Shard::ALL, evaluate);
+    let text = fs::read_to_string(&mine).unwrap();
+    let out = dir.path().join("out.csv");
+
+    // The same cases with other numbers: a conflict, counted and named, and nothing written.
+    let other = dir.path().join("other.csv");
+    let changed = |force: &str| {
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        for line in lines.iter_mut().skip(2).take(3) {
+            // case_id, the two axis values, scenario, then the peak force.
+            let mut fields: Vec<&str> = line.splitn(6, ',').collect();
+            fields[4] = force;
+            *line = fields.join(",");
+        }
+        lines.join("\n") + "\n"
+    };
+    fs::write(&other, changed("12345")).unwrap();
+    let (_, message) = results_error(merge(&[&mine, &other], &out, None, None).unwrap_err());
+    assert!(
+        message.contains("3 cases are stored with different numbers"),
+        "{message}"
+    );
+    let first_id = text.lines().nth(2).unwrap().split(',').next().unwrap();
+    assert!(message.contains(first_id), "{message}");
+    assert!(!out.exists());
+
+    // One case index under two ids: files of different grids.
+    let renamed = dir.path().join("renamed.csv");
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let (id, rest) = lines[2].split_once(',').unwrap();
+    let (index, _) = id.split_once('-').unwrap();
+    lines[2] = format!("{index}-deadbeefdeadbeef,{rest}");
+    let kept: Vec<String> = lines[..3].to_vec();
+    fs::write(&renamed, kept.join("\n") + "\n").unwrap();
+    let (_, message) = results_error(merge(&[&mine, &renamed], &out, None, None).unwrap_err());
+    assert!(message.contains("different grids"), "{message}");
+
+    // A last row cut short is left out and said, even without the case list.
+    let cut = dir.path().join("cut.csv");
+    fs::write(&cut, format!("{text}{}", &lines[3][..10])).unwrap();
+    let summary = merge(&[&cut], &out, None, None).unwrap();
+    assert_eq!(summary.cut_short, vec![cut.clone()]);
+    assert!(summary.to_string().contains("cut short"), "{summary}");
 }

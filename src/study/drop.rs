@@ -3,10 +3,10 @@
 use std::path::Path;
 
 use super::command::{refuse_unread_overrides, Command};
-use crate::measure::simulate;
+use crate::measure::{check_levitation, simulate};
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
-use crate::simulation::{write_trace, Sample};
+use crate::simulation::{begin_trace, write_trace, Sample};
 use crate::Result;
 
 /// The resolved problem and the metrics of its drop.
@@ -23,8 +23,12 @@ pub struct SingleDrop {
 pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop> {
     refuse_unread_overrides(doc, Command::Simulate)?;
     let problem = doc.resolve()?;
+    doc.refuse_idle_overrides(&problem)?;
+    check_levitation(&problem, doc)?;
+    // Before the drop, so that a trace that may not be written is refused at once.
+    let trace = trace.map(begin_trace).transpose()?;
     let result = simulate(&problem, trace.is_some())?;
-    if let Some(path) = trace {
+    if let Some(out) = trace {
         let planes: Vec<(&str, &[Sample])> = result
             .metrics
             .bearings
@@ -32,7 +36,7 @@ pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop>
             .zip(&result.traces)
             .map(|(b, t)| (b.plane.as_str(), t.as_slice()))
             .collect();
-        write_trace(path, &planes)?;
+        write_trace(out, &planes)?;
     }
     Ok(SingleDrop {
         problem,

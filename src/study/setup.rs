@@ -11,9 +11,11 @@ use super::robust::range::{self, RangeAxis};
 use super::robust::tolerance::MAX_TOLERANCED;
 use super::scenarios::{self, Aggregate, ScenarioSpec};
 use crate::hash::content_hash;
+use crate::measure::check_levitation;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{
-    compact_number, is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS,
+    compact_number, is_buffer_key, is_machine_key, BufferKind, Problem, ProblemDoc, Scenario,
+    MACHINE_SECTIONS, NO_BUFFER_IGNORES,
 };
 use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
@@ -67,6 +69,7 @@ impl Study {
     /// Reads the study sections of `doc` and validates them against the problem.
     pub fn from_doc(doc: ProblemDoc) -> Result<Study> {
         let base = doc.resolve()?;
+        check_levitation(&base, &doc)?;
         let objective = ObjectiveSpec::from_doc(&doc)?;
         let design: DesignSpace = doc.deserialize_part("design")?;
         let spec: ScenarioSpec = doc.deserialize_part("scenarios")?;
@@ -101,6 +104,7 @@ impl Study {
             doc,
             results_dir: "results".into(),
         };
+        study.refuse_idle_keys(&spec)?;
         study.check_design()?;
         study.check_robust()?;
         if let Some(sweep) = &study.sweep {
@@ -123,11 +127,41 @@ impl Study {
                 };
                 doc.set_f64(key, *value, &origin)?;
             }
-            doc.resolve()?;
+            check_levitation(&doc.resolve()?, &doc)?;
         }
         // After each scenario alone, so that a bad scenario value is blamed on itself.
         study.check_design_corners()?;
         Ok(study)
+    }
+
+    /// Refuses overrides, design variables, sweep axes and scenario keys that change nothing
+    /// of this machine (a buffer key without a buffer).
+    fn refuse_idle_keys(&self, spec: &ScenarioSpec) -> Result<()> {
+        self.doc.refuse_idle_overrides(&self.base)?;
+        if self.base.model.buffer != BufferKind::None {
+            return Ok(());
+        }
+        let design = self.design.variable.iter().enumerate();
+        let design = design.map(|(i, v)| (format!("design.variable[{i}].key"), v.key.as_str()));
+        let axes = self.sweep.iter().flat_map(|s| s.axis.iter().enumerate());
+        let axes = axes.map(|(i, a)| (format!("sweep.axis[{i}].key"), a.key.as_str()));
+        let varied = spec
+            .vary
+            .keys()
+            .map(|k| (format!("scenarios.vary.{k}"), k.as_str()));
+        match design
+            .chain(axes)
+            .chain(varied)
+            .find(|(_, key)| is_buffer_key(key))
+        {
+            Some((field, key)) => Err(Error::invalid(
+                self.doc.origin_of(&field),
+                field,
+                key,
+                NO_BUFFER_IGNORES,
+            )),
+            None => Ok(()),
+        }
     }
 
     fn check_design(&self) -> Result<()> {
@@ -363,7 +397,8 @@ impl Study {
         narrow: &str,
     ) -> Result<()> {
         let doc = self.doc_named(values, scenario, what)?;
-        doc.resolve().map(|_| ()).map_err(|e| match e {
+        let checked = doc.resolve().and_then(|p| check_levitation(&p, &doc));
+        checked.map_err(|e| match e {
             Error::Invalid {
                 origin,
                 key,
@@ -415,7 +450,7 @@ impl Study {
             value,
             &format!("{} ({field})", self.doc.origin_of(field)),
         )?;
-        doc.resolve().map(|_| ())
+        check_levitation(&doc.resolve()?, &doc)
     }
 
     /// The problem with `assignments` (design values) under `scenario`.
@@ -492,12 +527,7 @@ impl Study {
 /// Creates the directory a results file goes in.
 pub(super) fn create_parent(path: &Path) -> Result<()> {
     match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => {
-            std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-                path: dir.to_path_buf(),
-                source,
-            })
-        }
+        Some(dir) if !dir.as_os_str().is_empty() => crate::files::create_dir(dir),
         _ => Ok(()),
     }
 }

@@ -153,10 +153,20 @@ impl ShardEnv {
                 Some(text) => number("SLURM_ARRAY_TASK_MIN", text)?,
                 None => 1,
             };
-            let step = match &self.slurm_task_step {
-                Some(text) => number("SLURM_ARRAY_TASK_STEP", text)?.max(1),
-                None => 1,
-            };
+            let step =
+                match &self.slurm_task_step {
+                    Some(text) => match number("SLURM_ARRAY_TASK_STEP", text)? {
+                        0 => return Err(Error::invalid(
+                            ENV_ORIGIN,
+                            "SLURM_ARRAY_TASK_STEP",
+                            text,
+                            "the stride of the array's task ids, 1 or more (Slurm sets it only \
+                             for `--array=A-B:STEP`); unset it, or pass --shard I/N",
+                        )),
+                        step => step,
+                    },
+                    None => 1,
+                };
             let offset = id
                 .checked_sub(min)
                 .filter(|o| o % step == 0)
@@ -277,6 +287,12 @@ mod tests {
             ..slurm("5", "16", Some("1"))
         };
         assert_eq!(shard(stepped), Shard::new(3, 16, "t").unwrap());
+        let no_stride = ShardEnv {
+            slurm_task_step: Some("0".to_string()),
+            ..slurm("5", "16", Some("1"))
+        };
+        let err = no_stride.shard(None).unwrap_err().to_string();
+        assert!(err.contains("SLURM_ARRAY_TASK_STEP` = 0"), "{err}");
         assert!(
             slurm("0", "16", None).shard(None).is_err(),
             "0 with ids from 1"
