@@ -6,6 +6,7 @@ pub mod contact;
 mod drop;
 pub mod energy;
 pub mod fatigue;
+pub mod flexible;
 pub mod friction;
 pub mod hertz_stress;
 pub mod levitated;

@@ -5,6 +5,7 @@
 //! struct the model reads. [`ProblemDoc::resolve`] turns the first into the second and
 //! validates every value.
 
+mod flexible;
 mod load;
 mod scenario;
 mod schema;
@@ -12,6 +13,7 @@ mod thermal;
 mod two_plane;
 mod validate;
 
+pub use flexible::{BeamEffects, Disc, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement};
 pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
 pub use scenario::Scenario;
 pub use schema::*;

@@ -1,0 +1,13 @@
+//! The flexible rotor (docs/model.md, "Flexible rotor"): a finite-element shaft of Timoshenko
+//! beam elements with rigid discs and AMBs at its nodes, assembled into mass, damping,
+//! stiffness and gyroscopic matrices, and the damped modes of that linear system.
+
+pub mod assembly;
+pub mod beam;
+pub mod modes;
+
+pub use assembly::{Assembly, LinearSystem};
+pub use modes::{damped_modes, Mode, Whirl};
+
+#[cfg(test)]
+mod tests;
