@@ -42,6 +42,9 @@ enum Command {
     /// Run one design under the [uncertainty] distributions: failure probabilities,
     /// peak-force quantiles and Sobol indices; resumable and shardable like sweeps.
     Uncertainty(UncertaintyArgs),
+    /// Print the flexible rotor's natural frequencies on its AMBs (`modes`) and with the
+    /// sleeves on their buffers (`system_modes`), at rotor.speed_rpm or --rpm.
+    Modes(ModesArgs),
 }
 
 /// Options that change a problem before it is resolved.
@@ -120,6 +123,28 @@ fn simulate(args: &SimulateArgs, out: &mut String) -> Result<()> {
             &result.problem,
             &result.metrics,
         ));
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+struct ModesArgs {
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Print one JSON object (frequencies in Hz) instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn modes(args: &ModesArgs, out: &mut String) -> Result<()> {
+    let modes = rotordrop::model::flexible::problem_modes(&args.problem.load()?.resolve()?)?;
+    if args.json {
+        out.push_str(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&modes).expect("modes serialise")
+        ));
+    } else {
+        out.push_str(&modes.table());
     }
     Ok(())
 }
@@ -424,6 +449,7 @@ fn main() -> ExitCode {
         Command::Optimize(args) => optimize(args, &mut out),
         Command::Report(args) => report(args, &mut out),
         Command::Uncertainty(args) => uncertainty(args, &mut out),
+        Command::Modes(args) => modes(args, &mut out),
     };
     // A reader that closes the pipe early (`| head`) has what it wanted: not an error.
     if let Err(e) = std::io::stdout().write_all(out.as_bytes()) {

@@ -49,12 +49,25 @@ pub const PLANAR: &str = "planar";
 /// With `simulation.until = "rest"` the spin-down follows, from the end of the returned run
 /// at its tolerances (see [`spindown`]).
 pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
+    if problem.flexible.is_some() {
+        return Err(crate::Error::invalid(
+            "the problem",
+            "model.rotor",
+            "\"flexible\"",
+            FLEXIBLE_DROP_REFUSED,
+        ));
+    }
     if let Some(machine) = &problem.two_plane {
         return simulate_two_plane(problem, machine, record_trace);
     }
     let steady = SteadyState::of(problem);
     simulate_from(problem, initial_state(problem, &steady), record_trace)
 }
+
+/// Why a flexible rotor is not dropped: its modes are computed, its drop is not modelled.
+pub const FLEXIBLE_DROP_REFUSED: &str =
+    "the drop of a flexible rotor is not modelled yet: `rotordrop modes` computes its natural \
+     frequencies; drops, sweeps, optimisations and reports take `planar` or `two_plane`";
 
 /// Simulates the drop phase of the planar rotor of `problem` from an arbitrary state `y0`
 /// (for checks that start elsewhere than the levitated orbit), as [`simulate`] does; the

@@ -22,7 +22,7 @@ pub const STUDY_SECTIONS: [&str; 7] = [
 ];
 
 /// Top-level sections that describe the machine and the run: the only ones `simulate` reads.
-pub const MACHINE_SECTIONS: [&str; 11] = [
+pub const MACHINE_SECTIONS: [&str; 12] = [
     "rotor",
     "sleeve",
     "buffer",
@@ -34,6 +34,7 @@ pub const MACHINE_SECTIONS: [&str; 11] = [
     "metrics",
     "thermal",
     "two_plane",
+    "flexible",
 ];
 
 /// Whether `key` (`section.key`) belongs to the machine or the run, i.e. can change a drop.
@@ -230,6 +231,7 @@ impl ProblemDoc {
     pub fn resolve(&self) -> Result<Problem> {
         let mut problem = self.resolve_planar()?;
         problem.two_plane = self.resolve_two_plane(&problem)?;
+        problem.flexible = self.resolve_flexible(&problem)?;
         Ok(problem)
     }
 
@@ -240,6 +242,7 @@ impl ProblemDoc {
             machine.remove(section);
         }
         machine.remove(super::two_plane::SECTION);
+        machine.remove(super::flexible::SECTION);
         let problem: Problem = self.deserialize_value(Value::Table(machine), None)?;
         problem.validate(self)?;
         Ok(problem)
@@ -321,6 +324,14 @@ impl ProblemDoc {
             table = current.and_then(Value::as_table);
         }
         current.map_or_else(|| "(missing)".to_string(), format_value)
+    }
+
+    /// The directory of the problem file, against which the files it names are read.
+    pub(super) fn directory(&self) -> PathBuf {
+        Path::new(&self.origin)
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
     }
 
     /// An [`Error::Invalid`] for `key`, naming where it came from and its value.

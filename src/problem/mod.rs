@@ -13,7 +13,9 @@ mod thermal;
 mod two_plane;
 mod validate;
 
-pub use flexible::{BeamEffects, Disc, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement};
+pub use flexible::{
+    BeamEffects, Disc, Flexible, FlexiblePlane, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement,
+};
 pub use load::{compact_number, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS};
 pub use scenario::Scenario;
 pub use schema::*;
@@ -58,6 +60,10 @@ pub struct Problem {
     /// when `model.rotor = "two_plane"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub two_plane: Option<TwoPlane>,
+    /// The flexible rotor, resolved from the `[flexible]` section (and the ROSS file it may
+    /// name) when `model.rotor = "flexible"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flexible: Option<Flexible>,
 }
 
 impl Problem {

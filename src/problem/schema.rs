@@ -186,13 +186,16 @@ pub enum RotorKind {
     /// A rigid rotor with gyroscopics on two bearing planes, from `[two_plane]`
     /// (docs/model.md, "Two bearing planes").
     TwoPlane,
+    /// A finite-element shaft with discs, on AMBs at its nodes, from `[flexible]`
+    /// (docs/model.md, "Flexible rotor").
+    Flexible,
 }
 
 /// Model options: the paper's choices are the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelOptions {
-    /// Rotor model: `planar` (the paper's, the default) or `two_plane`.
+    /// Rotor model: `planar` (the paper's, the default), `two_plane` or `flexible`.
     #[serde(default, skip_serializing_if = "is_planar")]
     pub rotor: RotorKind,
     /// Friction law at the sleeve - race contact.

@@ -78,8 +78,8 @@ impl ProblemDoc {
     pub(super) fn resolve_two_plane(&self, problem: &Problem) -> Result<Option<TwoPlane>> {
         let present = self.table().contains_key(SECTION);
         match (problem.model.rotor, present) {
-            (RotorKind::Planar, false) => return Ok(None),
-            (RotorKind::Planar, true) => {
+            (RotorKind::Planar | RotorKind::Flexible, false) => return Ok(None),
+            (RotorKind::Planar | RotorKind::Flexible, true) => {
                 return Err(self.invalid(
                     SECTION,
                     "`[two_plane]` describes a rotor on two bearing planes: set \

@@ -67,6 +67,9 @@ impl Study {
     /// Reads the study sections of `doc` and validates them against the problem.
     pub fn from_doc(doc: ProblemDoc) -> Result<Study> {
         let base = doc.resolve()?;
+        if base.flexible.is_some() {
+            return Err(doc.invalid("model.rotor", crate::measure::FLEXIBLE_DROP_REFUSED));
+        }
         let objective = ObjectiveSpec::from_doc(&doc)?;
         let design: DesignSpace = doc.deserialize_part("design")?;
         let spec: ScenarioSpec = doc.deserialize_part("scenarios")?;

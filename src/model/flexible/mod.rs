@@ -4,9 +4,11 @@
 
 pub mod assembly;
 pub mod beam;
+pub mod machine;
 pub mod modes;
 
 pub use assembly::{Assembly, LinearSystem};
+pub use machine::{problem_modes, ProblemModes};
 pub use modes::{damped_modes, Mode, Whirl};
 
 #[cfg(test)]

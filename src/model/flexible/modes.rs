@@ -23,6 +23,18 @@ pub enum Whirl {
     Linear,
 }
 
+impl Whirl {
+    /// The name written in JSON and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Whirl::Forward => "forward",
+            Whirl::Backward => "backward",
+            Whirl::Mixed => "mixed",
+            Whirl::Linear => "linear",
+        }
+    }
+}
+
 /// One damped mode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mode {

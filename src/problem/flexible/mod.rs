@@ -1,7 +1,505 @@
 //! The flexible rotor's `[flexible]` section (docs/model.md, "Flexible rotor"): a shaft of
 //! beam elements with discs, AMBs and unbalances at its nodes, written inline or read from a
-//! rotor saved by ROSS.
+//! rotor saved by ROSS (`ross_file`), and the catcher-bearing planes `[flexible.a]` and
+//! `[flexible.b]` at nodes, whose sleeve, buffer, catcher bearing and contact are the shared
+//! sections with each plane's own values merged over them key by key, as `[two_plane.a]`'s.
 
+mod ross;
 mod rotor;
 
+use serde::{Deserialize, Serialize};
+use toml::{Table, Value};
+
 pub use rotor::{BeamEffects, Disc, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement};
+
+use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve};
+use super::{Problem, ProblemDoc};
+use crate::{Error, Result};
+
+/// The name of the section that makes a problem flexible.
+pub(super) const SECTION: &str = "flexible";
+
+/// The shared sections a catcher-bearing plane may override with its own values.
+const PLANE_SECTIONS: [&str; 4] = ["sleeve", "buffer", "catcher_bearing", "contact"];
+
+/// `[flexible]` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Section {
+    /// A rotor saved by ROSS (`Rotor.save`), relative to the problem file; it replaces the
+    /// inline shaft, discs and AMBs.
+    #[serde(default)]
+    ross_file: Option<String>,
+    /// The material of every shaft section that names none of its own.
+    #[serde(default)]
+    material: Option<Material>,
+    #[serde(default)]
+    shaft: Vec<ShaftSection>,
+    #[serde(default)]
+    disc: Vec<Disc>,
+    #[serde(default)]
+    amb: Vec<AmbSection>,
+    #[serde(default)]
+    unbalance: Vec<UnbalanceSection>,
+    a: PlaneSection,
+    b: PlaneSection,
+}
+
+/// An isotropic material: `E`, `rho`, and `G` or Poisson's ratio.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Material {
+    /// `E` (Pa).
+    youngs_modulus_pa: f64,
+    /// `G` (Pa); or give `poisson_ratio`.
+    #[serde(default)]
+    shear_modulus_pa: Option<f64>,
+    /// `nu`, with `G = E / (2 (1 + nu))`; or give `shear_modulus_pa`.
+    #[serde(default)]
+    poisson_ratio: Option<f64>,
+    /// `rho` (kg/m^3).
+    density_kg_per_m3: f64,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn one() -> usize {
+    1
+}
+
+/// A uniform length of shaft, cut into `elements` equal elements.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShaftSection {
+    /// Length of the section (m).
+    length_m: f64,
+    /// Outer diameter (m).
+    outer_diameter_m: f64,
+    /// Inner diameter (m), 0 (solid) by default.
+    #[serde(default)]
+    inner_diameter_m: f64,
+    /// Number of equal elements, 1 by default.
+    #[serde(default = "one")]
+    elements: usize,
+    /// Its own material, else `[flexible.material]`.
+    #[serde(default)]
+    material: Option<Material>,
+    /// Shear deformation (Timoshenko), on by default.
+    #[serde(default = "yes")]
+    shear_effects: bool,
+    /// Rotary inertia, on by default.
+    #[serde(default = "yes")]
+    rotary_inertia: bool,
+    /// Gyroscopic moments, on by default.
+    #[serde(default = "yes")]
+    gyroscopic: bool,
+}
+
+/// An AMB at a node; `k_yy` and `c_yy` default to `k_xx` and `c_xx`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AmbSection {
+    node: usize,
+    stiffness_xx_n_per_m: f64,
+    #[serde(default)]
+    stiffness_yy_n_per_m: Option<f64>,
+    damping_xx_n_s_per_m: f64,
+    #[serde(default)]
+    damping_yy_n_s_per_m: Option<f64>,
+}
+
+/// A point unbalance at a node.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UnbalanceSection {
+    node: usize,
+    /// Mass times eccentricity (kg m).
+    magnitude_kg_m: f64,
+    /// Angle in the spin sense (deg), 0 by default.
+    #[serde(default)]
+    phase_deg: f64,
+}
+
+/// One catcher-bearing plane as written: its node and its own values of the shared sections.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneSection {
+    node: usize,
+    #[serde(default)]
+    sleeve: Table,
+    #[serde(default)]
+    buffer: Table,
+    #[serde(default)]
+    catcher_bearing: Table,
+    #[serde(default)]
+    contact: Table,
+}
+
+impl PlaneSection {
+    fn own(&self, section: &str) -> &Table {
+        match section {
+            "sleeve" => &self.sleeve,
+            "buffer" => &self.buffer,
+            "catcher_bearing" => &self.catcher_bearing,
+            _ => &self.contact,
+        }
+    }
+}
+
+/// One catcher-bearing plane of a flexible rotor: the node its sleeve, buffer and catcher
+/// bearing sit at, and their values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlexiblePlane {
+    /// The shaft node of the catcher bearing (and of its sleeve and buffer).
+    pub node: usize,
+    /// The sleeve of this plane.
+    pub sleeve: Sleeve,
+    /// The buffer between the shaft and this plane's sleeve.
+    pub buffer: Buffer,
+    /// The catcher bearings of this plane.
+    pub catcher_bearing: CatcherBearing,
+    /// The contacts of this plane.
+    pub contact: Contact,
+}
+
+/// A flexible machine: the rotor and its catcher-bearing planes A and B.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Flexible {
+    /// The rotor on its AMBs.
+    pub rotor: FlexibleRotor,
+    /// Catcher-bearing plane A.
+    pub a: FlexiblePlane,
+    /// Catcher-bearing plane B.
+    pub b: FlexiblePlane,
+}
+
+impl Flexible {
+    /// Planes A and B.
+    pub fn planes(&self) -> [&FlexiblePlane; 2] {
+        [&self.a, &self.b]
+    }
+}
+
+impl ProblemDoc {
+    /// The flexible machine of a problem whose planar sections are resolved already: `None`
+    /// unless `model.rotor = "flexible"`.
+    pub(super) fn resolve_flexible(&self, problem: &Problem) -> Result<Option<Flexible>> {
+        let present = self.table().contains_key(SECTION);
+        match (problem.model.rotor == RotorKind::Flexible, present) {
+            (false, false) => return Ok(None),
+            (false, true) => {
+                return Err(self.invalid(
+                    SECTION,
+                    "`[flexible]` describes a flexible rotor: set model.rotor = \"flexible\" \
+                     for it to act, or remove the section",
+                ))
+            }
+            (true, false) => {
+                return Err(self.invalid(
+                    "model.rotor",
+                    "a flexible rotor needs a `[flexible]` section with its shaft (or \
+                     `ross_file`), AMBs and planes `a` and `b` (docs/model.md, \"Flexible \
+                     rotor\")",
+                ))
+            }
+            (true, true) => {}
+        }
+        let section: Section = self.deserialize_part(SECTION)?;
+        let rotor = match &section.ross_file {
+            Some(file) => {
+                for (key, written) in [
+                    ("shaft", !section.shaft.is_empty()),
+                    ("disc", !section.disc.is_empty()),
+                    ("amb", !section.amb.is_empty()),
+                    ("material", section.material.is_some()),
+                ] {
+                    if written {
+                        return Err(self.invalid(
+                            &format!("{SECTION}.{key}"),
+                            format!(
+                                "the rotor is read from `{SECTION}.ross_file` = {file:?}: its \
+                                 shaft, discs and bearings come from there, so remove the \
+                                 inline `{key}`"
+                            ),
+                        ));
+                    }
+                }
+                let mut rotor = ross::read(&self.directory().join(file))?;
+                rotor.unbalances = self.unbalances(&section)?;
+                rotor
+            }
+            None => self.inline_rotor(&section)?,
+        };
+        self.check_nodes(&rotor, &section)?;
+        let mut planes = Vec::with_capacity(2);
+        for (name, plane) in [("a", &section.a), ("b", &section.b)] {
+            let prefix = format!("{SECTION}.{name}");
+            let mut own = Table::new();
+            for key in PLANE_SECTIONS {
+                if !plane.own(key).is_empty() {
+                    own.insert(key.to_string(), Value::Table(plane.own(key).clone()));
+                }
+            }
+            let seen = self.with_sections(&own, &prefix).resolve_planar()?;
+            planes.push(FlexiblePlane {
+                node: plane.node,
+                sleeve: seen.sleeve,
+                buffer: seen.buffer,
+                catcher_bearing: seen.catcher_bearing,
+                contact: seen.contact,
+            });
+        }
+        let [a, b]: [FlexiblePlane; 2] = planes.try_into().expect("two planes were read");
+        Ok(Some(Flexible { rotor, a, b }))
+    }
+
+    fn unbalances(&self, section: &Section) -> Result<Vec<NodeUnbalance>> {
+        section
+            .unbalance
+            .iter()
+            .enumerate()
+            .map(|(i, u)| {
+                let key = format!("{SECTION}.unbalance[{i}].magnitude_kg_m");
+                self.check(
+                    &key,
+                    u.magnitude_kg_m,
+                    u.magnitude_kg_m >= 0.0,
+                    "a finite number >= 0 (kg m)",
+                )?;
+                let key = format!("{SECTION}.unbalance[{i}].phase_deg");
+                self.check(&key, u.phase_deg, true, "a finite angle (deg)")?;
+                Ok(NodeUnbalance {
+                    node: u.node,
+                    magnitude_kg_m: u.magnitude_kg_m,
+                    phase_deg: u.phase_deg,
+                })
+            })
+            .collect()
+    }
+
+    /// `value` at `key` must be finite and `ok`.
+    fn check(&self, key: &str, value: f64, ok: bool, allowed: &str) -> Result<()> {
+        if value.is_finite() && ok {
+            Ok(())
+        } else {
+            Err(Error::invalid(self.origin_of(key), key, value, allowed))
+        }
+    }
+
+    fn material(&self, key: &str, material: &Material) -> Result<(f64, f64, f64)> {
+        let e = material.youngs_modulus_pa;
+        self.check(
+            &format!("{key}.youngs_modulus_pa"),
+            e,
+            e > 0.0,
+            "a finite number > 0 (Pa)",
+        )?;
+        let rho = material.density_kg_per_m3;
+        self.check(
+            &format!("{key}.density_kg_per_m3"),
+            rho,
+            rho > 0.0,
+            "a finite number > 0 (kg/m^3)",
+        )?;
+        let g = match (material.shear_modulus_pa, material.poisson_ratio) {
+            (Some(g), None) => {
+                self.check(
+                    &format!("{key}.shear_modulus_pa"),
+                    g,
+                    g > 0.0,
+                    "a finite number > 0 (Pa)",
+                )?;
+                g
+            }
+            (None, Some(nu)) => {
+                self.check(
+                    &format!("{key}.poisson_ratio"),
+                    nu,
+                    nu > -1.0 && nu < 0.5,
+                    "a Poisson's ratio of an isotropic solid, -1 < nu < 0.5",
+                )?;
+                e / (2.0 * (1.0 + nu))
+            }
+            (g, _) => {
+                let key = format!("{key}.shear_modulus_pa");
+                return Err(Error::invalid(
+                    self.origin_of(&key),
+                    key,
+                    g.map_or("missing".to_string(), |g| g.to_string()),
+                    "exactly one of `shear_modulus_pa` (Pa) and `poisson_ratio`",
+                ));
+            }
+        };
+        Ok((e, g, rho))
+    }
+
+    fn inline_rotor(&self, section: &Section) -> Result<FlexibleRotor> {
+        if section.shaft.is_empty() {
+            return Err(self.invalid(
+                SECTION,
+                "a flexible rotor needs its shaft: `[[flexible.shaft]]` sections, or \
+                 `ross_file`",
+            ));
+        }
+        let mut elements = Vec::new();
+        for (i, shaft) in section.shaft.iter().enumerate() {
+            let key = format!("{SECTION}.shaft[{i}]");
+            let (material, material_key) = match (&shaft.material, &section.material) {
+                (Some(own), _) => (own, format!("{key}.material")),
+                (None, Some(shared)) => (shared, format!("{SECTION}.material")),
+                (None, None) => {
+                    return Err(Error::invalid(
+                        self.origin_of(&key),
+                        format!("{key}.material"),
+                        "missing",
+                        "a material for the section, or `[flexible.material]` for all",
+                    ))
+                }
+            };
+            let (e, g, rho) = self.material(&material_key, material)?;
+            self.check(
+                &format!("{key}.length_m"),
+                shaft.length_m,
+                shaft.length_m > 0.0,
+                "a finite length > 0 (m)",
+            )?;
+            self.check(
+                &format!("{key}.outer_diameter_m"),
+                shaft.outer_diameter_m,
+                shaft.outer_diameter_m > 0.0,
+                "a finite diameter > 0 (m)",
+            )?;
+            self.check(
+                &format!("{key}.inner_diameter_m"),
+                shaft.inner_diameter_m,
+                shaft.inner_diameter_m >= 0.0 && shaft.inner_diameter_m < shaft.outer_diameter_m,
+                "a diameter >= 0 and below the outer diameter (m)",
+            )?;
+            if shaft.elements == 0 || shaft.elements > 1000 {
+                let key = format!("{key}.elements");
+                return Err(Error::invalid(
+                    self.origin_of(&key),
+                    key,
+                    shaft.elements,
+                    "a whole number of elements from 1 to 1000",
+                ));
+            }
+            let element = ShaftElement {
+                length_m: shaft.length_m / shaft.elements as f64,
+                outer_diameter_m: shaft.outer_diameter_m,
+                inner_diameter_m: shaft.inner_diameter_m,
+                youngs_modulus_pa: e,
+                shear_modulus_pa: g,
+                density_kg_per_m3: rho,
+                effects: BeamEffects {
+                    shear: shaft.shear_effects,
+                    rotary_inertia: shaft.rotary_inertia,
+                    gyroscopic: shaft.gyroscopic,
+                },
+            };
+            elements.extend(std::iter::repeat_n(element, shaft.elements));
+        }
+        for (i, disc) in section.disc.iter().enumerate() {
+            let key = format!("{SECTION}.disc[{i}]");
+            for (name, value) in [
+                ("mass_kg", disc.mass_kg),
+                ("diametral_inertia_kg_m2", disc.diametral_inertia_kg_m2),
+                ("polar_inertia_kg_m2", disc.polar_inertia_kg_m2),
+            ] {
+                self.check(
+                    &format!("{key}.{name}"),
+                    value,
+                    value >= 0.0,
+                    "a finite number >= 0",
+                )?;
+            }
+        }
+        let mut ambs = Vec::new();
+        for (i, amb) in section.amb.iter().enumerate() {
+            let key = format!("{SECTION}.amb[{i}]");
+            let resolved = NodeAmb {
+                node: amb.node,
+                stiffness_xx_n_per_m: amb.stiffness_xx_n_per_m,
+                stiffness_yy_n_per_m: amb.stiffness_yy_n_per_m.unwrap_or(amb.stiffness_xx_n_per_m),
+                damping_xx_n_s_per_m: amb.damping_xx_n_s_per_m,
+                damping_yy_n_s_per_m: amb.damping_yy_n_s_per_m.unwrap_or(amb.damping_xx_n_s_per_m),
+            };
+            for (name, value) in [
+                ("stiffness_xx_n_per_m", resolved.stiffness_xx_n_per_m),
+                ("stiffness_yy_n_per_m", resolved.stiffness_yy_n_per_m),
+                ("damping_xx_n_s_per_m", resolved.damping_xx_n_s_per_m),
+                ("damping_yy_n_s_per_m", resolved.damping_yy_n_s_per_m),
+            ] {
+                self.check(
+                    &format!("{key}.{name}"),
+                    value,
+                    value >= 0.0,
+                    "a finite number >= 0",
+                )?;
+            }
+            ambs.push(resolved);
+        }
+        Ok(FlexibleRotor {
+            elements,
+            discs: section.disc.clone(),
+            ambs,
+            unbalances: self.unbalances(section)?,
+        })
+    }
+
+    /// Every node named must be on the shaft, and the two planes at different nodes.
+    fn check_nodes(&self, rotor: &FlexibleRotor, section: &Section) -> Result<()> {
+        let last = rotor.node_count() - 1;
+        let mut named: Vec<(String, usize)> = Vec::new();
+        if section.ross_file.is_none() {
+            named.extend(
+                section
+                    .disc
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (format!("disc[{i}]"), d.node)),
+            );
+            named.extend(
+                section
+                    .amb
+                    .iter()
+                    .enumerate()
+                    .map(|(i, a)| (format!("amb[{i}]"), a.node)),
+            );
+        }
+        named.extend(
+            section
+                .unbalance
+                .iter()
+                .enumerate()
+                .map(|(i, u)| (format!("unbalance[{i}]"), u.node)),
+        );
+        named.push(("a".into(), section.a.node));
+        named.push(("b".into(), section.b.node));
+        for (name, node) in named {
+            if node > last {
+                let key = format!("{SECTION}.{name}.node");
+                return Err(Error::invalid(
+                    self.origin_of(&key),
+                    key,
+                    node,
+                    format!("a node of the shaft, 0 to {last}"),
+                ));
+            }
+        }
+        if section.a.node == section.b.node {
+            let key = format!("{SECTION}.b.node");
+            return Err(Error::invalid(
+                self.origin_of(&key),
+                key,
+                section.b.node,
+                "a node other than plane a's: the two catcher bearings sit apart",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,87 @@
+//! The natural frequencies of a problem's flexible rotor (docs/model.md, "Flexible rotor",
+//! "Modes"): the levitated rotor on its AMBs, and the same with each plane's sleeve hung on
+//! its buffer.
+
+use serde::Serialize;
+
+use super::assembly::{Assembly, NODE_DOF};
+use super::modes::{damped_modes, Mode};
+use crate::problem::{BufferKind, Problem};
+use crate::{Error, Result};
+
+/// The modes of a problem's rotor at one spin speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProblemModes {
+    /// Spin speed (rpm).
+    pub speed_rpm: f64,
+    /// The levitated rotor on its AMBs, without sleeves and buffers, ascending.
+    pub modes: Vec<Mode>,
+    /// The same with each catcher-bearing plane's sleeve on its buffer (or, without a
+    /// buffer, merged into the rotor at its node), ascending.
+    pub system_modes: Vec<Mode>,
+}
+
+/// The modes of `problem`'s flexible rotor at its `rotor.speed_rpm`.
+pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
+    let Some(machine) = &problem.flexible else {
+        return Err(Error::invalid(
+            "the problem",
+            "model.rotor",
+            format!("{:?}", problem.model.rotor),
+            "\"flexible\": the modes are computed for the finite-element rotor; the rigid \
+             rotors' whirl frequencies are in docs/model.md's closed forms",
+        ));
+    };
+    let spin = problem.spin_speed_rad_per_s();
+    let levitated = Assembly::new(&machine.rotor).system;
+    let mut system = levitated.clone();
+    for plane in machine.planes() {
+        let node = NODE_DOF * plane.node;
+        match problem.model.buffer {
+            BufferKind::Elastic => {
+                system = system.with_hung_mass(
+                    (node, node + 1),
+                    plane.sleeve.mass_kg,
+                    plane.buffer.stiffness_n_per_m,
+                    plane.buffer.damping_n_s_per_m,
+                );
+            }
+            BufferKind::None => {
+                system.mass[(node, node)] += plane.sleeve.mass_kg;
+                system.mass[(node + 1, node + 1)] += plane.sleeve.mass_kg;
+            }
+        }
+    }
+    Ok(ProblemModes {
+        speed_rpm: problem.rotor.speed_rpm,
+        modes: damped_modes(&levitated, spin)?,
+        system_modes: damped_modes(&system, spin)?,
+    })
+}
+
+impl ProblemModes {
+    /// The modes as a text table, one row per mode.
+    pub fn table(&self) -> String {
+        let mut out = format!("modes at {} rpm\n", self.speed_rpm);
+        for (title, modes) in [
+            ("rotor on its AMBs", &self.modes),
+            ("with the sleeves on their buffers", &self.system_modes),
+        ] {
+            out.push_str(&format!(
+                "\n{title}\n{:>4} {:>14} {:>14} {:>10}  whirl\n",
+                "mode", "frequency_hz", "natural_hz", "damping"
+            ));
+            for (i, mode) in modes.iter().enumerate() {
+                out.push_str(&format!(
+                    "{:>4} {:>14.4} {:>14.4} {:>10.4}  {}\n",
+                    i + 1,
+                    mode.frequency_hz,
+                    mode.natural_frequency_hz,
+                    mode.damping_ratio,
+                    mode.whirl.name()
+                ));
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,263 @@
+//! The flexible rotor read from problem files and from ROSS's saved rotors: its natural
+//! frequencies against ROSS's own `run_modal`, the inline and the ROSS-file rotor alike, and
+//! the refusals of what it does not model.
+
+use std::path::{Path, PathBuf};
+
+use rotordrop::model::flexible::{problem_modes, Mode, Whirl};
+use rotordrop::problem::ProblemDoc;
+use rotordrop::Error;
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/ross")
+        .join(name)
+}
+
+/// The modes of problem file `name` at `speed` (rad/s), with `sets` applied.
+fn modes_at(name: &str, speed: f64, sets: &[&str]) -> rotordrop::Result<Vec<Mode>> {
+    let mut doc = ProblemDoc::load(&data(name))?;
+    doc.set_f64(
+        "rotor.speed_rpm",
+        speed * 30.0 / std::f64::consts::PI,
+        "test",
+    )?;
+    for set in sets {
+        doc.set_assignment(set)?;
+    }
+    Ok(problem_modes(&doc.resolve()?)?.modes)
+}
+
+/// ROSS's modes in `file` at `speed` as `(wn, wd, whirl)`, its axial and torsional modes
+/// (`None`) left out, in ascending `wd`.
+fn ross_modes(file: &str, rotor: Option<&str>, speed: &str) -> Vec<(f64, f64, String)> {
+    let text = std::fs::read_to_string(data(file)).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let at = match rotor {
+        Some(rotor) => &json[rotor][speed],
+        None => &json[speed],
+    };
+    let mut modes: Vec<(f64, f64, String)> = at
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|row| {
+            let row = row.as_array().unwrap();
+            let whirl = row.last().unwrap().as_str().unwrap().to_string();
+            let wn = row[0].as_f64().unwrap();
+            let wd = if row.len() == 3 {
+                row[1].as_f64().unwrap()
+            } else {
+                wn
+            };
+            (whirl != "None").then_some((wn, wd, whirl))
+        })
+        .collect();
+    modes.sort_by(|p, q| p.1.total_cmp(&q.1));
+    modes
+}
+
+fn ross_whirl(name: &str) -> Whirl {
+    match name {
+        "Forward" => Whirl::Forward,
+        "Backward" => Whirl::Backward,
+        _ => Whirl::Mixed,
+    }
+}
+
+/// The largest relative error of `ours` against ROSS's modes taken in order, both their
+/// `|lambda|` and their damped frequency.
+fn largest_error(ours: &[Mode], ross: &[(f64, f64, String)]) -> f64 {
+    ross.iter()
+        .zip(ours)
+        .flat_map(|((wn, wd, _), mode)| {
+            [
+                (mode.natural_frequency_hz - wn).abs() / wn,
+                (mode.frequency_hz - wd).abs() / wd,
+            ]
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn ross_rotor_example_on_unequal_bearings_has_ross_frequencies_and_whirls() {
+    for speed in ["0.0", "1000.0"] {
+        let ross = ross_modes("modes.json", Some("rotor_example"), speed);
+        let ours = modes_at("rotor-example.problem.toml", speed.parse().unwrap(), &[]).unwrap();
+        let error = largest_error(&ours, &ross);
+        assert!(
+            error < 1e-4,
+            "{speed} rad/s: {error:.2e}\n{ours:#?}\n{ross:?}"
+        );
+        for ((wn, _, whirl), mode) in ross.iter().zip(&ours) {
+            if speed == "0.0" {
+                // Undamped on kxx != kyy at rest, every mode moves in X or in Y alone: a line
+                // has no whirl sense, and ROSS's label of it is its rounding's.
+                assert_eq!(mode.whirl, Whirl::Linear, "{wn} Hz");
+            } else if whirl == "Mixed" {
+                // ROSS's `Mixed` here comes from the midspan node of the antisymmetric modes,
+                // which does not move (1e-15 of the ends): its orbit is rounding. Every
+                // node that moves turns one way.
+                assert_ne!(mode.whirl, Whirl::Mixed, "{speed} rad/s, {wn} Hz: {mode:?}");
+            } else {
+                assert_eq!(
+                    mode.whirl,
+                    ross_whirl(whirl),
+                    "{speed} rad/s, {wn} Hz: {mode:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn ross_rotor_example_on_isotropic_damped_bearings_has_ross_frequencies_and_whirls() {
+    for speed in ["0.0", "500.0", "1000.0", "2000.0"] {
+        let ross = ross_modes("isotropic_modes.json", None, speed);
+        let ours = modes_at("rotor-isotropic.problem.toml", speed.parse().unwrap(), &[]).unwrap();
+        let error = largest_error(&ours, &ross);
+        assert!(
+            error < 1e-4,
+            "{speed} rad/s: {error:.2e}\n{ours:#?}\n{ross:?}"
+        );
+        for (pair, (ross_pair, _)) in ours.chunks(2).zip(ross.chunks(2).zip(0..)) {
+            if speed == "0.0" {
+                // At rest each frequency is a forward and a backward circle at once; ROSS
+                // labels whichever combination its solver returned.
+                let mut whirls = [pair[0].whirl, pair[1].whirl];
+                whirls.sort_by_key(|w| w.name());
+                assert_eq!(whirls, [Whirl::Backward, Whirl::Forward], "{pair:?}");
+                continue;
+            }
+            for ((wn, _, whirl), mode) in ross_pair.iter().zip(pair) {
+                // An isotropic rotor's modes are circles at every node; ROSS calls some
+                // `Mixed` from nodes that do not move, whose orbits are rounding.
+                assert_ne!(mode.whirl, Whirl::Mixed, "{speed} rad/s, {wn} Hz: {mode:?}");
+                if whirl != "Mixed" {
+                    assert_eq!(
+                        mode.whirl,
+                        ross_whirl(whirl),
+                        "{speed} rad/s, {wn} Hz: {mode:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_same_rotor_written_inline_has_the_modes_of_its_ross_file() {
+    let inline = "flexible-inline.problem.toml";
+    for speed in [0.0, 1000.0] {
+        let ours = modes_at(inline, speed, &[]).unwrap();
+        let ross = modes_at("rotor-example.problem.toml", speed, &[]).unwrap();
+        assert_eq!(ours.len(), ross.len());
+        for (p, q) in ours.iter().zip(&ross) {
+            assert!(
+                (p.frequency_hz - q.frequency_hz).abs() < 1e-9 * q.frequency_hz,
+                "{p:?} {q:?}"
+            );
+            assert_eq!(p.whirl, q.whirl);
+        }
+    }
+}
+
+fn invalid(result: rotordrop::Result<Vec<Mode>>) -> (String, String, String, String) {
+    match result {
+        Err(Error::Invalid {
+            origin,
+            key,
+            value,
+            allowed,
+        }) => (origin, key, value, allowed),
+        other => panic!("expected an invalid-input error, got {other:?}"),
+    }
+}
+
+#[test]
+fn frequency_dependent_cross_coupled_bearings_and_seals_are_refused_naming_file_element_and_key() {
+    let (origin, key, value, allowed) =
+        invalid(modes_at("compressor-example.problem.toml", 0.0, &[]));
+    assert!(origin.ends_with("compressor_example.toml"), "{origin}");
+    assert!(key.starts_with("BearingElement_"), "{key}");
+    assert!(value.contains("entries"), "{value}");
+    assert!(allowed.contains("frequency"), "{allowed}");
+}
+
+#[test]
+fn bad_flexible_inputs_are_refused_with_their_keys() {
+    let with = |set: &str| invalid(modes_at("flexible-inline.problem.toml", 0.0, &[set]));
+    let (_, key, value, allowed) = with("flexible.b.node = 7");
+    assert_eq!((key.as_str(), value.as_str()), ("flexible.b.node", "7"));
+    assert!(allowed.contains("0 to 6"), "{allowed}");
+    let (_, key, _, _) = with("flexible.b.node = 0");
+    assert_eq!(key, "flexible.b.node");
+    let (_, key, _, allowed) = with("flexible.material.poisson_ratio = 0.3");
+    assert_eq!(key, "flexible.material.shear_modulus_pa");
+    assert!(allowed.contains("exactly one"), "{allowed}");
+    // Entries of the arrays of tables, written in a file that extends the inline rotor.
+    let entry = |array: &str, text: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.toml");
+        let base = data("flexible-inline.problem.toml");
+        let body = format!(
+            "extends = {:?}\n[[flexible.{array}]]\n{text}\n",
+            base.display().to_string()
+        );
+        std::fs::write(&path, body).unwrap();
+        let doc = ProblemDoc::load(&path).unwrap();
+        match doc.resolve() {
+            Err(Error::Invalid { key, value, .. }) => (key, value),
+            other => panic!("expected an invalid-input error, got {other:?}"),
+        }
+    };
+    let shaft = "outer_diameter_m = 0.05\nelements = 6";
+    let (key, value) = entry("shaft", &format!("length_m = -1.5\n{shaft}"));
+    assert_eq!(
+        (key.as_str(), value.as_str()),
+        ("flexible.shaft[0].length_m", "-1.5")
+    );
+    let (key, _) = entry(
+        "shaft",
+        &format!("length_m = 1.5\ninner_diameter_m = 0.06\n{shaft}"),
+    );
+    assert_eq!(key, "flexible.shaft[0].inner_diameter_m");
+    let (key, _) = entry(
+        "shaft",
+        "length_m = 1.5\nouter_diameter_m = 0.05\nelements = 0",
+    );
+    assert_eq!(key, "flexible.shaft[0].elements");
+    let (key, _) = entry(
+        "amb",
+        "node = 0\nstiffness_xx_n_per_m = 1e6\ndamping_xx_n_s_per_m = -5.0",
+    );
+    assert_eq!(key, "flexible.amb[0].damping_xx_n_s_per_m");
+    let (key, _) = entry(
+        "disc",
+        "node = 9\nmass_kg = 1.0\ndiametral_inertia_kg_m2 = 0.1\npolar_inertia_kg_m2 = 0.2",
+    );
+    assert_eq!(key, "flexible.disc[0].node");
+    let (_, key, _, allowed) = with("flexible.ross_file = \"rotor_example.toml\"");
+    assert_eq!(key, "flexible.shaft");
+    assert!(allowed.contains("ross_file"), "{allowed}");
+    let (_, key, _, _) = with("model.rotor = \"planar\"");
+    assert_eq!(key, "flexible");
+}
+
+#[test]
+fn a_flexible_rotor_is_not_dropped_until_its_drop_is_modelled() {
+    let doc = ProblemDoc::load(&data("rotor-example.problem.toml")).unwrap();
+    let problem = doc.resolve().unwrap();
+    match rotordrop::measure::simulate(&problem, false) {
+        Err(Error::Invalid { key, allowed, .. }) => {
+            assert_eq!(key, "model.rotor");
+            assert!(allowed.contains("modes"), "{allowed}");
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    match rotordrop::study::Study::from_doc(doc) {
+        Err(Error::Invalid { key, .. }) => assert_eq!(key, "model.rotor"),
+        Err(other) => panic!("expected a refusal, got {other:?}"),
+        Ok(_) => panic!("expected a refusal"),
+    }
+}
