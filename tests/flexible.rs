@@ -261,3 +261,64 @@ fn a_flexible_rotor_is_not_dropped_until_its_drop_is_modelled() {
         Ok(_) => panic!("expected a refusal"),
     }
 }
+
+#[test]
+fn a_light_sleeve_on_a_soft_buffer_adds_its_own_oscillator_and_leaves_the_rotor_modes() {
+    // 1e-6 kg on 1 N/m: sqrt(K_f / m_s) = 1000 rad/s at each plane, a forward and a
+    // backward circle each, far too light and soft to move the 65 kg rotor on its AMBs.
+    let sets = [
+        "sleeve.mass_kg = 1e-6",
+        "buffer.stiffness_n_per_m = 1.0",
+        "buffer.damping_n_s_per_m = 0.0",
+    ];
+    let mut doc = ProblemDoc::load(&data("rotor-isotropic.problem.toml")).unwrap();
+    for set in sets {
+        doc.set_assignment(set).unwrap();
+    }
+    doc.set_f64("rotor.speed_rpm", 5000.0, "test").unwrap();
+    let found = problem_modes(&doc.resolve().unwrap()).unwrap();
+    let sleeve = 1000.0 / std::f64::consts::TAU;
+    let (own, rotor): (Vec<&Mode>, Vec<&Mode>) = found
+        .system_modes
+        .iter()
+        .partition(|m| (m.frequency_hz - sleeve).abs() < 1e-3 * sleeve);
+    assert_eq!(own.len(), 4, "{own:?}");
+    for mode in &own {
+        assert!(
+            (mode.frequency_hz - sleeve).abs() < 1e-5 * sleeve,
+            "{mode:?}"
+        );
+    }
+    assert_eq!(rotor.len(), found.modes.len());
+    for (with, without) in rotor.iter().zip(&found.modes) {
+        assert!((with.frequency_hz - without.frequency_hz).abs() < 1e-5 * without.frequency_hz);
+        assert_eq!(with.whirl, without.whirl);
+    }
+}
+
+#[test]
+fn the_modes_command_prints_json_with_the_contracted_keys() {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(["modes", "--rpm", "9549.296585513721", "--json"])
+        .arg(data("rotor-example.problem.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let modes = json["modes"].as_array().unwrap();
+    assert!((modes[0]["frequency_hz"].as_f64().unwrap() - 14.472).abs() < 1e-3);
+    assert_eq!(modes[0]["whirl"], "backward");
+    assert_eq!(modes[1]["whirl"], "forward");
+    assert!(json["system_modes"].as_array().unwrap().len() > modes.len());
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrop"))
+        .args(["simulate"])
+        .arg(data("rotor-example.problem.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("model.rotor"));
+}
