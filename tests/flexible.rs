@@ -322,3 +322,52 @@ fn the_modes_command_prints_json_with_the_contracted_keys() {
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("model.rotor"));
 }
+
+/// The error of resolving a problem whose ROSS file is `rotor_example.toml` with `from`
+/// replaced by `to`.
+fn edited_ross_file(from: &str, to: &str) -> (String, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(data("rotor_example.toml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    std::fs::write(dir.path().join("rotor.toml"), text.replacen(from, to, 1)).unwrap();
+    let problem = format!(
+        "extends = {:?}\n[flexible]\nross_file = \"rotor.toml\"\n",
+        data("rotor-example.problem.toml").display().to_string()
+    );
+    let path = dir.path().join("problem.toml");
+    std::fs::write(&path, problem).unwrap();
+    match ProblemDoc::load(&path).unwrap().resolve() {
+        Err(Error::Invalid {
+            origin,
+            key,
+            allowed,
+            ..
+        }) => {
+            assert!(origin.ends_with("rotor.toml"), "{origin}");
+            (origin, key, allowed)
+        }
+        other => panic!("expected an invalid-input error, got {other:?}"),
+    }
+}
+
+#[test]
+fn ross_elements_the_rotor_does_not_model_are_refused_naming_the_element_and_key() {
+    let (_, key, allowed) = edited_ross_file("odr = 0.05\n", "odr = 0.06\n");
+    assert_eq!(key, "ShaftElement_Shaft Element 0.idr");
+    assert!(allowed.contains("tapered"), "{allowed}");
+    let (_, key, allowed) = edited_ross_file("kxy = [ 0,]", "kxy = [ 1000.0,]");
+    assert_eq!(key, "BearingElement_Bearing 0.kxy");
+    assert!(allowed.contains("cross-coupled"), "{allowed}");
+    let (_, key, allowed) =
+        edited_ross_file("kxx = [ 1000000.0,]", "kxx = [ 1000000.0, 2000000.0,]");
+    assert_eq!(key, "BearingElement_Bearing 0.kxx");
+    assert!(allowed.contains("frequency"), "{allowed}");
+    let (_, key, _) = edited_ross_file("[\"DiskElement_Disk 0\"]", "[\"PointMass_Disk 0\"]");
+    assert_eq!(key, "PointMass_Disk 0");
+    let (_, key, allowed) = edited_ross_file(
+        "shear_method_calc = \"cowper\"",
+        "shear_method_calc = \"hutchinson\"",
+    );
+    assert_eq!(key, "ShaftElement_Shaft Element 0.shear_method_calc");
+    assert!(allowed.contains("cowper"), "{allowed}");
+}
