@@ -313,7 +313,10 @@ fn the_modes_command_prints_json_with_the_contracted_keys() {
     assert!((modes[0]["frequency_hz"].as_f64().unwrap() - 14.472).abs() < 1e-3);
     assert_eq!(modes[0]["whirl"], "backward");
     assert_eq!(modes[1]["whirl"], "forward");
-    assert!(json["system_modes"].as_array().unwrap().len() > modes.len());
+    // The paper's sleeve is overdamped on its buffer: it adds no oscillating mode.
+    let system_modes = json["system_modes"].as_array().unwrap();
+    assert_eq!(system_modes.len(), modes.len());
+    assert!(system_modes[0]["damping_ratio"].as_f64().is_some());
     let refused = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrop"))
         .args(["simulate"])
         .arg(data("rotor-example.problem.toml"))
@@ -370,4 +373,34 @@ fn ross_elements_the_rotor_does_not_model_are_refused_naming_the_element_and_key
     );
     assert_eq!(key, "ShaftElement_Shaft Element 0.shear_method_calc");
     assert!(allowed.contains("cowper"), "{allowed}");
+}
+
+#[test]
+fn an_overdamped_sleeve_on_its_buffer_adds_no_mode_at_any_speed() {
+    // The paper's sleeve on its buffer: C_f / (2 sqrt(K_f m_s)) = 1.41, overdamped, so it
+    // adds no oscillation to the rotor's modes; spin turns its decaying orbits slowly, which
+    // is not a mode.
+    let (m_s, k_f, c_f): (f64, f64, f64) = (0.5, 1.0e6, 2000.0);
+    assert!(c_f / (2.0 * (k_f * m_s).sqrt()) > 1.0);
+    for rpm in [5000.0, 20000.0, 60000.0] {
+        let mut doc = ProblemDoc::load(&data("rotor-isotropic.problem.toml")).unwrap();
+        for set in [
+            format!("sleeve.mass_kg = {m_s:e}"),
+            format!("buffer.stiffness_n_per_m = {k_f:e}"),
+            format!("buffer.damping_n_s_per_m = {c_f:e}"),
+        ] {
+            doc.set_assignment(&set).unwrap();
+        }
+        doc.set_f64("rotor.speed_rpm", rpm, "test").unwrap();
+        let found = problem_modes(&doc.resolve().unwrap()).unwrap();
+        assert_eq!(
+            found.system_modes.len(),
+            found.modes.len(),
+            "{rpm} rpm: {:?}",
+            found.system_modes
+        );
+        for mode in &found.system_modes {
+            assert!(mode.damping_ratio < 0.99, "{rpm} rpm: {mode:?}");
+        }
+    }
 }

@@ -60,8 +60,16 @@ const LINEAR: f64 = 1e-6;
 /// An orbit smaller than this share of the mode's largest one has no say in its whirl.
 const NEGLIGIBLE: f64 = 1e-6;
 
+/// A complex eigenvalue with a larger damping ratio is not an oscillation: its orbit shrinks
+/// by `exp(-2 pi zeta / sqrt(1 - zeta^2))`, more than `e^-44`, in one period. Spin gives an
+/// overdamped motion (a sleeve on a stiffly damped buffer) a small imaginary part, a slow
+/// turning of its decaying orbit (0.03 Hz beside a 92 Hz decay rate); such roots are left
+/// out with the real ones.
+pub const OSCILLATING_DAMPING_RATIO: f64 = 0.99;
+
 /// The oscillating modes of `system` spinning at `spin_rad_per_s`, in ascending damped
-/// frequency; overdamped (real) eigenvalues are left out.
+/// frequency; overdamped eigenvalues (real, or with a damping ratio above
+/// [`OSCILLATING_DAMPING_RATIO`]) are left out.
 pub fn damped_modes(system: &LinearSystem, spin_rad_per_s: f64) -> Result<Vec<Mode>> {
     let n = system.mass.nrows();
     let internal = |key: &str, expected: &str| Error::Internal {
@@ -101,6 +109,7 @@ pub fn damped_modes(system: &LinearSystem, spin_rad_per_s: f64) -> Result<Vec<Mo
         .iter()
         .filter(|lambda| lambda.im > 1e-9 * lambda.norm())
         .map(|&lambda| pencil.refined(lambda))
+        .filter(|lambda| -lambda.re <= OSCILLATING_DAMPING_RATIO * lambda.norm())
         .collect();
     eigenvalues.sort_by(|p, q| p.im.total_cmp(&q.im));
     let mut modes = Vec::with_capacity(eigenvalues.len());
