@@ -4,9 +4,10 @@
 
 use serde::Serialize;
 
-use super::assembly::{Assembly, NODE_DOF};
+use super::assembly::Assembly;
+use super::levitated::{problem_sleeves, with_sleeves};
 use super::modes::{damped_modes, Mode};
-use crate::problem::{BufferKind, Problem};
+use crate::problem::Problem;
 use crate::{Error, Result};
 
 /// The modes of a problem's rotor at one spin speed.
@@ -34,24 +35,7 @@ pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
     };
     let spin = problem.spin_speed_rad_per_s();
     let levitated = Assembly::new(&machine.rotor).system;
-    let mut system = levitated.clone();
-    for plane in machine.planes() {
-        let node = NODE_DOF * plane.node;
-        match problem.model.buffer {
-            BufferKind::Elastic => {
-                system = system.with_hung_mass(
-                    (node, node + 1),
-                    plane.sleeve.mass_kg,
-                    plane.buffer.stiffness_n_per_m,
-                    plane.buffer.damping_n_s_per_m,
-                );
-            }
-            BufferKind::None => {
-                system.mass[(node, node)] += plane.sleeve.mass_kg;
-                system.mass[(node + 1, node + 1)] += plane.sleeve.mass_kg;
-            }
-        }
-    }
+    let system = with_sleeves(&levitated, &problem_sleeves(problem)?);
     Ok(ProblemModes {
         speed_rpm: problem.rotor.speed_rpm,
         modes: damped_modes(&levitated, spin)?,

@@ -4,10 +4,12 @@
 
 pub mod assembly;
 pub mod beam;
+pub mod levitated;
 pub mod machine;
 pub mod modes;
 
 pub use assembly::{Assembly, LinearSystem};
+pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
 pub use machine::{problem_modes, ProblemModes};
 pub use modes::{damped_modes, Mode, Whirl};
 
