@@ -7,11 +7,13 @@ pub mod beam;
 pub mod levitated;
 pub mod machine;
 pub mod modes;
+pub mod reduction;
 
 pub use assembly::{Assembly, LinearSystem};
 pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
 pub use machine::{problem_modes, ProblemModes};
 pub use modes::{damped_modes, Mode, Whirl};
+pub use reduction::{craig_bampton, Reduced};
 
 #[cfg(test)]
 mod tests;
