@@ -54,6 +54,14 @@ pub const PLANAR: &str = "planar";
 /// With `simulation.until = "rest"` the spin-down follows, from the end of the returned run
 /// at its tolerances (see [`spindown`]).
 pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
+    if problem.flexible.is_some() {
+        return Err(crate::Error::invalid(
+            "the problem",
+            "model.rotor",
+            "\"flexible\"",
+            FLEXIBLE_DROP_REFUSED,
+        ));
+    }
     if let Some(machine) = &problem.two_plane {
         return simulate_two_plane(problem, machine, record_trace);
     }
@@ -68,6 +76,11 @@ pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
 /// orbit that only touches is a design's fault, judged by the `pre_drop_contact` constraint,
 /// not an input error.
 pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
+    // Every command that drops a rotor checks its levitation first, so that is where a rotor
+    // whose drop is not modelled is refused.
+    if problem.flexible.is_some() {
+        return Err(doc.invalid("model.rotor", FLEXIBLE_DROP_REFUSED));
+    }
     // (plane, the rotor's static sag, its sag and orbit, its travel to the catcher bearing,
     // the key of that travel's first clearance) at every bearing plane.
     let mut gaps: Vec<(String, f64, f64, f64, String)> = Vec::new();
@@ -145,6 +158,11 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     }
     Ok(())
 }
+
+/// Why a flexible rotor is not dropped: its modes are computed, its drop is not modelled.
+pub const FLEXIBLE_DROP_REFUSED: &str =
+    "the drop of a flexible rotor is not modelled yet: `rotordrop modes` computes its natural \
+     frequencies; drops, sweeps, optimisations and reports take `planar` or `two_plane`";
 
 /// Simulates the drop phase of the planar rotor of `problem` from an arbitrary state `y0`
 /// (for checks that start elsewhere than the levitated orbit), as [`simulate`] does; the

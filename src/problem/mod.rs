@@ -5,6 +5,7 @@
 //! struct the model reads. [`ProblemDoc::resolve`] turns the first into the second and
 //! validates every value.
 
+mod flexible;
 pub mod keys;
 mod load;
 mod scenario;
@@ -13,6 +14,9 @@ mod thermal;
 mod two_plane;
 mod validate;
 
+pub use flexible::{
+    BeamEffects, Disc, Flexible, FlexiblePlane, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement,
+};
 pub use load::{
     compact_number, is_buffer_key, is_machine_key, ProblemDoc, MACHINE_SECTIONS, NO_BUFFER_IGNORES,
     STUDY_SECTIONS,
@@ -60,6 +64,10 @@ pub struct Problem {
     /// when `model.rotor = "two_plane"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub two_plane: Option<TwoPlane>,
+    /// The flexible rotor, resolved from the `[flexible]` section (and the ROSS file it may
+    /// name) when `model.rotor = "flexible"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flexible: Option<Flexible>,
 }
 
 impl Problem {

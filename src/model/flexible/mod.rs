@@ -1,0 +1,19 @@
+//! The flexible rotor (docs/model.md, "Flexible rotor"): a finite-element shaft of Timoshenko
+//! beam elements with rigid discs and AMBs at its nodes, assembled into mass, damping,
+//! stiffness and gyroscopic matrices, and the damped modes of that linear system.
+
+pub mod assembly;
+pub mod beam;
+pub mod levitated;
+pub mod machine;
+pub mod modes;
+pub mod reduction;
+
+pub use assembly::{Assembly, LinearSystem};
+pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
+pub use machine::{problem_modes, ProblemModes};
+pub use modes::{damped_modes, Mode, Whirl};
+pub use reduction::{craig_bampton, Reduced};
+
+#[cfg(test)]
+mod tests;
