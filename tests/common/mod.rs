@@ -37,7 +37,15 @@ max = 10000.0
 pub fn two_speed_paper(dir: &Path) -> PathBuf {
     let base = problem_path("paper.toml").display().to_string();
     let path = dir.join("two-speeds.toml");
-    std::fs::write(&path, format!("extends = {base:?}\n{TWO_SPEEDS}")).expect("base written");
+    // Tests sharing `dir` call this in parallel while others read the file: each writes its
+    // own copy and renames it into place, so a reader never sees a half-written base.
+    let own = dir.join(format!(
+        "two-speeds.toml.{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::write(&own, format!("extends = {base:?}\n{TWO_SPEEDS}")).expect("base written");
+    std::fs::rename(&own, &path).expect("base renamed into place");
     path
 }
 
