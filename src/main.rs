@@ -167,11 +167,11 @@ struct SweepArgs {
 struct ShardArgs {
     /// Run only shard I of N (1-based); default from SLURM_ARRAY_TASK_ID/COUNT or
     /// JOB_COMPLETION_INDEX with --shard-count.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     shard: Option<String>,
     /// Number of shards when the index comes from JOB_COMPLETION_INDEX (or to override
     /// SLURM_ARRAY_TASK_COUNT).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     shard_count: Option<usize>,
 }
 
@@ -322,7 +322,7 @@ struct UncertaintyArgs {
     #[command(flatten)]
     problem: ProblemArgs,
     /// Samples instead of the file's uncertainty.samples.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     samples: Option<usize>,
     /// Results file (CSV); default `results/<problem>-<hash>.uncertainty.csv`. An existing file
     /// of the same study is resumed.

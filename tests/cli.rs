@@ -393,12 +393,23 @@ fn an_error_on_a_closed_stderr_exits_with_its_code_and_no_panic() {
 #[test]
 fn negative_counts_are_named_as_not_whole_numbers() {
     let paper = common::problem_path("paper.toml");
-    for option in ["--seed", "--max-evals"] {
+    let paper = paper.to_str().unwrap();
+    for (command, option) in [
+        ("optimize", "--seed"),
+        ("optimize", "--max-evals"),
+        ("sweep", "--shard-count"),
+        ("uncertainty", "--samples"),
+    ] {
         assert_input_error(
-            &["optimize", paper.to_str().unwrap(), option, "-1"],
+            &[command, paper, option, "-1"],
             &[option, "`-1` is not a whole number"],
         );
     }
+    // A shard index is I/N, so a negative one is a shard out of range, not another option.
+    assert_input_error(
+        &["sweep", paper, "--shard", "-1/2"],
+        &["--shard", "1 <= I <= N"],
+    );
 }
 
 #[test]
