@@ -761,6 +761,29 @@ fn a_buffer_key_on_a_machine_without_a_buffer_is_refused_as_doing_nothing() {
             &["buffer.stiffness_n_per_m", "changes nothing"],
         );
     }
+    // With the design and the grid off the buffer, a buffer key among the uncertain inputs is
+    // the one left that would change nothing.
+    let varied = extending_paper(
+        dir.path(),
+        "none-uncertain.toml",
+        "[model]\nbuffer = \"none\"\n\
+         [[design.variable]]\nkey = \"amb.damping_n_s_per_m\"\nmin = 100.0\nmax = 1000.0\n\
+         [[sweep.axis]]\nkey = \"amb.damping_n_s_per_m\"\nmin = 100.0\nmax = 1000.0\npoints = 2\n\
+         [uncertainty.vary]\n\
+         \"buffer.damping_n_s_per_m\" = { distribution = \"uniform\", min = 100.0, max = 200.0 }\n",
+    );
+    let out = rotordrop_in(
+        dir.path(),
+        &["uncertainty", varied.to_str().unwrap(), "--samples", "4"],
+    );
+    assert_input_failure(
+        &out,
+        "uncertainty",
+        &[
+            "uncertainty.vary.buffer.damping_n_s_per_m",
+            "changes nothing",
+        ],
+    );
 }
 
 #[test]

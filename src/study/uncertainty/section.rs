@@ -6,7 +6,10 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::problem::{compact_number, is_machine_key, Scenario, MACHINE_SECTIONS};
+use crate::problem::{
+    compact_number, is_buffer_key, is_machine_key, BufferKind, Scenario, MACHINE_SECTIONS,
+    NO_BUFFER_IGNORES,
+};
 use crate::stats::probability::clopper_pearson;
 use crate::stats::sobol::{MAX_INPUTS, MAX_POINTS};
 use crate::stats::Distribution;
@@ -253,6 +256,9 @@ impl Uncertainty {
                     "a numeric key of the machine or the run (in {}): `{key}` changes no drop",
                     MACHINE_SECTIONS.join(", ")
                 )));
+            }
+            if study.base.model.buffer == BufferKind::None && is_buffer_key(key) {
+                return Err(bad(NO_BUFFER_IGNORES.into()));
             }
             if let Some(i) = study.design.variable.iter().position(|v| &v.key == key) {
                 return Err(bad(format!(
