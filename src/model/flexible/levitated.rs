@@ -326,7 +326,7 @@ impl SteadyFlexible {
     /// The smallest free fraction of each plane's clearances over the levitated orbit: the
     /// sleeve's in the race (`clearances[k].0`) and the rotor's in the sleeve
     /// (`clearances[k].1`, read only for a sleeve on a buffer). At or below 0 the orbit
-    /// already touches (MODEL.md 2).
+    /// already touches (docs/model.md "Levitated phase").
     pub fn margins(&self, clearances: &[(f64, f64)]) -> Vec<f64> {
         clearances
             .iter()

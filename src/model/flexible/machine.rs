@@ -61,7 +61,12 @@ impl ProblemModes {
                     i + 1,
                     mode.frequency_hz,
                     mode.natural_frequency_hz,
-                    mode.damping_ratio,
+                    // An undamped mode's ratio is rounding either side of 0: not "-0.0000".
+                    if mode.damping_ratio.abs() < 5e-5 {
+                        0.0
+                    } else {
+                        mode.damping_ratio
+                    },
                     mode.whirl.name()
                 ));
             }
