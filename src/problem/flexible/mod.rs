@@ -290,6 +290,19 @@ impl ProblemDoc {
         }
     }
 
+    /// Checks that each named value of the table at `key` is a finite number >= 0.
+    fn non_negative(&self, key: &str, values: &[(&str, f64)]) -> Result<()> {
+        for &(name, value) in values {
+            self.check(
+                &format!("{key}.{name}"),
+                value,
+                value >= 0.0,
+                "a finite number >= 0",
+            )?;
+        }
+        Ok(())
+    }
+
     fn material(&self, key: &str, material: &Material) -> Result<(f64, f64, f64)> {
         let e = material.youngs_modulus_pa;
         self.check(
@@ -405,18 +418,14 @@ impl ProblemDoc {
         }
         for (i, disc) in section.disc.iter().enumerate() {
             let key = format!("{SECTION}.disc[{i}]");
-            for (name, value) in [
-                ("mass_kg", disc.mass_kg),
-                ("diametral_inertia_kg_m2", disc.diametral_inertia_kg_m2),
-                ("polar_inertia_kg_m2", disc.polar_inertia_kg_m2),
-            ] {
-                self.check(
-                    &format!("{key}.{name}"),
-                    value,
-                    value >= 0.0,
-                    "a finite number >= 0",
-                )?;
-            }
+            self.non_negative(
+                &key,
+                &[
+                    ("mass_kg", disc.mass_kg),
+                    ("diametral_inertia_kg_m2", disc.diametral_inertia_kg_m2),
+                    ("polar_inertia_kg_m2", disc.polar_inertia_kg_m2),
+                ],
+            )?;
         }
         let mut ambs = Vec::new();
         for (i, amb) in section.amb.iter().enumerate() {
@@ -428,19 +437,15 @@ impl ProblemDoc {
                 damping_xx_n_s_per_m: amb.damping_xx_n_s_per_m,
                 damping_yy_n_s_per_m: amb.damping_yy_n_s_per_m.unwrap_or(amb.damping_xx_n_s_per_m),
             };
-            for (name, value) in [
-                ("stiffness_xx_n_per_m", resolved.stiffness_xx_n_per_m),
-                ("stiffness_yy_n_per_m", resolved.stiffness_yy_n_per_m),
-                ("damping_xx_n_s_per_m", resolved.damping_xx_n_s_per_m),
-                ("damping_yy_n_s_per_m", resolved.damping_yy_n_s_per_m),
-            ] {
-                self.check(
-                    &format!("{key}.{name}"),
-                    value,
-                    value >= 0.0,
-                    "a finite number >= 0",
-                )?;
-            }
+            self.non_negative(
+                &key,
+                &[
+                    ("stiffness_xx_n_per_m", resolved.stiffness_xx_n_per_m),
+                    ("stiffness_yy_n_per_m", resolved.stiffness_yy_n_per_m),
+                    ("damping_xx_n_s_per_m", resolved.damping_xx_n_s_per_m),
+                    ("damping_yy_n_s_per_m", resolved.damping_yy_n_s_per_m),
+                ],
+            )?;
             ambs.push(resolved);
         }
         Ok(FlexibleRotor {
