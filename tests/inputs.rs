@@ -609,6 +609,17 @@ fn slow_sweep() -> String {
         .replace("points = 2", "points = 3")
 }
 
+/// The rows of `problem`'s sweep run alone into `dir`, sorted: what concurrent runs must match.
+fn reference_rows(dir: &Path, problem: &str) -> Vec<String> {
+    let reference = dir.join("reference.csv");
+    let run = rotordrop_in(
+        dir,
+        &["sweep", problem, "--out", reference.to_str().unwrap()],
+    );
+    assert!(run.status.success());
+    sorted_rows(&reference)
+}
+
 /// Data rows of a sweep CSV (after the comment and header lines), sorted.
 fn sorted_rows(path: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(path).unwrap();
@@ -673,13 +684,7 @@ fn two_sweeps_on_one_file_neither_double_nor_lose_a_row() {
     let dir = tempfile::tempdir().unwrap();
     let problem = extending_paper(dir.path(), "slow.toml", &slow_sweep());
     let problem = problem.to_str().unwrap();
-    let reference = dir.path().join("reference.csv");
-    let run = rotordrop_in(
-        dir.path(),
-        &["sweep", problem, "--out", reference.to_str().unwrap()],
-    );
-    assert!(run.status.success());
-    let expected = sorted_rows(&reference);
+    let expected = reference_rows(dir.path(), problem);
     assert_eq!(expected.len(), 24);
 
     // A new file: the second process must not clobber the first one's header.
@@ -710,13 +715,7 @@ fn a_second_sweep_through_a_link_or_a_hard_link_meets_the_first_ones_lock() {
     let dir = tempfile::tempdir().unwrap();
     let problem = extending_paper(dir.path(), "slow.toml", &slow_sweep());
     let problem = problem.to_str().unwrap();
-    let reference = dir.path().join("reference.csv");
-    let run = rotordrop_in(
-        dir.path(),
-        &["sweep", problem, "--out", reference.to_str().unwrap()],
-    );
-    assert!(run.status.success());
-    let expected = sorted_rows(&reference);
+    let expected = reference_rows(dir.path(), problem);
 
     let out = dir.path().join("by-link.csv");
     let link = dir.path().join("link.csv");
