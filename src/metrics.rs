@@ -391,6 +391,22 @@ impl Metrics {
     }
 }
 
+/// Drops to failure by fatigue above which fatigue is not what limits a catcher bearing:
+/// touch-down bearings are designed for a handful to a few hundred drops, ended by wear, heat
+/// and whirl long before rolling-contact fatigue (docs/model.md, "Drops survived").
+pub const FATIGUE_NOT_LIMITING_DROPS: f64 = 1.0e4;
+
+/// Drops to failure by fatigue `drops` as a reader should take them: the count up to
+/// [`FATIGUE_NOT_LIMITING_DROPS`], "fatigue not limiting" above it (the exact value stays in
+/// the JSON `drops_to_failure`).
+pub fn fatigue_drops_text(drops: f64) -> String {
+    if drops > FATIGUE_NOT_LIMITING_DROPS {
+        format!("fatigue not limiting (> {FATIGUE_NOT_LIMITING_DROPS:.0} drops)")
+    } else {
+        format!("{drops:.0} drops to failure")
+    }
+}
+
 /// The turn from angle `from` to angle `to` (rad), taken the short way round: unwraps a
 /// sampled angle, provided it turns by less than half a revolution between samples.
 pub fn angle_change(from: f64, to: f64) -> f64 {
@@ -856,8 +872,10 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             "race fatigue (ISO 281 L10, Miner)".into(),
             match (m.fatigue_damage, m.drops_to_failure) {
                 (Some(d), Some(n)) => format!(
-                    "{:.0} race revolutions, {d:.3e} of the life, {n:.3e} drops to failure",
-                    m.race_revolutions
+                    "{:.0} race revolutions, {d:.3e} of the life, {}; wear, heat and whirl \
+                     limit touch-down bearings first",
+                    m.race_revolutions,
+                    fatigue_drops_text(n)
                 ),
                 (Some(_), None) => format!("{:.0} race revolutions, no damage", m.race_revolutions),
                 (None, _) => format!(

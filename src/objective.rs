@@ -523,13 +523,13 @@ mod tests {
     #[test]
     fn calm_drop_scores_its_normalised_force_and_is_feasible() {
         let v = ObjectiveSpec::default().evaluate(&paper(), &calm());
-        // 230 N per bearing over C_0 = 2300 N.
-        assert!((v.objective - 0.1).abs() < 1e-12, "{v:?}");
+        // 230 N per bearing over C_0 = 4300 N.
+        assert!((v.objective - 230.0 / 4300.0).abs() < 1e-12, "{v:?}");
         assert!(v.feasible);
         assert!((v.constraints["collision"] - 0.5).abs() < 1e-12);
         assert!((v.constraints["orbit"] - 0.5).abs() < 1e-12);
         assert!((v.constraints["contact_out_of_range"] - 0.6).abs() < 1e-12);
-        assert!((v.constraints["cb_overload"] - 0.9).abs() < 1e-12);
+        assert!((v.constraints["cb_overload"] - (1.0 - 230.0 / 4300.0)).abs() < 1e-12);
         assert!((v.constraints["contact_stress"] - 0.5).abs() < 1e-12);
         // 2 K of the race against 80 K.
         assert!((v.constraints["temperature_rise"] - 0.975).abs() < 1e-12);
@@ -548,7 +548,7 @@ mod tests {
         assert!(!v.feasible);
         // Collision: margin -0.1, penalty 10 (1 + 0.1); whirl: margin -3, penalty 10 (1 + 3).
         assert!((v.components["infeasibility"] - 51.0).abs() < 1e-9, "{v:?}");
-        assert!((v.objective - 51.1).abs() < 1e-9);
+        assert!((v.objective - (51.0 + 230.0 / 4300.0)).abs() < 1e-9);
         let sum: f64 = v.components.values().sum();
         assert_eq!(sum, v.objective);
     }
@@ -606,7 +606,8 @@ mod tests {
             orbit: Mode::Off,
             ..spec
         };
-        assert!((off.evaluate(&paper(), &m).objective - 0.1).abs() < 1e-12);
+        let force = 230.0 / 4300.0;
+        assert!((off.evaluate(&paper(), &m).objective - force).abs() < 1e-12);
     }
 
     #[test]

@@ -128,8 +128,8 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         !drops.contains("not estimated") && drops.contains("| &gt; 10 |"),
         "{drops}"
     );
-    // Without a buffer the catcher bearing takes some 15 x its static rating at 30000 rpm
-    // (33.6 kN against C_0 = 2.3 kN measured): a drop outside the elastic ball law's validity,
+    // Without a buffer the catcher bearing takes some 8 x its static rating at 30000 rpm
+    // (33.6 kN against C_0 = 4.3 kN measured): a drop outside the elastic ball law's validity,
     // listed beside its orbit.
     assert!(
         md.contains(

@@ -95,7 +95,7 @@ pub struct CatcherBearing {
     pub race_inertia_kg_m2: f64,
     /// `C_b` (N s/m): support damping of the inner race. Table 1: 200.
     pub damping_n_s_per_m: f64,
-    /// `C_0` (N): static load rating of one bearing, for the overload flag. docs/model.md "Assumed values": 2.3 kN.
+    /// `C_0` (N): static load rating of one bearing, for the overload flag. docs/model.md "Assumed values": 4.3 kN.
     pub static_load_rating_n: f64,
     /// `C` (N): basic dynamic load rating of one bearing (ISO 281), for the fatigue estimate
     /// of the drops the bearing survives; that estimate is not made when absent.

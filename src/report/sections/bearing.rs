@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use crate::measure::{SpinDown, SpinPoint};
-use crate::metrics::{bearing_planes, Metrics};
+use crate::metrics::{bearing_planes, fatigue_drops_text, Metrics, FATIGUE_NOT_LIMITING_DROPS};
 use crate::problem::Problem;
 use crate::report::format_number;
 use crate::report::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
@@ -158,10 +158,10 @@ fn drops_survived(study: &Study, done: &[(&str, &Metrics, &SpinDown)]) -> Vec<St
             let margin = 1.0 - required * damage;
             vec![
                 "drops survived (fatigue, L10)".into(),
-                if damage > 0.0 {
+                if damage > 1.0 / FATIGUE_NOT_LIMITING_DROPS {
                     format!("{} ({scenario})", format_number(1.0 / damage))
                 } else {
-                    "no damage".into()
+                    fatigue_drops_text(f64::INFINITY)
                 },
                 format!("> {}", format_number(required)),
                 format!("{:.1} %", margin * 100.0),
@@ -233,7 +233,7 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
     let mut section = Section {
         heading: "Catcher bearing".into(),
         paragraphs: vec![
-            "The recommended design dropped under every scenario and followed until the rotor \
+            format!("The recommended design dropped under every scenario and followed until the rotor \
              falls to simulation.rest_speed_rpm (full dynamics checks with averaged intervals \
              between them, docs/model.md). Stresses are Hertz peak pressures of the most \
              loaded ball (Hamrock-Brewe contact ellipse); temperatures are the lumped race and \
@@ -241,11 +241,13 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
              fed back into the contact. Drops survived are the fatigue life of the most \
              loaded ball's contacts (Lundberg-Palmgren, ISO 281 L10: 90 % of bearings \
              survive them) used up by Palmgren-Miner's sum over the drop and its spin-down; \
-             it leaves out wear, skidding damage, lubricant loss and heat, which usually end a \
-             catcher bearing first (docs/model.md, \"Drops survived\"). On a two-plane \
-             rotor each figure is the worst over the two bearings, each with its own race, \
-             heat and fatigue."
-                .into(),
+             it leaves out wear, skidding damage, lubricant loss, heat and whirl, which end a \
+             touch-down bearing after a handful to a few hundred drops, so that a fatigue life \
+             above {} drops reads \"fatigue not limiting\" (docs/model.md, \"Drops \
+             survived\"). On a two-plane rotor each figure is the worst over the two bearings, \
+             each with its own race, heat and fatigue.",
+             format_number(FATIGUE_NOT_LIMITING_DROPS)
+            ),
         ],
         ..Section::default()
     };
