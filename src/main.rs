@@ -92,10 +92,10 @@ impl ProblemArgs {
 
     fn load(&self) -> Result<ProblemDoc> {
         let mut doc = ProblemDoc::load(&self.problem)?;
-        self.shorthands().apply(&mut doc)?;
         for assignment in &self.set {
             doc.set_assignment(assignment)?;
         }
+        self.shorthands().apply(&mut doc)?;
         Ok(doc)
     }
 }

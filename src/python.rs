@@ -21,7 +21,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde::Serialize;
 use serde_json::json;
 
-use crate::command::{Shorthands, SHORTHANDS};
+use crate::command::Shorthands;
 use crate::problem::ProblemDoc;
 use crate::progress::{Event, Observer};
 use crate::study::{self, OptimiseOverrides, Study};
@@ -82,12 +82,10 @@ fn simulate(
     trace: Option<PathBuf>,
 ) -> PyResult<String> {
     let mut doc = doc.doc.clone();
-    for (name, value) in &options {
-        let Some((_, key, option)) = SHORTHANDS.iter().find(|(n, ..)| n == name) else {
-            return Err(PyTypeError::new_err(format!("unknown option `{name}`")));
-        };
-        doc.set_f64(key, *value, option).map_err(|e| to_py(py, e))?;
-    }
+    Shorthands::from_keywords(&options)
+        .map_err(|name| PyTypeError::new_err(format!("unknown option `{name}`")))?
+        .apply(&mut doc)
+        .map_err(|e| to_py(py, e))?;
     let drop = run(py, None, |_| study::single_drop(&doc, trace.as_deref()))?;
     Ok(to_json(&drop.metrics))
 }

@@ -162,6 +162,21 @@ fn bad_command_line_options_exit_with_code_2() {
 }
 
 #[test]
+fn a_shorthand_and_a_set_of_the_same_key_are_refused_whatever_their_order() {
+    for args in [
+        ["--set", "buffer.stiffness_n_per_m=3e6", "--kf", "2e6"],
+        ["--kf", "2e6", "--set", "buffer.stiffness_n_per_m=3e6"],
+    ] {
+        let mut all = vec!["simulate", "problems/paper.toml"];
+        all.extend(args);
+        assert_input_error(
+            &all,
+            &["--kf", "buffer.stiffness_n_per_m", "2000000", "already overridden"],
+        );
+    }
+}
+
+#[test]
 fn step_budget_exceeded_is_an_error_naming_max_steps() {
     let out = rotordrop(&[
         "simulate",

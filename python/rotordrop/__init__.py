@@ -130,8 +130,9 @@ class Problem:
             trace: ``True`` to keep the sampled time history in :attr:`Drop.trace`; a path to
                 also write it there as CSV (``simulate --trace FILE.csv``).
 
-        The four numbers win over overrides of the same keys given to :func:`load` or
-        :meth:`with_`.
+        A number given for a key that an override of :func:`load` or :meth:`with_` already
+        sets is refused (:class:`InputError`), as ``simulate --set KEY=V --kf ...`` is: one
+        value per key, never one of two silently.
 
         Returns:
             the :class:`Drop`, whose ``metrics`` are those of ``simulate --json``.

@@ -36,6 +36,8 @@ def test_a_missing_file_is_an_input_error_with_the_command_lines_message(run_cli
     (["--set", "model.friction=sticky"], lambda p: p.with_(**{"model.friction": "sticky"})),
     (["--set", "speed_rpm=3"], lambda p: p.with_(**{"speed_rpm": 3})),
     (["--set", "sweep.axis=[]"], lambda p: p.with_(**{"sweep.axis": []}).simulate()),
+    (["--set", "buffer.stiffness_n_per_m=3e6", "--kf", "2e6"],
+     lambda p: p.with_(**{"buffer.stiffness_n_per_m": 3e6}).simulate(kf=2e6)),
 ])
 def test_bad_input_raises_the_command_lines_exit_2_message(run_cli, cli_args, call):
     message, code = cli_message(run_cli, "simulate", PAPER, *cli_args)
