@@ -958,12 +958,13 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             "dissipated".into(),
             format!(
                 "friction {:.3} J, contact damping {:.3} J, buffer damping {:.3} J, drag \
-                 {:.3} J, support damping {:.3} J",
+                 {:.3} J, support damping {:.3} J, brake {:.3} J",
                 m.energy.friction_j,
                 m.energy.contact_damping_j,
                 m.energy.buffer_damping_j,
                 m.energy.drag_j,
-                m.energy.support_damping_j
+                m.energy.support_damping_j,
+                m.energy.brake_j
             ),
         ),
         (

@@ -3,6 +3,7 @@
 
 mod common;
 
+use std::f64::consts::PI;
 use std::path::Path;
 
 use common::measure::{crossing, paper, CONSERVATIVE};
@@ -288,6 +289,47 @@ fn the_averaged_spin_down_matches_the_full_dynamics_of_a_shortened_one() {
     assert!(spin.averaged_time_s > 0.0, "{spin:?}");
     let e = &a.energy;
     assert!((e.balance_error_j / e.dissipated_j()).abs() < 1e-3, "{e:?}");
+}
+
+#[test]
+fn a_brake_alone_stops_the_rotor_in_its_inertia_times_speed_over_torque() {
+    // No friction, no drag, no unbalance: only the brake's constant torque T turns the rotor
+    // down, so it falls from w0 to w1 in J_p (w0 - w1) / T and the brake takes
+    // J_p (w0^2 - w1^2) / 2, across the drop, the full-dynamics checks and the averaged
+    // intervals alike.
+    let (torque, rpm0, rpm1) = (0.5, 20000.0, 10000.0);
+    let brake = format!("rotor.brake_torque_n_m={torque}");
+    let rest = format!("simulation.rest_speed_rpm={rpm1}");
+    let p = paper(&[
+        &brake,
+        &rest,
+        "simulation.until=\"rest\"",
+        "simulation.accuracy_guard=\"off\"",
+        "contact.friction_dynamic=0",
+        "contact.friction_static=0",
+        "catcher_bearing.palmgren_f_l=0",
+        "catcher_bearing.palmgren_f_0=0",
+        "rotor.eccentricity_m=0",
+    ]);
+    let drop = simulate(&p, false).expect("spin-down runs");
+    let m = &drop.metrics;
+    let (w0, w1) = (rpm0 * PI / 30.0, rpm1 * PI / 30.0);
+    let j = p.rotor.polar_inertia_kg_m2;
+    let t = m.spin_down_time_s.expect("a spin-down time");
+    let spin = drop.spin_down.as_ref().expect("a spin-down");
+    eprintln!(
+        "{t} s ({} s averaged), brake {} J, {:?}",
+        spin.averaged_time_s, m.energy.brake_j, m.energy
+    );
+    assert!(spin.averaged_time_s > 0.5 * t, "{spin:?}");
+    let closed = j * (w0 - w1) / torque;
+    // The run stops at the first check or interval end at or below the rest speed.
+    assert!(t >= closed * (1.0 - 1e-6) && t < closed * 1.01, "{t} s against {closed} s");
+    let w_end = m.final_rotor_speed_rad_per_s;
+    assert!((w0 - w_end - torque * t / j).abs() < 1e-6 * w0, "{w_end} rad/s at {t} s");
+    let work = 0.5 * j * (w0 * w0 - w_end * w_end);
+    assert!((m.energy.brake_j / work - 1.0).abs() < 1e-6, "{:?}", m.energy);
+    assert!(m.energy.friction_j.abs() < 1e-9 * work, "{:?}", m.energy);
 }
 
 #[test]

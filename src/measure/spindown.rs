@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::StopCause;
 use crate::metrics::{Metrics, WhirlClass};
+use crate::model::brake::Brake;
 use crate::model::energy::{Energy, Powers};
 use crate::model::thermal::Thermal;
 use crate::problem::Problem;
@@ -206,6 +207,10 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     });
     let j_b = std::array::from_fn::<_, P, _>(|k| rotor.plane(k).catcher_bearing.race_inertia_kg_m2);
     let j_r = rotor.polar_inertia();
+    let brake = Brake::new(
+        problem.rotor.brake_torque_n_m,
+        rotor.plane(0).catcher_bearing.drag_sign_speed_rad_per_s,
+    );
     let (rotor_spin, race_spin) = (R::ROTOR_SPIN, R::RACE_SPIN);
     let mut run = Run {
         scale,
@@ -294,19 +299,25 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
         if dt < MEASURE_S {
             continue;
         }
+        // The brake takes its torque times the rotor's turn; the friction the rest of the
+        // rotor's deceleration.
+        let mean_rotor = w_r + 0.5 * a_r * dt;
+        let brake_torque = brake.torque(mean_rotor);
+        run.energy.brake_j += brake_torque * mean_rotor * dt;
         for k in 0..P {
             let (r_s, r_b) = radii[k];
             let w_b = run.y[race_spin[k]];
             let slip = slip_at(&run.y, k);
             let slip_rate = r_s * a_r - r_b * a_b[k];
             // The plane's share of the torque that decelerates the rotor.
-            let friction_force = -j_r * a_r * shares[k] / r_s;
+            let friction_force = -(j_r * a_r + brake_torque) * shares[k] / r_s;
             let drag_torque = friction_force * r_b - j_b[k] * a_b[k];
             let mean_slip = slip + 0.5 * slip_rate * dt;
             let w_b1 = w_b + a_b[k] * dt;
             let mean_race = 0.5 * (w_b + w_b1);
             // The spin energy the interval takes is exactly what these dissipate: J w dw =
-            // -sum F_t R_s w_r dt and (F_t R_b - T_b) w_b dt with speeds linear in time. The
+            // -(sum F_t R_s + T_br) w_r dt and (F_t R_b - T_b) w_b dt with speeds linear in
+            // time. The
             // spin angles stay: the unbalance phase and the cage position are arbitrary after
             // seconds of spin, and turning the cage would change the Hertz ball potential.
             let work = Powers {
@@ -391,6 +402,7 @@ fn add(total: &mut Energy, w: &Energy) {
     total.buffer_damping_j += w.buffer_damping_j;
     total.drag_j += w.drag_j;
     total.support_damping_j += w.support_damping_j;
+    total.brake_j += w.brake_j;
     total.unbalance_work_j += w.unbalance_work_j;
     total.ball_set_work_j += w.ball_set_work_j;
     total.final_j = w.final_j;

@@ -4,6 +4,7 @@
 use nalgebra::Vector2;
 
 use super::bearing::{BallSet, Drag};
+use super::brake::Brake;
 use super::contact::{ContactLaw, Gap};
 use super::energy::Powers;
 use super::friction::FrictionModel;
@@ -58,6 +59,7 @@ pub struct DropModel {
     friction: FrictionModel,
     balls: BallSet,
     drag: Drag,
+    brake: Brake,
 }
 
 fn vec(y: &State, i: usize) -> Vector2<f64> {
@@ -100,6 +102,7 @@ impl DropModel {
             },
             balls: BallSet::new(cb, problem.model.catcher_bearing),
             drag: Drag::new(cb),
+            brake: Brake::new(problem.rotor.brake_torque_n_m, cb.drag_sign_speed_rad_per_s),
         }
     }
 
@@ -122,6 +125,7 @@ impl DropModel {
         let f_n = self.contact.force(&race_gap);
         let balls = self.balls.reaction(p_b, n, theta_b);
         let torque_b = self.drag.torque(f_n, omega_b);
+        let torque_r = self.brake.torque(omega_r);
 
         // Unbalance (docs/model.md "Drop phase"): u = u0 + theta_r'' m_r e_r (sin, -cos).
         let (sin_r, cos_r) = theta_r.sin_cos();
@@ -158,7 +162,7 @@ impl DropModel {
             };
         let friction = self.friction.force(v_slip, f_n, || {
             // d(v_slip)/dt = A + B F_t; the rolling force is its root. Spin-only: eq. 16.
-            let mut a = self.r_b * torque_b / self.j_b;
+            let mut a = self.r_b * torque_b / self.j_b - self.r_s * torque_r / self.j_r;
             let mut b = -(self.r_s * self.r_s / self.j_r + self.r_b * self.r_b / self.j_b);
             if self.slip == SlipKinematics::Full {
                 // Tangential accelerations of sleeve and race, and the turning of t
@@ -167,7 +171,8 @@ impl DropModel {
                     BufferKind::Elastic => 0.0,
                     BufferKind::None => self.r_s / self.j_r * u_arm.dot(&t),
                 };
-                a += sleeve_known.dot(&t) / sleeve_mass
+                // Without a buffer the brake's spin deceleration moves the unbalance too.
+                a += (sleeve_known.dot(&t) - unbalance_share * torque_r / self.r_s) / sleeve_mass
                     - race_known.dot(&t) / self.m_b
                     - dv.dot(&t) * dv.dot(&n) / race_gap.distance.max(1e-300);
                 b -= (1.0 + unbalance_share) / sleeve_mass + 1.0 / self.m_b;
@@ -176,7 +181,7 @@ impl DropModel {
         });
         let f_t = friction.force;
 
-        let alpha_r = -f_t * self.r_s / self.j_r;
+        let alpha_r = -(f_t * self.r_s + torque_r) / self.j_r;
         let alpha_b = (f_t * self.r_b - torque_b) / self.j_b;
         let a_s = (sleeve_known - t * f_t
             + match self.buffer {
@@ -250,6 +255,7 @@ impl DropModel {
             buffer_damping,
             drag: self.drag.torque(obs.race_force, omega_b) * omega_b,
             support_damping: self.c_b * v_b.norm_squared(),
+            brake: self.brake.torque(omega_r) * omega_r,
             unbalance: u.dot(&carrier),
             ball_set: self.balls.unstored_power(
                 vec(y, idx::RACE),

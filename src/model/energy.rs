@@ -19,6 +19,8 @@ pub struct Powers {
     pub drag: f64,
     /// `C_b |p_b'|^2`: race support damping.
     pub support_damping: f64,
+    /// `T_br sgn(theta_r') theta_r'`: the rotor's brake.
+    pub brake: f64,
     /// `u . p_r'`: the unbalance force on the rotor centre.
     pub unbalance: f64,
     /// Ball-set power the Hertz ball potential does not store: the paper-linearised force's
@@ -35,6 +37,7 @@ impl Powers {
             buffer_damping: a * self.buffer_damping + b * other.buffer_damping,
             drag: a * self.drag + b * other.drag,
             support_damping: a * self.support_damping + b * other.support_damping,
+            brake: a * self.brake + b * other.brake,
             unbalance: a * self.unbalance + b * other.unbalance,
             ball_set: a * self.ball_set + b * other.ball_set,
         }
@@ -47,6 +50,7 @@ impl Powers {
             + self.buffer_damping
             + self.drag
             + self.support_damping
+            + self.brake
     }
 }
 
@@ -67,6 +71,9 @@ pub struct Energy {
     pub drag_j: f64,
     /// Dissipated by the race support damping `C_b`.
     pub support_damping_j: f64,
+    /// Taken out by the rotor's brake `rotor.brake_torque_n_m`.
+    #[serde(default)]
+    pub brake_j: f64,
     /// Work the unbalance force did on the rotor centre (may be either sign).
     pub unbalance_work_j: f64,
     /// Work of the ball set the Hertz potential does not store (may be either sign).
@@ -84,6 +91,7 @@ impl Energy {
             + self.buffer_damping_j
             + self.drag_j
             + self.support_damping_j
+            + self.brake_j
     }
 }
 
@@ -137,6 +145,7 @@ impl Ledger {
             buffer_damping_j: w.buffer_damping,
             drag_j: w.drag,
             support_damping_j: w.support_damping,
+            brake_j: w.brake,
             unbalance_work_j: w.unbalance,
             ball_set_work_j: w.ball_set,
             balance_error_j: self.initial + w.unbalance + w.ball_set - final_j - w.dissipated(),
@@ -159,6 +168,7 @@ mod tests {
                 buffer_damping: p,
                 drag: p,
                 support_damping: p,
+                brake: p,
                 unbalance: p,
                 ball_set: p,
             }
@@ -172,7 +182,7 @@ mod tests {
         let exact = 2.0 + 2.0 + 8.0 / 3.0 + 4.0;
         let e = ledger.finish(90.0);
         assert!((e.friction_j - exact).abs() < 1e-12, "{e:?}");
-        assert!((e.dissipated_j() - 5.0 * exact).abs() < 1e-11, "{e:?}");
+        assert!((e.dissipated_j() - 6.0 * exact).abs() < 1e-11, "{e:?}");
         // 100 + 2 x exact in, 90 + 5 x exact out.
         assert!(
             (e.balance_error_j - (10.0 - 3.0 * exact)).abs() < 1e-11,

@@ -2,6 +2,7 @@
 //! bearing, the levitated phase and the drop phase.
 
 pub mod bearing;
+pub mod brake;
 pub mod contact;
 mod drop;
 pub mod energy;

@@ -17,6 +17,12 @@ pub struct Rotor {
     /// Spin speed while levitated, i.e. at the drop (rpm). Negative spins the other way.
     /// The paper's studies: 20000 and 30000.
     pub speed_rpm: f64,
+    /// `T_br` (N m): constant braking torque on the rotor from the drop on, against its spin
+    /// (the motor braking the machine down), its sign ramped over
+    /// `catcher_bearing.drag_sign_speed_rad_per_s` so that it vanishes at rest
+    /// (docs/model.md, "Braking"). Default 0: no brake, the paper's spin-down.
+    #[serde(default)]
+    pub brake_torque_n_m: f64,
 }
 
 /// The sleeve that carries the buffer and touches the catcher bearing.

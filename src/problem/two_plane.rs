@@ -157,6 +157,7 @@ impl ProblemDoc {
                 couple_unbalance_rad: section.couple_unbalance_rad,
                 couple_unbalance_phase_deg: section.couple_unbalance_phase_deg,
                 speed_rpm: rotor.speed_rpm,
+                brake_torque_n_m: rotor.brake_torque_n_m,
             },
             a,
             b,
@@ -192,6 +193,9 @@ pub struct RigidRotor {
     pub couple_unbalance_phase_deg: f64,
     /// Spin speed while levitated, i.e. at the drop (rpm). Negative spins the other way.
     pub speed_rpm: f64,
+    /// Braking torque on the rotor after the drop (N m): `rotor.brake_torque_n_m`.
+    #[serde(default)]
+    pub brake_torque_n_m: f64,
 }
 
 /// The AMB of one bearing plane while it works.
@@ -338,6 +342,7 @@ impl TwoPlane {
                 couple_unbalance_rad: 0.0,
                 couple_unbalance_phase_deg: 0.0,
                 speed_rpm: problem.rotor.speed_rpm,
+                brake_torque_n_m: problem.rotor.brake_torque_n_m,
             },
             a: plane(-half_span),
             b: plane(half_span),

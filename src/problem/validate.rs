@@ -138,6 +138,13 @@ impl Problem {
             "m",
         )?;
         c.num("rotor.speed_rpm", r.speed_rpm, Within(-2e5, 2e5), "rpm")?;
+        // Up to the torques of the largest AMB machines' motors.
+        c.num(
+            "rotor.brake_torque_n_m",
+            r.brake_torque_n_m,
+            NonNegative(1e6),
+            "N m",
+        )?;
 
         let s = &self.sleeve;
         c.num("sleeve.mass_kg", s.mass_kg, Positive(1e5), "kg")?;

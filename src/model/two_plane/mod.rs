@@ -8,6 +8,7 @@ pub mod levitated;
 use nalgebra::{SVector, Vector2};
 
 use super::bearing::{BallSet, Drag};
+use super::brake::Brake;
 use super::contact::{ContactLaw, Gap};
 use super::energy::Powers;
 use super::friction::{Friction, FrictionModel};
@@ -138,6 +139,8 @@ pub struct TwoPlaneModel {
     body: AxisBody,
     /// `I_p` (kg m^2) of the rotor assembly.
     i_p: f64,
+    /// The rotor's brake, its sign ramped as plane A's drag.
+    brake: Brake,
     /// `m e` (kg m), static unbalance.
     static_unbalance: f64,
     /// `(sin, cos)` of the static unbalance's angle from the spin reference.
@@ -209,6 +212,10 @@ impl TwoPlaneModel {
             race_gravity: options.race_gravity,
             body,
             i_p: rotor.polar_inertia_kg_m2,
+            brake: Brake::new(
+                rotor.brake_torque_n_m,
+                machine.a.catcher_bearing.drag_sign_speed_rad_per_s,
+            ),
             static_unbalance: rotor.mass_kg * rotor.eccentricity_m,
             static_phase: rotor.unbalance_angles_rad().0.sin_cos(),
             couple_unbalance: (rotor.transverse_inertia_kg_m2 - rotor.polar_inertia_kg_m2)
@@ -321,8 +328,8 @@ impl TwoPlaneModel {
         f_t: [f64; 2],
     ) -> Accelerations {
         let [a, b] = &self.planes;
-        let rotor_spin = -(f_t[0] * a.r_s + f_t[1] * b.r_s) / self.i_p;
         let omega = y[idx::ROTOR_SPIN];
+        let rotor_spin = -(f_t[0] * a.r_s + f_t[1] * b.r_s + self.brake.torque(omega)) / self.i_p;
         let [static_force, couple_moment] = self.unbalance(y, rotor_spin);
         let mut force = Vector2::new(self.g * self.body.mass, 0.0) + static_force;
         // Gyroscopic moments on the slope equations: I_t a'' + I_p w b' = M_a and
@@ -507,6 +514,8 @@ impl TwoPlaneModel {
         let [_, _, centre_v, slope_v] = self.axis(y);
         let [static_force, couple_moment] = self.unbalance(y, dy[idx::ROTOR_SPIN]);
         let unbalance = static_force.dot(&centre_v) + couple_moment.dot(&slope_v);
+        let omega = y[idx::ROTOR_SPIN];
+        let brake = self.brake.torque(omega) * omega;
         [0, 1].map(|k| {
             let plane = &self.planes[k];
             let o = &obs[k];
@@ -534,6 +543,7 @@ impl TwoPlaneModel {
                 buffer_damping,
                 drag: plane.drag.torque(o.race_force, omega_b) * omega_b,
                 support_damping: plane.c_b * v_b.norm_squared(),
+                brake: if k == 0 { brake } else { 0.0 },
                 unbalance: if k == 0 { unbalance } else { 0.0 },
                 ball_set: plane.balls.unstored_power(
                     vec(y, idx::RACE[k]),
