@@ -324,11 +324,21 @@ fn a_brake_alone_stops_the_rotor_in_its_inertia_times_speed_over_torque() {
     assert!(spin.averaged_time_s > 0.5 * t, "{spin:?}");
     let closed = j * (w0 - w1) / torque;
     // The run stops at the first check or interval end at or below the rest speed.
-    assert!(t >= closed * (1.0 - 1e-6) && t < closed * 1.01, "{t} s against {closed} s");
+    assert!(
+        t >= closed * (1.0 - 1e-6) && t < closed * 1.01,
+        "{t} s against {closed} s"
+    );
     let w_end = m.final_rotor_speed_rad_per_s;
-    assert!((w0 - w_end - torque * t / j).abs() < 1e-6 * w0, "{w_end} rad/s at {t} s");
+    assert!(
+        (w0 - w_end - torque * t / j).abs() < 1e-6 * w0,
+        "{w_end} rad/s at {t} s"
+    );
     let work = 0.5 * j * (w0 * w0 - w_end * w_end);
-    assert!((m.energy.brake_j / work - 1.0).abs() < 1e-6, "{:?}", m.energy);
+    assert!(
+        (m.energy.brake_j / work - 1.0).abs() < 1e-6,
+        "{:?}",
+        m.energy
+    );
     assert!(m.energy.friction_j.abs() < 1e-9 * work, "{:?}", m.energy);
 }
 

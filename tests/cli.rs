@@ -171,7 +171,12 @@ fn a_shorthand_and_a_set_of_the_same_key_are_refused_whatever_their_order() {
         all.extend(args);
         assert_input_error(
             &all,
-            &["--kf", "buffer.stiffness_n_per_m", "2000000", "already overridden"],
+            &[
+                "--kf",
+                "buffer.stiffness_n_per_m",
+                "2000000",
+                "already overridden",
+            ],
         );
     }
 }

@@ -36,6 +36,12 @@ const RULES: &[(&str, &str, &str, &str)] = &[
         "(0, 100000] (kg)",
     ),
     (
+        "[rotor]\nbrake_torque_n_m = -1.0",
+        "rotor.brake_torque_n_m",
+        "-1",
+        "[0, 1000000] (N m)",
+    ),
+    (
         "[buffer]\nrotor_clearance_m = 10.0",
         "buffer.rotor_clearance_m",
         "10",

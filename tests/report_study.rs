@@ -23,6 +23,10 @@ duration_s = 0.05
 rest_speed_rpm = 19000.0
 [optimise]
 max_evals = 12
+# Each value that passes a failing spin-down criterion to within a factor of 2: a few
+# spin-downs per deciding input, not a dozen.
+[report]
+passing_precision = 1.0
 [uncertainty]
 samples = 32
 sensitivity_samples = 16
@@ -142,10 +146,79 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         assert!(html.contains(legend), "{legend} not drawn");
     }
 
+    recommendation_names_every_failing_row(&md);
+
     // A second report simulates no sweep case and no optimiser design again.
     let second = build_report(&study, &out, &Quiet).unwrap();
     assert_eq!((second.sweep_simulated, second.designs_simulated), (0, 0));
     assert_eq!(second.recommended, first.recommended);
+}
+
+/// The cells of a Markdown table row.
+fn cells(row: &str) -> Vec<&str> {
+    row.trim_matches('|').split(" | ").map(str::trim).collect()
+}
+
+/// The Recommendation of report page `md` gives one verdict: it never claims every requirement
+/// met, and it names each failing row of the compliance table, the input that decides it and
+/// the value of that input that passes, as the table gives them.
+fn recommendation_names_every_failing_row(md: &str) {
+    let start = md.find("## Recommendation").expect("a Recommendation");
+    let end = md[start + 3..]
+        .find("\n## ")
+        .map_or(md.len(), |e| start + 3 + e);
+    let recommendation = &md[start..end];
+    assert!(
+        !recommendation.contains("meets every requirement"),
+        "{recommendation}"
+    );
+    for sentence in ["Checked against: ", "Over: the drop window", "Result: "] {
+        assert!(
+            recommendation.contains(sentence),
+            "no `{sentence}`: {recommendation}"
+        );
+    }
+    let header = md
+        .lines()
+        .find(|l| l.starts_with("| criterion | value | limit |"))
+        .expect("the compliance table");
+    let columns = cells(header);
+    let column = |name: &str| columns.iter().position(|c| *c == name).expect(name);
+    let (verdict, to_pass) = (column("verdict"), column("what it takes to pass"));
+    let failing: Vec<Vec<&str>> = md
+        .lines()
+        .map(cells)
+        .filter(|c| c.len() == columns.len() && c[verdict] == "FAIL")
+        .collect();
+    // Measured on this study: the spin-down from 30000 to 19000 rpm heats the race by
+    // some 100 K, past the 80 K limit, and closes the 2.5 um internal clearance.
+    assert!(
+        failing
+            .iter()
+            .any(|c| c[0] == "temperature rise (race or sleeve)"),
+        "{md}"
+    );
+    for row in &failing {
+        assert!(
+            recommendation.contains(&format!("FAIL: {}: {}", row[0], row[1])),
+            "`{}` failing, not in the Recommendation: {recommendation}",
+            row[0]
+        );
+        if row[0].contains("thermal growth") || row[0].starts_with("temperature") {
+            for input in [
+                "thermal.race\\_conductance\\_w\\_per\\_k",
+                "catcher\\_bearing.radial\\_clearance\\_m",
+                "rotor.brake\\_torque\\_n\\_m",
+            ] {
+                assert!(row[to_pass].contains(input), "{input} not in {row:?}");
+            }
+            assert!(row[to_pass].contains("passes from"), "{row:?}");
+            assert!(
+                recommendation.contains(row[to_pass]),
+                "{row:?}: {recommendation}"
+            );
+        }
+    }
 }
 
 /// Sets `column` of the first `count` rows of `scenario` in the sweep file to `value`.

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::sections::bearing::bearing_section;
+use super::sections::bearing::{bearing_section, compliance};
 use super::sections::collision::collision_section;
 use super::sections::convergence::convergence_section;
 use super::sections::optimisation::optimisation_section;
@@ -62,11 +62,13 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             SENSITIVITY_STEP * 100.0
         ));
     }
+    let verdicts = compliance(study, &results.bearing, &results.passing);
     let mut sections = vec![recommendation_section(
         study,
         optimum,
         &results.window,
-        grid,
+        results.grid_robust.as_ref(),
+        &verdicts,
         &warnings,
     )];
     if let Some(r) = &results.robustness {
@@ -84,9 +86,9 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         collision_section(study, optimum, grid, paper)?,
         orbit_section(study, &results.shown)?,
         time_section(study, &results.shown)?,
-        bearing_section(study, &results.bearing)?,
+        bearing_section(study, &results.bearing, &verdicts)?,
         sensitivity_section(&results.sensitivity),
-        optimisation_section(optimum, grid)?,
+        optimisation_section(optimum, results.grid_best.as_ref())?,
         convergence_section(&results.convergence),
         paper_section(optimum, grid, paper),
         provenance_section(study, &results.swept.path, &optimum.log),

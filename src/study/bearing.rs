@@ -122,6 +122,8 @@ pub struct DecidingInput {
     pub key: &'static str,
     /// What it is, in words.
     pub name: &'static str,
+    /// The unit it is shown in, and the factor from SI to it.
+    pub unit: (&'static str, f64),
     /// Its value in a machine.
     value: fn(&Problem) -> f64,
     /// How far the search takes it in a machine: beyond, the answer is "not within".
@@ -136,18 +138,21 @@ pub const DECIDING_INPUTS: [DecidingInput; 3] = [
     DecidingInput {
         key: RACE_CONDUCTANCE,
         name: "race-to-housing conductance",
+        unit: ("W/K", 1.0),
         value: |p| p.thermal.race_conductance_w_per_k,
         bound: |p| (100.0 * p.thermal.race_conductance_w_per_k).max(100.0),
     },
     DecidingInput {
         key: RADIAL_CLEARANCE,
         name: "radial internal clearance",
+        unit: ("um", 1e6),
         value: |p| p.catcher_bearing.radial_clearance_m,
         bound: |_| 1e-4,
     },
     DecidingInput {
         key: BRAKE_TORQUE,
         name: "braking torque on the rotor",
+        unit: ("N m", 1.0),
         value: |p| p.rotor.brake_torque_n_m,
         bound: |p| {
             p.rotor.polar_inertia_kg_m2 * (p.rotor.speed_rpm * std::f64::consts::PI / 30.0).abs()
@@ -202,7 +207,10 @@ pub fn passing_values(
     let mut jobs: Vec<(&str, DecidingInput)> = Vec::new();
     for (_, scenario) in &failing {
         for input in DECIDING_INPUTS {
-            if !jobs.iter().any(|(s, i)| s == scenario && i.key == input.key) {
+            if !jobs
+                .iter()
+                .any(|(s, i)| s == scenario && i.key == input.key)
+            {
                 jobs.push((scenario, input));
             }
         }
@@ -214,7 +222,14 @@ pub fn passing_values(
                 .filter(|(_, s)| s == label)
                 .map(|(c, _)| *c)
                 .collect();
-            search(study, design, study_scenario(study, label), *input, &criteria, precision)
+            search(
+                study,
+                design,
+                study_scenario(study, label),
+                *input,
+                &criteria,
+                precision,
+            )
         })
         .collect()
 }
@@ -265,7 +280,11 @@ fn search(
             break;
         };
         // From no brake at all, a tenth of the bound first, then geometric.
-        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { hi / 10.0 };
+        let mid = if lo > 0.0 {
+            (lo * hi).sqrt()
+        } else {
+            hi / 10.0
+        };
         for (bracket, margin) in brackets.iter_mut().zip(margins(mid)) {
             match bracket {
                 Some((lo, hi)) if *lo < mid && mid < *hi => {

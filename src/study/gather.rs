@@ -7,17 +7,17 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 use super::analyses::convergence::{convergence, Convergence};
-use super::analyses::grid::SweepGrid;
+use super::analyses::grid::{GridPoint, SweepGrid};
 use super::analyses::robustness::{robustness, Robustness};
 use super::analyses::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::analyses::window::{design_window, WindowEdge};
-use super::bearing::{bearing_check, BearingRun};
+use super::bearing::{bearing_check, passing_values, BearingRun, PassingValue};
+use super::evaluate::DesignEvaluation;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
 use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
 use super::uncertainty::run::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::Study;
-use crate::objective::Mode;
 use crate::problem::{compact_number, is_machine_key};
 use crate::progress::{Event, Observer};
 use crate::sweep::Shard;
@@ -47,10 +47,59 @@ pub struct ReportSpec {
     /// Compare with the paper's design window ([`super::PAPER_WINDOW`]).
     #[serde(default = "yes")]
     pub paper_window: bool,
+    /// Relative precision of the value of each deciding input at which a failing spin-down
+    /// criterion passes (default 0.05: each probe is a whole spin-down to rest).
+    #[serde(default = "passing_precision")]
+    pub passing_precision: f64,
 }
 
 fn yes() -> bool {
     true
+}
+
+fn passing_precision() -> f64 {
+    0.05
+}
+
+/// A sweep-grid design offered beside the recommendation, scored again on the
+/// recommendation's own set of drops before it is compared with it.
+#[derive(Debug)]
+pub struct GridAlternative {
+    /// The grid point, with its worst objective over the sweep's scenarios.
+    pub point: GridPoint,
+    /// The design: the recommendation with the grid's two keys at the point.
+    pub design: Vec<(String, f64)>,
+    /// Its evaluation as the recommendation's: over the tolerance box, the ranges and the
+    /// scenarios when the study has them.
+    pub verified: DesignEvaluation,
+}
+
+/// The grid's best design (`robust`: among those whose neighbours are all feasible too),
+/// evaluated over the drops the recommendation was.
+fn alternative(
+    study: &Study,
+    grid: &SweepGrid,
+    recommended: &[(String, f64)],
+    robust: bool,
+) -> Option<GridAlternative> {
+    let point = grid.best(robust)?;
+    let design: Vec<(String, f64)> = recommended
+        .iter()
+        .map(|(key, value)| {
+            let value = match key {
+                k if *k == grid.x.key => point.x,
+                k if *k == grid.y.key => point.y,
+                _ => *value,
+            };
+            (key.clone(), value)
+        })
+        .collect();
+    let verified = study.evaluate(&design);
+    Some(GridAlternative {
+        point,
+        design,
+        verified,
+    })
 }
 
 /// What a report of a study shows, every number computed.
@@ -66,10 +115,16 @@ pub struct StudyResults {
     pub optimum: OptimiseReport,
     /// The recommended design, in the order of the design variables.
     pub recommended: Vec<(String, f64)>,
+    /// The sweep grid's best feasible design, verified as the recommendation was.
+    pub grid_best: Option<GridAlternative>,
+    /// The sweep grid's best design with feasible neighbours all round, verified likewise.
+    pub grid_robust: Option<GridAlternative>,
     /// The recommended design, the listed ones and (if asked) the machine without buffer.
     pub shown: Vec<ShownDesign>,
     /// The recommended design's drop and spin-down to rest under every scenario.
     pub bearing: Vec<BearingRun>,
+    /// What each spin-down criterion the recommended machine fails takes to pass.
+    pub passing: Vec<PassingValue>,
     /// The design window through the recommendation.
     pub window: Vec<WindowEdge>,
     /// The recommendation's sensitivity.
@@ -86,6 +141,14 @@ pub struct StudyResults {
 /// `observer` of each stage.
 pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let spec: ReportSpec = study.doc.deserialize_part("report")?;
+    if !(spec.passing_precision > 0.0 && spec.passing_precision <= 1.0) {
+        return Err(Error::invalid(
+            study.doc.origin_of("report.passing_precision"),
+            "report.passing_precision",
+            compact_number(spec.passing_precision),
+            "a relative precision above 0 and at most 1 (0.05 is 5 %)",
+        ));
+    }
     // A listed design with a bad key or value is an input error, found before any work.
     for (i, listed) in spec.design.iter().enumerate() {
         let values: Vec<(String, f64)> = listed.values.clone().into_iter().collect();
@@ -116,6 +179,13 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     stage("optimisation (replays the existing log)");
     let optimum = optimize(study, &optimise_options(study)?, None, observer)?;
     let recommended = study.design.values_of(&optimum.best);
+    stage("the sweep grid's best designs over the recommendation's drops");
+    let grid_best = grid
+        .as_ref()
+        .and_then(|g| alternative(study, g, &recommended, false));
+    let grid_robust = grid
+        .as_ref()
+        .and_then(|g| alternative(study, g, &recommended, true));
 
     if study.is_robust() {
         stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
@@ -132,6 +202,8 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     }
     stage("spin-down of the recommended design");
     let bearing = bearing_check(study, &recommended);
+    stage("what the failing spin-down criteria take to pass (whole spin-downs, bisected)");
+    let passing = passing_values(study, &recommended, &bearing, spec.passing_precision);
     stage("design window, sensitivity and convergence checks");
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
@@ -150,8 +222,11 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         grid,
         optimum,
         recommended,
+        grid_best,
+        grid_robust,
         shown,
         bearing,
+        passing,
         window,
         sensitivity,
         convergence,
@@ -161,22 +236,15 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
 }
 
 impl Study {
-    /// Whether `design` meets every hard constraint physically (margin >= 0, whatever margin
-    /// is required) at every listed scenario, built exactly (the nominal evaluation).
+    /// Whether `design` is feasible (every hard constraint with the required margin, the drop
+    /// numerically settled) at every listed scenario, built exactly (the nominal evaluation):
+    /// the feasibility of the sweep rows the map's outline draws, so that the design window
+    /// and the map agree.
     pub fn holds(&self, design: &[(String, f64)]) -> bool {
-        let hard: Vec<&str> = self
-            .objective
-            .constraint_modes()
+        self.evaluate_listed(design)
+            .per_scenario
             .iter()
-            .filter(|(_, mode, _)| *mode == Mode::Hard)
-            .map(|(name, _, _)| *name)
-            .collect();
-        self.evaluate_listed(design).per_scenario.iter().all(|r| {
-            r.failure.is_none()
-                && hard
-                    .iter()
-                    .all(|name| r.value.constraints.get(*name).is_some_and(|m| *m >= 0.0))
-        })
+            .all(|r| r.failure.is_none() && r.value.feasible)
     }
 
     /// The worst-case peak force of `design` over the listed scenarios and whether it is

@@ -41,12 +41,15 @@ pub use analyses::sensitivity::{
     sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP,
 };
 pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS};
-pub use bearing::{bearing_check, dissipation, BearingRun, Dissipation, DISSIPATION_TERMS};
+pub use bearing::{
+    bearing_check, dissipation, passing_values, BearingRun, DecidingInput, Dissipation,
+    PassingValue, SpinCriterion, DECIDING_INPUTS, DISSIPATION_TERMS,
+};
 pub use command::{refuse_unread_overrides, Command};
 pub use design::{DesignSpace, Variable};
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
-pub use gather::{gather, ListedDesign, ReportSpec, StudyResults};
+pub use gather::{gather, GridAlternative, ListedDesign, ReportSpec, StudyResults};
 pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
 pub use records::SweepRow;

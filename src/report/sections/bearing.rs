@@ -6,16 +6,22 @@ use std::fmt::Write as _;
 
 use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, fatigue_drops_text, Metrics, FATIGUE_NOT_LIMITING_DROPS};
+use crate::objective::Mode;
 use crate::problem::Problem;
+use crate::problem::Until;
 use crate::report::format_number;
 use crate::report::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
-use crate::study::{dissipation, BearingRun, Dissipation, Study, DISSIPATION_TERMS};
+use crate::study::{
+    dissipation, BearingRun, Dissipation, PassingValue, SpinCriterion, Study, DISSIPATION_TERMS,
+};
 use crate::Result;
 
 /// One criterion of the compliance table: its value, its limit and whether a larger value is
 /// the safe side.
 struct Criterion {
     name: &'static str,
+    /// The `[objective]` constraint that checks it in the design loop, if one does.
+    constraint: Option<&'static str>,
     /// The bearing plane the value is of, for a two-plane rotor.
     plane: Option<String>,
     value: f64,
@@ -39,11 +45,10 @@ impl Criterion {
         }
     }
 
-    /// The criterion's row of the compliance table.
-    fn row(&self) -> Vec<String> {
+    /// The criterion's cells of the compliance table: value, limit and margin.
+    fn cells(&self) -> Vec<String> {
         let margin = self.margin();
         vec![
-            self.name.into(),
             match &self.plane {
                 Some(plane) => format!(
                     "{} {} (bearing {})",
@@ -60,9 +65,169 @@ impl Criterion {
                 self.unit
             ),
             format!("{:.1} %", margin * 100.0),
-            if margin >= 0.0 { "pass" } else { "FAIL" }.into(),
         ]
     }
+}
+
+/// One row of the compliance table, as the Recommendation reads it too.
+pub(in crate::report) struct Verdict {
+    /// The criterion.
+    pub name: String,
+    /// Value (with its scenario where it matters), limit and margin.
+    pub cells: Vec<String>,
+    /// Whether it holds; `None` when it was not estimated.
+    pub pass: Option<bool>,
+    /// How the design loop treats it: a constraint and its mode, or not at all.
+    pub checked: String,
+    /// For a failing row: what decides it and the value of each deciding input that passes.
+    pub to_pass: String,
+}
+
+impl Verdict {
+    /// The verdict word.
+    pub fn word(&self) -> &'static str {
+        match self.pass {
+            Some(true) => "pass",
+            Some(false) => "FAIL",
+            None => "-",
+        }
+    }
+}
+
+/// How the design loop of `study` treats a criterion checked by `constraint`.
+fn checked(study: &Study, constraint: Option<&str>) -> String {
+    let mode = constraint.and_then(|name| {
+        study
+            .objective
+            .constraint_modes()
+            .into_iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|(_, mode, _)| mode)
+    });
+    let window = match study.base.simulation.until {
+        Until::Duration => "the drop window",
+        Until::Rest => "the whole spin-down",
+    };
+    match (constraint, mode) {
+        (Some(name), Some(mode)) if mode != Mode::Off => {
+            format!("design check: `{name}` {}, over {window}", mode_word(mode))
+        }
+        (Some(name), _) => format!("reported: `{name}` is off in [objective]"),
+        (None, _) => "machine level: no [objective] constraint".into(),
+    }
+}
+
+fn mode_word(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Hard => "hard",
+        Mode::Soft => "soft",
+        Mode::Off => "off",
+    }
+}
+
+/// What the searches of `passing` found for the criterion `name`: each deciding input and
+/// the value at which it passes, in words; empty when nothing was searched for it.
+fn to_pass(name: &str, passing: &[PassingValue]) -> String {
+    passing
+        .iter()
+        .filter(|v| v.criterion.name() == name)
+        .map(|v| {
+            let (unit, factor) = v.input.unit;
+            let shown = |x: f64| format!("{} {unit}", format_number(x * factor));
+            match v.passes_from {
+                Some(x) => format!(
+                    "{} ({}) {} from {}, against {}",
+                    v.input.name,
+                    v.input.key,
+                    "passes",
+                    shown(x),
+                    shown(v.current)
+                ),
+                None => format!(
+                    "{} ({}) does not pass up to {}",
+                    v.input.name,
+                    v.input.key,
+                    shown(v.bound)
+                ),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The compliance table's rows for the runs of `study`'s recommended design, with what the
+/// searches of `passing` found it takes each failing spin-down criterion to pass.
+pub(in crate::report) fn compliance(
+    study: &Study,
+    runs: &[BearingRun],
+    passing: &[PassingValue],
+) -> Vec<Verdict> {
+    let done: Vec<(&str, &Metrics)> = runs
+        .iter()
+        .filter_map(|r| {
+            r.result
+                .as_ref()
+                .ok()
+                .map(|(m, _)| (r.scenario.as_str(), m))
+        })
+        .collect();
+    let mut rows = Vec::new();
+    if done.is_empty() {
+        return rows;
+    }
+    // Each criterion's worst over the runs and the bearing planes.
+    let all: Vec<(&str, Criterion)> = done
+        .iter()
+        .flat_map(|(s, m)| criteria(study, m).into_iter().map(move |c| (*s, c)))
+        .collect();
+    let mut names: Vec<&str> = Vec::new();
+    for (_, c) in &all {
+        if !names.contains(&c.name) {
+            names.push(c.name);
+        }
+    }
+    for name in names {
+        let (scenario, worst) = all
+            .iter()
+            .filter(|(_, c)| c.name == name)
+            .min_by(|a, b| a.1.margin().total_cmp(&b.1.margin()))
+            .expect("one run at least");
+        let pass = worst.margin() >= 0.0;
+        let mut cells = worst.cells();
+        if !pass {
+            cells[0] = format!("{} ({scenario})", cells[0]);
+        }
+        rows.push(Verdict {
+            name: name.into(),
+            cells,
+            pass: Some(pass),
+            checked: checked(study, worst.constraint),
+            to_pass: if pass {
+                String::new()
+            } else {
+                to_pass(name, passing)
+            },
+        });
+    }
+    let onset = done
+        .iter()
+        .filter_map(|(s, m)| m.whirl_onset_s.map(|t| (s, t)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    rows.push(Verdict {
+        name: "no whirl over the spin-down".into(),
+        cells: vec![
+            onset.map_or("none".into(), |(s, t)| {
+                format!("onset at {} s ({s})", format_number(t))
+            }),
+            "none".into(),
+            "-".into(),
+        ],
+        pass: Some(onset.is_none()),
+        checked: checked(study, Some("backward_whirl")),
+        to_pass: String::new(),
+    });
+    rows.push(drops_survived(study, &done));
+    rows
 }
 
 /// The compliance criteria of one scenario's run of `study`'s machine: of each bearing plane
@@ -89,6 +254,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: "peak load per bearing against C_0",
+            constraint: Some("cb_overload"),
             value: m.peak_load_per_bearing_n,
             limit: p.catcher_bearing.static_load_rating_n,
             unit: "N",
@@ -98,6 +264,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: "contact stress of the most loaded ball",
+            constraint: Some("contact_stress"),
             value: m.max_contact_stress_pa * 1e-9,
             limit: o.contact_stress_limit_pa * 1e-9,
             unit: "GPa",
@@ -106,7 +273,8 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         },
         Criterion {
             plane: None,
-            name: "temperature rise (race or sleeve)",
+            name: SpinCriterion::TemperatureRise.name(),
+            constraint: Some("temperature_rise"),
             value: m
                 .max_race_temperature_rise_k
                 .max(m.max_sleeve_temperature_rise_k),
@@ -117,7 +285,8 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         },
         Criterion {
             plane: None,
-            name: "internal clearance after thermal growth",
+            name: SpinCriterion::InternalClearance.name(),
+            constraint: None,
             value: m.min_internal_clearance_m * 1e6,
             limit: 0.0,
             unit: "um",
@@ -126,7 +295,8 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         },
         Criterion {
             plane: None,
-            name: "sleeve - race clearance after thermal growth",
+            name: SpinCriterion::RaceClearance.name(),
+            constraint: None,
             value: m.min_race_clearance_m * 1e6,
             limit: 0.0,
             unit: "um",
@@ -136,6 +306,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: "rotor orbit inside the AMB gap",
+            constraint: Some("orbit"),
             value: m.max_rotor_radius_m * 1e6,
             limit: o.orbit_limit_m.unwrap_or(p.amb.air_gap_m) * 1e6,
             unit: "um",
@@ -147,34 +318,43 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
 
 /// The compliance row of the drops the bearing survives by fatigue, the fewest over the runs,
 /// against `objective.required_drops`, with the `drops_survived` constraint's margin.
-fn drops_survived(study: &Study, done: &[(&str, &Metrics, &SpinDown)]) -> Vec<String> {
+fn drops_survived(study: &Study, done: &[(&str, &Metrics)]) -> Verdict {
     let required = study.objective.required_drops;
     let worst = done
         .iter()
-        .filter_map(|(s, m, _)| m.fatigue_damage.map(|d| (s, d)))
+        .filter_map(|(s, m)| m.fatigue_damage.map(|d| (s, d)))
         .max_by(|a, b| a.1.total_cmp(&b.1));
-    match worst {
+    let (cells, pass) = match worst {
         Some((scenario, damage)) => {
             let margin = 1.0 - required * damage;
-            vec![
-                "drops survived (fatigue, L10)".into(),
-                if damage > 1.0 / FATIGUE_NOT_LIMITING_DROPS {
-                    format!("{} ({scenario})", format_number(1.0 / damage))
-                } else {
-                    fatigue_drops_text(f64::INFINITY)
-                },
-                format!("> {}", format_number(required)),
-                format!("{:.1} %", margin * 100.0),
-                if margin >= 0.0 { "pass" } else { "FAIL" }.into(),
-            ]
+            (
+                vec![
+                    if damage > 1.0 / FATIGUE_NOT_LIMITING_DROPS {
+                        format!("{} ({scenario})", format_number(1.0 / damage))
+                    } else {
+                        fatigue_drops_text(f64::INFINITY)
+                    },
+                    format!("> {}", format_number(required)),
+                    format!("{:.1} %", margin * 100.0),
+                ],
+                Some(margin >= 0.0),
+            )
         }
-        None => vec![
-            "drops survived (fatigue, L10)".into(),
-            "not estimated: no catcher_bearing.dynamic_load_rating_n".into(),
-            format!("> {}", format_number(required)),
-            "-".into(),
-            "-".into(),
-        ],
+        None => (
+            vec![
+                "not estimated: no catcher_bearing.dynamic_load_rating_n".into(),
+                format!("> {}", format_number(required)),
+                "-".into(),
+            ],
+            None,
+        ),
+    };
+    Verdict {
+        name: "drops survived (fatigue, L10)".into(),
+        cells,
+        pass,
+        checked: checked(study, Some("drops_survived")),
+        to_pass: String::new(),
     }
 }
 
@@ -229,11 +409,15 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
 }
 
 /// The section for the runs of `study`'s recommended design.
-pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> Result<Section> {
+pub(in crate::report) fn bearing_section(
+    study: &Study,
+    runs: &[BearingRun],
+    verdicts: &[Verdict],
+) -> Result<Section> {
     let mut section = Section {
         heading: "Catcher bearing".into(),
-        paragraphs: vec![
-            format!("The recommended design dropped under every scenario and followed until the rotor \
+        paragraphs: vec![format!(
+            "The recommended design dropped under every scenario and followed until the rotor \
              falls to simulation.rest_speed_rpm (full dynamics checks with averaged intervals \
              between them, docs/model.md). Stresses are Hertz peak pressures of the most \
              loaded ball (Hamrock-Brewe contact ellipse); temperatures are the lumped race and \
@@ -246,9 +430,8 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
              above {} drops reads \"fatigue not limiting\" (docs/model.md, \"Drops \
              survived\"). On a two-plane rotor each figure is the worst over the two bearings, \
              each with its own race, heat and fatigue.",
-             format_number(FATIGUE_NOT_LIMITING_DROPS)
-            ),
-        ],
+            format_number(FATIGUE_NOT_LIMITING_DROPS)
+        )],
         ..Section::default()
     };
     let done: Vec<(&str, &Metrics, &SpinDown)> = runs
@@ -266,49 +449,55 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
     if done.is_empty() {
         return Ok(section);
     }
-    let mut compliance = Table {
-        caption: "Compliance of the recommended design, worst over the scenarios: value, \
-                  limit, margin (a fraction of the limit; of the cold clearance for the \
-                  clearances) and verdict."
+    let compliance = Table {
+        caption: "Compliance of the recommended design, worst over every scenario and both \
+                  ends of every range, each run to rest: value (with its scenario where it \
+                  fails), limit, margin (a fraction of the limit; of the cold clearance for the \
+                  clearances), verdict, how the design loop checks it, and for a failing \
+                  spin-down criterion the value of each deciding input at which it passes \
+                  (whole spin-downs under the scenario that fails it, bisected)."
             .into(),
-        header: ["criterion", "value", "limit", "margin", "verdict"]
-            .map(String::from)
-            .to_vec(),
-        rows: Vec::new(),
-    };
-    // Each criterion's worst over the runs and the bearing planes.
-    let all: Vec<Criterion> = done
-        .iter()
-        .flat_map(|(_, m, _)| criteria(study, m))
-        .collect();
-    let mut names: Vec<&str> = Vec::new();
-    for c in &all {
-        if !names.contains(&c.name) {
-            names.push(c.name);
-        }
-    }
-    for name in names {
-        let worst = all
+        header: [
+            "criterion",
+            "value",
+            "limit",
+            "margin",
+            "verdict",
+            "checked by",
+            "what it takes to pass",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: verdicts
             .iter()
-            .filter(|c| c.name == name)
-            .min_by(|a, b| a.margin().total_cmp(&b.margin()))
-            .expect("one run at least");
-        compliance.rows.push(worst.row());
-    }
-    let onset = done
+            .map(|v| {
+                let mut row = vec![v.name.clone()];
+                row.extend(v.cells.iter().cloned());
+                row.push(v.word().into());
+                row.push(v.checked.clone());
+                row.push(if v.to_pass.is_empty() {
+                    "-".into()
+                } else {
+                    v.to_pass.clone()
+                });
+                row
+            })
+            .collect(),
+    };
+    // What the buffer takes of the spin-down's heat, measured in each run.
+    let buffer_share = done
         .iter()
-        .filter_map(|(s, m, _)| m.whirl_onset_s.map(|t| (s, t)))
-        .min_by(|a, b| a.1.total_cmp(&b.1));
-    compliance.rows.push(vec![
-        "no whirl over the spin-down".into(),
-        onset.map_or("none".into(), |(s, t)| {
-            format!("onset at {} s ({s})", format_number(t))
-        }),
-        "none".into(),
-        "-".into(),
-        if onset.is_none() { "pass" } else { "FAIL" }.into(),
-    ]);
-    compliance.rows.push(drops_survived(study, &done));
+        .map(|(_, m, _)| m.energy.buffer_damping_j / m.energy.dissipated_j().max(f64::MIN_POSITIVE))
+        .fold(0.0, f64::max);
+    section.paragraphs.push(format!(
+        "The spin-down's heat is the rotor's spin energy, taken out by sleeve - race friction \
+         and Palmgren drag in the catcher bearing (and by a brake, if the rotor has one): the \
+         buffer's damping takes at most {:.2} % of what a run dissipates. The temperature and \
+         the clearances after thermal growth are therefore machine-level criteria, decided by \
+         the race-to-housing conductance, the bearing's internal clearance and braking, not by \
+         the buffer.",
+        buffer_share * 100.0
+    ));
     let mut stress = Table {
         caption: "Most loaded ball and its Hertz peak pressure against the limit.".into(),
         header: [

@@ -3,12 +3,12 @@
 use crate::report::{
     format_number, render_convergence, ConvergenceFigure, ConvergenceTrace, Figure, Section, Table,
 };
-use crate::study::{OptimiseReport, SweepGrid};
+use crate::study::{GridAlternative, OptimiseReport};
 use crate::Result;
 
 pub(in crate::report) fn optimisation_section(
     optimum: &OptimiseReport,
-    grid: Option<&SweepGrid>,
+    grid_best: Option<&GridAlternative>,
 ) -> Result<Section> {
     let fig = ConvergenceFigure {
         title: format!(
@@ -22,7 +22,6 @@ pub(in crate::report) fn optimisation_section(
             stage_starts: vec![],
         }],
     };
-    let grid_best = grid.and_then(|g| g.best(false));
     let mut rows = vec![
         vec![
             "method, seed".into(),
@@ -45,14 +44,23 @@ pub(in crate::report) fn optimisation_section(
             ],
         );
     }
-    if let Some(b) = grid_best {
+    if let Some(a) = grid_best {
+        let b = &a.point;
         rows.push(vec![
             "best feasible sweep-grid point".into(),
             format!(
-                "{} at ({}, {})",
-                format_number(b.objective),
+                "({}, {}): {} at the sweep's scenarios; {} over the recommendation's own drops \
+                 ({}), against {} at the recommendation",
                 format_number(b.x),
-                format_number(b.y)
+                format_number(b.y),
+                format_number(b.objective),
+                format_number(a.verified.value.objective),
+                if a.verified.value.feasible {
+                    "feasible"
+                } else {
+                    "NOT feasible"
+                },
+                format_number(optimum.objective)
             ),
         ]);
     }

@@ -1,14 +1,16 @@
 //! The Recommendation section: the recommended design, its figures under every scenario and
 //! what to watch.
 
+use super::bearing::Verdict;
 use super::maps::speed_label;
 use std::collections::BTreeMap;
 
 use crate::metrics::{Metrics, WhirlClass};
+use crate::problem::Until;
 use crate::report::{format_number, Section, Table};
 use crate::study::{
-    Convergence, OptimiseReport, ScenarioResult, Study, SweepGrid, WindowEdge, CONVERGENCE_LIMIT,
-    TIGHTENING,
+    Convergence, GridAlternative, OptimiseReport, ScenarioResult, Study, WindowEdge,
+    CONVERGENCE_LIMIT, TIGHTENING,
 };
 
 /// The validity warnings of one drop, by kind; `none` within validity, `failed` without one.
@@ -128,16 +130,126 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
     rows
 }
 
-/// The design in the order of the design variables.
+/// The design in the order of the design variables, each with its tolerance.
 fn design_text(study: &Study, design: &BTreeMap<String, f64>) -> String {
     study
         .design
         .variable
         .iter()
-        .filter_map(|v| design.get_key_value(&v.key))
-        .map(|(k, v)| format!("{k} = {}", format_number(*v)))
+        .filter_map(|v| design.get(&v.key).map(|x| (v, x)))
+        .map(|(v, x)| match v.tolerance {
+            Some(t) => format!("{} = {} ± {:.0} %", v.key, format_number(*x), t * 100.0),
+            None => format!("{} = {} (built exactly)", v.key, format_number(*x)),
+        })
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// What the design check of `study` ran every design against, in one sentence.
+fn checked_against(study: &Study) -> String {
+    let mut parts = Vec::new();
+    let box_keys: Vec<String> = study
+        .design
+        .variable
+        .iter()
+        .filter_map(|v| {
+            v.tolerance
+                .map(|t| format!("{} ± {:.0} %", v.key, t * 100.0))
+        })
+        .collect();
+    if !box_keys.is_empty() {
+        parts.push(format!(
+            "the tolerance box ({}; {:?} points)",
+            box_keys.join(", "),
+            study.design.tolerance_points
+        ));
+    }
+    for r in &study.ranges {
+        parts.push(format!(
+            "{} over its whole range {} to {}",
+            r.key,
+            format_number(r.min),
+            format_number(r.max)
+        ));
+    }
+    parts.push(format!(
+        "the {} listed scenario{} ({})",
+        study.scenarios.len(),
+        if study.scenarios.len() == 1 { "" } else { "s" },
+        study
+            .scenarios
+            .iter()
+            .map(|s| speed_label(&s.label))
+            .collect::<Vec<_>>()
+            .join("; ")
+    ));
+    format!(
+        "Checked against: {}, every combination of them.",
+        parts.join(", ")
+    )
+}
+
+/// Over which part of the event the design check of `study` ran its drops.
+fn checked_over(study: &Study) -> String {
+    match study.base.simulation.until {
+        Until::Duration => format!(
+            "Over: the drop window, the first {} s after the AMBs fail \
+             (simulation.duration_s); the whole spin-down to rest is run on the recommended \
+             design alone, for the catcher-bearing compliance table.",
+            format_number(study.base.simulation.duration_s)
+        ),
+        Until::Rest => "Over: the whole event, each drop followed until the rotor is at rest \
+                        (simulation.until = \"rest\")."
+            .into(),
+    }
+}
+
+/// The result of the design check and of the compliance table in one sentence, and one more
+/// for each failing row: what decides it and what passes.
+fn verdict(optimum: &OptimiseReport, verdicts: &[Verdict]) -> Vec<String> {
+    let failing: Vec<&Verdict> = verdicts.iter().filter(|v| v.pass == Some(false)).collect();
+    let design = if optimum.feasible {
+        "the buffer meets every constraint of the design check"
+    } else {
+        "the buffer does NOT meet the design check"
+    };
+    let mut out = vec![format!(
+        "Result: {design} (objective {}, the worst-case peak load per bearing over the \
+         reference load, plus penalties); {}.",
+        format_number(optimum.objective),
+        match failing.len() {
+            0 if verdicts.is_empty() => {
+                "the catcher-bearing compliance table could not be computed".to_string()
+            }
+            0 => "every criterion of the catcher-bearing compliance table passes".to_string(),
+            n => format!(
+                "the machine FAILS {n} criteri{} of the catcher-bearing compliance table: {}",
+                if n == 1 { "on" } else { "a" },
+                failing
+                    .iter()
+                    .map(|v| v.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+        }
+    )];
+    for v in failing {
+        let decided = if !v.to_pass.is_empty() {
+            format!(
+                "The buffer does not decide it; what does, and the value that passes: {}.",
+                v.to_pass
+            )
+        } else if v.checked.starts_with("design check") {
+            "The buffer decides it: a design-check constraint.".to_string()
+        } else {
+            "Nothing searched decides it.".to_string()
+        };
+        out.push(format!(
+            "FAIL: {}: {} against {} ({}). {decided}",
+            v.name, v.cells[0], v.cells[1], v.checked
+        ));
+    }
+    out
 }
 
 pub(in crate::report) fn recommendation_warnings(
@@ -191,21 +303,35 @@ pub(in crate::report) fn recommendation_section(
     study: &Study,
     optimum: &OptimiseReport,
     window: &[WindowEdge],
-    grid: Option<&SweepGrid>,
+    alternative: Option<&GridAlternative>,
+    verdicts: &[Verdict],
     warnings: &[String],
 ) -> Section {
-    let robust = grid.and_then(|g| g.best(true).map(|b| (g, b))).map(|(g, b)| {
-        format!(
-            "A more robust alternative from the sweep grid, whose neighbours one grid step away in \
-             every direction all meet every requirement too: {} = {}, {} = {} (objective {}, against {} \
-             at the recommendation).",
-            g.x.key,
-            format_number(b.x),
-            g.y.key,
-            format_number(b.y),
-            format_number(b.objective),
-            format_number(optimum.objective)
-        )
+    let robust = alternative.map(|a| {
+        let design = a
+            .design
+            .iter()
+            .map(|(k, v)| format!("{k} = {}", format_number(*v)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        if a.verified.value.feasible {
+            format!(
+                "A more robust alternative from the sweep grid, whose neighbours one grid step \
+                 away in every direction all meet every requirement at the sweep's scenarios: \
+                 {design}. Over the recommendation's own drops (the same tolerance box, ranges \
+                 and scenarios) its objective is {}, against {} at the recommendation.",
+                format_number(a.verified.value.objective),
+                format_number(optimum.objective)
+            )
+        } else {
+            format!(
+                "The sweep grid's most robust point ({design}, its neighbours feasible at the \
+                 sweep's scenarios) misses a requirement over the recommendation's own drops \
+                 (objective {}, against {}): it is not offered as an alternative.",
+                format_number(a.verified.value.objective),
+                format_number(optimum.objective)
+            )
+        }
     });
     let room: Vec<String> = window
         .iter()
@@ -250,29 +376,34 @@ pub(in crate::report) fn recommendation_section(
             })
             .collect(),
     };
+    let mut paragraphs = vec![
+        format!(
+            "Build the buffer with {}.",
+            design_text(study, &optimum.best)
+        ),
+        checked_against(study),
+        checked_over(study),
+    ];
+    paragraphs.extend(verdict(optimum, verdicts));
+    paragraphs.extend([
+        format!(
+            "Before a requirement fails at some scenario (each with the others held): {}.",
+            room.join("; ")
+        ),
+        robust.unwrap_or_else(|| {
+            "No sweep-grid design has feasible neighbours all round: the feasible region is \
+                 thin at this grid's resolution."
+                .into()
+        }),
+    ]);
     Section {
         heading: "Recommendation".into(),
-        paragraphs: vec![
-            format!("Build the buffer with {}.", design_text(study, &optimum.best)),
-            format!(
-                "Before a requirement fails at some scenario (each with the others held): {}.",
-                room.join("; ")
-            ),
-            robust.unwrap_or_else(|| {
-                "No sweep-grid design has feasible neighbours all round: the feasible region is \
-                 thin at this grid's resolution."
-                    .into()
-            }),
-            format!(
-                "Over the scenarios ({}), the design {} every requirement; its objective (worst-case peak load per bearing over the reference load, plus penalties) is {}.",
-                study.scenarios.iter().map(|s| speed_label(&s.label)).collect::<Vec<_>>().join("; "),
-                if optimum.feasible { "meets" } else { "does NOT meet" },
-                format_number(optimum.objective)
-            ),
-        ],
+        paragraphs,
         tables: vec![
             Table {
-                caption: "Worst case of every metric across the scenarios at the recommended design.".into(),
+                caption:
+                    "Worst case of every metric across the scenarios at the recommended design."
+                        .into(),
                 header,
                 rows: metric_rows(&optimum.per_scenario),
             },

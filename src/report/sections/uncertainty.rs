@@ -271,6 +271,17 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
             format!("{:?}", s.aggregate).to_lowercase()
         ),
         format!(
+            "The peak force's maximum here may exceed the Recommendation's worst case: these \
+             samples draw machine inputs (among {}) that the design check holds at the problem \
+             file's values, so they are other drops than the check's tolerance box, ranges \
+             and scenarios.",
+            s.distributions
+                .iter()
+                .map(|(key, _)| key.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        format!(
             "Probability that any requirement fails: {} (95 % interval {} to {}).",
             percent(s.failure_probability["any"].estimate),
             percent(s.failure_probability["any"].ci_low),

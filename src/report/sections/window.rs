@@ -49,9 +49,14 @@ pub(in crate::report) fn window_section(
         )?,
         None => vec![],
     };
-    let mut paragraphs = vec![
-        "The window is where every hard constraint holds (margin at least 0) at every scenario, along each design variable through the recommended design with the others held; its edges were located by bisection with full simulations.".to_string(),
-    ];
+    let mut paragraphs = vec![format!(
+        "The window is where every hard constraint holds with the required margin (at \
+             least {}, the feasibility of the maps' outline) at every listed scenario, the \
+             design built exactly (nominal design), along each design variable through the \
+             recommended design with the others held; its edges were located by bisection \
+             with full simulations.",
+        format_number(study.objective.required_margin)
+    )];
     if let Some(g) = grid {
         let all = g.feasible_everywhere();
         let count = all.iter().flatten().filter(|x| **x).count();
