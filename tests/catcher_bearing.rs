@@ -343,6 +343,62 @@ fn a_brake_alone_stops_the_rotor_in_its_inertia_times_speed_over_torque() {
 }
 
 #[test]
+fn a_spin_down_replayed_at_another_conductance_or_brake_matches_its_run() {
+    // The race node feeds nothing back into the motion, so a run's heat replayed at 4 W/K
+    // is that run at 4 W/K (measured: 25.71970 K against 25.71972 K). A brake shortens each
+    // stretch at the same heat power; while the race still slides up to speed the braked
+    // rotor slips less, so the replay overestimates the heat (measured on this 4 s
+    // spin-down: 13.8 K against 10.4 K at 0.2 N m): an estimate from above.
+    let run = |extra: &[&str]| {
+        let mut overrides = vec![
+            "simulation.until=\"rest\"",
+            "simulation.rest_speed_rpm=19000",
+            "simulation.accuracy_guard=\"off\"",
+        ];
+        overrides.extend(extra);
+        let p = paper(&overrides);
+        let drop = simulate(&p, false).expect("spin-down runs");
+        (p, drop.metrics, drop.spin_down.expect("a spin-down"))
+    };
+    let (p, m, spin) = run(&[]);
+    let replay = |g: f64, brake: f64| {
+        rotordrop::study::replay_plane(&p, &p, &m, &spin, 0, g, brake).expect("one plane")
+    };
+    // Replaying the run itself gives it back.
+    let same = replay(1.0, 0.0);
+    assert!(
+        (same.max_race_temperature_rise_k / m.max_race_temperature_rise_k - 1.0).abs() < 1e-9,
+        "{} K against {} K",
+        same.max_race_temperature_rise_k,
+        m.max_race_temperature_rise_k
+    );
+    for (extra, g, brake, within) in [
+        (
+            "thermal.race_conductance_w_per_k=4",
+            4.0,
+            0.0,
+            0.999..=1.001,
+        ),
+        ("rotor.brake_torque_n_m=0.2", 1.0, 0.2, 1.0..=1.5),
+    ] {
+        let (_, run_m, _) = run(&[extra]);
+        let replayed = replay(g, brake);
+        eprintln!(
+            "{extra}: race {} K replayed, {} K run; internal clearance {} um, {} um",
+            replayed.max_race_temperature_rise_k,
+            run_m.max_race_temperature_rise_k,
+            replayed.min_internal_clearance_m * 1e6,
+            run_m.min_internal_clearance_m * 1e6
+        );
+        let (a, b) = (
+            replayed.max_race_temperature_rise_k,
+            run_m.max_race_temperature_rise_k,
+        );
+        assert!(within.contains(&(a / b)), "{extra}: {a} K against {b} K");
+    }
+}
+
+#[test]
 fn rolling_under_a_steady_load_uses_the_life_iso_281_gives_that_load() {
     // No unbalance and no internal clearance: once the race rolls, each bearing carries the
     // weight of rotor and sleeve, (m_r + m_s) g / n_cb, and the most loaded ball its share.

@@ -23,10 +23,6 @@ duration_s = 0.05
 rest_speed_rpm = 19000.0
 [optimise]
 max_evals = 12
-# Each value that passes a failing spin-down criterion to within a factor of 2: a few
-# spin-downs per deciding input, not a dozen.
-[report]
-passing_precision = 1.0
 [uncertainty]
 samples = 32
 sensitivity_samples = 16

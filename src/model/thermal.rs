@@ -29,6 +29,20 @@ impl Node {
     }
 }
 
+/// The heat (J) a step of `h` (s) at constant power brings a node of capacity `capacity`
+/// (J/K) and conductance `conductance` (W/K) that takes it from the rise `from` to `to` (K):
+/// [`Thermal::step`]'s node response inverted, so that a run's temperature curve gives back
+/// the heat behind it.
+pub fn heat_of_step(capacity: f64, conductance: f64, from: f64, to: f64, h: f64) -> f64 {
+    let x = h * conductance / capacity;
+    if x == 0.0 {
+        capacity * (to - from)
+    } else {
+        let fraction = -(-x).exp_m1();
+        (to - from * (1.0 - fraction)) / fraction * conductance * h
+    }
+}
+
 /// The temperature figures of a drop.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Heating {
@@ -135,6 +149,23 @@ mod tests {
                 (node.rise - exact).abs() < 1e-10 * exact,
                 "t = {t}: {} vs {exact}",
                 node.rise
+            );
+        }
+    }
+
+    #[test]
+    fn the_heat_of_a_step_is_what_the_node_took_in() {
+        for (g, q) in [(1.0, 26.0), (100.0, 520.0), (0.0, 3.0)] {
+            let mut node = Node {
+                capacity: 18.4,
+                conductance: g,
+                rise: 40.0,
+            };
+            node.step(0.1, q);
+            let back = heat_of_step(18.4, g, 40.0, node.rise, 0.1);
+            assert!(
+                (back - q).abs() < 1e-9 * q,
+                "{g} W/K: {back} J against {q} J"
             );
         }
     }

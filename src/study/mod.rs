@@ -42,8 +42,8 @@ pub use analyses::sensitivity::{
 };
 pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS};
 pub use bearing::{
-    bearing_check, dissipation, passing_values, BearingRun, DecidingInput, Dissipation,
-    PassingValue, SpinCriterion, DECIDING_INPUTS, DISSIPATION_TERMS,
+    bearing_check, dissipation, passing_values, replay_plane, BearingRun, DecidingInput,
+    Dissipation, Passing, PassingValue, SpinCriterion, DISSIPATION_TERMS,
 };
 pub use command::{refuse_unread_overrides, Command};
 pub use design::{DesignSpace, Variable};

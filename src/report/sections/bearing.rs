@@ -12,7 +12,8 @@ use crate::problem::Until;
 use crate::report::format_number;
 use crate::report::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{
-    dissipation, BearingRun, Dissipation, PassingValue, SpinCriterion, Study, DISSIPATION_TERMS,
+    dissipation, BearingRun, Dissipation, Passing, PassingValue, SpinCriterion, Study,
+    DISSIPATION_TERMS,
 };
 use crate::Result;
 
@@ -132,23 +133,30 @@ fn to_pass(name: &str, passing: &[PassingValue]) -> String {
         .iter()
         .filter(|v| v.criterion.name() == name)
         .map(|v| {
-            let (unit, factor) = v.input.unit;
+            let (unit, factor) = v.input.unit();
             let shown = |x: f64| format!("{} {unit}", format_number(x * factor));
-            match v.passes_from {
-                Some(x) => format!(
-                    "{} ({}) {} from {}, against {}",
-                    v.input.name,
-                    v.input.key,
-                    "passes",
+            let input = format!("{} ({})", v.input.name(), v.input.key());
+            match (v.passing, v.confirmed) {
+                (Passing::From(x), None) => {
+                    format!(
+                        "{input} passes from {}, against {}",
+                        shown(x),
+                        shown(v.current)
+                    )
+                }
+                (Passing::From(x), Some(confirmed)) => format!(
+                    "{input} passes with {} (the replay's estimate, from above{})",
                     shown(x),
-                    shown(v.current)
+                    if confirmed {
+                        "; a run with it confirms"
+                    } else {
+                        "; a run with it still fails"
+                    }
                 ),
-                None => format!(
-                    "{} ({}) does not pass up to {}",
-                    v.input.name,
-                    v.input.key,
-                    shown(v.bound)
-                ),
+                (Passing::NotWithin(bound), _) => {
+                    format!("{input} does not pass up to {}", shown(bound))
+                }
+                (Passing::DoesNotDecide, _) => format!("{input} does not change it"),
             }
         })
         .collect::<Vec<_>>()
