@@ -8,7 +8,7 @@ use crate::study::{Convergence, CONVERGENCE_LIMIT, TIGHTENING};
 pub(in crate::report) fn convergence_section(c: &Convergence) -> Section {
     Section {
         heading: "Numerical convergence".into(),
-        paragraphs: vec![format!("The recommended design re-simulated with every tolerance divided by {TIGHTENING}; a change above {} % is flagged.", CONVERGENCE_LIMIT * 100.0)],
+        paragraphs: vec![format!("The nominal design (the recommendation built exactly, at each listed scenario with the ranged keys at the problem file's values) re-simulated with every tolerance divided by {TIGHTENING}; a change above {} % is flagged.", CONVERGENCE_LIMIT * 100.0)],
         tables: vec![Table {
             caption: "Peak forces at the bundled and at tightened tolerances.".into(),
             header: vec!["scenario".into(), "peak (N)".into(), "peak, tight (N)".into(), "first impact (N)".into(), "first impact, tight (N)".into()],

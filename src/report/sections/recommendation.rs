@@ -359,7 +359,8 @@ pub(in crate::report) fn recommendation_section(
     header.push("worst".into());
     let margins = Table {
         caption: format!(
-            "Constraint margins at the recommended design (worst over the scenarios; each must be at least {}).",
+            "Constraint margins at the recommended design, the worst over the design check's \
+             drops (each must be at least {}).",
             format_number(study.objective.required_margin)
         ),
         header: vec!["constraint".into(), "margin".into(), "mode".into()],
@@ -370,7 +371,10 @@ pub(in crate::report) fn recommendation_section(
             .map(|(name, mode, _)| {
                 vec![
                     name.to_string(),
-                    optimum.constraints.get(*name).map_or("n/a".into(), |m| format_number(*m)),
+                    optimum
+                        .constraints
+                        .get(*name)
+                        .map_or("n/a".into(), |m| format_number(*m)),
                     format!("{mode:?}").to_lowercase(),
                 ]
             })
@@ -401,9 +405,18 @@ pub(in crate::report) fn recommendation_section(
         paragraphs,
         tables: vec![
             Table {
-                caption:
-                    "Worst case of every metric across the scenarios at the recommended design."
-                        .into(),
+                caption: if study.is_robust() {
+                    "The drops that decide the design check of the recommended design: under \
+                     each listed scenario, the worst drop of each quantity over the tolerance \
+                     box and the ranges (its case heads the column); the last column, the \
+                     worst of them, is the worst over the full robust set (box x ranges x \
+                     scenarios)."
+                        .into()
+                } else {
+                    "The recommended design, built exactly, at each listed scenario; the last \
+                     column is the worst over them."
+                        .into()
+                },
                 header,
                 rows: metric_rows(&optimum.per_scenario),
             },

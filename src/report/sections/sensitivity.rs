@@ -25,12 +25,12 @@ pub(in crate::report) fn sensitivity_section(s: &Sensitivity) -> Section {
     Section {
         heading: "Sensitivity".into(),
         paragraphs: vec![format!(
-            "Worst-case peak CB contact force over the scenarios at the recommended design: {} N. Each design variable moved by ±{} % with the others held.",
+            "Peak CB contact force of the nominal design (the recommendation built exactly, at each listed scenario with the ranged keys at the problem file's values; a subset of the design check's drops, whose worst is the Recommendation's): {} N at the worst of them. Each design variable moved by ±{} % with the others held.",
             format_number(s.base.peak_n),
             SENSITIVITY_STEP * 100.0
         )],
         tables: vec![Table {
-            caption: "Change in worst-case peak force for ±20 % in each design variable, and whether the design still meets every requirement.".into(),
+            caption: "Change in the nominal design's peak force for ±20 % in each design variable, and whether it is still feasible at the listed scenarios.".into(),
             header: vec!["variable".into(), "value".into(), "-20 %: peak (N)".into(), "change".into(), "feasible".into(), "+20 %: peak (N)".into(), "change".into(), "feasible".into()],
             rows,
         }],
