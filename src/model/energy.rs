@@ -183,9 +183,9 @@ mod tests {
         let e = ledger.finish(90.0);
         assert!((e.friction_j - exact).abs() < 1e-12, "{e:?}");
         assert!((e.dissipated_j() - 6.0 * exact).abs() < 1e-11, "{e:?}");
-        // 100 + 2 x exact in, 90 + 5 x exact out.
+        // 100 + 2 x exact in, 90 + 6 x exact out.
         assert!(
-            (e.balance_error_j - (10.0 - 3.0 * exact)).abs() < 1e-11,
+            (e.balance_error_j - (10.0 - 4.0 * exact)).abs() < 1e-11,
             "{e:?}"
         );
     }

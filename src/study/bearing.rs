@@ -512,6 +512,6 @@ mod tests {
         let Passing::From(v) = bisect(0.0, 15.7, 0.05, |x| x - 0.02) else {
             panic!("no brake found");
         };
-        assert!(v >= 0.02 && v <= 0.02 * 1.05, "{v}");
+        assert!((0.02..=0.02 * 1.05).contains(&v), "{v}");
     }
 }

@@ -113,8 +113,16 @@ fn checked(study: &Study, constraint: Option<&str>) -> String {
         (Some(name), Some(mode)) if mode != Mode::Off => {
             format!("design check: `{name}` {}, over {window}", mode_word(mode))
         }
-        (Some(name), _) => format!("reported: `{name}` is off in [objective]"),
-        (None, _) => "machine level: no [objective] constraint".into(),
+        // The force term is this criterion's own ratio when its reference is C_0.
+        (Some("cb_overload"), _) if study.objective.reference_force_n.is_none() => {
+            format!("design check: the objective (peak load per bearing over C_0), over {window}")
+        }
+        (Some(name), _) => {
+            format!("reported beside the design check: `{name}` is off in [objective]")
+        }
+        (None, _) => {
+            "machine level: no [objective] constraint; the buffer does not decide it".into()
+        }
     }
 }
 

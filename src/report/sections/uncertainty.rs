@@ -276,8 +276,8 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
              file's values, so they are other drops than the check's tolerance box, ranges \
              and scenarios.",
             s.distributions
-                .iter()
-                .map(|(key, _)| key.as_str())
+                .keys()
+                .map(|key| key.as_str())
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
