@@ -2,7 +2,9 @@
 //! taken in by the metrics' [`Accumulator`], with the accuracy guard that re-runs a drop
 //! whose figures may not be converged, and the spin-down to rest after it ([`spindown`]).
 
-use crate::metrics::{Accumulator, BearingMetrics, Metrics, ValidityWarning, WarningKind};
+use crate::metrics::{
+    Accumulator, BearingMetrics, LossBounds, Metrics, ValidityWarning, WarningKind,
+};
 use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
@@ -54,6 +56,22 @@ pub const PLANAR: &str = "planar";
 /// With `simulation.until = "rest"` the spin-down follows, from the end of the returned run
 /// at its tolerances (see [`spindown`]).
 pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
+    simulate_bounded(problem, record_trace, None)
+}
+
+/// Simulates the drop of `problem` as [`simulate`] does, ending it early once it has lost by
+/// `loss` (one [`LossBounds`] per bearing plane: one for the planar rotor, `a` and `b` for the
+/// two-plane one): its metrics then record the stop (`early_stop`) and are the drop's so far,
+/// and no spin-down follows. The accuracy guard re-runs such a drop with the same bounds.
+pub fn simulate_bounded(
+    problem: &Problem,
+    record_trace: bool,
+    loss: Option<&[LossBounds]>,
+) -> Result<DropResult> {
+    let bound = |k: usize| {
+        loss.and_then(|l| l.get(k).copied())
+            .unwrap_or(LossBounds::NONE)
+    };
     if problem.flexible.is_some() {
         return Err(crate::Error::invalid(
             "the problem",
@@ -63,10 +81,15 @@ pub fn simulate(problem: &Problem, record_trace: bool) -> Result<DropResult> {
         ));
     }
     if let Some(machine) = &problem.two_plane {
-        return simulate_two_plane(problem, machine, record_trace);
+        return simulate_two_plane(problem, machine, record_trace, [bound(0), bound(1)]);
     }
     let steady = SteadyState::of(problem);
-    simulate_from(problem, initial_state(problem, &steady), record_trace)
+    planar_drop(
+        problem,
+        initial_state(problem, &steady),
+        record_trace,
+        bound(0),
+    )
 }
 
 /// Refuses a machine that cannot be levitated, naming its keys (exit code 2): the AMBs cannot
@@ -168,6 +191,16 @@ pub const FLEXIBLE_DROP_REFUSED: &str =
 /// (for checks that start elsewhere than the levitated orbit), as [`simulate`] does; the
 /// pre-drop flags describe the problem's levitated orbit. A two-plane problem is refused.
 pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result<DropResult> {
+    planar_drop(problem, y0, record_trace, LossBounds::NONE)
+}
+
+/// The planar drop of `problem` from `y0`, ended early once lost by `loss`.
+fn planar_drop(
+    problem: &Problem,
+    y0: State,
+    record_trace: bool,
+    loss: LossBounds,
+) -> Result<DropResult> {
     if problem.two_plane.is_some() {
         return Err(crate::Error::Internal {
             origin: "measure::simulate_from".into(),
@@ -180,12 +213,13 @@ pub fn simulate_from(problem: &Problem, y0: State, record_trace: bool) -> Result
     }
     let thermal = Thermal::new(problem);
     let (run, scale) = guarded(
-        |scale| measured_drop(problem, y0, record_trace, scale, thermal),
+        |scale| measured_drop(problem, y0, record_trace, scale, thermal, loss),
         |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
     let mut planes = [run.metrics];
-    let spin_down = (problem.simulation.until == Until::Rest)
+    let finished = planes[0].early_stop.is_none();
+    let spin_down = (problem.simulation.until == Until::Rest && finished)
         .then(|| {
             let rotor = Planar(problem);
             let thermal = [run.thermal];
@@ -210,13 +244,14 @@ fn simulate_two_plane(
     problem: &Problem,
     machine: &TwoPlane,
     record_trace: bool,
+    loss: [LossBounds; 2],
 ) -> Result<DropResult> {
     let (run, scale) = guarded(
-        |scale| two_plane::measured(problem, machine, None, None, record_trace, scale),
+        |scale| two_plane::measured(problem, machine, None, None, record_trace, scale, loss),
         |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
-    if problem.simulation.until == Until::Rest {
+    if problem.simulation.until == Until::Rest && run.metrics.early_stop.is_none() {
         let mut planes = run.plane_metrics();
         let rotor = two_plane::Spun::new(problem, machine);
         let spin = spindown::spin_down(
@@ -414,7 +449,7 @@ impl spindown::Spinning<N, 1> for Planar<'_> {
     ) -> Result<spindown::Window<N, 1>> {
         let mut windowed = self.0.clone();
         windowed.simulation.duration_s = length;
-        let w = measured_drop(&windowed, y, false, scale, thermal)?;
+        let w = measured_drop(&windowed, y, false, scale, thermal, LossBounds::NONE)?;
         Ok(spindown::Window {
             drag_j: [w.metrics.energy.drag_j],
             metrics: [w.metrics],
@@ -439,16 +474,17 @@ pub(crate) struct PlanarRun {
 
 /// One integration of the planar drop of `problem` from `y0` with every tolerance and the
 /// step floor times `scale`, the race and sleeve starting at the temperatures of `thermal`,
-/// and its metrics.
+/// ended early once lost by `loss`, and its metrics.
 fn measured_drop(
     problem: &Problem,
     y0: State,
     record_trace: bool,
     scale: f64,
     thermal: Thermal,
+    loss: LossBounds,
 ) -> Result<PlanarRun> {
     let steady = SteadyState::of(problem);
-    let mut acc = [Accumulator::new(problem)];
+    let mut acc = [Accumulator::new(problem).with_loss(loss)];
     let run = integrate_drop(
         &DropModel::new(problem),
         [problem],
@@ -487,7 +523,7 @@ fn plane_metrics<const M: usize, const P: usize>(
     pre_drop: &PreDrop,
     plane: &Problem,
 ) -> Metrics {
-    let mut m = acc.finish(end, pre_drop, plane.simulation.duration_s);
+    let mut m = acc.finish(end, pre_drop, run.end_time_s);
     m.steps_accepted = run.stats.accepted;
     m.steps_rejected = run.stats.rejected;
     m.rhs_evaluations = run.stats.rhs_evaluations;

@@ -215,6 +215,11 @@ pub struct Metrics {
     /// Every way this result lies outside the model's validity; empty for a trustworthy drop.
     #[serde(default)]
     pub warnings: Vec<ValidityWarning>,
+    /// The drop was ended before `simulation.duration_s` because it had already lost
+    /// ([`LossBounds`]): its figures are those of the drop so far, bounds that the rest could
+    /// only make worse. Absent for a drop run to its end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub early_stop: Option<EarlyStop>,
     /// Each bearing plane's figures (one entry for the planar model); the figures above are
     /// the worst over them. Empty inside an entry.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -230,6 +235,59 @@ pub struct BearingMetrics {
     /// Its figures.
     #[serde(flatten)]
     pub metrics: Metrics,
+}
+
+/// The figures of one bearing plane past which its drop has already lost, whatever the rest
+/// of it would show: the caller (a design study bounding a candidate by the best design
+/// found so far) needs no more of it. Each figure only grows, or only shrinks, as the drop
+/// goes on, so once past its limit it stays past. `LossBounds::NONE` never stops a drop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LossBounds {
+    /// Peak sleeve - race force `F_n` (N) above which the drop has lost.
+    pub race_force_n: f64,
+    /// Smallest rotor - sleeve gap (m) below which it has lost (`-inf`: none).
+    pub rotor_sleeve_gap_m: f64,
+    /// Largest rotor orbit radius (m) above which it has lost.
+    pub rotor_radius_m: f64,
+    /// Deepest penetration of either contact (m) beyond which it has lost.
+    pub penetration_m: f64,
+}
+
+impl LossBounds {
+    /// No bound: the drop runs to its end.
+    pub const NONE: LossBounds = LossBounds {
+        race_force_n: f64::INFINITY,
+        rotor_sleeve_gap_m: f64::NEG_INFINITY,
+        rotor_radius_m: f64::INFINITY,
+        penetration_m: f64::INFINITY,
+    };
+}
+
+/// Which figure passed its [`LossBounds`] limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LossFigure {
+    /// The peak sleeve - race force.
+    RaceForce,
+    /// The rotor - sleeve gap.
+    RotorSleeveGap,
+    /// The rotor orbit radius.
+    RotorRadius,
+    /// A contact penetration.
+    Penetration,
+}
+
+/// Why and when a drop was ended before its duration: the figure that passed its limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EarlyStop {
+    /// Time after the drop at which it was ended (s).
+    pub t_s: f64,
+    /// The figure that passed its limit.
+    pub figure: LossFigure,
+    /// Its value then, in SI units (N or m).
+    pub value: f64,
+    /// The limit it passed.
+    pub limit: f64,
 }
 
 /// A bearing plane a drop's figures are judged on: its name (`None` for the planar rotor's
@@ -370,6 +428,7 @@ impl Metrics {
             wall_time_s: peak.wall_time_s,
             numerically_uncertain: any(|m| m.numerically_uncertain),
             warnings,
+            early_stop: planes.iter().find_map(|m| m.early_stop),
             bearings,
         }
     }
@@ -443,6 +502,9 @@ pub struct Accumulator {
     window_spin_start: Option<f64>,
     last_spin_angle: f64,
     elapsed: f64,
+
+    loss: LossBounds,
+    stopped: Option<EarlyStop>,
 }
 
 /// Counts contact episodes, merging those separated by less than the merge window.
@@ -516,7 +578,55 @@ impl Accumulator {
             window_spin_start: None,
             last_spin_angle: 0.0,
             elapsed: 0.0,
+            loss: LossBounds::NONE,
+            stopped: None,
         }
+    }
+
+    /// The same accumulator, asking for its drop to end once it has lost by `loss`.
+    pub fn with_loss(self, loss: LossBounds) -> Self {
+        Accumulator { loss, ..self }
+    }
+
+    /// The first figure past its loss limit at time `t`, if any.
+    fn loss_at(&self, t: f64) -> Option<EarlyStop> {
+        let gap = -self.max_buffer_penetration;
+        let penetration = self.max_penetration.max(self.max_buffer_penetration);
+        let l = &self.loss;
+        [
+            (
+                LossFigure::RaceForce,
+                self.peak,
+                l.race_force_n,
+                self.peak > l.race_force_n,
+            ),
+            (
+                LossFigure::RotorSleeveGap,
+                gap,
+                l.rotor_sleeve_gap_m,
+                gap < l.rotor_sleeve_gap_m,
+            ),
+            (
+                LossFigure::RotorRadius,
+                self.max_rotor_radius,
+                l.rotor_radius_m,
+                self.max_rotor_radius > l.rotor_radius_m,
+            ),
+            (
+                LossFigure::Penetration,
+                penetration,
+                l.penetration_m,
+                penetration > l.penetration_m,
+            ),
+        ]
+        .into_iter()
+        .find(|(_, _, _, lost)| *lost)
+        .map(|(figure, value, limit, _)| EarlyStop {
+            t_s: t,
+            figure,
+            value,
+            limit,
+        })
     }
 
     /// Takes in the force `F_n` at time `t`, at a step end or between step ends (where the
@@ -631,6 +741,7 @@ impl Accumulator {
             wall_time_s: 0.0,
             numerically_uncertain: false,
             warnings: Vec::new(),
+            early_stop: self.stopped,
             bearings: Vec::new(),
         };
         metrics.set_fatigue_damage(metrics.fatigue_damage);
@@ -767,6 +878,13 @@ impl StepObserver for Accumulator {
         }
         self.last_spin_angle = y[idx::ROTOR_ANGLE];
         self.elapsed = t1;
+        if self.stopped.is_none() {
+            self.stopped = self.loss_at(t1);
+        }
+    }
+
+    fn lost(&self) -> bool {
+        self.stopped.is_some()
     }
 
     fn holds_peak(&self, t: f64, f_n: f64) -> bool {

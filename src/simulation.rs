@@ -12,7 +12,7 @@ use std::time::Instant;
 use nalgebra::{SVector, Vector2};
 
 use crate::error::StopCause;
-use crate::integrator::{integrate, Dense, OdeSystem, Stats, StepLimits, Tolerances};
+use crate::integrator::{integrate, Dense, Flow, OdeSystem, Stats, StepLimits, Tolerances};
 use crate::model::energy::{Energy, Ledger, Powers};
 use crate::model::levitated::SteadyState;
 use crate::model::thermal::Thermal;
@@ -79,6 +79,10 @@ pub trait StepObserver {
     /// The race-force peak `f_n` located at time `t` between two step ends, in state `y`
     /// with forces `obs`.
     fn peak(&mut self, t: f64, f_n: f64, y: &State, obs: &Observables);
+
+    /// Whether the observer has its answer: the drop has already lost by the bounds its
+    /// caller gave, so the rest of it need not be integrated.
+    fn lost(&self) -> bool;
 }
 
 /// A drop's equations as the simulation integrates them: a state of `M` entries carried on
@@ -112,6 +116,9 @@ pub trait DropSystem<const M: usize, const P: usize>: OdeSystem<M> {
 pub struct Integration<const M: usize, const P: usize> {
     /// The state at the end of the drop.
     pub end_state: SVector<f64, M>,
+    /// Time of the end of the drop (s): `simulation.duration_s`, or earlier when an observer
+    /// had lost ([`StepObserver::lost`]).
+    pub end_time_s: f64,
     /// Each plane's samples at the output interval (empty unless asked for).
     pub trace: [Vec<Sample>; P],
     /// The energy account of the whole drop.
@@ -157,7 +164,7 @@ pub fn step_limits(sim: &Simulation) -> StepLimits {
 /// Integrates the drop phase of `system` from `y0` with the tolerances and step limits of
 /// `sim`, plane `k` being the planar machine `planes[k]` with its race and sleeve starting at
 /// the temperatures of `thermal[k]`, and telling `observers[k]` of its accepted steps and
-/// located peaks.
+/// located peaks. The drop ends early, at the step where an observer has lost.
 pub fn integrate_drop<const M: usize, const P: usize, S, O>(
     system: &S,
     planes: [&Problem; P],
@@ -227,6 +234,7 @@ where
     let mut peak_evaluations = 0u64;
     // One force evaluation per step, at its midpoint, for the energy account's quadrature.
     let mut energy_evaluations = 0u64;
+    let mut end_time_s = duration;
     let started = Instant::now();
     let outcome = integrate(system, 0.0, y0, duration, limits, &tolerances, |step| {
         let (dy1, obs) = system.forces(step.y1);
@@ -291,7 +299,11 @@ where
         for (k, observer) in observers.iter_mut().enumerate() {
             observer.step(step.t0, step.t1, &system.plane_state(step.y1, k), &obs[k]);
         }
-        Ok(())
+        if observers.iter().any(|o| o.lost()) {
+            end_time_s = step.t1;
+            return Ok(Flow::Stop);
+        }
+        Ok(Flow::Continue)
     });
     let wall_time_s = started.elapsed().as_secs_f64();
     let (end_state, stats) = outcome.map_err(Error::Simulation)?;
@@ -304,6 +316,7 @@ where
     }
     Ok(Integration {
         end_state,
+        end_time_s,
         trace,
         energy: first.finish(system.mechanical_energy(&end_state)),
         plane_work,

@@ -346,3 +346,114 @@ fn the_robust_optimum_is_close_to_the_best_robust_grid_point() {
     );
     assert!(peak <= 1.05 * grid_peak, "{peak} vs {grid_peak}");
 }
+
+/// Branch and bound ends a drop once its objective is proven above the bound it is given (the
+/// best design so far). Runs every design of `stiffness` x `damping` (N/m, N s/m) of the
+/// paper's grid (`problems/paper-sweep.toml`, at 20000 and 30000 rpm) bounded by the force
+/// term of about 460 N on the two bearings of C_0 2300 N (the robust recommendation's worst
+/// case) and whole. A drop that ends early must be above the bound run whole too, its verdict
+/// (feasibility, the figure that stopped it) the whole drop's and its peak no more than the
+/// whole drop's; a drop that is not ended must be the whole drop exactly. Returns how many
+/// ended early and how many ran whole.
+fn assert_bounded_drops_keep_their_verdicts(stiffness: &[f64], damping: &[f64]) -> (usize, usize) {
+    use rayon::prelude::*;
+    use rotordrop::metrics::LossFigure;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-sweep.toml");
+    let study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
+    let bound = 0.1;
+    let cases: Vec<(Vec<(String, f64)>, usize)> = stiffness
+        .iter()
+        .flat_map(|&k| damping.iter().map(move |&c| (k, c)))
+        .flat_map(|(k, c)| {
+            (0..study.scenarios.len())
+                .map(move |s| (vec![(KF.to_string(), k), (CF.to_string(), c)], s))
+        })
+        .collect();
+    let runs: Vec<_> = cases
+        .par_iter()
+        .map(|(design, s)| {
+            let scenario = &study.scenarios[*s];
+            (
+                study.run(design, scenario),
+                study.run_within(design, scenario, Some(bound)),
+            )
+        })
+        .collect();
+    let (mut ended, mut whole) = (0, 0);
+    for ((design, s), (full, bounded)) in cases.iter().zip(&runs) {
+        let what = format!("{design:?} at {}", study.scenarios[*s].label);
+        let (Some(fm), Some(bm)) = (&full.metrics, &bounded.metrics) else {
+            assert_eq!(full.failure.is_some(), bounded.failure.is_some(), "{what}");
+            continue;
+        };
+        let Some(stop) = bm.early_stop else {
+            whole += 1;
+            // The wall time is the one figure that varies between runs.
+            let cost_free = |m: &rotordrop::metrics::Metrics| {
+                let mut m = m.clone();
+                m.wall_time_s = 0.0;
+                for b in &mut m.bearings {
+                    b.metrics.wall_time_s = 0.0;
+                }
+                m
+            };
+            assert_eq!(
+                cost_free(bm),
+                cost_free(fm),
+                "{what}: not ended, yet changed"
+            );
+            assert_eq!(bounded.value, full.value, "{what}");
+            continue;
+        };
+        ended += 1;
+        assert!(stop.t_s < fm.duration_s, "{what}: {stop:?}");
+        assert!(
+            bounded.value.objective > bound,
+            "{what}: {:?}",
+            bounded.value
+        );
+        assert!(
+            full.value.objective > bound,
+            "{what}: whole {:?}",
+            full.value
+        );
+        assert!(
+            bm.peak_contact_force_n <= fm.peak_contact_force_n,
+            "{what}: {} N ended, {} N whole",
+            bm.peak_contact_force_n,
+            fm.peak_contact_force_n
+        );
+        if stop.figure != LossFigure::RaceForce {
+            assert!(
+                !full.value.feasible,
+                "{what}: stopped by {stop:?}, feasible whole"
+            );
+            assert!(!bounded.value.feasible, "{what}");
+        }
+    }
+    eprintln!("{ended} drops ended early, {whole} run whole");
+    (ended, whole)
+}
+
+/// A 6 x 3 subgrid of the paper's grid: K_f every decade from 1e4 to 1e8 N/m but 1e7, with
+/// 10^5.5 and 10^6.5 around the optimum; C_f 0, 1000 and 5000 N s/m.
+#[test]
+fn a_drop_ended_once_it_has_lost_keeps_every_verdict_of_the_whole_drop() {
+    let stiffness = [4.0, 5.0, 5.5, 6.0, 6.5, 8.0].map(|e| 10f64.powf(e));
+    let (ended, whole) =
+        assert_bounded_drops_keep_their_verdicts(&stiffness, &[0.0, 1000.0, 5000.0]);
+    // Measured: 27 ended early, 9 run whole.
+    assert!(ended >= 10 && whole >= 4, "{ended} ended, {whole} whole");
+}
+
+/// The whole grid of `problems/paper-sweep.toml` (25 x 21 designs, 1050 drops), for
+/// docs/robustness.md.
+#[test]
+#[ignore = "2100 drops: minutes on two cores"]
+fn every_drop_of_the_paper_grid_ended_once_lost_keeps_its_verdict() {
+    let stiffness: Vec<f64> = (0..25)
+        .map(|i| 10f64.powf(4.0 + 4.0 * i as f64 / 24.0))
+        .collect();
+    let damping: Vec<f64> = (0..21).map(|i| 500.0 * i as f64).collect();
+    assert_bounded_drops_keep_their_verdicts(&stiffness, &damping);
+}

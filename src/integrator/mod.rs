@@ -108,9 +108,25 @@ fn contd5<const N: usize>(
     r1 + (r2 + (r3 + (r4 + r5 * s1) * s) * s1) * s
 }
 
+/// What an observer of the steps asks of the integration after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Take the next step.
+    Continue,
+    /// End the run here, at the step just taken: the observer has its answer.
+    Stop,
+}
+
+impl From<()> for Flow {
+    fn from(_: ()) -> Flow {
+        Flow::Continue
+    }
+}
+
 /// Integrates `system` from `(t0, y0)` to `t_end`, calling `observe` after every accepted
-/// step; `observe` may stop the run by returning its cause.
-pub fn integrate<const N: usize, S, O>(
+/// step; `observe` may stop the run by returning its cause, or end it early at the step just
+/// taken with [`Flow::Stop`]. Returns the state where the run ended and the counters.
+pub fn integrate<const N: usize, S, O, F>(
     system: &S,
     t0: f64,
     y0: SVector<f64, N>,
@@ -121,7 +137,8 @@ pub fn integrate<const N: usize, S, O>(
 ) -> Result<(SVector<f64, N>, Stats), StopCause>
 where
     S: OdeSystem<N>,
-    O: FnMut(&Step<'_, N>) -> Result<(), StopCause>,
+    O: FnMut(&Step<'_, N>) -> Result<F, StopCause>,
+    F: Into<Flow>,
 {
     use tableau::{A, B, C, D, E};
 
@@ -192,14 +209,18 @@ where
             dense[4] = r5;
             let t_new = if last { t_end } else { t + h };
             stats.accepted += 1;
-            observe(&Step {
+            let flow = observe(&Step {
                 t0: t,
                 t1: t_new,
                 y1: &y_new,
                 dense: &dense,
-            })?;
+            })?
+            .into();
             t = t_new;
             y = y_new;
+            if flow == Flow::Stop {
+                break;
+            }
             k[0] = k[6];
         } else {
             stats.rejected += 1;

@@ -3,7 +3,7 @@
 //! the two-plane rotor as its spin-down carries it on.
 
 use super::spindown::{Spinning, Window};
-use crate::metrics::{Accumulator, BearingMetrics, Metrics};
+use crate::metrics::{Accumulator, BearingMetrics, LossBounds, Metrics};
 use crate::model::levitated::PreDrop;
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
@@ -38,7 +38,8 @@ impl TwoPlaneRun {
 
 /// The drop of the two-plane rotor `machine` of `problem` from `y0` (its levitated steady
 /// state when `None`), the planes' races and sleeves starting at the temperatures of
-/// `thermal` (ambient when `None`), with every tolerance and the step floor times `scale`.
+/// `thermal` (ambient when `None`), with every tolerance and the step floor times `scale`,
+/// ended early once either plane has lost by its `loss`.
 pub(super) fn measured(
     problem: &Problem,
     machine: &TwoPlane,
@@ -46,13 +47,14 @@ pub(super) fn measured(
     thermal: Option<[Thermal; 2]>,
     record_trace: bool,
     scale: f64,
+    loss: [LossBounds; 2],
 ) -> Result<TwoPlaneRun> {
     let model = TwoPlaneModel::new(machine, &problem.model);
     let steady = LevitatedTwoPlane::new(machine, &problem.model).steady_state();
     let y0 = y0.unwrap_or_else(|| steady.initial_state(problem.amb.drop_phase_deg.to_radians()));
     let planes = [0, 1].map(|k| machine.plane_problem(problem, k));
     let seen = [&planes[0], &planes[1]];
-    let mut observers = seen.map(Accumulator::new);
+    let mut observers = [0, 1].map(|k| Accumulator::new(seen[k]).with_loss(loss[k]));
     let run = integrate_drop(
         &model,
         seen,
@@ -138,6 +140,7 @@ impl Spinning<N, 2> for Spun<'_> {
             Some(thermal),
             false,
             scale,
+            [LossBounds::NONE; 2],
         )?;
         Ok(Window {
             metrics: w.plane_metrics(),

@@ -4,6 +4,7 @@
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use rayon::prelude::*;
@@ -26,6 +27,30 @@ pub struct Progress {
     pub fresh: usize,
     /// Best objective so far.
     pub best: f64,
+}
+
+/// The best objective an evaluator had found before the batch under way: for a function that
+/// may stop evaluating a point as soon as it is proven worse (branch and bound). The evaluator
+/// sets it before each batch and the function reads it, so a batch sees one value whatever
+/// the number of threads; infinite before the first result.
+#[derive(Debug)]
+pub struct Incumbent(AtomicU64);
+
+impl Default for Incumbent {
+    fn default() -> Self {
+        Incumbent(AtomicU64::new(f64::INFINITY.to_bits()))
+    }
+}
+
+impl Incumbent {
+    /// The best objective before the batch under way.
+    pub fn get(&self) -> f64 {
+        f64::from_bits(self.0.load(Ordering::Relaxed))
+    }
+
+    fn set(&self, objective: f64) {
+        self.0.store(objective.to_bits(), Ordering::Relaxed);
+    }
 }
 
 /// A progress callback.
@@ -79,6 +104,7 @@ pub struct Evaluator<'a, F, R> {
     state: Mutex<State<R>>,
     log: Option<Mutex<EvaluationLog>>,
     progress: Option<ProgressFn<'a>>,
+    incumbent: Option<&'a Incumbent>,
 }
 
 impl<F, R> std::fmt::Debug for Evaluator<'_, F, R> {
@@ -109,6 +135,7 @@ where
             state: Mutex::new(State::default()),
             log: None,
             progress: None,
+            incumbent: None,
         }
     }
 
@@ -189,6 +216,13 @@ where
         self
     }
 
+    /// Tells `incumbent` the best objective so far before each batch, for a function that
+    /// reads it.
+    pub fn with_incumbent(mut self, incumbent: &'a Incumbent) -> Self {
+        self.incumbent = Some(incumbent);
+        self
+    }
+
     /// Evaluates `points` (in parallel, each distinct point at most once ever), in their order.
     pub fn evaluate_batch(&self, points: &[Vec<f64>]) -> Result<Vec<Evaluation<R>>> {
         // Without a limit every point is admitted, so nothing is dropped by the flatten.
@@ -244,6 +278,14 @@ where
             admitted[slot] = true;
         }
 
+        if let Some(incumbent) = self.incumbent {
+            incumbent.set(
+                state
+                    .best
+                    .as_ref()
+                    .map_or(f64::INFINITY, |(_, b)| b.objective),
+            );
+        }
         // Each result is logged as soon as it exists, so a kill loses at most the running ones.
         let results: Vec<(usize, Evaluation<R>, Result<()>)> = jobs
             .par_iter()

@@ -30,7 +30,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 pub use evaluation::Evaluation;
-pub use evaluator::{Evaluator, Progress, DEFAULT_PENALTY};
+pub use evaluator::{Evaluator, Incumbent, Progress, DEFAULT_PENALTY};
 pub use generation::{generate, Generated, RoundBest, Verified, ACTIVE_SET_TOLERANCE, MAX_ROUNDS};
 
 use crate::{Error, Result};

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::scenarios::aggregate;
 use super::Study;
 use crate::error::StopCause;
-use crate::measure::simulate;
+use crate::measure::simulate_bounded;
 use crate::metrics::Metrics;
 use crate::objective::ObjectiveValue;
 use crate::problem::Scenario;
@@ -42,6 +42,14 @@ pub struct DesignEvaluation {
     pub per_scenario: Vec<ScenarioResult>,
     /// Drops simulated.
     pub simulations: usize,
+    /// Drops of those ended early, proven worse than the best design so far
+    /// ([`crate::metrics::Metrics::early_stop`]); 0 for a design evaluated in full.
+    #[serde(default)]
+    pub drops_ended_early: usize,
+    /// Cases of its active set not run at all, the design proven worse than the best so far
+    /// by the cases run first; 0 for a design evaluated in full.
+    #[serde(default)]
+    pub cases_skipped: usize,
 }
 
 impl ScenarioResult {
@@ -66,9 +74,21 @@ impl Study {
     /// Simulates one drop of a design under one scenario and scores it; a failure becomes the
     /// failure penalty with its reason.
     pub fn run(&self, assignments: &[(String, f64)], scenario: &Scenario) -> ScenarioResult {
-        let outcome = self
-            .problem(assignments, scenario)
-            .and_then(|p| simulate(&p, false).map(|r| (p, r.metrics)));
+        self.run_within(assignments, scenario, None)
+    }
+
+    /// [`Study::run`], the drop ended early once its objective is proven above `bound`
+    /// ([`crate::objective::ObjectiveSpec::loss_bounds`]); its metrics then record the stop.
+    pub fn run_within(
+        &self,
+        assignments: &[(String, f64)],
+        scenario: &Scenario,
+        bound: Option<f64>,
+    ) -> ScenarioResult {
+        let outcome = self.problem(assignments, scenario).and_then(|p| {
+            let loss = bound.map(|b| self.objective.loss_bounds(&p, b));
+            simulate_bounded(&p, false, loss.as_deref()).map(|r| (p, r.metrics))
+        });
         match outcome {
             Ok((problem, metrics)) => ScenarioResult {
                 scenario: scenario.label.clone(),
@@ -114,6 +134,8 @@ impl Study {
             design: design.iter().cloned().collect(),
             value,
             simulations: per_scenario.len(),
+            drops_ended_early: 0,
+            cases_skipped: 0,
             per_scenario,
         }
     }

@@ -15,7 +15,9 @@ use super::Study;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveValue;
 use crate::optimise::{generate, RoundBest, Verified};
-use crate::optimise::{optimise, Bounds, Evaluation, Evaluator, Method, OptimiseOptions};
+use crate::optimise::{
+    optimise, Bounds, Evaluation, Evaluator, Incumbent, Method, OptimiseOptions,
+};
 use crate::problem::compact_number;
 use crate::progress::{Event, Observer};
 use crate::{Error, Result};
@@ -45,6 +47,12 @@ pub struct OptimiseReport {
     /// Drops this run simulated: a robust study's each once whichever design or round asked
     /// for it (the rest came from the drop cache or the logs).
     pub drops_simulated: usize,
+    /// Drops behind the evaluations that were ended early, their design already proven worse
+    /// than the best of its round (branch and bound, docs/robustness.md); never a
+    /// verification's.
+    pub drops_ended_early: usize,
+    /// Cases of the active sets not run at all for the same reason.
+    pub cases_skipped: usize,
     /// Optimiser runs: a robust study's rounds of scenario generation, 1 otherwise.
     pub rounds: usize,
     /// Cases in a robust study's last active set (0 for another study).
@@ -220,7 +228,7 @@ pub fn optimize(
         || study.results_path(&hash, "evals.jsonl"),
         Path::to_path_buf,
     );
-    let search = search(study, &unit_options, &log, &hash, observer, |design| {
+    let search = search(study, &unit_options, &log, &hash, observer, |design, _| {
         let evaluation = study.evaluate(design);
         match &reliability {
             Some(reliability) => reliability.evaluate(study, evaluation),
@@ -236,6 +244,8 @@ pub fn optimize(
             simulations: search.simulations,
             fresh_evaluations: search.fresh_evaluations,
             drops_simulated: search.drops_simulated,
+            drops_ended_early: search.drops_ended_early,
+            cases_skipped: search.cases_skipped,
             rounds: 1,
             active_cases: 0,
         },
@@ -253,35 +263,42 @@ struct Search {
     simulations: usize,
     fresh_evaluations: usize,
     drops_simulated: usize,
+    drops_ended_early: usize,
+    cases_skipped: usize,
 }
 
 /// The counts an [`OptimiseReport`] gives.
+#[derive(Default)]
 struct Tally {
     evaluations: usize,
     simulations: usize,
     fresh_evaluations: usize,
     drops_simulated: usize,
+    drops_ended_early: usize,
+    cases_skipped: usize,
     rounds: usize,
     active_cases: usize,
 }
 
 /// Runs the optimiser of `options` (in the unit cube) on `evaluate`, logged to `log` under
-/// `identity`.
+/// `identity`; `evaluate` is given each design with the best objective found before its
+/// batch, for a branch and bound.
 fn search(
     study: &Study,
     options: &OptimiseOptions,
     log: &Path,
     identity: &str,
     observer: &dyn Observer,
-    evaluate: impl Fn(&[(String, f64)]) -> DesignEvaluation + Sync,
+    evaluate: impl Fn(&[(String, f64)], f64) -> DesignEvaluation + Sync,
 ) -> Result<Search> {
     create_parent(log)?;
     let design = &study.design;
     let penalty = study.objective.failure_penalty;
     let budget = options.max_evals;
     let drops = AtomicUsize::new(0);
+    let incumbent = Incumbent::default();
     let evaluator = Evaluator::new(|u: &[f64]| {
-        let evaluation = evaluate(&design.point(u));
+        let evaluation = evaluate(&design.point(u), incumbent.get());
         drops.fetch_add(evaluation.simulations, Ordering::Relaxed);
         let failures: Vec<String> = evaluation
             .per_scenario
@@ -298,6 +315,7 @@ fn search(
     // The objective is a load ratio plus non-negative penalties.
     .with_least_objective(0.0)
     .with_log(log, identity)?
+    .with_incumbent(&incumbent)
     .with_progress(|p| {
         observer.observe(&Event::Evaluations {
             requested: p.requested,
@@ -311,6 +329,8 @@ fn search(
     Ok(Search {
         best: outcome.best.record.clone(),
         simulations: evaluator.sum_requested(|r| r.simulations),
+        drops_ended_early: evaluator.sum_requested(|r| r.drops_ended_early),
+        cases_skipped: evaluator.sum_requested(|r| r.cases_skipped),
         fresh_evaluations: evaluator.fresh_evaluations(),
         drops_simulated: drops.load(Ordering::Relaxed),
         outcome,
@@ -342,6 +362,8 @@ fn summary(
         simulations: tally.simulations,
         fresh_evaluations: tally.fresh_evaluations,
         drops_simulated: tally.drops_simulated,
+        drops_ended_early: tally.drops_ended_early,
+        cases_skipped: tally.cases_skipped,
         rounds: tally.rounds,
         active_cases: tally.active_cases,
         history,
@@ -367,14 +389,7 @@ fn optimize_robust(
     let drops_before = study.drops.simulated();
     let mut logs = Vec::new();
     let mut history = Vec::new();
-    let mut tally = Tally {
-        evaluations: 0,
-        simulations: 0,
-        fresh_evaluations: 0,
-        drops_simulated: 0,
-        rounds: 0,
-        active_cases: 0,
-    };
+    let mut tally = Tally::default();
     // Both closures count drops; the verifications' go through a cell.
     let verifying = std::cell::Cell::new(0);
     // The verifications are logged too, so that a resumed or repeated run replays them.
@@ -419,14 +434,23 @@ fn optimize_robust(
                     ..unit_options.clone()
                 },
             };
-            let search = search(study, &round_options, &path, &identity, observer, |d| {
-                study.evaluate_cases(d, cases)
-            })?;
+            // A design proven worse than the round's best so far by one drop is not run
+            // further: the round's best, which the verification takes, is exact.
+            let search = search(
+                study,
+                &round_options,
+                &path,
+                &identity,
+                observer,
+                |d, best| study.evaluate_cases(d, cases, Some(best)),
+            )?;
             logs.push(path);
             tally.active_cases = cases.len();
             tally.evaluations += search.outcome.evaluations;
             tally.fresh_evaluations += search.fresh_evaluations;
             tally.simulations += search.simulations;
+            tally.drops_ended_early += search.drops_ended_early;
+            tally.cases_skipped += search.cases_skipped;
             history.extend(search.outcome.history);
             Ok(RoundBest {
                 x: search.outcome.best_x,

@@ -33,6 +33,16 @@ impl DropCache {
         self.simulated.load(Ordering::Relaxed)
     }
 
+    /// Seconds of drop simulated through the cache so far: the drops' durations, each ended
+    /// early drop's to its stop (the accuracy guard's re-runs not counted).
+    pub fn simulated_seconds(&self) -> f64 {
+        self.lock()
+            .values()
+            .filter_map(|r| r.metrics.as_ref())
+            .map(|m| m.duration_s)
+            .sum()
+    }
+
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, ScenarioResult>> {
         // A panic elsewhere cannot leave a half-written entry: inserts are whole.
         self.drops.lock().unwrap_or_else(|e| e.into_inner())
@@ -62,6 +72,11 @@ impl Quantity {
         .unwrap_or(f64::INFINITY)
     }
 }
+
+/// Cases of an active set run together when a design is bounded by the best so far
+/// ([`Study::evaluate_cases`]): two, one per core of a small machine, so that a design proven
+/// worse by its first drops spends little on the rest.
+pub const CASE_GROUP: usize = 2;
 
 /// Golden-section evaluations of one axis in one pass at most: two to start, then one per
 /// bracket shrink by the golden ratio from two spacings down to [`REFINE_TOLERANCE`] of one.
@@ -243,18 +258,47 @@ impl Study {
     /// One drop of `assignments` under `scenario`, from the cache when the same problem was
     /// dropped before.
     pub fn cached_run(&self, assignments: &[(String, f64)], scenario: &Scenario) -> ScenarioResult {
+        self.cached_run_within(assignments, scenario, None)
+    }
+
+    /// [`Study::cached_run`], the drop ended early once proven above `bound`
+    /// ([`Study::run_within`]). A drop run to its end is kept by its problem alone and serves
+    /// every bound; one ended early is kept with its bound, since another bound ends it
+    /// elsewhere.
+    fn cached_run_within(
+        &self,
+        assignments: &[(String, f64)],
+        scenario: &Scenario,
+        bound: Option<f64>,
+    ) -> ScenarioResult {
         let Ok(problem) = self.problem(assignments, scenario) else {
-            return self.run(assignments, scenario);
+            return self.run_within(assignments, scenario, bound);
         };
-        let key = content_hash(&problem);
-        if let Some(hit) = self.drops.lock().get(&key) {
+        let whole = content_hash(&problem);
+        let bounded = bound.map(|b| content_hash(&(&problem, b.to_bits())));
+        let hit = {
+            let drops = self.drops.lock();
+            drops
+                .get(&whole)
+                .or_else(|| bounded.as_ref().and_then(|k| drops.get(k)))
+                .cloned()
+        };
+        if let Some(hit) = hit {
             return ScenarioResult {
                 scenario: scenario.label.clone(),
-                ..hit.clone()
+                ..hit
             };
         }
-        let result = self.run(assignments, scenario);
+        let result = self.run_within(assignments, scenario, bound);
         self.drops.simulated.fetch_add(1, Ordering::Relaxed);
+        let stopped = result
+            .metrics
+            .as_ref()
+            .is_some_and(|m| m.early_stop.is_some());
+        let key = match bounded {
+            Some(key) if stopped => key,
+            _ => whole,
+        };
         self.drops.lock().insert(key, result.clone());
         result
     }
@@ -283,6 +327,17 @@ impl Study {
         points: &[Vec<(String, f64)>],
         case: &Case,
     ) -> ScenarioResult {
+        self.case_run_within(design, points, case, None)
+    }
+
+    /// [`Study::case_run`], the drop ended early once proven above `bound`.
+    fn case_run_within(
+        &self,
+        design: &[(String, f64)],
+        points: &[Vec<(String, f64)>],
+        case: &Case,
+        bound: Option<f64>,
+    ) -> ScenarioResult {
         let mut scenario = self.range_scenario(&self.scenarios[case.scenario], &case.range);
         if self.design.toleranced() {
             scenario.label = format!(
@@ -291,7 +346,7 @@ impl Study {
                 point_text(design, &points[case.corner])
             );
         }
-        self.cached_run(&points[case.corner], &scenario)
+        self.cached_run_within(&points[case.corner], &scenario, bound)
     }
 
     /// Evaluates `design` over its tolerance box, every listed scenario and every range: the
@@ -400,17 +455,48 @@ impl Study {
     /// Evaluates `design` at `cases` alone (an active set of the scenario generation,
     /// docs/robustness.md): the worst over those drops, as [`Study::evaluate_robust`] gives it
     /// over all of its own.
+    ///
+    /// With a `bound` (the objective of the best design found so far), branch and bound: the
+    /// cases run in groups of [`CASE_GROUP`], the last cases added first (they decided the
+    /// latest verification, so they are the likeliest to be the worst), each drop ending once
+    /// its objective is proven above the bound, and no further group runs once one drop is
+    /// above it: the design is then worse than the best, and its objective the worst of the
+    /// drops run, a bound that the rest could only make worse. The groups are fixed, so the
+    /// result does not depend on the number of threads.
     pub(in crate::study) fn evaluate_cases(
         &self,
         design: &[(String, f64)],
         cases: &[Case],
+        bound: Option<f64>,
     ) -> DesignEvaluation {
         let points = self.box_of(design);
-        let drops: Vec<(Case, ScenarioResult)> = cases
-            .par_iter()
-            .map(|case| (case.clone(), self.case_run(design, &points, case)))
-            .collect();
-        self.summarise(design, &drops)
+        let Some(bound) = bound.filter(|b| b.is_finite()) else {
+            let drops: Vec<(Case, ScenarioResult)> = cases
+                .par_iter()
+                .map(|case| (case.clone(), self.case_run(design, &points, case)))
+                .collect();
+            return self.summarise(design, &drops);
+        };
+        let mut drops: Vec<(Case, ScenarioResult)> = Vec::with_capacity(cases.len());
+        let order: Vec<&Case> = cases.iter().rev().collect();
+        for group in order.chunks(CASE_GROUP) {
+            let run: Vec<(Case, ScenarioResult)> = group
+                .par_iter()
+                .map(|case| {
+                    let result = self.case_run_within(design, &points, case, Some(bound));
+                    ((*case).clone(), result)
+                })
+                .collect();
+            let lost = run.iter().any(|(_, r)| r.value.objective > bound);
+            drops.extend(run);
+            if lost {
+                break;
+            }
+        }
+        DesignEvaluation {
+            cases_skipped: cases.len() - drops.len(),
+            ..self.summarise(design, &drops)
+        }
     }
 
     /// The worst of `drops` of `design`: the aggregate over every drop, and as per-scenario
@@ -436,6 +522,11 @@ impl Study {
             design: design.iter().cloned().collect(),
             value: aggregate(Aggregate::Worst, &[], &values),
             simulations: drops.len(),
+            drops_ended_early: drops
+                .iter()
+                .filter(|(_, r)| r.metrics.as_ref().is_some_and(|m| m.early_stop.is_some()))
+                .count(),
+            cases_skipped: 0,
             per_scenario,
         }
     }

@@ -1,0 +1,80 @@
+//! Cost of the bundled robust study, `problems/paper.toml`: its robust optimisation (scenario
+//! generation over the ±20 % tolerance box, 10000-30000 rpm and every drop phase, the rounds'
+//! designs bounded by the best of their round) from an empty results directory, as `report`
+//! runs it first, with the drops it runs, the drops ended early, the seconds of drop
+//! simulated and the wall time, printed once; and the robust evaluation of one design over
+//! its whole box and both ranges (what each round's verification costs), timed by criterion.
+//! The drop itself is `benches/drop.rs`.
+//!
+//! Run with `cargo bench --bench study`; the figures are in docs/robustness.md.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use rotordrop::problem::ProblemDoc;
+use rotordrop::progress::Quiet;
+use rotordrop::study::{self, Study};
+
+/// A fresh study of the bundled problem: its drop cache empty.
+fn paper_study() -> Study {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+    Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap()
+}
+
+/// The recommendation of `problems/paper.toml` (docs/robustness.md).
+fn recommended() -> Vec<(String, f64)> {
+    vec![
+        ("buffer.stiffness_n_per_m".to_string(), 9.12e5),
+        ("buffer.damping_n_s_per_m".to_string(), 734.0),
+    ]
+}
+
+fn study_benches(c: &mut Criterion) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut study = paper_study();
+    study.results_dir = dir.path().to_path_buf();
+    let options = study::optimise_options(&study).unwrap();
+    let start = Instant::now();
+    let report = study::optimize(&study, &options, None, &Quiet).unwrap();
+    let wall = start.elapsed().as_secs_f64();
+    eprintln!(
+        "robust optimisation of paper.toml: {} rounds, {} designs, {} drops simulated ({} behind \
+         the evaluations, {} of the rounds' ended early, {} cases skipped), {:.1} s of drop \
+         simulated, {wall:.1} s wall on {} threads; worst peak force {:.1} N ({})",
+        report.rounds,
+        report.evaluations,
+        report.drops_simulated,
+        report.simulations,
+        report.drops_ended_early,
+        report.cases_skipped,
+        study.drops.simulated_seconds(),
+        rayon::current_num_threads(),
+        report.components["force"]
+            * f64::from(study.base.catcher_bearing.count)
+            * study.base.catcher_bearing.static_load_rating_n,
+        if report.feasible {
+            "feasible"
+        } else {
+            "INFEASIBLE"
+        }
+    );
+
+    c.bench_function("robust_evaluation_of_the_recommendation", |b| {
+        b.iter_batched(
+            paper_study,
+            |study| {
+                let evaluation = study.evaluate(&recommended());
+                (study, evaluation)
+            },
+            BatchSize::PerIteration,
+        )
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10).measurement_time(Duration::from_secs(30));
+    targets = study_benches
+}
+criterion_main!(benches);
