@@ -179,6 +179,54 @@ fn a_robust_evaluation_is_identical_on_one_and_two_threads() {
     assert_eq!(labels(&one), labels(&two));
 }
 
+/// Scenario generation bounds each round's designs by the best before their batch and ends
+/// drops and designs that lost: the bound is fixed per batch and the cases run in fixed
+/// groups, so the optimisation, its counts and its early stops do not depend on the thread
+/// count; and the recommendation's verification has no drop ended early. Over the speed range
+/// alone, built exactly, on 0.02 s drops, to be quick.
+#[test]
+fn a_bounded_robust_optimisation_is_identical_on_one_and_two_threads() {
+    let body = format!(
+        "{}[simulation]\nduration_s = 0.02\n[optimise]\nmax_evals = 24\n\
+         [scenarios.vary]\n\"amb.drop_phase_deg\" = [0.0]\n",
+        design("")
+    );
+    let run = |threads: usize| {
+        let dir = tempfile::tempdir().unwrap();
+        let study = study(dir.path(), &body);
+        let options = rotordrop::study::optimise_options(&study).unwrap();
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                rotordrop::study::optimize(&study, &options, None, &rotordrop::progress::Quiet)
+                    .unwrap()
+            })
+    };
+    let (one, two) = (run(1), run(2));
+    eprintln!(
+        "{} rounds, {} drops simulated, {} ended early, {} cases skipped",
+        one.rounds, one.drops_simulated, one.drops_ended_early, one.cases_skipped
+    );
+    assert_eq!(one.best, two.best);
+    assert_eq!(one.objective.to_bits(), two.objective.to_bits());
+    assert_eq!(one.history, two.history);
+    assert_eq!(
+        (one.simulations, one.drops_ended_early, one.cases_skipped),
+        (two.simulations, two.drops_ended_early, two.cases_skipped)
+    );
+    assert!(one.drops_ended_early > 0, "no drop was ended early");
+    for r in &one.per_scenario {
+        let m = r.metrics.as_ref().unwrap();
+        assert_eq!(
+            m.early_stop, None,
+            "{}: the verification ended a drop",
+            r.scenario
+        );
+    }
+}
+
 /// Scenario generation on real drops: a robust optimisation whose last round's log is cut
 /// short, as a kill leaves it, resumes to the same design, objective and rounds, replaying the
 /// finished rounds and the verifications from their logs; once finished, it replays without
