@@ -401,7 +401,8 @@ fn the_robust_optimum_is_close_to_the_best_robust_grid_point() {
 /// term of about 460 N on the two bearings of C_0 2300 N (the robust recommendation's worst
 /// case) and whole. A drop that ends early must be above the bound run whole too, its verdict
 /// (feasibility, the figure that stopped it) the whole drop's and its peak no more than the
-/// whole drop's; a drop that is not ended must be the whole drop exactly. Returns how many
+/// whole drop's, within the accuracy guard's 0.2 %; a drop that is not ended must be the whole
+/// drop exactly. Returns how many
 /// ended early and how many ran whole.
 fn assert_bounded_drops_keep_their_verdicts(stiffness: &[f64], damping: &[f64]) -> (usize, usize) {
     use rayon::prelude::*;
@@ -465,8 +466,10 @@ fn assert_bounded_drops_keep_their_verdicts(stiffness: &[f64], damping: &[f64]) 
             "{what}: whole {:?}",
             full.value
         );
+        // The whole drop may be the accuracy guard's tighter re-run, which agrees with the
+        // bundled tolerances' run to 0.2 % (docs/accuracy.md).
         assert!(
-            bm.peak_contact_force_n <= fm.peak_contact_force_n,
+            bm.peak_contact_force_n <= fm.peak_contact_force_n * (1.0 + 2e-3),
             "{what}: {} N ended, {} N whole",
             bm.peak_contact_force_n,
             fm.peak_contact_force_n

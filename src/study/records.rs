@@ -439,7 +439,9 @@ mod tests {
     /// the per-race stresses behind `max_contact_stress_pa`, the energy account (an object),
     /// and the bearing planes' list, whose main figures are the `bearing_a_`/`bearing_b_`
     /// columns.
-    const NOT_COLUMNS: [&str; 11] = [
+    // `early_stop` too: a sweep runs every drop whole.
+    const NOT_COLUMNS: [&str; 12] = [
+        "early_stop",
         "energy",
         "bearings",
         "max_inner_race_stress_pa",
