@@ -1,17 +1,18 @@
 //! The `rotordrop` command line: each command parses its options, calls one library function
 //! and prints the result.
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use rotordrop::command::Shorthands;
-use rotordrop::problem::ProblemDoc;
+use rotordrop::problem::{label, ProblemDoc};
 use rotordrop::progress::{Event, Observer};
 use rotordrop::study::{self, OptimiseOverrides, Study};
 use rotordrop::sweep::{Shard, ShardEnv};
@@ -268,11 +269,11 @@ fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
         options.method, options.seed
     ));
     for (key, value) in &report.best {
-        out.push_str(&format!("  {key} = {value:.6e}\n"));
+        out.push_str(&format!("  {}\n", label::assignment(key, *value)));
     }
     out.push_str(&format!(
-        "objective {:.6} ({}), {} designs, {} drops; log {}\n",
-        report.objective,
+        "objective {} ({}), {} designs, {} drops; log {}\n",
+        label::format_number(report.objective),
         if report.feasible {
             "feasible"
         } else {
@@ -290,7 +291,10 @@ fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
         ));
     }
     for (name, margin) in &report.constraints {
-        out.push_str(&format!("  margin {name:<22} {margin:+.4}\n"));
+        out.push_str(&format!(
+            "  margin {name:<22} {}\n",
+            label::format_number(*margin)
+        ));
     }
     Ok(())
 }
@@ -309,7 +313,10 @@ fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
     let outcome = rotordrop::report::build_report(&study, &args.out, &Bars::default())?;
     out.push_str(&format!("{}\n", outcome.html.display()));
     for (key, value) in &outcome.recommended {
-        out.push_str(&format!("  recommended {key} = {value:.4e}\n"));
+        out.push_str(&format!(
+            "  recommended {}\n",
+            label::assignment(key, *value)
+        ));
     }
     for warning in &outcome.warnings {
         out.push_str(&format!("  warning: {warning}\n"));
@@ -378,11 +385,44 @@ fn uncertainty(args: &UncertaintyArgs, out: &mut String) -> Result<()> {
     Ok(())
 }
 
-/// Progress on stderr: stage names as lines, sweeps and optimisations as indicatif bars, which
-/// stay hidden when stderr is not a terminal.
-#[derive(Default)]
+/// Progress on stderr: stage names as lines, sweeps and optimisations as indicatif bars on a
+/// terminal; when stderr is not a terminal (a log file, a batch job), the state of the run as
+/// a plain line at least every [`PLAIN_EVERY`].
 struct Bars {
     bar: Mutex<Option<ProgressBar>>,
+    /// The latest plain line, printed by a thread of its own, when stderr is not a terminal.
+    plain: Option<Arc<Mutex<Option<PlainLine>>>>,
+    /// The stage under way, which the plain line falls back to between sweeps and searches.
+    stage: Mutex<Option<String>>,
+    started: Instant,
+}
+
+/// The longest stretch without a progress line when stderr is not a terminal.
+const PLAIN_EVERY: Duration = Duration::from_secs(10);
+
+impl Default for Bars {
+    fn default() -> Self {
+        let plain = (!std::io::stderr().is_terminal()).then(|| {
+            let line: Arc<Mutex<Option<PlainLine>>> = Arc::default();
+            let shared = Arc::clone(&line);
+            let started = Instant::now();
+            // Repeats the latest line while a run is under way, however long one case takes;
+            // it ends with the process.
+            std::thread::spawn(move || loop {
+                std::thread::sleep(PLAIN_EVERY);
+                if let Some(line) = shared.lock().unwrap_or_else(|e| e.into_inner()).as_ref() {
+                    line.print(started);
+                }
+            });
+            line
+        });
+        Bars {
+            bar: Mutex::new(None),
+            plain,
+            stage: Mutex::new(None),
+            started: Instant::now(),
+        }
+    }
 }
 
 impl Bars {
@@ -399,30 +439,101 @@ impl Bars {
         });
         draw(bar);
     }
+
+    /// Keeps `text` (or, without one, the stage under way) as the plain line, printing it at
+    /// once when it begins a sweep or a search.
+    fn plain(&self, text: Option<String>) {
+        let Some(line) = &self.plain else {
+            return;
+        };
+        let mut line = line.lock().unwrap_or_else(|e| e.into_inner());
+        let begins = text.is_some() && !line.as_ref().is_some_and(|l| l.counting);
+        *line = match text {
+            Some(text) => Some(PlainLine {
+                text,
+                counting: true,
+            }),
+            None => self
+                .stage
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .as_deref()
+                .map(PlainLine::stage),
+        };
+        if let Some(l) = line.as_ref().filter(|_| begins) {
+            l.print(self.started);
+        }
+    }
+}
+
+/// What the plain progress line says.
+struct PlainLine {
+    text: String,
+    /// Whether it counts cases or evaluations, rather than naming the stage under way.
+    counting: bool,
+}
+
+impl PlainLine {
+    fn stage(name: &str) -> PlainLine {
+        PlainLine {
+            text: format!("{name}: under way"),
+            counting: false,
+        }
+    }
+
+    fn print(&self, started: Instant) {
+        report_error(format_args!(
+            "progress: {}, {} s",
+            self.text,
+            started.elapsed().as_secs()
+        ));
+    }
 }
 
 impl Observer for Bars {
     fn observe(&self, event: &Event<'_>) {
         match *event {
-            Event::Stage(name) => report_error(format_args!("report: {name}")),
-            Event::Cases { done, total } => self.update(
-                total,
-                "{elapsed_precise} [{bar:40}] {pos}/{len} cases, {eta} left",
-                |bar| bar.set_position(done as u64),
-            ),
+            Event::Stage(name) => {
+                report_error(format_args!("report: {name}"));
+                *self.stage.lock().unwrap_or_else(|e| e.into_inner()) = Some(name.to_string());
+                if let Some(line) = &self.plain {
+                    *line.lock().unwrap_or_else(|e| e.into_inner()) = Some(PlainLine::stage(name));
+                }
+            }
+            Event::Cases { done, total } => {
+                self.plain(Some(format!("{done}/{total} cases")));
+                self.update(
+                    total,
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} cases, {eta} left",
+                    |bar| bar.set_position(done as u64),
+                )
+            }
             Event::Evaluations {
                 requested,
                 budget,
                 best,
-            } => self.update(
-                budget,
-                "{bar:40} {pos}/{len} evaluations, best {msg}",
-                |bar| {
-                    bar.set_position(requested as u64);
-                    bar.set_message(format!("{best:.6e}"));
-                },
-            ),
+                round,
+            } => {
+                let round = if round > 0 {
+                    format!("round {round} of scenario generation, ")
+                } else {
+                    String::new()
+                };
+                let best = label::format_number(best);
+                self.plain(Some(format!(
+                    "{round}{requested}/{budget} evaluations, best {best}"
+                )));
+                self.update(
+                    budget,
+                    "{bar:40} {pos}/{len} evaluations, {msg}",
+                    |bar| {
+                        bar.set_position(requested as u64);
+                        bar.set_message(format!("{round}best {best}"));
+                    },
+                )
+            }
             Event::Finished => {
+                self.plain(None);
                 if let Some(bar) = self.bar.lock().unwrap_or_else(|e| e.into_inner()).take() {
                     bar.finish();
                 }

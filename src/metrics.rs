@@ -14,7 +14,8 @@ use crate::model::hertz_stress::RaceContact;
 use crate::model::levitated::PreDrop;
 use crate::model::thermal::Heating;
 use crate::model::{idx, Observables, State};
-use crate::problem::Problem;
+use crate::problem::keys::{BUFFER_DAMPING, BUFFER_STIFFNESS};
+use crate::problem::{label, Problem};
 use crate::simulation::StepObserver;
 
 /// How the sleeve moves in the race over the classification window (docs/model.md "Metrics and whirl classes").
@@ -809,12 +810,14 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
     let yes_no = |b: bool| if b { "YES" } else { "no" };
     let buffer = match problem.two_plane {
         Some(_) => "per bearing below".into(),
-        None => format!(
-            "{:.4e} N/m / {:.1} N s/m ({:?})",
-            problem.buffer.stiffness_n_per_m,
-            problem.buffer.damping_n_s_per_m,
-            problem.model.buffer
-        ),
+        None => match problem.model.buffer {
+            crate::problem::BufferKind::Elastic => format!(
+                "{} / {}",
+                label::value_of(BUFFER_STIFFNESS, problem.buffer.stiffness_n_per_m),
+                label::value_of(BUFFER_DAMPING, problem.buffer.damping_n_s_per_m)
+            ),
+            crate::problem::BufferKind::None => "no buffer".into(),
+        },
     };
     let rows: Vec<(String, String)> = vec![
         ("buffer K_f / C_f".into(), buffer),
@@ -912,8 +915,10 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
         (
             "energy at drop / end".into(),
             format!(
-                "{:.2} / {:.2} J (balance error {:.2e} J)",
-                m.energy.initial_j, m.energy.final_j, m.energy.balance_error_j
+                "{:.2} / {:.2} J (balance error {} J)",
+                m.energy.initial_j,
+                m.energy.final_j,
+                label::format_number(m.energy.balance_error_j)
             ),
         ),
         (

@@ -22,6 +22,8 @@ pub enum Event<'a> {
         budget: usize,
         /// Best objective so far.
         best: f64,
+        /// The round of scenario generation under way (1, 2, ...), 0 for a study without.
+        round: usize,
     },
     /// The sweep or optimisation that was being reported on has ended.
     Finished,
@@ -61,7 +63,7 @@ pub(crate) mod tests {
     pub(crate) enum Recorded {
         Stage(String),
         Cases(usize, usize),
-        Evaluations(usize, usize, f64),
+        Evaluations(usize, usize, f64, usize),
         Finished,
     }
 
@@ -74,7 +76,8 @@ pub(crate) mod tests {
                     requested,
                     budget,
                     best,
-                } => Recorded::Evaluations(requested, budget, best),
+                    round,
+                } => Recorded::Evaluations(requested, budget, best, round),
                 Event::Finished => Recorded::Finished,
             };
             self.0.lock().unwrap().push(recorded);

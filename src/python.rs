@@ -379,8 +379,10 @@ fn event_dict<'py>(py: Python<'py>, event: &Event<'_>) -> PyResult<Bound<'py, Py
             requested,
             budget,
             best,
+            round,
         } => {
             dict.set_item("kind", "evaluations")?;
+            dict.set_item("round", round)?;
             dict.set_item("requested", requested)?;
             dict.set_item("budget", budget)?;
             dict.set_item("best", best)?;

@@ -198,6 +198,7 @@ fn convergence() -> ConvergenceFigure {
             trace("differential evolution", 0.03, vec![120]),
             trace("Nelder–Mead", 0.08, vec![]),
         ],
+        stage_label: String::new(),
     }
 }
 
@@ -214,6 +215,7 @@ fn report(table_value: &str) -> Report {
                 heading: "Design maps".into(),
                 paragraphs: vec!["Peak forces over the buffer design space; the star marks the optimum & the dashed box <the paper's window>.".into()],
                 tables: vec![Table {
+                    full: None,
                     caption: "Optimum".into(),
                     header: vec!["quantity".into(), "value".into(), "unit".into()],
                     rows: vec![

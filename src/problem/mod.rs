@@ -7,6 +7,7 @@
 
 mod flexible;
 pub mod keys;
+pub mod label;
 mod load;
 mod scenario;
 mod schema;

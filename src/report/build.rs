@@ -58,7 +58,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         warnings.push(format!(
             "{} within ±{} % of the recommendation misses a requirement (see Sensitivity and \
              the design window): hold its tolerance tighter, or pick a design deeper inside the window",
-            row.key,
+            crate::problem::label::symbol(&row.key),
             SENSITIVITY_STEP * 100.0
         ));
     }
@@ -86,7 +86,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         time_section(study, &results.shown)?,
         bearing_section(study, &results.bearing)?,
         sensitivity_section(&results.sensitivity),
-        optimisation_section(optimum, grid)?,
+        optimisation_section(optimum, grid, study.objective.infeasible_penalty)?,
         convergence_section(&results.convergence),
         paper_section(optimum, grid, paper),
         provenance_section(study, &results.swept.path, &optimum.log),

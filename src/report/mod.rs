@@ -19,7 +19,9 @@ pub use figures::draw::format_number;
 pub use figures::map::{render_map, MapAxis, MapFigure, MapMarker, MapWindow};
 pub use figures::orbit::{render_orbit, OrbitFigure, OrbitSeries};
 pub use figures::time::{render_time, TimeFigure, TimePanel, TimeSeries};
-pub use page::{render_html, render_markdown, write_report, Figure, Report, Section, Table};
+pub use page::{
+    render_html, render_markdown, write_report, DataFile, Figure, Report, Section, Table,
+};
 pub use sections::uncertainty::{
     render_sensitivity_bars, uncertainty_table, SensitivityBar, SensitivityBars,
 };

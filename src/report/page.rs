@@ -36,11 +36,30 @@ pub struct Section {
 /// A table of already formatted cells.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Table {
+    /// The whole set the table shows a part of, written as a CSV file beside the page and
+    /// linked below the table.
+    #[serde(default)]
+    pub full: Option<DataFile>,
     /// Caption shown above the table.
     pub caption: String,
     /// Column headings, with units.
     pub header: Vec<String>,
     /// Rows, each with one cell per heading.
+    pub rows: Vec<Vec<String>>,
+}
+
+/// A CSV file beside the page: the full set of scenarios a table shows only a part of, one a
+/// row, its first column `scenario`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct DataFile {
+    /// File name, unique in the report, of ASCII letters, digits, `-`, `_` and `.`, ending in
+    /// `.csv`.
+    pub name: String,
+    /// What the file holds, for the link.
+    pub description: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows of raw values, each with one cell per column.
     pub rows: Vec<Vec<String>>,
 }
 
@@ -80,6 +99,9 @@ pub fn write_report(report: &Report, dir: &Path) -> crate::Result<()> {
             SVG_KIND,
             svg_body(&fig.svg).as_bytes(),
         )?;
+    }
+    for data in data_files(report) {
+        write_atomic(&dir.join(&data.name), CSV_KIND, csv(data).as_bytes())?;
     }
     write_atomic(
         &dir.join("report.md"),
@@ -132,6 +154,15 @@ pub fn render_markdown(report: &Report) -> crate::Result<String> {
             md.push('\n');
             for r in &t.rows {
                 let _ = writeln!(md, "| {} |", cells(r));
+            }
+            if let Some(data) = &t.full {
+                let _ = write!(
+                    md,
+                    "\n{}: [{}]({})\n",
+                    md_line(&data.description),
+                    md_escape(&data.name),
+                    data.name
+                );
             }
         }
     }
@@ -233,6 +264,44 @@ fn html_table(h: &mut String, t: &Table) {
         h.push_str("</tr>\n");
     }
     h.push_str("</tbody>\n</table>\n");
+    if let Some(data) = &t.full {
+        let _ = writeln!(
+            h,
+            "<p class=\"data\">{}: <a href=\"{name}\">{name}</a></p>",
+            escape(&data.description),
+            name = escape(&data.name)
+        );
+    }
+}
+
+/// The data files of a report's tables, in page order.
+fn data_files(report: &Report) -> impl Iterator<Item = &DataFile> {
+    report
+        .sections
+        .iter()
+        .flat_map(|s| &s.tables)
+        .filter_map(|t| t.full.as_ref())
+}
+
+/// A data file as CSV: a cell with a comma, a quote or a line break is quoted.
+fn csv(data: &DataFile) -> String {
+    let line = |cells: &[String]| {
+        cells
+            .iter()
+            .map(|c| {
+                if c.contains([',', '"', '\n', '\r']) {
+                    format!("\"{}\"", c.replace('"', "\"\""))
+                } else {
+                    c.clone()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(",")
+            + "\n"
+    };
+    std::iter::once(line(&data.header))
+        .chain(data.rows.iter().map(|r| line(r)))
+        .collect()
 }
 
 /// Figures keep their drawn size (shrinking only to fit the window, so labels stay legible) and
@@ -250,7 +319,7 @@ p { max-width: 75ch; }
 .tables { flex: 1 1 300px; min-width: 0; }
 figure { margin: 0 0 1.5rem; }
 figure svg { display: block; max-width: 100%; height: auto; }
-figcaption { font-size: 0.95rem; margin-top: 0.3rem; }
+figcaption { font-size: 0.95rem; margin-top: 0.3rem; }\n.data { margin: -1rem 0 1.5rem; font-size: 0.95rem; }
 table { border-collapse: collapse; margin: 0 0 1.5rem; font-size: 0.95rem; }
 caption { text-align: left; font-weight: bold; padding-bottom: 0.3rem; }
 th, td { border: 1px solid #ccc; padding: 0.25rem 0.6rem; text-align: left; }
@@ -313,6 +382,24 @@ fn validate(report: &Report) -> crate::Result<()> {
             }
         }
         for t in &s.tables {
+            if let Some(data) = &t.full {
+                let ok = data.name.ends_with(".csv")
+                    && data
+                        .name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+                let shaped = data.header.first().is_some_and(|c| c == "scenario")
+                    && data.rows.iter().all(|r| r.len() == data.header.len());
+                if !ok || !shaped {
+                    return Err(Error::internal(
+                        "report",
+                        format!("data file of table `{}`", t.caption),
+                        &data.name,
+                        "a name of ASCII letters, digits, '-', '_' and '.' ending in .csv, \
+                         its first column `scenario`, as many cells per row as columns",
+                    ));
+                }
+            }
             if let Some(r) = t.rows.iter().find(|r| r.len() != t.header.len()) {
                 let value = format!("a row of {} cells", r.len());
                 let allowed = format!("{} cells per row, as in the header", t.header.len());
@@ -388,6 +475,10 @@ const MARKDOWN_KIND: files::Kind = files::Kind {
     name: "a rotordrop report in Markdown",
     begins_with: "# ",
 };
+const CSV_KIND: files::Kind = files::Kind {
+    name: "a rotordrop report's table of scenarios",
+    begins_with: "scenario,",
+};
 const SVG_KIND: files::Kind = files::Kind {
     name: "a rotordrop figure",
     begins_with: "<svg",
@@ -425,6 +516,7 @@ mod tests {
                 heading: evil.into(),
                 paragraphs: vec![evil.into()],
                 tables: vec![Table {
+                    full: None,
                     caption: evil.into(),
                     header: vec![evil.into()],
                     rows: vec![vec![evil.into()]],

@@ -52,6 +52,10 @@ pub struct OptimiseReport {
     /// Best objective after each evaluation; a robust study's rounds one after the other,
     /// each on its own active set.
     pub history: Vec<f64>,
+    /// 1-based evaluation numbers in `history` at which a robust study's later rounds of
+    /// scenario generation begin (empty for one round).
+    #[serde(default)]
+    pub round_starts: Vec<usize>,
     /// The method, seed and budget used.
     pub options: OptimiseOptions,
     /// The evaluation log (a robust study's first round; the later rounds' beside it).
@@ -220,7 +224,7 @@ pub fn optimize(
         || study.results_path(&hash, "evals.jsonl"),
         Path::to_path_buf,
     );
-    let search = search(study, &unit_options, &log, &hash, observer, |design| {
+    let search = search(study, &unit_options, &log, &hash, (observer, 0), |design| {
         let evaluation = study.evaluate(design);
         match &reliability {
             Some(reliability) => reliability.evaluate(study, evaluation),
@@ -239,7 +243,7 @@ pub fn optimize(
             rounds: 1,
             active_cases: 0,
         },
-        search.outcome.history,
+        (search.outcome.history, Vec::new()),
         options,
         log,
     ))
@@ -272,7 +276,7 @@ fn search(
     options: &OptimiseOptions,
     log: &Path,
     identity: &str,
-    observer: &dyn Observer,
+    (observer, round): (&dyn Observer, usize),
     evaluate: impl Fn(&[(String, f64)]) -> DesignEvaluation + Sync,
 ) -> Result<Search> {
     create_parent(log)?;
@@ -303,6 +307,7 @@ fn search(
             requested: p.requested,
             budget,
             best: p.best,
+            round,
         })
     });
     let dim = design.variable.len();
@@ -321,7 +326,7 @@ fn search(
 fn summary(
     best: DesignEvaluation,
     tally: Tally,
-    history: Vec<f64>,
+    (history, round_starts): (Vec<f64>, Vec<usize>),
     options: &OptimiseOptions,
     log: PathBuf,
 ) -> OptimiseReport {
@@ -345,6 +350,7 @@ fn summary(
         rounds: tally.rounds,
         active_cases: tally.active_cases,
         history,
+        round_starts,
         options: options.clone(),
         log,
     }
@@ -367,6 +373,7 @@ fn optimize_robust(
     let drops_before = study.drops.simulated();
     let mut logs = Vec::new();
     let mut history = Vec::new();
+    let mut round_starts = Vec::new();
     let mut tally = Tally {
         evaluations: 0,
         simulations: 0,
@@ -419,7 +426,7 @@ fn optimize_robust(
                     ..unit_options.clone()
                 },
             };
-            let search = search(study, &round_options, &path, &identity, observer, |d| {
+            let search = search(study, &round_options, &path, &identity, (observer, round), |d| {
                 study.evaluate_cases(d, cases)
             })?;
             logs.push(path);
@@ -427,6 +434,9 @@ fn optimize_robust(
             tally.evaluations += search.outcome.evaluations;
             tally.fresh_evaluations += search.fresh_evaluations;
             tally.simulations += search.simulations;
+            if round > 1 {
+                round_starts.push(history.len() + 1);
+            }
             history.extend(search.outcome.history);
             Ok(RoundBest {
                 x: search.outcome.best_x,
@@ -456,7 +466,7 @@ fn optimize_robust(
     Ok(summary(
         generated.best.record,
         tally,
-        history,
+        (history, round_starts),
         options,
         logs.swap_remove(0),
     ))

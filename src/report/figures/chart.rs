@@ -12,6 +12,8 @@ use super::draw::{Area, Axis, Drawn, FONT, LABEL_SIZE, TITLE_SIZE};
 pub(in crate::report) const TITLE_H: u32 = 44;
 /// Margin around a chart (px).
 pub(in crate::report) const MARGIN: u32 = 12;
+/// Extra right margin for the half of the last horizontal tick label that passes the edge (px).
+pub(in crate::report) const RIGHT_OVERHANG: u32 = 30;
 /// Width of the vertical axis's labels and description (px).
 pub(in crate::report) const Y_LABELS: u32 = 82;
 /// Height of the horizontal axis's labels and description (px).
@@ -55,6 +57,8 @@ pub(in crate::report) fn chart<'a, 'b>(
 ) -> Result<Chart<'a, 'b>, DrawingAreaErrorKind<std::io::Error>> {
     let mut chart = ChartBuilder::on(area)
         .margin(MARGIN)
+        // Room for half of the last tick label, centred on the right edge (`30000`).
+        .margin_right(MARGIN + RIGHT_OVERHANG)
         .x_label_area_size(X_LABELS)
         .y_label_area_size(Y_LABELS)
         .build_cartesian_2d(x.clone(), y.clone())?;

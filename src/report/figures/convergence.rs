@@ -18,6 +18,10 @@ pub struct ConvergenceFigure {
     pub y_label: String,
     /// One trace per method.
     pub traces: Vec<ConvergenceTrace>,
+    /// What a stage boundary is, for the legend (e.g. "new round of scenario generation");
+    /// empty for "stage boundary".
+    #[serde(default)]
+    pub stage_label: String,
 }
 
 /// One optimiser's progress.
@@ -78,7 +82,15 @@ pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
         if !t.stage_starts.is_empty() {
             legend.push(LegendEntry {
                 swatch: Swatch::Dashed(series_colour(i)),
-                label: format!("{}: stage boundary", t.label),
+                label: format!(
+                    "{}: {}",
+                    t.label,
+                    if fig.stage_label.is_empty() {
+                        "stage boundary"
+                    } else {
+                        &fig.stage_label
+                    }
+                ),
             });
         }
     }

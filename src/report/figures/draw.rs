@@ -16,6 +16,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub use crate::problem::label::format_number;
 use crate::Error;
 
 /// The font family every label asks for; see the module comment.
@@ -257,51 +258,6 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     }
 }
 
-/// A number as a reader wants it beside a figure: three significant figures, plain decimals
-/// from 0.01 to 99 999, and `m×10ⁿ` outside that (e.g. `1.23×10⁶`). NaN prints as `n/a`.
-pub fn format_number(v: f64) -> String {
-    if v.is_nan() {
-        return "n/a".into();
-    }
-    if v.is_infinite() {
-        return if v > 0.0 { "∞".into() } else { "-∞".into() };
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let mut e = v.abs().log10().floor() as i32;
-    if (-2..5).contains(&e) {
-        let decimals = (2 - e).max(0) as usize;
-        return trim_zeros(format!("{v:.decimals$}"));
-    }
-    let mut m = trim_zeros(format!("{:.2}", v / 10f64.powi(e)));
-    // 9.996e6 rounds to a mantissa of 10: carry it into the exponent.
-    if m == "10" || m == "-10" {
-        m = m.replace("10", "1");
-        e += 1;
-    }
-    format!("{m}×10{}", superscript(e))
-}
-
-fn trim_zeros(s: String) -> String {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
-fn superscript(e: i32) -> String {
-    e.to_string()
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
-                [d.to_digit(10).unwrap_or(0) as usize],
-        })
-        .collect()
-}
-
 /// What a legend entry shows before its label.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Swatch {
@@ -441,21 +397,6 @@ pub(crate) fn draw_dot(area: &Area, at: (i32, i32)) -> Drawn {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_read_as_written() {
-        assert_eq!(format_number(12345.0), "12345");
-        assert_eq!(format_number(123.44), "123");
-        assert_eq!(format_number(1.234), "1.23");
-        assert_eq!(format_number(0.0123), "0.0123");
-        assert_eq!(format_number(2000.0), "2000");
-        assert_eq!(format_number(7e5), "7×10⁵");
-        assert_eq!(format_number(1.23456e6), "1.23×10⁶");
-        assert_eq!(format_number(9.996e6), "1×10⁷");
-        assert_eq!(format_number(-3.5e-4), "-3.5×10⁻⁴");
-        assert_eq!(format_number(0.0), "0");
-        assert_eq!(format_number(f64::NAN), "n/a");
-    }
 
     #[test]
     fn thinning_keeps_ends_spikes_and_breaks() {

@@ -3,7 +3,9 @@
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::chart::{chart, draw_path, draw_title, Mesh, MARGIN, TITLE_H, X_LABELS, Y_LABELS};
+use super::chart::{
+    chart, draw_path, draw_title, Mesh, MARGIN, RIGHT_OVERHANG, TITLE_H, X_LABELS, Y_LABELS,
+};
 use super::colour::series_colour;
 use super::draw::{
     broken, draw_legend, legend_height, svg, thin, Axis, AxisMap, LegendEntry, Swatch,
@@ -92,7 +94,7 @@ pub fn render_orbit(fig: &OrbitFigure) -> crate::Result<String> {
         });
     }
     // A square plotting area with equal ranges gives equal µm per pixel on both axes.
-    let width = ORBIT_PLOT + Y_LABELS + 2 * MARGIN;
+    let width = ORBIT_PLOT + Y_LABELS + 2 * MARGIN + RIGHT_OVERHANG;
     let chart_h = ORBIT_PLOT + X_LABELS + 2 * MARGIN;
     let legend_h = legend_height(&legend, width);
 

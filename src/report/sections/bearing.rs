@@ -8,7 +8,9 @@ use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, Metrics};
 use crate::problem::Problem;
 use crate::report::format_number;
-use crate::report::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
+use super::maps::drop_label;
+use crate::report::figures::time::render_lines;
+use crate::report::{Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{dissipation, BearingRun, Dissipation, Study, DISSIPATION_TERMS};
 use crate::Result;
 
@@ -180,11 +182,12 @@ fn drops_survived(study: &Study, done: &[(&str, &Metrics, &SpinDown)]) -> Vec<St
 
 /// The energy split as a horizontal bar chart: each mechanism's share of the total, one bar
 /// per scenario; `runs` holds each scenario's dissipated total and its terms (J).
-fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
+fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
     let terms = DISSIPATION_TERMS;
-    let (label_w, bar_w, row_h) = (190.0, 420.0, 18.0);
+    let (label_w, bar_w, row_h, legend_row) = (190.0, 420.0, 18.0, 20.0);
     let rows = terms * runs.len();
-    let height = 50.0 + row_h * rows as f64 + 10.0 * terms as f64;
+    let bars_h = 50.0 + row_h * rows as f64 + 10.0 * terms as f64;
+    let height = bars_h + legend_row * runs.len() as f64 + 10.0;
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{height}\" \
          viewBox=\"0 0 {w} {height}\" font-family=\"sans-serif\" font-size=\"12\">\
@@ -203,14 +206,14 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
             label_w - 8.0,
             y + row_h * runs.len() as f64 / 2.0 + 4.0
         );
-        for (i, (scenario, dissipated, split)) in runs.iter().enumerate() {
+        for (i, (_, dissipated, split)) in runs.iter().enumerate() {
             let energy = split[j].1;
             let total = dissipated.max(f64::MIN_POSITIVE);
             let share = (energy / total).clamp(0.0, 1.0);
             let _ = write!(
                 svg,
                 "<rect x=\"{label_w}\" y=\"{y}\" width=\"{:.2}\" height=\"{:.1}\" fill=\"{}\"/>\
-                 <text x=\"{:.2}\" y=\"{:.1}\">{} J ({:.1} %, {})</text>",
+                 <text x=\"{:.2}\" y=\"{:.1}\">{} J ({:.1} %)</text>",
                 share * bar_w,
                 row_h - 3.0,
                 colours[i % colours.len()],
@@ -218,11 +221,24 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
                 y + row_h - 6.0,
                 format_number(energy),
                 share * 100.0,
-                crate::report::page::escape(scenario)
             );
             y += row_h;
         }
         y += 10.0;
+    }
+    // One legend: the colour of each scenario's bars.
+    for (i, (scenario, _, _)) in runs.iter().enumerate() {
+        let row = bars_h + legend_row * i as f64;
+        let _ = write!(
+            svg,
+            "<rect x=\"{label_w}\" y=\"{:.1}\" width=\"24\" height=\"12\" fill=\"{}\"/>\
+             <text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            row,
+            colours[i % colours.len()],
+            label_w + 32.0,
+            row + 10.5,
+            crate::report::page::escape(scenario)
+        );
     }
     svg.push_str("</svg>");
     svg
@@ -265,6 +281,7 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
         return Ok(section);
     }
     let mut compliance = Table {
+        full: None,
         caption: "Compliance of the recommended design, worst over the scenarios: value, \
                   limit, margin (a fraction of the limit; of the cold clearance for the \
                   clearances) and verdict."
@@ -308,6 +325,7 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
     ]);
     compliance.rows.push(drops_survived(study, &done));
     let mut stress = Table {
+        full: None,
         caption: "Most loaded ball and its Hertz peak pressure against the limit.".into(),
         header: [
             "scenario",
@@ -347,6 +365,7 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
     let mut speeds = Vec::new();
     let mut temperatures = Vec::new();
     for (s, m, spin) in &done {
+        let s = drop_label(s);
         speeds.push(series(format!("rotor, {s}"), spin, &|p| {
             p.rotor_rad_per_s.abs() * rpm
         }));
@@ -375,7 +394,8 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
             caption: "Spin-down of the recommended design: rotor and inner-race speeds, and the \
                       race and sleeve temperature rises, at every check and averaged interval."
                 .into(),
-            svg: render_time(&TimeFigure {
+            svg: render_lines(
+                &TimeFigure {
                 title: "Spin-down to rest".into(),
                 panels: vec![
                     TimePanel {
@@ -387,7 +407,10 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
                         series: temperatures,
                     },
                 ],
-            })?,
+            },
+                "time (s)",
+                1.0,
+            )?,
         },
         Figure {
             id: "cb-energy".into(),
@@ -397,7 +420,7 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
             svg: energy_bars(
                 &done
                     .iter()
-                    .map(|(s, m, _)| (*s, m.energy.dissipated_j(), dissipation(&m.energy)))
+                    .map(|(s, m, _)| (drop_label(s), m.energy.dissipated_j(), dissipation(&m.energy)))
                     .collect::<Vec<_>>(),
             ),
         },

@@ -1,6 +1,9 @@
 //! The maps over the sweep grid that several sections show, and the helpers they share: axes with
 //! their units, the optimum's marker and tolerance box, speed labels.
 
+use std::collections::BTreeMap;
+
+use crate::problem::label;
 use crate::report::{
     format_number, render_map, ColourScale, Figure, MapAxis, MapFigure, MapMarker, MapWindow,
 };
@@ -45,49 +48,21 @@ fn tolerance_box(study: &Study, optimum: &OptimiseReport, grid: &SweepGrid) -> O
     .filter(|w| w.y[0] < w.y[1])
 }
 
-/// The unit a problem key's name ends in, as printed (`_n_s_per_m` is N s/m, `_rpm` is rpm).
-fn unit_of(key: &str) -> &'static str {
-    const UNITS: [(&str, &str); 9] = [
-        ("_n_s_per_m", "N s/m"),
-        ("_n_per_m", "N/m"),
-        ("_rpm", "rpm"),
-        ("_deg", "deg"),
-        ("_kg", "kg"),
-        ("_m", "m"),
-        ("_s", "s"),
-        ("_n", "N"),
-        ("_k", "K"),
-    ];
-    UNITS
-        .iter()
-        .find(|(suffix, _)| key.ends_with(suffix))
-        .map_or("-", |(_, unit)| unit)
-}
-
-/// A map axis for a swept key: the paper's names for the buffer's stiffness and damping and
-/// the spin speed, the key itself otherwise; the unit from the key, the scale from the sweep.
+/// A map axis for a swept key: its name, symbol and unit from the problem's key table, the
+/// scale from the sweep.
 fn map_axis(axis: &Axis, values: &[f64]) -> MapAxis {
-    let (label, symbol) = match axis.key.as_str() {
-        STIFFNESS_KEY => ("buffer stiffness K_f".to_string(), "K_f".to_string()),
-        DAMPING_KEY => ("buffer damping C_f".to_string(), "C_f".to_string()),
-        "rotor.speed_rpm" => ("spin speed".to_string(), "speed".to_string()),
-        key => (key.to_string(), key.to_string()),
-    };
     MapAxis {
-        label,
-        symbol,
-        unit: unit_of(&axis.key).to_string(),
+        label: label::name(&axis.key),
+        symbol: label::symbol(&axis.key),
+        unit: label::unit_of(&axis.key),
         scale: axis.scale,
         values: values.to_vec(),
     }
 }
 
-/// A scenario's name for legends: `20000 rpm` for a speed alone, the label otherwise.
-pub(super) fn speed_label(label: &str) -> String {
-    match label.strip_prefix("rotor.speed_rpm=") {
-        Some(speed) if !speed.contains(' ') => format!("{speed} rpm"),
-        _ => label.to_string(),
-    }
+/// A scenario's name for legends and headings: `20000 rpm`, `10000 rpm, 0°`.
+pub(super) fn drop_label(label: &str) -> String {
+    label::scenario(label, &BTreeMap::new())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -109,7 +84,7 @@ pub(super) fn maps(
         .map(|(n, s)| {
             let fig = MapFigure {
                 title: title.into(),
-                speed_label: speed_label(&s.label),
+                speed_label: drop_label(&s.label),
                 x: map_axis(&grid.x, &grid.xs),
                 y: map_axis(&grid.y, &grid.ys),
                 values: grid.values(&s.label, quantity),
@@ -126,7 +101,7 @@ pub(super) fn maps(
                 caption: format!(
                     "{title} over the sweep grid at {}; the outline encloses the designs that meet \
                      every requirement at this speed, the star is the recommended design. {}",
-                    speed_label(&s.label),
+                    drop_label(&s.label),
                     validity_text(grid, &s.label)
                 ),
                 svg: render_map(&fig)?,
@@ -177,18 +152,17 @@ mod tests {
         let damping = map_axis(&axis(DAMPING_KEY, Scale::Log), &[1.0, 2.0, 3.0]);
         assert_eq!(
             (
+                damping.label.as_str(),
                 damping.symbol.as_str(),
                 damping.unit.as_str(),
                 damping.scale
             ),
-            ("C_f", "N s/m", Scale::Log)
+            ("buffer damping C_f", "C_f", "N s/m", Scale::Log)
         );
         let phase = map_axis(&axis("amb.drop_phase_deg", Scale::Linear), &[1.0]);
         assert_eq!(
             (phase.label.as_str(), phase.unit.as_str()),
-            ("amb.drop_phase_deg", "deg")
+            ("drop phase", "°")
         );
-        assert_eq!(unit_of("buffer.stiffness_n_per_m"), "N/m");
-        assert_eq!(unit_of("simulation.duration_s"), "s");
     }
 }

@@ -9,19 +9,45 @@ use crate::Result;
 pub(in crate::report) fn optimisation_section(
     optimum: &OptimiseReport,
     grid: Option<&SweepGrid>,
+    infeasible_penalty: f64,
 ) -> Result<Section> {
+    // A hard constraint that fails adds at least the infeasible penalty, so a best so far
+    // that high means no design of the round so far was feasible: it is left blank rather
+    // than drawn as a jump to the penalty.
+    let feasible_best: Vec<f64> = optimum
+        .history
+        .iter()
+        .map(|v| if *v < infeasible_penalty { *v } else { f64::NAN })
+        .collect();
+    let penalised = feasible_best.iter().filter(|v| v.is_nan()).count();
     let fig = ConvergenceFigure {
         title: format!(
             "Optimiser convergence ({}, seed {})",
             optimum.options.method, optimum.options.seed
         ),
-        y_label: "best objective so far".into(),
+        y_label: "best feasible objective so far".into(),
         traces: vec![ConvergenceTrace {
             label: optimum.options.method.to_string(),
-            best: optimum.history.clone(),
-            stage_starts: vec![],
+            best: feasible_best,
+            stage_starts: optimum.round_starts.clone(),
         }],
+        stage_label: "new round of scenario generation".into(),
     };
+    let caption = format!(
+        "Best feasible objective after each design evaluation. Each round of scenario \
+         generation searches a larger active set of drops, so its best starts afresh and may \
+         be higher than the last round's. {}",
+        if penalised == 0 {
+            "Every evaluation had a feasible design behind it.".to_string()
+        } else {
+            format!(
+                "At {penalised} evaluations no design of the round so far was feasible: a \
+                 design that breaks a hard constraint scores its objective plus at least {} \
+                 (objective.infeasible_penalty), and those stretches are left blank.",
+                format_number(infeasible_penalty)
+            )
+        }
+    );
     let grid_best = grid.and_then(|g| g.best(false));
     let mut rows = vec![
         vec![
@@ -60,13 +86,14 @@ pub(in crate::report) fn optimisation_section(
         heading: "Optimisation".into(),
         paragraphs: vec![],
         tables: vec![Table {
+            full: None,
             caption: "The search that found the recommendation.".into(),
             header: vec!["".into(), "".into()],
             rows,
         }],
         figures: vec![Figure {
             id: "convergence".into(),
-            caption: "Best objective after each design evaluation.".into(),
+            caption,
             svg: render_convergence(&fig)?,
         }],
         warnings: vec![],

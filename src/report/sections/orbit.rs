@@ -1,6 +1,6 @@
 //! The Orbits section: each shown design's rotor and sleeve orbits at every bearing plane.
 
-use super::maps::speed_label;
+use super::maps::drop_label;
 
 use crate::metrics::Metrics;
 use crate::report::{render_orbit, Figure, OrbitFigure, OrbitSeries, Section};
@@ -26,7 +26,7 @@ pub(in crate::report) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> 
                     format!(
                         "{} at {}: outside the model's validity ({}): {}",
                         design.label,
-                        speed_label(&run.scenario),
+                        drop_label(&run.scenario),
                         w.kind.as_str(),
                         w.message
                     )
@@ -34,7 +34,7 @@ pub(in crate::report) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> 
                 Err(e) => warnings.push(format!(
                     "{} at {}: {e}",
                     design.label,
-                    speed_label(&run.scenario)
+                    drop_label(&run.scenario)
                 )),
             }
         }
@@ -48,7 +48,7 @@ pub(in crate::report) fn orbit_section(study: &Study, shown: &[ShownDesign]) -> 
                 plane = plane_name(metrics, k);
                 let trace = &traces[k];
                 series.push(OrbitSeries {
-                    label: speed_label(&run.scenario),
+                    label: drop_label(&run.scenario),
                     rotor_m: trace.rotor_m.clone(),
                     sleeve_m: if design.without_buffer {
                         vec![]

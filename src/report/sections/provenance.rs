@@ -10,6 +10,7 @@ pub(in crate::report) fn provenance_section(study: &Study, sweep: &Path, log: &P
         heading: "Provenance".into(),
         paragraphs: vec![],
         tables: vec![Table {
+            full: None,
             caption: "Where the numbers come from.".into(),
             header: vec!["item".into(), "value".into()],
             rows: vec![

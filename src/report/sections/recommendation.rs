@@ -1,11 +1,12 @@
 //! The Recommendation section: the recommended design, its figures under every scenario and
 //! what to watch.
 
-use super::maps::speed_label;
+use super::maps::drop_label;
 use std::collections::BTreeMap;
 
 use crate::metrics::{Metrics, WhirlClass};
-use crate::report::{format_number, Section, Table};
+use crate::problem::label;
+use crate::report::{format_number, DataFile, Section, Table};
 use crate::study::{
     Convergence, OptimiseReport, ScenarioResult, Study, SweepGrid, WindowEdge, CONVERGENCE_LIMIT,
     TIGHTENING,
@@ -33,7 +34,8 @@ fn bearing<'m>(m: &'m Metrics, plane: &str) -> Option<&'m Metrics> {
         .map(|b| &b.metrics)
 }
 
-fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
+/// The rows of the metric table: one column per result of `shown`, and the worst over `all`.
+fn metric_rows(shown: &[&ScenarioResult], all: &[ScenarioResult]) -> Vec<Vec<String>> {
     type Get = fn(&Metrics) -> f64;
     let numeric: [(&str, Get); 10] = [
         ("peak CB contact force (N)", |m| m.peak_contact_force_n),
@@ -56,14 +58,13 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
         }),
     ];
     let row = |name: String, get: &dyn Fn(&Metrics) -> Option<f64>| {
-        let values: Vec<Option<f64>> = results
+        let values: Vec<Option<f64>> = shown
             .iter()
             .map(|r| r.metrics.as_ref().and_then(get))
             .collect();
-        let worst = values
+        let worst = all
             .iter()
-            .flatten()
-            .copied()
+            .filter_map(|r| r.metrics.as_ref().and_then(get))
             .fold(f64::NEG_INFINITY, f64::max);
         let mut row = vec![name];
         row.extend(
@@ -84,7 +85,7 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
         .collect();
     let whirl_row = |name: String, get: &dyn Fn(&Metrics) -> Option<&'static str>| {
         let mut cells = vec![name];
-        cells.extend(results.iter().map(|r| {
+        cells.extend(shown.iter().map(|r| {
             r.metrics
                 .as_ref()
                 .and_then(get)
@@ -97,7 +98,7 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
         Some(m.whirl_class.as_str())
     }));
     // A two-plane rotor's bearings, each on its own rows.
-    let planes: Vec<String> = results
+    let planes: Vec<String> = all
         .iter()
         .find_map(|r| r.metrics.as_ref())
         .filter(|m| m.bearings.len() > 1)
@@ -122,22 +123,84 @@ fn metric_rows(results: &[ScenarioResult]) -> Vec<Vec<String>> {
         }));
     }
     let mut validity = vec!["validity warnings".to_string()];
-    validity.extend(results.iter().map(warning_kinds));
+    validity.extend(shown.iter().map(|r| warning_kinds(r)));
     validity.push("-".into());
     rows.push(validity);
     rows
 }
 
-/// The design in the order of the design variables.
+/// The design in the order of the design variables, each with its tolerance:
+/// `K_f = 0.912 MN/m ± 20 % (0.73–1.09 MN/m)`.
 fn design_text(study: &Study, design: &BTreeMap<String, f64>) -> String {
     study
         .design
         .variable
         .iter()
-        .filter_map(|v| design.get_key_value(&v.key))
-        .map(|(k, v)| format!("{k} = {}", format_number(*v)))
+        .filter_map(|v| design.get(&v.key).map(|x| (v, *x)))
+        .map(|(v, x)| match v.tolerance {
+            Some(t) if t > 0.0 => label::toleranced(&v.key, x, t),
+            _ => label::assignment(&v.key, x),
+        })
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// How many drops the first table shows as columns: the rest are in its CSV file.
+const SHOWN_DROPS: usize = 3;
+
+/// The drops the first table shows: the `SHOWN_DROPS` of highest peak CB force, each once.
+fn worst_drops(results: &[ScenarioResult]) -> Vec<&ScenarioResult> {
+    let mut sorted: Vec<&ScenarioResult> = results.iter().collect();
+    let peak = |r: &ScenarioResult| r.metrics.as_ref().map_or(f64::INFINITY, |m| m.peak_contact_force_n);
+    sorted.sort_by(|a, b| peak(b).total_cmp(&peak(a)));
+    let mut shown: Vec<&ScenarioResult> = Vec::new();
+    for r in sorted {
+        if shown.len() < SHOWN_DROPS && !shown.iter().any(|s| s.scenario == r.scenario) {
+            shown.push(r);
+        }
+    }
+    shown
+}
+
+/// Every drop of `results` as a row of raw values, under the names of `simulate --json`.
+fn drops_file(results: &[ScenarioResult], design: &BTreeMap<String, f64>) -> DataFile {
+    type Get = fn(&Metrics) -> String;
+    let columns: [(&str, Get); 12] = [
+        ("peak_contact_force_n", |m| m.peak_contact_force_n.to_string()),
+        ("first_impact_peak_n", |m| m.first_impact_peak_n.to_string()),
+        ("peak_load_per_bearing_n", |m| m.peak_load_per_bearing_n.to_string()),
+        ("peak_rotor_sleeve_force_n", |m| m.peak_rotor_sleeve_force_n.to_string()),
+        ("rotor_sleeve_collisions", |m| m.rotor_sleeve_collisions.to_string()),
+        ("max_rotor_radius_m", |m| m.max_rotor_radius_m.to_string()),
+        ("rotor_radius_over_air_gap", |m| m.rotor_radius_over_air_gap.to_string()),
+        ("max_penetration_m", |m| m.max_penetration_m.to_string()),
+        ("max_rotor_sleeve_penetration_m", |m| m.max_rotor_sleeve_penetration_m.to_string()),
+        ("impacts", |m| m.impacts.to_string()),
+        ("whirl_revolutions", |m| m.whirl_revolutions.to_string()),
+        ("whirl_class", |m| m.whirl_class.as_str().to_string()),
+    ];
+    let mut header = vec!["scenario".to_string(), "label".to_string()];
+    header.extend(columns.iter().map(|(name, _)| name.to_string()));
+    header.push("warnings".into());
+    DataFile {
+        name: "scenarios.csv".into(),
+        description: format!(
+            "Every drop of the table ({}), with its metrics unrounded in SI units",
+            results.len()
+        ),
+        header,
+        rows: results
+            .iter()
+            .map(|r| {
+                let mut row = vec![r.scenario.clone(), label::scenario(&r.scenario, design)];
+                row.extend(columns.iter().map(|(_, get)| {
+                    r.metrics.as_ref().map_or("failed".into(), get)
+                }));
+                row.push(warning_kinds(r));
+                row
+            })
+            .collect(),
+    }
 }
 
 pub(in crate::report) fn recommendation_warnings(
@@ -149,10 +212,11 @@ pub(in crate::report) fn recommendation_warnings(
         w.push("no design met every requirement at every scenario: the recommendation is the least bad design found, not a safe one".into());
     }
     for r in &optimum.per_scenario {
+        let at = label::scenario(&r.scenario, &optimum.best);
         let Some(m) = &r.metrics else {
             w.push(format!(
                 "{}: the simulation failed: {}",
-                r.scenario,
+                at,
                 r.failure.clone().unwrap_or_default()
             ));
             continue;
@@ -160,7 +224,7 @@ pub(in crate::report) fn recommendation_warnings(
         for v in &m.warnings {
             w.push(format!(
                 "{}: outside the model's validity ({}): {}",
-                r.scenario,
+                at,
                 v.kind.as_str(),
                 v.message
             ));
@@ -168,14 +232,14 @@ pub(in crate::report) fn recommendation_warnings(
         if m.whirl_class == WhirlClass::BackwardWhirl {
             w.push(format!(
                 "{}: backward whirl ({} revolutions in the last half)",
-                r.scenario,
+                at,
                 format_number(m.whirl_revolutions)
             ));
         }
         if m.rotor_sleeve_collisions > 0 {
             w.push(format!(
                 "{}: {} rotor-sleeve collisions (peak {} N)",
-                r.scenario,
+                at,
                 m.rotor_sleeve_collisions,
                 format_number(m.peak_rotor_sleeve_force_n)
             ));
@@ -197,12 +261,10 @@ pub(in crate::report) fn recommendation_section(
     let robust = grid.and_then(|g| g.best(true).map(|b| (g, b))).map(|(g, b)| {
         format!(
             "A more robust alternative from the sweep grid, whose neighbours one grid step away in \
-             every direction all meet every requirement too: {} = {}, {} = {} (objective {}, against {} \
+             every direction all meet every requirement too: {}, {} (objective {}, against {} \
              at the recommendation).",
-            g.x.key,
-            format_number(b.x),
-            g.y.key,
-            format_number(b.y),
+            label::assignment(&g.x.key, b.x),
+            label::assignment(&g.y.key, b.y),
             format_number(b.objective),
             format_number(optimum.objective)
         )
@@ -217,21 +279,22 @@ pub(in crate::report) fn recommendation_section(
             };
             format!(
                 "{} may fall {} and rise {}",
-                e.key,
+                label::symbol(&e.key),
                 side(e.low),
                 side(e.high)
             )
         })
         .collect();
+    let shown = worst_drops(&optimum.per_scenario);
     let mut header = vec!["metric".to_string()];
     header.extend(
-        optimum
-            .per_scenario
+        shown
             .iter()
-            .map(|r| speed_label(&r.scenario)),
+            .map(|r| label::scenario(&r.scenario, &optimum.best)),
     );
-    header.push("worst".into());
+    header.push(format!("worst of all {}", optimum.per_scenario.len()));
     let margins = Table {
+        full: None,
         caption: format!(
             "Constraint margins at the recommended design (worst over the scenarios; each must be at least {}).",
             format_number(study.objective.required_margin)
@@ -265,16 +328,23 @@ pub(in crate::report) fn recommendation_section(
             }),
             format!(
                 "Over the scenarios ({}), the design {} every requirement; its objective (worst-case peak load per bearing over the reference load, plus penalties) is {}.",
-                study.scenarios.iter().map(|s| speed_label(&s.label)).collect::<Vec<_>>().join("; "),
+                study.scenarios.iter().map(|s| drop_label(&s.label)).collect::<Vec<_>>().join("; "),
                 if optimum.feasible { "meets" } else { "does NOT meet" },
                 format_number(optimum.objective)
             ),
         ],
         tables: vec![
             Table {
-                caption: "Worst case of every metric across the scenarios at the recommended design.".into(),
+                full: (shown.len() < optimum.per_scenario.len())
+                    .then(|| drops_file(&optimum.per_scenario, &optimum.best)),
+                caption: format!(
+                    "Every metric at the recommended design: the {} drops of highest peak CB \
+                     force, and the worst of each metric over all {}.",
+                    shown.len(),
+                    optimum.per_scenario.len()
+                ),
                 header,
-                rows: metric_rows(&optimum.per_scenario),
+                rows: metric_rows(&shown, &optimum.per_scenario),
             },
             margins,
         ],

@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::problem::label;
 use crate::report::figures::draw::format_number;
 use crate::report::figures::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
 use crate::report::page::{Figure, Section, Table};
@@ -20,8 +21,10 @@ fn design_cells(study: &Study, design: &BTreeMap<String, f64>) -> Vec<Vec<String
                 format!(" (±{} %)", format_number(t * 100.0))
             });
             vec![
-                format!("{}{tolerance}", v.key),
-                design.get(&v.key).map_or("-".into(), |x| format_number(*x)),
+                format!("{}{tolerance}", label::name(&v.key)),
+                design
+                    .get(&v.key)
+                    .map_or("-".into(), |x| label::value_of(&v.key, *x)),
             ]
         })
         .collect()
@@ -33,7 +36,7 @@ fn where_worst(eval: &DesignEvaluation, constraint: &str) -> Option<(String, f64
         .iter()
         .filter_map(|r| r.value.constraints.get(constraint).map(|m| (r, *m)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(r, m)| (r.scenario.clone(), m))
+        .map(|(r, m)| (label::scenario(&r.scenario, &eval.design), m))
 }
 
 /// The largest peak force of `eval`'s drops shown, and where.
@@ -42,7 +45,7 @@ fn worst_peak(eval: &DesignEvaluation) -> Option<(String, f64)> {
         .iter()
         .filter_map(|r| r.metrics.as_ref().map(|m| (r, m.peak_contact_force_n)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(r, f)| (r.scenario.clone(), f))
+        .map(|(r, f)| (label::scenario(&r.scenario, &eval.design), f))
 }
 
 /// The side-by-side table: one row per design value, worst peak, objective, margin.
@@ -89,6 +92,7 @@ fn comparison(study: &Study, r: &Robustness) -> Table {
         cell(&|e| e.simulations.to_string()),
     );
     Table {
+        full: None,
         caption: "The nominal optimum (optimised with no tolerance, at the problem's own speed \
                   and drop phase) and the robust recommendation, both evaluated over the \
                   tolerance box and every range"
@@ -215,12 +219,12 @@ pub(in crate::report) fn robustness_section(study: &Study, r: &Robustness) -> Re
         .map(|a| {
             format!(
                 "{} from {} to {}{} ({} coarse samples, {} apart)",
-                a.key,
-                format_number(a.min),
-                format_number(a.max),
+                label::name(&a.key),
+                label::value_of(&a.key, a.min),
+                label::value_of(&a.key, a.max),
                 if a.periodic { ", periodic" } else { "" },
                 a.samples,
-                format_number(a.spacing())
+                label::value_of(&a.key, a.spacing())
             )
         })
         .collect();

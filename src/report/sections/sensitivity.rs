@@ -1,5 +1,6 @@
 //! The Sensitivity section: the objective's response to each design variable.
 
+use crate::problem::label;
 use crate::report::{format_number, Section, Table};
 use crate::study::{Sensitivity, SENSITIVITY_STEP};
 
@@ -11,8 +12,8 @@ pub(in crate::report) fn sensitivity_section(s: &Sensitivity) -> Section {
         .iter()
         .map(|r| {
             vec![
-                r.key.clone(),
-                format_number(r.value),
+                label::name(&r.key),
+                label::value_of(&r.key, r.value),
                 format_number(r.down.peak_n),
                 pct(r.down.peak_n),
                 ok(r.down.feasible),
@@ -30,6 +31,7 @@ pub(in crate::report) fn sensitivity_section(s: &Sensitivity) -> Section {
             SENSITIVITY_STEP * 100.0
         )],
         tables: vec![Table {
+            full: None,
             caption: "Change in worst-case peak force for ±20 % in each design variable, and whether the design still meets every requirement.".into(),
             header: vec!["variable".into(), "value".into(), "-20 %: peak (N)".into(), "change".into(), "feasible".into(), "+20 %: peak (N)".into(), "change".into(), "feasible".into()],
             rows,

@@ -1,6 +1,6 @@
 //! The time-history section: each bearing plane's contact force and whirl angle.
 
-use super::maps::speed_label;
+use super::maps::drop_label;
 use super::orbit::plane_name;
 
 use crate::report::{render_time, Figure, Section, TimeFigure, TimePanel, TimeSeries};
@@ -10,7 +10,9 @@ use crate::Result;
 pub(in crate::report) fn time_section(study: &Study, shown: &[ShownDesign]) -> Result<Section> {
     let mut figures = Vec::new();
     for (n, scenario) in study.scenarios.iter().enumerate() {
-        let mut force = Vec::new();
+        // One force panel per design, each on its own scale: a buffered design's few hundred
+        // newtons would lie flat beside the 100 kN of a drop without a buffer.
+        let mut force: Vec<TimePanel> = Vec::new();
         let mut whirl = Vec::new();
         for design in shown {
             let Some(Ok((metrics, traces))) = design
@@ -21,10 +23,18 @@ pub(in crate::report) fn time_section(study: &Study, shown: &[ShownDesign]) -> R
             else {
                 continue;
             };
+            let mut panel = TimePanel {
+                // The design's short name (`Fig. 5(b)`); the legend gives it in full.
+                y_label: format!(
+                    "F_n (N), {}",
+                    design.label.split(':').next().unwrap_or(&design.label)
+                ),
+                series: Vec::new(),
+            };
             for (k, trace) in traces.iter().enumerate() {
                 let label = plane_name(metrics, k)
                     .map_or(design.label.clone(), |p| format!("{}, {p}", design.label));
-                force.push(TimeSeries {
+                panel.series.push(TimeSeries {
                     label: label.clone(),
                     t_s: trace.t_s.clone(),
                     y: trace.race_force_n.clone(),
@@ -35,23 +45,21 @@ pub(in crate::report) fn time_section(study: &Study, shown: &[ShownDesign]) -> R
                     y: trace.whirl_revolutions.clone(),
                 });
             }
+            force.push(panel);
         }
         let fig = TimeFigure {
-            title: format!("Contact force and whirl, {}", speed_label(&scenario.label)),
-            panels: vec![
-                TimePanel {
-                    y_label: "sleeve-race force F_n (N)".into(),
-                    series: force,
-                },
-                TimePanel {
-                    y_label: "whirl angle (revolutions, spin sense)".into(),
+            title: format!("Contact force and whirl, {}", drop_label(&scenario.label)),
+            panels: force
+                .into_iter()
+                .chain([TimePanel {
+                    y_label: "whirl angle (rev)".into(),
                     series: whirl,
-                },
-            ],
+                }])
+                .collect(),
         };
         figures.push(Figure {
             id: format!("time-{}", n + 1),
-            caption: format!("Sleeve-race contact force of each catcher bearing and the whirl angle of the sleeve in its race against time, {}; a falling whirl angle is backward whirl.", speed_label(&scenario.label)),
+            caption: format!("Sleeve-race contact force F_n of each catcher bearing against time, one panel per design on its own scale, and the whirl angle of the sleeve in its race (revolutions in the spin sense), {}; a falling whirl angle is backward whirl.", drop_label(&scenario.label)),
             svg: render_time(&fig)?,
         });
     }

@@ -1,6 +1,7 @@
 //! The uncertainty verification of a design: its table of failure probabilities, intervals and
 //! force quantiles (for the page and the command line), and the bar chart of its Sobol indices.
 
+use crate::problem::label;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
@@ -40,8 +41,24 @@ pub struct SensitivityBar {
     pub total: (f64, [f64; 2]),
 }
 
-/// Renders the indices as horizontal bars, first-order above total for each input, each with
-/// its interval as a whisker; the axis spans 0 to 1 (wider if an estimate or interval is).
+/// The widest 95 % interval of an index that still tells the inputs apart: wider, the sample
+/// count is too small for the interval to rank them.
+pub const WIDEST_RESOLVED_INTERVAL: f64 = 0.3;
+
+/// Whether any index of `rows` has an interval wider than [`WIDEST_RESOLVED_INTERVAL`].
+fn unresolved(rows: &[SensitivityBar]) -> bool {
+    rows.iter()
+        .flat_map(|r| [r.first_order.1, r.total.1])
+        .any(|[lo, hi]| !(hi - lo <= WIDEST_RESOLVED_INTERVAL))
+}
+
+/// Width of the input names' column left of the bars (px).
+const NAME_W: u32 = 230;
+
+/// Renders the indices as horizontal bars on a 0–1 axis, first-order above total for each
+/// input, each with its interval as a whisker (an end beyond the axis is drawn at the axis
+/// with an arrow head); the input names stand in a column of their own left of the bars,
+/// and a note under the title says when the intervals are too wide to rank the inputs.
 pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
     let values = || {
         fig.rows.iter().flat_map(|r| {
@@ -58,19 +75,16 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
             "at least one input with a finite index",
         ));
     }
-    let (lo, hi) = values()
-        .filter(|v| v.is_finite())
-        .fold((0.0_f64, 1.0_f64), |(a, b), v| (a.min(v), b.max(v)));
-    let x = Axis::new(AxisMap::Linear, lo, hi);
+    let x = Axis::new(AxisMap::Linear, 0.0, 1.0);
     let n = fig.rows.len() as f64;
     let y = Axis::new(AxisMap::Linear, 0.0, n);
     let legend = vec![
         LegendEntry {
-            swatch: Swatch::Line(series_colour(0)),
+            swatch: Swatch::Fill(series_colour(0)),
             label: "first-order index S_i".into(),
         },
         LegendEntry {
-            swatch: Swatch::Line(series_colour(1)),
+            swatch: Swatch::Fill(series_colour(1)),
             label: "total index S_Ti".into(),
         },
         LegendEntry {
@@ -78,17 +92,41 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
             label: "95 % bootstrap interval".into(),
         },
     ];
+    let note = unresolved(&fig.rows).then(|| {
+        format!(
+            "Intervals wider than {}: too few samples to rank the inputs",
+            format_number(WIDEST_RESOLVED_INTERVAL)
+        )
+    });
+    let note_h = if note.is_some() { 26 } else { 0 };
     let legend_h = legend_height(&legend, BAR_WIDTH);
     let panel_h = ROW_H * fig.rows.len() as u32 + 80;
     svg(
         &fig.title,
-        (BAR_WIDTH, TITLE_H + panel_h + legend_h),
+        (BAR_WIDTH, TITLE_H + note_h + panel_h + legend_h),
         |root| {
             draw_title(root, &fig.title, BAR_WIDTH)?;
             let (_, rest) = root.split_vertically(TITLE_H);
+            let (note_area, rest) = rest.split_vertically(note_h);
+            if let Some(note) = &note {
+                note_area.draw(&Text::new(
+                    note.clone(),
+                    (BAR_WIDTH as i32 / 2, 2),
+                    (FONT, LABEL_SIZE)
+                        .into_font()
+                        .color(&RGBColor(0xb0, 0x40, 0x00))
+                        .pos(Pos::new(HPos::Center, VPos::Top)),
+                ))?;
+            }
             let (chart_area, legend_area) = rest.split_vertically(panel_h);
+            let (names_area, bars_area) = chart_area.split_horizontally(NAME_W);
             let x_desc = format!("Sobol index of the {}", fig.output);
-            let mut chart = chart(&chart_area, (&x, &y), (&x_desc, ""), Mesh::Bars)?;
+            let mut chart = chart(&bars_area, (&x, &y), (&x_desc, ""), Mesh::Bars)?;
+            let (_, (top_px, bottom_px)) = {
+                let (px, py) = chart.plotting_area().get_pixel_range();
+                ((px.start, px.end), (py.start, py.end))
+            };
+            let (_, names_top) = names_area.get_base_pixel();
             for (i, row) in fig.rows.iter().enumerate() {
                 // The first input at the top.
                 let top = n - i as f64;
@@ -96,26 +134,41 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
                     let (y0, y1) = (top - 0.45 - 0.25 * j as f64, top - 0.25 - 0.25 * j as f64);
                     if value.is_finite() {
                         chart.draw_series(std::iter::once(Rectangle::new(
-                            [(0.0, y0), (*value, y1)],
+                            [(0.0, y0), (value.clamp(0.0, 1.0), y1)],
                             series_colour(j).filled(),
                         )))?;
                     }
                     if low.is_finite() && high.is_finite() {
                         let mid = 0.5 * (y0 + y1);
+                        let (a, b) = (low.clamp(0.0, 1.0), high.clamp(0.0, 1.0));
                         chart.draw_series(std::iter::once(PathElement::new(
-                            vec![(*low, mid), (*high, mid)],
+                            vec![(a, mid), (b, mid)],
                             BLACK.stroke_width(2),
                         )))?;
+                        for (end, beyond, dir) in [(a, *low < 0.0, 1.0), (b, *high > 1.0, -1.0)] {
+                            if beyond {
+                                let head = 0.015 * dir;
+                                chart.draw_series(std::iter::once(PathElement::new(
+                                    vec![(end + head, mid + 0.08), (end, mid), (end + head, mid - 0.08)],
+                                    BLACK.stroke_width(2),
+                                )))?;
+                            }
+                        }
                     }
                 }
-                chart.draw_series(std::iter::once(Text::new(
+                // The name, in its own column, level with the input's pair of bars.
+                let centre = top - 0.475;
+                let py = top_px
+                    + ((n - centre) / n * f64::from(bottom_px - top_px)).round() as i32
+                    - names_top;
+                names_area.draw(&Text::new(
                     row.label.clone(),
-                    (lo, top - 0.05),
+                    (NAME_W as i32 - 8, py),
                     (FONT, LABEL_SIZE)
                         .into_font()
                         .color(&BLACK)
-                        .pos(Pos::new(HPos::Left, VPos::Top)),
-                )))?;
+                        .pos(Pos::new(HPos::Right, VPos::Center)),
+                ))?;
             }
             draw_legend(&legend_area, &legend)
         },
@@ -171,6 +224,7 @@ fn probability_table(s: &UncertaintySummary) -> Table {
         })
         .collect();
     Table {
+        full: None,
         caption: format!(
             "Probability that each requirement fails (margin below {}) over {} samples, with its {} interval; `any` is a sample failing any counted requirement or a drop that could not be finished.",
             format_number(s.required_margin),
@@ -192,6 +246,7 @@ fn probability_table(s: &UncertaintySummary) -> Table {
 fn force_table(s: &UncertaintySummary) -> Table {
     let f = &s.peak_contact_force_n;
     Table {
+        full: None,
         caption: "Peak CB contact force over the samples (N).".into(),
         header: ["mean", "P50", "P95", "P99", "max"]
             .map(String::from)
@@ -208,7 +263,7 @@ fn bars(indices: &SobolIndices) -> Vec<SensitivityBar> {
         .first_order
         .keys()
         .map(|key| SensitivityBar {
-            label: key.clone(),
+            label: label::name(key),
             first_order: (indices.first_order[key], indices.first_order_interval[key]),
             total: (indices.total[key], indices.total_interval[key]),
         })
@@ -221,6 +276,7 @@ fn summary_tables(s: &UncertaintySummary) -> Vec<Table> {
     if let Some(indices) = &s.sensitivity {
         let index = |v: f64| format!("{v:.3}");
         tables.push(Table {
+            full: None,
             caption: format!(
                 "Sobol indices of the peak force (Saltelli 2010 first-order, Jansen 1999 total estimators, {} rows, 95 % percentile intervals from {} bootstrap resamples).",
                 indices.samples, indices.bootstrap
@@ -254,12 +310,12 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
     let drawn: Vec<String> = s
         .distributions
         .iter()
-        .map(|(key, d)| format!("{key}: {}", distribution_text(d)))
+        .map(|(key, d)| format!("{}: {}", label::name(key), distribution_text(d)))
         .collect();
     let design: Vec<String> = s
         .design
         .iter()
-        .map(|(k, v)| format!("{k} = {}", format_number(*v)))
+        .map(|(k, v)| label::assignment(k, *v))
         .collect();
     let mut paragraphs = vec![
         format!(
@@ -300,6 +356,14 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
             output: "peak CB contact force".into(),
             rows: bars(indices),
         };
+        if unresolved(&fig.rows) {
+            warnings.push(format!(
+                "The Sobol indices rest on {} rows: some 95 % intervals are wider than {}, too \
+                 wide to rank the inputs. Raise uncertainty.sensitivity_samples for a ranking.",
+                indices.samples,
+                format_number(WIDEST_RESOLVED_INTERVAL)
+            ));
+        }
         match render_sensitivity_bars(&fig) {
             Ok(svg) => figures.push(Figure {
                 id: "uncertainty-sensitivity".into(),

@@ -1,6 +1,7 @@
 //! The design-window section: the region of the sweep grid that meets every requirement, and
 //! its edges.
 
+use crate::problem::label;
 use super::maps::maps;
 
 use crate::report::{format_number, Section, Table};
@@ -26,8 +27,8 @@ pub(in crate::report) fn window_section(
                 })
             };
             vec![
-                e.key.clone(),
-                format_number(e.value),
+                label::name(&e.key),
+                label::value_of(&e.key, e.value),
                 edge_text(e.low, e.min),
                 edge_text(e.high, e.max),
                 margin(e.low),
@@ -66,6 +67,7 @@ pub(in crate::report) fn window_section(
         heading: "Design window and peak catcher-bearing force".into(),
         paragraphs,
         tables: vec![Table {
+            full: None,
             caption: "Design window through the recommended design, with the margin to each edge."
                 .into(),
             header: vec![
