@@ -523,14 +523,10 @@ impl Observer for Bars {
                 self.plain(Some(format!(
                     "{round}{requested}/{budget} evaluations, best {best}"
                 )));
-                self.update(
-                    budget,
-                    "{bar:40} {pos}/{len} evaluations, {msg}",
-                    |bar| {
-                        bar.set_position(requested as u64);
-                        bar.set_message(format!("{round}best {best}"));
-                    },
-                )
+                self.update(budget, "{bar:40} {pos}/{len} evaluations, {msg}", |bar| {
+                    bar.set_position(requested as u64);
+                    bar.set_message(format!("{round}best {best}"));
+                })
             }
             Event::Finished => {
                 self.plain(None);

@@ -5,11 +5,17 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::browser::{assert_drawn, chromium, console_lines, CHROMIUM};
+use common::browser::{
+    assert_drawn, chromium, chromium_run, console_lines, layout_findings, CHROMIUM, LAYOUT_PROBE,
+};
 use rotordrop::problem::ProblemDoc;
 use rotordrop::progress::Quiet;
 use rotordrop::report::{build_report, format_number};
 use rotordrop::study::Study;
+
+/// Height of one panel of a line figure and of its title strip (px), as the report draws them.
+const PANEL_H: u32 = 300;
+const TITLE_H: u32 = 44;
 
 /// A shortened paper study (0.05 s drops, a 5 x 3 grid, 12 optimiser evaluations, 32
 /// uncertainty samples) with its results under `dir`.
@@ -234,6 +240,41 @@ fn chromium_draws_the_design_report_cleanly() {
     let shot = dir.path().join("shot.png");
     chromium(&index, &[format!("--screenshot={}", shot.display())]);
     assert_drawn(&shot, 5_000);
+    layout_fits_a_1400_px_window(&out);
+}
+
+/// The page laid out in a 1400 x 900 window: no table or figure wider than the window, no
+/// SVG text outside its figure, and the recommended design's contact force filling a tenth
+/// of its panel at least, as the browser measures them.
+fn layout_fits_a_1400_px_window(out: &Path) {
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let probe = LAYOUT_PROBE
+        .replace("PANEL_H", &PANEL_H.to_string())
+        .replace("TITLE_H", &TITLE_H.to_string());
+    let probed = out.join("probed.html");
+    std::fs::write(&probed, page.replace("</body>", &format!("{probe}</body>"))).unwrap();
+    let (_, dom) = chromium_run(&probed, (1400, 900), &["--dump-dom".into()]);
+    let findings = layout_findings(&dom);
+    let (traces, faults): (Vec<&String>, Vec<&String>) =
+        findings.iter().partition(|f| f.starts_with("trace "));
+    assert!(
+        faults.is_empty(),
+        "layout at 1400 x 900:\n{}",
+        faults
+            .iter()
+            .map(|f| f.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    let [trace] = traces[..] else {
+        panic!("no recommended trace measured: {findings:?}");
+    };
+    let parts: Vec<&str> = trace.split(' ').collect();
+    let (height, panel): (f64, f64) = (parts[2].parse().unwrap(), parts[3].parse().unwrap());
+    assert!(
+        height >= 0.1 * panel,
+        "the recommended design's force trace spans {height} of its panel's {panel}: {trace}"
+    );
 }
 
 #[test]

@@ -44,7 +44,7 @@ __version__: str = _core.__version__
 
 PathLike = Union[str, os.PathLike]
 #: A progress callback: takes one event dict, ``{"kind": "cases", "done": int, "total": int}``,
-#: ``{"kind": "evaluations", "requested": int, "budget": int, "best": float}``,
+#: ``{"kind": "evaluations", "requested": int, "budget": int, "best": float, "round": int}``,
 #: ``{"kind": "stage", "name": str}`` or ``{"kind": "finished"}``. Called from worker threads.
 Progress = Union[bool, None, Callable[[Dict[str, Any]], Any]]
 

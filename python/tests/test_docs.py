@@ -16,7 +16,7 @@ def test_the_walk_through_runs(tmp_path, monkeypatch, capsys):
     blocks = BLOCK.findall((REPO / "docs" / "python.md").read_text(encoding="utf-8"))
     assert len(blocks) >= 6
     (tmp_path / "problems").symlink_to(REPO / "problems")
-    (tmp_path / "results").mkdir()
+    # No `results/` made here: on a fresh clone it does not exist, and the page makes it.
     monkeypatch.chdir(tmp_path)
     namespace = {"__name__": "walk_through"}
     for i, block in enumerate(blocks):

@@ -5,7 +5,7 @@
 
 use std::collections::BTreeMap;
 
-use super::keys::{key_info, Unit};
+use super::keys::{key_info, Unit, KEYS};
 
 /// A number as a reader wants it beside a figure: three significant figures, plain decimals
 /// from 0.01 to 99 999, and `m×10ⁿ` outside that (e.g. `1.23×10⁶`). NaN prints as `n/a`.
@@ -205,16 +205,20 @@ fn pairs(text: &str) -> Vec<(&str, f64)> {
 /// `design` (the box centre), or as values where the design does not have the key. A label
 /// that names no value (`nominal`, `centre`) is kept as it is.
 pub fn scenario(label: &str, design: &BTreeMap<String, f64>) -> String {
-    let (values, point) = label_parts(label);
+    let (mut values, point) = label_parts(label);
     if values.is_empty() && point.is_empty() {
         return label.to_string();
     }
+    // The speed first, then the rest in the order of the key table, as an engineer names a
+    // drop ("30000 rpm, 179°"), whatever order the label keeps its keys in.
+    let rank = |key: &str| KEYS.iter().position(|i| i.key == key).unwrap_or(KEYS.len());
+    values.sort_by_key(|(k, _)| rank(k));
     let mut parts: Vec<String> = values.iter().map(|(k, v)| assignment(k, *v)).collect();
     parts.extend(point.iter().map(|(k, v)| match design.get(*k) {
         Some(centre) if *centre != 0.0 => {
             let percent = (v / centre - 1.0) * 100.0;
             format!(
-                "{} {}{} %",
+                "{} {}{}\u{a0}%",
                 symbol(k),
                 if percent >= 0.0 { "+" } else { "−" },
                 format_number(percent.abs())
@@ -252,7 +256,10 @@ mod tests {
         assert_eq!(value_of(ROTOR_SPEED, 30000.0), "30000 rpm");
         assert_eq!(value_of(DROP_PHASE, 179.1), "179°");
         assert_eq!(value_of("sleeve.race_clearance_m", 125e-6), "125 µm");
-        assert_eq!(value_of("catcher_bearing.static_load_rating_n", 4300.0), "4.3 kN");
+        assert_eq!(
+            value_of("catcher_bearing.static_load_rating_n", 4300.0),
+            "4.3 kN"
+        );
         assert_eq!(value_of("no.such_key_m", 2.0), "2");
         assert_eq!(unit_of("two_plane.a.buffer.damping_n_s_per_m"), "N s/m");
         assert_eq!(symbol("two_plane.b.buffer.stiffness_n_per_m"), "K_f (B)");
@@ -274,11 +281,11 @@ mod tests {
             (BUFFER_STIFFNESS.to_string(), 9.12e5),
             (BUFFER_DAMPING.to_string(), 734.0),
         ]);
-        let label = "rotor.speed_rpm=30000 amb.drop_phase_deg=179.1 | \
+        let label = "amb.drop_phase_deg=179.1 rotor.speed_rpm=30000 | \
                      buffer.stiffness_n_per_m=1094400 buffer.damping_n_s_per_m=880.8";
         assert_eq!(
             scenario(label, &design),
-            "30000 rpm, 179°, K_f +20 %, C_f +20 %"
+            "30000 rpm, 179°, K_f +20\u{a0}%, C_f +20\u{a0}%"
         );
         assert_eq!(
             scenario("rotor.speed_rpm=20000 | centre", &design),

@@ -426,9 +426,14 @@ fn optimize_robust(
                     ..unit_options.clone()
                 },
             };
-            let search = search(study, &round_options, &path, &identity, (observer, round), |d| {
-                study.evaluate_cases(d, cases)
-            })?;
+            let search = search(
+                study,
+                &round_options,
+                &path,
+                &identity,
+                (observer, round),
+                |d| study.evaluate_cases(d, cases),
+            )?;
             logs.push(path);
             tally.active_cases = cases.len();
             tally.evaluations += search.outcome.evaluations;

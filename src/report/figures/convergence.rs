@@ -55,7 +55,11 @@ pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
             "at least one evaluated design",
         ));
     }
-    let log = finite().all(|v| v > 0.0);
+    // Logarithmic only over a decade or more: a narrower span would carry too few ticks.
+    let log = finite().all(|v| v > 0.0) && {
+        let (lo, hi) = finite().fold((f64::INFINITY, 0.0_f64), |(a, b), v| (a.min(v), b.max(v)));
+        hi >= 10.0 * lo
+    };
     let evaluations = fig
         .traces
         .iter()
@@ -112,16 +116,20 @@ pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
             let (ylo, yhi) = (chart.y_range().start, chart.y_range().end);
             for (i, t) in fig.traces.iter().enumerate() {
                 let c = series_colour(i);
-                // Best-so-far is a staircase: it holds until an evaluation improves on it.
+                // Best-so-far is a staircase: it holds until an evaluation improves on it. It
+                // breaks where there is no value (NaN) and where a new stage starts afresh.
                 let mut steps: Vec<(f64, f64)> = Vec::new();
-                for (k, v) in t
-                    .best
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, v)| v.is_finite() && (!log || **v > 0.0))
-                {
-                    let (e, p) = ((k + 1) as f64, y.to_plot(*v));
-                    if let Some(&(_, prev)) = steps.last() {
+                for (k, v) in t.best.iter().enumerate() {
+                    let e = (k + 1) as f64;
+                    let shown = v.is_finite() && (!log || *v > 0.0);
+                    if !shown || t.stage_starts.contains(&(k + 1)) {
+                        steps.push((e, f64::NAN));
+                    }
+                    if !shown {
+                        continue;
+                    }
+                    let p = y.to_plot(*v);
+                    if let Some(&(_, prev)) = steps.last().filter(|(_, q)| q.is_finite()) {
                         steps.push((e, prev));
                     }
                     steps.push((e, p));

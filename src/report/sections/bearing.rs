@@ -4,12 +4,12 @@
 
 use std::fmt::Write as _;
 
+use super::maps::drop_label;
 use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, Metrics};
 use crate::problem::Problem;
-use crate::report::format_number;
-use super::maps::drop_label;
 use crate::report::figures::time::render_lines;
+use crate::report::format_number;
 use crate::report::{Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{dissipation, BearingRun, Dissipation, Study, DISSIPATION_TERMS};
 use crate::Result;
@@ -396,18 +396,18 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
                 .into(),
             svg: render_lines(
                 &TimeFigure {
-                title: "Spin-down to rest".into(),
-                panels: vec![
-                    TimePanel {
-                        y_label: "speed (rpm)".into(),
-                        series: speeds,
-                    },
-                    TimePanel {
-                        y_label: "temperature rise (K)".into(),
-                        series: temperatures,
-                    },
-                ],
-            },
+                    title: "Spin-down to rest".into(),
+                    panels: vec![
+                        TimePanel {
+                            y_label: "speed (rpm)".into(),
+                            series: speeds,
+                        },
+                        TimePanel {
+                            y_label: "temperature rise (K)".into(),
+                            series: temperatures,
+                        },
+                    ],
+                },
                 "time (s)",
                 1.0,
             )?,
@@ -420,7 +420,13 @@ pub(in crate::report) fn bearing_section(study: &Study, runs: &[BearingRun]) -> 
             svg: energy_bars(
                 &done
                     .iter()
-                    .map(|(s, m, _)| (drop_label(s), m.energy.dissipated_j(), dissipation(&m.energy)))
+                    .map(|(s, m, _)| {
+                        (
+                            drop_label(s),
+                            m.energy.dissipated_j(),
+                            dissipation(&m.energy),
+                        )
+                    })
                     .collect::<Vec<_>>(),
             ),
         },

@@ -17,7 +17,13 @@ pub(in crate::report) fn optimisation_section(
     let feasible_best: Vec<f64> = optimum
         .history
         .iter()
-        .map(|v| if *v < infeasible_penalty { *v } else { f64::NAN })
+        .map(|v| {
+            if *v < infeasible_penalty {
+                *v
+            } else {
+                f64::NAN
+            }
+        })
         .collect();
     let penalised = feasible_best.iter().filter(|v| v.is_nan()).count();
     let fig = ConvergenceFigure {

@@ -151,7 +151,11 @@ const SHOWN_DROPS: usize = 3;
 /// The drops the first table shows: the `SHOWN_DROPS` of highest peak CB force, each once.
 fn worst_drops(results: &[ScenarioResult]) -> Vec<&ScenarioResult> {
     let mut sorted: Vec<&ScenarioResult> = results.iter().collect();
-    let peak = |r: &ScenarioResult| r.metrics.as_ref().map_or(f64::INFINITY, |m| m.peak_contact_force_n);
+    let peak = |r: &ScenarioResult| {
+        r.metrics
+            .as_ref()
+            .map_or(f64::INFINITY, |m| m.peak_contact_force_n)
+    };
     sorted.sort_by(|a, b| peak(b).total_cmp(&peak(a)));
     let mut shown: Vec<&ScenarioResult> = Vec::new();
     for r in sorted {
@@ -166,15 +170,27 @@ fn worst_drops(results: &[ScenarioResult]) -> Vec<&ScenarioResult> {
 fn drops_file(results: &[ScenarioResult], design: &BTreeMap<String, f64>) -> DataFile {
     type Get = fn(&Metrics) -> String;
     let columns: [(&str, Get); 12] = [
-        ("peak_contact_force_n", |m| m.peak_contact_force_n.to_string()),
+        ("peak_contact_force_n", |m| {
+            m.peak_contact_force_n.to_string()
+        }),
         ("first_impact_peak_n", |m| m.first_impact_peak_n.to_string()),
-        ("peak_load_per_bearing_n", |m| m.peak_load_per_bearing_n.to_string()),
-        ("peak_rotor_sleeve_force_n", |m| m.peak_rotor_sleeve_force_n.to_string()),
-        ("rotor_sleeve_collisions", |m| m.rotor_sleeve_collisions.to_string()),
+        ("peak_load_per_bearing_n", |m| {
+            m.peak_load_per_bearing_n.to_string()
+        }),
+        ("peak_rotor_sleeve_force_n", |m| {
+            m.peak_rotor_sleeve_force_n.to_string()
+        }),
+        ("rotor_sleeve_collisions", |m| {
+            m.rotor_sleeve_collisions.to_string()
+        }),
         ("max_rotor_radius_m", |m| m.max_rotor_radius_m.to_string()),
-        ("rotor_radius_over_air_gap", |m| m.rotor_radius_over_air_gap.to_string()),
+        ("rotor_radius_over_air_gap", |m| {
+            m.rotor_radius_over_air_gap.to_string()
+        }),
         ("max_penetration_m", |m| m.max_penetration_m.to_string()),
-        ("max_rotor_sleeve_penetration_m", |m| m.max_rotor_sleeve_penetration_m.to_string()),
+        ("max_rotor_sleeve_penetration_m", |m| {
+            m.max_rotor_sleeve_penetration_m.to_string()
+        }),
         ("impacts", |m| m.impacts.to_string()),
         ("whirl_revolutions", |m| m.whirl_revolutions.to_string()),
         ("whirl_class", |m| m.whirl_class.as_str().to_string()),
@@ -193,9 +209,11 @@ fn drops_file(results: &[ScenarioResult], design: &BTreeMap<String, f64>) -> Dat
             .iter()
             .map(|r| {
                 let mut row = vec![r.scenario.clone(), label::scenario(&r.scenario, design)];
-                row.extend(columns.iter().map(|(_, get)| {
-                    r.metrics.as_ref().map_or("failed".into(), get)
-                }));
+                row.extend(
+                    columns
+                        .iter()
+                        .map(|(_, get)| r.metrics.as_ref().map_or("failed".into(), get)),
+                );
                 row.push(warning_kinds(r));
                 row
             })
@@ -258,8 +276,10 @@ pub(in crate::report) fn recommendation_section(
     grid: Option<&SweepGrid>,
     warnings: &[String],
 ) -> Section {
-    let robust = grid.and_then(|g| g.best(true).map(|b| (g, b))).map(|(g, b)| {
-        format!(
+    let robust = grid
+        .and_then(|g| g.best(true).map(|b| (g, b)))
+        .map(|(g, b)| {
+            format!(
             "A more robust alternative from the sweep grid, whose neighbours one grid step away in \
              every direction all meet every requirement too: {}, {} (objective {}, against {} \
              at the recommendation).",
@@ -268,7 +288,7 @@ pub(in crate::report) fn recommendation_section(
             format_number(b.objective),
             format_number(optimum.objective)
         )
-    });
+        });
     let room: Vec<String> = window
         .iter()
         .map(|e| {

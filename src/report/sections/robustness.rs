@@ -192,7 +192,7 @@ fn speed_figure(study: &Study, curves: &[SpeedCurve]) -> Result<Figure> {
             y: vec![study.objective.required_margin; curves[0].speeds_rpm.len()],
         });
         panels.push(TimePanel {
-            y_label: format!("{name} margin"),
+            y_label: format!("{} margin", name.replace('_', " ")),
             series,
         });
     }

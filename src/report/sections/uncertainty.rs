@@ -149,7 +149,11 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
                             if beyond {
                                 let head = 0.015 * dir;
                                 chart.draw_series(std::iter::once(PathElement::new(
-                                    vec![(end + head, mid + 0.08), (end, mid), (end + head, mid - 0.08)],
+                                    vec![
+                                        (end + head, mid + 0.08),
+                                        (end, mid),
+                                        (end + head, mid - 0.08),
+                                    ],
                                     BLACK.stroke_width(2),
                                 )))?;
                             }
@@ -158,8 +162,7 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
                 }
                 // The name, in its own column, level with the input's pair of bars.
                 let centre = top - 0.475;
-                let py = top_px
-                    + ((n - centre) / n * f64::from(bottom_px - top_px)).round() as i32
+                let py = top_px + ((n - centre) / n * f64::from(bottom_px - top_px)).round() as i32
                     - names_top;
                 names_area.draw(&Text::new(
                     row.label.clone(),

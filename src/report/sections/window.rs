@@ -1,8 +1,8 @@
 //! The design-window section: the region of the sweep grid that meets every requirement, and
 //! its edges.
 
-use crate::problem::label;
 use super::maps::maps;
+use crate::problem::label;
 
 use crate::report::{format_number, Section, Table};
 use crate::study::{OptimiseReport, Study, SweepGrid, WindowEdge};
