@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 use common::browser::{
     assert_drawn, chromium, chromium_run, console_lines, layout_findings, CHROMIUM, LAYOUT_PROBE,
 };
-use rotordrop::problem::ProblemDoc;
+use rotordrop::problem::{label, ProblemDoc};
 use rotordrop::progress::Quiet;
-use rotordrop::report::{build_report, format_number};
+use rotordrop::report::build_report;
 use rotordrop::study::Study;
 
 /// Height of one panel of a line figure and of its title strip (px), as the report draws them.
@@ -93,11 +93,12 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
         );
         assert!(html.contains(id), "{id} not in index.html");
     }
-    // The recommendation is the optimiser's best, as its log holds it.
-    for value in first.recommended.values() {
+    // The recommendation is the optimiser's best, as its log holds it, in its unit.
+    for (key, value) in &first.recommended {
         assert!(
-            md.contains(&format_number(*value)),
-            "{value} not in the report"
+            md.contains(&label::value_of(key, *value)),
+            "{key} = {value} not in the report as {}",
+            label::value_of(key, *value)
         );
     }
     for heading in [
@@ -369,8 +370,9 @@ fn a_two_plane_report_recommends_a_buffer_for_each_plane_and_draws_both() {
             let value = built.recommended[&key];
             assert!((0.0..=max).contains(&value), "{key} = {value}");
             assert!(
-                md.contains(&format_number(value)),
-                "{key} not in the report"
+                md.contains(&label::value_of(&key, value)),
+                "{key} not in the report as {}",
+                label::value_of(&key, value)
             );
         }
     }

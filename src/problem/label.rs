@@ -186,14 +186,17 @@ pub fn toleranced(key: &str, v: f64, tolerance: f64) -> String {
 /// The `key=value` pairs of a scenario label, in order, with the box point's (after ` | `)
 /// apart: the inverse of how the study labels its drops (`study::scenarios` and the robust
 /// cases), for labels already stored in results files and logs.
-fn label_parts(label: &str) -> (Vec<(&str, f64)>, Vec<(&str, f64)>) {
+fn label_parts(label: &str) -> (Pairs<'_>, Pairs<'_>) {
     match label.split_once(" | ") {
         Some((scenario, point)) => (pairs(scenario), pairs(point)),
         None => (pairs(label), Vec::new()),
     }
 }
 
-fn pairs(text: &str) -> Vec<(&str, f64)> {
+/// The `key=value` pairs of a label, in order.
+type Pairs<'a> = Vec<(&'a str, f64)>;
+
+fn pairs(text: &str) -> Pairs<'_> {
     text.split_whitespace()
         .filter_map(|t| t.split_once('='))
         .filter_map(|(k, v)| v.parse().ok().map(|v| (k, v)))

@@ -49,7 +49,8 @@ pub const WIDEST_RESOLVED_INTERVAL: f64 = 0.3;
 fn unresolved(rows: &[SensitivityBar]) -> bool {
     rows.iter()
         .flat_map(|r| [r.first_order.1, r.total.1])
-        .any(|[lo, hi]| !(hi - lo <= WIDEST_RESOLVED_INTERVAL))
+        // A NaN interval resolves nothing either.
+        .any(|[lo, hi]| (hi - lo).is_nan() || hi - lo > WIDEST_RESOLVED_INTERVAL)
 }
 
 /// Width of the input names' column left of the bars (px).
