@@ -336,19 +336,23 @@ fn second_sweep_resumes_and_simulates_nothing() {
     let run = || {
         let out = rotordrop_in(dir.path(), &["sweep", problem]);
         let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        stdout
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(out.status.success(), "{stderr}");
+        (stdout, stderr)
     };
-    let first = run();
+    let (first, progress) = run();
     assert!(
         first.contains("12 of 12 cases in shard 1/1: 12 simulated, 0 already done"),
         "{first}"
     );
-    let second = run();
+    // Off a terminal, where no bar is drawn, the sweep says how far it is in plain lines.
+    assert!(
+        progress
+            .lines()
+            .any(|l| l.starts_with("progress: ") && l.contains("/12 cases")),
+        "{progress}"
+    );
+    let (second, _) = run();
     assert!(second.contains("0 simulated, 12 already done"), "{second}");
     let path = first.split(": ").next().unwrap();
     assert!(
