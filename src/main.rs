@@ -268,8 +268,11 @@ fn optimize(args: &OptimizeArgs, out: &mut String) -> Result<()> {
         "best design ({}, seed {}):\n",
         options.method, options.seed
     ));
-    for (key, value) in &report.best {
-        out.push_str(&format!("  {}\n", label::assignment(key, *value)));
+    // In the order of the design variables, K_f before C_f.
+    for v in &study.design.variable {
+        if let Some(value) = report.best.get(&v.key) {
+            out.push_str(&format!("  {}\n", label::assignment(&v.key, *value)));
+        }
     }
     out.push_str(&format!(
         "objective {} ({}), {} designs, {} drops; log {}\n",
@@ -312,11 +315,13 @@ fn report(args: &ReportArgs, out: &mut String) -> Result<()> {
     let study = args.problem.study(study::Command::Report)?;
     let outcome = rotordrop::report::build_report(&study, &args.out, &Bars::default())?;
     out.push_str(&format!("{}\n", outcome.html.display()));
-    for (key, value) in &outcome.recommended {
-        out.push_str(&format!(
-            "  recommended {}\n",
-            label::assignment(key, *value)
-        ));
+    for v in &study.design.variable {
+        if let Some(value) = outcome.recommended.get(&v.key) {
+            out.push_str(&format!(
+                "  recommended {}\n",
+                label::assignment(&v.key, *value)
+            ));
+        }
     }
     for warning in &outcome.warnings {
         out.push_str(&format!("  warning: {warning}\n"));
