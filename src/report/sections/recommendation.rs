@@ -201,7 +201,7 @@ fn drops_file(results: &[ScenarioResult], design: &BTreeMap<String, f64>) -> Dat
     DataFile {
         name: "scenarios.csv".into(),
         description: format!(
-            "Every drop of the table ({}), with its metrics unrounded in SI units",
+            "All {} drops behind this table, with their metrics unrounded in SI units",
             results.len()
         ),
         header,
