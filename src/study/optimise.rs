@@ -60,6 +60,10 @@ pub struct OptimiseReport {
     /// Best objective after each evaluation; a robust study's rounds one after the other,
     /// each on its own active set.
     pub history: Vec<f64>,
+    /// 1-based evaluation numbers in `history` at which a robust study's later rounds of
+    /// scenario generation begin (empty for one round).
+    #[serde(default)]
+    pub round_starts: Vec<usize>,
     /// The method, seed and budget used.
     pub options: OptimiseOptions,
     /// The evaluation log (a robust study's first round; the later rounds' beside it).
@@ -228,13 +232,20 @@ pub fn optimize(
         || study.results_path(&hash, "evals.jsonl"),
         Path::to_path_buf,
     );
-    let search = search(study, &unit_options, &log, &hash, observer, |design, _| {
-        let evaluation = study.evaluate(design);
-        match &reliability {
-            Some(reliability) => reliability.evaluate(study, evaluation),
-            None => evaluation,
-        }
-    });
+    let search = search(
+        study,
+        &unit_options,
+        &log,
+        &hash,
+        (observer, 0),
+        |design, _| {
+            let evaluation = study.evaluate(design);
+            match &reliability {
+                Some(reliability) => reliability.evaluate(study, evaluation),
+                None => evaluation,
+            }
+        },
+    );
     observer.observe(&Event::Finished);
     let search = search?;
     Ok(summary(
@@ -249,7 +260,7 @@ pub fn optimize(
             rounds: 1,
             active_cases: 0,
         },
-        search.outcome.history,
+        (search.outcome.history, Vec::new()),
         options,
         log,
     ))
@@ -288,7 +299,7 @@ fn search(
     options: &OptimiseOptions,
     log: &Path,
     identity: &str,
-    observer: &dyn Observer,
+    (observer, round): (&dyn Observer, usize),
     evaluate: impl Fn(&[(String, f64)], f64) -> DesignEvaluation + Sync,
 ) -> Result<Search> {
     create_parent(log)?;
@@ -321,6 +332,7 @@ fn search(
             requested: p.requested,
             budget,
             best: p.best,
+            round,
         })
     });
     let dim = design.variable.len();
@@ -341,7 +353,7 @@ fn search(
 fn summary(
     best: DesignEvaluation,
     tally: Tally,
-    history: Vec<f64>,
+    (history, round_starts): (Vec<f64>, Vec<usize>),
     options: &OptimiseOptions,
     log: PathBuf,
 ) -> OptimiseReport {
@@ -367,6 +379,7 @@ fn summary(
         rounds: tally.rounds,
         active_cases: tally.active_cases,
         history,
+        round_starts,
         options: options.clone(),
         log,
     }
@@ -389,6 +402,7 @@ fn optimize_robust(
     let drops_before = study.drops.simulated();
     let mut logs = Vec::new();
     let mut history = Vec::new();
+    let mut round_starts = Vec::new();
     let mut tally = Tally::default();
     // Both closures count drops; the verifications' go through a cell.
     let verifying = std::cell::Cell::new(0);
@@ -441,7 +455,7 @@ fn optimize_robust(
                 &round_options,
                 &path,
                 &identity,
-                observer,
+                (observer, round),
                 |d, best| study.evaluate_cases(d, cases, Some(best)),
             )?;
             logs.push(path);
@@ -451,6 +465,9 @@ fn optimize_robust(
             tally.simulations += search.simulations;
             tally.drops_ended_early += search.drops_ended_early;
             tally.cases_skipped += search.cases_skipped;
+            if round > 1 {
+                round_starts.push(history.len() + 1);
+            }
             history.extend(search.outcome.history);
             Ok(RoundBest {
                 x: search.outcome.best_x,
@@ -480,7 +497,7 @@ fn optimize_robust(
     Ok(summary(
         generated.best.record,
         tally,
-        history,
+        (history, round_starts),
         options,
         logs.swap_remove(0),
     ))

@@ -4,13 +4,15 @@
 
 use std::fmt::Write as _;
 
+use super::maps::drop_label;
 use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, fatigue_drops_text, Metrics, FATIGUE_NOT_LIMITING_DROPS};
 use crate::objective::Mode;
 use crate::problem::Problem;
 use crate::problem::Until;
+use crate::report::figures::time::render_lines;
 use crate::report::format_number;
-use crate::report::{render_time, Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
+use crate::report::{Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{
     dissipation, BearingRun, Dissipation, Passing, PassingValue, SpinCriterion, Study,
     DISSIPATION_TERMS,
@@ -211,7 +213,7 @@ pub(in crate::report) fn compliance(
         let pass = worst.margin() >= 0.0;
         let mut cells = worst.cells();
         if !pass {
-            cells[0] = format!("{} ({scenario})", cells[0]);
+            cells[0] = format!("{} ({})", cells[0], drop_label(scenario));
         }
         rows.push(Verdict {
             name: name.into(),
@@ -233,7 +235,7 @@ pub(in crate::report) fn compliance(
         name: "no whirl over the spin-down".into(),
         cells: vec![
             onset.map_or("none".into(), |(s, t)| {
-                format!("onset at {} s ({s})", format_number(t))
+                format!("onset at {} s ({})", format_number(t), drop_label(s))
             }),
             "none".into(),
             "-".into(),
@@ -376,11 +378,12 @@ fn drops_survived(study: &Study, done: &[(&str, &Metrics)]) -> Verdict {
 
 /// The energy split as a horizontal bar chart: each mechanism's share of the total, one bar
 /// per scenario; `runs` holds each scenario's dissipated total and its terms (J).
-fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
+fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
     let terms = DISSIPATION_TERMS;
-    let (label_w, bar_w, row_h) = (190.0, 420.0, 18.0);
+    let (label_w, bar_w, row_h, legend_row) = (190.0, 420.0, 18.0, 20.0);
     let rows = terms * runs.len();
-    let height = 50.0 + row_h * rows as f64 + 10.0 * terms as f64;
+    let bars_h = 50.0 + row_h * rows as f64 + 10.0 * terms as f64;
+    let height = bars_h + legend_row * runs.len() as f64 + 10.0;
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{height}\" \
          viewBox=\"0 0 {w} {height}\" font-family=\"sans-serif\" font-size=\"12\">\
@@ -399,14 +402,14 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
             label_w - 8.0,
             y + row_h * runs.len() as f64 / 2.0 + 4.0
         );
-        for (i, (scenario, dissipated, split)) in runs.iter().enumerate() {
+        for (i, (_, dissipated, split)) in runs.iter().enumerate() {
             let energy = split[j].1;
             let total = dissipated.max(f64::MIN_POSITIVE);
             let share = (energy / total).clamp(0.0, 1.0);
             let _ = write!(
                 svg,
                 "<rect x=\"{label_w}\" y=\"{y}\" width=\"{:.2}\" height=\"{:.1}\" fill=\"{}\"/>\
-                 <text x=\"{:.2}\" y=\"{:.1}\">{} J ({:.1} %, {})</text>",
+                 <text x=\"{:.2}\" y=\"{:.1}\">{} J ({:.1} %)</text>",
                 share * bar_w,
                 row_h - 3.0,
                 colours[i % colours.len()],
@@ -414,11 +417,24 @@ fn energy_bars(runs: &[(&str, f64, Dissipation)]) -> String {
                 y + row_h - 6.0,
                 format_number(energy),
                 share * 100.0,
-                crate::report::page::escape(scenario)
             );
             y += row_h;
         }
         y += 10.0;
+    }
+    // One legend: the colour of each scenario's bars.
+    for (i, (scenario, _, _)) in runs.iter().enumerate() {
+        let row = bars_h + legend_row * i as f64;
+        let _ = write!(
+            svg,
+            "<rect x=\"{label_w}\" y=\"{:.1}\" width=\"24\" height=\"12\" fill=\"{}\"/>\
+             <text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            row,
+            colours[i % colours.len()],
+            label_w + 32.0,
+            row + 10.5,
+            crate::report::page::escape(scenario)
+        );
     }
     svg.push_str("</svg>");
     svg
@@ -466,6 +482,7 @@ pub(in crate::report) fn bearing_section(
         return Ok(section);
     }
     let compliance = Table {
+        full: None,
         caption: "Compliance of the recommended design, worst over every scenario and both \
                   ends of every range, each run to rest: value (with its scenario where it \
                   fails), limit, margin (a fraction of the limit; of the cold clearance for the \
@@ -515,6 +532,7 @@ pub(in crate::report) fn bearing_section(
         buffer_share * 100.0
     ));
     let mut stress = Table {
+        full: None,
         caption: "Most loaded ball and its Hertz peak pressure against the limit.".into(),
         header: [
             "scenario",
@@ -554,6 +572,7 @@ pub(in crate::report) fn bearing_section(
     let mut speeds = Vec::new();
     let mut temperatures = Vec::new();
     for (s, m, spin) in &done {
+        let s = drop_label(s);
         speeds.push(series(format!("rotor, {s}"), spin, &|p| {
             p.rotor_rad_per_s.abs() * rpm
         }));
@@ -582,19 +601,23 @@ pub(in crate::report) fn bearing_section(
             caption: "Spin-down of the recommended design: rotor and inner-race speeds, and the \
                       race and sleeve temperature rises, at every check and averaged interval."
                 .into(),
-            svg: render_time(&TimeFigure {
-                title: "Spin-down to rest".into(),
-                panels: vec![
-                    TimePanel {
-                        y_label: "speed (rpm)".into(),
-                        series: speeds,
-                    },
-                    TimePanel {
-                        y_label: "temperature rise (K)".into(),
-                        series: temperatures,
-                    },
-                ],
-            })?,
+            svg: render_lines(
+                &TimeFigure {
+                    title: "Spin-down to rest".into(),
+                    panels: vec![
+                        TimePanel {
+                            y_label: "speed (rpm)".into(),
+                            series: speeds,
+                        },
+                        TimePanel {
+                            y_label: "temperature rise (K)".into(),
+                            series: temperatures,
+                        },
+                    ],
+                },
+                "time (s)",
+                1.0,
+            )?,
         },
         Figure {
             id: "cb-energy".into(),
@@ -604,7 +627,13 @@ pub(in crate::report) fn bearing_section(
             svg: energy_bars(
                 &done
                     .iter()
-                    .map(|(s, m, _)| (*s, m.energy.dissipated_j(), dissipation(&m.energy)))
+                    .map(|(s, m, _)| {
+                        (
+                            drop_label(s),
+                            m.energy.dissipated_j(),
+                            dissipation(&m.energy),
+                        )
+                    })
                     .collect::<Vec<_>>(),
             ),
         },

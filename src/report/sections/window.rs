@@ -2,6 +2,7 @@
 //! its edges.
 
 use super::maps::maps;
+use crate::problem::label;
 
 use crate::report::{format_number, Section, Table};
 use crate::study::{OptimiseReport, Study, SweepGrid, WindowEdge};
@@ -26,8 +27,8 @@ pub(in crate::report) fn window_section(
                 })
             };
             vec![
-                e.key.clone(),
-                format_number(e.value),
+                label::name(&e.key),
+                label::value_of(&e.key, e.value),
                 edge_text(e.low, e.min),
                 edge_text(e.high, e.max),
                 margin(e.low),
@@ -71,6 +72,7 @@ pub(in crate::report) fn window_section(
         heading: "Design window and peak catcher-bearing force".into(),
         paragraphs,
         tables: vec![Table {
+            full: None,
             caption: "Design window through the recommended design, with the margin to each edge."
                 .into(),
             header: vec![
