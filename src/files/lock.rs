@@ -9,6 +9,7 @@
 
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Path, PathBuf};
 
 use crate::{Error, Result};
@@ -22,6 +23,10 @@ pub struct FileLock {
 
 /// Attempts at a lock file that its holder removed between our open and our lock.
 const RETRIES: usize = 10;
+
+/// What every lock file rotordrop writes begins with: a file at the lock's name that holds
+/// anything else is someone else's, and is neither truncated nor removed.
+const HOLDER_PREFIX: &str = "rotordrop pid ";
 
 /// The lock file that guards `path`: `.<name>.lock` in the same directory.
 pub fn lock_path(path: &Path) -> PathBuf {
@@ -49,13 +54,23 @@ impl FileLock {
             },
         };
         for _ in 0..RETRIES {
+            // Not through a link, and not blocking on a FIFO: what is at the name is looked at
+            // before a byte of it is changed.
             let mut file = OpenOptions::new()
                 .read(true)
                 .write(true)
                 .create(true)
                 .truncate(false)
+                .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
                 .open(&lock)
-                .map_err(io)?;
+                .map_err(|e| match e.raw_os_error() {
+                    Some(libc::ELOOP) => not_a_lock(&lock, "is a symbolic link"),
+                    _ => io(e),
+                })?;
+            let kind = file.metadata().map_err(io)?.file_type();
+            if let Some(what) = super::special_kind(kind) {
+                return Err(not_a_lock(&lock, &format!("is {what}")));
+            }
             match file.try_lock() {
                 Ok(()) => {}
                 Err(TryLockError::WouldBlock) => {
@@ -78,7 +93,15 @@ impl FileLock {
             if !same_file(&file, &lock) {
                 continue;
             }
-            let holder = format!("rotordrop pid {} on {}\n", std::process::id(), host_name());
+            let mut held = String::new();
+            file.read_to_string(&mut held).map_err(io)?;
+            if !held.is_empty() && !held.starts_with(HOLDER_PREFIX) {
+                return Err(not_a_lock(
+                    &lock,
+                    "holds something other than a rotordrop lock",
+                ));
+            }
+            let holder = format!("{HOLDER_PREFIX}{} on {}\n", std::process::id(), host_name());
             file.set_len(0)
                 .and_then(|()| file.rewind())
                 .and_then(|()| file.write_all(holder.as_bytes()))
@@ -103,11 +126,21 @@ impl Drop for FileLock {
     }
 }
 
+/// Refuses the name of a lock file that something else already has, leaving it as it is.
+fn not_a_lock(lock: &Path, what: &str) -> Error {
+    Error::Refused {
+        path: lock.to_path_buf(),
+        reason: format!(
+            "{what}, not a rotordrop lock file; rotordrop keeps the one-writer lock of an output \
+             under this name: remove or rename it, or choose another output name"
+        ),
+    }
+}
+
 /// Whether `file` is still the file at `path` (same device and inode).
 fn same_file(file: &File, path: &Path) -> bool {
-    use std::os::unix::fs::MetadataExt;
     match (file.metadata(), std::fs::metadata(path)) {
-        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        (Ok(a), Ok(b)) => super::same_identity(&a, &b),
         _ => false,
     }
 }
@@ -144,5 +177,34 @@ mod tests {
         assert!(!lock_path(&path).exists(), "a released lock leaves no file");
         let _again = FileLock::acquire(&path).unwrap();
         assert!(lock_path(&path).exists());
+    }
+
+    #[test]
+    fn a_file_of_someone_else_at_the_lock_name_is_refused_and_left_as_it_was() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sweep.csv");
+        std::fs::write(lock_path(&path), "my notes\n").unwrap();
+        let err = FileLock::acquire(&path).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        assert!(
+            err.to_string().contains("not a rotordrop lock file"),
+            "{err}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(lock_path(&path)).unwrap(),
+            "my notes\n"
+        );
+
+        let notes = dir.path().join("notes.txt");
+        std::fs::write(&notes, "keep me\n").unwrap();
+        let other = dir.path().join("other.csv");
+        std::os::unix::fs::symlink(&notes, lock_path(&other)).unwrap();
+        let err = FileLock::acquire(&other).unwrap_err();
+        assert!(err.to_string().contains("symbolic link"), "{err}");
+        assert_eq!(std::fs::read_to_string(&notes).unwrap(), "keep me\n");
+        assert!(std::fs::symlink_metadata(lock_path(&other))
+            .unwrap()
+            .file_type()
+            .is_symlink());
     }
 }
