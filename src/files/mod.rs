@@ -119,16 +119,29 @@ fn open_regular(path: &Path) -> Result<File> {
 
 /// The whole of the regular file `path`, refused if it holds more than `limit` bytes.
 pub fn read(path: &Path, limit: u64) -> Result<Vec<u8>> {
-    let file = open_regular(path)?;
+    read_limited(&open_regular(path)?, path, limit)
+}
+
+/// What the open regular file `file` holds from where it stands, refused if more than `limit`
+/// bytes: a file whose size says so is refused before a byte is read, so that a large (or
+/// sparse) file cannot fill memory first; the read itself stops at the limit, for a file
+/// that grows meanwhile.
+fn read_limited(file: &File, path: &Path, limit: u64) -> Result<Vec<u8>> {
+    let too_large = || {
+        refused(
+            path,
+            format!("holds more than {limit} bytes, the most rotordrop reads from such a file"),
+        )
+    };
+    if file.metadata().map_err(io_error(path))?.len() > limit {
+        return Err(too_large());
+    }
     let mut bytes = Vec::new();
     file.take(limit.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(io_error(path))?;
     if bytes.len() as u64 > limit {
-        return Err(refused(
-            path,
-            format!("holds more than {limit} bytes, the most rotordrop reads from such a file"),
-        ));
+        return Err(too_large());
     }
     Ok(bytes)
 }
@@ -182,6 +195,21 @@ pub fn output_target(path: &Path) -> Result<PathBuf> {
         path,
         format!("more than {MAX_LINKS} symbolic links deep (a loop of links?)"),
     ))
+}
+
+/// Whether `a` and `b` both exist and are one file (same device and inode, through their
+/// links): two names, a symbolic link or a hard link of one file are the same file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(a), Ok(b)) => same_identity(&a, &b),
+        _ => false,
+    }
+}
+
+/// Whether two looks at files saw one file: the same device and inode.
+fn same_identity(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    a.dev() == b.dev() && a.ino() == b.ino()
 }
 
 /// Creates the directory `dir` and its parents, with a clear message when a part of it is a
@@ -266,18 +294,7 @@ impl Exclusive {
 
     /// Everything the file holds, refused if more than `limit` bytes.
     pub fn read_all(&mut self, limit: u64) -> Result<Vec<u8>> {
-        let mut bytes = Vec::new();
-        (&self.file)
-            .take(limit.saturating_add(1))
-            .read_to_end(&mut bytes)
-            .map_err(io_error(&self.path))?;
-        if bytes.len() as u64 > limit {
-            return Err(refused(
-                &self.path,
-                format!("holds more than {limit} bytes, the most rotordrop reads from such a file"),
-            ));
-        }
-        Ok(bytes)
+        read_limited(&self.file, &self.path, limit)
     }
 
     /// The open file and the lock that must be held while it is written.
@@ -338,11 +355,19 @@ impl Replacement {
         })
     }
 
-    /// Writes the new contents with `write` and puts them in place.
+    /// Writes the new contents with `write` and puts them in place, with the permissions of
+    /// the file they replace (a trace kept private stays private).
     pub fn commit(self, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
         let (temp, file) = create_beside(&self.target)?;
+        let kept = match &self._existing {
+            Some(old) => old
+                .metadata()
+                .and_then(|m| file.set_permissions(m.permissions())),
+            None => Ok(()),
+        };
         let mut out = BufWriter::new(file);
-        let written = write(&mut out)
+        let written = kept
+            .and_then(|()| write(&mut out))
             .and_then(|()| out.flush())
             .and_then(|()| out.get_ref().sync_all())
             .map_err(io_error(&temp))
@@ -436,6 +461,11 @@ mod tests {
         let err = read(&path, 10).unwrap_err();
         assert_eq!(err.exit_code(), 2);
         assert!(err.to_string().contains("more than 10 bytes"), "{err}");
+        // A sparse file far larger than memory is refused by its size, before it is read.
+        let sparse = dir.path().join("sparse");
+        File::create(&sparse).unwrap().set_len(1 << 40).unwrap();
+        let err = read(&sparse, RESULTS_LIMIT_BYTES).unwrap_err();
+        assert!(err.to_string().contains("more than"), "{err}");
     }
 
     #[test]
@@ -473,6 +503,19 @@ mod tests {
         std::fs::write(&partial, "keep me").unwrap();
         replace(&out, TRACE, |o| o.write_all(b"ours,2\n")).unwrap();
         assert_eq!(std::fs::read_to_string(&partial).unwrap(), "keep me");
+    }
+
+    #[test]
+    fn a_replaced_file_keeps_its_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("t.csv");
+        std::fs::write(&out, "ours,1\n").unwrap();
+        std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o600)).unwrap();
+        replace(&out, TRACE, |o| o.write_all(b"ours,2\n")).unwrap();
+        let mode = std::fs::metadata(&out).unwrap().permissions().mode();
+        assert_eq!(mode & 0o777, 0o600);
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "ours,2\n");
     }
 
     #[test]

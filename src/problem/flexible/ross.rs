@@ -16,10 +16,7 @@ const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", 
 
 /// The rotor in ROSS file `path`, without unbalances.
 pub(super) fn read(path: &Path) -> Result<FlexibleRotor> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::files::read_text(path, crate::files::PROBLEM_LIMIT_BYTES)?;
     let origin = path.display().to_string();
     let table: Table = text.parse().map_err(|e: toml::de::Error| {
         Error::invalid(
