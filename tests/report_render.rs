@@ -601,6 +601,23 @@ fn writing_leaves_no_temporary_files_even_when_it_fails() {
 }
 
 #[test]
+fn a_report_never_replaces_markdown_notes_of_the_same_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let notes = dir.path().join("report.md");
+    std::fs::write(&notes, "# My own notes\n").unwrap();
+    let err = write_report(&report("1"), dir.path()).unwrap_err();
+    assert!(
+        matches!(&err, Error::Refused { path, .. } if path.ends_with("report.md")),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&notes).unwrap(), "# My own notes\n");
+    // A report's own Markdown is replaced by the next report.
+    let own = tempfile::tempdir().unwrap();
+    write_report(&report("1"), own.path()).unwrap();
+    write_report(&report("2"), own.path()).unwrap();
+}
+
+#[test]
 fn unsafe_figure_ids_and_ragged_tables_are_refused() {
     let mut r = report("1");
     r.sections[0].figures[0].id = "../escape".into();

@@ -96,7 +96,11 @@ pub fn write_report(report: &Report, dir: &Path) -> crate::Result<()> {
 /// The report as Markdown, with figures referenced as `figures/<id>.svg`.
 pub fn render_markdown(report: &Report) -> crate::Result<String> {
     validate(report)?;
-    let mut md = format!("# {}\n", md_line(&report.title));
+    let mut md = format!(
+        "{}# {}\n",
+        MARKDOWN_KIND.begins_with,
+        md_line(&report.title)
+    );
     let mut n = 0;
     for s in &report.sections {
         let _ = write!(md, "\n## {}\n", md_line(&s.heading));
@@ -384,9 +388,11 @@ const HTML_KIND: files::Kind = files::Kind {
     name: "a rotordrop report page",
     begins_with: "<!DOCTYPE html>\n<html lang=\"en\">",
 };
+/// A report in Markdown begins with a comment that renderers hide: a title line alone (`# `)
+/// would let a report replace any Markdown notes of the same name.
 const MARKDOWN_KIND: files::Kind = files::Kind {
     name: "a rotordrop report in Markdown",
-    begins_with: "# ",
+    begins_with: "<!-- rotordrop report -->\n",
 };
 const SVG_KIND: files::Kind = files::Kind {
     name: "a rotordrop figure",
