@@ -9,7 +9,7 @@
 
 mod common;
 
-use std::os::unix::fs::FileTypeExt;
+use std::os::unix::fs::{FileTypeExt, MetadataExt};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -269,10 +269,29 @@ fn a_fifo_or_a_never_ending_device_as_problem_file_is_refused_at_once() {
         .success());
     let extends = dir.path().join("extends-fifo.toml");
     std::fs::write(&extends, "extends = \"p.toml\"\n").unwrap();
+    // A flexible rotor's ROSS file is read by the same rules.
+    let flexible =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ross/rotor-example.problem.toml");
+    let ross = |name: &str, file: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(
+            &path,
+            format!(
+                "extends = {:?}\n[flexible]\nross_file = {file:?}\n",
+                flexible.display().to_string()
+            ),
+        )
+        .unwrap();
+        path.display().to_string()
+    };
+    let ross_fifo = ross("ross-fifo.toml", "p.toml");
+    let ross_zero = ross("ross-zero.toml", "/dev/zero");
     for problem in [
         fifo.to_str().unwrap(),
         "/dev/zero",
         extends.to_str().unwrap(),
+        &ross_fifo,
+        &ross_zero,
     ] {
         let (code, stderr) = simulate_within(dir.path(), &[problem], Duration::from_secs(20));
         assert_eq!(code, Some(2), "{problem}: {stderr}");
@@ -399,4 +418,52 @@ fn two_simulations_tracing_one_file_leave_one_whole_trace() {
             "a torn line"
         );
     }
+}
+
+#[test]
+fn a_merge_onto_one_of_its_inputs_by_any_name_is_refused_before_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.to_str().unwrap();
+    let a = dir.path().join("a.csv");
+    let b = dir.path().join("b.csv");
+    complete(
+        dir.path(),
+        &["sweep", problem, "--shard", "1/2", "--out", "a.csv"],
+    );
+    complete(
+        dir.path(),
+        &["sweep", problem, "--shard", "2/2", "--out", "b.csv"],
+    );
+    std::os::unix::fs::symlink("a.csv", dir.path().join("link.csv")).unwrap();
+    std::fs::hard_link(&a, dir.path().join("hard.csv")).unwrap();
+    let before = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    for (inputs, out) in [
+        (["a.csv", "b.csv"], "a.csv"),
+        (["b.csv", "a.csv"], "link.csv"),
+        (["link.csv", "b.csv"], "a.csv"),
+        (["a.csv", "b.csv"], "hard.csv"),
+    ] {
+        let run = rotordrop(dir.path(), &["merge", inputs[0], inputs[1], "--out", out])
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{inputs:?} -> {out}: {stderr}");
+        assert!(stderr.contains("is the same file as the input"), "{stderr}");
+        assert_eq!(
+            (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap()),
+            before
+        );
+    }
+    assert!(std::fs::symlink_metadata(dir.path().join("link.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(
+        std::fs::metadata(dir.path().join("hard.csv"))
+            .unwrap()
+            .nlink()
+            == 2
+    );
 }

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::grid::Case;
 use super::store::{begin_table, read_parsed, write_table, CellCheck, StoredRow};
-use crate::{Error, Result};
+use crate::{files, Error, Result};
 
 /// What a merge found.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +63,21 @@ pub fn merge<P: AsRef<Path>>(
     expected_cases: Option<&[Case]>,
     check: Option<CellCheck>,
 ) -> Result<MergeSummary> {
+    // The output replaces what it names: were that an input, a merge that failed half-way
+    // (or a hard link broken by the rename) would lose the input's rows.
+    if let Some(input) = inputs
+        .iter()
+        .find(|input| files::same_file(input.as_ref(), output))
+    {
+        return Err(Error::Refused {
+            path: output.to_path_buf(),
+            reason: format!(
+                "is the same file as the input `{}` (by name or through a link): merge into a \
+                 new file, then rename it if it should take the input's place",
+                input.as_ref().display()
+            ),
+        });
+    }
     let output_file = begin_table(output)?;
     let tables = inputs
         .iter()
