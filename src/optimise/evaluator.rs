@@ -31,6 +31,12 @@ pub struct Progress {
 /// A progress callback.
 type ProgressFn<'a> = Box<dyn Fn(&Progress) + Send + Sync + 'a>;
 
+/// Whether the caller wants the run to stop, asked before each evaluation starts.
+type StopFn<'a> = Box<dyn Fn() -> bool + Send + Sync + 'a>;
+
+/// Why a logged point and its evaluation cannot have been written by this run, if they cannot.
+type ReplayCheck<'a, R> = Box<dyn Fn(&[f64], &Evaluation<R>) -> Option<String> + Send + Sync + 'a>;
+
 /// Cache key: the exact bit patterns of a point, so that only truly identical points are shared.
 type Key = Vec<u64>;
 
@@ -79,6 +85,8 @@ pub struct Evaluator<'a, F, R> {
     state: Mutex<State<R>>,
     log: Option<Mutex<EvaluationLog>>,
     progress: Option<ProgressFn<'a>>,
+    stop: Option<StopFn<'a>>,
+    replay_check: Option<ReplayCheck<'a, R>>,
 }
 
 impl<F, R> std::fmt::Debug for Evaluator<'_, F, R> {
@@ -109,6 +117,8 @@ where
             state: Mutex::new(State::default()),
             log: None,
             progress: None,
+            stop: None,
+            replay_check: None,
         }
     }
 
@@ -134,6 +144,17 @@ where
         self
     }
 
+    /// Sets what else a logged evaluation must satisfy to be replayed (its point inside the
+    /// search space, its record agreeing with its point and objective): `check` says why one
+    /// does not, and the log is refused at its line. Set it before [`Evaluator::with_log`].
+    pub fn with_replay_check(
+        mut self,
+        check: impl Fn(&[f64], &Evaluation<R>) -> Option<String> + Send + Sync + 'a,
+    ) -> Self {
+        self.replay_check = Some(Box::new(check));
+        self
+    }
+
     /// Appends every evaluation to the JSON Lines log at `path`, first loading the evaluations
     /// it already holds into the cache; `identity` names the problem and must match the log's.
     /// A logged objective below the least one, or a failure not at the penalty, is refused.
@@ -152,7 +173,9 @@ where
                     self.penalty
                 ))
             } else {
-                None
+                self.replay_check
+                    .as_ref()
+                    .and_then(|check| check(&entry.x, &entry.evaluation))
             };
             if let Some(why) = why {
                 return Err(Error::Parse {
@@ -186,6 +209,14 @@ where
     /// Calls `callback` after each batch: the caller's progress observer.
     pub fn with_progress(mut self, callback: impl Fn(&Progress) + Send + Sync + 'a) -> Self {
         self.progress = Some(Box::new(callback));
+        self
+    }
+
+    /// Asks `stop` before each evaluation starts: once it says so, no evaluation starts, those
+    /// under way are logged, and the batch ends with [`Error::Stopped`]. The log then holds
+    /// what a kill at that moment leaves, so a resumed run gives the uninterrupted result.
+    pub fn with_stop(mut self, stop: impl Fn() -> bool + Send + Sync + 'a) -> Self {
+        self.stop = Some(Box::new(stop));
         self
     }
 
@@ -245,21 +276,25 @@ where
         }
 
         // Each result is logged as soon as it exists, so a kill loses at most the running ones.
-        let results: Vec<(usize, Evaluation<R>, Result<()>)> = jobs
+        let results: Vec<Option<(usize, Evaluation<R>, Result<()>)>> = jobs
             .par_iter()
             .map(|&(slot, seq)| {
+                if self.stop.as_ref().is_some_and(|stop| stop()) {
+                    return None;
+                }
                 let x = distinct[slot].1;
                 let evaluation = self.sanitise((self.function)(x));
                 let logged = match &self.log {
                     Some(log) => lock(log).append(seq, x, &evaluation),
                     None => Ok(()),
                 };
-                (slot, evaluation, logged)
+                Some((slot, evaluation, logged))
             })
             .collect();
 
+        let stopped = results.iter().any(Option::is_none);
         let mut first_error = None;
-        for (slot, evaluation, logged) in results {
+        for (slot, evaluation, logged) in results.into_iter().flatten() {
             state.fresh += 1;
             let entry = Entry {
                 evaluation,
@@ -269,6 +304,14 @@ where
             if let Err(error) = logged {
                 first_error.get_or_insert(error);
             }
+        }
+        if let Some(error) = first_error {
+            return Err(error);
+        }
+        // What was evaluated is cached and logged; the history and the best wait for the
+        // whole batch, which the resumed run evaluates.
+        if stopped {
+            return Err(Error::Stopped);
         }
 
         for ((key, x), _) in distinct.iter().zip(&admitted).filter(|(_, &a)| a) {
@@ -301,9 +344,6 @@ where
             });
         }
 
-        if let Some(error) = first_error {
-            return Err(error);
-        }
         Ok(slots
             .iter()
             .map(|&slot| {
@@ -601,6 +641,49 @@ mod tests {
             (seen[1].requested, seen[1].fresh, seen[1].best),
             (2, 2, 1.0)
         );
+        Ok(())
+    }
+
+    #[test]
+    fn a_stop_starts_no_evaluation_and_the_resumed_log_is_the_uninterrupted_one() -> Result<()> {
+        let dir = tempfile::tempdir().unwrap();
+        let points: Vec<Vec<f64>> = (1..=8).map(|i| vec![f64::from(i)]).collect();
+        let full = dir.path().join("full.jsonl");
+        Evaluator::new(sphere)
+            .with_log(&full, "p")?
+            .evaluate_batch(&points)?;
+        // The caller asks to stop once two evaluations have started.
+        let stopped = dir.path().join("stopped.jsonl");
+        let started = AtomicUsize::new(0);
+        let evaluator = Evaluator::new(|x: &[f64]| {
+            started.fetch_add(1, Ordering::SeqCst);
+            sphere(x)
+        })
+        .with_log(&stopped, "p")?
+        .with_stop(|| started.load(Ordering::SeqCst) >= 2);
+        let err = evaluator.evaluate_batch(&points).unwrap_err();
+        assert!(matches!(err, Error::Stopped), "{err}");
+        let ran = started.load(Ordering::SeqCst);
+        assert!(ran < points.len(), "{ran} evaluations ran after the stop");
+        drop(evaluator);
+        let resumed = Evaluator::new(sphere).with_log(&stopped, "p")?;
+        let results = resumed.evaluate_batch(&points)?;
+        assert_eq!(resumed.fresh_evaluations(), points.len() - ran);
+        let again = Evaluator::new(sphere).evaluate_batch(&points)?;
+        let objectives = |r: &[Evaluation<serde_json::Value>]| -> Vec<u64> {
+            r.iter().map(|e| e.objective.to_bits()).collect()
+        };
+        assert_eq!(objectives(&results), objectives(&again));
+        let sorted = |path: &Path| {
+            let mut lines: Vec<String> = std::fs::read_to_string(path)
+                .unwrap()
+                .lines()
+                .map(str::to_string)
+                .collect();
+            lines.sort();
+            lines
+        };
+        assert_eq!(sorted(&stopped), sorted(&full));
         Ok(())
     }
 }

@@ -97,6 +97,18 @@ pub fn optimize_with(
         })?;
     }
     if let Some(seed) = overrides.seed {
+        // Nelder-Mead starts from a fixed simplex and draws nothing: a seed given for it alone
+        // would be accepted and change nothing.
+        if options.method == Method::NelderMead {
+            return Err(Error::invalid(
+                "--seed",
+                "optimise.seed",
+                seed,
+                "no seed with the method nelder-mead, which is deterministic and draws no \
+                 random numbers: leave --seed out, or choose --method pso or global-local, \
+                 whose swarm it seeds",
+            ));
+        }
         options.seed = seed;
     }
     if let Some(max_evals) = overrides.max_evals {
@@ -297,6 +309,9 @@ fn search(
     .with_penalty(penalty)?
     // The objective is a load ratio plus non-negative penalties.
     .with_least_objective(0.0)
+    .with_replay_check(|u, logged: &Evaluation<DesignEvaluation>| {
+        logged_disagreement(design, u, logged)
+    })
     .with_log(log, identity)?
     .with_progress(|p| {
         observer.observe(&Event::Evaluations {
@@ -304,7 +319,8 @@ fn search(
             budget,
             best: p.best,
         })
-    });
+    })
+    .with_stop(|| observer.should_stop());
     let dim = design.variable.len();
     let bounds = Bounds::new(vec![0.0; dim], vec![1.0; dim])?;
     let outcome = optimise(&evaluator, &bounds, options)?;
@@ -315,6 +331,39 @@ fn search(
         drops_simulated: drops.load(Ordering::Relaxed),
         outcome,
     })
+}
+
+/// Why a logged evaluation cannot be this study's: its point outside the unit cube of the
+/// design, or its record naming another design or objective than the line's own numbers, which
+/// the optimiser replays (the report shows the record).
+fn logged_disagreement(
+    design: &super::design::DesignSpace,
+    u: &[f64],
+    logged: &Evaluation<DesignEvaluation>,
+) -> Option<String> {
+    if u.len() != design.variable.len() || !u.iter().all(|v| (0.0..=1.0).contains(v)) {
+        return Some(format!(
+            "its point {u:?} is not in this design's space ({} variables, each scaled to 0..1)",
+            design.variable.len()
+        ));
+    }
+    let record = &logged.record;
+    let same_design = design.point(u).iter().all(|(key, value)| {
+        record
+            .design
+            .get(key)
+            .is_some_and(|v| v.to_bits() == value.to_bits())
+    }) && record.design.len() == u.len();
+    if !same_design {
+        return Some("its record's design differs from its point `x`".into());
+    }
+    if logged.failed.is_none() && record.value.objective.to_bits() != logged.objective.to_bits() {
+        return Some(format!(
+            "its record's objective {} differs from its objective",
+            record.value.objective
+        ));
+    }
+    None
 }
 
 /// The report of `best` with the run's counts.
