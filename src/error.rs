@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 #[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {}", path.display(), os_text(source))]
     Io {
         /// The file concerned.
         path: PathBuf,
@@ -30,7 +30,7 @@ pub enum Error {
         message: String,
     },
     /// A key holds a value outside what is allowed, or is not a known key.
-    #[error("{origin}: `{key}` = {value}: {allowed}")]
+    #[error("{origin}: `{}` = {}: {allowed}", shortened(key), shortened(value))]
     Invalid {
         /// The file (or option) the value came from.
         origin: String,
@@ -102,6 +102,30 @@ pub enum Error {
         /// What is wrong with it.
         message: String,
     },
+}
+
+/// What the operating system said, without its error number: "No such file or directory",
+/// not "No such file or directory (os error 2)".
+pub(crate) fn os_text(source: &std::io::Error) -> String {
+    let text = source.to_string();
+    match (source.raw_os_error(), text.rfind(" (os error ")) {
+        (Some(_), Some(at)) if text.ends_with(')') => text[..at].to_string(),
+        _ => text,
+    }
+}
+
+/// Longest key or value echoed whole in a message, in characters.
+const ECHO_CHARS: usize = 120;
+
+/// `text` as a message echoes it: whole if short, else its beginning and its length, so that a
+/// key or value of a megabyte cannot make a megabyte of message.
+fn shortened(text: &str) -> String {
+    let count = text.chars().count();
+    if count <= ECHO_CHARS {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(ECHO_CHARS / 2).collect();
+    format!("{head}... ({count} characters)")
 }
 
 impl Error {

@@ -474,3 +474,30 @@ fn results_files_that_cannot_be_used_are_bad_input() {
     );
     assert_eq!(std::fs::read_to_string(&notes).unwrap(), "my notes\n");
 }
+
+#[test]
+fn messages_name_models_as_files_write_them_without_os_numbers_or_megabytes() {
+    let two_plane = common::problem_path("two-plane.toml");
+    assert_input_error(
+        &["modes", two_plane.to_str().unwrap()],
+        &["`model.rotor` = \"two_plane\""],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let problem = dir.path().join("a.toml");
+    std::fs::write(&problem, "extends = \"missing.toml\"\n").unwrap();
+    let stderr = common::assert_input_failure(
+        &rotordrop(&["simulate", problem.to_str().unwrap()]),
+        "extends a missing file",
+        &["missing.toml", "No such file or directory"],
+    );
+    assert!(!stderr.contains("os error"), "{stderr}");
+    // A key of 100 000 characters is echoed by its beginning and its length.
+    let key = format!("rotor.{}=1", "k".repeat(100_000));
+    let paper = common::problem_path("paper.toml");
+    let stderr = common::assert_input_failure(
+        &rotordrop(&["simulate", paper.to_str().unwrap(), "--set", &key]),
+        "a huge --set key",
+        &["100006 characters"],
+    );
+    assert!(stderr.len() < 2000, "{} bytes of message", stderr.len());
+}

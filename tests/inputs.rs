@@ -929,3 +929,81 @@ fn an_optimiser_option_at_odds_with_the_file_blames_both() {
         assert!(!stderr.contains("--max-evals"), "{stderr}");
     }
 }
+
+#[test]
+fn a_seed_for_the_deterministic_nelder_mead_is_refused_as_doing_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let log = dir.path().join("log.jsonl");
+    let out = rotordrop_in(
+        dir.path(),
+        &[
+            "optimize",
+            problem.to_str().unwrap(),
+            "--method",
+            "nelder-mead",
+            "--seed",
+            "7",
+            "--log",
+            log.to_str().unwrap(),
+        ],
+    );
+    assert_input_failure(
+        &out,
+        "--seed with nelder-mead",
+        &["--seed", "optimise.seed", "deterministic"],
+    );
+    assert!(!log.exists(), "nothing is run");
+}
+
+#[test]
+fn a_logged_line_whose_record_or_point_the_run_cannot_have_written_is_refused_with_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let log = dir.path().join("log.jsonl");
+    let optimize = |log: &Path| {
+        rotordrop_in(
+            dir.path(),
+            &[
+                "optimize",
+                problem.to_str().unwrap(),
+                "--max-evals",
+                "3",
+                "--log",
+                log.to_str().unwrap(),
+            ],
+        )
+    };
+    assert!(optimize(&log).status.success());
+    let text = std::fs::read_to_string(&log).unwrap();
+    let bits = |v: f64| format!("{:016x}", v.to_bits());
+    let edits: [(&str, Box<dyn Fn(&mut serde_json::Value)>); 3] = [
+        (
+            "its record's design differs",
+            Box::new(|line| line["record"]["design"]["buffer.damping_n_s_per_m"] = 1.0.into()),
+        ),
+        (
+            "its record's objective",
+            Box::new(|line| line["record"]["value"]["objective"] = 0.5.into()),
+        ),
+        (
+            "not in this design's space",
+            Box::new(move |line| {
+                line["x"][0] = 1.5.into();
+                line["x_bits"][0] = bits(1.5).into();
+            }),
+        ),
+    ];
+    for (needle, edit) in edits {
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut line: serde_json::Value = serde_json::from_str(&lines[1]).unwrap();
+        edit(&mut line);
+        lines[1] = line.to_string();
+        let edited = dir.path().join("edited.jsonl");
+        let body = lines.join("\n") + "\n";
+        std::fs::write(&edited, &body).unwrap();
+        let stderr = assert_input_failure(&optimize(&edited), needle, &[needle, "edited.jsonl:2"]);
+        assert!(stderr.contains("cannot have been logged"), "{stderr}");
+        assert_eq!(std::fs::read_to_string(&edited).unwrap(), body);
+    }
+}

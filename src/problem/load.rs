@@ -599,7 +599,7 @@ fn read_table(path: &Path, sources: &mut Vec<(String, String)>) -> Result<Table>
     let found = match std::fs::metadata(&base_path) {
         Ok(meta) if meta.is_dir() => Err("a directory, not a file".to_string()),
         Ok(_) => Ok(()),
-        Err(e) => Err(e.to_string()),
+        Err(e) => Err(crate::error::os_text(&e)),
     };
     if let Err(why) = found {
         return Err(Error::invalid(

@@ -191,6 +191,17 @@ pub enum RotorKind {
     Flexible,
 }
 
+impl RotorKind {
+    /// The model's name as a problem file writes it (`model.rotor`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RotorKind::Planar => "planar",
+            RotorKind::TwoPlane => "two_plane",
+            RotorKind::Flexible => "flexible",
+        }
+    }
+}
+
 /// Model options: the paper's choices are the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

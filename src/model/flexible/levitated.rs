@@ -62,7 +62,7 @@ pub fn problem_sleeves(problem: &Problem) -> Result<Vec<PlaneSleeve>> {
         Error::invalid(
             "the problem",
             "model.rotor",
-            format!("{:?}", problem.model.rotor),
+            format!("{:?}", problem.model.rotor.name()),
             "\"flexible\"",
         )
     })?;

@@ -28,7 +28,7 @@ pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
         return Err(Error::invalid(
             "the problem",
             "model.rotor",
-            format!("{:?}", problem.model.rotor),
+            format!("{:?}", problem.model.rotor.name()),
             "\"flexible\": the modes are computed for the finite-element rotor; the rigid \
              rotors' whirl frequencies are in docs/model.md's closed forms",
         ));
