@@ -68,17 +68,45 @@ struct ProblemArgs {
     /// Override any problem key: `--set section.key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// Directory of results files that are not named explicitly.
-    #[arg(long, value_name = "DIR", default_value = "results")]
-    results: PathBuf,
+    /// Directory of results files that are not named explicitly [default: results].
+    #[arg(long, value_name = "DIR")]
+    results: Option<PathBuf>,
 }
+
+/// Where results files not named explicitly go when `--results` is not given.
+const RESULTS_DIR: &str = "results";
 
 impl ProblemArgs {
     /// The study `command` runs, refusing overrides of sections it does not read.
     fn study(&self, command: study::Command) -> Result<Study> {
         let mut study = Study::for_command(self.load()?, command)?;
-        study.results_dir = self.results.clone();
+        study.results_dir = self.results.clone().unwrap_or_else(|| RESULTS_DIR.into());
         Ok(study)
+    }
+
+    /// Refuses the options that `command`, which keeps no results and drops no rotor when it
+    /// is `modes`, would accept and ignore.
+    fn refuse_unread(&self, command: &str, drops: bool) -> Result<()> {
+        let unread = match (&self.results, self.duration) {
+            (Some(dir), _) => Some((
+                "--results",
+                dir.display().to_string(),
+                "keeps no results files",
+            )),
+            (None, Some(duration)) if !drops => {
+                Some(("--duration", duration.to_string(), "simulates no drop"))
+            }
+            _ => None,
+        };
+        match unread {
+            Some((option, value, why)) => Err(rotordrop::Error::invalid(
+                option,
+                option,
+                value,
+                format!("`{command}` {why}, so {option} would change nothing: leave it out"),
+            )),
+            None => Ok(()),
+        }
     }
 
     fn shorthands(&self) -> Shorthands {
@@ -113,6 +141,7 @@ struct SimulateArgs {
 }
 
 fn simulate(args: &SimulateArgs, out: &mut String) -> Result<()> {
+    args.problem.refuse_unread("simulate", true)?;
     let result = study::single_drop(&args.problem.load()?, args.trace.as_deref())?;
     if args.json {
         out.push_str(&format!(
@@ -138,6 +167,7 @@ struct ModesArgs {
 }
 
 fn modes(args: &ModesArgs, out: &mut String) -> Result<()> {
+    args.problem.refuse_unread("modes", false)?;
     let modes = rotordrop::model::flexible::problem_modes(&args.problem.load()?.resolve()?)?;
     if args.json {
         out.push_str(&format!(

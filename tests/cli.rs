@@ -501,3 +501,23 @@ fn messages_name_models_as_files_write_them_without_os_numbers_or_megabytes() {
     );
     assert!(stderr.len() < 2000, "{} bytes of message", stderr.len());
 }
+
+#[test]
+fn options_a_command_would_ignore_are_refused() {
+    let paper = common::problem_path("paper.toml");
+    assert_input_error(
+        &[
+            "simulate",
+            paper.to_str().unwrap(),
+            "--results",
+            "elsewhere",
+        ],
+        &["--results", "`simulate` keeps no results files"],
+    );
+    let flexible =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ross/rotor-example.problem.toml");
+    assert_input_error(
+        &["modes", flexible.to_str().unwrap(), "--duration", "5"],
+        &["--duration", "`modes` simulates no drop"],
+    );
+}

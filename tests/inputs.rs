@@ -977,7 +977,8 @@ fn a_logged_line_whose_record_or_point_the_run_cannot_have_written_is_refused_wi
     assert!(optimize(&log).status.success());
     let text = std::fs::read_to_string(&log).unwrap();
     let bits = |v: f64| format!("{:016x}", v.to_bits());
-    let edits: [(&str, Box<dyn Fn(&mut serde_json::Value)>); 3] = [
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let edits: [(&str, Edit); 3] = [
         (
             "its record's design differs",
             Box::new(|line| line["record"]["design"]["buffer.damping_n_s_per_m"] = 1.0.into()),

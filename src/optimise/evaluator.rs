@@ -34,6 +34,9 @@ type ProgressFn<'a> = Box<dyn Fn(&Progress) + Send + Sync + 'a>;
 /// Whether the caller wants the run to stop, asked before each evaluation starts.
 type StopFn<'a> = Box<dyn Fn() -> bool + Send + Sync + 'a>;
 
+/// An evaluation of a batch that ran: its slot, its result and whether its log line was written.
+type Finished<R> = (usize, Evaluation<R>, Result<()>);
+
 /// Why a logged point and its evaluation cannot have been written by this run, if they cannot.
 type ReplayCheck<'a, R> = Box<dyn Fn(&[f64], &Evaluation<R>) -> Option<String> + Send + Sync + 'a>;
 
@@ -276,7 +279,7 @@ where
         }
 
         // Each result is logged as soon as it exists, so a kill loses at most the running ones.
-        let results: Vec<Option<(usize, Evaluation<R>, Result<()>)>> = jobs
+        let results: Vec<Option<Finished<R>>> = jobs
             .par_iter()
             .map(|&(slot, seq)| {
                 if self.stop.as_ref().is_some_and(|stop| stop()) {
