@@ -168,7 +168,9 @@ struct ModesArgs {
 
 fn modes(args: &ModesArgs, out: &mut String) -> Result<()> {
     args.problem.refuse_unread("modes", false)?;
-    let modes = rotordrop::model::flexible::problem_modes(&args.problem.load()?.resolve()?)?;
+    let doc = args.problem.load()?;
+    study::refuse_overrides_modes_ignores(&doc)?;
+    let modes = rotordrop::model::flexible::problem_modes(&doc.resolve()?)?;
     if args.json {
         out.push_str(&format!(
             "{}\n",

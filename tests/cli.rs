@@ -520,4 +520,13 @@ fn options_a_command_would_ignore_are_refused() {
         &["modes", flexible.to_str().unwrap(), "--duration", "5"],
         &["--duration", "`modes` simulates no drop"],
     );
+    assert_input_error(
+        &[
+            "modes",
+            flexible.to_str().unwrap(),
+            "--set",
+            "simulation.duration_s=5",
+        ],
+        &["simulation.duration_s", "reads no [simulation]"],
+    );
 }

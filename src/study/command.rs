@@ -110,6 +110,26 @@ pub fn refuse_unread_overrides(doc: &ProblemDoc, command: Command) -> Result<()>
     Ok(())
 }
 
+/// Refuses an override that `modes` would ignore: it computes the natural frequencies of the
+/// machine alone, so a study section or `[simulation]` changes nothing it prints.
+pub fn refuse_overrides_modes_ignores(doc: &ProblemDoc) -> Result<()> {
+    for (key, origin) in doc.overridden() {
+        let section = key.split('.').next().unwrap_or(key);
+        if STUDY_SECTIONS.contains(&section) || section == "simulation" {
+            return Err(Error::invalid(
+                origin,
+                key,
+                doc.value_text(key),
+                format!(
+                    "`modes` computes the natural frequencies of the machine alone and reads no \
+                     [{section}], so this value would be ignored"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

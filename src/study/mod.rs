@@ -42,7 +42,7 @@ pub use analyses::sensitivity::{
 };
 pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS};
 pub use bearing::{bearing_check, dissipation, BearingRun, Dissipation, DISSIPATION_TERMS};
-pub use command::{refuse_unread_overrides, Command};
+pub use command::{refuse_overrides_modes_ignores, refuse_unread_overrides, Command};
 pub use design::{DesignSpace, Variable};
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
