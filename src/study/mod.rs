@@ -45,7 +45,7 @@ pub use bearing::{
     bearing_check, dissipation, passing_values, replay_plane, BearingRun, DecidingInput,
     Dissipation, Passing, PassingValue, SpinCriterion, DISSIPATION_TERMS,
 };
-pub use command::{refuse_unread_overrides, Command};
+pub use command::{refuse_overrides_modes_ignores, refuse_unread_overrides, Command};
 pub use design::{DesignSpace, Variable};
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
