@@ -551,7 +551,10 @@ fn pages_hold_every_figure_and_table_and_fetch_nothing() {
         let file =
             std::fs::read_to_string(dir.path().join("figures").join(format!("{}.svg", f.id)))
                 .unwrap();
-        assert_well_formed(&file);
+        let body = file
+            .strip_prefix("<!-- rotordrop figure -->\n")
+            .unwrap_or_else(|| panic!("figure {} does not begin with rotordrop's mark", f.id));
+        assert_well_formed(body);
     }
     assert!(html.contains("<td class=\"num\">5210</td>"));
     assert!(md.contains("| peak CB force | 5210 | N |"));
@@ -603,17 +606,31 @@ fn writing_leaves_no_temporary_files_even_when_it_fails() {
 }
 
 #[test]
-fn a_report_never_replaces_markdown_notes_of_the_same_name() {
-    let dir = tempfile::tempdir().unwrap();
-    let notes = dir.path().join("report.md");
-    std::fs::write(&notes, "# My own notes\n").unwrap();
-    let err = write_report(&report("1"), dir.path()).unwrap_err();
-    assert!(
-        matches!(&err, Error::Refused { path, .. } if path.ends_with("report.md")),
-        "{err}"
-    );
-    assert_eq!(std::fs::read_to_string(&notes).unwrap(), "# My own notes\n");
-    // A report's own Markdown is replaced by the next report.
+fn a_report_never_replaces_a_users_page_notes_or_drawing_of_the_same_name() {
+    // Each a file a user may well keep under a report's names: each must be left as it was.
+    for (name, text) in [
+        ("report.md", "# My own notes\n"),
+        (
+            "index.html",
+            "<!DOCTYPE html>\n<html lang=\"en\"><p>mine</p></html>\n",
+        ),
+        (
+            "figures/force-map.svg",
+            "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>\n",
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let mine = dir.path().join(name);
+        std::fs::create_dir_all(mine.parent().unwrap()).unwrap();
+        std::fs::write(&mine, text).unwrap();
+        let err = write_report(&report("1"), dir.path()).unwrap_err();
+        assert!(
+            matches!(&err, Error::Refused { path, .. } if path.ends_with(name)),
+            "{name}: {err}"
+        );
+        assert_eq!(std::fs::read_to_string(&mine).unwrap(), text, "{name}");
+    }
+    // A report's own files are replaced by the next report.
     let own = tempfile::tempdir().unwrap();
     write_report(&report("1"), own.path()).unwrap();
     write_report(&report("2"), own.path()).unwrap();

@@ -437,12 +437,20 @@ fn assert_bounded_drops_keep_their_verdicts(stiffness: &[f64], damping: &[f64]) 
         };
         let Some(stop) = bm.early_stop else {
             whole += 1;
-            // The wall time is the one figure that varies between runs.
+            // What the drop cost may differ, nothing it found: a bounded first run that ended
+            // within the accuracy guard's noise of its bound is re-run tighter by the guard,
+            // which then runs whole, and the cost adds both runs' steps.
             let cost_free = |m: &rotordrop::metrics::Metrics| {
                 let mut m = m.clone();
-                m.wall_time_s = 0.0;
+                let free = |m: &mut rotordrop::metrics::Metrics| {
+                    m.wall_time_s = 0.0;
+                    m.steps_accepted = 0;
+                    m.steps_rejected = 0;
+                    m.rhs_evaluations = 0;
+                };
+                free(&mut m);
                 for b in &mut m.bearings {
-                    b.metrics.wall_time_s = 0.0;
+                    free(&mut b.metrics);
                 }
                 m
             };

@@ -97,7 +97,7 @@ pub fn write_report(report: &Report, dir: &Path) -> crate::Result<()> {
         write_atomic(
             &figures_dir.join(format!("{}.svg", fig.id)),
             SVG_KIND,
-            svg_body(&fig.svg).as_bytes(),
+            format!("<!-- rotordrop figure -->\n{}", svg_body(&fig.svg)).as_bytes(),
         )?;
     }
     for data in data_files(report) {
@@ -179,9 +179,10 @@ pub fn render_html(report: &Report) -> crate::Result<String> {
     validate(report)?;
     let title = escape(&report.title);
     let mut h = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+        "{}<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{title}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>{title}</h1>\n"
+         <title>{title}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>{title}</h1>\n",
+        HTML_KIND.begins_with
     );
     if report.sections.len() > 1 {
         h.push_str("<nav><ol>");
@@ -471,9 +472,11 @@ fn md_cell(s: &str) -> String {
 
 /// The files of a report, each by what every such file begins with: only a report's own file
 /// is replaced by a report (`crate::files`).
+/// The page and its figures begin with a comment for the same reason: any HTML page or SVG
+/// drawing of the same name would otherwise pass for a report's own.
 const HTML_KIND: files::Kind = files::Kind {
     name: "a rotordrop report page",
-    begins_with: "<!DOCTYPE html>\n<html lang=\"en\">",
+    begins_with: "<!DOCTYPE html>\n<!-- rotordrop report -->\n",
 };
 /// A report in Markdown begins with a comment that renderers hide: a title line alone (`# `)
 /// would let a report replace any Markdown notes of the same name.
@@ -483,11 +486,11 @@ const MARKDOWN_KIND: files::Kind = files::Kind {
 };
 const CSV_KIND: files::Kind = files::Kind {
     name: "a rotordrop report's table of scenarios",
-    begins_with: "scenario,",
+    begins_with: "scenario,label,",
 };
 const SVG_KIND: files::Kind = files::Kind {
     name: "a rotordrop figure",
-    begins_with: "<svg",
+    begins_with: "<!-- rotordrop figure -->\n<svg",
 };
 
 /// Writes through a temporary file beside `path` and renames it into place, so readers never
