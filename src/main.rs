@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use rotordrop::command::Shorthands;
+use rotordrop::model::flexible;
 use rotordrop::problem::{label, ProblemDoc};
 use rotordrop::progress::{Event, Observer};
 use rotordrop::study::{self, OptimiseOverrides, Study};
@@ -171,7 +172,12 @@ fn modes(args: &ModesArgs, out: &mut String) -> Result<()> {
     args.problem.refuse_unread("modes", false)?;
     let doc = args.problem.load()?;
     study::refuse_overrides_modes_ignores(&doc)?;
-    let modes = rotordrop::model::flexible::problem_modes(&doc.resolve()?)?;
+    let problem = doc.resolve()?;
+    if problem.flexible.is_none() {
+        // Named here, where the file that sets the rotor is known.
+        return Err(doc.invalid("model.rotor", flexible::MODES_NEED_FLEXIBLE));
+    }
+    let modes = flexible::problem_modes(&problem)?;
     if args.json {
         out.push_str(&format!(
             "{}\n",

@@ -24,6 +24,14 @@ fn assert_input_error(args: &[&str], needles: &[&str]) {
 }
 
 #[test]
+fn modes_of_a_rigid_rotor_name_the_file_that_sets_it() {
+    assert_input_error(
+        &["modes", "problems/two-plane.toml"],
+        &["two-plane.toml", "model.rotor", "flexible"],
+    );
+}
+
+#[test]
 fn missing_problem_file_is_named() {
     assert_input_error(
         &["simulate", "no/such/problem.toml"],

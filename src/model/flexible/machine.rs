@@ -22,6 +22,10 @@ pub struct ProblemModes {
     pub system_modes: Vec<Mode>,
 }
 
+/// What `model.rotor` must be for `modes`, and where a rigid rotor's frequencies are instead.
+pub const MODES_NEED_FLEXIBLE: &str = "\"flexible\": the modes are computed for the \
+    finite-element rotor; the rigid rotors' whirl frequencies are in docs/model.md's closed forms";
+
 /// The modes of `problem`'s flexible rotor at its `rotor.speed_rpm`.
 pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
     let Some(machine) = &problem.flexible else {
@@ -29,8 +33,7 @@ pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
             "the problem",
             "model.rotor",
             format!("{:?}", problem.model.rotor.name()),
-            "\"flexible\": the modes are computed for the finite-element rotor; the rigid \
-             rotors' whirl frequencies are in docs/model.md's closed forms",
+            MODES_NEED_FLEXIBLE,
         ));
     };
     let spin = problem.spin_speed_rad_per_s();

@@ -11,7 +11,7 @@ pub mod reduction;
 
 pub use assembly::{Assembly, LinearSystem};
 pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
-pub use machine::{problem_modes, ProblemModes};
+pub use machine::{problem_modes, ProblemModes, MODES_NEED_FLEXIBLE};
 pub use modes::{damped_modes, Mode, Whirl};
 pub use reduction::{craig_bampton, Reduced};
 
