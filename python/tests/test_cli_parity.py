@@ -119,7 +119,7 @@ def test_optimize_gives_the_json_of_optimize(run_cli, small, tmp_path):
 
 
 def test_optimize_takes_the_method_option(small, tmp_path):
-    result = rotordrop.load(small).optimize(method="nelder-mead", seed=1, max_evals=6,
+    result = rotordrop.load(small).optimize(method="nelder-mead", max_evals=6,
                                             log=tmp_path / "nm.jsonl", progress=False)
     assert result["options"]["method"] == "nelder-mead"
     assert result["evaluations"] <= 6
