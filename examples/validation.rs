@@ -8,7 +8,7 @@
 //! ```
 //!
 //! `--timing` also measures the speed figures (wall times on this machine, never checked by
-//! the tests). `tests/validation_doc.rs` checks the committed document against the same code.
+//! the tests). `tests/integration/validation_doc.rs` checks the committed document against the same code.
 
 #[path = "../tests/common/measure.rs"]
 mod measure;

@@ -1,5 +1,5 @@
 //! The measured figures of every physics check, computed in one place: the tests in
-//! `tests/physics.rs` and `tests/paper.rs` assert on them, and the validation document is
+//! `tests/integration/physics.rs` and `tests/integration/paper.rs` assert on them, and the validation document is
 //! generated from them, so a documented number and its test cannot come from different code.
 //!
 //! It depends only on the `rotordrop` crate and std, so that it can be included by path from

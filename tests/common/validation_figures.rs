@@ -1,7 +1,7 @@
 //! The figures of `docs/validation.md`, computed afresh: the paper's `K_f` x `C_f` study and
 //! the optimisation by the `rotordrop` binary (its command line and results columns are its
 //! contract), the integrator's orders through `rotordrop::integrator`, and the physics checks.
-//! `examples/validation.rs` prints or writes them; `tests/validation_doc.rs` checks the
+//! `examples/validation.rs` prints or writes them; `tests/integration/validation_doc.rs` checks the
 //! committed document against them.
 
 use std::collections::BTreeMap;

@@ -1,7 +1,7 @@
 //! The paper's statements about its Figs. 5 and 6, and the convergence of a drop's peak
 //! force with the tolerance. The figures come from `common::measure`.
 
-mod common;
+use crate::common;
 
 use common::measure;
 use common::rel;

@@ -1,7 +1,7 @@
 //! Catcher-bearing survival figures of whole drops: the energy account closes, the nodes
 //! heat as the friction they take in says, the averaged spin-down follows the full one.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 use std::path::Path;

@@ -4,7 +4,7 @@
 //! and one writer per merged file. Each bad input exits with code 2 and a message naming the
 //! file, the key, the value and what is allowed, and writes nothing.
 
-mod common;
+use crate::common;
 
 use common::{assert_input_failure, rotordrop_in};
 

@@ -5,7 +5,7 @@
 //! machine `problems/two-plane.toml` closes over its whole spin-down; and its averaged
 //! spin-down follows the full dynamics of a shortened one.
 
-mod common;
+use crate::common;
 
 use common::measure::{crossing, problem, rel};
 use rotordrop::measure::{simulate, DropResult};

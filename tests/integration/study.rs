@@ -2,7 +2,7 @@
 //! optimisation and of a sweep, shards plus merge, failures as penalties, scenario
 //! aggregation, and the paper's study (the optimiser matches or beats its sweep grid).
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

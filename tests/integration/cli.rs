@@ -1,7 +1,7 @@
 //! The command line's contract: exit codes, messages that name the file, key and value, and
 //! the `simulate` outputs.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;

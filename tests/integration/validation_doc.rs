@@ -3,7 +3,7 @@
 //! number by number within the tolerance each block states, and the hand-written prose
 //! between the blocks states no figures of its own.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

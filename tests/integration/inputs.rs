@@ -3,7 +3,7 @@
 //! `--set` refuses what it cannot apply; a result outside the model's validity carries a
 //! warning; and one results file has one writer at a time.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

@@ -1,7 +1,7 @@
 //! The design report built from a real study: every figure the issue asks for, numbers that
 //! come from the results files, reuse of those files, and a page Chromium draws cleanly.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -6,7 +6,7 @@
 //! its heavier-loaded bearing by the lever rule; the per-plane trace and sweep columns; and
 //! the refusal of the combinations a two-plane rotor does not support.
 
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 use std::path::Path;

@@ -7,7 +7,7 @@
 //! the quarter left takes tens of milliseconds (measured: the sweep's 48 cases take about 0.5
 //! s, the optimisation's 30 designs about 0.4 s, each on two loaded cores).
 
-mod common;
+use crate::common;
 
 use std::os::unix::fs::{FileTypeExt, MetadataExt};
 use std::path::Path;

@@ -1,6 +1,6 @@
 //! Properties that must hold for any admissible input, checked on random ones.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Complex, SVector, Vector2};
 use std::cell::RefCell;

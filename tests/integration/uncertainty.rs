@@ -3,7 +3,7 @@
 //! resume after an interruption, split into shards that merge, and do not depend on the
 //! number of threads. Every run has a temp dir as current directory.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Output};

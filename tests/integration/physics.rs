@@ -2,7 +2,7 @@
 //! laws, symmetry and the catcher bearing's Hertz stiffness. The figures come from
 //! `common::measure`, which the validation document is generated from.
 
-mod common;
+use crate::common;
 
 use common::measure;
 use common::rel;

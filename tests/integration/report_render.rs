@@ -2,7 +2,7 @@
 //! the data's labels and numbers, pages that hold every figure and fetch nothing, and a real
 //! browser that draws the page without complaint.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

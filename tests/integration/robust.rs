@@ -2,7 +2,7 @@
 //! against dense scans, a tolerance box that fails where its centre holds, the same numbers
 //! on one thread and two, and every bad range or tolerance refused with exit code 2.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -354,7 +354,7 @@ fn bad_ranges_and_tolerances_are_refused_naming_file_key_value_and_rule() {
 }
 
 /// The "done when" check, run by hand after the README's first command (whose optimisation
-/// log it replays; `cargo test --test robust -- --ignored --nocapture`): the robust optimum of
+/// log it replays; `cargo test --test integration robust:: -- --ignored --nocapture`): the robust optimum of
 /// the bundled problem against the best robustly feasible point of a 7 x 6 grid around the
 /// feasible region (K_f 4e5-2e6 log, C_f 500-3000), every grid point evaluated over its box
 /// and both ranges as the optimiser verifies a design.

@@ -3,7 +3,7 @@
 //! key, the value and what is allowed; `optimize --json` and a resumed `sweep` print what they
 //! promise. Every run has a temp dir as current directory, so nothing lands in the repository.
 
-mod common;
+use crate::common;
 
 use common::{assert_input_failure, rotordrop_in};
 
