@@ -339,7 +339,7 @@ fn axial_angular_momentum_changes_by_the_friction_and_drag_torques() {
         let obs = model.evaluate(y).1;
         (0..2)
             .map(|k| {
-                let plane = &model.planes[k];
+                let plane = &model.planes.planes[k];
                 obs[k].friction_force * (plane.r_b - plane.r_s)
                     - plane.drag.torque(obs[k].race_force, y[idx::RACE_SPIN[k]])
             })
