@@ -5,18 +5,18 @@
 use crate::metrics::{
     Accumulator, BearingMetrics, LossBounds, Metrics, ValidityWarning, WarningKind,
 };
+use crate::model::flexible::LevitatedFlexible;
 use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
 use crate::model::{idx, DropModel, State, N};
-use crate::problem::{
-    compact_number, AccuracyGuard, BufferKind, Problem, ProblemDoc, TwoPlane, Until,
-};
+use crate::problem::{compact_number, AccuracyGuard, BufferKind, Problem, ProblemDoc, Until};
 use crate::simulation::{
     initial_state, integrate_drop, Integration, Sample, DIVERGED_PENETRATION_CLEARANCES,
 };
 use crate::Result;
 
+mod flexible;
 pub mod spindown;
 mod two_plane;
 
@@ -72,16 +72,17 @@ pub fn simulate_bounded(
         loss.and_then(|l| l.get(k).copied())
             .unwrap_or(LossBounds::NONE)
     };
-    if problem.flexible.is_some() {
-        return Err(crate::Error::invalid(
-            "the problem",
-            "model.rotor",
-            "\"flexible\"",
-            FLEXIBLE_DROP_REFUSED,
-        ));
+    let loss_on_planes = [bound(0), bound(1)];
+    if let Some(machine) = &problem.flexible {
+        let planes = [0, 1].map(|k| machine.plane_problem(problem, k));
+        let rotor = flexible::Reduced::new(problem, machine)?;
+        let spun = two_plane::Spun::new(problem, planes, rotor);
+        return simulate_on_planes(problem, spun, record_trace, loss_on_planes);
     }
     if let Some(machine) = &problem.two_plane {
-        return simulate_two_plane(problem, machine, record_trace, [bound(0), bound(1)]);
+        let planes = [0, 1].map(|k| machine.plane_problem(problem, k));
+        let spun = two_plane::Spun::new(problem, planes, two_plane::Rigid::new(problem, machine));
+        return simulate_on_planes(problem, spun, record_trace, loss_on_planes);
     }
     let steady = SteadyState::of(problem);
     planar_drop(
@@ -99,11 +100,6 @@ pub fn simulate_bounded(
 /// orbit that only touches is a design's fault, judged by the `pre_drop_contact` constraint,
 /// not an input error.
 pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
-    // Every command that drops a rotor checks its levitation first, so that is where a rotor
-    // whose drop is not modelled is refused.
-    if problem.flexible.is_some() {
-        return Err(doc.invalid("model.rotor", FLEXIBLE_DROP_REFUSED));
-    }
     // (plane, the rotor's static sag, its sag and orbit, its travel to the catcher bearing,
     // the key of that travel's first clearance) at every bearing plane.
     let mut gaps: Vec<(String, f64, f64, f64, String)> = Vec::new();
@@ -111,8 +107,22 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
         BufferKind::Elastic => plane.sleeve.race_clearance_m + plane.buffer.rotor_clearance_m,
         BufferKind::None => plane.sleeve.race_clearance_m,
     };
-    match &problem.two_plane {
-        None => {
+    match (&problem.two_plane, &problem.flexible) {
+        (None, Some(machine)) => {
+            let steady = LevitatedFlexible::of(problem)?.steady_state()?;
+            for (k, name) in ["a", "b"].into_iter().enumerate() {
+                let plane = machine.plane_problem(problem, k);
+                let sag = steady.rotor_at(k).sag.norm();
+                gaps.push((
+                    format!("bearing plane {name}: "),
+                    sag,
+                    sag + steady.rotor_at(k).radius(),
+                    travel(&plane),
+                    format!("flexible.{name}.sleeve.race_clearance_m"),
+                ));
+            }
+        }
+        (None, None) => {
             let steady = SteadyState::of(problem);
             gaps.push((
                 String::new(),
@@ -122,7 +132,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                 "sleeve.race_clearance_m".into(),
             ));
         }
-        Some(machine) => {
+        (Some(machine), _) => {
             let steady = LevitatedTwoPlane::new(machine, &problem.model).steady_state();
             for (k, name) in ["a", "b"].into_iter().enumerate() {
                 let plane = machine.plane_problem(problem, k);
@@ -139,6 +149,8 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     }
     let holding = if problem.two_plane.is_some() {
         "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m"
+    } else if problem.flexible.is_some() {
+        "the shaft, discs and AMBs of [flexible]"
     } else {
         "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m"
     };
@@ -167,9 +179,10 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
         };
         // What holds the rotor up, and the clearance: the one changed last is blamed.
         let mut keys = vec![key.as_str(), "rotor.mass_kg", "amb.stiffness_n_per_m"];
-        match problem.two_plane {
-            None => keys.push("sleeve.mass_kg"),
-            Some(_) => keys.extend([
+        match (&problem.two_plane, &problem.flexible) {
+            (None, Some(_)) => keys.extend(["flexible.amb", "flexible.ross_file"]),
+            (None, None) => keys.push("sleeve.mass_kg"),
+            (Some(_), _) => keys.extend([
                 "two_plane.a.amb_position_m",
                 "two_plane.b.amb_position_m",
                 "two_plane.a.amb.stiffness_n_per_m",
@@ -181,11 +194,6 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     }
     Ok(())
 }
-
-/// Why a flexible rotor is not dropped: its modes are computed, its drop is not modelled.
-pub const FLEXIBLE_DROP_REFUSED: &str =
-    "the drop of a flexible rotor is not modelled yet: `rotordrop modes` computes its natural \
-     frequencies; drops, sweeps, optimisations and reports take `planar` or `two_plane`";
 
 /// Simulates the drop phase of the planar rotor of `problem` from an arbitrary state `y0`
 /// (for checks that start elsewhere than the levitated orbit), as [`simulate`] does; the
@@ -238,22 +246,32 @@ fn planar_drop(
     })
 }
 
-/// The two-plane drop of `problem`, the rotor `machine`, with the accuracy guard, and its
-/// spin-down with `simulation.until = "rest"`.
-fn simulate_two_plane(
+/// The drop of `problem`'s rotor on two bearing planes, `rotor` with the planar machines its
+/// planes stand for, with the accuracy guard, and its spin-down with
+/// `simulation.until = "rest"`.
+fn simulate_on_planes<const M: usize, T: two_plane::OnPlanes<M>>(
     problem: &Problem,
-    machine: &TwoPlane,
+    rotor: two_plane::Spun<'_, T>,
     record_trace: bool,
     loss: [LossBounds; 2],
 ) -> Result<DropResult> {
     let (run, scale) = guarded(
-        |scale| two_plane::measured(problem, machine, None, None, record_trace, scale, loss),
+        |scale| {
+            rotor.rotor().measured(
+                problem,
+                rotor.planes(),
+                None,
+                None,
+                record_trace,
+                scale,
+                loss,
+            )
+        },
         |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
     if problem.simulation.until == Until::Rest && run.metrics.early_stop.is_none() {
         let mut planes = run.plane_metrics();
-        let rotor = two_plane::Spun::new(problem, machine);
         let spin = spindown::spin_down(
             &rotor,
             problem,

@@ -307,14 +307,14 @@ pub struct JudgedPlane<'p, 'm> {
 /// themselves, or each plane of a two-plane rotor with its own machine
 /// (`TwoPlane::plane_problem`) and figures.
 pub fn bearing_planes<'p, 'm>(problem: &'p Problem, m: &'m Metrics) -> Vec<JudgedPlane<'p, 'm>> {
-    match &problem.two_plane {
-        Some(machine) if m.bearings.len() == 2 => m
+    match problem.plane_problems() {
+        Some(planes) if m.bearings.len() == 2 => m
             .bearings
             .iter()
-            .enumerate()
-            .map(|(k, b)| JudgedPlane {
+            .zip(planes)
+            .map(|(b, plane)| JudgedPlane {
                 name: Some(b.plane.as_str()),
-                machine: Cow::Owned(machine.plane_problem(problem, k)),
+                machine: Cow::Owned(plane),
                 metrics: &b.metrics,
             })
             .collect(),
@@ -919,19 +919,21 @@ impl StepObserver for Accumulator {
 
 /// A short human-readable table of a drop's metrics, with units.
 pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
-    let Some(machine) = problem.two_plane.as_ref().filter(|_| m.bearings.len() == 2) else {
+    let (Some(planes), Some(layout)) = (problem.plane_problems(), problem.plane_layout()) else {
         return table(problem, m, "drop");
     };
+    if m.bearings.len() != 2 {
+        return table(problem, m, "drop");
+    }
     let mut out = table(problem, m, "worst over the bearings of the drop");
-    for (k, b) in m.bearings.iter().enumerate() {
-        let plane = machine.planes()[k];
+    for ((b, plane), (position, _)) in m.bearings.iter().zip(planes).zip(layout) {
         out.push_str(&table(
-            &machine.plane_problem(problem, k),
+            &plane,
             &b.metrics,
             &format!(
                 "bearing {} (catcher bearing at {} m), drop",
                 b.plane.to_uppercase(),
-                crate::problem::compact_number(plane.cb_position_m)
+                crate::problem::compact_number(position)
             ),
         ));
     }
@@ -942,9 +944,9 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
 /// `two_plane`, of the worst over its bearings), under the heading `title`.
 fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
     let yes_no = |b: bool| if b { "YES" } else { "no" };
-    let buffer = match problem.two_plane {
-        Some(_) => "per bearing below".into(),
-        None => match problem.model.buffer {
+    let buffer = match problem.on_two_planes() {
+        true => "per bearing below".into(),
+        false => match problem.model.buffer {
             crate::problem::BufferKind::Elastic => format!(
                 "{} / {}",
                 label::value_of(BUFFER_STIFFNESS, problem.buffer.stiffness_n_per_m),

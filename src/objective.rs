@@ -411,8 +411,8 @@ impl ObjectiveSpec {
     /// figures only worsens as the drop goes on, so a drop past one can end there: the branch
     /// and bound of a design study whose best design so far has objective `bound`.
     pub fn loss_bounds(&self, problem: &Problem, bound: f64) -> Vec<LossBounds> {
-        let planes: Vec<Problem> = match &problem.two_plane {
-            Some(machine) => (0..2).map(|k| machine.plane_problem(problem, k)).collect(),
+        let planes: Vec<Problem> = match problem.plane_problems() {
+            Some(planes) => planes.into(),
             None => vec![problem.clone()],
         };
         let hard = |mode: Mode| mode == Mode::Hard && bound < self.infeasible_penalty;

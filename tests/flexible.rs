@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use rotordrop::model::flexible::{problem_modes, Mode, Whirl};
-use rotordrop::problem::ProblemDoc;
+use rotordrop::model::flexible::{problem_modes, FlexibleDropModel, Mode, Whirl};
+use rotordrop::problem::{Problem, ProblemDoc};
 use rotordrop::Error;
 
 fn data(name: &str) -> PathBuf {
@@ -245,24 +245,6 @@ fn bad_flexible_inputs_are_refused_with_their_keys() {
 }
 
 #[test]
-fn a_flexible_rotor_is_not_dropped_until_its_drop_is_modelled() {
-    let doc = ProblemDoc::load(&data("rotor-example.problem.toml")).unwrap();
-    let problem = doc.resolve().unwrap();
-    match rotordrop::measure::simulate(&problem, false) {
-        Err(Error::Invalid { key, allowed, .. }) => {
-            assert_eq!(key, "model.rotor");
-            assert!(allowed.contains("modes"), "{allowed}");
-        }
-        other => panic!("expected a refusal, got {other:?}"),
-    }
-    match rotordrop::study::Study::from_doc(doc) {
-        Err(Error::Invalid { key, .. }) => assert_eq!(key, "model.rotor"),
-        Err(other) => panic!("expected a refusal, got {other:?}"),
-        Ok(_) => panic!("expected a refusal"),
-    }
-}
-
-#[test]
 fn a_light_sleeve_on_a_soft_buffer_adds_its_own_oscillator_and_leaves_the_rotor_modes() {
     // 1e-6 kg on 1 N/m: sqrt(K_f / m_s) = 1000 rad/s at each plane, a forward and a
     // backward circle each, far too light and soft to move the 65 kg rotor on its AMBs.
@@ -403,4 +385,183 @@ fn an_overdamped_sleeve_on_its_buffer_adds_no_mode_at_any_speed() {
             assert!(mode.damping_ratio < 0.99, "{rpm} rpm: {mode:?}");
         }
     }
+}
+
+/// A shaft of steel (211 GPa, 81.2 GPa, 7810 kg/m^3) with its moduli times `stiffer`, its
+/// density times `lighter` and diameter `diameter_m`.
+struct Shaft {
+    stiffer: f64,
+    lighter: f64,
+    diameter_m: f64,
+    elements: usize,
+}
+
+/// The shaft of [`two_plane_and_its_twin`] for the stiff-shaft limit.
+const STIFF: Shaft = Shaft {
+    stiffer: 1e6,
+    lighter: 1e-12,
+    diameter_m: 0.08,
+    elements: 1,
+};
+
+/// `problems/two-plane.toml` with `sets`, and its rotor as a flexible one: a disc with the
+/// rigid rotor's mass and inertias at its mass centre on `shaft`, each length between the
+/// catcher bearings, the AMBs and the mass centre cut into `shaft.elements`, the static
+/// unbalance at the disc (the couple unbalance, which a point unbalance does not make, set
+/// to 0 in both).
+fn two_plane_and_its_twin(sets: &[&str], shaft: &Shaft) -> (Problem, Problem) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/two-plane.toml");
+    let mut doc = ProblemDoc::load(&path).unwrap();
+    doc.set_assignment("two_plane.couple_unbalance_rad = 0.0")
+        .unwrap();
+    for set in sets {
+        doc.set_assignment(set).unwrap();
+    }
+    let rigid = doc.resolve().unwrap();
+    let machine = rigid.two_plane.as_ref().unwrap();
+    let rotor = &machine.rotor;
+    let [a, b] = machine.planes();
+    let z = [
+        a.cb_position_m,
+        a.amb.position_m,
+        rotor.mass_centre_m,
+        b.amb.position_m,
+        b.cb_position_m,
+    ];
+    let mut table = doc.table().clone();
+    for section in [
+        "two_plane",
+        "design",
+        "sweep",
+        "report",
+        "scenarios",
+        "optimise",
+    ] {
+        table.remove(section);
+    }
+    let mut text = toml::to_string(&table).unwrap();
+    text = text.replace("rotor = \"two_plane\"", "rotor = \"flexible\"");
+    text.push_str(&format!(
+        "[flexible.material]\nyoungs_modulus_pa = {:e}\nshear_modulus_pa = {:e}\n\
+         density_kg_per_m3 = {:e}\n",
+        211e9 * shaft.stiffer,
+        81.2e9 * shaft.stiffer,
+        7810.0 * shaft.lighter
+    ));
+    for w in z.windows(2) {
+        text.push_str(&format!(
+            "[[flexible.shaft]]\nlength_m = {}\nouter_diameter_m = {}\nelements = {}\n",
+            w[1] - w[0],
+            shaft.diameter_m,
+            shaft.elements
+        ));
+    }
+    let node = |i: usize| i * shaft.elements;
+    text.push_str(&format!(
+        "[[flexible.disc]]\nnode = {}\nmass_kg = {}\ndiametral_inertia_kg_m2 = {}\n\
+         polar_inertia_kg_m2 = {}\n",
+        node(2),
+        rotor.mass_kg,
+        rotor.transverse_inertia_kg_m2,
+        rotor.polar_inertia_kg_m2
+    ));
+    text.push_str(&format!(
+        "[[flexible.unbalance]]\nnode = {}\nmagnitude_kg_m = {}\nphase_deg = {}\n",
+        node(2),
+        rotor.mass_kg * rotor.eccentricity_m,
+        rotor.eccentricity_phase_deg
+    ));
+    for (i, plane) in [(1, a), (3, b)] {
+        text.push_str(&format!(
+            "[[flexible.amb]]\nnode = {}\nstiffness_xx_n_per_m = {}\n\
+             damping_xx_n_s_per_m = {}\n",
+            node(i),
+            plane.amb.stiffness_n_per_m,
+            plane.amb.damping_n_s_per_m
+        ));
+    }
+    for (name, i, plane) in [("a", 0, a), ("b", 4, b)] {
+        text.push_str(&format!(
+            "[flexible.{name}]\nnode = {}\n[flexible.{name}.buffer]\n\
+             stiffness_n_per_m = {}\ndamping_n_s_per_m = {}\n",
+            node(i),
+            plane.buffer.stiffness_n_per_m,
+            plane.buffer.damping_n_s_per_m
+        ));
+    }
+    let flexible = ProblemDoc::from_text(&text, "stiff twin")
+        .unwrap()
+        .resolve()
+        .unwrap();
+    (rigid, flexible)
+}
+
+#[test]
+fn a_stiff_flexible_rotor_drops_as_the_two_plane_rigid_rotor() {
+    // No fixed-interface mode of the stiff shaft lies below the cutoff, so the reduced rotor
+    // is its catcher-bearing nodes' static shapes: the rigid body, whose drop the two-plane
+    // model integrates in closed form. Each bearing's peaks within 0.5 % and its whirl class
+    // alike, at a speed where the drop whirls forward and at one where the rotor rubs.
+    for rpm in ["20000", "8000"] {
+        let speed = format!("rotor.speed_rpm = {rpm}");
+        let sets = [speed.as_str(), "simulation.duration_s = 0.03"];
+        let (rigid, flexible) = two_plane_and_its_twin(&sets, &STIFF);
+        let ours = rotordrop::measure::simulate(&flexible, false)
+            .unwrap()
+            .metrics;
+        let theirs = rotordrop::measure::simulate(&rigid, false).unwrap().metrics;
+        assert_eq!(ours.bearings.len(), 2);
+        for (o, t) in ours.bearings.iter().zip(&theirs.bearings) {
+            assert_eq!(o.plane, t.plane);
+            let (o, t) = (&o.metrics, &t.metrics);
+            for (name, a, b) in [
+                ("peak", o.peak_contact_force_n, t.peak_contact_force_n),
+                ("first impact", o.first_impact_peak_n, t.first_impact_peak_n),
+                (
+                    "rotor-sleeve",
+                    o.peak_rotor_sleeve_force_n,
+                    t.peak_rotor_sleeve_force_n,
+                ),
+            ] {
+                eprintln!("{rpm} rpm, {name}: {a} N against {b} N");
+                assert!(
+                    (a - b).abs() <= 5e-3 * b.max(1.0),
+                    "{rpm} rpm, {name}: {a} N against {b} N"
+                );
+            }
+            assert_eq!(o.whirl_class, t.whirl_class, "{rpm} rpm");
+        }
+    }
+}
+
+#[test]
+fn a_flexible_drop_closes_its_energy_account() {
+    // problems/two-plane.toml's rotor on a slender steel shaft, its bending modes retained:
+    // energy in (the drop's mechanical energy, the unbalance's work) against energy out (the
+    // end's mechanical energy, friction, damping, drag) over the drop.
+    let shaft = Shaft {
+        stiffer: 1.0,
+        lighter: 1.0,
+        diameter_m: 0.04,
+        elements: 2,
+    };
+    let (_, problem) = two_plane_and_its_twin(&["simulation.duration_s = 0.02"], &shaft);
+    let model = FlexibleDropModel::new(&problem, problem.flexible.as_ref().unwrap()).unwrap();
+    assert!(model.retained_modes() >= 4, "{}", model.retained_modes());
+    let metrics = rotordrop::measure::simulate(&problem, false)
+        .unwrap()
+        .metrics;
+    let energy = &metrics.energy;
+    let dissipated = energy.friction_j
+        + energy.contact_damping_j
+        + energy.buffer_damping_j
+        + energy.drag_j
+        + energy.support_damping_j
+        + energy.brake_j;
+    eprintln!("{energy:?}");
+    assert!(dissipated > 1.0, "{energy:?}");
+    assert!(
+        energy.balance_error_j.abs() < 1e-4 * dissipated,
+        "{energy:?}"
+    );
 }

@@ -16,7 +16,8 @@ mod two_plane;
 mod validate;
 
 pub use flexible::{
-    BeamEffects, Disc, Flexible, FlexiblePlane, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement,
+    BeamEffects, Disc, Flexible, FlexiblePlane, FlexibleRotor, NodeAmb, NodeUnbalance,
+    ShaftElement, DEFAULT_DROP_CUTOFF_HZ,
 };
 pub use load::{
     compact_number, is_buffer_key, is_machine_key, ProblemDoc, MACHINE_SECTIONS, NO_BUFFER_IGNORES,

@@ -6,6 +6,7 @@ use nalgebra::SVector;
 use super::DropSystem;
 use crate::integrator::OdeSystem;
 use crate::model::energy::Powers;
+use crate::model::flexible::drop::{self as flexible, FlexibleDropModel};
 use crate::model::levitated::LevitatedSystem;
 use crate::model::two_plane::{self, TwoPlaneModel};
 use crate::model::{DropModel, Observables, State, StateKind, N};
@@ -75,6 +76,42 @@ impl DropSystem<{ two_plane::N }, 2> for TwoPlaneModel {
         obs: &[Observables; 2],
     ) -> [Powers; 2] {
         TwoPlaneModel::powers(self, y, dy, obs)
+    }
+}
+
+impl OdeSystem<{ flexible::N }> for FlexibleDropModel {
+    #[inline]
+    fn rhs(&self, _t: f64, y: &flexible::State) -> flexible::State {
+        self.derivative(y)
+    }
+}
+
+impl DropSystem<{ flexible::N }, 2> for FlexibleDropModel {
+    #[inline]
+    fn forces(&self, y: &flexible::State) -> (flexible::State, [Observables; 2]) {
+        self.evaluate(y)
+    }
+
+    #[inline]
+    fn plane_state(&self, y: &flexible::State, k: usize) -> State {
+        FlexibleDropModel::plane_state(self, y, k)
+    }
+
+    fn mechanical_energy(&self, y: &flexible::State) -> f64 {
+        FlexibleDropModel::mechanical_energy(self, y)
+    }
+
+    fn state_kind(i: usize) -> StateKind {
+        flexible::state_kind(i)
+    }
+
+    fn powers(
+        &self,
+        y: &flexible::State,
+        dy: &flexible::State,
+        obs: &[Observables; 2],
+    ) -> [Powers; 2] {
+        FlexibleDropModel::powers(self, y, dy, obs)
     }
 }
 

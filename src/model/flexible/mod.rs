@@ -4,12 +4,14 @@
 
 pub mod assembly;
 pub mod beam;
+pub mod drop;
 pub mod levitated;
 pub mod machine;
 pub mod modes;
 pub mod reduction;
 
 pub use assembly::{Assembly, LinearSystem};
+pub use drop::FlexibleDropModel;
 pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
 pub use machine::{problem_modes, ProblemModes, MODES_NEED_FLEXIBLE};
 pub use modes::{damped_modes, Mode, Whirl};

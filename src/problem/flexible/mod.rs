@@ -4,6 +4,7 @@
 //! `[flexible.b]` at nodes, whose sleeve, buffer, catcher bearing and contact are the shared
 //! sections with each plane's own values merged over them key by key, as `[two_plane.a]`'s.
 
+mod planes;
 mod ross;
 mod rotor;
 
@@ -19,6 +20,11 @@ use crate::{Error, Result};
 /// The name of the section that makes a problem flexible.
 pub(super) const SECTION: &str = "flexible";
 
+/// `flexible.drop_cutoff_hz` when not given (Hz): the retained modes' convergence in
+/// docs/validation.md ("Flexible rotor") puts the catcher-bearing peaks within 0.1 % there
+/// for the bundled flexible machines.
+pub const DEFAULT_DROP_CUTOFF_HZ: f64 = 2000.0;
+
 /// The shared sections a catcher-bearing plane may override with its own values.
 const PLANE_SECTIONS: [&str; 4] = ["sleeve", "buffer", "catcher_bearing", "contact"];
 
@@ -30,6 +36,10 @@ struct Section {
     /// inline shaft, discs and AMBs.
     #[serde(default)]
     ross_file: Option<String>,
+    /// The drop's reduction cutoff (Hz): the fixed-interface modes below it are retained
+    /// ([`DEFAULT_DROP_CUTOFF_HZ`] when not given).
+    #[serde(default)]
+    drop_cutoff_hz: Option<f64>,
     /// The material of every shaft section that names none of its own.
     #[serde(default)]
     material: Option<Material>,
@@ -175,6 +185,10 @@ pub struct Flexible {
     pub a: FlexiblePlane,
     /// Catcher-bearing plane B.
     pub b: FlexiblePlane,
+    /// The drop's reduction cutoff (Hz): the free rotor's fixed-interface modes (the
+    /// catcher-bearing nodes held) below it are retained, with the static shapes of those
+    /// nodes (docs/model.md, "Flexible rotor", "Drop").
+    pub drop_cutoff_hz: f64,
 }
 
 impl Flexible {
@@ -254,7 +268,19 @@ impl ProblemDoc {
             });
         }
         let [a, b]: [FlexiblePlane; 2] = planes.try_into().expect("two planes were read");
-        Ok(Some(Flexible { rotor, a, b }))
+        let drop_cutoff_hz = section.drop_cutoff_hz.unwrap_or(DEFAULT_DROP_CUTOFF_HZ);
+        self.check(
+            &format!("{SECTION}.drop_cutoff_hz"),
+            drop_cutoff_hz,
+            drop_cutoff_hz >= 0.0,
+            "a finite frequency >= 0 (Hz); 0 keeps the static shapes alone",
+        )?;
+        Ok(Some(Flexible {
+            rotor,
+            a,
+            b,
+            drop_cutoff_hz,
+        }))
     }
 
     fn unbalances(&self, section: &Section) -> Result<Vec<NodeUnbalance>> {

@@ -24,27 +24,26 @@ pub struct PlaneView {
 pub fn planes(study: &Study) -> Vec<PlaneView> {
     let base = &study.base;
     let g = base.model.gravity_m_per_s2;
-    match &base.two_plane {
-        None => vec![PlaneView {
+    match (base.plane_problems(), base.plane_layout()) {
+        (Some(planes), Some(layout)) => planes
+            .iter()
+            .zip(layout)
+            .enumerate()
+            .map(|(k, (plane, (_, rest_share)))| PlaneView {
+                name: Some(["A", "B"][k]),
+                race_clearance_m: plane.sleeve.race_clearance_m,
+                air_gap_m: plane.amb.air_gap_m,
+                rest_share,
+                statics_stiffness_n_per_m: plane.rotor.mass_kg * g / plane.buffer.rotor_clearance_m,
+            })
+            .collect(),
+        _ => vec![PlaneView {
             name: None,
             race_clearance_m: base.sleeve.race_clearance_m,
             air_gap_m: base.amb.air_gap_m,
             rest_share: 1.0,
             statics_stiffness_n_per_m: base.rotor.mass_kg * g / base.buffer.rotor_clearance_m,
         }],
-        Some(machine) => (0..2)
-            .map(|k| {
-                let plane = machine.planes()[k];
-                PlaneView {
-                    name: Some(["A", "B"][k]),
-                    race_clearance_m: plane.sleeve.race_clearance_m,
-                    air_gap_m: plane.amb.air_gap_m,
-                    rest_share: machine.rest_share(k),
-                    statics_stiffness_n_per_m: machine.rest_share(k) * machine.rotor.mass_kg * g
-                        / plane.buffer.rotor_clearance_m,
-                }
-            })
-            .collect(),
     }
 }
 
