@@ -5,7 +5,7 @@
 use crate::metrics::{
     Accumulator, BearingMetrics, LossBounds, Metrics, ValidityWarning, WarningKind,
 };
-use crate::model::flexible::LevitatedFlexible;
+use crate::model::flexible::{FlexibleDropModel, LevitatedFlexible};
 use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
@@ -109,6 +109,12 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     };
     match (&problem.two_plane, &problem.flexible) {
         (None, Some(machine)) => {
+            // The reduction's cutoff is judged here, where the file is known.
+            if let Err(crate::Error::Invalid { key, allowed, .. }) =
+                FlexibleDropModel::new(problem, machine)
+            {
+                return Err(doc.invalid(&key, allowed));
+            }
             let steady = LevitatedFlexible::of(problem)?.steady_state()?;
             for (k, name) in ["a", "b"].into_iter().enumerate() {
                 let plane = machine.plane_problem(problem, k);

@@ -130,6 +130,7 @@ pub const KEYS: &[KeyInfo] = &[
     info("two_plane.eccentricity_phase_deg", "", "unbalance angle", Unit::plain("°")),
     info("two_plane.couple_unbalance_rad", "", "couple unbalance", Unit::plain("rad")),
     info("two_plane.couple_unbalance_phase_deg", "", "couple unbalance angle", Unit::plain("°")),
+    info("flexible.drop_cutoff_hz", "f_c", "drop reduction cutoff", Unit::plain("Hz")),
     info("model.gravity_m_per_s2", "g", "gravity", Unit::plain("m/s²")),
     info(SIMULATION_DURATION, "", "simulated time", Unit::si("s")),
     info("simulation.rtol", "", "relative tolerance", Unit::NONE),
@@ -148,11 +149,13 @@ pub const KEYS: &[KeyInfo] = &[
     info("metrics.whirl_window_fraction", "", "whirl window", Unit::NONE),
 ];
 
-/// What `key` reads as, and the bearing plane it belongs to (`"A"` for `two_plane.a.…`);
+/// What `key` reads as, and the bearing plane it belongs to (`"A"` for `two_plane.a.…` or
+/// `flexible.a.…`);
 /// `None` for a key [`KEYS`] does not list.
 pub fn key_info(key: &str) -> Option<(KeyInfo, Option<String>)> {
     let plane = key
         .strip_prefix("two_plane.")
+        .or_else(|| key.strip_prefix("flexible."))
         .and_then(|rest| rest.split_once('.'))
         .filter(|(plane, _)| plane.len() == 1);
     let (shared, plane) = match plane {

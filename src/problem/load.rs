@@ -550,11 +550,14 @@ fn nesting(raw: &str) -> usize {
 pub const NO_BUFFER_IGNORES: &str = "changes nothing: with model.buffer = \"none\" the machine \
      has no buffer; remove it, or set model.buffer = \"elastic\"";
 
-/// Whether `key` is a key of a buffer: `buffer.*`, or a bearing plane's `two_plane.<p>.buffer.*`.
+/// Whether `key` is a key of a buffer: `buffer.*`, or a bearing plane's
+/// `two_plane.<p>.buffer.*` or `flexible.<p>.buffer.*`.
 pub fn is_buffer_key(key: &str) -> bool {
     let parts = key_parts(key);
     parts.first() == Some(&"buffer")
-        || (parts.len() > 2 && parts[0] == "two_plane" && parts[2] == "buffer")
+        || (parts.len() > 2
+            && (parts[0] == "two_plane" || parts[0] == "flexible")
+            && parts[2] == "buffer")
 }
 
 /// Reads `path` and the chain of files it extends, pushing each (path, text) on `sources`;
