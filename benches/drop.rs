@@ -2,7 +2,9 @@
 //! on one thread at the bundled tolerance, and the cost of one right-hand-side evaluation;
 //! and the same drop simulated end to end by the planar and by the two-plane model
 //! (`problems/two-plane-paper.toml`, the paper's rotor as a symmetric two-plane rotor), side by
-//! side, for the cost per simulated second.
+//! side, for the cost per simulated second; and the two-plane machine
+//! (`problems/two-plane.toml`) beside the flexible one (`problems/flexible.toml`, its modes
+//! below the default cutoff retained), each a 0.1 s drop.
 //!
 //! Run with `cargo bench --bench drop`; the figures are in docs/validation.md.
 
@@ -70,9 +72,28 @@ fn two_plane_benches(c: &mut Criterion) {
     group.finish();
 }
 
+fn flexible_benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("machine_drop_simulated_0.1s");
+    for (name, file) in [
+        ("two_plane", "two-plane.toml"),
+        ("flexible", "flexible.toml"),
+    ] {
+        let problem = bundled(file);
+        let m = simulate(&problem, false).unwrap().metrics;
+        eprintln!(
+            "{file}: {} accepted + {} rejected steps, {} RHS evaluations, peak {:.2} N",
+            m.steps_accepted, m.steps_rejected, m.rhs_evaluations, m.peak_contact_force_n
+        );
+        group.bench_function(name, |b| {
+            b.iter(|| simulate(black_box(&problem), false).unwrap())
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = drop_benches, two_plane_benches
+    targets = drop_benches, two_plane_benches, flexible_benches
 }
 criterion_main!(benches);

@@ -565,3 +565,45 @@ fn a_flexible_drop_closes_its_energy_account() {
         "{energy:?}"
     );
 }
+
+#[test]
+fn flexible_drop_peaks_converge_with_the_retained_modes() {
+    // problems/flexible.toml's first 20 ms (both planes' first impacts and rebounds) at
+    // cutoffs from none (the rigid rotor of the same mass and inertias) to 4000 Hz: each
+    // bearing's peak at the default cutoff within 3 % of the finest reduction's, and nearer
+    // to it than the rigid rotor's.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
+    let mut rows = Vec::new();
+    for cutoff in [0.0, 500.0, 1000.0, 2000.0, 3000.0, 4000.0] {
+        let mut doc = ProblemDoc::load(&path).unwrap();
+        doc.set_f64("simulation.duration_s", 0.02, "test").unwrap();
+        doc.set_f64("flexible.drop_cutoff_hz", cutoff, "test")
+            .unwrap();
+        let problem = doc.resolve().unwrap();
+        let machine = problem.flexible.as_ref().unwrap();
+        let retained = FlexibleDropModel::new(&problem, machine)
+            .unwrap()
+            .retained_modes();
+        let m = rotordrop::measure::simulate(&problem, false)
+            .unwrap()
+            .metrics;
+        let peaks: Vec<f64> = m
+            .bearings
+            .iter()
+            .map(|b| b.metrics.peak_contact_force_n)
+            .collect();
+        eprintln!(
+            "{cutoff} Hz, {retained} modes: peaks {peaks:.2?} N, {} RHS",
+            m.rhs_evaluations
+        );
+        rows.push((cutoff, peaks));
+    }
+    let finest = &rows.last().unwrap().1;
+    let at = |hz: f64| &rows.iter().find(|r| r.0 == hz).unwrap().1;
+    for k in 0..2 {
+        let default = (at(rotordrop::problem::DEFAULT_DROP_CUTOFF_HZ)[k] - finest[k]).abs();
+        let rigid = (at(0.0)[k] - finest[k]).abs();
+        assert!(default < 0.03 * finest[k], "bearing {k}: {rows:?}");
+        assert!(default < rigid, "bearing {k}: {rows:?}");
+    }
+}

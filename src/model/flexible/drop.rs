@@ -19,8 +19,8 @@ use crate::model::{Observables, State as PlanarState, StateKind};
 use crate::problem::{Flexible, FlexiblePlane, FlexibleRotor, Problem};
 use crate::{Error, Result};
 
-/// The most fixed-interface modes a drop retains: six bending pairs.
-pub const MODES_MAX: usize = 12;
+/// The most fixed-interface modes a drop retains: eight bending pairs.
+pub const MODES_MAX: usize = 16;
 
 /// Reduced coordinates: the modes (unused ones idle), then the catcher-bearing nodes' `X`
 /// and `Y` at planes A and B.
