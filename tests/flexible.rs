@@ -299,13 +299,19 @@ fn the_modes_command_prints_json_with_the_contracted_keys() {
     let system_modes = json["system_modes"].as_array().unwrap();
     assert_eq!(system_modes.len(), modes.len());
     assert!(system_modes[0]["damping_ratio"].as_f64().is_some());
+    // ROSS's 88 kg rotor sags 0.44 mm on its 1e6 N/m bearings, beyond the paper's 0.325 mm
+    // of catcher-bearing travel: its drop is refused, naming the rotor's file.
     let refused = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrop"))
         .args(["simulate"])
         .arg(data("rotor-example.problem.toml"))
         .output()
         .unwrap();
     assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("model.rotor"));
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        message.contains("flexible.ross_file") && message.contains("cannot levitate"),
+        "{message}"
+    );
 }
 
 /// The error of resolving a problem whose ROSS file is `rotor_example.toml` with `from`
@@ -600,10 +606,10 @@ fn flexible_drop_peaks_converge_with_the_retained_modes() {
     }
     let finest = &rows.last().unwrap().1;
     let at = |hz: f64| &rows.iter().find(|r| r.0 == hz).unwrap().1;
-    for k in 0..2 {
-        let default = (at(rotordrop::problem::DEFAULT_DROP_CUTOFF_HZ)[k] - finest[k]).abs();
-        let rigid = (at(0.0)[k] - finest[k]).abs();
-        assert!(default < 0.03 * finest[k], "bearing {k}: {rows:?}");
-        assert!(default < rigid, "bearing {k}: {rows:?}");
+    let (default, rigid) = (at(rotordrop::problem::DEFAULT_DROP_CUTOFF_HZ), at(0.0));
+    for (k, reference) in finest.iter().enumerate() {
+        let off = (default[k] - reference).abs();
+        assert!(off < 0.03 * reference, "bearing {k}: {rows:?}");
+        assert!(off < (rigid[k] - reference).abs(), "bearing {k}: {rows:?}");
     }
 }

@@ -20,9 +20,9 @@ use crate::{Error, Result};
 /// The name of the section that makes a problem flexible.
 pub(super) const SECTION: &str = "flexible";
 
-/// `flexible.drop_cutoff_hz` when not given (Hz): the retained modes' convergence in
-/// docs/validation.md ("Flexible rotor") puts the catcher-bearing peaks within 0.1 % there
-/// for the bundled flexible machines.
+/// `flexible.drop_cutoff_hz` when not given (Hz): on `problems/flexible.toml` the
+/// catcher-bearing peaks there are within 1.5 % of a 4000 Hz reduction's (docs/validation.md,
+/// "The flexible rotor's drop").
 pub const DEFAULT_DROP_CUTOFF_HZ: f64 = 2000.0;
 
 /// The shared sections a catcher-bearing plane may override with its own values.
