@@ -5,18 +5,18 @@
 use crate::metrics::{
     Accumulator, BearingMetrics, LossBounds, Metrics, ValidityWarning, WarningKind,
 };
+use crate::model::flexible::{FlexibleDropModel, LevitatedFlexible};
 use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
 use crate::model::{idx, DropModel, State, N};
-use crate::problem::{
-    compact_number, AccuracyGuard, BufferKind, Problem, ProblemDoc, TwoPlane, Until,
-};
+use crate::problem::{compact_number, AccuracyGuard, BufferKind, Problem, ProblemDoc, Until};
 use crate::simulation::{
     initial_state, integrate_drop, Integration, Sample, DIVERGED_PENETRATION_CLEARANCES,
 };
 use crate::Result;
 
+mod flexible;
 pub mod spindown;
 mod two_plane;
 
@@ -72,16 +72,17 @@ pub fn simulate_bounded(
         loss.and_then(|l| l.get(k).copied())
             .unwrap_or(LossBounds::NONE)
     };
-    if problem.flexible.is_some() {
-        return Err(crate::Error::invalid(
-            "the problem",
-            "model.rotor",
-            "\"flexible\"",
-            FLEXIBLE_DROP_REFUSED,
-        ));
+    let loss_on_planes = [bound(0), bound(1)];
+    if let Some(machine) = &problem.flexible {
+        let planes = [0, 1].map(|k| machine.plane_problem(problem, k));
+        let rotor = flexible::Reduced::new(problem, machine)?;
+        let spun = two_plane::Spun::new(problem, planes, rotor);
+        return simulate_on_planes(problem, spun, record_trace, loss_on_planes);
     }
     if let Some(machine) = &problem.two_plane {
-        return simulate_two_plane(problem, machine, record_trace, [bound(0), bound(1)]);
+        let planes = [0, 1].map(|k| machine.plane_problem(problem, k));
+        let spun = two_plane::Spun::new(problem, planes, two_plane::Rigid::new(problem, machine));
+        return simulate_on_planes(problem, spun, record_trace, loss_on_planes);
     }
     let steady = SteadyState::of(problem);
     planar_drop(
@@ -99,11 +100,6 @@ pub fn simulate_bounded(
 /// orbit that only touches is a design's fault, judged by the `pre_drop_contact` constraint,
 /// not an input error.
 pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
-    // Every command that drops a rotor checks its levitation first, so that is where a rotor
-    // whose drop is not modelled is refused.
-    if problem.flexible.is_some() {
-        return Err(doc.invalid("model.rotor", FLEXIBLE_DROP_REFUSED));
-    }
     // (plane, the rotor's static sag, its sag and orbit, its travel to the catcher bearing,
     // the key of that travel's first clearance) at every bearing plane.
     let mut gaps: Vec<(String, f64, f64, f64, String)> = Vec::new();
@@ -111,8 +107,28 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
         BufferKind::Elastic => plane.sleeve.race_clearance_m + plane.buffer.rotor_clearance_m,
         BufferKind::None => plane.sleeve.race_clearance_m,
     };
-    match &problem.two_plane {
-        None => {
+    match (&problem.two_plane, &problem.flexible) {
+        (None, Some(machine)) => {
+            // The reduction's cutoff is judged here, where the file is known.
+            if let Err(crate::Error::Invalid { key, allowed, .. }) =
+                FlexibleDropModel::new(problem, machine)
+            {
+                return Err(doc.invalid(&key, allowed));
+            }
+            let steady = LevitatedFlexible::of(problem)?.steady_state()?;
+            for (k, name) in ["a", "b"].into_iter().enumerate() {
+                let plane = machine.plane_problem(problem, k);
+                let sag = steady.rotor_at(k).sag.norm();
+                gaps.push((
+                    format!("bearing plane {name}: "),
+                    sag,
+                    sag + steady.rotor_at(k).radius(),
+                    travel(&plane),
+                    format!("flexible.{name}.sleeve.race_clearance_m"),
+                ));
+            }
+        }
+        (None, None) => {
             let steady = SteadyState::of(problem);
             gaps.push((
                 String::new(),
@@ -122,7 +138,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                 "sleeve.race_clearance_m".into(),
             ));
         }
-        Some(machine) => {
+        (Some(machine), _) => {
             let steady = LevitatedTwoPlane::new(machine, &problem.model).steady_state();
             for (k, name) in ["a", "b"].into_iter().enumerate() {
                 let plane = machine.plane_problem(problem, k);
@@ -139,6 +155,8 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     }
     let holding = if problem.two_plane.is_some() {
         "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m"
+    } else if problem.flexible.is_some() {
+        "the shaft, discs and AMBs of [flexible]"
     } else {
         "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m"
     };
@@ -167,9 +185,10 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
         };
         // What holds the rotor up, and the clearance: the one changed last is blamed.
         let mut keys = vec![key.as_str(), "rotor.mass_kg", "amb.stiffness_n_per_m"];
-        match problem.two_plane {
-            None => keys.push("sleeve.mass_kg"),
-            Some(_) => keys.extend([
+        match (&problem.two_plane, &problem.flexible) {
+            (None, Some(_)) => keys.extend(["flexible.amb", "flexible.ross_file"]),
+            (None, None) => keys.push("sleeve.mass_kg"),
+            (Some(_), _) => keys.extend([
                 "two_plane.a.amb_position_m",
                 "two_plane.b.amb_position_m",
                 "two_plane.a.amb.stiffness_n_per_m",
@@ -181,11 +200,6 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     }
     Ok(())
 }
-
-/// Why a flexible rotor is not dropped: its modes are computed, its drop is not modelled.
-pub const FLEXIBLE_DROP_REFUSED: &str =
-    "the drop of a flexible rotor is not modelled yet: `rotordrop modes` computes its natural \
-     frequencies; drops, sweeps, optimisations and reports take `planar` or `two_plane`";
 
 /// Simulates the drop phase of the planar rotor of `problem` from an arbitrary state `y0`
 /// (for checks that start elsewhere than the levitated orbit), as [`simulate`] does; the
@@ -238,22 +252,32 @@ fn planar_drop(
     })
 }
 
-/// The two-plane drop of `problem`, the rotor `machine`, with the accuracy guard, and its
-/// spin-down with `simulation.until = "rest"`.
-fn simulate_two_plane(
+/// The drop of `problem`'s rotor on two bearing planes, `rotor` with the planar machines its
+/// planes stand for, with the accuracy guard, and its spin-down with
+/// `simulation.until = "rest"`.
+fn simulate_on_planes<const M: usize, T: two_plane::OnPlanes<M>>(
     problem: &Problem,
-    machine: &TwoPlane,
+    rotor: two_plane::Spun<'_, T>,
     record_trace: bool,
     loss: [LossBounds; 2],
 ) -> Result<DropResult> {
     let (run, scale) = guarded(
-        |scale| two_plane::measured(problem, machine, None, None, record_trace, scale, loss),
+        |scale| {
+            rotor.rotor().measured(
+                problem,
+                rotor.planes(),
+                None,
+                None,
+                record_trace,
+                scale,
+                loss,
+            )
+        },
         |run| &mut run.metrics,
         problem.simulation.accuracy_guard,
     )?;
     if problem.simulation.until == Until::Rest && run.metrics.early_stop.is_none() {
         let mut planes = run.plane_metrics();
-        let rotor = two_plane::Spun::new(problem, machine);
         let spin = spindown::spin_down(
             &rotor,
             problem,
@@ -534,54 +558,4 @@ fn plane_metrics<const M: usize, const P: usize>(
 }
 
 #[cfg(test)]
-mod tests {
-    use std::path::Path;
-
-    use nalgebra::Vector2;
-
-    use super::*;
-    use crate::problem::ProblemDoc;
-
-    /// A buffer so soft that the levitated sleeve sags 0.39 mm into a 0.125 mm race clearance.
-    fn sagging_sleeve() -> Problem {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.toml");
-        let mut doc = ProblemDoc::load(Path::new(path)).expect("bundled problem loads");
-        for (key, value) in [
-            ("buffer.stiffness_n_per_m", 1e4),
-            ("buffer.damping_n_s_per_m", 500.0),
-            ("rotor.speed_rpm", 20000.0),
-            ("simulation.duration_s", 0.01),
-        ] {
-            doc.set_f64(key, value, "test").expect("valid override");
-        }
-        doc.resolve().expect("valid problem")
-    }
-
-    #[test]
-    fn a_drop_that_starts_in_contact_peaks_at_the_initial_contact_force() {
-        let problem = sagging_sleeve();
-        let steady = SteadyState::of(&problem);
-        let y0 = initial_state(&problem, &steady);
-        // Eq. 10 written out afresh: K_c delta^(10/9) (1 + 1.5 alpha delta').
-        let d = Vector2::new(y0[idx::SLEEVE], y0[idx::SLEEVE + 1]);
-        let v = Vector2::new(y0[idx::SLEEVE_V], y0[idx::SLEEVE_V + 1]);
-        let delta = d.norm() - problem.sleeve.race_clearance_m;
-        let rate = v.dot(&d) / d.norm();
-        let contact = &problem.contact;
-        let f0 = contact.stiffness_n_per_m10_9
-            * delta.powf(10.0 / 9.0)
-            * (1.0 + 1.5 * contact.damping_alpha_s_per_m * rate);
-        assert!(delta > 3e-4, "the sleeve starts {delta:.3e} m deep");
-        let metrics = simulate(&problem, false).expect("drop runs").metrics;
-        assert!(metrics.pre_drop_contact);
-        // The peak is the force at t = 0 (82.39 kN), whatever the tolerance: without the
-        // initial state it was the force at the end of the first step, 78.1 kN.
-        assert!(
-            (metrics.peak_contact_force_n - f0).abs() <= 1e-9 * f0,
-            "peak {} N against F_n(0) = {f0} N",
-            metrics.peak_contact_force_n
-        );
-        assert_eq!(metrics.peak_contact_force_time_s, 0.0);
-        assert_eq!(metrics.first_impact_peak_n, metrics.peak_contact_force_n);
-    }
-}
+mod tests;
