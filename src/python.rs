@@ -8,6 +8,9 @@
 //! callback) stops the run at its next progress event, after the results already written,
 //! which a later run resumes.
 
+mod examples;
+mod keys;
+
 use std::any::Any;
 use std::panic::{self, AssertUnwindSafe};
 use std::path::PathBuf;
@@ -463,5 +466,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
     m.add_function(wrap_pyfunction!(uncertainty, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;
+    keys::register(m)?;
+    examples::register(m)?;
     Ok(())
 }
