@@ -47,13 +47,14 @@ fn keys(py: Python<'_>, doc: &Doc) -> PyResult<String> {
         .into_iter()
         .filter_map(|(key, value)| {
             let (info, _) = key_info(&key)?;
+            let whole = matches!(value, Value::Integer(_));
             Some(json!({
                 "key": key,
-                "value": value,
+                "value": value.as_float().or(value.as_integer().map(|i| i as f64)),
                 "symbol": info.symbol,
                 "name": info.name,
                 "unit": info.unit.symbol,
-                "allowed": allowed(&doc.doc, &key),
+                "allowed": allowed(&doc.doc, &key, whole),
             }))
         })
         .collect();
@@ -111,33 +112,32 @@ fn lookup<'t>(table: &'t Table, key: &str) -> Option<&'t Value> {
 }
 
 /// The numeric leaves of `table`, dotted under `prefix`, with their values.
-fn numeric_leaves(prefix: &str, table: &Table, out: &mut Vec<(String, f64)>) {
+fn numeric_leaves<'t>(prefix: &str, table: &'t Table, out: &mut Vec<(String, &'t Value)>) {
     for (k, v) in table {
         let key = format!("{prefix}.{k}");
         match v {
             Value::Table(t) => numeric_leaves(&key, t, out),
-            Value::Integer(i) => out.push((key, *i as f64)),
-            Value::Float(f) => out.push((key, *f)),
+            Value::Integer(_) | Value::Float(_) => out.push((key, v)),
             _ => {}
         }
     }
 }
 
 /// What validation allows for `key`, as it says when it refuses a value: a NaN, which every
-/// range refuses, or for a whole-number key a negative count.
-fn allowed(doc: &ProblemDoc, key: &str) -> Option<String> {
-    ["nan", "-1"].into_iter().find_map(|probe| {
-        let mut probed = doc.clone();
-        probed.set_text(key, probe).ok()?;
-        match probed.resolve() {
-            Err(Error::Invalid {
-                key: refused,
-                allowed,
-                ..
-            }) if refused == key => Some(allowed),
-            _ => None,
-        }
-    })
+/// range refuses, or for a `whole`-number key (an integer of the schema) zero, which every
+/// count of the schema refuses.
+fn allowed(doc: &ProblemDoc, key: &str, whole: bool) -> Option<String> {
+    let probe = if whole { "0" } else { "nan" };
+    let mut probed = doc.clone();
+    probed.set_text(key, probe).ok()?;
+    match probed.resolve() {
+        Err(Error::Invalid {
+            key: refused,
+            allowed,
+            ..
+        }) if refused == key => Some(allowed),
+        _ => None,
+    }
 }
 
 /// Adds this file's functions to the module `rotordrop._core`.
