@@ -22,18 +22,24 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _core
 from ._errors import InputError, RotordropError, SimulationError
+from ._results import Drop, Optimization, Sweep, Uncertainty, read_trace
 
 __all__ = [
     "load",
     "Problem",
+    "Key",
+    "Keys",
     "Drop",
     "Sweep",
+    "Optimization",
+    "Uncertainty",
+    "examples",
     "RotordropError",
     "InputError",
     "SimulationError",
@@ -69,10 +75,51 @@ def load(path: PathLike, **overrides: Any) -> "Problem":
     return Problem(_core.Doc.load(os.fspath(path)), {})._changed(overrides)
 
 
-class Problem:
-    """A problem file with overrides: the machine, the drop and the design study.
+class Key(NamedTuple):
+    """One numeric key of a problem's machine, as :meth:`Problem.keys` lists it."""
 
-    Immutable: :meth:`with_` gives a changed copy. Made by :func:`load`.
+    #: The dotted key, e.g. ``"rotor.speed_rpm"``.
+    key: str
+    #: Its value in the problem (in ``unit``).
+    value: float
+    #: The unit of the value (``"N/m"``, ``"rpm"``; ``""`` for a pure number).
+    unit: str
+    #: The quantity's symbol (the paper's where it has one, e.g. ``"K_f"``), or ``""``.
+    symbol: str
+    #: A short name, e.g. ``"buffer stiffness"``.
+    name: str
+    #: What the problem's validation allows, e.g. ``"must be a finite number in (0, 1e12]
+    #: (N/m)"``; ``None`` where it names no range of its own.
+    allowed: Optional[str]
+
+
+class Keys(list):
+    """The keys of a problem, a list of :class:`Key`; prints as a table."""
+
+    def __str__(self) -> str:
+        width = max((len(k.key) for k in self), default=0)
+        return "\n".join(f"{k.key:<{width}}  {k.value:<12.6g} {k.unit:<10} {k.allowed or ''}"
+                         for k in self)
+
+    def to_pandas(self) -> Any:
+        """The keys as a DataFrame indexed by key (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self, columns=Key._fields).set_index("key")
+
+
+class Problem:
+    """A problem file with overrides: the machine, the drop and the design study. Made by
+    :func:`load` or :mod:`rotordrop.examples`.
+
+    Keys read and change as items, by the dotted keys of the command line's ``--set``:
+    ``problem["rotor.mass_kg"]`` is the value (a default the file leaves out included), and
+    ``problem["rotor.speed_rpm"] = 30000`` changes this problem, checked as ``--set`` is. The
+    machine's sections read as attributes too: ``problem.rotor.speed_rpm``,
+    ``problem.buffer.damping_n_s_per_m = 3000`` (the study's by item, ``problem["sweep.axis"]``,
+    as ``sweep``, ``report`` and ``uncertainty`` are methods). :meth:`keys` lists every machine
+    key with its unit and allowed range; :meth:`with_` gives a changed copy and leaves this one
+    as it is.
     """
 
     __slots__ = ("_doc", "_overrides")
@@ -95,14 +142,57 @@ class Problem:
         changed = "".join(f", {k!r}: {v!r}" for k, v in self._overrides.items())
         return f"rotordrop.load({self.origin!r}{', **{' + changed[2:] + '}' if changed else ''})"
 
-    def with_(self, **overrides: Any) -> "Problem":
-        """A copy with more overrides (dotted keys, as in :func:`load`); a key given again
-        takes its new value: ``problem.with_(**{"buffer.damping_n_s_per_m": 3000})``.
+    def __getitem__(self, key: str) -> Any:
+        """The value of ``key`` (``section.key``; a section gives its table as a dict).
+
+        Raises:
+            KeyError: the problem holds no such key.
+        """
+        text = _core.value(self._doc, key) if isinstance(key, str) else None
+        if text is None:
+            raise KeyError(f"{key!r}: not a key of {self.origin}")
+        return json.loads(text)
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        """Sets ``key`` to ``value`` in this problem, as ``--set key=value`` does.
+
+        Raises:
+            InputError: the key or value is not allowed (the problem stays as it was).
+        """
+        changed = self._changed({key: value})
+        self._doc, self._overrides = changed._doc, changed._overrides
+
+    def __contains__(self, key: object) -> bool:
+        return isinstance(key, str) and _core.value(self._doc, key) is not None
+
+    def __getattr__(self, name: str) -> "Section":
+        if not name.startswith("_") and isinstance(self.get(name), dict):
+            return Section(self, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """The value of ``key``, or ``default`` where the problem holds none."""
+        try:
+            return self[key]
+        except KeyError:
+            return default
+
+    def keys(self) -> "Keys":
+        """Every numeric key of the machine sections, as :class:`Key` tuples (key, value,
+        unit, symbol, name, allowed), in the order of the sections. Units and ranges are the
+        library's: the schema's unit and what validation allows."""
+        return Keys(Key(**entry) for entry in json.loads(_core.keys(self._doc)))
+
+    def with_(self, overrides: Optional[Mapping[str, Any]] = None, /,
+              **keywords: Any) -> "Problem":
+        """A copy with more overrides, as a mapping of dotted keys or as keywords (for keys
+        that are Python names, e.g. none of the dotted ones); a key given again takes its new
+        value: ``problem.with_({"buffer.damping_n_s_per_m": 3000})``.
 
         Raises:
             InputError: a key or value is not allowed.
         """
-        return self._changed(overrides)
+        return self._changed({**(overrides or {}), **keywords})
 
     def _changed(self, overrides: Mapping[str, Any]) -> "Problem":
         if not overrides:
@@ -153,9 +243,18 @@ class Problem:
                 return self._traced(options, os.path.join(scratch, "trace.csv"))
         return self._traced(options, os.fspath(trace))
 
+    def _names(self) -> Dict[str, str]:
+        """Each machine key's name for a figure: ``"buffer stiffness K_f (N/m)"``."""
+        return {k.key: " ".join(p for p in (k.name, k.symbol, f"({k.unit})" if k.unit else "")
+                                if p) for k in self.keys()}
+
+    def _scenarios(self) -> Dict[str, Dict[str, float]]:
+        """The study's scenarios, label to the values it sets."""
+        return json.loads(_core.scenarios(self._doc))
+
     def _traced(self, options: List[Tuple[str, float]], path: str) -> "Drop":
         metrics = json.loads(_core.simulate(self._doc, options, path))
-        return Drop(self, metrics, _read_trace(path))
+        return Drop(self, metrics, read_trace(path))
 
     def sweep(
         self,
@@ -178,7 +277,7 @@ class Problem:
 
         Returns:
             the file's rows in case order as a :class:`Sweep`: a dict of numpy columns (the
-            axis keys, ``scenario``, then the file's columns).
+            axis keys, each scenario key, ``scenario``, then the file's columns).
 
         Raises:
             InputError: bad problem or option; no ``[sweep]`` section.
@@ -187,7 +286,9 @@ class Problem:
         with _progress(progress) as relay:
             answer = json.loads(_core.sweep(
                 self._doc, os.fspath(results), _path(out), shard, relay))
-        return Sweep(answer["columns"], answer["rows"], answer["outcome"])
+        axes = answer["columns"][:answer["columns"].index("scenario")]
+        return Sweep(answer["columns"], answer["rows"], answer["outcome"], axes,
+                     self._scenarios(), self._names())
 
     def optimize(
         self,
@@ -198,7 +299,7 @@ class Problem:
         log: Optional[PathLike] = None,
         results: PathLike = "results",
         progress: Progress = True,
-    ) -> Dict[str, Any]:
+    ) -> Optimization:
         """Searches the ``[design]`` space for the best buffer over the ``[scenarios]``: the
         command line's ``optimize``. Every evaluation is logged as it completes, and an
         existing log of the same problem is replayed, so an interrupted run resumes.
@@ -214,10 +315,11 @@ class Problem:
             progress: as for :meth:`sweep`.
 
         Returns:
-            the ``optimize --json`` object: ``best`` (key to value), ``objective``,
-            ``components``, ``constraints`` (margins), ``feasible``, ``per_scenario``,
-            ``evaluations``, ``simulations``, ``fresh_evaluations``, ``history``,
-            ``options`` and ``log``.
+            the :class:`Optimization`: the ``optimize --json`` object as a dict (``best``
+            (key to value), ``objective``, ``components``, ``constraints`` (margins),
+            ``feasible``, ``per_scenario``, ``evaluations``, ``simulations``,
+            ``fresh_evaluations``, ``history``, ``options`` and ``log``), with its tables as
+            DataFrames and its convergence as a figure.
 
         Raises:
             InputError: bad problem or option.
@@ -225,9 +327,10 @@ class Problem:
             KeyboardInterrupt: on Ctrl-C, once the evaluations under way have been logged.
         """
         with _progress(progress) as relay:
-            return json.loads(_core.optimize(
+            answer = json.loads(_core.optimize(
                 self._doc, os.fspath(results), method, _count("seed", seed),
                 _count("max_evals", max_evals), _path(log), relay))
+        return Optimization(answer, self._scenarios())
 
     def uncertainty(
         self,
@@ -238,7 +341,7 @@ class Problem:
         out: Optional[PathLike] = None,
         results: PathLike = "results",
         progress: Progress = True,
-    ) -> Dict[str, Any]:
+    ) -> Uncertainty:
         """Runs one buffer design under the ``[uncertainty]`` distributions: the command
         line's ``uncertainty``. Every drop is appended to a CSV as it completes, so an
         interrupted run resumes.
@@ -252,19 +355,21 @@ class Problem:
             progress: as for :meth:`sweep`.
 
         Returns:
-            the ``uncertainty --json`` object: ``samples``, ``failure_probability`` (per
+            the :class:`Uncertainty`: the ``uncertainty --json`` object as a dict (``samples``, ``failure_probability`` (per
             constraint and ``any``, each ``{estimate, ci_low, ci_high}``),
             ``peak_contact_force_n`` (``{mean, p50, p95, p99, max}`` in N), ``sensitivity``
-            (``{first_order, total}`` by key), ``results``, ``drops`` and ``simulated``.
+            (``{first_order, total}`` by key), ``results``, ``drops`` and ``simulated``), with
+            its drops, probabilities and indices as DataFrames and their figure.
 
         Raises:
             InputError: bad problem, distribution or option.
             KeyboardInterrupt: on Ctrl-C, leaving a resumable CSV.
         """
         with _progress(progress) as relay:
-            return json.loads(_core.uncertainty(
+            answer = json.loads(_core.uncertainty(
                 self._doc, os.fspath(results), kf, cf, _count("samples", samples),
                 _path(out), relay))
+        return Uncertainty(answer, self._scenarios(), self._names())
 
     def report(
         self,
@@ -290,101 +395,30 @@ class Problem:
         return Path(answer["html"])
 
 
-class Drop:
-    """One simulated drop.
+class Section:
+    """A section of a problem read and changed by attribute: ``problem.rotor.speed_rpm``."""
 
-    Attributes:
-        problem: the :class:`Problem` it was run from.
-        metrics: the drop's figures with the keys of ``simulate --json`` (SI units, unit in
-            each key's name), e.g. ``peak_contact_force_n``, ``whirl_class``,
-            ``max_rotor_radius_m``, ``warnings``.
-        trace: the sampled time history when simulated with ``trace``, else ``None``: one
-            numpy array per column of the trace CSV (``t_s``, ``rotor_x_m``, ``rotor_y_m``,
-            ..., ``race_force_n``, ``friction_force_n``, ``stick`` (bool), ...); for a
-            two-plane rotor each plane's, named ``a_rotor_x_m``, ``b_rotor_x_m``, ... .
-            ``metrics["bearings"]`` lists each bearing plane's figures.
-    """
+    __slots__ = ("_problem", "_name")
 
-    __slots__ = ("problem", "metrics", "trace")
+    def __init__(self, problem: Problem, name: str) -> None:
+        object.__setattr__(self, "_problem", problem)
+        object.__setattr__(self, "_name", name)
 
-    def __init__(self, problem: Problem, metrics: Dict[str, Any],
-                 trace: Optional[Dict[str, np.ndarray]]) -> None:
-        self.problem = problem
-        self.metrics = metrics
-        self.trace = trace
+    def __getattr__(self, name: str) -> Any:
+        key = f"{self._name}.{name}"
+        value = self._problem.get(key)
+        if value is None:
+            raise AttributeError(f"{key!r}: not a key of {self._problem.origin}")
+        return Section(self._problem, key) if isinstance(value, dict) else value
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        self._problem[f"{self._name}.{name}"] = value
+
+    def __dir__(self) -> List[str]:
+        return sorted(self._problem[self._name])
 
     def __repr__(self) -> str:
-        peak = self.metrics.get("peak_contact_force_n")
-        return f"<rotordrop.Drop peak_contact_force_n={peak!r} whirl={self.metrics.get('whirl_class')!r}>"
-
-    def to_pandas(self) -> Any:
-        """The trace as a pandas DataFrame indexed by ``t_s`` (needs pandas, and a drop
-        simulated with ``trace``)."""
-        if self.trace is None:
-            raise ValueError("this drop has no trace: simulate it with trace=True")
-        import pandas as pd
-
-        return pd.DataFrame(self.trace).set_index("t_s")
-
-
-class Sweep(dict):
-    """The rows of a sweep's results file in case order: a dict of numpy columns (the axis
-    keys, ``scenario``, then ``objective``, ``feasible``, ``failure``,
-    ``peak_contact_force_n``, ... ``margin_<constraint>``, ``warnings``).
-
-    Numeric columns are float arrays, with NaN where a drop failed; integer and flag columns
-    stay integers and bools where every drop has them; text columns, and columns empty in
-    every row (e.g. ``failure`` when no drop failed), are object arrays with ``None`` where
-    empty.
-
-    Attributes:
-        path: the results file.
-        cases: cases in the whole sweep; ``shard_cases`` those of the shard run.
-        evaluated: cases simulated by this call; ``skipped`` those found already done.
-    """
-
-    def __init__(self, columns: Sequence[str], rows: Sequence[Sequence[Any]],
-                 outcome: Mapping[str, Any]) -> None:
-        super().__init__((name, _column([row[i] for row in rows]))
-                         for i, name in enumerate(columns))
-        self.path = Path(outcome["path"])
-        self.cases: int = outcome["cases"]
-        self.shard_cases: int = outcome["shard_cases"]
-        self.evaluated: int = outcome["evaluated"]
-        self.skipped: int = outcome["skipped"]
-
-    def to_pandas(self) -> Any:
-        """The rows as a pandas DataFrame (needs pandas)."""
-        import pandas as pd
-
-        return pd.DataFrame(dict(self))
-
-
-def _column(values: List[Any]) -> np.ndarray:
-    """A numpy array of one column's JSON values (``None`` where the file's cell is empty)."""
-    present = [v for v in values if v is not None]
-    if not present:
-        return np.array(values, dtype=object)
-    if all(isinstance(v, bool) for v in present):
-        return np.array(values, dtype=bool if len(present) == len(values) else object)
-    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
-        if len(present) == len(values) and all(isinstance(v, int) for v in values):
-            return np.array(values, dtype=np.int64)
-        return np.array([np.nan if v is None else v for v in values], dtype=np.float64)
-    return np.array(values, dtype=object)
-
-
-def _read_trace(path: str) -> Dict[str, np.ndarray]:
-    """The columns of a trace CSV, as written by the library."""
-    with open(path, encoding="utf-8") as f:
-        names = f.readline().strip().split(",")
-    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    columns = {name: table[:, i].copy() for i, name in enumerate(names)}
-    # A two-plane rotor's columns are each plane's, named `a_stick`, `b_stick`, ...
-    for name in names:
-        if name == "stick" or name.endswith("_stick"):
-            columns[name] = columns[name].astype(bool)
-    return columns
+        return f"<rotordrop section {self._name}: {self._problem[self._name]!r}>"
 
 
 def _count(name: str, value: Optional[int]) -> Optional[int]:
@@ -451,3 +485,7 @@ class _progress:
         if self._bar is not None:
             self._bar.close()
             self._bar = None
+
+
+# Last: the examples make `Problem`s.
+from . import examples  # noqa: E402

@@ -41,3 +41,20 @@ def report(doc: Doc, results: str, out: str,
            progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
     """The report (`report`); gives `{"html", "sweep", "log", "recommended", "warnings"}` as
     JSON."""
+
+def value(doc: Doc, key: str) -> Optional[str]:
+    """The value of `key` as JSON (as written, else as the machine resolves it); None for a
+    key the problem does not hold."""
+
+def keys(doc: Doc) -> str:
+    """Every numeric machine key as JSON: `[{"key", "value", "symbol", "name", "unit",
+    "allowed"}]`."""
+
+def scenarios(doc: Doc) -> str:
+    """The study's listed scenarios as JSON, `{label: {key: value}}`."""
+
+def example_names() -> List[str]:
+    """The bundled problem files, e.g. "paper.toml"."""
+
+def example(name: str) -> Doc:
+    """The bundled problem file `name`; raises KeyError for another name."""

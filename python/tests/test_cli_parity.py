@@ -81,13 +81,18 @@ def test_sweep_rows_equal_the_command_lines_file(run_cli, small, tmp_path):
         assert f.readline().startswith("# rotordrop sweep")
         table = list(csv.DictReader(f))
     axes = ["buffer.stiffness_n_per_m", "buffer.damping_n_s_per_m"]
-    assert list(rows) == [name for name in table[0] if name != "case_id"]
+    # The file's columns, with each scenario key added as a column of its own before
+    # `scenario` (test_results.py checks their values).
+    scenario_keys = ["amb.drop_phase_deg", "rotor.speed_rpm"]
+    file_columns = [name for name in table[0] if name != "case_id"]
+    at = file_columns.index("scenario")
+    assert list(rows) == file_columns[:at] + scenario_keys + file_columns[at:]
     by_case = {(float(r[axes[0]]), float(r[axes[1]]), r["scenario"]): r for r in table}
     assert len(by_case) == len(rows["scenario"]) == 12
     for i in range(12):
         expected = by_case[(rows[axes[0]][i], rows[axes[1]][i], rows["scenario"][i])]
-        for name, column in rows.items():
-            got = column[i]
+        for name in file_columns:
+            got = rows[name][i]
             want = cell_value(expected[name])
             if want is None:
                 assert got is None or (isinstance(got, float) and math.isnan(got)), name

@@ -1,0 +1,36 @@
+"""The bundled problems come with the package: the same problems as the repository's files,
+loadable from any folder."""
+
+import pytest
+
+import rotordrop
+from conftest import REPO, without_wall_time
+
+
+@pytest.mark.parametrize("name", ["paper", "paper_sweep", "no_buffer", "two_plane",
+                                  "two_plane_paper"])
+def test_each_example_is_its_file_in_the_repository(name, tmp_path, monkeypatch):
+    file = name.replace("_", "-") + ".toml"
+    from_file = rotordrop.load(REPO / "problems" / file)
+    monkeypatch.chdir(tmp_path)  # no problems/ here: the example comes from the package
+    example = getattr(rotordrop.examples, name)()
+    assert example.origin == f"problems/{file}"
+    assert example.keys() == from_file.keys()
+    for section in ("objective", "design", "scenarios", "sweep", "optimise", "uncertainty"):
+        assert example.get(section) == from_file.get(section), section
+
+
+def test_an_example_drops_as_its_file_does():
+    example = rotordrop.examples.paper_sweep().simulate(duration=0.02)
+    from_file = rotordrop.load(REPO / "problems" / "paper-sweep.toml").simulate(duration=0.02)
+    assert without_wall_time(example.metrics) == without_wall_time(from_file.metrics)
+
+
+def test_examples_are_listed_and_an_unknown_one_is_refused():
+    assert rotordrop.examples.names() == ["paper.toml", "paper-sweep.toml", "no-buffer.toml",
+                                          "two-plane.toml", "two-plane-paper.toml"]
+    assert sorted(rotordrop.examples.names()) == sorted(
+        p.name for p in (REPO / "problems").glob("*.toml"))
+    with pytest.raises(KeyError, match="paper.toml"):
+        rotordrop.examples.load("nope.toml")
+    assert rotordrop.examples.no_buffer()["model.buffer"] == "none"
