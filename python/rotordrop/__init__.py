@@ -4,12 +4,17 @@ design study of that buffer.
 The same engine as the ``rotordrop`` command line, one call per command::
 
     import rotordrop
-    problem = rotordrop.load("problems/paper.toml")
-    drop = problem.simulate(kf=1e6, cf=2000, rpm=20000, trace=True)
-    drop.metrics["peak_contact_force_n"]      # simulate --json
-    problem.sweep()                            # sweep
-    problem.optimize(seed=1)                   # optimize --json
+    problem = rotordrop.examples.paper()       # or rotordrop.load("problems/paper.toml")
+    problem["contact.friction_dynamic"] = 0.25  # --set contact.friction_dynamic=0.25
+    drop = problem.simulate(kf=1e6, cf=2000, rpm=30000, trace=True)
+    drop["peak_contact_force_n"]               # simulate --json
+    drop.plot()                                # orbit, forces, whirl
+    problem.sweep().to_pandas()                # sweep
+    problem.optimize(seed=1).plot()            # optimize --json, and its convergence
     problem.report("results/report")           # report
+
+Each result gives its tables as DataFrames and its figure by ``.plot()`` (pandas and
+matplotlib are optional, imported only when asked for).
 
 Every number comes from the Rust library; SI units throughout, each in the key's name
 (``_n`` newtons, ``_m`` metres, ``_s`` seconds, ``_rpm`` revolutions per minute, ...).
@@ -21,14 +26,13 @@ and running it again resumes. See docs/python.md for a walk-through.
 import json
 import os
 import tempfile
-from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _core
 from ._errors import InputError, RotordropError, SimulationError
-from ._results import Drop, Optimization, Sweep, Uncertainty, read_trace
+from ._results import Drop, Optimization, Report, Sweep, Uncertainty, read_trace
 
 __all__ = [
     "load",
@@ -39,6 +43,7 @@ __all__ = [
     "Sweep",
     "Optimization",
     "Uncertainty",
+    "Report",
     "examples",
     "RotordropError",
     "InputError",
@@ -377,13 +382,14 @@ class Problem:
         *,
         results: PathLike = "results",
         progress: Progress = True,
-    ) -> Path:
+    ) -> Report:
         """Writes the design report (``index.html``, ``report.md`` and ``figures/``) into
         ``out``: the command line's ``report``. Reuses the sweep and optimisation results
         under ``results`` and runs only what is missing.
 
         Returns:
-            the path of ``index.html``.
+            the path of ``index.html``, a :class:`Report` (a :class:`pathlib.Path`) that also
+            names the results it read and the recommended design.
 
         Raises:
             InputError: bad problem or option.
@@ -392,7 +398,7 @@ class Problem:
         with _progress(progress) as relay:
             answer = json.loads(_core.report(
                 self._doc, os.fspath(results), os.fspath(out), relay))
-        return Path(answer["html"])
+        return Report(answer["html"])._attach(answer)
 
 
 class Section:

@@ -255,6 +255,30 @@ class Uncertainty(dict):
                                   self.sensitivity_frame(), self._names)
 
 
+class Report(type(Path())):  # type: ignore[misc]
+    """A written design report: the path of its ``index.html`` (a :class:`pathlib.Path`, as
+    ``report`` has always given), with what the report was built from.
+
+    Attributes:
+        sweep: the sweep's results file the report read.
+        log: the optimisation's evaluation log.
+        recommended: the recommended design, key to value (``None`` without one).
+        warnings: the report's warnings, as its page lists them.
+    """
+
+    def _attach(self, answer: Mapping[str, Any]) -> "Report":
+        self._answer = dict(answer)
+        self.sweep = Path(answer["sweep"]) if answer.get("sweep") else None
+        self.log = Path(answer["log"]) if answer.get("log") else None
+        self.recommended: Optional[Dict[str, float]] = answer.get("recommended")
+        self.warnings: List[str] = list(answer.get("warnings") or [])
+        return self
+
+    def to_dict(self) -> Dict[str, Any]:
+        """What ``report`` gave: ``html``, ``sweep``, ``log``, ``recommended``, ``warnings``."""
+        return dict(self._answer)
+
+
 def _scenario_columns(labels: Sequence[str], scenarios: ScenarioValues,
                       present: Iterable[str] = ()) -> Dict[str, np.ndarray]:
     """A float column per scenario key not among the ``present`` columns: the value each row's

@@ -157,6 +157,8 @@ def test_report_writes_the_command_lines_report(run_cli, small, tmp_path):
                                         progress=False)
     assert html == tmp_path / "py" / "index.html"
     assert html.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+    assert html.to_dict()["html"] == str(html) and html.sweep.is_file() and html.log.is_file()
+    assert set(html.recommended) == {"buffer.stiffness_n_per_m", "buffer.damping_n_s_per_m"}
     expected = (tmp_path / "cli" / "report.md").read_text(encoding="utf-8")
     written = (tmp_path / "py" / "report.md").read_text(encoding="utf-8")
     # The results files are named in the report: the directories differ, nothing else.
