@@ -10,6 +10,7 @@
 
 mod examples;
 mod keys;
+mod modes;
 
 use std::any::Any;
 use std::panic::{self, AssertUnwindSafe};
@@ -468,5 +469,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(report, m)?)?;
     keys::register(m)?;
     examples::register(m)?;
+    modes::register(m)?;
     Ok(())
 }

@@ -32,7 +32,8 @@ import numpy as np
 
 from . import _core
 from ._errors import InputError, RotordropError, SimulationError
-from ._results import Drop, Optimization, Report, Sweep, Uncertainty, read_trace
+from ._results import (Campbell, Drop, Modes, Optimization, Report, Sweep, Uncertainty,
+                       read_trace)
 
 __all__ = [
     "load",
@@ -44,6 +45,8 @@ __all__ = [
     "Optimization",
     "Uncertainty",
     "Report",
+    "Modes",
+    "Campbell",
     "examples",
     "RotordropError",
     "InputError",
@@ -247,6 +250,21 @@ class Problem:
             with tempfile.TemporaryDirectory(prefix="rotordrop-") as scratch:
                 return self._traced(options, os.path.join(scratch, "trace.csv"))
         return self._traced(options, os.fspath(trace))
+
+    def modes(self) -> Modes:
+        """The damped modes of a flexible rotor (``model.rotor = "flexible"``) at
+        ``rotor.speed_rpm``: the command line's ``modes``.
+
+        Raises:
+            InputError: the rotor is not flexible, or an override is one modes never reads.
+        """
+        return Modes(json.loads(_core.modes(self._doc)))
+
+    def campbell(self, speeds_rpm: Any) -> Campbell:
+        """The modes at each of ``speeds_rpm`` (rpm), for a Campbell diagram
+        (:meth:`Campbell.plot`)."""
+        return Campbell(self.with_({"rotor.speed_rpm": float(rpm)}).modes()
+                        for rpm in speeds_rpm)
 
     def _names(self) -> Dict[str, str]:
         """Each machine key's name for a figure: ``"buffer stiffness K_f (N/m)"``."""

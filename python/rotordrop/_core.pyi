@@ -58,3 +58,6 @@ def example_names() -> List[str]:
 
 def example(name: str) -> Doc:
     """The bundled problem file `name`; raises KeyError for another name."""
+
+def modes(doc: Doc) -> str:
+    """The damped modes of a flexible rotor (`modes --json`) as JSON."""

@@ -2,7 +2,7 @@
 taken from the data. matplotlib is imported here, when a figure is asked for, so that it stays
 an optional dependency (the extra ``plot``)."""
 
-from typing import Any, Dict, List, Mapping, Sequence
+from typing import Any, Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -168,5 +168,28 @@ def uncertainty(peaks: np.ndarray, quantiles: Mapping[str, float], sobol: Any,
              title="sensitivity (95 % bootstrap intervals)")
     bars.axhline(0.0, color="0.6", lw=0.5)
     bars.legend(fontsize="small")
+    fig.tight_layout()
+    return fig
+
+
+def campbell(modes: Any, system: str, max_hz: Optional[float]) -> Any:
+    """Each mode's frequency against spin speed, with the 1X line, up to `max_hz` (default
+    three times the fastest spin's frequency: the range where a drop's whirl and the
+    critical speeds lie; every mode stays in the figure's data)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    for whirl, marker in (("forward", "^"), ("backward", "v")):
+        rows = modes[modes["whirl"] == whirl]
+        ax.plot(rows["speed_rpm"], rows["frequency_hz"], marker, ls="none", label=f"{whirl} whirl")
+    rest = modes[~modes["whirl"].isin(["forward", "backward"])]
+    if len(rest):
+        ax.plot(rest["speed_rpm"], rest["frequency_hz"], "o", ls="none", label="other")
+    speeds = np.unique(modes["speed_rpm"])
+    ax.plot(speeds, speeds / 60.0, "k--", lw=0.8, label="1X (spin)")
+    top = max_hz if max_hz is not None else 3.0 * speeds.max() / 60.0
+    ax.set_ylim(0.0, top if top > 0 else modes["frequency_hz"].max() * 1.05)
+    ax.set(xlabel="spin speed (rpm)", ylabel="damped natural frequency (Hz)",
+           title=f"Campbell diagram: {system}")
+    ax.legend(fontsize="small")
     fig.tight_layout()
     return fig

@@ -255,6 +255,46 @@ class Uncertainty(dict):
                                   self.sensitivity_frame(), self._names)
 
 
+class Modes(dict):
+    """The damped modes of a flexible rotor at one spin speed: the ``modes --json`` object
+    (``speed_rpm``; ``modes``, the rotor on its AMBs, and ``system_modes``, with the sleeves
+    on their buffers; each mode ``frequency_hz``, ``natural_frequency_hz``,
+    ``damping_ratio``, ``whirl``), as a dict."""
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``modes --json`` object."""
+        return dict(self)
+
+    def to_pandas(self) -> Any:
+        """One row per mode: ``system`` (``"rotor"`` on its AMBs, ``"with sleeves"``),
+        ``mode`` (1-based, ascending), ``speed_rpm`` and the mode's figures."""
+        import pandas as pd
+
+        rows = [{"system": system, "mode": i + 1, "speed_rpm": self["speed_rpm"], **mode}
+                for system, name in (("rotor", "modes"), ("with sleeves", "system_modes"))
+                for i, mode in enumerate(self[name])]
+        return pd.DataFrame(rows)
+
+
+class Campbell(list):
+    """The modes of a flexible rotor over a range of spin speeds: a list of :class:`Modes`,
+    one per speed, drawn as a Campbell diagram."""
+
+    def to_pandas(self) -> Any:
+        """Every mode at every speed, one row each (see :meth:`Modes.to_pandas`)."""
+        import pandas as pd
+
+        return pd.concat([modes.to_pandas() for modes in self], ignore_index=True)
+
+    def plot(self, system: str = "rotor", max_hz: Optional[float] = None) -> Any:
+        """The Campbell diagram of ``system`` (``"rotor"`` or ``"with sleeves"``): each mode's
+        damped frequency against spin speed, forward and backward whirl apart, with the
+        synchronous (1X) line, where the modes it crosses are the critical speeds; shown up
+        to ``max_hz`` (Hz; default three times the fastest spin's frequency)."""
+        frame = self.to_pandas()
+        return _plots.campbell(frame[frame["system"] == system], system, max_hz)
+
+
 class Report(type(Path())):  # type: ignore[misc]
     """A written design report: the path of its ``index.html`` (a :class:`pathlib.Path`, as
     ``report`` has always given), with what the report was built from.

@@ -177,3 +177,30 @@ def test_plotting_without_matplotlib_says_how_to_get_it(monkeypatch):
     monkeypatch.setattr(builtins, "__import__", no_matplotlib)
     with pytest.raises(ImportError, match=r"rotordrop\[plot\]"):
         rotordrop._plots.convergence(None, [])
+
+
+def test_a_flexible_rotors_modes_are_the_command_lines_and_draw_a_campbell_diagram(run_cli):
+    from conftest import REPO
+
+    path = REPO / "tests" / "data" / "ross" / "rotor-example.problem.toml"
+    shown = run_cli("modes", path, "--json")
+    assert shown.returncode == 0, shown.stderr
+    rotor = rotordrop.load(path)
+    assert rotor.modes() == json.loads(shown.stdout)
+    table = rotor.modes().to_pandas()
+    assert len(table) == len(rotor.modes()["modes"]) + len(rotor.modes()["system_modes"])
+    speeds = [0.0, 10000.0, 20000.0]
+    campbell = rotor.campbell(speeds)
+    assert [m["speed_rpm"] for m in campbell] == speeds
+    fig = campbell.plot()
+    ax = fig.axes[0]
+    assert labelled(ax)
+    shown_points = sum(len(line.get_xdata()) for line in ax.get_lines()
+                       if line.get_label().endswith("whirl") or line.get_label() == "other")
+    assert shown_points == sum(len(m["modes"]) for m in campbell)
+    synchronous = next(line for line in ax.get_lines() if line.get_label() == "1X (spin)")
+    np.testing.assert_array_equal(synchronous.get_ydata(), np.array(speeds) / 60.0)
+    assert ax.get_ylim()[1] == pytest.approx(3 * 20000 / 60)
+    plt.close(fig)
+    with pytest.raises(rotordrop.InputError, match="model.rotor"):
+        rotordrop.load(PAPER).modes()
