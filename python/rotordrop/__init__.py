@@ -127,7 +127,9 @@ class Problem:
     ``problem.buffer.damping_n_s_per_m = 3000`` (the study's by item, ``problem["sweep.axis"]``,
     as ``sweep``, ``report`` and ``uncertainty`` are methods). :meth:`keys` lists every machine
     key with its unit and allowed range; :meth:`with_` gives a changed copy and leaves this one
-    as it is.
+    as it is. As on the command line, a run refuses an override of a study section it does not
+    read (a ``sweep.axis`` set here makes :meth:`optimize` raise :class:`InputError`): set such
+    keys on a copy, ``problem.with_({"sweep.axis": [...]}).sweep()``.
     """
 
     __slots__ = ("_doc", "_overrides")
