@@ -31,6 +31,9 @@ mod uncertainty;
 
 pub use crate::stats::Distribution;
 pub use crate::stats::{clopper_pearson, Proportion};
+pub use analyses::campbell::{
+    campbell, rotor_campbell, Campbell, CriticalSpeed, ModeShape, Station, StationKind,
+};
 pub use analyses::convergence::{
     convergence, tightened, Convergence, ConvergenceRow, CONVERGENCE_LIMIT, TIGHTENING,
 };

@@ -71,6 +71,18 @@ pub const OSCILLATING_DAMPING_RATIO: f64 = 0.99;
 /// frequency; overdamped eigenvalues (real, or with a damping ratio above
 /// [`OSCILLATING_DAMPING_RATIO`]) are left out.
 pub fn damped_modes(system: &LinearSystem, spin_rad_per_s: f64) -> Result<Vec<Mode>> {
+    Ok(shaped_modes(system, spin_rad_per_s)?
+        .into_iter()
+        .map(|(mode, _)| mode)
+        .collect())
+}
+
+/// [`damped_modes`] with each mode's complex shape, one entry per degree of freedom of
+/// `system` (a repeated pair's shapes are its two circular whirls).
+pub fn shaped_modes(
+    system: &LinearSystem,
+    spin_rad_per_s: f64,
+) -> Result<Vec<(Mode, DVector<Complex<f64>>)>> {
     let n = system.mass.nrows();
     let internal = |key: &str, expected: &str| Error::Internal {
         origin: "flexible rotor modes".into(),
@@ -121,17 +133,18 @@ pub fn damped_modes(system: &LinearSystem, spin_rad_per_s: f64) -> Result<Vec<Mo
             .is_some_and(|next| (next - lambda).norm() <= REPEATED * lambda.norm());
         if repeated {
             let pair = [lambda, eigenvalues[i + 1]];
-            for (lambda, whirl) in pencil.circular_pair(pair, spin_rad_per_s) {
-                modes.push(mode(lambda, whirl));
+            for (lambda, whirl, shape) in pencil.circular_pair(pair, spin_rad_per_s) {
+                modes.push((mode(lambda, whirl), shape));
             }
             i += 2;
         } else {
             let shape = pencil.shape(lambda, 0);
-            modes.push(mode(lambda, whirl(system, &shape, spin_rad_per_s)));
+            let whirl = whirl(system, &shape, spin_rad_per_s);
+            modes.push((mode(lambda, whirl), shape));
             i += 1;
         }
     }
-    modes.sort_by(|p, q| p.frequency_hz.total_cmp(&q.frequency_hz));
+    modes.sort_by(|p, q| p.0.frequency_hz.total_cmp(&q.0.frequency_hz));
     Ok(modes)
 }
 
@@ -226,7 +239,7 @@ impl Pencil<'_> {
         &self,
         pair: [Complex<f64>; 2],
         spin_rad_per_s: f64,
-    ) -> [(Complex<f64>, Whirl); 2] {
+    ) -> [(Complex<f64>, Whirl, DVector<Complex<f64>>); 2] {
         let mean = (pair[0] + pair[1]) * 0.5;
         let shapes = [self.shape(mean, 0), self.shape(mean, 1)];
         let points = &self.system.orbit_points;
@@ -242,15 +255,14 @@ impl Pencil<'_> {
         };
         let forward_free = component(-1.0);
         let backward_free = component(1.0);
-        let whirl_of = |free: &DMatrix<Complex<f64>>| {
+        let shaped = |lambda: Complex<f64>, free: &DMatrix<Complex<f64>>| {
             let combination = smallest_singular_vector(free);
             let shape = &shapes[0] * combination[0] + &shapes[1] * combination[1];
-            whirl(self.system, &shape, spin_rad_per_s)
+            (lambda, whirl(self.system, &shape, spin_rad_per_s), shape)
         };
-        let (low, high) = (pair[0], pair[1]);
         [
-            (low, whirl_of(&backward_free)),
-            (high, whirl_of(&forward_free)),
+            shaped(pair[0], &backward_free),
+            shaped(pair[1], &forward_free),
         ]
     }
 }
