@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::sections::bearing::{bearing_section, compliance};
+use super::sections::campbell::campbell_section;
 use super::sections::collision::collision_section;
 use super::sections::convergence::convergence_section;
 use super::sections::optimisation::optimisation_section;
@@ -81,12 +82,22 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
     {
         sections.push(uncertainty_section(summary)?);
     }
+    let critical_rpm: Vec<f64> = results
+        .campbell
+        .iter()
+        .flat_map(|c| c.critical.iter().map(|critical| critical.speed_rpm))
+        .collect();
     sections.extend([
         window_section(study, optimum, &results.window, grid, paper)?,
         collision_section(study, optimum, grid, paper)?,
         orbit_section(study, &results.shown)?,
         time_section(study, &results.shown)?,
-        bearing_section(study, &results.bearing, &verdicts)?,
+    ]);
+    if let Some(c) = &results.campbell {
+        sections.push(campbell_section(c)?);
+    }
+    sections.extend([
+        bearing_section(study, &results.bearing, &verdicts, &critical_rpm)?,
         sensitivity_section(&results.sensitivity),
         optimisation_section(
             optimum,

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use super::analyses::campbell::{campbell, Campbell};
 use super::analyses::convergence::{convergence, Convergence};
 use super::analyses::grid::{GridPoint, SweepGrid};
 use super::analyses::robustness::{robustness, Robustness};
@@ -135,6 +136,8 @@ pub struct StudyResults {
     pub robustness: Option<Robustness>,
     /// The recommendation under the `[uncertainty]` distributions, when the file has them.
     pub uncertainty: Option<UncertaintyOutcome>,
+    /// The Campbell diagram and mode shapes, when the rotor is flexible.
+    pub campbell: Option<Campbell>,
 }
 
 /// Runs what the report of `study` needs and is not already in its results files, telling
@@ -216,6 +219,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         }
         None => None,
     };
+    let campbell = campbell(study)?;
     Ok(StudyResults {
         spec,
         swept,
@@ -232,6 +236,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         convergence,
         robustness,
         uncertainty,
+        campbell,
     })
 }
 

@@ -1,7 +1,8 @@
-//! The figures: one file per figure kind (`map`, `orbit`, `time`, `convergence`), each a data
+//! The figures: one file per figure kind (`map`, `orbit`, `time`, `convergence`, `campbell`), each a data
 //! struct and its `render_*` function, on the scaffolding every chart shares (`chart`: title,
 //! mesh, layout sizes, paths; `draw`: axes, ticks, numbers, legend; `colour`).
 
+pub(super) mod campbell;
 pub(super) mod chart;
 pub(super) mod colour;
 pub(super) mod convergence;

@@ -5,8 +5,11 @@ use serde::{Deserialize, Serialize};
 use super::chart::{chart, draw_path, draw_title, pixels_per_unit, Mesh, TITLE_H};
 use super::colour::series_colour;
 use super::draw::{
-    broken, draw_legend, legend_height, padded_range, svg, thin, Axis, AxisMap, LegendEntry, Swatch,
+    broken, draw_legend, legend_height, padded_range, svg, thin, Axis, AxisMap, LegendEntry,
+    Swatch, FONT, LABEL_SIZE,
 };
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Width of line figures (px).
 pub(in crate::report) const LINE_WIDTH: u32 = 900;
@@ -45,17 +48,30 @@ pub struct TimeSeries {
     pub y: Vec<f64>,
 }
 
+/// A horizontal reference line across the first panel of a figure, numbered at its left end.
+#[derive(Debug, Clone, PartialEq)]
+pub(in crate::report) struct Levels {
+    /// Legend text for all the lines.
+    pub label: String,
+    /// The lines' values, in the unit of the first panel's `y_label`.
+    pub values: Vec<f64>,
+}
+
+const LEVEL_COLOUR: RGBColor = RGBColor(0x60, 0x60, 0x60);
+
 /// Renders one or more panels of quantities against time (ms), sharing the time axis.
 pub fn render_time(fig: &TimeFigure) -> crate::Result<String> {
-    render_lines(fig, "time (ms)", 1e3)
+    render_lines(fig, "time (ms)", 1e3, None)
 }
 
 /// Renders `fig`'s panels against a shared horizontal axis labelled `x_label`, each series'
-/// `t_s` times `x_factor`: time in ms, or (factor 1) any other abscissa such as a speed.
+/// `t_s` times `x_factor`: time in ms, or (factor 1) any other abscissa such as a speed;
+/// `levels` are drawn dashed across the first panel.
 pub(in crate::report) fn render_lines(
     fig: &TimeFigure,
     x_label: &str,
     x_factor: f64,
+    levels: Option<&Levels>,
 ) -> crate::Result<String> {
     if fig.panels.is_empty() {
         return Err(broken(&fig.title, "panels", 0, "at least one panel"));
@@ -79,13 +95,19 @@ pub(in crate::report) fn render_lines(
         }
     }
     let colour = |label: &str| series_colour(labels.iter().position(|l| *l == label).unwrap_or(0));
-    let legend: Vec<LegendEntry> = labels
+    let mut legend: Vec<LegendEntry> = labels
         .iter()
         .map(|l| LegendEntry {
             swatch: Swatch::Line(colour(l)),
             label: l.to_string(),
         })
         .collect();
+    if let Some(levels) = levels.filter(|l| !l.values.is_empty()) {
+        legend.push(LegendEntry {
+            swatch: Swatch::Dashed(LEVEL_COLOUR),
+            label: levels.label.clone(),
+        });
+    }
     let times = fig
         .panels
         .iter()
@@ -124,6 +146,20 @@ pub(in crate::report) fn render_lines(
                         .map(|(t, v)| (t * x_factor, *v))
                         .collect();
                     draw_path(&mut chart, thin(&pts, scale), colour(&s.label), false, 2)?;
+                }
+                let font = (FONT, LABEL_SIZE).into_font().color(&LEVEL_COLOUR);
+                for (i, v) in levels
+                    .filter(|_| k == 0)
+                    .iter()
+                    .flat_map(|l| l.values.iter().enumerate())
+                {
+                    draw_path(&mut chart, vec![(t0, *v), (t1, *v)], LEVEL_COLOUR, true, 1)?;
+                    let (px, py) = chart.backend_coord(&(t0, *v));
+                    root.draw(&Text::new(
+                        format!("{}", i + 1),
+                        (px + 6, py - 3),
+                        font.clone().pos(Pos::new(HPos::Left, VPos::Bottom)),
+                    ))?;
                 }
             }
             draw_legend(&legend_area, &legend)

@@ -10,7 +10,7 @@ use crate::metrics::{bearing_planes, fatigue_drops_text, Metrics, FATIGUE_NOT_LI
 use crate::objective::Mode;
 use crate::problem::Problem;
 use crate::problem::Until;
-use crate::report::figures::time::render_lines;
+use crate::report::figures::time::{render_lines, Levels};
 use crate::report::format_number;
 use crate::report::{Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{
@@ -440,11 +440,13 @@ fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
     svg
 }
 
-/// The section for the runs of `study`'s recommended design.
+/// The section for the runs of `study`'s recommended design; the spin-down figure marks the
+/// critical speeds in `critical_rpm` (ascending) that it crosses.
 pub(in crate::report) fn bearing_section(
     study: &Study,
     runs: &[BearingRun],
     verdicts: &[Verdict],
+    critical_rpm: &[f64],
 ) -> Result<Section> {
     let mut section = Section {
         heading: "Catcher bearing".into(),
@@ -595,6 +597,19 @@ pub(in crate::report) fn bearing_section(
             }));
         }
     }
+    let start_rpm = done
+        .iter()
+        .filter_map(|(_, _, spin)| spin.curve.first())
+        .map(|p| p.rotor_rad_per_s.abs() * rpm)
+        .fold(0.0, f64::max);
+    let crossed = Levels {
+        label: "critical speed crossed (numbered as in Natural frequencies)".into(),
+        values: critical_rpm
+            .iter()
+            .copied()
+            .filter(|c| *c < start_rpm)
+            .collect(),
+    };
     section.figures = vec![
         Figure {
             id: "cb-spin-down".into(),
@@ -617,6 +632,7 @@ pub(in crate::report) fn bearing_section(
                 },
                 "time (s)",
                 1.0,
+                Some(&crossed),
             )?,
         },
         Figure {

@@ -2,6 +2,7 @@
 //! gathered; `maps` holds the sweep maps several sections show.
 
 pub(super) mod bearing;
+pub(super) mod campbell;
 pub(super) mod collision;
 pub(super) mod convergence;
 pub(super) mod maps;

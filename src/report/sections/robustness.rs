@@ -207,7 +207,7 @@ fn speed_figure(study: &Study, curves: &[SpeedCurve]) -> Result<Figure> {
              each the worst over the coarse samples of the other ranges, for the designs as \
              given (box centre), against the required margin."
         ),
-        svg: render_lines(&fig, "drop speed (rpm)", 1.0)?,
+        svg: render_lines(&fig, "drop speed (rpm)", 1.0, None)?,
     })
 }
 

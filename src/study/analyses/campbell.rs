@@ -215,8 +215,20 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
         .planes()
         .iter()
         .map(|plane| (plane.node, StationKind::CatcherBearing))
-        .chain(machine.rotor.ambs.iter().map(|a| (a.node, StationKind::Amb)))
-        .chain(machine.rotor.discs.iter().map(|d| (d.node, StationKind::Disc)))
+        .chain(
+            machine
+                .rotor
+                .ambs
+                .iter()
+                .map(|a| (a.node, StationKind::Amb)),
+        )
+        .chain(
+            machine
+                .rotor
+                .discs
+                .iter()
+                .map(|d| (d.node, StationKind::Disc)),
+        )
         .map(|(node, kind)| Station {
             position_m: assembly.node_positions_m[node],
             kind,

@@ -1,0 +1,238 @@
+//! A flexible rotor's Campbell diagram (natural frequencies against spin speed, with the
+//! running-speed line and the critical speeds it crosses) and its mode shapes along the shaft.
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::chart::{chart, draw_path, draw_title, Mesh, TITLE_H};
+use super::colour::series_colour;
+use super::draw::{
+    broken, draw_legend, draw_star, legend_height, padded_range, svg, Axis, AxisMap, LegendEntry,
+    Swatch, FONT, LABEL_SIZE,
+};
+use super::time::{LINE_WIDTH, PANEL_H};
+use crate::study::{Campbell, StationKind};
+
+/// Height of the Campbell diagram's and the mode shapes' plots (px).
+const PLOT_H: u32 = PANEL_H + 160;
+
+const FORWARD: RGBColor = RGBColor(0xc0, 0x30, 0x20);
+const BACKWARD: RGBColor = RGBColor(0x20, 0x50, 0xb0);
+const OTHER: RGBColor = RGBColor(0x70, 0x70, 0x70);
+const DROP_BAND: RGBColor = RGBColor(0xe4, 0xee, 0xd8);
+
+/// Renders the Campbell diagram of `c`: forward modes solid, backward dashed, the
+/// once-per-revolution line, the running speed, the drop-speed band and each critical speed
+/// as a numbered star.
+pub fn render_campbell(c: &Campbell) -> crate::Result<String> {
+    let title = "Campbell diagram: the rotor on its AMBs";
+    let top_rpm = c.speeds_rpm.last().copied().unwrap_or(0.0);
+    if !(top_rpm > 0.0 && c.top_frequency_hz > 0.0) {
+        return Err(broken(title, "speeds_rpm", top_rpm, "speeds above 0"));
+    }
+    let x = Axis::new(AxisMap::Linear, 0.0, top_rpm);
+    let y = Axis::new(AxisMap::Linear, 0.0, c.top_frequency_hz);
+    let mut legend = vec![
+        LegendEntry {
+            swatch: Swatch::Line(FORWARD),
+            label: "forward whirl".into(),
+        },
+        LegendEntry {
+            swatch: Swatch::Dashed(BACKWARD),
+            label: "backward whirl".into(),
+        },
+    ];
+    if !c.other.is_empty() {
+        legend.push(LegendEntry {
+            swatch: Swatch::Fill(OTHER),
+            label: "planar or mixed whirl".into(),
+        });
+    }
+    legend.extend([
+        LegendEntry {
+            swatch: Swatch::Line(BLACK),
+            label: "1x: spin frequency".into(),
+        },
+        LegendEntry {
+            swatch: Swatch::Dashed(BLACK),
+            label: "running speed".into(),
+        },
+        LegendEntry {
+            swatch: Swatch::Fill(DROP_BAND),
+            label: "drop speeds".into(),
+        },
+        LegendEntry {
+            swatch: Swatch::Star,
+            label: "critical speed (numbered as in the table)".into(),
+        },
+    ]);
+    let legend_h = legend_height(&legend, LINE_WIDTH);
+    svg(title, (LINE_WIDTH, TITLE_H + PLOT_H + legend_h), |root| {
+        draw_title(root, title, LINE_WIDTH)?;
+        let (_, rest) = root.split_vertically(TITLE_H);
+        let (plot, legend_area) = rest.split_vertically(PLOT_H);
+        let mut chart = chart(
+            &plot,
+            (&x, &y),
+            ("spin speed (rpm)", "natural frequency (Hz)"),
+            Mesh::Grid,
+        )?;
+        let (lo, hi) = c.drop_rpm;
+        // A single drop speed is a band a pixel or two wide, still visible.
+        let half = (0.004 * top_rpm).max(0.5 * (hi - lo));
+        let middle = 0.5 * (lo + hi);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(middle - half, 0.0), (middle + half, c.top_frequency_hz)],
+            DROP_BAND.filled(),
+        )))?;
+        draw_path(
+            &mut chart,
+            vec![(c.running_rpm, 0.0), (c.running_rpm, c.top_frequency_hz)],
+            BLACK,
+            true,
+            1,
+        )?;
+        let clip = |curve: &[f64]| -> Vec<(f64, f64)> {
+            c.speeds_rpm
+                .iter()
+                .zip(curve)
+                .map(|(&s, &f)| (s, if f <= c.top_frequency_hz { f } else { f64::NAN }))
+                .collect()
+        };
+        for curve in &c.forward_hz {
+            draw_path(&mut chart, clip(curve), FORWARD, false, 2)?;
+        }
+        for curve in &c.backward_hz {
+            draw_path(&mut chart, clip(curve), BACKWARD, true, 2)?;
+        }
+        chart.draw_series(
+            c.other
+                .iter()
+                .map(|&(s, f)| Circle::new((s, f), 3, OTHER.filled())),
+        )?;
+        let one_x_end = top_rpm.min(60.0 * c.top_frequency_hz);
+        draw_path(
+            &mut chart,
+            vec![(0.0, 0.0), (one_x_end, one_x_end / 60.0)],
+            BLACK,
+            false,
+            1,
+        )?;
+        let font = (FONT, LABEL_SIZE).into_font().color(&BLACK);
+        for (i, critical) in c.critical.iter().enumerate() {
+            let at = (critical.speed_rpm, critical.speed_rpm / 60.0);
+            let (px, py) = chart.backend_coord(&at);
+            draw_star(root, (px, py))?;
+            // The number sits left of and above the star, inside the plot whatever the speed.
+            root.draw(&Text::new(
+                format!("{}", i + 1),
+                (px - 10, py - 10),
+                font.clone().pos(Pos::new(HPos::Right, VPos::Bottom)),
+            ))?;
+        }
+        draw_legend(&legend_area, &legend)
+    })
+}
+
+/// Renders the mode shapes of `c`: each mode's lateral deflection along the shaft, with the
+/// catcher bearings, AMBs and discs as vertical lines.
+pub fn render_mode_shapes(c: &Campbell) -> crate::Result<String> {
+    let title = "Mode shapes at the running speed: the rotor on its AMBs";
+    if c.shapes.is_empty() || c.positions_m.len() < 2 {
+        return Err(broken(
+            title,
+            "shapes",
+            c.shapes.len(),
+            "at least one mode on two nodes",
+        ));
+    }
+    for shape in &c.shapes {
+        if shape.deflection.len() != c.positions_m.len() {
+            let value = format!(
+                "{} values on {} nodes",
+                shape.deflection.len(),
+                c.positions_m.len()
+            );
+            return Err(broken(
+                title,
+                &format!("mode {}", shape.number),
+                value,
+                "one value per node",
+            ));
+        }
+    }
+    let (z0, z1) =
+        padded_range(c.positions_m.iter().copied(), 0.02).expect("two node positions checked");
+    let x = Axis::new(AxisMap::Linear, z0, z1);
+    let y = Axis::new(AxisMap::Linear, -1.1, 1.1);
+    let station = |kind: StationKind| match kind {
+        StationKind::CatcherBearing => (RGBColor(0x20, 0x20, 0x20), "catcher bearing", 2),
+        StationKind::Amb => (RGBColor(0x9a, 0x5a, 0x00), "AMB", 1),
+        StationKind::Disc => (RGBColor(0x2a, 0x8a, 0x4a), "disc", 1),
+    };
+    let mut legend: Vec<LegendEntry> = c
+        .shapes
+        .iter()
+        .enumerate()
+        .map(|(i, s)| LegendEntry {
+            swatch: Swatch::Line(series_colour(i)),
+            label: format!(
+                "mode {}: {} Hz, {}",
+                s.number,
+                super::draw::format_number(s.frequency_hz),
+                s.whirl
+            ),
+        })
+        .collect();
+    for kind in [
+        StationKind::CatcherBearing,
+        StationKind::Amb,
+        StationKind::Disc,
+    ] {
+        if c.stations.iter().any(|s| s.kind == kind) {
+            let (colour, label, _) = station(kind);
+            legend.push(LegendEntry {
+                swatch: Swatch::Dashed(colour),
+                label: label.into(),
+            });
+        }
+    }
+    let legend_h = legend_height(&legend, LINE_WIDTH);
+    svg(title, (LINE_WIDTH, TITLE_H + PLOT_H + legend_h), |root| {
+        draw_title(root, title, LINE_WIDTH)?;
+        let (_, rest) = root.split_vertically(TITLE_H);
+        let (plot, legend_area) = rest.split_vertically(PLOT_H);
+        let mut chart = chart(
+            &plot,
+            (&x, &y),
+            ("position along the shaft (m)", "lateral deflection (-)"),
+            Mesh::Grid,
+        )?;
+        for s in &c.stations {
+            let (colour, _, width) = station(s.kind);
+            draw_path(
+                &mut chart,
+                vec![(s.position_m, -1.1), (s.position_m, 1.1)],
+                colour,
+                true,
+                width,
+            )?;
+        }
+        draw_path(&mut chart, vec![(z0, 0.0), (z1, 0.0)], OTHER, false, 1)?;
+        for (i, s) in c.shapes.iter().enumerate() {
+            let points = c
+                .positions_m
+                .iter()
+                .copied()
+                .zip(s.deflection.iter().copied());
+            draw_path(&mut chart, points.collect(), series_colour(i), false, 2)?;
+            chart.draw_series(
+                c.positions_m
+                    .iter()
+                    .zip(&s.deflection)
+                    .map(|(&z, &d)| Circle::new((z, d), 3, series_colour(i).filled())),
+            )?;
+        }
+        draw_legend(&legend_area, &legend)
+    })
+}
