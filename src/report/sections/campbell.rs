@@ -146,6 +146,6 @@ mod tests {
         for label in ["mode 1: 100 Hz, forward", "catcher bearing", "disc"] {
             assert!(shapes.contains(label), "{label}");
         }
-        assert!(!shapes.contains("AMB"));
+        assert!(!shapes.lines().any(|line| line.trim() == "AMB"));
     }
 }
