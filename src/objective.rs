@@ -15,7 +15,7 @@ use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
 /// The constraints, by the names their margins are reported under.
-pub const CONSTRAINTS: [&str; 9] = [
+pub const CONSTRAINTS: [&str; 11] = [
     "collision",
     "orbit",
     "backward_whirl",
@@ -25,7 +25,13 @@ pub const CONSTRAINTS: [&str; 9] = [
     "contact_stress",
     "temperature_rise",
     "drops_survived",
+    "internal_clearance",
+    "race_clearance",
 ];
+
+/// The constraints judged over the spin-down to rest: one that is not off needs
+/// `simulation.until = "rest"`, so that every evaluation runs the drop to rest.
+pub const SPIN_DOWN_CONSTRAINTS: [&str; 2] = ["internal_clearance", "race_clearance"];
 
 /// Default limit of the race and sleeve temperature rise (K): bearing steel with the standard
 /// heat treatment (the manufacturers' stabilisation class SN) keeps its dimensions to
@@ -39,6 +45,18 @@ pub const REQUIRED_DROPS: f64 = 10.0;
 /// ISO 76's static-capacity contact stress of ball bearings (Pa): the Hertz pressure at the
 /// most loaded ball under the static load rating `C_0`.
 pub const ISO_76_BALL_STRESS_PA: f64 = 4.2e9;
+
+/// The internal-clearance margin of bearing plane `p` (a planar machine) with figures `m`: the
+/// smallest radial internal clearance over the run, a fraction of the cold one.
+pub fn internal_clearance_margin(p: &Problem, m: &Metrics) -> f64 {
+    m.min_internal_clearance_m / p.catcher_bearing.radial_clearance_m
+}
+
+/// The sleeve - race clearance margin of bearing plane `p` with figures `m`: the smallest
+/// clearance over the run, a fraction of the cold one.
+pub fn race_clearance_margin(p: &Problem, m: &Metrics) -> f64 {
+    m.min_race_clearance_m / p.sleeve.race_clearance_m
+}
 
 /// How a constraint enters the objective.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -124,6 +142,18 @@ pub struct ObjectiveSpec {
     pub required_drops: f64,
     /// Weight of a soft drops-survived violation.
     pub drops_survived_weight: f64,
+    /// The bearing's radial internal clearance stays open as the inner race grows over the
+    /// spin-down (margin: smallest internal clearance / cold radial clearance). Not off
+    /// needs `simulation.until = "rest"`.
+    pub internal_clearance: Mode,
+    /// Weight of a soft internal-clearance violation.
+    pub internal_clearance_weight: f64,
+    /// The sleeve - race clearance stays open as race and sleeve grow over the spin-down
+    /// (margin: smallest sleeve - race clearance / cold clearance). Not off needs
+    /// `simulation.until = "rest"`.
+    pub race_clearance: Mode,
+    /// Weight of a soft race-clearance violation.
+    pub race_clearance_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -161,6 +191,10 @@ impl Default for ObjectiveSpec {
             drops_survived: Mode::Off,
             required_drops: REQUIRED_DROPS,
             drops_survived_weight: 1.0,
+            internal_clearance: Mode::Off,
+            internal_clearance_weight: 1.0,
+            race_clearance: Mode::Off,
+            race_clearance_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -234,6 +268,14 @@ impl ObjectiveSpec {
                 "objective.drops_survived_weight",
                 spec.drops_survived_weight,
             ),
+            (
+                "objective.internal_clearance_weight",
+                spec.internal_clearance_weight,
+            ),
+            (
+                "objective.race_clearance_weight",
+                spec.race_clearance_weight,
+            ),
             ("objective.infeasible_penalty", spec.infeasible_penalty),
         ] {
             non_negative(key, w)?;
@@ -263,6 +305,22 @@ impl ObjectiveSpec {
                  load rating, to estimate the drops the bearing survives",
             ));
         }
+        let to_rest = doc
+            .table()
+            .get("simulation")
+            .and_then(|sim| sim.get("until"))
+            .and_then(|until| until.as_str())
+            == Some("rest");
+        for (name, mode, _) in spec.constraint_modes() {
+            if SPIN_DOWN_CONSTRAINTS.contains(&name) && mode != Mode::Off && !to_rest {
+                return Err(doc.invalid(
+                    &format!("objective.{name}"),
+                    "is judged over the spin-down: set simulation.until = \"rest\" so that \
+                     every evaluation runs to rest (docs/model.md, \"Spin-down criteria in the \
+                     design loop\"), or set it \"off\"",
+                ));
+            }
+        }
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
@@ -270,7 +328,7 @@ impl ObjectiveSpec {
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
-    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 9] {
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 11] {
         [
             (CONSTRAINTS[0], self.collision, self.collision_weight),
             (CONSTRAINTS[1], self.orbit, self.orbit_weight),
@@ -305,6 +363,16 @@ impl ObjectiveSpec {
                 self.drops_survived,
                 self.drops_survived_weight,
             ),
+            (
+                CONSTRAINTS[9],
+                self.internal_clearance,
+                self.internal_clearance_weight,
+            ),
+            (
+                CONSTRAINTS[10],
+                self.race_clearance,
+                self.race_clearance_weight,
+            ),
         ]
     }
 
@@ -325,7 +393,7 @@ impl ObjectiveSpec {
     }
 
     /// The margins of one bearing plane, the planar machine `problem`, with figures `m`.
-    fn plane_margins(&self, problem: &Problem, m: &Metrics) -> [f64; 9] {
+    fn plane_margins(&self, problem: &Problem, m: &Metrics) -> [f64; 11] {
         let orbit_limit = self.orbit_limit_m.unwrap_or(problem.amb.air_gap_m);
         let collision = m
             .min_rotor_sleeve_gap_m
@@ -344,12 +412,19 @@ impl ObjectiveSpec {
             1.0 - penetration / problem.contact.penetration_limit_m,
             1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
             1.0 - m.max_contact_stress_pa / self.contact_stress_limit_pa,
-            1.0 - m
-                .max_race_temperature_rise_k
-                .max(m.max_sleeve_temperature_rise_k)
-                / self.temperature_rise_limit_k,
+            self.temperature_margin(m),
             1.0 - self.required_drops * m.fatigue_damage.unwrap_or(0.0),
+            internal_clearance_margin(problem, m),
+            race_clearance_margin(problem, m),
         ]
+    }
+
+    /// The temperature-rise margin of one bearing plane with figures `m`.
+    pub fn temperature_margin(&self, m: &Metrics) -> f64 {
+        1.0 - m
+            .max_race_temperature_rise_k
+            .max(m.max_sleeve_temperature_rise_k)
+            / self.temperature_rise_limit_k
     }
 
     /// The objective of one drop.
@@ -662,6 +737,40 @@ mod tests {
         };
         let force = 230.0 / 4300.0;
         assert!((off.evaluate(&paper(), &m).objective - force).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_closed_clearance_counts_only_where_its_constraint_is_on() {
+        // The inner race grew 5 um past the paper's 2.5 um radial internal clearance, and the
+        // sleeve 2 um past its 125 um sleeve - race clearance.
+        let p = paper();
+        let mut closed = calm();
+        closed.min_internal_clearance_m = -5e-6;
+        closed.min_race_clearance_m = -2e-6;
+        let internal = -5e-6 / p.catcher_bearing.radial_clearance_m;
+        let race = -2e-6 / p.sleeve.race_clearance_m;
+        // Off (the default), the drop scores bit for bit as one whose clearances stay open.
+        let off = ObjectiveSpec::default();
+        let (open, shut) = (off.evaluate(&p, &calm()), off.evaluate(&p, &closed));
+        assert_eq!(open.objective.to_bits(), shut.objective.to_bits());
+        assert_eq!((open.components, open.feasible), (shut.components, shut.feasible));
+        assert_eq!(shut.constraints["internal_clearance"], internal);
+        assert_eq!(shut.constraints["race_clearance"], race);
+        let hard = ObjectiveSpec {
+            internal_clearance: Mode::Hard,
+            ..ObjectiveSpec::default()
+        };
+        let v = hard.evaluate(&p, &closed);
+        assert!(!v.feasible, "{v:?}");
+        assert!((v.components["infeasibility"] - 10.0 * (1.0 - internal)).abs() < 1e-12);
+        let soft = ObjectiveSpec {
+            race_clearance: Mode::Soft,
+            race_clearance_weight: 3.0,
+            ..ObjectiveSpec::default()
+        };
+        let v = soft.evaluate(&p, &closed);
+        assert!(v.feasible, "{v:?}");
+        assert!((v.components["race_clearance"] + 3.0 * race).abs() < 1e-12, "{v:?}");
     }
 
     #[test]

@@ -440,3 +440,45 @@ fn rolling_under_a_steady_load_uses_the_life_iso_281_gives_that_load() {
     let drops = late.drops_to_failure.expect("a rating");
     assert!((drops * late.fatigue_damage.expect("a rating") - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn a_spin_down_constraint_runs_to_rest_and_scores_the_spin_down_s_clearance() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // Over the drop window alone a clearance after the spin-down's growth is not known.
+    for constraint in ["internal_clearance", "race_clearance"] {
+        let set = format!("objective.{constraint}=\"hard\"");
+        let out = common::rotordrop_in(root, &["optimize", "problems/paper.toml", "--set", &set]);
+        common::assert_input_failure(
+            &out,
+            &set,
+            &[&format!("objective.{constraint}"), "simulation.until", "rest"],
+        );
+    }
+    // A short spin-down (30000 to 19000 rpm) judged by both constraints.
+    let mut doc = rotordrop::problem::ProblemDoc::load(&root.join("problems/paper.toml"))
+        .expect("bundled problem reads");
+    for set in [
+        "simulation.until=\"rest\"",
+        "simulation.rest_speed_rpm=19000",
+        "objective.internal_clearance=\"soft\"",
+        "objective.race_clearance=\"hard\"",
+    ] {
+        doc.set_assignment(set).expect("override applies");
+    }
+    let spec = rotordrop::objective::ObjectiveSpec::from_doc(&doc).expect("objective reads");
+    let p = doc.resolve().expect("problem resolves");
+    let m = simulate(&p, false).expect("spin-down runs").metrics;
+    assert!(m.spin_down_time_s.is_some_and(|t| t > 0.0), "{m:?}");
+    let v = spec.evaluate(&p, &m);
+    let internal = m.min_internal_clearance_m / 2.5e-6;
+    let race = m.min_race_clearance_m / 0.125e-3;
+    eprintln!("internal clearance margin {internal}, sleeve - race {race}: {v:?}");
+    assert_eq!(v.constraints["internal_clearance"], internal);
+    assert_eq!(v.constraints["race_clearance"], race);
+    // The sleeve - race clearance holds; the bearing's internal clearance closes, a soft
+    // violation by how far it falls short of the required margin.
+    assert!(race > spec.required_margin && internal < 0.0, "{internal}, {race}");
+    assert!(v.feasible);
+    let violation = spec.required_margin - internal;
+    assert!((v.components["internal_clearance"] - violation).abs() < 1e-12);
+}

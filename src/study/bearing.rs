@@ -9,6 +9,7 @@ use crate::measure::{simulate, SpinDown};
 use crate::metrics::{bearing_planes, Metrics};
 use crate::model::energy::{Energy, Powers};
 use crate::model::thermal::{heat_of_step, Thermal};
+use crate::objective::{internal_clearance_margin, race_clearance_margin};
 use crate::problem::keys::{BRAKE_TORQUE, RACE_CONDUCTANCE, RADIAL_CLEARANCE};
 use crate::problem::{Problem, Scenario};
 use crate::Result;
@@ -101,16 +102,18 @@ impl SpinCriterion {
     /// Its margin in bearing plane `p` (a planar machine) with figures `m`.
     fn plane_margin(self, study: &Study, p: &Problem, m: &Metrics) -> f64 {
         match self {
-            SpinCriterion::TemperatureRise => {
-                1.0 - m
-                    .max_race_temperature_rise_k
-                    .max(m.max_sleeve_temperature_rise_k)
-                    / study.objective.temperature_rise_limit_k
-            }
-            SpinCriterion::InternalClearance => {
-                m.min_internal_clearance_m / p.catcher_bearing.radial_clearance_m
-            }
-            SpinCriterion::RaceClearance => m.min_race_clearance_m / p.sleeve.race_clearance_m,
+            SpinCriterion::TemperatureRise => study.objective.temperature_margin(m),
+            SpinCriterion::InternalClearance => internal_clearance_margin(p, m),
+            SpinCriterion::RaceClearance => race_clearance_margin(p, m),
+        }
+    }
+
+    /// The `[objective]` constraint that checks it in the design loop.
+    pub fn constraint(self) -> &'static str {
+        match self {
+            SpinCriterion::TemperatureRise => "temperature_rise",
+            SpinCriterion::InternalClearance => "internal_clearance",
+            SpinCriterion::RaceClearance => "race_clearance",
         }
     }
 }

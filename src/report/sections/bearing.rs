@@ -292,7 +292,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: SpinCriterion::TemperatureRise.name(),
-            constraint: Some("temperature_rise"),
+            constraint: Some(SpinCriterion::TemperatureRise.constraint()),
             value: m
                 .max_race_temperature_rise_k
                 .max(m.max_sleeve_temperature_rise_k),
@@ -304,7 +304,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: SpinCriterion::InternalClearance.name(),
-            constraint: None,
+            constraint: Some(SpinCriterion::InternalClearance.constraint()),
             value: m.min_internal_clearance_m * 1e6,
             limit: 0.0,
             unit: "um",
@@ -314,7 +314,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: SpinCriterion::RaceClearance.name(),
-            constraint: None,
+            constraint: Some(SpinCriterion::RaceClearance.constraint()),
             value: m.min_race_clearance_m * 1e6,
             limit: 0.0,
             unit: "um",
