@@ -753,7 +753,10 @@ mod tests {
         let off = ObjectiveSpec::default();
         let (open, shut) = (off.evaluate(&p, &calm()), off.evaluate(&p, &closed));
         assert_eq!(open.objective.to_bits(), shut.objective.to_bits());
-        assert_eq!((open.components, open.feasible), (shut.components, shut.feasible));
+        assert_eq!(
+            (open.components, open.feasible),
+            (shut.components, shut.feasible)
+        );
         assert_eq!(shut.constraints["internal_clearance"], internal);
         assert_eq!(shut.constraints["race_clearance"], race);
         let hard = ObjectiveSpec {
@@ -770,7 +773,10 @@ mod tests {
         };
         let v = soft.evaluate(&p, &closed);
         assert!(v.feasible, "{v:?}");
-        assert!((v.components["race_clearance"] + 3.0 * race).abs() < 1e-12, "{v:?}");
+        assert!(
+            (v.components["race_clearance"] + 3.0 * race).abs() < 1e-12,
+            "{v:?}"
+        );
     }
 
     #[test]

@@ -451,7 +451,11 @@ fn a_spin_down_constraint_runs_to_rest_and_scores_the_spin_down_s_clearance() {
         common::assert_input_failure(
             &out,
             &set,
-            &[&format!("objective.{constraint}"), "simulation.until", "rest"],
+            &[
+                &format!("objective.{constraint}"),
+                "simulation.until",
+                "rest",
+            ],
         );
     }
     // A short spin-down (30000 to 19000 rpm) judged by both constraints.
@@ -477,7 +481,10 @@ fn a_spin_down_constraint_runs_to_rest_and_scores_the_spin_down_s_clearance() {
     assert_eq!(v.constraints["race_clearance"], race);
     // The sleeve - race clearance holds; the bearing's internal clearance closes, a soft
     // violation by how far it falls short of the required margin.
-    assert!(race > spec.required_margin && internal < 0.0, "{internal}, {race}");
+    assert!(
+        race > spec.required_margin && internal < 0.0,
+        "{internal}, {race}"
+    );
     assert!(v.feasible);
     let violation = spec.required_margin - internal;
     assert!((v.components["internal_clearance"] - violation).abs() < 1e-12);

@@ -86,7 +86,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         collision_section(study, optimum, grid, paper)?,
         orbit_section(study, &results.shown)?,
         time_section(study, &results.shown)?,
-        bearing_section(study, &results.bearing, &verdicts)?,
+        bearing_section(study, &results.bearing, results.buffer.as_ref(), &verdicts)?,
         sensitivity_section(&results.sensitivity),
         optimisation_section(
             optimum,

@@ -89,6 +89,20 @@ impl SpinCriterion {
         }
     }
 
+    /// Its value in a run with figures `m`, worst over the bearing planes, and the unit:
+    /// the larger rise (K), or the clearance left (um).
+    pub fn value(self, m: &Metrics) -> (f64, &'static str) {
+        match self {
+            SpinCriterion::TemperatureRise => (
+                m.max_race_temperature_rise_k
+                    .max(m.max_sleeve_temperature_rise_k),
+                "K",
+            ),
+            SpinCriterion::InternalClearance => (m.min_internal_clearance_m * 1e6, "um"),
+            SpinCriterion::RaceClearance => (m.min_race_clearance_m * 1e6, "um"),
+        }
+    }
+
     /// Its margin in a run of `study`'s machine with figures `m`, the smallest over the
     /// bearing planes, each against its own limits: a fraction of the limit (of the cold
     /// clearance for a clearance), positive when the criterion holds.
@@ -116,6 +130,57 @@ impl SpinCriterion {
             SpinCriterion::RaceClearance => "race_clearance",
         }
     }
+}
+
+/// A design, by key, and its run's figures.
+pub type ComparedRun = (Vec<(String, f64)>, Result<Metrics>);
+
+/// The same drop and spin-down of the recommended design and of other buffers, to measure
+/// whether the buffer decides a spin-down criterion.
+#[derive(Debug)]
+pub struct BufferComparison {
+    /// The scenario every run is of: the one the bearing check found hottest.
+    pub scenario: String,
+    /// Each design and its run's figures: the recommended design first, then the design
+    /// space's corners with every variable at its lower, then at its upper bound.
+    pub runs: Vec<ComparedRun>,
+}
+
+/// The recommended `design`'s hottest run of `runs` (its [`bearing_check`]) beside the same
+/// scenario's spin-down at the design space's two extreme corners.
+pub fn buffer_comparison(
+    study: &Study,
+    design: &[(String, f64)],
+    runs: &[BearingRun],
+) -> Option<BufferComparison> {
+    let (run, m) = runs
+        .iter()
+        .filter_map(|r| r.result.as_ref().ok().map(|(m, _)| (r, m)))
+        .min_by(|a, b| {
+            let margin = |m| SpinCriterion::TemperatureRise.margin(study, m);
+            margin(a.1).total_cmp(&margin(b.1))
+        })?;
+    let scenario = study_scenario(study, &run.scenario);
+    let corners: Vec<Vec<(String, f64)>> = [false, true]
+        .iter()
+        .map(|&upper| {
+            study
+                .design
+                .variable
+                .iter()
+                .map(|v| (v.key.clone(), if upper { v.max } else { v.min }))
+                .collect()
+        })
+        .collect();
+    let mut compared = vec![(design.to_vec(), Ok(m.clone()))];
+    compared.par_extend(corners.into_par_iter().map(|corner| {
+        let result = to_rest(study, &corner, &scenario, None).map(|(_, m, _)| m);
+        (corner, result)
+    }));
+    Some(BufferComparison {
+        scenario: run.scenario.clone(),
+        runs: compared,
+    })
 }
 
 /// A machine input that decides the spin-down criteria: raising it helps each of them.

@@ -11,7 +11,9 @@ use super::analyses::grid::{GridPoint, SweepGrid};
 use super::analyses::robustness::{robustness, Robustness};
 use super::analyses::sensitivity::{sensitivity, Probe, Sensitivity};
 use super::analyses::window::{design_window, WindowEdge};
-use super::bearing::{bearing_check, passing_values, BearingRun, PassingValue};
+use super::bearing::{
+    bearing_check, buffer_comparison, passing_values, BearingRun, BufferComparison, PassingValue,
+};
 use super::evaluate::DesignEvaluation;
 use super::optimise::{optimise_options, optimize, OptimiseReport};
 use super::shown::{show, ShownDesign};
@@ -125,6 +127,8 @@ pub struct StudyResults {
     pub bearing: Vec<BearingRun>,
     /// What each spin-down criterion the recommended machine fails takes to pass.
     pub passing: Vec<PassingValue>,
+    /// The hottest of those spin-downs beside the same at the design space's corners.
+    pub buffer: Option<BufferComparison>,
     /// The design window through the recommendation.
     pub window: Vec<WindowEdge>,
     /// The recommendation's sensitivity.
@@ -204,6 +208,8 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let bearing = bearing_check(study, &recommended);
     stage("what the failing spin-down criteria take to pass (whole spin-downs, bisected)");
     let passing = passing_values(study, &recommended, &bearing, spec.passing_precision);
+    stage("the same spin-down at the design space's corners: does the buffer decide it");
+    let buffer = buffer_comparison(study, &recommended, &bearing);
     stage("design window, sensitivity and convergence checks");
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
@@ -227,6 +233,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         shown,
         bearing,
         passing,
+        buffer,
         window,
         sensitivity,
         convergence,

@@ -42,8 +42,9 @@ pub use analyses::sensitivity::{
 };
 pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS};
 pub use bearing::{
-    bearing_check, dissipation, passing_values, replay_plane, BearingRun, DecidingInput,
-    Dissipation, Passing, PassingValue, SpinCriterion, DISSIPATION_TERMS,
+    bearing_check, buffer_comparison, dissipation, passing_values, replay_plane, BearingRun,
+    BufferComparison, DecidingInput, Dissipation, Passing, PassingValue, SpinCriterion,
+    DISSIPATION_TERMS,
 };
 pub use command::{refuse_overrides_modes_ignores, refuse_unread_overrides, Command};
 pub use design::{DesignSpace, Variable};

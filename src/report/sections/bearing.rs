@@ -8,14 +8,14 @@ use super::maps::drop_label;
 use crate::measure::{SpinDown, SpinPoint};
 use crate::metrics::{bearing_planes, fatigue_drops_text, Metrics, FATIGUE_NOT_LIMITING_DROPS};
 use crate::objective::Mode;
-use crate::problem::Problem;
 use crate::problem::Until;
+use crate::problem::{label, Problem};
 use crate::report::figures::time::render_lines;
 use crate::report::format_number;
 use crate::report::{Figure, Section, Table, TimeFigure, TimePanel, TimeSeries};
 use crate::study::{
-    dissipation, BearingRun, Dissipation, Passing, PassingValue, SpinCriterion, Study,
-    DISSIPATION_TERMS,
+    dissipation, BearingRun, BufferComparison, Dissipation, Passing, PassingValue, SpinCriterion,
+    Study, DISSIPATION_TERMS,
 };
 use crate::Result;
 
@@ -23,8 +23,8 @@ use crate::Result;
 /// the safe side.
 struct Criterion {
     name: &'static str,
-    /// The `[objective]` constraint that checks it in the design loop, if one does.
-    constraint: Option<&'static str>,
+    /// The `[objective]` constraint that checks it in the design loop.
+    constraint: &'static str,
     /// The bearing plane the value is of, for a two-plane rotor.
     plane: Option<String>,
     value: f64,
@@ -98,33 +98,29 @@ impl Verdict {
 }
 
 /// How the design loop of `study` treats a criterion checked by `constraint`.
-fn checked(study: &Study, constraint: Option<&str>) -> String {
-    let mode = constraint.and_then(|name| {
-        study
-            .objective
-            .constraint_modes()
-            .into_iter()
-            .find(|(n, _, _)| *n == name)
-            .map(|(_, mode, _)| mode)
-    });
+fn checked(study: &Study, constraint: &str) -> String {
+    let mode = study
+        .objective
+        .constraint_modes()
+        .into_iter()
+        .find(|(n, _, _)| *n == constraint)
+        .map_or(Mode::Off, |(_, mode, _)| mode);
     let window = match study.base.simulation.until {
         Until::Duration => "the drop window",
         Until::Rest => "the whole spin-down",
     };
-    match (constraint, mode) {
-        (Some(name), Some(mode)) if mode != Mode::Off => {
-            format!("design check: `{name}` {}, over {window}", mode_word(mode))
+    match constraint {
+        _ if mode != Mode::Off => {
+            format!(
+                "design check: `{constraint}` {}, over {window}",
+                mode_word(mode)
+            )
         }
         // The force term is this criterion's own ratio when its reference is C_0.
-        (Some("cb_overload"), _) if study.objective.reference_force_n.is_none() => {
+        "cb_overload" if study.objective.reference_force_n.is_none() => {
             format!("design check: the objective (peak load per bearing over C_0), over {window}")
         }
-        (Some(name), _) => {
-            format!("reported beside the design check: `{name}` is off in [objective]")
-        }
-        (None, _) => {
-            "machine level: no [objective] constraint; the buffer does not decide it".into()
-        }
+        _ => format!("reported beside the design check: `{constraint}` is off in [objective]"),
     }
 }
 
@@ -241,7 +237,7 @@ pub(in crate::report) fn compliance(
             "-".into(),
         ],
         pass: Some(onset.is_none()),
-        checked: checked(study, Some("backward_whirl")),
+        checked: checked(study, "backward_whirl"),
         to_pass: String::new(),
     });
     rows.push(drops_survived(study, &done));
@@ -272,7 +268,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: "peak load per bearing against C_0",
-            constraint: Some("cb_overload"),
+            constraint: "cb_overload",
             value: m.peak_load_per_bearing_n,
             limit: p.catcher_bearing.static_load_rating_n,
             unit: "N",
@@ -282,7 +278,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: "contact stress of the most loaded ball",
-            constraint: Some("contact_stress"),
+            constraint: "contact_stress",
             value: m.max_contact_stress_pa * 1e-9,
             limit: o.contact_stress_limit_pa * 1e-9,
             unit: "GPa",
@@ -292,7 +288,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: SpinCriterion::TemperatureRise.name(),
-            constraint: Some(SpinCriterion::TemperatureRise.constraint()),
+            constraint: SpinCriterion::TemperatureRise.constraint(),
             value: m
                 .max_race_temperature_rise_k
                 .max(m.max_sleeve_temperature_rise_k),
@@ -304,7 +300,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: SpinCriterion::InternalClearance.name(),
-            constraint: Some(SpinCriterion::InternalClearance.constraint()),
+            constraint: SpinCriterion::InternalClearance.constraint(),
             value: m.min_internal_clearance_m * 1e6,
             limit: 0.0,
             unit: "um",
@@ -314,7 +310,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: SpinCriterion::RaceClearance.name(),
-            constraint: Some(SpinCriterion::RaceClearance.constraint()),
+            constraint: SpinCriterion::RaceClearance.constraint(),
             value: m.min_race_clearance_m * 1e6,
             limit: 0.0,
             unit: "um",
@@ -324,7 +320,7 @@ fn plane_criteria(study: &Study, p: &Problem, m: &Metrics) -> Vec<Criterion> {
         Criterion {
             plane: None,
             name: "rotor orbit inside the AMB gap",
-            constraint: Some("orbit"),
+            constraint: "orbit",
             value: m.max_rotor_radius_m * 1e6,
             limit: o.orbit_limit_m.unwrap_or(p.amb.air_gap_m) * 1e6,
             unit: "um",
@@ -371,7 +367,7 @@ fn drops_survived(study: &Study, done: &[(&str, &Metrics)]) -> Verdict {
         name: "drops survived (fatigue, L10)".into(),
         cells,
         pass,
-        checked: checked(study, Some("drops_survived")),
+        checked: checked(study, "drops_survived"),
         to_pass: String::new(),
     }
 }
@@ -440,10 +436,64 @@ fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
     svg
 }
 
+/// A change of margin (a fraction of the limit) below which a run's criterion is the same.
+const SAME_MARGIN: f64 = 0.01;
+
+/// Whether the buffer decides each spin-down criterion, from the same spin-down of the
+/// recommended design and of the design space's corners in `buffer`: the measured values,
+/// and the verdict they support.
+fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
+    let done: Vec<(String, &Metrics)> = buffer
+        .runs
+        .iter()
+        .filter_map(|(design, result)| {
+            let at = design
+                .iter()
+                .map(|(key, value)| label::assignment(key, *value))
+                .collect::<Vec<_>>()
+                .join(", ");
+            result.as_ref().ok().map(|m| (at, m))
+        })
+        .collect();
+    let sentences: Vec<String> = SpinCriterion::ALL
+        .iter()
+        .map(|c| {
+            let margins: Vec<f64> = done.iter().map(|(_, m)| c.margin(study, m)).collect();
+            let spread = margins.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - margins.iter().copied().fold(f64::INFINITY, f64::min);
+            let measured = done
+                .iter()
+                .map(|(at, m)| {
+                    let (value, unit) = c.value(m);
+                    format!("{} {unit} at {at}", format_number(value))
+                })
+                .collect::<Vec<_>>()
+                .join("; ");
+            let verdict = if done.len() < 2 {
+                "not compared: the corners' runs failed"
+            } else if spread < SAME_MARGIN {
+                "the buffer does not decide it"
+            } else {
+                "the buffer changes it"
+            };
+            format!("{}: {verdict} (measured: {measured}).", c.name())
+        })
+        .collect();
+    format!(
+        "The same drop and spin-down ({}) of the recommended design and of the design space's \
+         corners, every variable at its lower and at its upper bound; a criterion whose margin \
+         moves by less than {:.0} % of its limit between them is not the buffer's to decide. {}",
+        drop_label(&buffer.scenario),
+        SAME_MARGIN * 100.0,
+        sentences.join(" ")
+    )
+}
+
 /// The section for the runs of `study`'s recommended design.
 pub(in crate::report) fn bearing_section(
     study: &Study,
     runs: &[BearingRun],
+    buffer: Option<&BufferComparison>,
     verdicts: &[Verdict],
 ) -> Result<Section> {
     let mut section = Section {
@@ -525,12 +575,12 @@ pub(in crate::report) fn bearing_section(
     section.paragraphs.push(format!(
         "The spin-down's heat is the rotor's spin energy, taken out by sleeve - race friction \
          and Palmgren drag in the catcher bearing (and by a brake, if the rotor has one): the \
-         buffer's damping takes at most {:.2} % of what a run dissipates. The temperature and \
-         the clearances after thermal growth are therefore machine-level criteria, decided by \
-         the race-to-housing conductance, the bearing's internal clearance and braking, not by \
-         the buffer.",
+         buffer's damping takes at most {:.2} % of what a run dissipates.",
         buffer_share * 100.0
     ));
+    if let Some(buffer) = buffer {
+        section.paragraphs.push(buffer_decides(study, buffer));
+    }
     let mut stress = Table {
         full: None,
         caption: "Most loaded ball and its Hertz peak pressure against the limit.".into(),
