@@ -142,6 +142,11 @@ pub struct SweepRow {
     pub bearing_b_max_contact_stress_pa: Option<f64>,
     /// [`Metrics::max_race_temperature_rise_k`] (K) of bearing plane B; empty for a planar rotor.
     pub bearing_b_max_race_temperature_rise_k: Option<f64>,
+    /// Margin of the `internal_clearance` constraint (after the plane columns: files written
+    /// before the constraint keep their column positions).
+    pub margin_internal_clearance: Option<f64>,
+    /// Margin of the `race_clearance` constraint.
+    pub margin_race_clearance: Option<f64>,
 }
 
 /// The cells of one bearing plane's figures; all empty for a plane the drop does not have.
@@ -265,6 +270,8 @@ impl SweepRow {
             bearing_b_whirl_class: planes[1].whirl_class,
             bearing_b_max_contact_stress_pa: planes[1].max_contact_stress_pa,
             bearing_b_max_race_temperature_rise_k: planes[1].max_race_temperature_rise_k,
+            margin_internal_clearance: margin(CONSTRAINTS[9]),
+            margin_race_clearance: margin(CONSTRAINTS[10]),
         }
     }
 
@@ -432,7 +439,8 @@ mod tests {
         bearing_b_peak_contact_force_n,bearing_b_first_impact_peak_n,\
         bearing_b_rotor_sleeve_collisions,bearing_b_min_rotor_sleeve_gap_m,\
         bearing_b_max_rotor_radius_m,bearing_b_whirl_class,\
-        bearing_b_max_contact_stress_pa,bearing_b_max_race_temperature_rise_k";
+        bearing_b_max_contact_stress_pa,bearing_b_max_race_temperature_rise_k,\
+        margin_internal_clearance,margin_race_clearance";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
     /// constraints it has, speeds and counts that describe the run rather than the design,

@@ -442,7 +442,9 @@ pub(in crate::report) fn recommendation_section(
         full: None,
         caption: format!(
             "Constraint margins at the recommended design, the worst over the design check's \
-             drops (each must be at least {}).",
+             drops, over the part of the event named under Over above (each must be at least {}; \
+             an off constraint is shown, not required; the compliance table of Catcher bearing \
+             judges the whole spin-down).",
             format_number(study.objective.required_margin)
         ),
         header: vec!["constraint".into(), "margin".into(), "mode".into()],
