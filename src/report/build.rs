@@ -97,7 +97,13 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         sections.push(campbell_section(c)?);
     }
     sections.extend([
-        bearing_section(study, &results.bearing, &verdicts, &critical_rpm)?,
+        bearing_section(
+            study,
+            &results.bearing,
+            results.buffer.as_ref(),
+            &verdicts,
+            &critical_rpm,
+        )?,
         sensitivity_section(&results.sensitivity),
         optimisation_section(
             optimum,
