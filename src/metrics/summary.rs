@@ -1,0 +1,211 @@
+//! The command line's summary of a drop's metrics, one aligned table per bearing plane.
+
+use super::{fatigue_drops_text, Metrics};
+use crate::problem::keys::{BUFFER_DAMPING, BUFFER_STIFFNESS};
+use crate::problem::{label, Problem};
+
+/// A short human-readable table of a drop's metrics, with units.
+pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
+    let Some(machine) = problem.two_plane.as_ref().filter(|_| m.bearings.len() == 2) else {
+        return table(problem, m, "drop");
+    };
+    let mut out = table(problem, m, "worst over the bearings of the drop");
+    for (k, b) in m.bearings.iter().enumerate() {
+        let plane = machine.planes()[k];
+        out.push_str(&table(
+            &machine.plane_problem(problem, k),
+            &b.metrics,
+            &format!(
+                "bearing {} (catcher bearing at {} m), drop",
+                b.plane.to_uppercase(),
+                crate::problem::compact_number(plane.cb_position_m)
+            ),
+        ));
+    }
+    out
+}
+
+/// One summary table of figures `m` of a drop of the planar machine `problem` (or, with its
+/// `two_plane`, of the worst over its bearings), under the heading `title`.
+fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
+    let yes_no = |b: bool| if b { "YES" } else { "no" };
+    let buffer = match problem.two_plane {
+        Some(_) => "per bearing below".into(),
+        None => match problem.model.buffer {
+            crate::problem::BufferKind::Elastic => format!(
+                "{} / {}",
+                label::value_of(BUFFER_STIFFNESS, problem.buffer.stiffness_n_per_m),
+                label::value_of(BUFFER_DAMPING, problem.buffer.damping_n_s_per_m)
+            ),
+            crate::problem::BufferKind::None => "no buffer".into(),
+        },
+    };
+    let rows: Vec<(String, String)> = vec![
+        ("buffer K_f / C_f".into(), buffer),
+        (
+            "initial speed".into(),
+            format!("{:.0} rpm", problem.rotor.speed_rpm),
+        ),
+        (
+            "peak CB contact force".into(),
+            format!(
+                "{:.1} N at {:.2} ms",
+                m.peak_contact_force_n,
+                m.peak_contact_force_time_s * 1e3
+            ),
+        ),
+        (
+            "first-impact peak".into(),
+            format!("{:.1} N", m.first_impact_peak_n),
+        ),
+        (
+            "peak load per bearing".into(),
+            format!(
+                "{:.1} N (C_0 {:.0} N, overloaded: {})",
+                m.peak_load_per_bearing_n,
+                problem.catcher_bearing.static_load_rating_n,
+                yes_no(m.cb_overloaded)
+            ),
+        ),
+        (
+            "most loaded ball, contact stress".into(),
+            format!(
+                "{:.1} N, {:.2} GPa inner / {:.2} GPa outer race",
+                m.max_ball_load_n,
+                m.max_inner_race_stress_pa * 1e-9,
+                m.max_outer_race_stress_pa * 1e-9
+            ),
+        ),
+        (
+            "race fatigue (ISO 281 L10, Miner)".into(),
+            match (m.fatigue_damage, m.drops_to_failure) {
+                (Some(d), Some(n)) => format!(
+                    "{:.0} race revolutions, {d:.3e} of the life, {}; wear, heat and whirl \
+                     limit touch-down bearings first",
+                    m.race_revolutions,
+                    fatigue_drops_text(n)
+                ),
+                (Some(_), None) => format!("{:.0} race revolutions, no damage", m.race_revolutions),
+                (None, _) => format!(
+                    "{:.0} race revolutions; not estimated without \
+                     catcher_bearing.dynamic_load_rating_n",
+                    m.race_revolutions
+                ),
+            },
+        ),
+        (
+            "rotor-sleeve collisions".into(),
+            format!(
+                "{} (peak {:.1} N)",
+                m.rotor_sleeve_collisions, m.peak_rotor_sleeve_force_n
+            ),
+        ),
+        (
+            "max rotor / sleeve radius".into(),
+            format!(
+                "{:.1} / {:.1} um",
+                m.max_rotor_radius_m * 1e6,
+                m.max_sleeve_radius_m * 1e6
+            ),
+        ),
+        (
+            "rotor radius / AMB gap".into(),
+            format!("{:.3}", m.rotor_radius_over_air_gap),
+        ),
+        (
+            "impacts, contact fraction".into(),
+            format!("{}, {:.3}", m.impacts, m.contact_fraction),
+        ),
+        (
+            "max penetration race / buffer".into(),
+            format!(
+                "{:.2} / {:.2} um (out of range: {})",
+                m.max_penetration_m * 1e6,
+                m.max_rotor_sleeve_penetration_m * 1e6,
+                yes_no(m.contact_out_of_range)
+            ),
+        ),
+        (
+            "whirl".into(),
+            format!(
+                "{} (ratio {:.3}, {:.2} rev)",
+                m.whirl_class.as_str(),
+                m.whirl_ratio,
+                m.whirl_revolutions
+            ),
+        ),
+        ("pre-drop contact".into(), yes_no(m.pre_drop_contact).into()),
+        (
+            "energy at drop / end".into(),
+            format!(
+                "{:.2} / {:.2} J (balance error {} J)",
+                m.energy.initial_j,
+                m.energy.final_j,
+                label::format_number(m.energy.balance_error_j)
+            ),
+        ),
+        (
+            "temperature rise race / sleeve".into(),
+            format!(
+                "{:.3} / {:.3} K (clearance left c {:.2} um, internal {:.3} um)",
+                m.max_race_temperature_rise_k,
+                m.max_sleeve_temperature_rise_k,
+                m.min_race_clearance_m * 1e6,
+                m.min_internal_clearance_m * 1e6
+            ),
+        ),
+        (
+            "spin-down to rest".into(),
+            m.spin_down_time_s.map_or("not simulated".into(), |t| {
+                format!(
+                    "{t:.2} s, whirl onset {}",
+                    m.whirl_onset_s
+                        .map_or("none".into(), |w| format!("at {w:.3} s"))
+                )
+            }),
+        ),
+        (
+            "dissipated".into(),
+            format!(
+                "friction {:.3} J, contact damping {:.3} J, buffer damping {:.3} J, drag \
+                 {:.3} J, support damping {:.3} J, brake {:.3} J",
+                m.energy.friction_j,
+                m.energy.contact_damping_j,
+                m.energy.buffer_damping_j,
+                m.energy.drag_j,
+                m.energy.support_damping_j,
+                m.energy.brake_j
+            ),
+        ),
+        (
+            "final spin rotor / race".into(),
+            format!(
+                "{:.0} / {:.0} rpm",
+                m.final_rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+                m.final_race_speed_rad_per_s * 30.0 / std::f64::consts::PI
+            ),
+        ),
+        (
+            "integration".into(),
+            format!(
+                "{} accepted, {} rejected, {} RHS, {:.1} ms",
+                m.steps_accepted,
+                m.steps_rejected,
+                m.rhs_evaluations,
+                m.wall_time_s * 1e3
+            ),
+        ),
+    ];
+    let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let mut out = format!("{title} of {:.3} s\n", m.duration_s);
+    for (k, v) in rows {
+        out.push_str(&format!("  {k:<width$}  {v}\n"));
+    }
+    if m.warnings.is_empty() {
+        out.push_str(&format!("  {:<width$}  none\n", "validity warnings"));
+    }
+    for w in &m.warnings {
+        out.push_str(&format!("  WARNING: {}\n", w.message));
+    }
+    out
+}
