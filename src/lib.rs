@@ -26,6 +26,7 @@ pub mod simulation;
 pub mod stats;
 pub mod study;
 pub mod sweep;
+pub mod table;
 
 #[cfg(feature = "python")]
 mod python;

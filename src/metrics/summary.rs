@@ -3,6 +3,7 @@
 use super::{fatigue_drops_text, Metrics};
 use crate::problem::keys::{BUFFER_DAMPING, BUFFER_STIFFNESS};
 use crate::problem::{label, Problem};
+use crate::table::{self, Layout};
 
 /// A short human-readable table of a drop's metrics, with units.
 pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
@@ -196,14 +197,19 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             ),
         ),
     ];
-    let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
-    let mut out = format!("{title} of {:.3} s\n", m.duration_s);
-    for (k, v) in rows {
-        out.push_str(&format!("  {k:<width$}  {v}\n"));
-    }
+    let mut rows: Vec<Vec<String>> = rows.into_iter().map(|(k, v)| vec![k, v]).collect();
     if m.warnings.is_empty() {
-        out.push_str(&format!("  {:<width$}  none\n", "validity warnings"));
+        rows.push(vec!["validity warnings".into(), "none".into()]);
     }
+    let mut out = format!("{title} of {:.3} s\n", m.duration_s);
+    out.push_str(&table::aligned(
+        &rows,
+        Layout {
+            indent: "  ",
+            gap: "  ",
+            min_width: 0,
+        },
+    ));
     for w in &m.warnings {
         out.push_str(&format!("  WARNING: {}\n", w.message));
     }

@@ -403,17 +403,17 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
 /// indices.
 pub fn uncertainty_table(s: &UncertaintySummary) -> String {
     let mut out = String::new();
-    let line = |out: &mut String, cells: &[String]| {
-        let padded: Vec<String> = cells.iter().map(|c| format!("{c:<22}")).collect();
-        out.push_str(padded.join(" ").trim_end());
-        out.push('\n');
-    };
     for table in summary_tables(s) {
         out.push_str(&format!("{}\n", table.caption));
-        line(&mut out, &table.header);
-        for row in &table.rows {
-            line(&mut out, row);
-        }
+        let lines: Vec<Vec<String>> = std::iter::once(table.header).chain(table.rows).collect();
+        out.push_str(&crate::table::aligned(
+            &lines,
+            crate::table::Layout {
+                indent: "",
+                gap: " ",
+                min_width: 22,
+            },
+        ));
         out.push('\n');
     }
     out
