@@ -459,7 +459,6 @@ impl StepObserver for Accumulator {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -473,7 +473,6 @@ pub fn angle_change(from: f64, to: f64) -> f64 {
     change - std::f64::consts::TAU * (change / std::f64::consts::TAU).round()
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -488,5 +487,4 @@ mod tests {
             assert_eq!(serde_json::to_value(kind).unwrap(), kind.as_str());
         }
     }
-
 }
