@@ -46,6 +46,12 @@ impl Unit {
 
     /// A pure number (a ratio, a count, a coefficient).
     pub const NONE: Unit = Unit::plain("");
+
+    /// The unit as a message about a problem file writes it, in ASCII: `kg m^2`, `m/s^2`,
+    /// `deg`.
+    pub fn ascii(self) -> String {
+        self.symbol.replace('²', "^2").replace('°', "deg")
+    }
 }
 
 /// What a problem key reads as: its symbol (the paper's, where it has one) and a short name.
@@ -163,6 +169,12 @@ pub fn key_info(key: &str) -> Option<(KeyInfo, Option<String>)> {
         .chain(if plane.is_some() { PLANE_KEYS } else { &[] })
         .find(|i| i.key == shared)
         .map(|i| (*i, plane))
+}
+
+/// The unit of `key`'s value in ASCII ([`Unit::ascii`]); empty for a pure number and for a
+/// key [`KEYS`] does not list.
+pub fn ascii_unit(key: &str) -> String {
+    key_info(key).map_or_else(String::new, |(info, _)| info.unit.ascii())
 }
 
 /// The keys a bearing plane has of its own, after `two_plane.X.`.
