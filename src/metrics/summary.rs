@@ -26,10 +26,40 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
     out
 }
 
+/// A row of the table: what it shows and its value with units.
+type Row = (String, String);
+
 /// One summary table of figures `m` of a drop of the planar machine `problem` (or, with its
 /// `two_plane`, of the worst over its bearings), under the heading `title`.
 fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
-    let yes_no = |b: bool| if b { "YES" } else { "no" };
+    let mut rows: Vec<Vec<String>> = setting_rows(problem)
+        .into_iter()
+        .chain(load_rows(problem, m))
+        .chain(motion_rows(m))
+        .chain(energy_rows(m))
+        .chain([integration_row(m)])
+        .map(|(k, v)| vec![k, v])
+        .collect();
+    if m.warnings.is_empty() {
+        rows.push(vec!["validity warnings".into(), "none".into()]);
+    }
+    let mut out = format!("{title} of {:.3} s\n", m.duration_s);
+    out.push_str(&table::aligned(
+        &rows,
+        Layout {
+            indent: "  ",
+            gap: "  ",
+            min_width: 0,
+        },
+    ));
+    for w in &m.warnings {
+        out.push_str(&format!("  WARNING: {}\n", w.message));
+    }
+    out
+}
+
+/// The design and the speed the drop is run at.
+fn setting_rows(problem: &Problem) -> Vec<Row> {
     let buffer = match problem.two_plane {
         Some(_) => "per bearing below".into(),
         None => match problem.model.buffer {
@@ -41,12 +71,19 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             crate::problem::BufferKind::None => "no buffer".into(),
         },
     };
-    let rows: Vec<(String, String)> = vec![
+    vec![
         ("buffer K_f / C_f".into(), buffer),
         (
             "initial speed".into(),
             format!("{:.0} rpm", problem.rotor.speed_rpm),
         ),
+    ]
+}
+
+/// The loads on the catcher bearing: the contact force, the balls' loads and stresses and
+/// the race's fatigue.
+fn load_rows(problem: &Problem, m: &Metrics) -> Vec<Row> {
+    vec![
         (
             "peak CB contact force".into(),
             format!(
@@ -94,6 +131,12 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
                 ),
             },
         ),
+    ]
+}
+
+/// How the rotor moved: collisions, orbits, impacts, penetrations and whirl.
+fn motion_rows(m: &Metrics) -> Vec<Row> {
+    vec![
         (
             "rotor-sleeve collisions".into(),
             format!(
@@ -136,6 +179,12 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             ),
         ),
         ("pre-drop contact".into(), yes_no(m.pre_drop_contact).into()),
+    ]
+}
+
+/// Where the energy went: its balance, the heat, the spin-down and the final spins.
+fn energy_rows(m: &Metrics) -> Vec<Row> {
+    vec![
         (
             "energy at drop / end".into(),
             format!(
@@ -186,32 +235,28 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
                 m.final_race_speed_rad_per_s * 30.0 / std::f64::consts::PI
             ),
         ),
-        (
-            "integration".into(),
-            format!(
-                "{} accepted, {} rejected, {} RHS, {:.1} ms",
-                m.steps_accepted,
-                m.steps_rejected,
-                m.rhs_evaluations,
-                m.wall_time_s * 1e3
-            ),
+    ]
+}
+
+/// What the integration cost.
+fn integration_row(m: &Metrics) -> Row {
+    (
+        "integration".into(),
+        format!(
+            "{} accepted, {} rejected, {} RHS, {:.1} ms",
+            m.steps_accepted,
+            m.steps_rejected,
+            m.rhs_evaluations,
+            m.wall_time_s * 1e3
         ),
-    ];
-    let mut rows: Vec<Vec<String>> = rows.into_iter().map(|(k, v)| vec![k, v]).collect();
-    if m.warnings.is_empty() {
-        rows.push(vec!["validity warnings".into(), "none".into()]);
+    )
+}
+
+/// A flag as the table shows it, a set one in capitals to stand out.
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "YES"
+    } else {
+        "no"
     }
-    let mut out = format!("{title} of {:.3} s\n", m.duration_s);
-    out.push_str(&table::aligned(
-        &rows,
-        Layout {
-            indent: "  ",
-            gap: "  ",
-            min_width: 0,
-        },
-    ));
-    for w in &m.warnings {
-        out.push_str(&format!("  WARNING: {}\n", w.message));
-    }
-    out
 }
