@@ -12,7 +12,7 @@ use std::time::Instant;
 use nalgebra::{SVector, Vector2};
 
 use crate::error::StopCause;
-use crate::integrator::{integrate, Dense, Flow, OdeSystem, Stats, StepLimits, Tolerances};
+use crate::integrator::{integrate, Dense, Flow, OdeSystem, Stats, Step, StepLimits, Tolerances};
 use crate::model::energy::{Energy, Ledger, Powers};
 use crate::model::levitated::SteadyState;
 use crate::model::thermal::Thermal;
@@ -189,25 +189,9 @@ where
     });
 
     let mut trace: [Vec<Sample>; P] = std::array::from_fn(|_| Vec::new());
-    let sample = |t: f64, y: &SVector<f64, M>, trace: &mut [Vec<Sample>; P]| {
-        let obs = system.forces(y).1;
-        for (k, plane) in trace.iter_mut().enumerate() {
-            let o = &obs[k];
-            plane.push(Sample {
-                t,
-                y: system.plane_state(y, k),
-                race_force: o.race_force,
-                rotor_sleeve_force: o.buffer_contact_force,
-                friction_force: o.friction_force,
-                slip_velocity: o.slip_velocity,
-                stick: o.stick,
-                bearing_stiffness: o.bearing_stiffness,
-            });
-        }
-    };
     let mut next_sample = 0usize;
     if record_trace {
-        sample(0.0, &y0, &mut trace);
+        sample_planes(system, 0.0, &y0, &mut trace);
         next_sample = 1;
     }
     // The drop starts in contact when the levitated sleeve already sags into the race
@@ -227,11 +211,7 @@ where
         Ledger::new(initial, start_powers[k])
     });
     let mut thermal = thermal;
-    // F_n at the last two step ends of each plane and the last step's extension: a step end
-    // where F_n rose and then falls brackets a peak between the step ends around it.
-    let mut forces: [(f64, f64); P] = std::array::from_fn(|k| (0.0, f0[k].race_force));
-    let mut previous: Option<Dense<M>> = None;
-    let mut peak_evaluations = 0u64;
+    let mut peaks = PeakFinder::<M, P>::new(&f0);
     // One force evaluation per step, at its midpoint, for the energy account's quadrature.
     let mut energy_evaluations = 0u64;
     let mut end_time_s = duration;
@@ -247,52 +227,15 @@ where
             let work = ledgers[k].step(step.t1 - step.t0, &middle[k], &end[k]);
             thermal[k].step(step.t1 - step.t0, &work);
         }
-        for k in 0..P {
-            let (before, at_t0) = forces[k];
-            if let Some(prev) = previous.as_ref().filter(|_| {
-                at_t0 > before
-                    && at_t0 >= obs[k].race_force
-                    && observers[k].holds_peak(step.t0, at_t0)
-            }) {
-                let here = step.dense();
-                let (t, f_n) = locate_peak(prev, &here, |y| {
-                    peak_evaluations += 1;
-                    system.forces(y).1[k].race_force
-                });
-                let y_peak = if t < here.t0 {
-                    prev.interpolate(t)
-                } else {
-                    here.interpolate(t)
-                };
-                peak_evaluations += 1;
-                let at_peak = system.forces(&y_peak).1;
-                observers[k].peak(t, f_n, &system.plane_state(&y_peak, k), &at_peak[k]);
-            }
-            forces[k] = (at_t0, obs[k].race_force);
-        }
-        previous = Some(step.dense());
-        for (o, (diverged_race, diverged_buffer)) in obs.iter().zip(diverged) {
-            let buffer_penetration = o.buffer_gap.map_or(0.0, |g| g.penetration);
-            for (penetration_m, limit_m) in [
-                (o.race_gap.penetration, diverged_race),
-                (buffer_penetration, diverged_buffer),
-            ] {
-                if penetration_m > limit_m {
-                    return Err(StopCause::Diverged {
-                        t: step.t1,
-                        penetration_m,
-                        limit_m,
-                    });
-                }
-            }
-        }
+        peaks.after_step(system, step, &obs, observers);
+        divergence(&obs, &diverged, step.t1)?;
         if record_trace {
             loop {
                 let t = next_sample as f64 * sim.output_interval_s;
                 if t > step.t1 || t > duration {
                     break;
                 }
-                sample(t, &step.interpolate(t), &mut trace);
+                sample_planes(system, t, &step.interpolate(t), &mut trace);
                 next_sample += 1;
             }
         }
@@ -323,11 +266,116 @@ where
         thermal,
         stats: Stats {
             // Each force evaluation locating a peak costs about one right-hand side.
-            rhs_evaluations: stats.rhs_evaluations + peak_evaluations + energy_evaluations,
+            rhs_evaluations: stats.rhs_evaluations + peaks.evaluations + energy_evaluations,
             ..stats
         },
         wall_time_s,
     })
+}
+
+/// Appends each plane's sample of `system` in state `y` at time `t` to its trace.
+fn sample_planes<const M: usize, const P: usize, S: DropSystem<M, P>>(
+    system: &S,
+    t: f64,
+    y: &SVector<f64, M>,
+    trace: &mut [Vec<Sample>; P],
+) {
+    let obs = system.forces(y).1;
+    for (k, plane) in trace.iter_mut().enumerate() {
+        let o = &obs[k];
+        plane.push(Sample {
+            t,
+            y: system.plane_state(y, k),
+            race_force: o.race_force,
+            rotor_sleeve_force: o.buffer_contact_force,
+            friction_force: o.friction_force,
+            slip_velocity: o.slip_velocity,
+            stick: o.stick,
+            bearing_stiffness: o.bearing_stiffness,
+        });
+    }
+}
+
+/// The stop of a drop whose race or buffer penetration at step end `t` passed its plane's
+/// divergence limit (`limits`, race and buffer, m): a diverging solution, not a drop.
+fn divergence<const P: usize>(
+    obs: &[Observables; P],
+    limits: &[(f64, f64); P],
+    t: f64,
+) -> std::result::Result<(), StopCause> {
+    for (o, &(diverged_race, diverged_buffer)) in obs.iter().zip(limits) {
+        let buffer_penetration = o.buffer_gap.map_or(0.0, |g| g.penetration);
+        for (penetration_m, limit_m) in [
+            (o.race_gap.penetration, diverged_race),
+            (buffer_penetration, diverged_buffer),
+        ] {
+            if penetration_m > limit_m {
+                return Err(StopCause::Diverged {
+                    t,
+                    penetration_m,
+                    limit_m,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Finds each plane's force peaks between step ends and hands them to its observer.
+struct PeakFinder<const M: usize, const P: usize> {
+    /// F_n at the last two step ends of each plane: a step end where F_n rose and then falls
+    /// brackets a peak between the step ends around it.
+    forces: [(f64, f64); P],
+    /// The last step's extension.
+    previous: Option<Dense<M>>,
+    /// Force evaluations spent locating peaks.
+    evaluations: u64,
+}
+
+impl<const M: usize, const P: usize> PeakFinder<M, P> {
+    /// Before the first step, with the forces `f0` at the drop's start.
+    fn new(f0: &[Observables; P]) -> Self {
+        PeakFinder {
+            forces: std::array::from_fn(|k| (0.0, f0[k].race_force)),
+            previous: None,
+            evaluations: 0,
+        }
+    }
+
+    /// After the accepted `step` of `system` with forces `obs` at its end: locates a peak
+    /// the step's start brackets, on each plane whose observer `holds_peak` there.
+    fn after_step<S: DropSystem<M, P>, O: StepObserver>(
+        &mut self,
+        system: &S,
+        step: &Step<'_, M>,
+        obs: &[Observables; P],
+        observers: &mut [O; P],
+    ) {
+        for k in 0..P {
+            let (before, at_t0) = self.forces[k];
+            if let Some(prev) = self.previous.as_ref().filter(|_| {
+                at_t0 > before
+                    && at_t0 >= obs[k].race_force
+                    && observers[k].holds_peak(step.t0, at_t0)
+            }) {
+                let here = step.dense();
+                let (t, f_n) = locate_peak(prev, &here, |y| {
+                    self.evaluations += 1;
+                    system.forces(y).1[k].race_force
+                });
+                let y_peak = if t < here.t0 {
+                    prev.interpolate(t)
+                } else {
+                    here.interpolate(t)
+                };
+                self.evaluations += 1;
+                let at_peak = system.forces(&y_peak).1;
+                observers[k].peak(t, f_n, &system.plane_state(&y_peak, k), &at_peak[k]);
+            }
+            self.forces[k] = (at_t0, obs[k].race_force);
+        }
+        self.previous = Some(step.dense());
+    }
 }
 
 /// Golden-section iterations locating a peak: they shrink its bracket of two steps by
