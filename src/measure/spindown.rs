@@ -199,19 +199,7 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
 ) -> Result<SpinDown> {
     let wall = Instant::now();
     let sim = &problem.simulation;
-    let spin_sign = problem.rotor.speed_rpm.signum();
-    let radii = std::array::from_fn::<_, P, _>(|k| {
-        let plane = rotor.plane(k);
-        let r_b = plane.catcher_bearing.bore_diameter_m / 2.0;
-        (r_b - plane.sleeve.race_clearance_m, r_b)
-    });
-    let j_b = std::array::from_fn::<_, P, _>(|k| rotor.plane(k).catcher_bearing.race_inertia_kg_m2);
-    let j_r = rotor.polar_inertia();
-    let brake = Brake::new(
-        problem.rotor.brake_torque_n_m,
-        rotor.plane(0).catcher_bearing.drag_sign_speed_rad_per_s,
-    );
-    let (rotor_spin, race_spin) = (R::ROTOR_SPIN, R::RACE_SPIN);
+    let machine = Machine::<P>::of(rotor, problem, R::ROTOR_SPIN, R::RACE_SPIN);
     let mut run = Run {
         scale,
         t: sim.duration_s,
@@ -232,7 +220,7 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
         if run.t > MAX_SPIN_DOWN_S {
             return Err(crate::Error::Simulation(StopCause::NoRest {
                 t: run.t,
-                speed_rpm: run.y[rotor_spin] * 30.0 / std::f64::consts::PI,
+                speed_rpm: run.y[R::ROTOR_SPIN] * 30.0 / std::f64::consts::PI,
             }));
         }
         run.full(rotor, SETTLE_S, metrics)?;
@@ -243,71 +231,197 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
         if run.at_rest::<R>() {
             break;
         }
-        // Steady: every plane rocking at the bottom, sliding or rolling throughout the window,
-        // and the rotor decelerating.
-        let slip_at = |y: &SVector<f64, M>, k: usize| {
-            let (r_s, r_b) = radii[k];
-            r_s * y[rotor_spin] - r_b * y[race_spin[k]]
-        };
-        let sliding = std::array::from_fn::<_, P, _>(|k| {
-            slip_at(&run.y, k).abs() > rotor.plane(k).contact.stick_window_m_per_s
-        });
-        let steady = (0..P).all(|k| {
-            let stick = rotor.plane(k).contact.stick_window_m_per_s;
-            window.metrics[k].whirl_class == WhirlClass::Rocking
-                && sliding[k] == (slip_at(&start, k).abs() > stick)
-        });
-        let a_r = (run.y[rotor_spin] - start[rotor_spin]) / MEASURE_S;
-        if !steady || a_r * spin_sign >= 0.0 {
+        let Some(rates) = machine.steady_rates(&window, &start, &run.y) else {
             continue;
+        };
+        let Some(dt) = machine.interval(&rates, &run.y, sim.check_interval_s, run.rest) else {
+            continue;
+        };
+        machine.average(&mut run, &rates, dt, &window, metrics);
+        run.point::<R>(true);
+    }
+    run.spin.spin_down_time_s = run.t;
+    let e = &mut run.energy;
+    e.final_j = rotor.mechanical_energy(&run.y);
+    e.balance_error_j =
+        e.initial_j + e.unbalance_work_j + e.ball_set_work_j - e.final_j - e.dissipated_j();
+    // The windows' own wall times are inside this.
+    let elapsed = wall.elapsed().as_secs_f64();
+    for (k, m) in metrics.iter_mut().enumerate() {
+        m.wall_time_s += elapsed;
+        m.energy = run.energy;
+        m.set_heating(rotor.plane(k), &run.thermal[k].heating());
+        m.set_fatigue_damage(m.fatigue_damage);
+        m.spin_down_time_s = Some(run.spin.spin_down_time_s);
+        m.final_rotor_speed_rad_per_s = run.y[R::ROTOR_SPIN];
+        m.final_race_speed_rad_per_s = run.y[R::RACE_SPIN[k]];
+        m.whirl_onset_s = run.spin.whirl_onset_s;
+    }
+    Ok(run.spin)
+}
+
+/// The rates a steady measuring window carries on over an averaged interval.
+struct Rates<const P: usize> {
+    /// The rotor's deceleration (rad/s^2).
+    a_r: f64,
+    /// Each race's deceleration (rad/s^2): measured where it slides, the rotor's surface
+    /// speed kept where it rolls.
+    a_b: [f64; P],
+    /// Whether each plane slides.
+    sliding: [bool; P],
+    /// Each plane's share of the friction torque on the rotor.
+    shares: [f64; P],
+}
+
+/// What a spin-down's averaged intervals need of the machine: the state's spin indices, the
+/// rolling radii `(R_s, R_b)`, stick windows and race inertias of its planes, the rotor's
+/// inertia and brake, and the sense it spins in.
+struct Machine<const P: usize> {
+    rotor_spin: usize,
+    race_spin: [usize; P],
+    radii: [(f64, f64); P],
+    stick: [f64; P],
+    j_b: [f64; P],
+    j_r: f64,
+    brake: Brake,
+    spin_sign: f64,
+}
+
+impl<const P: usize> Machine<P> {
+    fn of<const M: usize, R: Spinning<M, P>>(
+        rotor: &R,
+        problem: &Problem,
+        rotor_spin: usize,
+        race_spin: [usize; P],
+    ) -> Self {
+        Machine {
+            rotor_spin,
+            race_spin,
+            radii: std::array::from_fn(|k| {
+                let plane = rotor.plane(k);
+                let r_b = plane.catcher_bearing.bore_diameter_m / 2.0;
+                (r_b - plane.sleeve.race_clearance_m, r_b)
+            }),
+            stick: std::array::from_fn(|k| rotor.plane(k).contact.stick_window_m_per_s),
+            j_b: std::array::from_fn(|k| rotor.plane(k).catcher_bearing.race_inertia_kg_m2),
+            j_r: rotor.polar_inertia(),
+            brake: Brake::new(
+                problem.rotor.brake_torque_n_m,
+                rotor.plane(0).catcher_bearing.drag_sign_speed_rad_per_s,
+            ),
+            spin_sign: problem.rotor.speed_rpm.signum(),
+        }
+    }
+
+    /// Plane `k`'s slip speed `R_s w_r - R_b w_b` (m/s) in state `y`.
+    fn slip_at<const M: usize>(&self, y: &SVector<f64, M>, k: usize) -> f64 {
+        let (r_s, r_b) = self.radii[k];
+        r_s * y[self.rotor_spin] - r_b * y[self.race_spin[k]]
+    }
+
+    /// The rates of the measuring `window` from `start` to `end`, when it is steady: every
+    /// plane rocking at the bottom, sliding or rolling throughout the window, and the rotor
+    /// decelerating; `None` otherwise, or when the window does not split the torque.
+    fn steady_rates<const M: usize>(
+        &self,
+        window: &Window<M, P>,
+        start: &SVector<f64, M>,
+        end: &SVector<f64, M>,
+    ) -> Option<Rates<P>> {
+        let (rotor_spin, race_spin) = (self.rotor_spin, &self.race_spin);
+        let sliding =
+            std::array::from_fn::<_, P, _>(|k| self.slip_at(end, k).abs() > self.stick[k]);
+        let steady = (0..P).all(|k| {
+            window.metrics[k].whirl_class == WhirlClass::Rocking
+                && sliding[k] == (self.slip_at(start, k).abs() > self.stick[k])
+        });
+        let a_r = (end[rotor_spin] - start[rotor_spin]) / MEASURE_S;
+        if !steady || a_r * self.spin_sign >= 0.0 {
+            return None;
         }
         // Each race's measured mean deceleration over the window, and the one the averaged
         // interval carries on: rolling, the race keeps the rotor's surface speed.
         let measured = std::array::from_fn::<_, P, _>(|k| {
-            (run.y[race_spin[k]] - start[race_spin[k]]) / MEASURE_S
+            (end[race_spin[k]] - start[race_spin[k]]) / MEASURE_S
         });
         let a_b = std::array::from_fn::<_, P, _>(|k| {
             if sliding[k] {
                 measured[k]
             } else {
-                a_r * radii[k].0 / radii[k].1
+                a_r * self.radii[k].0 / self.radii[k].1
             }
         });
-        let Some(shares) =
-            torque_shares(&window, &start, &run.y, &race_spin, &radii, &j_b, &measured)
-        else {
-            continue;
-        };
-        let w_r = run.y[rotor_spin];
+        let shares = torque_shares(
+            window,
+            start,
+            end,
+            race_spin,
+            &self.radii,
+            &self.j_b,
+            &measured,
+        )?;
+        Some(Rates {
+            a_r,
+            a_b,
+            sliding,
+            shares,
+        })
+    }
+
+    /// How long an averaged interval from state `y` may carry `rates` on, at most
+    /// `check_interval` (s) and not past the rest speed `rest` (rad/s); `None` when that is
+    /// shorter than a measuring window.
+    fn interval<const M: usize>(
+        &self,
+        rates: &Rates<P>,
+        y: &SVector<f64, M>,
+        check_interval: f64,
+        rest: f64,
+    ) -> Option<f64> {
+        let (a_r, a_b) = (rates.a_r, &rates.a_b);
+        let w_r = y[self.rotor_spin];
         // Neither speed may change by more than MAX_SPEED_CHANGE of the rotor's, the rotor
         // may not pass the rest speed, and a sliding contact stops short of rolling.
         let scale = MAX_SPEED_CHANGE * w_r.abs();
-        let mut dt = sim
-            .check_interval_s
+        let mut dt = check_interval
             .min(scale / a_r.abs())
-            .min((w_r.abs() - run.rest) / a_r.abs());
+            .min((w_r.abs() - rest) / a_r.abs());
         for k in 0..P {
             if a_b[k] != 0.0 {
                 dt = dt.min(scale / a_b[k].abs());
             }
-            let slip = slip_at(&run.y, k);
-            let slip_rate = radii[k].0 * a_r - radii[k].1 * a_b[k];
-            if sliding[k] && slip * slip_rate < 0.0 {
+            let slip = self.slip_at(y, k);
+            let slip_rate = self.radii[k].0 * a_r - self.radii[k].1 * a_b[k];
+            if rates.sliding[k] && slip * slip_rate < 0.0 {
                 dt = dt.min(SLIP_MARGIN * slip.abs() / slip_rate.abs());
             }
         }
-        if dt < MEASURE_S {
-            continue;
-        }
+        (dt >= MEASURE_S).then_some(dt)
+    }
+
+    /// Carries `run` on over an averaged interval `dt` at `rates`: the spins, the energy
+    /// account, the heat and each plane's fatigue (`metrics`), at the measuring `window`'s
+    /// mean damage per race revolution.
+    fn average<const M: usize>(
+        &self,
+        run: &mut Run<M, P>,
+        rates: &Rates<P>,
+        dt: f64,
+        window: &Window<M, P>,
+        metrics: &mut [Metrics; P],
+    ) {
+        let (a_r, a_b, shares) = (rates.a_r, &rates.a_b, &rates.shares);
+        let (radii, j_b, j_r, race_spin) = (&self.radii, &self.j_b, self.j_r, &self.race_spin);
+        let w_r = run.y[self.rotor_spin];
         // The brake takes its torque times the rotor's turn; the friction the rest of the
         // rotor's deceleration.
         let mean_rotor = w_r + 0.5 * a_r * dt;
-        let brake_torque = brake.torque(mean_rotor);
+        let brake_torque = self.brake.torque(mean_rotor);
         run.energy.brake_j += brake_torque * mean_rotor * dt;
         for k in 0..P {
             let (r_s, r_b) = radii[k];
             let w_b = run.y[race_spin[k]];
-            let slip = slip_at(&run.y, k);
+            let slip = self.slip_at(&run.y, k);
             let slip_rate = r_s * a_r - r_b * a_b[k];
             // The plane's share of the torque that decelerates the rotor.
             let friction_force = -(j_r * a_r + brake_torque) * shares[k] / r_s;
@@ -341,29 +455,10 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
             run.thermal[k].step(dt, &work);
             run.y[race_spin[k]] = w_b1;
         }
-        run.y[rotor_spin] = w_r + a_r * dt;
+        run.y[self.rotor_spin] = w_r + a_r * dt;
         run.t += dt;
         run.spin.averaged_time_s += dt;
-        run.point::<R>(true);
     }
-    run.spin.spin_down_time_s = run.t;
-    let e = &mut run.energy;
-    e.final_j = rotor.mechanical_energy(&run.y);
-    e.balance_error_j =
-        e.initial_j + e.unbalance_work_j + e.ball_set_work_j - e.final_j - e.dissipated_j();
-    // The windows' own wall times are inside this.
-    let elapsed = wall.elapsed().as_secs_f64();
-    for (k, m) in metrics.iter_mut().enumerate() {
-        m.wall_time_s += elapsed;
-        m.energy = run.energy;
-        m.set_heating(rotor.plane(k), &run.thermal[k].heating());
-        m.set_fatigue_damage(m.fatigue_damage);
-        m.spin_down_time_s = Some(run.spin.spin_down_time_s);
-        m.final_rotor_speed_rad_per_s = run.y[rotor_spin];
-        m.final_race_speed_rad_per_s = run.y[race_spin[k]];
-        m.whirl_onset_s = run.spin.whirl_onset_s;
-    }
-    Ok(run.spin)
 }
 
 /// Each plane's share of the friction torque on the rotor over the measuring `window` from
