@@ -7,7 +7,7 @@ mod geometry;
 mod ranges;
 mod two_plane;
 
-use super::keys::ascii_unit;
+use super::keys::{ascii_unit, ROTOR_SPEED, SIMULATION_DURATION};
 use super::{compact_number, Problem, ProblemDoc, Until};
 use crate::Result;
 
@@ -147,7 +147,7 @@ impl Problem {
             },
         )?;
         let interval_key = "simulation.output_interval_s";
-        let duration_key = "simulation.duration_s";
+        let duration_key = SIMULATION_DURATION;
         c.consistent(
             &[interval_key, duration_key],
             sim.output_interval_s <= sim.duration_s,
@@ -166,7 +166,7 @@ impl Problem {
             },
         )?;
         let rest_key = "simulation.rest_speed_rpm";
-        let speed_key = "rotor.speed_rpm";
+        let speed_key = ROTOR_SPEED;
         c.consistent(
             &[rest_key, speed_key],
             sim.until == Until::Duration || sim.rest_speed_rpm < self.rotor.speed_rpm.abs(),
