@@ -378,7 +378,7 @@ impl<const P: usize> Machine<P> {
         check_interval: f64,
         rest: f64,
     ) -> Option<f64> {
-        let (a_r, a_b) = (rates.a_r, &rates.a_b);
+        let a_r = rates.a_r;
         let w_r = y[self.rotor_spin];
         // Neither speed may change by more than MAX_SPEED_CHANGE of the rotor's, the rotor
         // may not pass the rest speed, and a sliding contact stops short of rolling.
@@ -386,12 +386,12 @@ impl<const P: usize> Machine<P> {
         let mut dt = check_interval
             .min(scale / a_r.abs())
             .min((w_r.abs() - rest) / a_r.abs());
-        for k in 0..P {
-            if a_b[k] != 0.0 {
-                dt = dt.min(scale / a_b[k].abs());
+        for (k, &a_b) in rates.a_b.iter().enumerate() {
+            if a_b != 0.0 {
+                dt = dt.min(scale / a_b.abs());
             }
             let slip = self.slip_at(y, k);
-            let slip_rate = self.radii[k].0 * a_r - self.radii[k].1 * a_b[k];
+            let slip_rate = self.radii[k].0 * a_r - self.radii[k].1 * a_b;
             if rates.sliding[k] && slip * slip_rate < 0.0 {
                 dt = dt.min(SLIP_MARGIN * slip.abs() / slip_rate.abs());
             }
