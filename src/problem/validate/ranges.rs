@@ -149,9 +149,21 @@ const RANGES: &[Check] = &[
     },
     num("catcher_bearing.ball_offset_deg", |p| p.catcher_bearing.ball_offset_deg, ANGLE),
     num("catcher_bearing.race_mass_kg", |p| p.catcher_bearing.race_mass_kg, Positive(1e4)),
-    num("catcher_bearing.race_inertia_kg_m2", |p| p.catcher_bearing.race_inertia_kg_m2, Positive(1e4)),
-    num("catcher_bearing.damping_n_s_per_m", |p| p.catcher_bearing.damping_n_s_per_m, NonNegative(1e7)),
-    num("catcher_bearing.static_load_rating_n", |p| p.catcher_bearing.static_load_rating_n, Positive(1e8)),
+    num(
+        "catcher_bearing.race_inertia_kg_m2",
+        |p| p.catcher_bearing.race_inertia_kg_m2,
+        Positive(1e4),
+    ),
+    num(
+        "catcher_bearing.damping_n_s_per_m",
+        |p| p.catcher_bearing.damping_n_s_per_m,
+        NonNegative(1e7),
+    ),
+    num(
+        "catcher_bearing.static_load_rating_n",
+        |p| p.catcher_bearing.static_load_rating_n,
+        Positive(1e8),
+    ),
     Check::Given {
         key: "catcher_bearing.dynamic_load_rating_n",
         value: |p| p.catcher_bearing.dynamic_load_rating_n,
@@ -161,7 +173,11 @@ const RANGES: &[Check] = &[
     // lubrication; the bounds leave an order of magnitude on top.
     num("catcher_bearing.palmgren_f_l", |p| p.catcher_bearing.palmgren_f_l, NonNegative(0.1)),
     num("catcher_bearing.palmgren_f_0", |p| p.catcher_bearing.palmgren_f_0, NonNegative(100.0)),
-    num("catcher_bearing.oil_viscosity_cst", |p| p.catcher_bearing.oil_viscosity_cst, NonNegative(1e5)),
+    num(
+        "catcher_bearing.oil_viscosity_cst",
+        |p| p.catcher_bearing.oil_viscosity_cst,
+        NonNegative(1e5),
+    ),
     num(
         "catcher_bearing.drag_sign_speed_rad_per_s",
         |p| p.catcher_bearing.drag_sign_speed_rad_per_s,
@@ -211,10 +227,22 @@ const RANGES: &[Check] = &[
     num("metrics.whirl_window_fraction", |p| p.metrics.whirl_window_fraction, Above(0.0, 1.0)),
     // Heat capacities from a gram of steel to a large machine's bearing; conductances up
     // to a water-cooled housing; expansion up to that of polymers.
-    num("thermal.race_heat_capacity_j_per_k", |p| p.thermal.race_heat_capacity_j_per_k, Positive(1e7)),
-    num("thermal.sleeve_heat_capacity_j_per_k", |p| p.thermal.sleeve_heat_capacity_j_per_k, Positive(1e7)),
+    num(
+        "thermal.race_heat_capacity_j_per_k",
+        |p| p.thermal.race_heat_capacity_j_per_k,
+        Positive(1e7),
+    ),
+    num(
+        "thermal.sleeve_heat_capacity_j_per_k",
+        |p| p.thermal.sleeve_heat_capacity_j_per_k,
+        Positive(1e7),
+    ),
     num(RACE_CONDUCTANCE, |p| p.thermal.race_conductance_w_per_k, NonNegative(1e5)),
-    num("thermal.sleeve_conductance_w_per_k", |p| p.thermal.sleeve_conductance_w_per_k, NonNegative(1e5)),
+    num(
+        "thermal.sleeve_conductance_w_per_k",
+        |p| p.thermal.sleeve_conductance_w_per_k,
+        NonNegative(1e5),
+    ),
     num("thermal.sleeve_heat_share", |p| p.thermal.sleeve_heat_share, Within(0.0, 1.0)),
     num("thermal.expansion_per_k", |p| p.thermal.expansion_per_k, NonNegative(2e-4)),
 ];
