@@ -306,14 +306,14 @@ pub struct JudgedPlane<'p, 'm> {
 /// themselves, or each plane of a two-plane rotor with its own machine
 /// (`TwoPlane::plane_problem`) and figures.
 pub fn bearing_planes<'p, 'm>(problem: &'p Problem, m: &'m Metrics) -> Vec<JudgedPlane<'p, 'm>> {
-    match &problem.two_plane {
-        Some(machine) if m.bearings.len() == 2 => m
+    match problem.plane_problems() {
+        Some(planes) if m.bearings.len() == 2 => m
             .bearings
             .iter()
-            .enumerate()
-            .map(|(k, b)| JudgedPlane {
+            .zip(planes)
+            .map(|(b, plane)| JudgedPlane {
                 name: Some(b.plane.as_str()),
-                machine: Cow::Owned(machine.plane_problem(problem, k)),
+                machine: Cow::Owned(plane),
                 metrics: &b.metrics,
             })
             .collect(),

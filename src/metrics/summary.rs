@@ -7,19 +7,21 @@ use crate::table::{self, Layout};
 
 /// A short human-readable table of a drop's metrics, with units.
 pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
-    let Some(machine) = problem.two_plane.as_ref().filter(|_| m.bearings.len() == 2) else {
+    let (Some(planes), Some(layout)) = (problem.plane_problems(), problem.plane_layout()) else {
         return table(problem, m, "drop");
     };
+    if m.bearings.len() != 2 {
+        return table(problem, m, "drop");
+    }
     let mut out = table(problem, m, "worst over the bearings of the drop");
-    for (k, b) in m.bearings.iter().enumerate() {
-        let plane = machine.planes()[k];
+    for ((b, plane), (position, _)) in m.bearings.iter().zip(planes).zip(layout) {
         out.push_str(&table(
-            &machine.plane_problem(problem, k),
+            &plane,
             &b.metrics,
             &format!(
                 "bearing {} (catcher bearing at {} m), drop",
                 b.plane.to_uppercase(),
-                crate::problem::compact_number(plane.cb_position_m)
+                crate::problem::compact_number(position)
             ),
         ));
     }
@@ -60,9 +62,9 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
 
 /// The design and the speed the drop is run at.
 fn setting_rows(problem: &Problem) -> Vec<Row> {
-    let buffer = match problem.two_plane {
-        Some(_) => "per bearing below".into(),
-        None => match problem.model.buffer {
+    let buffer = match problem.on_two_planes() {
+        true => "per bearing below".into(),
+        false => match problem.model.buffer {
             crate::problem::BufferKind::Elastic => format!(
                 "{} / {}",
                 label::value_of(BUFFER_STIFFNESS, problem.buffer.stiffness_n_per_m),
