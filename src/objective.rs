@@ -15,7 +15,7 @@ use crate::problem::{Problem, ProblemDoc};
 use crate::Result;
 
 /// The constraints, by the names their margins are reported under.
-pub const CONSTRAINTS: [&str; 9] = [
+pub const CONSTRAINTS: [&str; 11] = [
     "collision",
     "orbit",
     "backward_whirl",
@@ -25,7 +25,13 @@ pub const CONSTRAINTS: [&str; 9] = [
     "contact_stress",
     "temperature_rise",
     "drops_survived",
+    "internal_clearance",
+    "race_clearance",
 ];
+
+/// The constraints judged over the spin-down to rest: one that is not off needs
+/// `simulation.until = "rest"`, so that every evaluation runs the drop to rest.
+pub const SPIN_DOWN_CONSTRAINTS: [&str; 2] = ["internal_clearance", "race_clearance"];
 
 /// Default limit of the race and sleeve temperature rise (K): bearing steel with the standard
 /// heat treatment (the manufacturers' stabilisation class SN) keeps its dimensions to
@@ -39,6 +45,18 @@ pub const REQUIRED_DROPS: f64 = 10.0;
 /// ISO 76's static-capacity contact stress of ball bearings (Pa): the Hertz pressure at the
 /// most loaded ball under the static load rating `C_0`.
 pub const ISO_76_BALL_STRESS_PA: f64 = 4.2e9;
+
+/// The internal-clearance margin of bearing plane `p` (a planar machine) with figures `m`: the
+/// smallest radial internal clearance over the run, a fraction of the cold one.
+pub fn internal_clearance_margin(p: &Problem, m: &Metrics) -> f64 {
+    m.min_internal_clearance_m / p.catcher_bearing.radial_clearance_m
+}
+
+/// The sleeve - race clearance margin of bearing plane `p` with figures `m`: the smallest
+/// clearance over the run, a fraction of the cold one.
+pub fn race_clearance_margin(p: &Problem, m: &Metrics) -> f64 {
+    m.min_race_clearance_m / p.sleeve.race_clearance_m
+}
 
 /// How a constraint enters the objective.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -124,6 +142,18 @@ pub struct ObjectiveSpec {
     pub required_drops: f64,
     /// Weight of a soft drops-survived violation.
     pub drops_survived_weight: f64,
+    /// The bearing's radial internal clearance stays open as the inner race grows over the
+    /// spin-down (margin: smallest internal clearance / cold radial clearance). Not off
+    /// needs `simulation.until = "rest"`.
+    pub internal_clearance: Mode,
+    /// Weight of a soft internal-clearance violation.
+    pub internal_clearance_weight: f64,
+    /// The sleeve - race clearance stays open as race and sleeve grow over the spin-down
+    /// (margin: smallest sleeve - race clearance / cold clearance). Not off needs
+    /// `simulation.until = "rest"`.
+    pub race_clearance: Mode,
+    /// Weight of a soft race-clearance violation.
+    pub race_clearance_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -161,6 +191,10 @@ impl Default for ObjectiveSpec {
             drops_survived: Mode::Off,
             required_drops: REQUIRED_DROPS,
             drops_survived_weight: 1.0,
+            internal_clearance: Mode::Off,
+            internal_clearance_weight: 1.0,
+            race_clearance: Mode::Off,
+            race_clearance_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -234,6 +268,14 @@ impl ObjectiveSpec {
                 "objective.drops_survived_weight",
                 spec.drops_survived_weight,
             ),
+            (
+                "objective.internal_clearance_weight",
+                spec.internal_clearance_weight,
+            ),
+            (
+                "objective.race_clearance_weight",
+                spec.race_clearance_weight,
+            ),
             ("objective.infeasible_penalty", spec.infeasible_penalty),
         ] {
             non_negative(key, w)?;
@@ -263,6 +305,22 @@ impl ObjectiveSpec {
                  load rating, to estimate the drops the bearing survives",
             ));
         }
+        let to_rest = doc
+            .table()
+            .get("simulation")
+            .and_then(|sim| sim.get("until"))
+            .and_then(|until| until.as_str())
+            == Some("rest");
+        for (name, mode, _) in spec.constraint_modes() {
+            if SPIN_DOWN_CONSTRAINTS.contains(&name) && mode != Mode::Off && !to_rest {
+                return Err(doc.invalid(
+                    &format!("objective.{name}"),
+                    "is judged over the spin-down: set simulation.until = \"rest\" so that \
+                     every evaluation runs to rest (docs/model.md, \"Spin-down criteria in the \
+                     design loop\"), or set it \"off\"",
+                ));
+            }
+        }
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
@@ -270,7 +328,7 @@ impl ObjectiveSpec {
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
-    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 9] {
+    pub fn constraint_modes(&self) -> [(&'static str, Mode, f64); 11] {
         [
             (CONSTRAINTS[0], self.collision, self.collision_weight),
             (CONSTRAINTS[1], self.orbit, self.orbit_weight),
@@ -305,6 +363,16 @@ impl ObjectiveSpec {
                 self.drops_survived,
                 self.drops_survived_weight,
             ),
+            (
+                CONSTRAINTS[9],
+                self.internal_clearance,
+                self.internal_clearance_weight,
+            ),
+            (
+                CONSTRAINTS[10],
+                self.race_clearance,
+                self.race_clearance_weight,
+            ),
         ]
     }
 
@@ -325,7 +393,7 @@ impl ObjectiveSpec {
     }
 
     /// The margins of one bearing plane, the planar machine `problem`, with figures `m`.
-    fn plane_margins(&self, problem: &Problem, m: &Metrics) -> [f64; 9] {
+    fn plane_margins(&self, problem: &Problem, m: &Metrics) -> [f64; 11] {
         let orbit_limit = self.orbit_limit_m.unwrap_or(problem.amb.air_gap_m);
         let collision = m
             .min_rotor_sleeve_gap_m
@@ -344,12 +412,19 @@ impl ObjectiveSpec {
             1.0 - penetration / problem.contact.penetration_limit_m,
             1.0 - m.peak_load_per_bearing_n / problem.catcher_bearing.static_load_rating_n,
             1.0 - m.max_contact_stress_pa / self.contact_stress_limit_pa,
-            1.0 - m
-                .max_race_temperature_rise_k
-                .max(m.max_sleeve_temperature_rise_k)
-                / self.temperature_rise_limit_k,
+            self.temperature_margin(m),
             1.0 - self.required_drops * m.fatigue_damage.unwrap_or(0.0),
+            internal_clearance_margin(problem, m),
+            race_clearance_margin(problem, m),
         ]
+    }
+
+    /// The temperature-rise margin of one bearing plane with figures `m`.
+    pub fn temperature_margin(&self, m: &Metrics) -> f64 {
+        1.0 - m
+            .max_race_temperature_rise_k
+            .max(m.max_sleeve_temperature_rise_k)
+            / self.temperature_rise_limit_k
     }
 
     /// The objective of one drop.
@@ -468,4 +543,269 @@ impl ObjectiveSpec {
 }
 
 #[cfg(test)]
-mod tests;
+mod tests {
+    use super::*;
+    use crate::problem::ProblemDoc;
+
+    fn paper() -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper.toml");
+        ProblemDoc::load(&path).unwrap().resolve().unwrap()
+    }
+
+    /// Metrics of a calm drop: 460 N peak (230 N per bearing), no contact beyond the race.
+    fn calm() -> Metrics {
+        Metrics {
+            peak_contact_force_n: 460.0,
+            peak_contact_force_time_s: 0.006,
+            first_impact_peak_n: 400.0,
+            peak_rotor_sleeve_force_n: 0.0,
+            rotor_sleeve_collisions: 0,
+            max_rotor_radius_m: 250e-6,
+            max_sleeve_radius_m: 130e-6,
+            rotor_radius_over_air_gap: 0.5,
+            contact_fraction: 0.9,
+            impacts: 1,
+            max_penetration_m: 4e-6,
+            max_rotor_sleeve_penetration_m: 0.0,
+            min_rotor_sleeve_gap_m: Some(100e-6),
+            contact_out_of_range: false,
+            whirl_class: WhirlClass::Rocking,
+            whirl_ratio: 0.0,
+            whirl_revolutions: 0.0,
+            whirl_window_contact_fraction: 1.0,
+            peak_load_per_bearing_n: 230.0,
+            cb_overloaded: false,
+            max_ball_load_n: 80.0,
+            max_contact_stress_pa: 2.1e9,
+            max_inner_race_stress_pa: 2.1e9,
+            max_outer_race_stress_pa: 1.7e9,
+            race_revolutions: 30.0,
+            fatigue_damage: Some(2e-3),
+            drops_to_failure: Some(500.0),
+            pre_drop_contact: false,
+            pre_drop_clearance_margin: 0.2,
+            energy: Default::default(),
+            max_race_temperature_rise_k: 2.0,
+            max_sleeve_temperature_rise_k: 0.5,
+            min_race_clearance_m: 124.9e-6,
+            min_internal_clearance_m: 2.2e-6,
+            spin_down_time_s: None,
+            whirl_onset_s: None,
+            final_rotor_speed_rad_per_s: 2000.0,
+            final_race_speed_rad_per_s: 1900.0,
+            duration_s: 0.1,
+            steps_accepted: 1,
+            steps_rejected: 0,
+            rhs_evaluations: 7,
+            wall_time_s: 0.0,
+            numerically_uncertain: false,
+            warnings: Vec::new(),
+            early_stop: None,
+            bearings: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_numerically_uncertain_drop_is_never_feasible() {
+        let m = Metrics {
+            numerically_uncertain: true,
+            ..calm()
+        };
+        let spec = ObjectiveSpec::default();
+        let v = spec.evaluate(&paper(), &m);
+        assert!(!v.feasible, "{v:?}");
+        assert!((v.components["infeasibility"] - spec.infeasible_penalty).abs() < 1e-12);
+    }
+
+    #[test]
+    fn each_bearing_of_a_two_plane_rotor_is_judged_against_its_own_limits() {
+        // problems/two-plane.toml with plane B's bearings rated at half of A's C_0 and B's
+        // buffer stop at 180 um against A's 150 um, both planes dropping the same calm figures
+        // (460 N on two bearings, 50 um of rotor - sleeve gap left): B decides both margins
+        // it has its own limit for, and the force term.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/two-plane.toml");
+        let mut doc = ProblemDoc::load(&path).unwrap();
+        doc.set_assignment("two_plane.b.catcher_bearing.static_load_rating_n=8000")
+            .unwrap();
+        doc.set_assignment("two_plane.b.buffer.rotor_clearance_m=1.8e-4")
+            .unwrap();
+        let problem = doc.resolve().unwrap();
+        let plane = |name: &str| crate::metrics::BearingMetrics {
+            plane: name.into(),
+            metrics: Metrics {
+                min_rotor_sleeve_gap_m: Some(50e-6),
+                ..calm()
+            },
+        };
+        let m = Metrics::worst_of(vec![plane("a"), plane("b")]);
+        let v = ObjectiveSpec::default().evaluate(&problem, &m);
+        // 230 N per bearing over B's C_0 = 8000 N, not A's (or the shared) 16000 N.
+        assert!((v.objective - 230.0 / 8000.0).abs() < 1e-12, "{v:?}");
+        assert!((v.constraints["cb_overload"] - (1.0 - 230.0 / 8000.0)).abs() < 1e-12);
+        // 50 um of B's 180 um stop, not of the shared 150 um.
+        assert!(
+            (v.constraints["collision"] - 50.0 / 180.0).abs() < 1e-12,
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn calm_drop_scores_its_normalised_force_and_is_feasible() {
+        let v = ObjectiveSpec::default().evaluate(&paper(), &calm());
+        // 230 N per bearing over C_0 = 4300 N.
+        assert!((v.objective - 230.0 / 4300.0).abs() < 1e-12, "{v:?}");
+        assert!(v.feasible);
+        assert!((v.constraints["collision"] - 0.5).abs() < 1e-12);
+        assert!((v.constraints["orbit"] - 0.5).abs() < 1e-12);
+        assert!((v.constraints["contact_out_of_range"] - 0.6).abs() < 1e-12);
+        assert!((v.constraints["cb_overload"] - (1.0 - 230.0 / 4300.0)).abs() < 1e-12);
+        assert!((v.constraints["contact_stress"] - 0.5).abs() < 1e-12);
+        // 2 K of the race against 80 K.
+        assert!((v.constraints["temperature_rise"] - 0.975).abs() < 1e-12);
+        // 10 required drops of 500.
+        assert!((v.constraints["drops_survived"] - 0.98).abs() < 1e-12);
+        assert_eq!(v.components.len(), 1);
+    }
+
+    #[test]
+    fn hard_violation_makes_the_design_infeasible_with_a_graded_penalty() {
+        let mut m = calm();
+        m.min_rotor_sleeve_gap_m = Some(-20e-6);
+        m.whirl_class = WhirlClass::BackwardWhirl;
+        m.whirl_revolutions = -3.0;
+        let v = ObjectiveSpec::default().evaluate(&paper(), &m);
+        assert!(!v.feasible);
+        // Collision: margin -0.1, penalty 10 (1 + 0.1); whirl: margin -3, penalty 10 (1 + 3).
+        assert!((v.components["infeasibility"] - 51.0).abs() < 1e-9, "{v:?}");
+        assert!((v.objective - (51.0 + 230.0 / 4300.0)).abs() < 1e-9);
+        let sum: f64 = v.components.values().sum();
+        assert_eq!(sum, v.objective);
+    }
+
+    #[test]
+    fn contact_stress_counts_against_its_limit_hard_or_soft() {
+        let mut m = calm();
+        m.max_contact_stress_pa = 4.62e9;
+        // Off by default: reported, never penalised.
+        let v = ObjectiveSpec::default().evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!(
+            (v.constraints["contact_stress"] + 0.1).abs() < 1e-12,
+            "{v:?}"
+        );
+        let hard = ObjectiveSpec {
+            contact_stress: Mode::Hard,
+            ..ObjectiveSpec::default()
+        };
+        let v = hard.evaluate(&paper(), &m);
+        assert!(!v.feasible);
+        assert!(
+            (v.components["infeasibility"] - 10.0 * 1.1).abs() < 1e-9,
+            "{v:?}"
+        );
+        let soft = ObjectiveSpec {
+            contact_stress: Mode::Soft,
+            contact_stress_weight: 3.0,
+            contact_stress_limit_pa: 5.0e9,
+            required_margin: 0.1,
+            ..ObjectiveSpec::default()
+        };
+        // 4.62 GPa against 5 GPa: margin 0.076, 0.024 short of the 0.1 required.
+        let v = soft.evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!(
+            (v.components["contact_stress"] - 3.0 * 0.024).abs() < 1e-9,
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn soft_violation_adds_its_weight_and_stays_feasible() {
+        let spec = ObjectiveSpec {
+            orbit: Mode::Soft,
+            orbit_weight: 4.0,
+            ..ObjectiveSpec::default()
+        };
+        let mut m = calm();
+        m.max_rotor_radius_m = 600e-6;
+        let v = spec.evaluate(&paper(), &m);
+        assert!(v.feasible);
+        assert!((v.components["orbit"] - 4.0 * 0.2).abs() < 1e-12, "{v:?}");
+        let off = ObjectiveSpec {
+            orbit: Mode::Off,
+            ..spec
+        };
+        let force = 230.0 / 4300.0;
+        assert!((off.evaluate(&paper(), &m).objective - force).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_closed_clearance_counts_only_where_its_constraint_is_on() {
+        // The inner race grew 5 um past the paper's 2.5 um radial internal clearance, and the
+        // sleeve 2 um past its 125 um sleeve - race clearance.
+        let p = paper();
+        let mut closed = calm();
+        closed.min_internal_clearance_m = -5e-6;
+        closed.min_race_clearance_m = -2e-6;
+        let internal = -5e-6 / p.catcher_bearing.radial_clearance_m;
+        let race = -2e-6 / p.sleeve.race_clearance_m;
+        // Off (the default), the drop scores bit for bit as one whose clearances stay open.
+        let off = ObjectiveSpec::default();
+        let (open, shut) = (off.evaluate(&p, &calm()), off.evaluate(&p, &closed));
+        assert_eq!(open.objective.to_bits(), shut.objective.to_bits());
+        assert_eq!(
+            (open.components, open.feasible),
+            (shut.components, shut.feasible)
+        );
+        assert_eq!(shut.constraints["internal_clearance"], internal);
+        assert_eq!(shut.constraints["race_clearance"], race);
+        let hard = ObjectiveSpec {
+            internal_clearance: Mode::Hard,
+            ..ObjectiveSpec::default()
+        };
+        let v = hard.evaluate(&p, &closed);
+        assert!(!v.feasible, "{v:?}");
+        assert!((v.components["infeasibility"] - 10.0 * (1.0 - internal)).abs() < 1e-12);
+        let soft = ObjectiveSpec {
+            race_clearance: Mode::Soft,
+            race_clearance_weight: 3.0,
+            ..ObjectiveSpec::default()
+        };
+        let v = soft.evaluate(&p, &closed);
+        assert!(v.feasible, "{v:?}");
+        assert!(
+            (v.components["race_clearance"] + 3.0 * race).abs() < 1e-12,
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn required_margin_rejects_designs_on_the_edge() {
+        let mut m = calm();
+        m.min_rotor_sleeve_gap_m = Some(10e-6);
+        let spec = ObjectiveSpec::default();
+        assert!(spec.evaluate(&paper(), &m).feasible);
+        let strict = ObjectiveSpec {
+            required_margin: 0.1,
+            ..spec
+        };
+        let v = strict.evaluate(&paper(), &m);
+        // Collision margin 0.05 against 0.1 required: violation 0.05.
+        assert!(!v.feasible);
+        assert!(
+            (v.components["infeasibility"] - 10.0 * 1.05).abs() < 1e-9,
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn first_impact_metric_and_reference_force_are_used() {
+        let spec = ObjectiveSpec {
+            force_metric: ForceMetric::FirstImpact,
+            reference_force_n: Some(100.0),
+            ..ObjectiveSpec::default()
+        };
+        let v = spec.evaluate(&paper(), &calm());
+        assert!((v.objective - 2.0).abs() < 1e-12, "{v:?}");
+    }
+}
