@@ -19,13 +19,14 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde::Serialize;
-use serde_json::json;
 
-use crate::command::Shorthands;
+use crate::command::{
+    Front, MergeRequest, ModesRequest, OptimizeRequest, ProblemRequest, ReportRequest, Shorthands,
+    SimulateRequest, SweepRequest, UncertaintyRequest,
+};
 use crate::problem::ProblemDoc;
 use crate::progress::{Event, Observer};
-use crate::study::{self, OptimiseOverrides, Study};
-use crate::sweep::{Shard, ShardEnv};
+use crate::study::OptimiseOverrides;
 use crate::{Error, Result};
 
 /// How often the calling thread wakes during a run to let Python handle signals.
@@ -70,6 +71,16 @@ impl Doc {
     }
 }
 
+/// The problem of a command: `doc` and the shorthand options given as (keyword, value) pairs.
+fn problem_of(doc: &Doc, options: &[(String, f64)]) -> PyResult<ProblemRequest> {
+    let shorthands = Shorthands::from_keywords(options)
+        .map_err(|name| PyTypeError::new_err(format!("unknown option `{name}`")))?;
+    Ok(ProblemRequest {
+        doc: doc.doc.clone(),
+        shorthands,
+    })
+}
+
 /// Simulates one drop (`simulate`), with the shorthand options `kf`, `cf`, `rpm` and
 /// `duration` given as (keyword, value) pairs and the trace CSV written to `trace`; gives the
 /// metrics as JSON.
@@ -81,54 +92,48 @@ fn simulate(
     options: Vec<(String, f64)>,
     trace: Option<PathBuf>,
 ) -> PyResult<String> {
-    let mut doc = doc.doc.clone();
-    Shorthands::from_keywords(&options)
-        .map_err(|name| PyTypeError::new_err(format!("unknown option `{name}`")))?
-        .apply(&mut doc)
-        .map_err(|e| to_py(py, e))?;
-    let drop = run(py, None, |_| study::single_drop(&doc, trace.as_deref()))?;
-    Ok(to_json(&drop.metrics))
+    let request = SimulateRequest {
+        problem: problem_of(doc, &options)?,
+        trace,
+    };
+    run(py, None, |_| request.run()).map(|r| to_json(&r))
 }
 
-/// Runs (or resumes) the sweep (`sweep`); gives its outcome and every row of its results
-/// file in case order as JSON: `{"outcome", "columns", "rows"}`.
+/// Runs (or resumes) the sweep (`sweep`), or one shard of it; gives its outcome and every row
+/// of its results file in case order as JSON: `{"outcome", "columns", "rows"}`.
 #[pyfunction]
-#[pyo3(signature = (doc, results, out=None, shard=None, progress=None))]
+#[pyo3(signature = (doc, results, out=None, shard=None, shard_count=None, progress=None))]
 fn sweep(
     py: Python<'_>,
     doc: &Doc,
     results: PathBuf,
     out: Option<PathBuf>,
     shard: Option<String>,
+    shard_count: Option<Bound<'_, PyAny>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let (outcome, axes, records) = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results, study::Command::Sweep)?;
-        let shard = Shard::resolve(shard.as_deref(), None, &ShardEnv::from_process())?;
-        let outcome = study::sweep(&study, out.as_deref(), shard, observer)?;
-        let records = study::read_sweep(&outcome.path)?;
-        let axes = study.sweep.as_ref().map(|s| s.keys()).unwrap_or_default();
-        Ok((outcome, axes, records))
-    })?;
-    let columns = study::SweepRow::columns();
-    let rows: Vec<serde_json::Value> = records
-        .iter()
-        .map(|record| {
-            let cells = serde_json::to_value(&record.row).expect("a sweep row serialises");
-            let mut row: Vec<serde_json::Value> = record.values.iter().map(|v| json!(v)).collect();
-            row.push(json!(record.scenario));
-            row.extend(columns.iter().map(|c| cells[c.as_str()].clone()));
-            serde_json::Value::Array(row)
-        })
-        .collect();
-    let names: Vec<String> = axes
-        .into_iter()
-        .chain(["scenario".to_string()])
-        .chain(columns)
-        .collect();
-    Ok(to_json(
-        &json!({ "outcome": outcome, "columns": names, "rows": rows }),
-    ))
+    let request = SweepRequest {
+        problem: problem_of(doc, &[])?,
+        results,
+        out,
+        shard,
+        shard_count: whole(py, "shard_count", shard_count)?,
+        table: true,
+    };
+    run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
+}
+
+/// Joins sweep shard files (`merge`) into `out`, checked against `doc` when given; gives
+/// `{"out", "rows", "duplicates", "cut_short"}` as JSON.
+#[pyfunction]
+#[pyo3(signature = (files, out, doc=None))]
+fn merge(py: Python<'_>, files: Vec<PathBuf>, out: PathBuf, doc: Option<&Doc>) -> PyResult<String> {
+    let request = MergeRequest {
+        files,
+        out,
+        problem: doc.map(|d| d.doc.clone()),
+    };
+    run(py, None, |_| request.run()).map(|r| to_json(&r))
 }
 
 /// Optimises the design (`optimize`); gives the `optimize --json` object as JSON.
@@ -140,27 +145,29 @@ fn optimize(
     doc: &Doc,
     results: PathBuf,
     method: Option<String>,
-    seed: Option<u64>,
-    max_evals: Option<usize>,
+    seed: Option<Bound<'_, PyAny>>,
+    max_evals: Option<Bound<'_, PyAny>>,
     log: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let report = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results, study::Command::Optimize)?;
-        let overrides = OptimiseOverrides {
+    let request = OptimizeRequest {
+        problem: problem_of(doc, &[])?,
+        results,
+        overrides: OptimiseOverrides {
             method,
-            seed,
-            max_evals,
-        };
-        study::optimize_with(&study, &overrides, log.as_deref(), observer)
-    })?;
-    Ok(to_json(&report))
+            seed: whole(py, "seed", seed)?,
+            max_evals: whole(py, "max_evals", max_evals)?,
+        },
+        log,
+    };
+    run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
 }
 
-/// Runs (or resumes) one design under the `[uncertainty]` distributions (`uncertainty`);
-/// gives the `uncertainty --json` object as JSON.
+/// Runs (or resumes) one design, `kf` and `cf`, under the `[uncertainty]` distributions
+/// (`uncertainty`), or one shard of its drops; gives the `uncertainty --json` object as JSON,
+/// or the shard's progress while other shards' drops are missing.
 #[pyfunction]
-#[pyo3(signature = (doc, results, kf=None, cf=None, samples=None, out=None, progress=None))]
+#[pyo3(signature = (doc, results, kf=None, cf=None, samples=None, out=None, shard=None, shard_count=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn uncertainty(
     py: Python<'_>,
@@ -168,30 +175,32 @@ fn uncertainty(
     results: PathBuf,
     kf: Option<f64>,
     cf: Option<f64>,
-    samples: Option<usize>,
+    samples: Option<Bound<'_, PyAny>>,
     out: Option<PathBuf>,
+    shard: Option<String>,
+    shard_count: Option<Bound<'_, PyAny>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let outcome = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results, study::Command::Uncertainty)?;
-        let options = study::UncertaintyOptions {
-            samples,
-            out,
-            shard: Shard::ALL,
-        };
-        let given = Shorthands {
-            kf,
-            cf,
-            ..Shorthands::default()
-        }
-        .design();
-        study::uncertainty_at(&study, &given, &options, observer)
-    })?;
-    Ok(to_json(&outcome.json()))
+    let request = UncertaintyRequest {
+        problem: ProblemRequest {
+            doc: doc.doc.clone(),
+            shorthands: Shorthands {
+                kf,
+                cf,
+                ..Shorthands::default()
+            },
+        },
+        results,
+        samples: whole(py, "samples", samples)?,
+        out,
+        shard,
+        shard_count: whole(py, "shard_count", shard_count)?,
+    };
+    run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
 }
 
 /// Writes the design report (`report`) into `out`; gives the paths and recommendation as JSON:
-/// `{"html", "sweep", "log", "recommended", "warnings"}`.
+/// `{"html", "sweep", "log", "recommended", "warnings", ...}`.
 #[pyfunction]
 #[pyo3(signature = (doc, results, out, progress=None))]
 fn report(
@@ -201,25 +210,43 @@ fn report(
     out: PathBuf,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let outcome = run(py, progress, |observer| {
-        let study = study_of(&doc.doc, results, study::Command::Report)?;
-        crate::report::build_report(&study, &out, observer)
-    })?;
-    Ok(to_json(&json!({
-        "html": outcome.html,
-        "sweep": outcome.sweep,
-        "log": outcome.log,
-        "recommended": outcome.recommended,
-        "warnings": outcome.warnings,
-    })))
+    let request = ReportRequest {
+        problem: problem_of(doc, &[])?,
+        results,
+        out,
+    };
+    run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
 }
 
-/// The study `command` runs on `doc`, with its unnamed results files under `results`, as
-/// `--results` gives.
-fn study_of(doc: &ProblemDoc, results: PathBuf, command: study::Command) -> Result<Study> {
-    let mut study = Study::for_command(doc.clone(), command)?;
-    study.results_dir = results;
-    Ok(study)
+/// A flexible rotor's natural frequencies (`modes`), with the shorthand `rpm` given as a
+/// (keyword, value) pair; gives the `modes --json` object as JSON.
+#[pyfunction]
+fn modes(py: Python<'_>, doc: &Doc, options: Vec<(String, f64)>) -> PyResult<String> {
+    let request = ModesRequest {
+        problem: problem_of(doc, &options)?,
+    };
+    run(py, None, |_| request.run()).map(|r| to_json(&r))
+}
+
+/// A whole-number argument `name`: refused with an `InputError` (a `ValueError`) naming it
+/// when it is not an integer from 0 to 2^64 - 1, rather than Python's `OverflowError`.
+fn whole<T: TryFrom<u64>>(
+    py: Python<'_>,
+    name: &str,
+    value: Option<Bound<'_, PyAny>>,
+) -> PyResult<Option<T>> {
+    let Some(value) = value else {
+        return Ok(None);
+    };
+    let whole = (!value.is_instance_of::<PyBool>())
+        .then(|| value.extract::<u64>().ok())
+        .flatten()
+        .and_then(|n| T::try_from(n).ok());
+    whole.map(Some).ok_or_else(|| {
+        let shown = value.repr().map_or_else(|_| "?".into(), |r| r.to_string());
+        let allowed = format!("a whole number from 0 to {}", u64::MAX);
+        to_py(py, Error::invalid(format!("{name}="), name, shown, allowed))
+    })
 }
 
 /// `value` as the JSON text the command line would print (compact).
@@ -292,13 +319,19 @@ fn toml_value_at(key: &str, value: &Bound<'_, PyAny>, depth: usize) -> Result<to
         .map_err(|_| refuse())
 }
 
-/// The Python exception of a library error: `InputError` for the command line's exit-2
-/// errors, `SimulationError` with the stop cause for a failed drop, `RotordropError` else.
+/// The Python exception of a library error, its parameters named as Python spells them:
+/// `MissingFileError` (an `InputError` and a `FileNotFoundError`) for a file that does not
+/// exist, `InputError` for the command line's other exit-2 errors, `SimulationError` with the
+/// stop cause for a failed drop, `RotordropError` else.
 fn to_py(py: Python<'_>, error: Error) -> PyErr {
+    let error = Front::Python.speak(error);
     let raise = || -> PyResult<PyErr> {
         let errors = py.import("rotordrop._errors")?;
         let message = error.to_string();
         let exception = match &error {
+            Error::Io { path, source } if source.kind() == std::io::ErrorKind::NotFound => {
+                errors.getattr("MissingFileError")?.call1((message, path))?
+            }
             Error::Simulation(cause) => {
                 let time_s = cause.time_s();
                 let cause = py
@@ -463,5 +496,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
     m.add_function(wrap_pyfunction!(uncertainty, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
     Ok(())
 }

@@ -31,6 +31,7 @@ from ._errors import InputError, RotordropError, SimulationError
 
 __all__ = [
     "load",
+    "merge",
     "Problem",
     "Drop",
     "Sweep",
@@ -67,6 +68,24 @@ def load(path: PathLike, **overrides: Any) -> "Problem":
             line's message: file or option, key, value and what is allowed).
     """
     return Problem(_core.Doc.load(os.fspath(path)), {})._changed(overrides)
+
+
+def merge(files: Sequence[PathLike], out: PathLike,
+          problem: Optional["Problem"] = None) -> Dict[str, Any]:
+    """Joins sweep shard files into ``out``, every row checked: the command line's ``merge``.
+
+    Args:
+        files: the shard files.
+        out: the merged file (CSV).
+        problem: the :class:`Problem` the shards belong to: checks them against it, and
+            raises :class:`InputError` listing the cases no shard holds (``--problem``).
+
+    Returns:
+        ``out``, ``rows`` (rows written), ``duplicates`` (rows dropped as repeated) and
+        ``cut_short`` (inputs whose last row was cut short and left out).
+    """
+    doc = None if problem is None else problem._doc
+    return json.loads(_core.merge([os.fspath(f) for f in files], os.fspath(out), doc))
 
 
 class Problem:
@@ -157,6 +176,25 @@ class Problem:
         metrics = json.loads(_core.simulate(self._doc, options, path))
         return Drop(self, metrics, _read_trace(path))
 
+    def modes(self, rpm: Optional[float] = None) -> Dict[str, Any]:
+        """A flexible rotor's (``model.rotor = "flexible"``) natural frequencies: the command
+        line's ``modes --json``.
+
+        Args:
+            rpm: spin speed (rpm); overrides ``rotor.speed_rpm``.
+
+        Returns:
+            ``speed_rpm``, ``modes`` (on the AMBs) and ``system_modes`` (with the sleeves on
+            their buffers), each a list of ``{frequency_hz, natural_frequency_hz,
+            damping_ratio, whirl}`` ascending.
+
+        Raises:
+            InputError: the rotor is not flexible, or an override is of a section ``modes``
+                never reads.
+        """
+        options = [] if rpm is None else [("rpm", float(rpm))]
+        return json.loads(_core.modes(self._doc, options))
+
     def sweep(
         self,
         out: Optional[PathLike] = None,
@@ -164,6 +202,7 @@ class Problem:
         *,
         results: PathLike = "results",
         shard: Optional[str] = None,
+        shard_count: Optional[int] = None,
     ) -> "Sweep":
         """Evaluates the ``[sweep]`` grid under every scenario, in parallel: the command
         line's ``sweep``. Each row is appended to the results file as its case completes, and
@@ -174,7 +213,10 @@ class Problem:
             progress: ``True`` for a tqdm bar (when tqdm is installed), ``False`` for none, or
                 a callable taking each event dict (see :data:`Progress`).
             results: directory of results files not named explicitly (``--results``).
-            shard: ``"I/N"`` to run only shard I of N (``--shard``).
+            shard: ``"I/N"`` to run only shard I of N (``--shard``); default from the
+                batch system's environment, as on the command line (docs/cluster.md).
+            shard_count: the number of shards when the index comes from the environment
+                (``--shard-count``).
 
         Returns:
             the file's rows in case order as a :class:`Sweep`: a dict of numpy columns (the
@@ -186,7 +228,7 @@ class Problem:
         """
         with _progress(progress) as relay:
             answer = json.loads(_core.sweep(
-                self._doc, os.fspath(results), _path(out), shard, relay))
+                self._doc, os.fspath(results), _path(out), shard, shard_count, relay))
         return Sweep(answer["columns"], answer["rows"], answer["outcome"])
 
     def optimize(
@@ -226,8 +268,7 @@ class Problem:
         """
         with _progress(progress) as relay:
             return json.loads(_core.optimize(
-                self._doc, os.fspath(results), method, _count("seed", seed),
-                _count("max_evals", max_evals), _path(log), relay))
+                self._doc, os.fspath(results), method, seed, max_evals, _path(log), relay))
 
     def uncertainty(
         self,
@@ -237,6 +278,8 @@ class Problem:
         *,
         out: Optional[PathLike] = None,
         results: PathLike = "results",
+        shard: Optional[str] = None,
+        shard_count: Optional[int] = None,
         progress: Progress = True,
     ) -> Dict[str, Any]:
         """Runs one buffer design under the ``[uncertainty]`` distributions: the command
@@ -249,10 +292,13 @@ class Problem:
             samples: Sobol samples (default ``uncertainty.samples``).
             out: the samples' CSV; default ``<results>/<problem>-<hash>.uncertainty.csv``.
             results: directory of results files not named explicitly (``--results``).
+            shard, shard_count: one shard of the drops, as for :meth:`sweep`.
             progress: as for :meth:`sweep`.
 
         Returns:
-            the ``uncertainty --json`` object: ``samples``, ``failure_probability`` (per
+            while drops of other shards are missing from ``out``, the shard's progress:
+            ``results``, ``drops``, ``shard``, ``shard_drops``, ``simulated``, ``skipped``;
+            once all are in, the ``uncertainty --json`` object: ``samples``, ``failure_probability`` (per
             constraint and ``any``, each ``{estimate, ci_low, ci_high}``),
             ``peak_contact_force_n`` (``{mean, p50, p95, p99, max}`` in N), ``sensitivity``
             (``{first_order, total}`` by key), ``results``, ``drops`` and ``simulated``.
@@ -263,8 +309,8 @@ class Problem:
         """
         with _progress(progress) as relay:
             return json.loads(_core.uncertainty(
-                self._doc, os.fspath(results), kf, cf, _count("samples", samples),
-                _path(out), relay))
+                self._doc, os.fspath(results), kf, cf, samples, _path(out), shard,
+                shard_count, relay))
 
     def report(
         self,
@@ -385,17 +431,6 @@ def _read_trace(path: str) -> Dict[str, np.ndarray]:
         if name == "stick" or name.endswith("_stick"):
             columns[name] = columns[name].astype(bool)
     return columns
-
-
-def _count(name: str, value: Optional[int]) -> Optional[int]:
-    """A whole-number argument checked here, so that a bad one names its parameter."""
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise InputError(f"{name} = {value!r}: a whole number of 0 or more")
-    if not 0 <= int(value) < 2**64:
-        raise InputError(f"{name} = {value}: a whole number from 0 to {2**64 - 1}")
-    return int(value)
 
 
 def _path(path: Optional[PathLike]) -> Optional[str]:

@@ -23,6 +23,7 @@ def simulate(doc: Doc, options: List[Tuple[str, float]], trace: Optional[str] = 
     N/m, N s/m, rpm and s; writes the trace CSV to `trace`; gives the metrics as JSON."""
 
 def sweep(doc: Doc, results: str, out: Optional[str] = None, shard: Optional[str] = None,
+          shard_count: Optional[int] = None,
           progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
     """The sweep (`sweep`); gives `{"outcome", "columns", "rows"}` as JSON."""
 
@@ -33,9 +34,18 @@ def optimize(doc: Doc, results: str, method: Optional[str] = None, seed: Optiona
 
 def uncertainty(doc: Doc, results: str, kf: Optional[float] = None, cf: Optional[float] = None,
                 samples: Optional[int] = None, out: Optional[str] = None,
+                shard: Optional[str] = None, shard_count: Optional[int] = None,
                 progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
     """One design under `[uncertainty]` (`uncertainty`); gives the `uncertainty --json`
-    object as JSON."""
+    object as JSON, or the shard's progress while other shards' drops are missing."""
+
+def merge(files: List[str], out: str, doc: Optional[Doc] = None) -> str:
+    """Joins sweep shard files (`merge`); gives `{"out", "rows", "duplicates", "cut_short"}`
+    as JSON."""
+
+def modes(doc: Doc, options: List[Tuple[str, float]]) -> str:
+    """A flexible rotor's modes (`modes`); `options` are ("rpm", value) pairs; gives the
+    `modes --json` object as JSON."""
 
 def report(doc: Doc, results: str, out: str,
            progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:

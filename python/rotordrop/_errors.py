@@ -1,5 +1,6 @@
 """The exceptions of rotordrop, raised by the extension module with the library's messages."""
 
+import errno
 from typing import Any, Dict, Optional
 
 
@@ -30,3 +31,21 @@ class SimulationError(RotordropError):
         super().__init__(message)
         self.cause: Dict[str, Any] = dict(cause or {})
         self.time_s: Optional[float] = time_s
+
+
+class MissingFileError(InputError, FileNotFoundError):
+    """A file the run must read does not exist: both an :class:`InputError` and a
+    ``FileNotFoundError``, so ``except FileNotFoundError`` catches it as for ``open``.
+
+    Attributes:
+        filename: the file, as it was named.
+    """
+
+    def __init__(self, message: str, filename: Optional[str] = None) -> None:
+        super().__init__(message)
+        self.errno = errno.ENOENT
+        self.strerror = message
+        self.filename = filename
+
+    def __str__(self) -> str:
+        return self.strerror

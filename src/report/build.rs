@@ -23,7 +23,7 @@ use crate::study::{gather, Study, SENSITIVITY_STEP};
 use crate::Result;
 
 /// What `report` wrote and found.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct ReportOutcome {
     /// `DIR/index.html`.
     pub html: PathBuf,
