@@ -558,3 +558,59 @@ fn options_a_command_would_ignore_are_refused() {
         &["simulation.duration_s", "reads no [simulation]"],
     );
 }
+
+#[test]
+fn every_commands_help_shows_examples_of_it() {
+    for command in [
+        "simulate",
+        "sweep",
+        "merge",
+        "optimize",
+        "report",
+        "uncertainty",
+        "modes",
+    ] {
+        let out = rotordrop(&[command, "--help"]);
+        assert!(out.status.success(), "{command}");
+        let help = String::from_utf8_lossy(&out.stdout);
+        let examples = help.split("Examples").nth(1).unwrap_or_default();
+        assert!(
+            examples.contains(&format!("rotordrop {command} ")),
+            "{command}: {help}"
+        );
+    }
+}
+
+#[test]
+fn short_flags_are_their_long_options() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = |name: &str| dir.path().join(name).display().to_string();
+    let (long, short) = (trace("long.csv"), trace("short.csv"));
+    let run = |args: &[&str]| {
+        let out = rotordrop(args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let paper = "problems/paper.toml";
+    let duration = "simulation.duration_s=0.005";
+    let by_long = run(&[
+        "simulate", paper, "--set", duration, "--trace", &long, "--json",
+    ]);
+    let by_short = run(&["simulate", paper, "-s", duration, "-t", &short, "--json"]);
+    let metrics = |text: &str| {
+        let mut m: serde_json::Value = serde_json::from_str(text).unwrap();
+        m.as_object_mut().unwrap().remove("wall_time_s");
+        m
+    };
+    assert_eq!(metrics(&by_long), metrics(&by_short));
+    assert_eq!(
+        std::fs::read_to_string(&long).unwrap(),
+        std::fs::read_to_string(&short).unwrap()
+    );
+    let refused = rotordrop(&["simulate", paper, "-r", "elsewhere"]);
+    common::assert_input_failure(&refused, "-r", &["--results", "keeps no results files"]);
+}

@@ -557,3 +557,32 @@ fn rows_that_are_not_the_sweeps_own_are_refused_on_resume_and_merge_with_their_l
         assert!(!merged.exists(), "{what}: merge wrote its output");
     }
 }
+
+#[test]
+fn a_sweep_on_one_thread_or_two_stores_the_same_rows_and_short_flags_are_the_long_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = common::extending_paper(dir.path(), "small.toml", common::SMALL_SWEEP);
+    let problem = problem.to_str().unwrap();
+    let rows = |args: &[&str], file: &str| {
+        let mut all = vec!["sweep", problem];
+        all.extend(args);
+        let out = rotordrop_in(dir.path(), &all);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(dir.path().join(file)).unwrap();
+        // Rows are stored as their cases finish, so their order is the threads'.
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        lines[2..].sort();
+        lines
+    };
+    let one = rows(&["--threads", "1", "--out", "one.csv"], "one.csv");
+    let two = rows(&["-j", "2", "-o", "two.csv"], "two.csv");
+    assert_eq!(one.len(), 2 + 12);
+    assert_eq!(one, two);
+    let zero = rotordrop_in(dir.path(), &["-j", "0", "sweep", problem]);
+    assert_eq!(zero.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("at least 1"));
+}

@@ -27,7 +27,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _core
-from ._errors import InputError, RotordropError, SimulationError
+from ._errors import InputError, MissingFileError, RotordropError, SimulationError
 
 __all__ = [
     "load",
@@ -37,6 +37,7 @@ __all__ = [
     "Sweep",
     "RotordropError",
     "InputError",
+    "MissingFileError",
     "SimulationError",
     "__version__",
 ]
