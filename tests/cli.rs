@@ -601,10 +601,10 @@ fn short_flags_are_their_long_options() {
         "simulate", paper, "--set", duration, "--trace", &long, "--json",
     ]);
     let by_short = run(&["simulate", paper, "-s", duration, "-t", &short, "--json"]);
-    let metrics = |text: &str| {
-        let mut m: serde_json::Value = serde_json::from_str(text).unwrap();
-        m.as_object_mut().unwrap().remove("wall_time_s");
-        m
+    // Every figure but the wall time, the drop's and each bearing plane's.
+    let metrics = |text: &str| -> Vec<String> {
+        let lines = text.lines().filter(|l| !l.contains("\"wall_time_s\""));
+        lines.map(str::to_string).collect()
     };
     assert_eq!(metrics(&by_long), metrics(&by_short));
     assert_eq!(

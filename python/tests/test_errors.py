@@ -17,15 +17,32 @@ def cli_message(run_cli, *args):
     return shown.stderr[len("error: "):].strip(), shown.returncode
 
 
-def test_a_missing_file_is_an_input_error_with_the_command_lines_message(run_cli):
+#: Each command-line option of these tests as Python spells it in a message.
+PYTHON_SPELLING = {"--kf": "kf=", "--rpm": "rpm=", "--set": "overrides"}
+
+
+def in_python(message):
+    """The command line's `message` with its options spelt as Python's parameters."""
+    return re.sub(r"--[a-z-]+", lambda m: PYTHON_SPELLING.get(m.group(0), m.group(0)), message)
+
+
+def test_a_missing_file_is_a_file_not_found_input_error_with_the_command_lines_message(run_cli):
     missing = REPO / "problems" / "missing.toml"
     message, code = cli_message(run_cli, "simulate", missing)
     assert code == 2
-    with pytest.raises(rotordrop.InputError) as raised:
+    with pytest.raises(FileNotFoundError) as raised:
         rotordrop.load(missing)
     assert str(raised.value) == message
+    assert isinstance(raised.value, rotordrop.InputError)
+    assert isinstance(raised.value, rotordrop.MissingFileError)
     assert isinstance(raised.value, ValueError)
     assert isinstance(raised.value, rotordrop.RotordropError)
+    assert str(raised.value.filename) == str(missing)
+
+
+def test_a_missing_shard_file_to_merge_is_a_file_not_found_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nowhere.csv"):
+        rotordrop.merge([tmp_path / "nowhere.csv"], tmp_path / "merged.csv")
 
 
 @pytest.mark.parametrize("cli_args, call", [
@@ -39,12 +56,27 @@ def test_a_missing_file_is_an_input_error_with_the_command_lines_message(run_cli
     (["--set", "buffer.stiffness_n_per_m=3e6", "--kf", "2e6"],
      lambda p: p.with_(**{"buffer.stiffness_n_per_m": 3e6}).simulate(kf=2e6)),
 ])
-def test_bad_input_raises_the_command_lines_exit_2_message(run_cli, cli_args, call):
+def test_bad_input_raises_the_command_lines_exit_2_message_in_python_names(run_cli, cli_args,
+                                                                          call):
     message, code = cli_message(run_cli, "simulate", PAPER, *cli_args)
     assert code == 2
     with pytest.raises(rotordrop.InputError) as raised:
         call(rotordrop.load(PAPER))
-    assert str(raised.value) == message
+    assert str(raised.value) == in_python(message)
+    assert "--" not in str(raised.value)
+
+
+@pytest.mark.parametrize("call, named", [
+    (lambda p: p.simulate(kf=-1), "kf=: `buffer.stiffness_n_per_m` = -1"),
+    (lambda p: p.simulate(rpm=float("nan")), "rpm=: `rotor.speed_rpm`"),
+    (lambda p: p.with_(**{"rotor.mass_kg": 0}), "overrides: `rotor.mass_kg` = 0"),
+    (lambda p: p.with_(**{"buffer.stiffness_n_per_m": 3e6}).simulate(kf=2e6),
+     "give it either as kf= or as an override"),
+])
+def test_an_error_names_the_parameter_as_python_spells_it(call, named):
+    with pytest.raises(rotordrop.InputError) as raised:
+        call(rotordrop.load(PAPER))
+    assert named in str(raised.value)
 
 
 def test_a_bad_optimiser_option_is_an_input_error(run_cli, small, tmp_path):
@@ -105,10 +137,31 @@ def test_a_deeply_nested_value_is_an_input_error_not_a_crash():
         rotordrop.load(PAPER).with_(**{"rotor.mass_kg": value})
 
 
-@pytest.mark.parametrize("name, value", [("seed", -1), ("seed", 2**64), ("max_evals", -1)])
+@pytest.mark.parametrize("name, value", [
+    ("seed", -1), ("seed", 2**64), ("seed", 2**200), ("seed", True), ("max_evals", -1),
+    ("max_evals", 2.5),
+])
 def test_an_integer_argument_out_of_range_names_its_parameter(small, tmp_path, name, value):
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises(rotordrop.InputError, match=f"^{name}=: `{name}`") as raised:
         rotordrop.load(small).optimize(**{name: value}, log=tmp_path / "o.jsonl")
+    assert not isinstance(raised.value, OverflowError)
+
+
+@pytest.mark.parametrize("run", [
+    lambda p, d: p.sweep(out=d / "s.csv", shard_count=-1, progress=False),
+    lambda p, d: p.uncertainty(out=d / "u.csv", samples=2**70, progress=False),
+    lambda p, d: p.uncertainty(out=d / "u.csv", shard_count=2**64, progress=False),
+])
+def test_counts_of_every_command_are_refused_by_name_not_overflow(small, tmp_path, run):
+    with pytest.raises(rotordrop.InputError, match=r"^(shard_count|samples)=") as raised:
+        run(rotordrop.load(small), tmp_path)
+    assert not isinstance(raised.value, OverflowError)
+
+
+def test_a_bad_shard_names_python_s_parameter(small, tmp_path):
+    with pytest.raises(rotordrop.InputError, match="^shard=") as raised:
+        rotordrop.load(small).sweep(out=tmp_path / "s.csv", shard="3/2", progress=False)
+    assert "--shard" not in str(raised.value)
 
 
 def test_a_raising_callback_stops_the_sweep_at_the_cases_under_way(small, tmp_path):
