@@ -18,7 +18,7 @@ def cli_message(run_cli, *args):
 
 
 #: Each command-line option of these tests as Python spells it in a message.
-PYTHON_SPELLING = {"--kf": "kf=", "--rpm": "rpm=", "--set": "overrides"}
+PYTHON_SPELLING = {"--kf": "kf=", "--rpm": "rpm=", "--set": "overrides", "--method": "method="}
 
 
 def in_python(message):
@@ -84,7 +84,7 @@ def test_a_bad_optimiser_option_is_an_input_error(run_cli, small, tmp_path):
     assert code == 2
     with pytest.raises(rotordrop.InputError) as raised:
         rotordrop.load(small).optimize(method="annealing", log=tmp_path / "o.jsonl")
-    assert str(raised.value) == message
+    assert str(raised.value) == in_python(message)
 
 
 def test_a_value_toml_cannot_hold_is_refused():

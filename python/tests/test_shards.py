@@ -51,7 +51,7 @@ def test_an_uncertainty_shard_gives_its_progress_as_the_command_line_counts_it(s
 def test_modes_are_the_json_of_modes(run_cli):
     from conftest import REPO
 
-    flexible = REPO / "tests" / "data" / "flexible-inline.problem.toml"
+    flexible = REPO / "tests" / "data" / "ross" / "flexible-inline.problem.toml"
     shown = run_cli("modes", flexible, "--rpm", "6000", "--json")
     assert shown.returncode == 0, shown.stderr
     assert rotordrop.load(flexible).modes(rpm=6000) == json.loads(shown.stdout)
