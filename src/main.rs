@@ -17,7 +17,11 @@ use cli::{
 #[command(
     name = "rotordrop",
     version,
-    about = "Rotor-drop simulation and elastic-buffer design"
+    about = "Rotor-drop simulation and elastic-buffer design",
+    after_help = "Examples:
+  rotordrop simulate problems/paper.toml
+  rotordrop -j 4 report problems/paper.toml -o report
+  rotordrop help sweep            (each command's options, with examples)"
 )]
 struct Cli {
     /// Worker threads of the parallel runs [default: one per core]; the results are the same
@@ -62,7 +66,7 @@ enum Command {
     /// peak-force quantiles and Sobol indices; resumable and shardable like sweeps.
     #[command(after_help = "Examples:
   rotordrop uncertainty problems/paper.toml --kf 1e6 --cf 2000
-  rotordrop uncertainty problems/paper.toml -n 256 --json
+  rotordrop uncertainty problems/paper.toml -n 512 --json
   rotordrop uncertainty problems/paper.toml --shard 1/4 -o uq-1.csv")]
     Uncertainty(UncertaintyArgs),
     /// Print the flexible rotor's natural frequencies on its AMBs (`modes`) and with the
