@@ -15,6 +15,10 @@ mod errors;
 mod run;
 mod value;
 
+mod examples;
+mod keys;
+mod modes;
+
 use std::path::PathBuf;
 
 use pyo3::exceptions::PyTypeError;
@@ -22,8 +26,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyBool;
 
 use crate::command::{
-    MergeRequest, ModesRequest, OptimizeRequest, ProblemRequest, ReportRequest, Shorthands,
-    SimulateRequest, SweepRequest, UncertaintyRequest,
+    MergeRequest, OptimizeRequest, ProblemRequest, ReportRequest, Shorthands, SimulateRequest,
+    SweepRequest, UncertaintyRequest,
 };
 use crate::problem::ProblemDoc;
 use crate::study::OptimiseOverrides;
@@ -218,16 +222,6 @@ fn report(
     run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
 }
 
-/// A flexible rotor's natural frequencies (`modes`), with the shorthand `rpm` given as a
-/// (keyword, value) pair; gives the `modes --json` object as JSON.
-#[pyfunction]
-fn modes(py: Python<'_>, doc: &Doc, options: Vec<(String, f64)>) -> PyResult<String> {
-    let request = ModesRequest {
-        problem: problem_of(doc, &options)?,
-    };
-    run(py, None, |_| request.run()).map(|r| to_json(&r))
-}
-
 /// A whole-number argument `name`: refused with an `InputError` (a `ValueError`) naming it
 /// when it is not an integer from 0 to 2^64 - 1, rather than Python's `OverflowError`.
 fn whole<T: TryFrom<u64>>(
@@ -260,6 +254,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(uncertainty, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;
     m.add_function(wrap_pyfunction!(merge, m)?)?;
-    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    keys::register(m)?;
+    examples::register(m)?;
+    modes::register(m)?;
     Ok(())
 }

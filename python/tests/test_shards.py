@@ -2,8 +2,6 @@
 into shards and merged gives the rows of the whole run, and the shard count may come with an
 index from the batch system's environment."""
 
-import json
-
 import rotordrop
 
 
@@ -47,11 +45,3 @@ def test_an_uncertainty_shard_gives_its_progress_as_the_command_line_counts_it(s
     assert counted in shown.stdout
     assert sorted_rows(tmp_path / "py.csv") == sorted_rows(tmp_path / "cli.csv")
 
-
-def test_modes_are_the_json_of_modes(run_cli):
-    from conftest import REPO
-
-    flexible = REPO / "tests" / "data" / "ross" / "flexible-inline.problem.toml"
-    shown = run_cli("modes", flexible, "--rpm", "6000", "--json")
-    assert shown.returncode == 0, shown.stderr
-    assert rotordrop.load(flexible).modes(rpm=6000) == json.loads(shown.stdout)
