@@ -41,6 +41,16 @@ impl WhirlClass {
             WhirlClass::BackwardWhirl => "backward_whirl",
         }
     }
+
+    /// The class in words, for plain text.
+    pub fn words(self) -> &'static str {
+        match self {
+            WhirlClass::Bouncing => "bouncing",
+            WhirlClass::Rocking => "rocking",
+            WhirlClass::ForwardWhirl => "forward whirl",
+            WhirlClass::BackwardWhirl => "backward whirl",
+        }
+    }
 }
 
 /// Which limit of the model a drop went beyond.

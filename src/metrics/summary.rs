@@ -175,7 +175,7 @@ fn motion_rows(m: &Metrics) -> Vec<Row> {
             "whirl".into(),
             format!(
                 "{} (ratio {:.3}, {:.2} rev)",
-                m.whirl_class.as_str(),
+                m.whirl_class.words(),
                 m.whirl_ratio,
                 m.whirl_revolutions
             ),

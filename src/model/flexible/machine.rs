@@ -56,7 +56,7 @@ impl ProblemModes {
         ] {
             out.push_str(&format!(
                 "\n{title}\n{:>4} {:>14} {:>14} {:>10}  whirl\n",
-                "mode", "frequency_hz", "natural_hz", "damping"
+                "mode", "damped f (Hz)", "natural (Hz)", "damping ζ"
             ));
             for (i, mode) in modes.iter().enumerate() {
                 out.push_str(&format!(
