@@ -295,7 +295,10 @@ fn simulate_on_planes<const M: usize, T: two_plane::OnPlanes<M>>(
             })
             .collect();
         return Ok(DropResult {
-            metrics: Metrics::worst_of(bearings),
+            metrics: Metrics {
+                shaft: run.metrics.shaft,
+                ..Metrics::worst_of(bearings)
+            },
             traces: run.traces,
             spin_down: Some(spin),
         });
@@ -517,6 +520,7 @@ fn measured_drop(
         record_trace,
         [thermal],
         &mut acc,
+        |_| {},
     )?;
     let metrics = plane_metrics(
         &run,

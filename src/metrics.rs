@@ -10,6 +10,7 @@ use nalgebra::Vector2;
 use crate::model::bearing::BallSet;
 use crate::model::energy::Energy;
 use crate::model::fatigue::FatigueLife;
+use crate::model::flexible::ShaftFigures;
 use crate::model::hertz_stress::RaceContact;
 use crate::model::levitated::PreDrop;
 use crate::model::thermal::Heating;
@@ -221,6 +222,11 @@ pub struct Metrics {
     /// only make worse. Absent for a drop run to its end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub early_stop: Option<EarlyStop>,
+    /// A flexible rotor's discs' deflections and shaft bending stress over the drop phase
+    /// (docs/model.md, "Disc deflection and bending stress"); absent for a rigid rotor and
+    /// inside an entry of `bearings`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaft: Option<ShaftFigures>,
     /// Each bearing plane's figures (one entry for the planar model); the figures above are
     /// the worst over them. Empty inside an entry.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -430,6 +436,7 @@ impl Metrics {
             numerically_uncertain: any(|m| m.numerically_uncertain),
             warnings,
             early_stop: planes.iter().find_map(|m| m.early_stop),
+            shaft: None,
             bearings,
         }
     }
@@ -759,6 +766,7 @@ impl Accumulator {
             numerically_uncertain: false,
             warnings: Vec::new(),
             early_stop: self.stopped,
+            shaft: None,
             bearings: Vec::new(),
         };
         metrics.set_fatigue_damage(metrics.fatigue_damage);

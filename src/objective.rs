@@ -526,6 +526,7 @@ mod tests {
             numerically_uncertain: false,
             warnings: Vec::new(),
             early_stop: None,
+            shaft: None,
             bearings: Vec::new(),
         }
     }

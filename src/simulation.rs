@@ -164,7 +164,9 @@ pub fn step_limits(sim: &Simulation) -> StepLimits {
 /// Integrates the drop phase of `system` from `y0` with the tolerances and step limits of
 /// `sim`, plane `k` being the planar machine `planes[k]` with its race and sleeve starting at
 /// the temperatures of `thermal[k]`, and telling `observers[k]` of its accepted steps and
-/// located peaks. The drop ends early, at the step where an observer has lost.
+/// located peaks, and `watch` of the whole state at the start and at every accepted step's
+/// end. The drop ends early, at the step where an observer has lost.
+#[allow(clippy::too_many_arguments)]
 pub fn integrate_drop<const M: usize, const P: usize, S, O>(
     system: &S,
     planes: [&Problem; P],
@@ -173,6 +175,7 @@ pub fn integrate_drop<const M: usize, const P: usize, S, O>(
     record_trace: bool,
     thermal: [Thermal; P],
     observers: &mut [O; P],
+    mut watch: impl FnMut(&SVector<f64, M>),
 ) -> Result<Integration<M, P>>
 where
     S: DropSystem<M, P>,
@@ -213,6 +216,7 @@ where
     // The drop starts in contact when the levitated sleeve already sags into the race
     // (pre-drop contact): the force is then largest at t = 0 itself, before any step ends.
     let (dy0, f0) = system.forces(&y0);
+    watch(&y0);
     for (k, observer) in observers.iter_mut().enumerate() {
         observer.step(0.0, 0.0, &system.plane_state(&y0, k), &f0[k]);
     }
@@ -296,6 +300,7 @@ where
                 next_sample += 1;
             }
         }
+        watch(step.y1);
         for (k, observer) in observers.iter_mut().enumerate() {
             observer.step(step.t0, step.t1, &system.plane_state(step.y1, k), &obs[k]);
         }

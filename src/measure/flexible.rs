@@ -1,5 +1,6 @@
 //! One integration of a flexible rotor's drop measured, on the bearing planes of the
-//! two-plane rotor: the reduced rotor's model and its levitated start.
+//! two-plane rotor: the reduced rotor's model and its levitated start, with the discs'
+//! deflections and the shaft's bending stress over the drop.
 
 use super::two_plane::{measured_on_planes, OnPlanes, PlanesRun};
 use crate::metrics::LossBounds;
@@ -57,7 +58,8 @@ impl OnPlanes<N> for Reduced<'_> {
                 .map(|p| (p.sleeve.race_clearance_m, p.buffer.rotor_clearance_m))
                 .collect::<Vec<_>>(),
         );
-        measured_on_planes(
+        let mut shaft = self.model.shaft_start();
+        let mut run = measured_on_planes(
             &self.model,
             problem,
             planes,
@@ -67,6 +69,9 @@ impl OnPlanes<N> for Reduced<'_> {
             record_trace,
             scale,
             loss,
-        )
+            |y| self.model.take_shaft(y, &mut shaft),
+        )?;
+        run.metrics.shaft = Some(shaft);
+        Ok(run)
     }
 }

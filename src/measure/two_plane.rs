@@ -46,7 +46,8 @@ impl<const M: usize> PlanesRun<M> {
 /// planar machines `planes`, from `y0`, the planes' races and sleeves starting at the
 /// temperatures of `thermal` (ambient when `None`), with every tolerance and the step floor
 /// times `scale`, ended early once either plane has lost by its `loss`; `margins` are the
-/// levitated orbit's free clearance fractions at each plane.
+/// levitated orbit's free clearance fractions at each plane, and `watch` is shown the whole
+/// state at every step end.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn measured_on_planes<const M: usize, S: DropSystem<M, 2>>(
     system: &S,
@@ -58,6 +59,7 @@ pub(super) fn measured_on_planes<const M: usize, S: DropSystem<M, 2>>(
     record_trace: bool,
     scale: f64,
     loss: [LossBounds; 2],
+    watch: impl FnMut(&SVector<f64, M>),
 ) -> Result<PlanesRun<M>> {
     let seen = [&planes[0], &planes[1]];
     let mut observers = [0, 1].map(|k| Accumulator::new(seen[k]).with_loss(loss[k]));
@@ -69,6 +71,7 @@ pub(super) fn measured_on_planes<const M: usize, S: DropSystem<M, 2>>(
         record_trace,
         thermal.unwrap_or_else(|| seen.map(Thermal::new)),
         &mut observers,
+        watch,
     )?;
     let mut bearings = Vec::with_capacity(2);
     for (k, acc) in observers.iter().enumerate() {
@@ -167,6 +170,7 @@ impl OnPlanes<N> for Rigid<'_> {
             record_trace,
             scale,
             loss,
+            |_| {},
         )
     }
 }

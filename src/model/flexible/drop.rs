@@ -10,6 +10,7 @@ use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector2};
 use super::assembly::{Assembly, NODE_DOF};
 use super::levitated::{with_sleeves, LevitatedFlexible, PlaneSleeve};
 use super::reduction::craig_bampton;
+use super::shaft::{ShaftFigures, ShaftGauge};
 use crate::model::brake::Brake;
 use crate::model::energy::Powers;
 use crate::model::friction::Friction;
@@ -104,6 +105,8 @@ pub struct FlexibleDropModel {
     basis: DMatrix<f64>,
     /// The free rotor's full mass matrix, for projecting a shape onto the modes.
     full_mass: DMatrix<f64>,
+    /// The discs' deflections and the shaft's bending stresses from the reduced coordinates.
+    gauge: ShaftGauge,
     i_p: f64,
     brake: Brake,
 }
@@ -219,6 +222,7 @@ impl FlexibleDropModel {
             unbalance[1][x + 1] += p;
         }
         let unbalance = unbalance.map(|u| generalised(&u));
+        let gauge = ShaftGauge::new(&machine.rotor, nodes).through(&basis);
         Ok(FlexibleDropModel {
             planes,
             retained,
@@ -232,6 +236,7 @@ impl FlexibleDropModel {
             unbalance,
             unbalance_acceleration: unbalance.map(|u| inverse * u),
             basis,
+            gauge,
             full_mass: system.mass,
             i_p: polar_inertia(&machine.rotor),
             brake: Brake::new(
@@ -250,6 +255,17 @@ impl FlexibleDropModel {
     pub fn rotor_entries(&self, y: &State) -> DVector<f64> {
         let (r, _) = reduced(y);
         &self.basis * DVector::from_column_slice(r.as_slice())
+    }
+
+    /// A record of the shaft's figures before the drop, for [`FlexibleDropModel::take_shaft`].
+    pub fn shaft_start(&self) -> ShaftFigures {
+        self.gauge.start()
+    }
+
+    /// Takes the discs' deflections and the shaft's bending stresses of state `y` into
+    /// `figures`.
+    pub fn take_shaft(&self, y: &State, figures: &mut ShaftFigures) {
+        self.gauge.take(reduced(y).0.as_slice(), figures);
     }
 
     /// `Re` and `Im` of `e^(i theta) (omega^2 - i omega')` in `y` at spin acceleration

@@ -9,6 +9,7 @@ pub mod levitated;
 pub mod machine;
 pub mod modes;
 pub mod reduction;
+pub mod shaft;
 
 pub use assembly::{Assembly, LinearSystem};
 pub use drop::FlexibleDropModel;
@@ -16,6 +17,7 @@ pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
 pub use machine::{problem_modes, ProblemModes, MODES_NEED_FLEXIBLE};
 pub use modes::{damped_modes, Mode, Whirl};
 pub use reduction::{craig_bampton, Reduced};
+pub use shaft::{DiscDeflection, ShaftFigures, ShaftGauge};
 
 #[cfg(test)]
 mod tests;

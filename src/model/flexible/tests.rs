@@ -244,3 +244,86 @@ fn a_disc_on_a_massless_shaft_splits_into_the_gyroscopic_closed_form() {
         }
     }
 }
+
+/// A simply supported uniform shaft sagging under its own weight `w = rho A g` on stiff
+/// supports at its ends: midspan deflection `5 w L^4 / (384 E I) + w L^2 / (8 k G A)`
+/// (bending plus Timoshenko shear) and midspan bending stress `M r / I`, `M = w L^2 / 8`;
+/// a rigid shift and tilt of the whole shaft changes neither.
+#[test]
+fn sagging_simply_supported_shaft_matches_beam_deflection_and_bending_stress() {
+    let (length, diameter, count) = (1.2, 0.08, 24);
+    let effects = BeamEffects {
+        shear: true,
+        rotary_inertia: true,
+        gyroscopic: true,
+    };
+    let elements = shaft(length, diameter, count, effects);
+    let middle = count / 2;
+    let stiff = |node| NodeAmb {
+        node,
+        stiffness_xx_n_per_m: 1e13,
+        stiffness_yy_n_per_m: 1e13,
+        damping_xx_n_s_per_m: 0.0,
+        damping_yy_n_s_per_m: 0.0,
+    };
+    let rotor = FlexibleRotor {
+        elements: elements.clone(),
+        discs: vec![Disc {
+            node: middle,
+            mass_kg: 0.0,
+            diametral_inertia_kg_m2: 0.0,
+            polar_inertia_kg_m2: 0.0,
+        }],
+        ambs: vec![stiff(0), stiff(count)],
+        unbalances: Vec::new(),
+    };
+    let system = Assembly::new(&rotor).system;
+    let g = 9.81;
+    let n = system.mass.nrows();
+    let down = nalgebra::DVector::from_fn(n, |i, _| if i % 4 == 0 { g } else { 0.0 });
+    let sag = system
+        .stiffness
+        .clone()
+        .lu()
+        .solve(&(&system.mass * down))
+        .unwrap();
+    let e = &elements[0];
+    let w = RHO * e.area_m2() * g;
+    let ei = E * e.second_moment_m4();
+    let deflection = 5.0 * w * length.powi(4) / (384.0 * ei)
+        + w * length.powi(2) / (8.0 * e.shear_coefficient() * G * e.area_m2());
+    let stress = w * length.powi(2) / 8.0 * (diameter / 2.0) / e.second_moment_m4();
+
+    let gauge = ShaftGauge::new(&rotor, [0, count]);
+    let mut figures = gauge.start();
+    gauge.take(sag.as_slice(), &mut figures);
+    let seen = figures.discs[0].max_deflection_m;
+    assert!(
+        relative(seen, deflection) < 2e-3,
+        "midspan deflection {seen:e} m against {deflection:e} m"
+    );
+    // Each element end's curvature carries the error `w l^2 / 12` of a cubic element under a
+    // distributed load: 2 / (3 n^2) of the midspan moment.
+    assert!(
+        relative(figures.max_bending_stress_pa, stress)
+            < 2.0 / (3.0 * (count * count) as f64) + 1e-3,
+        "bending stress {} Pa against {stress} Pa",
+        figures.max_bending_stress_pa
+    );
+    assert_eq!(figures.max_bending_stress_node, middle);
+
+    let z = rotor.node_positions_m();
+    let moved = nalgebra::DVector::from_fn(n, |i, _| {
+        let node = i / 4;
+        match i % 4 {
+            0 => sag[i] + 1e-3 - 2e-3 * z[node],
+            1 => sag[i] - 5e-4 + 1e-3 * z[node],
+            2 => sag[i] - 2e-3,
+            _ => sag[i] + 1e-3,
+        }
+    });
+    let mut shifted = gauge.start();
+    gauge.take(moved.as_slice(), &mut shifted);
+    assert!(relative(shifted.discs[0].max_deflection_m, seen) < 1e-9);
+    assert!(relative(shifted.max_bending_stress_pa, figures.max_bending_stress_pa) < 1e-9);
+}
