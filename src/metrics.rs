@@ -948,6 +948,32 @@ pub fn summary_table(problem: &Problem, m: &Metrics) -> String {
     out
 }
 
+/// The summary rows of a flexible rotor's shaft: each disc's largest deflection and the
+/// largest bending stress.
+fn shaft_rows(shaft: &ShaftFigures) -> [(String, String); 2] {
+    let discs = if shaft.discs.is_empty() {
+        "no discs".to_string()
+    } else {
+        shaft
+            .discs
+            .iter()
+            .map(|d| format!("node {} {:.1} um", d.node, d.max_deflection_m * 1e6))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    [
+        ("disc deflection from CB line".into(), discs),
+        (
+            "shaft bending stress".into(),
+            format!(
+                "{:.2} MPa at node {}",
+                shaft.max_bending_stress_pa * 1e-6,
+                shaft.max_bending_stress_node
+            ),
+        ),
+    ]
+}
+
 /// One summary table of figures `m` of a drop of the planar machine `problem` (or, with its
 /// `two_plane`, of the worst over its bearings), under the heading `title`.
 fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
@@ -963,7 +989,7 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             crate::problem::BufferKind::None => "no buffer".into(),
         },
     };
-    let rows: Vec<(String, String)> = vec![
+    let mut rows: Vec<(String, String)> = vec![
         ("buffer K_f / C_f".into(), buffer),
         (
             "initial speed".into(),
@@ -1119,6 +1145,9 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
             ),
         ),
     ];
+    if let Some(shaft) = &m.shaft {
+        rows.extend(shaft_rows(shaft));
+    }
     let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
     let mut out = format!("{title} of {:.3} s\n", m.duration_s);
     for (k, v) in rows {

@@ -27,6 +27,10 @@ pub const CONSTRAINTS: [&str; 9] = [
     "drops_survived",
 ];
 
+/// The constraint on a flexible rotor's discs, reported beside [`CONSTRAINTS`] only where it
+/// applies.
+pub const DISC_CLEARANCE: &str = "disc_clearance";
+
 /// Default limit of the race and sleeve temperature rise (K): bearing steel with the standard
 /// heat treatment (the manufacturers' stabilisation class SN) keeps its dimensions to
 /// 120 deg C, 80 K above a 40 deg C machine.
@@ -124,6 +128,15 @@ pub struct ObjectiveSpec {
     pub required_drops: f64,
     /// Weight of a soft drops-survived violation.
     pub drops_survived_weight: f64,
+    /// Every disc of a flexible rotor clears its seal or stator: its largest deflection from
+    /// the line through the catcher-bearing nodes below `disc_clearance_m` (margin:
+    /// `1 - largest deflection / clearance`, reported as `disc_clearance` whenever the
+    /// clearance is given). Needs `disc_clearance_m` unless off; flexible rotors only.
+    pub disc_clearance: Mode,
+    /// Radial clearance of every disc to its seal or stator (m); no default.
+    pub disc_clearance_m: Option<f64>,
+    /// Weight of a soft disc-clearance violation.
+    pub disc_clearance_weight: f64,
     /// Margin every hard and soft constraint must keep (fraction of its limit): 0 accepts a
     /// design on the edge; 0.1 asks for 10 % to spare.
     pub required_margin: f64,
@@ -161,6 +174,9 @@ impl Default for ObjectiveSpec {
             drops_survived: Mode::Off,
             required_drops: REQUIRED_DROPS,
             drops_survived_weight: 1.0,
+            disc_clearance: Mode::Off,
+            disc_clearance_m: None,
+            disc_clearance_weight: 1.0,
             required_margin: 0.0,
             infeasible_penalty: 10.0,
             failure_penalty: 1e6,
@@ -235,6 +251,10 @@ impl ObjectiveSpec {
                 spec.drops_survived_weight,
             ),
             ("objective.infeasible_penalty", spec.infeasible_penalty),
+            (
+                "objective.disc_clearance_weight",
+                spec.disc_clearance_weight,
+            ),
         ] {
             non_negative(key, w)?;
         }
@@ -263,10 +283,63 @@ impl ObjectiveSpec {
                  load rating, to estimate the drops the bearing survives",
             ));
         }
+        spec.check_disc_clearance(doc)?;
         if !(0.0..1.0).contains(&spec.required_margin) {
             return Err(doc.invalid("objective.required_margin", "must be in [0, 1)"));
         }
         Ok(spec)
+    }
+
+    /// Refuses a disc clearance that is not a length, one on a rigid rotor, and the
+    /// constraint on without a clearance or without a disc.
+    fn check_disc_clearance(&self, doc: &ProblemDoc) -> Result<()> {
+        let given = self.disc_clearance_m.is_some();
+        if self.disc_clearance == Mode::Off && !given {
+            return Ok(());
+        }
+        let table = doc.table();
+        let flexible = table
+            .get("model")
+            .and_then(|m| m.get("rotor"))
+            .and_then(|r| r.as_str())
+            == Some("flexible");
+        let key = if given {
+            "objective.disc_clearance_m"
+        } else {
+            "objective.disc_clearance"
+        };
+        if !flexible {
+            return Err(doc.invalid(
+                key,
+                "applies to a flexible rotor only ([model] rotor = \"flexible\"): a rigid \
+                 rotor does not bend, so its discs have no deflection of their own",
+            ));
+        }
+        match self.disc_clearance_m {
+            None => Err(doc.invalid(
+                "objective.disc_clearance",
+                "needs objective.disc_clearance_m (m), the radial clearance of the discs to \
+                 their seals or stators",
+            )),
+            Some(c) if !(c.is_finite() && c > 0.0) => Err(doc.invalid(
+                "objective.disc_clearance_m",
+                "must be a finite number > 0 (m)",
+            )),
+            Some(_) => Ok(()),
+        }
+    }
+
+    /// The disc-clearance constraint's name, mode, weight and margin for metrics `m`, when
+    /// the rotor is flexible and the clearance is given.
+    fn disc_clearance_margin(&self, m: &Metrics) -> Option<(&'static str, Mode, f64, f64)> {
+        let clearance = self.disc_clearance_m?;
+        let shaft = m.shaft.as_ref()?;
+        Some((
+            DISC_CLEARANCE,
+            self.disc_clearance,
+            self.disc_clearance_weight,
+            1.0 - shaft.max_disc_deflection_m() / clearance,
+        ))
     }
 
     /// Each constraint's name, mode and soft weight, in the order of [`CONSTRAINTS`].
@@ -309,8 +382,9 @@ impl ObjectiveSpec {
     }
 
     /// The constraints' margins for a drop of `problem` with metrics `m`, with each one's mode
-    /// and weight, in the order of [`CONSTRAINTS`]; of a two-plane rotor, the smallest over
-    /// its bearings, each judged against its own plane's limits.
+    /// and weight, in the order of [`CONSTRAINTS`], then [`DISC_CLEARANCE`] where it applies;
+    /// of a two-plane rotor, the smallest over its bearings, each judged against its own
+    /// plane's limits.
     pub fn margins(&self, problem: &Problem, m: &Metrics) -> Vec<(&'static str, Mode, f64, f64)> {
         let values = bearing_planes(problem, m)
             .iter()
@@ -321,6 +395,7 @@ impl ObjectiveSpec {
             .into_iter()
             .zip(values)
             .map(|((name, mode, weight), margin)| (name, mode, weight, margin))
+            .chain(self.disc_clearance_margin(m))
             .collect()
     }
 

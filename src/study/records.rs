@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::evaluate::ScenarioResult;
 use crate::metrics::{Metrics, WhirlClass};
-use crate::objective::CONSTRAINTS;
+use crate::objective::{CONSTRAINTS, DISC_CLEARANCE};
 
 /// One sweep case's result: the drop's objective, its metrics (empty when the drop failed) and
 /// each constraint's margin. The field order is the column order of the file.
@@ -142,6 +142,14 @@ pub struct SweepRow {
     pub bearing_b_max_contact_stress_pa: Option<f64>,
     /// [`Metrics::max_race_temperature_rise_k`] (K) of bearing plane B; empty for a planar rotor.
     pub bearing_b_max_race_temperature_rise_k: Option<f64>,
+    /// Largest deflection of a disc from the catcher-bearing line (m), the largest over the
+    /// discs ([`Metrics::shaft`]); empty for a rigid rotor.
+    pub max_disc_deflection_m: Option<f64>,
+    /// Largest bending stress in the shaft (Pa, [`Metrics::shaft`]); empty for a rigid rotor.
+    pub max_bending_stress_pa: Option<f64>,
+    /// The disc-clearance constraint's margin; empty unless `objective.disc_clearance_m` is
+    /// given for a flexible rotor.
+    pub margin_disc_clearance: Option<f64>,
 }
 
 /// The cells of one bearing plane's figures; all empty for a plane the drop does not have.
@@ -186,6 +194,7 @@ impl SweepRow {
         let m: Option<&Metrics> = result.metrics.as_ref();
         let f = |get: fn(&Metrics) -> f64| m.map(get).and_then(finite);
         let margin = |name: &str| result.value.constraints.get(name).copied().and_then(finite);
+        let shaft = m.and_then(|m| m.shaft.as_ref());
         let planes = ["a", "b"].map(|name| {
             PlaneCells::of(
                 m.and_then(|m| m.bearings.iter().find(|b| b.plane == name))
@@ -265,6 +274,9 @@ impl SweepRow {
             bearing_b_whirl_class: planes[1].whirl_class,
             bearing_b_max_contact_stress_pa: planes[1].max_contact_stress_pa,
             bearing_b_max_race_temperature_rise_k: planes[1].max_race_temperature_rise_k,
+            max_disc_deflection_m: shaft.map(|s| s.max_disc_deflection_m()).and_then(finite),
+            max_bending_stress_pa: shaft.map(|s| s.max_bending_stress_pa).and_then(finite),
+            margin_disc_clearance: margin(DISC_CLEARANCE),
         }
     }
 
@@ -432,7 +444,8 @@ mod tests {
         bearing_b_peak_contact_force_n,bearing_b_first_impact_peak_n,\
         bearing_b_rotor_sleeve_collisions,bearing_b_min_rotor_sleeve_gap_m,\
         bearing_b_max_rotor_radius_m,bearing_b_whirl_class,\
-        bearing_b_max_contact_stress_pa,bearing_b_max_race_temperature_rise_k";
+        bearing_b_max_contact_stress_pa,bearing_b_max_race_temperature_rise_k,\
+        max_disc_deflection_m,max_bending_stress_pa,margin_disc_clearance";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
     /// constraints it has, speeds and counts that describe the run rather than the design,
@@ -476,7 +489,7 @@ mod tests {
     #[test]
     fn columns_are_the_files_columns_and_name_every_constraint() {
         assert_eq!(SweepRow::columns().join(","), COLUMNS);
-        for name in CONSTRAINTS {
+        for name in CONSTRAINTS.into_iter().chain([DISC_CLEARANCE]) {
             assert!(
                 SweepRow::columns().contains(&format!("margin_{name}")),
                 "{name}"

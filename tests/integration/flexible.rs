@@ -613,3 +613,78 @@ fn flexible_drop_peaks_converge_with_the_retained_modes() {
         assert!(off < (rigid[k] - reference).abs(), "bearing {k}: {rows:?}");
     }
 }
+
+#[test]
+fn the_disc_clearance_constraint_holds_above_the_measured_deflection_and_fails_below() {
+    // problems/flexible.toml's first 20 ms: its discs bend away from the catcher-bearing line
+    // and its shaft carries a bending stress; a clearance 10 % above the largest deflection
+    // keeps the constraint, one 10 % below breaks it and makes the design infeasible.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
+    let mut doc = ProblemDoc::load(&path).unwrap();
+    doc.set_f64("simulation.duration_s", 0.02, "test").unwrap();
+    let problem = doc.resolve().unwrap();
+    let m = rotordrop::measure::simulate(&problem, false)
+        .unwrap()
+        .metrics;
+    let shaft = m.shaft.as_ref().expect("a flexible drop has shaft figures");
+    let nodes: Vec<usize> = shaft.discs.iter().map(|d| d.node).collect();
+    assert_eq!(nodes, [4, 5, 6, 10]);
+    let deflection = shaft.max_disc_deflection_m();
+    assert!(deflection > 0.0 && deflection < 1e-3, "{shaft:?}");
+    assert!(
+        shaft.max_bending_stress_pa > 0.0 && shaft.max_bending_stress_pa < 1e9,
+        "{shaft:?}"
+    );
+    assert!(m.bearings.iter().all(|b| b.metrics.shaft.is_none()));
+    let judged = |clearance: f64| {
+        let mut doc = ProblemDoc::load(&path).unwrap();
+        doc.set_assignment("objective.disc_clearance = \"hard\"")
+            .unwrap();
+        doc.set_f64("objective.disc_clearance_m", clearance, "test")
+            .unwrap();
+        rotordrop::objective::ObjectiveSpec::from_doc(&doc)
+            .unwrap()
+            .evaluate(&problem, &m)
+    };
+    let off = rotordrop::objective::ObjectiveSpec::from_doc(&ProblemDoc::load(&path).unwrap())
+        .unwrap()
+        .evaluate(&problem, &m);
+    assert!(!off.constraints.contains_key("disc_clearance"));
+    let wide = judged(1.1 * deflection);
+    let narrow = judged(0.9 * deflection);
+    assert!((wide.constraints["disc_clearance"] - (1.0 - 1.0 / 1.1)).abs() < 1e-9);
+    assert!(narrow.constraints["disc_clearance"] < 0.0);
+    assert_eq!(wide.feasible, off.feasible);
+    assert!(!narrow.feasible);
+}
+
+#[test]
+fn a_disc_clearance_is_refused_on_a_rigid_rotor_and_without_its_length() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let refused = |file: &str, sets: &[&str]| {
+        let mut doc = ProblemDoc::load(&root.join(file)).unwrap();
+        for set in sets {
+            doc.set_assignment(set).unwrap();
+        }
+        rotordrop::objective::ObjectiveSpec::from_doc(&doc)
+            .unwrap_err()
+            .to_string()
+    };
+    for file in ["problems/paper.toml", "problems/two-plane.toml"] {
+        let message = refused(file, &["objective.disc_clearance_m = 1e-4"]);
+        assert!(
+            message.contains("objective.disc_clearance_m") && message.contains("flexible"),
+            "{message}"
+        );
+    }
+    let message = refused(
+        "problems/flexible.toml",
+        &["objective.disc_clearance = \"soft\""],
+    );
+    assert!(message.contains("objective.disc_clearance_m"), "{message}");
+    let message = refused(
+        "problems/flexible.toml",
+        &["objective.disc_clearance_m = -1e-4"],
+    );
+    assert!(message.contains("> 0"), "{message}");
+}
