@@ -142,6 +142,11 @@ pub struct SweepRow {
     pub bearing_b_max_contact_stress_pa: Option<f64>,
     /// [`Metrics::max_race_temperature_rise_k`] (K) of bearing plane B; empty for a planar rotor.
     pub bearing_b_max_race_temperature_rise_k: Option<f64>,
+    /// Margin of the `internal_clearance` constraint (after the plane columns: files written
+    /// before the constraint keep their column positions).
+    pub margin_internal_clearance: Option<f64>,
+    /// Margin of the `race_clearance` constraint.
+    pub margin_race_clearance: Option<f64>,
     /// Largest deflection of a disc from the catcher-bearing line (m), the largest over the
     /// discs ([`Metrics::shaft`]); empty for a rigid rotor.
     pub max_disc_deflection_m: Option<f64>,
@@ -274,6 +279,8 @@ impl SweepRow {
             bearing_b_whirl_class: planes[1].whirl_class,
             bearing_b_max_contact_stress_pa: planes[1].max_contact_stress_pa,
             bearing_b_max_race_temperature_rise_k: planes[1].max_race_temperature_rise_k,
+            margin_internal_clearance: margin(CONSTRAINTS[9]),
+            margin_race_clearance: margin(CONSTRAINTS[10]),
             max_disc_deflection_m: shaft.map(|s| s.max_disc_deflection_m()).and_then(finite),
             max_bending_stress_pa: shaft.map(|s| s.max_bending_stress_pa).and_then(finite),
             margin_disc_clearance: margin(DISC_CLEARANCE),
@@ -445,6 +452,7 @@ mod tests {
         bearing_b_rotor_sleeve_collisions,bearing_b_min_rotor_sleeve_gap_m,\
         bearing_b_max_rotor_radius_m,bearing_b_whirl_class,\
         bearing_b_max_contact_stress_pa,bearing_b_max_race_temperature_rise_k,\
+        margin_internal_clearance,margin_race_clearance,\
         max_disc_deflection_m,max_bending_stress_pa,margin_disc_clearance";
 
     /// Metrics a sweep file leaves out: the penetrations and margins behind flags and
