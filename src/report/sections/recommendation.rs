@@ -123,6 +123,18 @@ fn metric_rows(shown: &[&ScenarioResult], all: &[ScenarioResult]) -> Vec<Vec<Str
             bearing(m, plane).map(|b| b.whirl_class.as_str())
         }));
     }
+    // A flexible rotor's discs and shaft, judged as one rotor.
+    if all
+        .iter()
+        .any(|r| r.metrics.as_ref().is_some_and(|m| m.shaft.is_some()))
+    {
+        rows.push(row("rotor: max disc deflection (um)".into(), &|m| {
+            m.shaft.as_ref().map(|s| s.max_disc_deflection_m() * 1e6)
+        }));
+        rows.push(row("rotor: max shaft bending stress (MPa)".into(), &|m| {
+            m.shaft.as_ref().map(|s| s.max_bending_stress_pa * 1e-6)
+        }));
+    }
     let mut validity = vec!["validity warnings".to_string()];
     validity.extend(shown.iter().map(|r| warning_kinds(r)));
     validity.push("-".into());
