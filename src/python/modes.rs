@@ -4,23 +4,18 @@
 use pyo3::prelude::*;
 
 use super::{run, to_json, Doc};
-use crate::model::flexible;
-use crate::study;
+use crate::command::{ModesRequest, ProblemRequest, Shorthands};
 
 /// The damped modes at the problem's spin speed (`modes --json`), as JSON.
 #[pyfunction]
 fn modes(py: Python<'_>, doc: &Doc) -> PyResult<String> {
-    let modes = run(py, None, |_| {
-        study::refuse_overrides_modes_ignores(&doc.doc)?;
-        let problem = doc.doc.resolve()?;
-        if problem.flexible.is_none() {
-            return Err(doc
-                .doc
-                .invalid("model.rotor", flexible::MODES_NEED_FLEXIBLE));
-        }
-        flexible::problem_modes(&problem)
-    })?;
-    Ok(to_json(&modes))
+    let request = ModesRequest {
+        problem: ProblemRequest {
+            doc: doc.doc.clone(),
+            shorthands: Shorthands::default(),
+        },
+    };
+    run(py, None, |_| request.run()).map(|r| to_json(&r))
 }
 
 /// Adds this file's function to the module `rotordrop._core`.
