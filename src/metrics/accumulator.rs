@@ -301,6 +301,7 @@ impl Accumulator {
             numerically_uncertain: false,
             warnings: Vec::new(),
             early_stop: self.stopped,
+            shaft: None,
             bearings: Vec::new(),
         };
         metrics.set_fatigue_damage(metrics.fatigue_damage);

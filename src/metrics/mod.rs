@@ -14,6 +14,7 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 
 use crate::model::energy::Energy;
+use crate::model::flexible::ShaftFigures;
 use crate::model::thermal::Heating;
 use crate::problem::Problem;
 
@@ -230,6 +231,11 @@ pub struct Metrics {
     /// only make worse. Absent for a drop run to its end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub early_stop: Option<EarlyStop>,
+    /// A flexible rotor's discs' deflections and shaft bending stress over the drop phase
+    /// (docs/model.md, "Disc deflection and bending stress"); absent for a rigid rotor and
+    /// inside an entry of `bearings`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaft: Option<ShaftFigures>,
     /// Each bearing plane's figures (one entry for the planar model); the figures above are
     /// the worst over them. Empty inside an entry.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -439,6 +445,7 @@ impl Metrics {
             numerically_uncertain: any(|m| m.numerically_uncertain),
             warnings,
             early_stop: planes.iter().find_map(|m| m.early_stop),
+            shaft: None,
             bearings,
         }
     }

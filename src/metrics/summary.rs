@@ -39,6 +39,7 @@ fn table(problem: &Problem, m: &Metrics, title: &str) -> String {
         .chain(load_rows(problem, m))
         .chain(motion_rows(m))
         .chain(energy_rows(m))
+        .chain(shaft_rows(m))
         .chain([integration_row(m)])
         .map(|(k, v)| vec![k, v])
         .collect();
@@ -235,6 +236,35 @@ fn energy_rows(m: &Metrics) -> Vec<Row> {
                 "{:.0} / {:.0} rpm",
                 m.final_rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
                 m.final_race_speed_rad_per_s * 30.0 / std::f64::consts::PI
+            ),
+        ),
+    ]
+}
+
+/// A flexible rotor's shaft: each disc's largest deflection and the largest bending stress;
+/// none for a rigid rotor.
+fn shaft_rows(m: &Metrics) -> Vec<Row> {
+    let Some(shaft) = &m.shaft else {
+        return Vec::new();
+    };
+    let discs = if shaft.discs.is_empty() {
+        "no discs".to_string()
+    } else {
+        shaft
+            .discs
+            .iter()
+            .map(|d| format!("node {} {:.1} um", d.node, d.max_deflection_m * 1e6))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    vec![
+        ("disc deflection from CB line".into(), discs),
+        (
+            "shaft bending stress".into(),
+            format!(
+                "{:.2} MPa at node {}",
+                shaft.max_bending_stress_pa * 1e-6,
+                shaft.max_bending_stress_node
             ),
         ),
     ]
