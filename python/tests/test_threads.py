@@ -56,7 +56,10 @@ def test_a_python_thread_keeps_running_during_a_drop():
 
 #: A sweep started in a child process that prints `started` once two cases are stored.
 CHILD = """
-import sys, rotordrop
+import signal, sys, rotordrop
+# A shell starts background jobs with SIGINT ignored, and Python keeps an ignored SIGINT: the
+# child takes Ctrl-C as a terminal's foreground process does, whoever started the tests.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 def progress(event):
     if event["kind"] == "cases" and event["done"] >= 2:
         print("started", flush=True)
