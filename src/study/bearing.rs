@@ -4,6 +4,7 @@
 
 use rayon::prelude::*;
 
+use super::analyses::window::WindowEdge;
 use super::Study;
 use crate::measure::{simulate, SpinDown};
 use crate::metrics::{bearing_planes, Metrics};
@@ -142,16 +143,20 @@ pub struct BufferComparison {
     /// The scenario every run is of: the one the bearing check found hottest.
     pub scenario: String,
     /// Each design and its run's figures: the recommended design first, then the design
-    /// space's corners with every variable at its lower, then at its upper bound.
+    /// window's corners with every variable at its lower, then at its upper edge.
     pub runs: Vec<ComparedRun>,
 }
 
 /// The recommended `design`'s hottest run of `runs` (its [`bearing_check`]) beside the same
-/// scenario's spin-down at the design space's two extreme corners.
+/// scenario's spin-down at the two extreme corners of its design `window`: the buffers that
+/// meet every requirement, whose spin-downs an engineer could choose between. (The design
+/// space's own corners hold buffers that let the rotor bottom out on the sleeve, whose
+/// spin-downs to rest cost minutes and answer nothing a design could use.)
 pub fn buffer_comparison(
     study: &Study,
     design: &[(String, f64)],
     runs: &[BearingRun],
+    window: &[WindowEdge],
 ) -> Option<BufferComparison> {
     let (run, m) = runs
         .iter()
@@ -164,11 +169,16 @@ pub fn buffer_comparison(
     let corners: Vec<Vec<(String, f64)>> = [false, true]
         .iter()
         .map(|&upper| {
-            study
-                .design
-                .variable
+            window
                 .iter()
-                .map(|v| (v.key.clone(), if upper { v.max } else { v.min }))
+                .map(|w| {
+                    let edge = if upper {
+                        w.high.unwrap_or(w.max)
+                    } else {
+                        w.low.unwrap_or(w.min)
+                    };
+                    (w.key.clone(), edge)
+                })
                 .collect()
         })
         .collect();

@@ -128,7 +128,7 @@ pub struct StudyResults {
     pub bearing: Vec<BearingRun>,
     /// What each spin-down criterion the recommended machine fails takes to pass.
     pub passing: Vec<PassingValue>,
-    /// The hottest of those spin-downs beside the same at the design space's corners.
+    /// The hottest of those spin-downs beside the same at the design window's corners.
     pub buffer: Option<BufferComparison>,
     /// The design window through the recommendation.
     pub window: Vec<WindowEdge>,
@@ -211,10 +211,10 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let bearing = bearing_check(study, &recommended);
     stage("what the failing spin-down criteria take to pass (whole spin-downs, bisected)");
     let passing = passing_values(study, &recommended, &bearing, spec.passing_precision);
-    stage("the same spin-down at the design space's corners: does the buffer decide it");
-    let buffer = buffer_comparison(study, &recommended, &bearing);
     stage("design window, sensitivity and convergence checks");
     let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
+    stage("the same spin-down at the design window's corners: does the buffer decide it");
+    let buffer = buffer_comparison(study, &recommended, &bearing, &window);
     let sensitivity = sensitivity(&recommended, |d| study.probe(d));
     let convergence = convergence(study, &recommended)?;
     let uncertainty = match study.doc.table().get("uncertainty") {

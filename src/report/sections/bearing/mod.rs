@@ -88,7 +88,7 @@ fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
 const SAME_MARGIN: f64 = 0.01;
 
 /// Whether the buffer decides each spin-down criterion, from the same spin-down of the
-/// recommended design and of the design space's corners in `buffer`: the measured values,
+/// recommended design and of the design window's corners in `buffer`: the measured values,
 /// and the verdict they support.
 fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
     let done: Vec<(String, &Metrics)> = buffer
@@ -128,9 +128,10 @@ fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
         })
         .collect();
     format!(
-        "The same drop and spin-down ({}) of the recommended design and of the design space's \
-         corners, every variable at its lower and at its upper bound; a criterion whose margin \
-         moves by less than {:.0} % of its limit between them is not the buffer's to decide. {}",
+        "The same drop and spin-down ({}) of the recommended design and of the design window's \
+         corners, every variable at its lower and at its upper edge (the buffers that meet \
+         every requirement); a criterion whose margin moves by less than {:.0} % of its limit \
+         between them is not the buffer's to decide. {}",
         drop_label(&buffer.scenario),
         SAME_MARGIN * 100.0,
         sentences.join(" ")
