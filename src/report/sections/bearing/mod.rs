@@ -84,31 +84,43 @@ fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
     svg
 }
 
-/// A change of margin (a fraction of the limit) below which a run's criterion is the same.
-const SAME_MARGIN: f64 = 0.01;
-
 /// Whether the buffer decides each spin-down criterion, from the same spin-down of the
 /// recommended design and of the design window's corners in `buffer`: the measured values,
-/// and the verdict they support.
+/// and the verdict they support. The buffer decides a criterion where it passes at one of
+/// these buffers and fails at another; where it fails (or passes) at each, no buffer that
+/// meets the requirements changes its verdict.
 fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
+    let label_of = |design: &[(String, f64)]| {
+        design
+            .iter()
+            .map(|(key, value)| label::assignment(key, *value))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let done: Vec<(String, &Metrics)> = buffer
         .runs
         .iter()
+        .filter_map(|(design, result)| result.as_ref().ok().map(|m| (label_of(design), m)))
+        .collect();
+    let unfinished: Vec<String> = buffer
+        .runs
+        .iter()
         .filter_map(|(design, result)| {
-            let at = design
-                .iter()
-                .map(|(key, value)| label::assignment(key, *value))
-                .collect::<Vec<_>>()
-                .join(", ");
-            result.as_ref().ok().map(|m| (at, m))
+            result.as_ref().err().map(|e| {
+                format!(
+                    "the run at {} could not be finished ({e})",
+                    label_of(design)
+                )
+            })
         })
         .collect();
     let sentences: Vec<String> = SpinCriterion::ALL
         .iter()
         .map(|c| {
-            let margins: Vec<f64> = done.iter().map(|(_, m)| c.margin(study, m)).collect();
-            let spread = margins.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                - margins.iter().copied().fold(f64::INFINITY, f64::min);
+            let passes: Vec<bool> = done
+                .iter()
+                .map(|(_, m)| c.margin(study, m) >= 0.0)
+                .collect();
             let measured = done
                 .iter()
                 .map(|(at, m)| {
@@ -118,24 +130,28 @@ fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
                 .collect::<Vec<_>>()
                 .join("; ");
             let verdict = if done.len() < 2 {
-                "not compared: the corners' runs failed"
-            } else if spread < SAME_MARGIN {
-                "the buffer does not decide it"
+                "not compared: the window corners' runs could not be finished"
+            } else if passes.iter().all(|&p| p) {
+                "the buffer does not decide it: it passes at each buffer compared"
+            } else if passes.iter().all(|&p| !p) {
+                "the buffer does not decide it: it fails at each buffer compared"
             } else {
-                "the buffer changes it"
+                "the buffer decides it: it passes at some of these buffers and fails at others"
             };
             format!("{}: {verdict} (measured: {measured}).", c.name())
         })
         .collect();
-    format!(
+    let mut text = format!(
         "The same drop and spin-down ({}) of the recommended design and of the design window's \
          corners, every variable at its lower and at its upper edge (the buffers that meet \
-         every requirement); a criterion whose margin moves by less than {:.0} % of its limit \
-         between them is not the buffer's to decide. {}",
+         every requirement). {}",
         drop_label(&buffer.scenario),
-        SAME_MARGIN * 100.0,
         sentences.join(" ")
-    )
+    );
+    if !unfinished.is_empty() {
+        text.push_str(&format!(" Not compared: {}.", unfinished.join("; ")));
+    }
+    text
 }
 
 /// The section for the runs of `study`'s recommended design; the spin-down figure marks the
