@@ -673,11 +673,15 @@ fn sensitivity(bin: &Rotordrop, b: &Block, kf: f64, cf: f64) {
             .flat_map(|c| {
                 c.cells
                     .iter()
-                    .filter(|(k, _)| {
+                    .filter(|(k, v)| {
                         k.starts_with("margin_")
                             && *k != "margin_cb_overload"
                             && *k != "margin_contact_stress"
                             && *k != "margin_temperature_rise"
+                            && *k != "margin_internal_clearance"
+                            && *k != "margin_race_clearance"
+                            // Empty where the constraint does not apply (a rigid rotor's discs).
+                            && !v.is_empty()
                     })
                     .map(|(_, v)| v.parse::<f64>().expect("margin"))
             })
