@@ -43,12 +43,7 @@ impl OptimizeRequest {
         let report = study::optimize_with(&study, &self.overrides, self.log.as_deref(), observer)?;
         Ok(OptimizeResponse {
             report,
-            variables: study
-                .design
-                .variable
-                .iter()
-                .map(|v| v.key.clone())
-                .collect(),
+            variables: study.design.keys(),
         })
     }
 }

@@ -42,12 +42,7 @@ impl ReportRequest {
         let outcome = build_report(&study, &self.out, observer)?;
         Ok(ReportResponse {
             outcome,
-            variables: study
-                .design
-                .variable
-                .iter()
-                .map(|v| v.key.clone())
-                .collect(),
+            variables: study.design.keys(),
         })
     }
 }

@@ -65,6 +65,11 @@ pub struct DesignSpace {
 }
 
 impl DesignSpace {
+    /// The variables' keys, in the order of the optimiser's coordinates.
+    pub fn keys(&self) -> Vec<String> {
+        self.variable.iter().map(|v| v.key.clone()).collect()
+    }
+
     /// The design values at unit coordinates `u`, by key.
     pub fn point(&self, u: &[f64]) -> Vec<(String, f64)> {
         self.variable
