@@ -15,7 +15,8 @@ from typing import Any, List
 
 from . import Problem, _core
 
-__all__ = ["paper", "paper_sweep", "no_buffer", "two_plane", "two_plane_paper", "load", "names"]
+__all__ = ["paper", "paper_sweep", "no_buffer", "two_plane", "two_plane_paper", "flexible",
+           "ross_rotor", "load", "names"]
 
 
 def names() -> List[str]:
@@ -61,3 +62,16 @@ def two_plane_paper() -> Problem:
     """The paper's rotor as a symmetric two-plane rotor (``problems/two-plane-paper.toml``):
     each bearing carries half the planar force."""
     return load("two-plane-paper.toml")
+
+
+def flexible() -> Problem:
+    """A slender finite-element rotor (``problems/flexible.toml``): a shaft of beam elements
+    with two discs on two AMBs, dropped at a speed above its first bending mode."""
+    return load("flexible.toml")
+
+
+def ross_rotor() -> Problem:
+    """ROSS's ``rotor_example()`` as ROSS saved it (``problems/ross-rotor.toml`` and
+    ``problems/ross/rotor_example.toml``, carried with the package), dropped onto catcher
+    bearings at its ends."""
+    return load("ross-rotor.toml")

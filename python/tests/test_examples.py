@@ -8,7 +8,7 @@ from conftest import REPO, without_wall_time
 
 
 @pytest.mark.parametrize("name", ["paper", "paper_sweep", "no_buffer", "two_plane",
-                                  "two_plane_paper"])
+                                  "two_plane_paper", "flexible", "ross_rotor"])
 def test_each_example_is_its_file_in_the_repository(name, tmp_path, monkeypatch):
     file = name.replace("_", "-") + ".toml"
     from_file = rotordrop.load(REPO / "problems" / file)
@@ -18,6 +18,8 @@ def test_each_example_is_its_file_in_the_repository(name, tmp_path, monkeypatch)
     assert example.keys() == from_file.keys()
     for section in ("objective", "design", "scenarios", "sweep", "optimise", "uncertainty"):
         assert example.get(section) == from_file.get(section), section
+    if example.get("model.rotor") == "flexible":  # the ROSS rotor's own file comes with it too
+        assert example.modes()["modes"] == from_file.modes()["modes"]
 
 
 def test_an_example_drops_as_its_file_does():
@@ -28,7 +30,8 @@ def test_an_example_drops_as_its_file_does():
 
 def test_examples_are_listed_and_an_unknown_one_is_refused():
     assert rotordrop.examples.names() == ["paper.toml", "paper-sweep.toml", "no-buffer.toml",
-                                          "two-plane.toml", "two-plane-paper.toml"]
+                                          "two-plane.toml", "two-plane-paper.toml",
+                                          "flexible.toml", "ross-rotor.toml"]
     assert sorted(rotordrop.examples.names()) == sorted(
         p.name for p in (REPO / "problems").glob("*.toml"))
     with pytest.raises(KeyError, match="paper.toml"):

@@ -1,6 +1,8 @@
 //! The bundled problems (`problems/*.toml`), compiled into the extension module so that the
 //! wheel carries them without a copy: `rotordrop.examples` loads them by name.
 
+use std::path::Path;
+
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use toml::{Table, Value};
@@ -10,7 +12,7 @@ use crate::problem::ProblemDoc;
 use crate::{Error, Result};
 
 /// Each bundled problem file, by name, with its text.
-const FILES: [(&str, &str); 5] = [
+const FILES: [(&str, &str); 7] = [
     ("paper.toml", include_str!("../../problems/paper.toml")),
     (
         "paper-sweep.toml",
@@ -28,7 +30,22 @@ const FILES: [(&str, &str); 5] = [
         "two-plane-paper.toml",
         include_str!("../../problems/two-plane-paper.toml"),
     ),
+    (
+        "flexible.toml",
+        include_str!("../../problems/flexible.toml"),
+    ),
+    (
+        "ross-rotor.toml",
+        include_str!("../../problems/ross-rotor.toml"),
+    ),
 ];
+
+/// The files that bundled problems name (the ROSS rotor of `ross-rotor.toml`), by their path
+/// from the repository root.
+const NAMED: [(&str, &str); 1] = [(
+    "problems/ross/rotor_example.toml",
+    include_str!("../../problems/ross/rotor_example.toml"),
+)];
 
 /// The names of the bundled problem files.
 #[pyfunction]
@@ -48,7 +65,10 @@ fn example(py: Python<'_>, name: &str) -> PyResult<Doc> {
     }
     let origin = format!("problems/{name}");
     let table = merged(name, 0).map_err(|e| to_py(py, e))?;
-    let doc = ProblemDoc::from_text(&table.to_string(), &origin).map_err(|e| to_py(py, e))?;
+    let doc = NAMED.iter().fold(
+        ProblemDoc::from_text(&table.to_string(), &origin).map_err(|e| to_py(py, e))?,
+        |doc, (path, text)| doc.with_attached(Path::new(path), text),
+    );
     Ok(Doc { doc })
 }
 

@@ -242,7 +242,8 @@ impl ProblemDoc {
                         ));
                     }
                 }
-                let mut rotor = ross::read(&self.directory().join(file))?;
+                let path = self.directory().join(file);
+                let mut rotor = ross::read(&path, &self.named_file(&path)?)?;
                 rotor.unbalances = self.unbalances(&section)?;
                 rotor
             }

@@ -14,9 +14,8 @@ use crate::{Error, Result};
 /// The coefficients of a bearing element that must be zero: cross-coupling and added mass.
 const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", "mxy", "myx"];
 
-/// The rotor in ROSS file `path`, without unbalances.
-pub(super) fn read(path: &Path) -> Result<FlexibleRotor> {
-    let text = crate::files::read_text(path, crate::files::PROBLEM_LIMIT_BYTES)?;
+/// The rotor in ROSS file `path`, whose text is `text`, without unbalances.
+pub(super) fn read(path: &Path, text: &str) -> Result<FlexibleRotor> {
     let origin = path.display().to_string();
     let table: Table = text.parse().map_err(|e: toml::de::Error| {
         Error::invalid(

@@ -61,6 +61,9 @@ pub struct ProblemDoc {
     /// Keys as the checks name them, and the keys they were written under: a bearing plane's
     /// own values (`two_plane.a.buffer.stiffness_n_per_m`) checked as its `buffer` section.
     aliases: Vec<(String, String)>,
+    /// Files the problem names (a ROSS rotor) given with it as (path, text), read instead of
+    /// the disk: a bundled problem carries its own.
+    attached: Vec<(PathBuf, String)>,
 }
 
 impl ProblemDoc {
@@ -74,6 +77,7 @@ impl ProblemDoc {
             table,
             overrides: Vec::new(),
             aliases: Vec::new(),
+            attached: Vec::new(),
         })
     }
 
@@ -87,7 +91,23 @@ impl ProblemDoc {
             table,
             overrides: Vec::new(),
             aliases: Vec::new(),
+            attached: Vec::new(),
         })
+    }
+
+    /// This problem with `text` as the file at `path` (e.g. `problems/ross/rotor.toml`), read
+    /// in place of the disk when the problem names that file.
+    pub fn with_attached(mut self, path: &Path, text: &str) -> Self {
+        self.attached.push((path.to_path_buf(), text.to_string()));
+        self
+    }
+
+    /// The text of the file at `path` that the problem names: an attached one, or the disk's.
+    pub(super) fn named_file(&self, path: &Path) -> Result<String> {
+        match self.attached.iter().find(|(p, _)| p == path) {
+            Some((_, text)) => Ok(text.clone()),
+            None => crate::files::read_text(path, crate::files::PROBLEM_LIMIT_BYTES),
+        }
     }
 
     /// Where the problem came from (its path), for messages.
