@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod browser;
+pub mod flexible_drop;
 pub mod measure;
 pub mod validation_figures;
 

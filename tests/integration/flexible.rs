@@ -2,95 +2,27 @@
 //! frequencies against ROSS's own `run_modal`, the inline and the ROSS-file rotor alike, and
 //! the refusals of what it does not model.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use rotordrop::model::flexible::{problem_modes, FlexibleDropModel, Mode, Whirl};
-use rotordrop::problem::{Problem, ProblemDoc};
+use crate::common::flexible_drop::{
+    cutoff_convergence, data, energy_account, modes_at, ross_comparison, ross_whirl,
+    stiff_shaft_limit, ROSS_ISOTROPIC, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
+};
+use rotordrop::model::flexible::{problem_modes, Mode, Whirl};
+use rotordrop::problem::ProblemDoc;
 use rotordrop::Error;
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/ross")
-        .join(name)
-}
-
-/// The modes of problem file `name` at `speed` (rad/s), with `sets` applied.
-fn modes_at(name: &str, speed: f64, sets: &[&str]) -> rotordrop::Result<Vec<Mode>> {
-    let mut doc = ProblemDoc::load(&data(name))?;
-    doc.set_f64(
-        "rotor.speed_rpm",
-        speed * 30.0 / std::f64::consts::PI,
-        "test",
-    )?;
-    for set in sets {
-        doc.set_assignment(set)?;
-    }
-    Ok(problem_modes(&doc.resolve()?)?.modes)
-}
-
-/// ROSS's modes in `file` at `speed` as `(wn, wd, whirl)`, its axial and torsional modes
-/// (`None`) left out, in ascending `wd`.
-fn ross_modes(file: &str, rotor: Option<&str>, speed: &str) -> Vec<(f64, f64, String)> {
-    let text = std::fs::read_to_string(data(file)).unwrap();
-    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let at = match rotor {
-        Some(rotor) => &json[rotor][speed],
-        None => &json[speed],
-    };
-    let mut modes: Vec<(f64, f64, String)> = at
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter_map(|row| {
-            let row = row.as_array().unwrap();
-            let whirl = row.last().unwrap().as_str().unwrap().to_string();
-            let wn = row[0].as_f64().unwrap();
-            let wd = if row.len() == 3 {
-                row[1].as_f64().unwrap()
-            } else {
-                wn
-            };
-            (whirl != "None").then_some((wn, wd, whirl))
-        })
-        .collect();
-    modes.sort_by(|p, q| p.1.total_cmp(&q.1));
-    modes
-}
-
-fn ross_whirl(name: &str) -> Whirl {
-    match name {
-        "Forward" => Whirl::Forward,
-        "Backward" => Whirl::Backward,
-        _ => Whirl::Mixed,
-    }
-}
-
-/// The largest relative error of `ours` against ROSS's modes taken in order, both their
-/// `|lambda|` and their damped frequency.
-fn largest_error(ours: &[Mode], ross: &[(f64, f64, String)]) -> f64 {
-    ross.iter()
-        .zip(ours)
-        .flat_map(|((wn, wd, _), mode)| {
-            [
-                (mode.natural_frequency_hz - wn).abs() / wn,
-                (mode.frequency_hz - wd).abs() / wd,
-            ]
-        })
-        .fold(0.0, f64::max)
-}
 
 #[test]
 fn ross_rotor_example_on_unequal_bearings_has_ross_frequencies_and_whirls() {
-    for speed in ["0.0", "1000.0"] {
-        let ross = ross_modes("modes.json", Some("rotor_example"), speed);
-        let ours = modes_at("rotor-example.problem.toml", speed.parse().unwrap(), &[]).unwrap();
-        let error = largest_error(&ours, &ross);
+    for at in ross_comparison(&ROSS_UNEQUAL) {
+        let (speed, ours, ross) = (at.speed, &at.ours, &at.ross);
         assert!(
-            error < 1e-4,
-            "{speed} rad/s: {error:.2e}\n{ours:#?}\n{ross:?}"
+            at.error < 1e-4,
+            "{speed} rad/s: {:.2e}\n{ours:#?}\n{ross:?}",
+            at.error
         );
-        for ((wn, _, whirl), mode) in ross.iter().zip(&ours) {
-            if speed == "0.0" {
+        for ((wn, _, whirl), mode) in ross.iter().zip(ours) {
+            if speed == 0.0 {
                 // Undamped on kxx != kyy at rest, every mode moves in X or in Y alone: a line
                 // has no whirl sense, and ROSS's label of it is its rounding's.
                 assert_eq!(mode.whirl, Whirl::Linear, "{wn} Hz");
@@ -112,16 +44,15 @@ fn ross_rotor_example_on_unequal_bearings_has_ross_frequencies_and_whirls() {
 
 #[test]
 fn ross_rotor_example_on_isotropic_damped_bearings_has_ross_frequencies_and_whirls() {
-    for speed in ["0.0", "500.0", "1000.0", "2000.0"] {
-        let ross = ross_modes("isotropic_modes.json", None, speed);
-        let ours = modes_at("rotor-isotropic.problem.toml", speed.parse().unwrap(), &[]).unwrap();
-        let error = largest_error(&ours, &ross);
+    for at in ross_comparison(&ROSS_ISOTROPIC) {
+        let (speed, ours, ross) = (at.speed, &at.ours, &at.ross);
         assert!(
-            error < 1e-4,
-            "{speed} rad/s: {error:.2e}\n{ours:#?}\n{ross:?}"
+            at.error < 1e-4,
+            "{speed} rad/s: {:.2e}\n{ours:#?}\n{ross:?}",
+            at.error
         );
         for (pair, (ross_pair, _)) in ours.chunks(2).zip(ross.chunks(2).zip(0..)) {
-            if speed == "0.0" {
+            if speed == 0.0 {
                 // At rest each frequency is a forward and a backward circle at once; ROSS
                 // labels whichever combination its solver returned.
                 let mut whirls = [pair[0].whirl, pair[1].whirl];
@@ -393,149 +324,25 @@ fn an_overdamped_sleeve_on_its_buffer_adds_no_mode_at_any_speed() {
     }
 }
 
-/// A shaft of steel (211 GPa, 81.2 GPa, 7810 kg/m^3) with its moduli times `stiffer`, its
-/// density times `lighter` and diameter `diameter_m`.
-struct Shaft {
-    stiffer: f64,
-    lighter: f64,
-    diameter_m: f64,
-    elements: usize,
-}
-
-/// The shaft of [`two_plane_and_its_twin`] for the stiff-shaft limit.
-const STIFF: Shaft = Shaft {
-    stiffer: 1e6,
-    lighter: 1e-12,
-    diameter_m: 0.08,
-    elements: 1,
-};
-
-/// `problems/two-plane.toml` with `sets`, and its rotor as a flexible one: a disc with the
-/// rigid rotor's mass and inertias at its mass centre on `shaft`, each length between the
-/// catcher bearings, the AMBs and the mass centre cut into `shaft.elements`, the static
-/// unbalance at the disc (the couple unbalance, which a point unbalance does not make, set
-/// to 0 in both).
-fn two_plane_and_its_twin(sets: &[&str], shaft: &Shaft) -> (Problem, Problem) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/two-plane.toml");
-    let mut doc = ProblemDoc::load(&path).unwrap();
-    doc.set_assignment("two_plane.couple_unbalance_rad = 0.0")
-        .unwrap();
-    for set in sets {
-        doc.set_assignment(set).unwrap();
-    }
-    let rigid = doc.resolve().unwrap();
-    let machine = rigid.two_plane.as_ref().unwrap();
-    let rotor = &machine.rotor;
-    let [a, b] = machine.planes();
-    let z = [
-        a.cb_position_m,
-        a.amb.position_m,
-        rotor.mass_centre_m,
-        b.amb.position_m,
-        b.cb_position_m,
-    ];
-    let mut table = doc.table().clone();
-    for section in [
-        "two_plane",
-        "design",
-        "sweep",
-        "report",
-        "scenarios",
-        "optimise",
-    ] {
-        table.remove(section);
-    }
-    let mut text = toml::to_string(&table).unwrap();
-    text = text.replace("rotor = \"two_plane\"", "rotor = \"flexible\"");
-    text.push_str(&format!(
-        "[flexible.material]\nyoungs_modulus_pa = {:e}\nshear_modulus_pa = {:e}\n\
-         density_kg_per_m3 = {:e}\n",
-        211e9 * shaft.stiffer,
-        81.2e9 * shaft.stiffer,
-        7810.0 * shaft.lighter
-    ));
-    for w in z.windows(2) {
-        text.push_str(&format!(
-            "[[flexible.shaft]]\nlength_m = {}\nouter_diameter_m = {}\nelements = {}\n",
-            w[1] - w[0],
-            shaft.diameter_m,
-            shaft.elements
-        ));
-    }
-    let node = |i: usize| i * shaft.elements;
-    text.push_str(&format!(
-        "[[flexible.disc]]\nnode = {}\nmass_kg = {}\ndiametral_inertia_kg_m2 = {}\n\
-         polar_inertia_kg_m2 = {}\n",
-        node(2),
-        rotor.mass_kg,
-        rotor.transverse_inertia_kg_m2,
-        rotor.polar_inertia_kg_m2
-    ));
-    text.push_str(&format!(
-        "[[flexible.unbalance]]\nnode = {}\nmagnitude_kg_m = {}\nphase_deg = {}\n",
-        node(2),
-        rotor.mass_kg * rotor.eccentricity_m,
-        rotor.eccentricity_phase_deg
-    ));
-    for (i, plane) in [(1, a), (3, b)] {
-        text.push_str(&format!(
-            "[[flexible.amb]]\nnode = {}\nstiffness_xx_n_per_m = {}\n\
-             damping_xx_n_s_per_m = {}\n",
-            node(i),
-            plane.amb.stiffness_n_per_m,
-            plane.amb.damping_n_s_per_m
-        ));
-    }
-    for (name, i, plane) in [("a", 0, a), ("b", 4, b)] {
-        text.push_str(&format!(
-            "[flexible.{name}]\nnode = {}\n[flexible.{name}.buffer]\n\
-             stiffness_n_per_m = {}\ndamping_n_s_per_m = {}\n",
-            node(i),
-            plane.buffer.stiffness_n_per_m,
-            plane.buffer.damping_n_s_per_m
-        ));
-    }
-    let flexible = ProblemDoc::from_text(&text, "stiff twin")
-        .unwrap()
-        .resolve()
-        .unwrap();
-    (rigid, flexible)
-}
-
 #[test]
 fn a_stiff_flexible_rotor_drops_as_the_two_plane_rigid_rotor() {
     // No fixed-interface mode of the stiff shaft lies below the cutoff, so the reduced rotor
     // is its catcher-bearing nodes' static shapes: the rigid body, whose drop the two-plane
     // model integrates in closed form. Each bearing's peaks within 0.5 % and its whirl class
     // alike, at a speed where the drop whirls forward and at one where the rotor rubs.
-    for rpm in ["20000", "8000"] {
-        let speed = format!("rotor.speed_rpm = {rpm}");
-        let sets = [speed.as_str(), "simulation.duration_s = 0.03"];
-        let (rigid, flexible) = two_plane_and_its_twin(&sets, &STIFF);
-        let ours = rotordrop::measure::simulate(&flexible, false)
-            .unwrap()
-            .metrics;
-        let theirs = rotordrop::measure::simulate(&rigid, false).unwrap().metrics;
-        assert_eq!(ours.bearings.len(), 2);
-        for (o, t) in ours.bearings.iter().zip(&theirs.bearings) {
-            assert_eq!(o.plane, t.plane);
-            let (o, t) = (&o.metrics, &t.metrics);
-            for (name, a, b) in [
-                ("peak", o.peak_contact_force_n, t.peak_contact_force_n),
-                ("first impact", o.first_impact_peak_n, t.first_impact_peak_n),
-                (
-                    "rotor-sleeve",
-                    o.peak_rotor_sleeve_force_n,
-                    t.peak_rotor_sleeve_force_n,
-                ),
-            ] {
-                eprintln!("{rpm} rpm, {name}: {a} N against {b} N");
+    for rpm in STIFF_SPEEDS_RPM {
+        let limit = stiff_shaft_limit(rpm);
+        assert_eq!(limit.retained_modes, 0);
+        assert_eq!(limit.planes.len(), 2);
+        for plane in &limit.planes {
+            for (name, a, b) in plane.peaks {
+                eprintln!("{rpm} rpm, {}, {name}: {a} N against {b} N", plane.plane);
                 assert!(
                     (a - b).abs() <= 5e-3 * b.max(1.0),
                     "{rpm} rpm, {name}: {a} N against {b} N"
                 );
             }
-            assert_eq!(o.whirl_class, t.whirl_class, "{rpm} rpm");
+            assert_eq!(plane.classes.0, plane.classes.1, "{rpm} rpm");
         }
     }
 }
@@ -545,25 +352,9 @@ fn a_flexible_drop_closes_its_energy_account() {
     // problems/two-plane.toml's rotor on a slender steel shaft, its bending modes retained:
     // energy in (the drop's mechanical energy, the unbalance's work) against energy out (the
     // end's mechanical energy, friction, damping, drag) over the drop.
-    let shaft = Shaft {
-        stiffer: 1.0,
-        lighter: 1.0,
-        diameter_m: 0.04,
-        elements: 2,
-    };
-    let (_, problem) = two_plane_and_its_twin(&["simulation.duration_s = 0.02"], &shaft);
-    let model = FlexibleDropModel::new(&problem, problem.flexible.as_ref().unwrap()).unwrap();
-    assert!(model.retained_modes() >= 4, "{}", model.retained_modes());
-    let metrics = rotordrop::measure::simulate(&problem, false)
-        .unwrap()
-        .metrics;
-    let energy = &metrics.energy;
-    let dissipated = energy.friction_j
-        + energy.contact_damping_j
-        + energy.buffer_damping_j
-        + energy.drag_j
-        + energy.support_damping_j
-        + energy.brake_j;
+    let account = energy_account();
+    assert!(account.retained_modes >= 4, "{}", account.retained_modes);
+    let (energy, dissipated) = (&account.energy, account.dissipated_j());
     eprintln!("{energy:?}");
     assert!(dissipated > 1.0, "{energy:?}");
     assert!(
@@ -578,34 +369,14 @@ fn flexible_drop_peaks_converge_with_the_retained_modes() {
     // cutoffs from none (the rigid rotor of the same mass and inertias) to 4000 Hz: each
     // bearing's peak at the default cutoff within 3 % of the finest reduction's, and nearer
     // to it than the rigid rotor's.
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
-    let mut rows = Vec::new();
-    for cutoff in [0.0, 500.0, 1000.0, 2000.0, 3000.0, 4000.0] {
-        let mut doc = ProblemDoc::load(&path).unwrap();
-        doc.set_f64("simulation.duration_s", 0.02, "test").unwrap();
-        doc.set_f64("flexible.drop_cutoff_hz", cutoff, "test")
-            .unwrap();
-        let problem = doc.resolve().unwrap();
-        let machine = problem.flexible.as_ref().unwrap();
-        let retained = FlexibleDropModel::new(&problem, machine)
-            .unwrap()
-            .retained_modes();
-        let m = rotordrop::measure::simulate(&problem, false)
-            .unwrap()
-            .metrics;
-        let peaks: Vec<f64> = m
-            .bearings
-            .iter()
-            .map(|b| b.metrics.peak_contact_force_n)
-            .collect();
-        eprintln!(
-            "{cutoff} Hz, {retained} modes: peaks {peaks:.2?} N, {} RHS",
-            m.rhs_evaluations
-        );
-        rows.push((cutoff, peaks));
+    let rows = cutoff_convergence();
+    for row in &rows {
+        eprintln!("{row:?}");
     }
-    let finest = &rows.last().unwrap().1;
-    let at = |hz: f64| &rows.iter().find(|r| r.0 == hz).unwrap().1;
+    assert_eq!(rows[0].retained_modes, 0);
+    assert!(rows.windows(2).all(|w| w[0].retained_modes <= w[1].retained_modes));
+    let finest = &rows.last().unwrap().peaks;
+    let at = |hz: f64| &rows.iter().find(|r| r.cutoff_hz == hz).unwrap().peaks;
     let (default, rigid) = (at(rotordrop::problem::DEFAULT_DROP_CUTOFF_HZ), at(0.0));
     for (k, reference) in finest.iter().enumerate() {
         let off = (default[k] - reference).abs();
