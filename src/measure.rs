@@ -237,7 +237,15 @@ fn planar_drop(
         .then(|| {
             let rotor = Planar(problem);
             let thermal = [run.thermal];
-            spindown::spin_down(&rotor, problem, run.end_state, thermal, scale, &mut planes)
+            spindown::spin_down(
+                &rotor,
+                problem,
+                run.end_state,
+                thermal,
+                scale,
+                &mut planes,
+                &mut None,
+            )
         })
         .transpose()?;
     let [metrics] = planes;
@@ -278,6 +286,7 @@ fn simulate_on_planes<const M: usize, T: two_plane::OnPlanes<M>>(
     )?;
     if problem.simulation.until == Until::Rest && run.metrics.early_stop.is_none() {
         let mut planes = run.plane_metrics();
+        let mut shaft = run.metrics.shaft;
         let spin = spindown::spin_down(
             &rotor,
             problem,
@@ -285,6 +294,7 @@ fn simulate_on_planes<const M: usize, T: two_plane::OnPlanes<M>>(
             run.thermal,
             scale,
             &mut planes,
+            &mut shaft,
         )?;
         let bearings = planes
             .into_iter()
@@ -296,7 +306,7 @@ fn simulate_on_planes<const M: usize, T: two_plane::OnPlanes<M>>(
             .collect();
         return Ok(DropResult {
             metrics: Metrics {
-                shaft: run.metrics.shaft,
+                shaft,
                 ..Metrics::worst_of(bearings)
             },
             traces: run.traces,
@@ -482,6 +492,7 @@ impl spindown::Spinning<N, 1> for Planar<'_> {
             metrics: [w.metrics],
             end_state: w.end_state,
             thermal: [w.thermal],
+            shaft: None,
         })
     }
 }

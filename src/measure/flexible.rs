@@ -1,6 +1,7 @@
 //! One integration of a flexible rotor's drop measured, on the bearing planes of the
 //! two-plane rotor: the reduced rotor's model and its levitated start, with the discs'
-//! deflections and the shaft's bending stress over the drop.
+//! deflections and the shaft's bending stress over the drop (or over one full-dynamics
+//! window of its spin-down).
 
 use super::two_plane::{measured_on_planes, OnPlanes, PlanesRun};
 use crate::metrics::LossBounds;

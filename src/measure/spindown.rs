@@ -19,6 +19,7 @@ use crate::error::StopCause;
 use crate::metrics::{Metrics, WhirlClass};
 use crate::model::brake::Brake;
 use crate::model::energy::{Energy, Powers};
+use crate::model::flexible::ShaftFigures;
 use crate::model::thermal::Thermal;
 use crate::problem::Problem;
 use crate::Result;
@@ -87,6 +88,8 @@ pub(super) struct Window<const M: usize, const P: usize> {
     pub end_state: SVector<f64, M>,
     /// Each plane's race and sleeve temperatures at the window's end.
     pub thermal: [Thermal; P],
+    /// A flexible rotor's shaft figures over the window; `None` for a rigid rotor.
+    pub shaft: Option<ShaftFigures>,
 }
 
 /// A rotor whose spin-down the averaged model carries on: one rotor spin shared by `P`
@@ -126,6 +129,7 @@ struct Run<const M: usize, const P: usize> {
     energy: Energy,
     spin: SpinDown,
     rest: f64,
+    shaft: Option<ShaftFigures>,
 }
 
 impl<const M: usize, const P: usize> Run<M, P> {
@@ -160,6 +164,9 @@ impl<const M: usize, const P: usize> Run<M, P> {
         let start = self.y;
         let w = rotor.window(self.y, length, self.scale, self.thermal)?;
         add(&mut self.energy, &w.metrics[0].energy);
+        if let (Some(total), Some(window)) = (&mut self.shaft, &w.shaft) {
+            total.fold(window);
+        }
         let mut whirl = false;
         for (m, wm) in metrics.iter_mut().zip(&w.metrics) {
             fold_peaks(m, wm);
@@ -188,7 +195,10 @@ impl<const M: usize, const P: usize> Run<M, P> {
 /// `simulation.duration_s`) in state `y_end` with its planes' thermal states `thermal`, at
 /// tolerances times `scale`, until the rotor falls to `simulation.rest_speed_rpm`, taking the
 /// whole run's energy, temperatures, peaks, whirl and wall time into each plane's `metrics`
-/// (whose energy accounts are the machine's).
+/// (whose energy accounts are the machine's) and every full-dynamics window's shaft figures
+/// into a flexible rotor's `shaft` (the averaged intervals carry on a steady motion those
+/// windows sample).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     rotor: &R,
     problem: &Problem,
@@ -196,6 +206,7 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     thermal: [Thermal; P],
     scale: f64,
     metrics: &mut [Metrics; P],
+    shaft: &mut Option<ShaftFigures>,
 ) -> Result<SpinDown> {
     let wall = Instant::now();
     let sim = &problem.simulation;
@@ -214,6 +225,7 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
             ..SpinDown::default()
         },
         rest: sim.rest_speed_rpm * std::f64::consts::PI / 30.0,
+        shaft: shaft.take(),
     };
     run.point::<R>(false);
     while !run.at_rest::<R>() {
@@ -241,6 +253,7 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
         run.point::<R>(true);
     }
     run.spin.spin_down_time_s = run.t;
+    *shaft = run.shaft;
     let e = &mut run.energy;
     e.final_j = rotor.mechanical_energy(&run.y);
     e.balance_error_j =

@@ -243,6 +243,7 @@ impl<const M: usize, T: OnPlanes<M>> Spinning<M, 2> for Spun<'_, T> {
             drag_j: w.drag_j,
             end_state: w.end_state,
             thermal: w.thermal,
+            shaft: w.metrics.shaft,
         })
     }
 }

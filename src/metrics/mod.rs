@@ -231,9 +231,10 @@ pub struct Metrics {
     /// only make worse. Absent for a drop run to its end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub early_stop: Option<EarlyStop>,
-    /// A flexible rotor's discs' deflections and shaft bending stress over the drop phase
-    /// (docs/model.md, "Disc deflection and bending stress"); absent for a rigid rotor and
-    /// inside an entry of `bearings`.
+    /// A flexible rotor's discs' deflections and shaft bending stress over the drop phase and,
+    /// in a spin-down to rest, every full-dynamics window after it (docs/model.md, "Disc
+    /// deflection and bending stress"); absent for a rigid rotor and inside an entry of
+    /// `bearings`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shaft: Option<ShaftFigures>,
     /// Each bearing plane's figures (one entry for the planar model); the figures above are

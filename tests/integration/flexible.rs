@@ -459,3 +459,47 @@ fn a_disc_clearance_is_refused_on_a_rigid_rotor_and_without_its_length() {
     );
     assert!(message.contains("> 0"), "{message}");
 }
+
+#[test]
+fn a_spin_down_takes_the_shaft_figures_of_its_whole_motion() {
+    // problems/flexible.toml dropped for 2 ms, then spun down with a rest speed between the
+    // speeds at 2 ms and at 12 ms: the spin-down's first full-dynamics window (10 ms) ends at
+    // rest. Its discs' deflections and shaft stress are those of one 12 ms drop (the windows
+    // restart the step control, so within 1 %), not the 2 ms drop phase's, which the first
+    // impact's bending has not reached.
+    let drop = |duration_s: f64, rest_rpm: Option<f64>| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
+        let mut doc = ProblemDoc::load(&path).unwrap();
+        doc.set_f64("simulation.duration_s", duration_s, "test")
+            .unwrap();
+        if let Some(rpm) = rest_rpm {
+            doc.set_assignment("simulation.until = \"rest\"").unwrap();
+            doc.set_f64("simulation.rest_speed_rpm", rpm, "test")
+                .unwrap();
+        }
+        rotordrop::measure::simulate(&doc.resolve().unwrap(), false).unwrap()
+    };
+    let (short, long) = (drop(0.002, None), drop(0.012, None));
+    let rpm = |d: &rotordrop::measure::DropResult| {
+        d.metrics.final_rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI
+    };
+    assert!(rpm(&long) < rpm(&short), "{} {}", rpm(&long), rpm(&short));
+    let spun = drop(0.002, Some(0.5 * (rpm(&short) + rpm(&long))));
+    let time = spun.spin_down.as_ref().unwrap().spin_down_time_s;
+    assert!((time - 0.012).abs() < 1e-9, "{time} s");
+    let figures = |d: &rotordrop::measure::DropResult| d.metrics.shaft.clone().unwrap();
+    let (short, long, spun) = (figures(&short), figures(&long), figures(&spun));
+    eprintln!("2 ms {short:?}\n12 ms {long:?}\nspun down {spun:?}");
+    assert!(short.max_disc_deflection_m() < 0.9 * long.max_disc_deflection_m());
+    for (s, l) in spun.discs.iter().zip(&long.discs) {
+        assert!(
+            (s.max_deflection_m - l.max_deflection_m).abs() < 1e-2 * l.max_deflection_m,
+            "{spun:?}\n{long:?}"
+        );
+    }
+    assert!(
+        (spun.max_bending_stress_pa - long.max_bending_stress_pa).abs()
+            < 1e-2 * long.max_bending_stress_pa,
+        "{spun:?}\n{long:?}"
+    );
+}

@@ -38,6 +38,18 @@ impl ShaftFigures {
             .map(|d| d.max_deflection_m)
             .fold(0.0, f64::max)
     }
+
+    /// Takes the figures of a later stretch of the same rotor's motion, `later`, into these:
+    /// each disc's deflection and the stress the larger of the two.
+    pub fn fold(&mut self, later: &ShaftFigures) {
+        for (disc, other) in self.discs.iter_mut().zip(&later.discs) {
+            disc.max_deflection_m = disc.max_deflection_m.max(other.max_deflection_m);
+        }
+        if later.max_bending_stress_pa > self.max_bending_stress_pa {
+            self.max_bending_stress_pa = later.max_bending_stress_pa;
+            self.max_bending_stress_node = later.max_bending_stress_node;
+        }
+    }
 }
 
 /// Linear maps from the rotor's physical entries (four per node, `X`, `Y`, `a`, `b`) to the
