@@ -177,19 +177,23 @@ def campbell(modes: Any, system: str, max_hz: Optional[float]) -> Any:
     three times the fastest spin's frequency: the range where a drop's whirl and the
     critical speeds lie; every mode stays in the figure's data)."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    fig, ax = plt.subplots(figsize=(8.0, 4.8))
     for whirl, marker in (("forward", "^"), ("backward", "v")):
         rows = modes[modes["whirl"] == whirl]
         ax.plot(rows["speed_rpm"], rows["frequency_hz"], marker, ls="none", label=f"{whirl} whirl")
     rest = modes[~modes["whirl"].isin(["forward", "backward"])]
     if len(rest):
-        ax.plot(rest["speed_rpm"], rest["frequency_hz"], "o", ls="none", label="other")
+        ax.plot(rest["speed_rpm"], rest["frequency_hz"], "o", ls="none",
+                label="linear or mixed whirl")
     speeds = np.unique(modes["speed_rpm"])
     ax.plot(speeds, speeds / 60.0, "k--", lw=0.8, label="1X (spin)")
     top = max_hz if max_hz is not None else 3.0 * speeds.max() / 60.0
     ax.set_ylim(0.0, top if top > 0 else modes["frequency_hz"].max() * 1.05)
     ax.set(xlabel="spin speed (rpm)", ylabel="damped natural frequency (Hz)",
-           title=f"Campbell diagram: {system}")
-    ax.legend(fontsize="small")
+           title="Campbell diagram: " + {"rotor": "the rotor on its AMBs",
+                                         "with sleeves": "with the sleeves on their buffers"
+                                         }.get(system, system))
+    # Beside the axes, not on them: the modes fill the whole frequency range.
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     return fig

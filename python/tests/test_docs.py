@@ -32,7 +32,7 @@ def test_the_walk_through_runs(tmp_path, monkeypatch, capsys):
                                               "buffer.damping_n_s_per_m"}
     # Every figure the page shows is one it drew, and is in the repository.
     images = IMAGE.findall(page)
-    assert len(images) == 4
+    assert len(images) == 5
     for image in images:
         assert (tmp_path / "docs" / image).stat().st_size > 10_000, image
         assert (REPO / "docs" / image).is_file(), image

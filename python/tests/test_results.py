@@ -196,7 +196,7 @@ def test_a_flexible_rotors_modes_are_the_command_lines_and_draw_a_campbell_diagr
     ax = fig.axes[0]
     assert labelled(ax)
     shown_points = sum(len(line.get_xdata()) for line in ax.get_lines()
-                       if line.get_label().endswith("whirl") or line.get_label() == "other")
+                       if line.get_label().endswith("whirl"))
     assert shown_points == sum(len(m["modes"]) for m in campbell)
     synchronous = next(line for line in ax.get_lines() if line.get_label() == "1X (spin)")
     np.testing.assert_array_equal(synchronous.get_ydata(), np.array(speeds) / 60.0)
