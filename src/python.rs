@@ -167,18 +167,18 @@ fn optimize(
     run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
 }
 
-/// Runs (or resumes) one design, `kf` and `cf`, under the `[uncertainty]` distributions
-/// (`uncertainty`), or one shard of its drops; gives the `uncertainty --json` object as JSON,
-/// or the shard's progress while other shards' drops are missing.
+/// Runs (or resumes) one design under the `[uncertainty]` distributions (`uncertainty`), or one
+/// shard of its drops, with the shorthand options `kf`, `cf`, `rpm` and `duration` given as
+/// (keyword, value) pairs; gives the `uncertainty --json` object as JSON, or the shard's
+/// progress while other shards' drops are missing.
 #[pyfunction]
-#[pyo3(signature = (doc, results, kf=None, cf=None, samples=None, out=None, shard=None, shard_count=None, progress=None))]
+#[pyo3(signature = (doc, results, options, samples=None, out=None, shard=None, shard_count=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn uncertainty(
     py: Python<'_>,
     doc: &Doc,
     results: PathBuf,
-    kf: Option<f64>,
-    cf: Option<f64>,
+    options: Vec<(String, f64)>,
     samples: Option<Bound<'_, PyAny>>,
     out: Option<PathBuf>,
     shard: Option<String>,
@@ -186,14 +186,7 @@ fn uncertainty(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let request = UncertaintyRequest {
-        problem: ProblemRequest {
-            doc: doc.doc.clone(),
-            shorthands: Shorthands {
-                kf,
-                cf,
-                ..Shorthands::default()
-            },
-        },
+        problem: problem_of(doc, &options)?,
         results,
         samples: whole(py, "samples", samples)?,
         out,

@@ -264,9 +264,7 @@ class Problem:
             SimulationError: the drop could not be carried to its end (``.cause``,
                 ``.time_s``).
         """
-        options = [(name, float(value)) for name, value in
-                   (("kf", kf), ("cf", cf), ("rpm", rpm), ("duration", duration))
-                   if value is not None]
+        options = _shorthands(kf=kf, cf=cf, rpm=rpm, duration=duration)
         if not trace:
             return Drop(self, json.loads(_core.simulate(self._doc, options, None)), None)
         if trace is True:
@@ -274,20 +272,22 @@ class Problem:
                 return self._traced(options, os.path.join(scratch, "trace.csv"))
         return self._traced(options, os.fspath(trace))
 
-    def modes(self) -> Modes:
-        """The damped modes of a flexible rotor (``model.rotor = "flexible"``) at
-        ``rotor.speed_rpm``: the command line's ``modes``.
+    def modes(self, rpm: Optional[float] = None) -> Modes:
+        """The damped modes of a flexible rotor (``model.rotor = "flexible"``): the command
+        line's ``modes``.
+
+        Args:
+            rpm: spin speed (rpm); default ``rotor.speed_rpm``.
 
         Raises:
             InputError: the rotor is not flexible, or an override is one modes never reads.
         """
-        return Modes(json.loads(_core.modes(self._doc)))
+        return Modes(json.loads(_core.modes(self._doc, _shorthands(rpm=rpm))))
 
     def campbell(self, speeds_rpm: Any) -> Campbell:
         """The modes at each of ``speeds_rpm`` (rpm), for a Campbell diagram
         (:meth:`Campbell.plot`)."""
-        return Campbell(self.with_({"rotor.speed_rpm": float(rpm)}).modes()
-                        for rpm in speeds_rpm)
+        return Campbell(self.modes(rpm=rpm) for rpm in speeds_rpm)
 
     def _names(self) -> Dict[str, str]:
         """Each machine key's name for a figure: ``"buffer stiffness K_f (N/m)"``."""
@@ -387,6 +387,8 @@ class Problem:
         cf: Optional[float] = None,
         samples: Optional[int] = None,
         *,
+        rpm: Optional[float] = None,
+        duration: Optional[float] = None,
         out: Optional[PathLike] = None,
         results: PathLike = "results",
         shard: Optional[str] = None,
@@ -401,6 +403,8 @@ class Problem:
             kf: buffer stiffness K_f (N/m) of the design; default the problem's.
             cf: buffer damping C_f (N s/m) of the design; default the problem's.
             samples: Sobol samples (default ``uncertainty.samples``).
+            rpm: initial spin speed (rpm); overrides ``rotor.speed_rpm``.
+            duration: simulated time after the drop (s); overrides ``simulation.duration_s``.
             out: the samples' CSV; default ``<results>/<problem>-<hash>.uncertainty.csv``.
             results: directory of results files not named explicitly (``--results``).
             shard, shard_count: one shard of the drops, as for :meth:`sweep`.
@@ -419,9 +423,10 @@ class Problem:
             InputError: bad problem, distribution or option.
             KeyboardInterrupt: on Ctrl-C, leaving a resumable CSV.
         """
+        options = _shorthands(kf=kf, cf=cf, rpm=rpm, duration=duration)
         with _progress(progress) as relay:
             answer = json.loads(_core.uncertainty(
-                self._doc, os.fspath(results), kf, cf, samples, _path(out), shard,
+                self._doc, os.fspath(results), options, samples, _path(out), shard,
                 shard_count, relay))
         return Uncertainty(answer, self._scenarios(), self._names())
 
@@ -478,6 +483,12 @@ class Section:
 
 def _path(path: Optional[PathLike]) -> Optional[str]:
     return None if path is None else os.fspath(path)
+
+
+def _shorthands(**values: Optional[float]) -> List[Tuple[str, float]]:
+    """The shorthand options given (``kf``, ``cf``, ``rpm``, ``duration``) as the
+    (keyword, value) pairs the extension takes."""
+    return [(name, float(value)) for name, value in values.items() if value is not None]
 
 
 class _progress:

@@ -32,11 +32,11 @@ def optimize(doc: Doc, results: str, method: Optional[str] = None, seed: Optiona
              progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
     """The optimisation (`optimize`); gives the `optimize --json` object as JSON."""
 
-def uncertainty(doc: Doc, results: str, kf: Optional[float] = None, cf: Optional[float] = None,
+def uncertainty(doc: Doc, results: str, options: List[Tuple[str, float]],
                 samples: Optional[int] = None, out: Optional[str] = None,
                 shard: Optional[str] = None, shard_count: Optional[int] = None,
                 progress: Optional[Callable[[Dict[str, Any]], Any]] = None) -> str:
-    """One design under `[uncertainty]` (`uncertainty`); gives the `uncertainty --json`
+    """One design under `[uncertainty]` (`uncertainty`); `options` as for `simulate`; gives the `uncertainty --json`
     object as JSON, or the shard's progress while other shards' drops are missing."""
 
 def merge(files: List[str], out: str, doc: Optional[Doc] = None) -> str:
@@ -68,6 +68,3 @@ def example_names() -> List[str]:
 
 def example(name: str) -> Doc:
     """The bundled problem file `name`; raises KeyError for another name."""
-
-def modes(doc: Doc) -> str:
-    """The damped modes of a flexible rotor (`modes --json`) as JSON."""

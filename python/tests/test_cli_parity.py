@@ -131,12 +131,11 @@ def test_optimize_takes_the_method_option(small, tmp_path):
 
 
 def test_uncertainty_gives_the_json_of_uncertainty(run_cli, small, tmp_path):
-    shown = run_cli("uncertainty", small, "--kf", "1e6", "--cf", "2000", "--out",
-                    tmp_path / "cli.csv", "--json")
+    shown = run_cli("uncertainty", small, "--kf", "1e6", "--cf", "2000", "--duration", "0.03", "--out", tmp_path / "cli.csv", "--json")
     assert shown.returncode == 0, shown.stderr
     expected = json.loads(shown.stdout)
-    result = rotordrop.load(small).uncertainty(kf=1e6, cf=2000, out=tmp_path / "py.csv",
-                                               progress=False)
+    result = rotordrop.load(small).uncertainty(kf=1e6, cf=2000, duration=0.03,
+                                               out=tmp_path / "py.csv", progress=False)
     assert list(result) == list(expected)
     assert result.pop("results") == str(tmp_path / "py.csv")
     expected.pop("results")
@@ -144,9 +143,15 @@ def test_uncertainty_gives_the_json_of_uncertainty(run_cli, small, tmp_path):
     assert result["samples"] == 16
     assert set(result["failure_probability"]["any"]) == {"estimate", "ci_low", "ci_high"}
     # Run again, it reads every drop back from its file.
-    again = rotordrop.load(small).uncertainty(kf=1e6, cf=2000, out=tmp_path / "py.csv",
-                                              progress=False)
+    again = rotordrop.load(small).uncertainty(kf=1e6, cf=2000, duration=0.03,
+                                              out=tmp_path / "py.csv", progress=False)
     assert again["simulated"] == 0 and again["peak_contact_force_n"] == result["peak_contact_force_n"]
+    # The speed is the study's scenario range here: a speed given as well is refused, named
+    # as Python spells it.
+    refused = run_cli("uncertainty", small, "--rpm", "25000", "--out", tmp_path / "no.csv")
+    assert refused.returncode == 2 and "--rpm:" in refused.stderr
+    with pytest.raises(rotordrop.InputError, match="rpm=: `rotor.speed_rpm` = 25000"):
+        rotordrop.load(small).uncertainty(rpm=25000, out=tmp_path / "no.csv", progress=False)
 
 
 def test_report_writes_the_command_lines_report(run_cli, small, tmp_path):

@@ -189,6 +189,9 @@ def test_a_flexible_rotors_modes_are_the_command_lines_and_draw_a_campbell_diagr
     assert rotor.modes() == json.loads(shown.stdout)
     table = rotor.modes().to_pandas()
     assert len(table) == len(rotor.modes()["modes"]) + len(rotor.modes()["system_modes"])
+    at_speed = run_cli("modes", path, "--rpm", "10000", "--json")
+    assert at_speed.returncode == 0, at_speed.stderr
+    assert rotor.modes(rpm=10000) == json.loads(at_speed.stdout)
     speeds = [0.0, 10000.0, 20000.0]
     campbell = rotor.campbell(speeds)
     assert [m["speed_rpm"] for m in campbell] == speeds

@@ -3,17 +3,15 @@
 
 use pyo3::prelude::*;
 
-use super::{run, to_json, Doc};
-use crate::command::{ModesRequest, ProblemRequest, Shorthands};
+use super::{problem_of, run, to_json, Doc};
+use crate::command::ModesRequest;
 
-/// The damped modes at the problem's spin speed (`modes --json`), as JSON.
+/// The damped modes (`modes --json`) at the problem's spin speed, or at `rpm` given as an
+/// ("rpm", value) pair in `options`, as JSON.
 #[pyfunction]
-fn modes(py: Python<'_>, doc: &Doc) -> PyResult<String> {
+fn modes(py: Python<'_>, doc: &Doc, options: Vec<(String, f64)>) -> PyResult<String> {
     let request = ModesRequest {
-        problem: ProblemRequest {
-            doc: doc.doc.clone(),
-            shorthands: Shorthands::default(),
-        },
+        problem: problem_of(doc, &options)?,
     };
     run(py, None, |_| request.run()).map(|r| to_json(&r))
 }
