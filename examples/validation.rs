@@ -10,6 +10,8 @@
 //! `--timing` also measures the speed figures (wall times on this machine, never checked by
 //! the tests). `tests/integration/validation_doc.rs` checks the committed document against the same code.
 
+#[path = "../tests/common/flexible_drop.rs"]
+mod flexible_drop;
 #[path = "../tests/common/measure.rs"]
 mod measure;
 #[path = "../tests/common/validation_figures.rs"]

@@ -384,8 +384,10 @@ impl FlexibleEnergy {
 /// energy account.
 pub fn energy_account() -> FlexibleEnergy {
     let duration_s = 0.02;
-    let (_, problem) =
-        two_plane_and_its_twin(&[&format!("simulation.duration_s = {duration_s}")], &SLENDER);
+    let (_, problem) = two_plane_and_its_twin(
+        &[&format!("simulation.duration_s = {duration_s}")],
+        &SLENDER,
+    );
     let model = FlexibleDropModel::new(&problem, problem.flexible.as_ref().unwrap()).unwrap();
     let metrics = rotordrop::measure::simulate(&problem, false)
         .unwrap()

@@ -20,8 +20,10 @@ use rotordrop::simulation::{step_limits, tolerances};
 
 #[path = "doc_blocks.rs"]
 pub mod doc_blocks;
+#[path = "validation_figures_flexible.rs"]
+mod flexible;
 
-use super::measure;
+use super::{flexible_drop, measure};
 use doc_blocks::{Block, Tol};
 
 /// The repository's root.
@@ -762,11 +764,19 @@ pub fn measured_blocks() -> Vec<Block> {
 
 /// Every checked block of the document.
 pub fn all_blocks(bin: &Rotordrop) -> Vec<Block> {
-    let ((physics, (borders, paper)), ((integrator, two_plane), study)) = rayon::join(
+    let ((physics, (borders, paper)), (((integrator, two_plane), flexible), study)) = rayon::join(
         || rayon::join(physics_block, || rayon::join(borders_block, paper_block)),
-        || ((integrator_block(), two_plane_block()), study_blocks(bin)),
+        || {
+            (
+                (
+                    (integrator_block(), two_plane_block()),
+                    flexible::flexible_block(),
+                ),
+                study_blocks(bin),
+            )
+        },
     );
-    let mut blocks = vec![physics, borders, integrator, two_plane, paper];
+    let mut blocks = vec![physics, borders, integrator, two_plane, flexible, paper];
     blocks.extend(study);
     blocks
 }
@@ -1706,8 +1716,8 @@ pub fn two_plane_block() -> Block {
     b.line(format!(
         "| symmetric rotor against the planar drop | `problems/two-plane-paper.toml` is \
          `problems/paper.toml` with half of every lumped value in each of two planes \
-         (docs/model.md): each bearing carries half the planar peak with the same whirl class \
-         (the issue asks {} %) | `rotordrop::measure::simulate` of both files, 0.1 s: {} |",
+         (docs/model.md): each bearing carries half the planar peak within {} % and has the \
+         planar drop's whirl class | `rotordrop::measure::simulate` of both files, 0.1 s: {} |",
         b.fixed(0.5, 1, Tol::Exact),
         symmetric.join("; "),
     ));

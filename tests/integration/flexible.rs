@@ -374,7 +374,9 @@ fn flexible_drop_peaks_converge_with_the_retained_modes() {
         eprintln!("{row:?}");
     }
     assert_eq!(rows[0].retained_modes, 0);
-    assert!(rows.windows(2).all(|w| w[0].retained_modes <= w[1].retained_modes));
+    assert!(rows
+        .windows(2)
+        .all(|w| w[0].retained_modes <= w[1].retained_modes));
     let finest = &rows.last().unwrap().peaks;
     let at = |hz: f64| &rows.iter().find(|r| r.cutoff_hz == hz).unwrap().peaks;
     let (default, rigid) = (at(rotordrop::problem::DEFAULT_DROP_CUTOFF_HZ), at(0.0));
