@@ -46,11 +46,11 @@ impl Criterion {
             match &self.plane {
                 Some(plane) => format!(
                     "{} {} (bearing {})",
-                    format_number(self.value),
+                    told_apart(self.value, self.limit),
                     self.unit,
                     plane.to_uppercase()
                 ),
-                None => format!("{} {}", format_number(self.value), self.unit),
+                None => format!("{} {}", told_apart(self.value, self.limit), self.unit),
             },
             format!(
                 "{} {} {}",
@@ -58,9 +58,32 @@ impl Criterion {
                 format_number(self.limit),
                 self.unit
             ),
-            format!("{:.1} %", margin * 100.0),
+            percent(margin),
         ]
     }
+}
+
+/// `value` as the table writes its numbers, with the decimals it takes to tell it from `limit`
+/// where the two differ but would be written alike (a rise of 80.02 K against 80 K).
+fn told_apart(value: f64, limit: f64) -> String {
+    let shown = format_number(value);
+    if value == limit || !value.is_finite() || shown != format_number(limit) {
+        return shown;
+    }
+    let decimals = (-(value - limit).abs().log10().floor()).clamp(0.0, 12.0) as usize;
+    format!("{value:.decimals$}")
+}
+
+/// A margin (a fraction) in percent to one decimal, or to the first decimal that shows it where
+/// it is not 0 but would be written as 0.0.
+fn percent(margin: f64) -> String {
+    let p = 100.0 * margin;
+    let decimals = if p != 0.0 && p.abs() < 0.05 {
+        (-p.abs().log10().floor()).clamp(1.0, 12.0) as usize
+    } else {
+        1
+    };
+    format!("{p:.decimals$} %")
 }
 
 /// One row of the compliance table, as the Recommendation reads it too.
@@ -360,5 +383,20 @@ pub(super) fn drops_survived(study: &Study, done: &[(&str, &Metrics)]) -> Verdic
         pass,
         checked: checked(study, "drops_survived"),
         to_pass: String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{percent, told_apart};
+
+    #[test]
+    fn a_value_just_past_its_limit_is_written_apart_from_it_and_its_margin_not_as_zero() {
+        assert_eq!(told_apart(80.02, 80.0), "80.02");
+        assert_eq!(told_apart(80.4, 80.0), "80.4");
+        assert_eq!(told_apart(80.0, 80.0), "80");
+        assert_eq!(percent(1.0 - 80.02 / 80.0), "-0.02 %");
+        assert_eq!(percent(0.472), "47.2 %");
+        assert_eq!(percent(0.0), "0.0 %");
     }
 }
