@@ -259,7 +259,8 @@ class Modes(dict):
     """The damped modes of a flexible rotor at one spin speed: the ``modes --json`` object
     (``speed_rpm``; ``modes``, the rotor on its AMBs, and ``system_modes``, with the sleeves
     on their buffers; each mode ``frequency_hz``, ``natural_frequency_hz``,
-    ``damping_ratio``, ``whirl``), as a dict."""
+    ``damping_ratio``, ``whirl`` and ``shape``, the lateral deflection at each node), as a
+    dict."""
 
     def to_dict(self) -> Dict[str, Any]:
         """The ``modes --json`` object."""

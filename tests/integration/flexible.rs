@@ -230,6 +230,24 @@ fn the_modes_command_prints_json_with_the_contracted_keys() {
     let system_modes = json["system_modes"].as_array().unwrap();
     assert_eq!(system_modes.len(), modes.len());
     assert!(system_modes[0]["damping_ratio"].as_f64().is_some());
+    // ROSS's example is symmetric about its middle node (equal discs at nodes 2 and 4, equal
+    // bearings at 0 and 6): each mode's shape at the seven nodes is symmetric or antisymmetric
+    // about node 3, the lowest a bounce (symmetric), and its largest excursion 1.
+    for mode in modes.iter().chain(system_modes) {
+        let shape: Vec<f64> = mode["shape"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(shape.len(), 7, "{mode}");
+        let largest = shape.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((largest - 1.0).abs() < 1e-12, "{mode}");
+        let mirrored = |sign: f64| (0..7).all(|i| (shape[i] - sign * shape[6 - i]).abs() < 1e-6);
+        assert!(mirrored(1.0) || mirrored(-1.0), "{mode}");
+    }
+    let lowest = modes[0]["shape"].as_array().unwrap();
+    assert!((lowest[1].as_f64().unwrap() - lowest[5].as_f64().unwrap()).abs() < 1e-6);
     // ROSS's 88 kg rotor sags 0.44 mm on its 1e6 N/m bearings, beyond the paper's 0.325 mm
     // of catcher-bearing travel: its drop is refused, naming the rotor's file.
     let refused = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrop"))

@@ -4,9 +4,9 @@
 
 use serde::Serialize;
 
-use super::assembly::Assembly;
+use super::assembly::{Assembly, LinearSystem};
 use super::levitated::{problem_sleeves, with_sleeves};
-use super::modes::{damped_modes, Mode};
+use super::modes::{lateral_deflection, shaped_modes, Mode};
 use crate::problem::Problem;
 use crate::{Error, Result};
 
@@ -39,10 +39,20 @@ pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
     let spin = problem.spin_speed_rad_per_s();
     let levitated = Assembly::new(&machine.rotor).system;
     let system = with_sleeves(&levitated, &problem_sleeves(problem)?);
+    let nodes = machine.rotor.node_count();
+    let shaped = |system: &LinearSystem| -> Result<Vec<Mode>> {
+        Ok(shaped_modes(system, spin)?
+            .into_iter()
+            .map(|(mode, shape)| Mode {
+                shape: lateral_deflection(&shape, nodes),
+                ..mode
+            })
+            .collect())
+    };
     Ok(ProblemModes {
         speed_rpm: problem.rotor.speed_rpm,
-        modes: damped_modes(&levitated, spin)?,
-        system_modes: damped_modes(&system, spin)?,
+        modes: shaped(&levitated)?,
+        system_modes: shaped(&system)?,
     })
 }
 

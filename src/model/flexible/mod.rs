@@ -15,7 +15,7 @@ pub use assembly::{Assembly, LinearSystem};
 pub use drop::FlexibleDropModel;
 pub use levitated::{LevitatedFlexible, PlaneSleeve, SteadyFlexible};
 pub use machine::{problem_modes, ProblemModes, MODES_NEED_FLEXIBLE};
-pub use modes::{damped_modes, shaped_modes, Mode, Whirl};
+pub use modes::{damped_modes, lateral_deflection, shaped_modes, Mode, Whirl};
 pub use reduction::{craig_bampton, Reduced};
 pub use shaft::{DiscDeflection, ShaftFigures, ShaftGauge};
 

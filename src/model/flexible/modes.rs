@@ -5,7 +5,7 @@
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use super::assembly::LinearSystem;
+use super::assembly::{LinearSystem, NODE_DOF};
 use crate::{Error, Result};
 
 /// The sense in which a mode's orbits turn, measured against the spin.
@@ -46,6 +46,10 @@ pub struct Mode {
     pub damping_ratio: f64,
     /// Whirl sense.
     pub whirl: Whirl,
+    /// The mode's lateral shape at each rotor node, as [`lateral_deflection`] gives it (largest
+    /// 1); empty where only the frequencies are computed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shape: Vec<f64>,
 }
 
 /// Two eigenvalues closer than this, relative to their size, are one repeated eigenvalue: an
@@ -155,7 +159,28 @@ fn mode(lambda: Complex<f64>, whirl: Whirl) -> Mode {
         natural_frequency_hz: lambda.norm() / two_pi,
         damping_ratio: -lambda.re / lambda.norm(),
         whirl,
+        shape: Vec::new(),
     }
+}
+
+/// The lateral deflection of `shape` at each of the first `nodes` nodes: the plane (X or Y)
+/// that moves most, turned to the phase of its largest excursion, scaled to 1 there.
+pub fn lateral_deflection(shape: &DVector<Complex<f64>>, nodes: usize) -> Vec<f64> {
+    let plane = |offset: usize| -> Vec<Complex<f64>> {
+        (0..nodes).map(|n| shape[NODE_DOF * n + offset]).collect()
+    };
+    let size = |v: &[Complex<f64>]| v.iter().map(|z| z.norm_sqr()).sum::<f64>();
+    let (x, y) = (plane(0), plane(1));
+    let moving = if size(&x) >= size(&y) { x } else { y };
+    let largest = moving
+        .iter()
+        .copied()
+        .max_by(|p, q| p.norm().total_cmp(&q.norm()))
+        .unwrap_or(Complex::from(1.0));
+    if largest.norm() == 0.0 {
+        return vec![0.0; nodes];
+    }
+    moving.iter().map(|z| (z / largest).re).collect()
 }
 
 /// The quadratic pencil `lambda^2 M + lambda (C + omega G) + K` of a system.

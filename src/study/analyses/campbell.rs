@@ -3,10 +3,10 @@
 //! command, without sleeves and buffers) against spin speed, the critical speeds where the
 //! running-speed line crosses a forward mode, and the first mode shapes at the running speed.
 
-use nalgebra::{Complex, DVector};
-
 use super::super::Study;
-use crate::model::flexible::{shaped_modes, Assembly, LinearSystem, Mode, Whirl};
+use crate::model::flexible::{
+    lateral_deflection, shaped_modes, Assembly, LinearSystem, Mode, Whirl,
+};
 use crate::problem::Problem;
 use crate::Result;
 
@@ -208,7 +208,7 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
             number: i + 1,
             frequency_hz: mode.frequency_hz,
             whirl: mode.whirl.name(),
-            deflection: deflection(&shape, machine.rotor.node_count()),
+            deflection: lateral_deflection(&shape, machine.rotor.node_count()),
         })
         .collect();
     let mut stations: Vec<Station> = machine
@@ -275,27 +275,6 @@ fn crossing(system: &LinearSystem, (mut lo, mut hi): (f64, f64), near_hz: f64) -
         }
     }
     Ok(0.5 * (lo + hi))
-}
-
-/// The lateral deflection of `shape` at each of the `nodes` nodes: the plane (X or Y) that
-/// moves most, turned to the phase of its largest excursion, scaled to 1 there.
-fn deflection(shape: &DVector<Complex<f64>>, nodes: usize) -> Vec<f64> {
-    use crate::model::flexible::assembly::NODE_DOF;
-    let plane = |offset: usize| -> Vec<Complex<f64>> {
-        (0..nodes).map(|n| shape[NODE_DOF * n + offset]).collect()
-    };
-    let size = |v: &[Complex<f64>]| v.iter().map(|z| z.norm_sqr()).sum::<f64>();
-    let (x, y) = (plane(0), plane(1));
-    let moving = if size(&x) >= size(&y) { x } else { y };
-    let largest = moving
-        .iter()
-        .copied()
-        .max_by(|p, q| p.norm().total_cmp(&q.norm()))
-        .unwrap_or(Complex::from(1.0));
-    if largest.norm() == 0.0 {
-        return vec![0.0; nodes];
-    }
-    moving.iter().map(|z| (z / largest).re).collect()
 }
 
 #[cfg(test)]
