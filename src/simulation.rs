@@ -6,6 +6,7 @@
 //! What is made of the steps (the drop's metrics) is the observer's business: this module
 //! knows nothing of it.
 
+use std::cell::Cell;
 use std::path::Path;
 use std::time::Instant;
 
@@ -220,8 +221,9 @@ where
     let mut energy_evaluations = 0u64;
     let mut end_time_s = duration;
     let started = Instant::now();
-    let outcome = integrate(system, 0.0, y0, duration, limits, &tolerances, |step| {
-        let (dy1, obs) = system.forces(step.y1);
+    let stepped = Remembering::new(system);
+    let outcome = integrate(&stepped, 0.0, y0, duration, limits, &tolerances, |step| {
+        let (dy1, obs) = stepped.forces(step.y1);
         let y_mid = step.interpolate(0.5 * (step.t0 + step.t1));
         let (dy_mid, obs_mid) = system.forces(&y_mid);
         energy_evaluations += 1;
@@ -276,6 +278,51 @@ where
         },
         wall_time_s,
     })
+}
+
+/// A drop's system as the integrator steps it, keeping the forces of its latest evaluation.
+/// The last stage of a Dormand-Prince step is evaluated at the step's end (FSAL), so the
+/// forces at an accepted step's end come without evaluating them again: one evaluation of
+/// about nine per step.
+struct Remembering<'a, S, const M: usize, const P: usize> {
+    system: &'a S,
+    latest: Cell<Option<Evaluation<M, P>>>,
+}
+
+/// One evaluation of a drop's system: the state, its derivative and each plane's forces.
+#[derive(Clone, Copy)]
+struct Evaluation<const M: usize, const P: usize> {
+    y: SVector<f64, M>,
+    dy: SVector<f64, M>,
+    obs: [Observables; P],
+}
+
+impl<'a, const M: usize, const P: usize, S: DropSystem<M, P>> Remembering<'a, S, M, P> {
+    fn new(system: &'a S) -> Self {
+        Remembering {
+            system,
+            latest: Cell::new(None),
+        }
+    }
+
+    /// The derivative and forces at `y`: the latest evaluation's when it was at `y` itself.
+    fn forces(&self, y: &SVector<f64, M>) -> (SVector<f64, M>, [Observables; P]) {
+        match self.latest.get() {
+            Some(latest) if latest.y == *y => (latest.dy, latest.obs),
+            _ => self.system.forces(y),
+        }
+    }
+}
+
+impl<const M: usize, const P: usize, S: DropSystem<M, P>> OdeSystem<M>
+    for Remembering<'_, S, M, P>
+{
+    #[inline]
+    fn rhs(&self, _t: f64, y: &SVector<f64, M>) -> SVector<f64, M> {
+        let (dy, obs) = self.system.forces(y);
+        self.latest.set(Some(Evaluation { y: *y, dy, obs }));
+        dy
+    }
 }
 
 /// Appends each plane's sample of `system` in state `y` at time `t` to its trace.

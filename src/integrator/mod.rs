@@ -140,7 +140,7 @@ where
     O: FnMut(&Step<'_, N>) -> Result<F, StopCause>,
     F: Into<Flow>,
 {
-    use tableau::{A, B, C, D, E};
+    use tableau::{A, C, D, E};
 
     let mut stats = Stats::default();
     let mut controller = PiController::default();
@@ -164,6 +164,8 @@ where
         if last {
             h = t_end - t;
         }
+        // Row 7 of A is B: the last stage's argument is the new solution.
+        let mut y_new = y;
         for i in 1..7 {
             let mut yi = y;
             for (j, kj) in k.iter().enumerate().take(i) {
@@ -172,15 +174,11 @@ where
                 }
             }
             k[i] = system.rhs(t + C[i] * h, &yi);
+            y_new = yi;
         }
         stats.rhs_evaluations += 6;
-        // Row 7 of A is B: the last stage's argument is the new solution.
-        let mut y_new = y;
         let mut err = SVector::<f64, N>::zeros();
         for i in 0..7 {
-            if B[i] != 0.0 {
-                y_new += k[i] * (h * B[i]);
-            }
             if E[i] != 0.0 {
                 err += k[i] * (h * E[i]);
             }

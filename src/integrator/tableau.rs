@@ -37,7 +37,9 @@ pub const A: [[f64; 6]; 7] = [
     ],
 ];
 
-/// Fifth-order solution weights `b_i` (the propagated solution).
+/// Fifth-order solution weights `b_i` (the propagated solution). The integrator takes the
+/// solution as the last stage's argument, row 7 of `A` (FSAL), which the tests hold to these.
+#[cfg(test)]
 pub const B: [f64; 7] = [
     35.0 / 384.0,
     0.0,
@@ -80,6 +82,14 @@ mod tests {
             let sum: f64 = row.iter().sum();
             assert!((sum - c).abs() < 1e-14, "row sum {sum} vs c {c}");
         }
+    }
+
+    #[test]
+    fn the_last_stage_is_the_propagated_solution() {
+        // Bit for bit, with the same zero entries: the last stage's argument is then the new
+        // solution exactly, and its derivative the next step's first stage.
+        assert_eq!(A[6][..], B[..6]);
+        assert_eq!(B[6], 0.0);
     }
 
     #[test]

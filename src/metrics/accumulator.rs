@@ -494,6 +494,7 @@ mod tests {
             stick: false,
             bearing_stiffness: Vector2::zeros(),
             ball_force: Vector2::zeros(),
+            drag_torque: 0.0,
         }
     }
 

@@ -62,8 +62,19 @@ impl ContactLaw {
         if gap.penetration <= 0.0 {
             return 0.0;
         }
-        let elastic = self.stiffness * gap.penetration.powf(EXPONENT);
-        (elastic * (1.0 + 1.5 * self.alpha * gap.penetration_rate)).max(0.0)
+        self.damped(self.elastic(gap.penetration), gap.penetration_rate)
+    }
+
+    /// The undamped force `K_c delta^(10/9)` (N) at a positive penetration.
+    #[inline]
+    fn elastic(&self, penetration: f64) -> f64 {
+        self.stiffness * penetration.powf(EXPONENT)
+    }
+
+    /// The force with its damping factor, from its elastic part and the penetration rate.
+    #[inline]
+    fn damped(&self, elastic: f64, penetration_rate: f64) -> f64 {
+        (elastic * (1.0 + 1.5 * self.alpha * penetration_rate)).max(0.0)
     }
 
     /// Power (W) the contact's damping dissipates: the force beyond its elastic part times
@@ -73,8 +84,9 @@ impl ContactLaw {
         if gap.penetration <= 0.0 {
             return 0.0;
         }
-        let elastic = self.stiffness * gap.penetration.powf(EXPONENT);
-        (self.force(gap) - elastic) * gap.penetration_rate
+        // One power of the penetration for both parts: it is the costly one.
+        let elastic = self.elastic(gap.penetration);
+        (self.damped(elastic, gap.penetration_rate) - elastic) * gap.penetration_rate
     }
 
     /// Elastic energy stored at penetration `delta` (J): the integral of the undamped force.

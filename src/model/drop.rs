@@ -33,6 +33,8 @@ pub struct Observables {
     pub bearing_stiffness: Vector2<f64>,
     /// Ball-set reaction on the race (N).
     pub ball_force: Vector2<f64>,
+    /// Palmgren drag torque on the race, `T_b sgn(theta_b')` (N m).
+    pub drag_torque: f64,
 }
 
 /// The drop-phase model of one problem: constants resolved once, evaluated per stage.
@@ -222,6 +224,7 @@ impl DropModel {
             stick: friction.stick,
             bearing_stiffness: balls.stiffness,
             ball_force: balls.force,
+            drag_torque: torque_b,
         };
         (dy, obs)
     }
@@ -253,7 +256,7 @@ impl DropModel {
             friction: obs.friction_force * full_slip,
             contact_damping: self.contact.damping_power(&obs.race_gap) + buffer_contact,
             buffer_damping,
-            drag: self.drag.torque(obs.race_force, omega_b) * omega_b,
+            drag: obs.drag_torque * omega_b,
             support_damping: self.c_b * v_b.norm_squared(),
             brake: self.brake.torque(omega_r) * omega_r,
             unbalance: u.dot(&carrier),

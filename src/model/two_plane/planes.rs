@@ -360,6 +360,7 @@ impl Planes {
             stick: friction[k].stick,
             bearing_stiffness: forces[k].ball_stiffness,
             ball_force: forces[k].ball_force,
+            drag_torque: forces[k].drag_torque,
         })
     }
 
@@ -423,7 +424,7 @@ impl Planes {
                 friction: o.friction_force * full_slip,
                 contact_damping: plane.contact.damping_power(&o.race_gap) + buffer_contact,
                 buffer_damping,
-                drag: plane.drag.torque(o.race_force, omega_b) * omega_b,
+                drag: o.drag_torque * omega_b,
                 support_damping: plane.c_b * v_b.norm_squared(),
                 brake: if k == 0 { brake } else { 0.0 },
                 unbalance: if k == 0 { unbalance } else { 0.0 },
