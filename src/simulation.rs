@@ -280,10 +280,10 @@ where
     })
 }
 
-/// A drop's system as the integrator steps it, keeping the forces of its latest evaluation.
-/// The last stage of a Dormand-Prince step is evaluated at the step's end (FSAL), so the
-/// forces at an accepted step's end come without evaluating them again: one evaluation of
-/// about nine per step.
+/// A drop's system as the integrator steps it, keeping the forces of its latest evaluation at
+/// a step's end. The last stage of a Dormand-Prince step is evaluated at the step's end
+/// (FSAL), so the forces there come without evaluating them again: one evaluation of about
+/// nine per accepted step.
 struct Remembering<'a, S, const M: usize, const P: usize> {
     system: &'a S,
     latest: Cell<Option<Evaluation<M, P>>>,
@@ -305,7 +305,7 @@ impl<'a, const M: usize, const P: usize, S: DropSystem<M, P>> Remembering<'a, S,
         }
     }
 
-    /// The derivative and forces at `y`: the latest evaluation's when it was at `y` itself.
+    /// The derivative and forces at `y`: the latest step end's when it was at `y` itself.
     fn forces(&self, y: &SVector<f64, M>) -> (SVector<f64, M>, [Observables; P]) {
         match self.latest.get() {
             Some(latest) if latest.y == *y => (latest.dy, latest.obs),
@@ -318,7 +318,11 @@ impl<const M: usize, const P: usize, S: DropSystem<M, P>> OdeSystem<M>
     for Remembering<'_, S, M, P>
 {
     #[inline]
-    fn rhs(&self, _t: f64, y: &SVector<f64, M>) -> SVector<f64, M> {
+    fn rhs(&self, t: f64, y: &SVector<f64, M>) -> SVector<f64, M> {
+        self.system.rhs(t, y)
+    }
+
+    fn rhs_at_step_end(&self, _t: f64, y: &SVector<f64, M>) -> SVector<f64, M> {
         let (dy, obs) = self.system.forces(y);
         self.latest.set(Some(Evaluation { y: *y, dy, obs }));
         dy

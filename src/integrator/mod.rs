@@ -14,6 +14,14 @@ use crate::error::StopCause;
 pub trait OdeSystem<const N: usize> {
     /// The right-hand side at `(t, y)`.
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// The right-hand side at a trial step's end `(t, y)`, its last stage: the state the
+    /// step, once accepted, hands its observer. [`OdeSystem::rhs`] unless the system keeps
+    /// what it computed there for the observer.
+    #[inline]
+    fn rhs_at_step_end(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        self.rhs(t, y)
+    }
 }
 
 /// Step-size limits and the step budget.
@@ -173,7 +181,11 @@ where
                     yi += kj * (h * A[i][j]);
                 }
             }
-            k[i] = system.rhs(t + C[i] * h, &yi);
+            k[i] = if i < 6 {
+                system.rhs(t + C[i] * h, &yi)
+            } else {
+                system.rhs_at_step_end(t + h, &yi)
+            };
             y_new = yi;
         }
         stats.rhs_evaluations += 6;
