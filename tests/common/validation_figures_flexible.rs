@@ -176,8 +176,8 @@ pub fn flexible_block() -> Block {
         rigid_off[1],
     ));
     b.line("");
-    b.line("| `drop_cutoff_hz` | modes retained | peak A (N) | peak B (N) | RHS evaluations |");
-    b.line("| --- | --- | --- | --- | --- |");
+    b.line("| `drop_cutoff_hz` | modes retained | peak A (N) | peak B (N) |");
+    b.line("| --- | --- | --- | --- |");
     for row in &rows {
         let default = if row.cutoff_hz == rotordrop::problem::DEFAULT_DROP_CUTOFF_HZ {
             " (default)"
@@ -185,12 +185,11 @@ pub fn flexible_block() -> Block {
             ""
         };
         b.line(format!(
-            "| {}{default} | {} | {} | {} | {} |",
+            "| {}{default} | {} | {} | {} |",
             b.fixed(row.cutoff_hz, 0, Tol::Exact),
             b.count(row.retained_modes as u64),
             newtons(row.peaks[0]),
             newtons(row.peaks[1]),
-            b.count(row.rhs_evaluations),
         ));
     }
     value_and_error_tolerances(&b);
