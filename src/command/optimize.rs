@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use super::{Plain, ProblemRequest};
+use crate::objective::constraint_in_words;
 use crate::problem::label;
 use crate::progress::Observer;
 use crate::study::{self, OptimiseOverrides, OptimiseReport};
@@ -78,34 +79,18 @@ impl Plain for OptimizeResponse {
         let width = report
             .constraints
             .keys()
-            .map(|c| constraint_name(c).len())
+            .map(|c| constraint_in_words(c).len())
             .max()
             .unwrap_or(0);
         for (name, margin) in &report.constraints {
             out.push_str(&format!(
                 "  margin {:<width$}  {}\n",
-                constraint_name(name),
+                constraint_in_words(name),
                 label::format_number(*margin)
             ));
         }
         out
     }
-}
-
-/// A constraint of `objective::CONSTRAINTS` as an engineer names it in the summary; its JSON
-/// key stays the identifier.
-fn constraint_name(constraint: &str) -> String {
-    let name = match constraint {
-        "collision" => "rotor-sleeve collision",
-        "orbit" => "orbit amplitude",
-        "pre_drop_contact" => "pre-drop contact",
-        "contact_out_of_range" => "contact model range",
-        "cb_overload" => "CB static load (C_0)",
-        "contact_stress" => "ball contact stress",
-        "drops_survived" => "drops survived (fatigue)",
-        other => return other.replace('_', " "),
-    };
-    name.to_string()
 }
 
 /// The values of `design` in the order of `variables` (K_f before C_f), each variable once.
@@ -116,18 +101,4 @@ pub(super) fn in_order<'a>(
     variables
         .iter()
         .filter_map(|key| design.get(key).map(|v| (key.as_str(), *v)))
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn every_constraint_has_a_name_in_words_not_its_identifier() {
-        for constraint in crate::objective::CONSTRAINTS {
-            let name = super::constraint_name(constraint);
-            assert!(
-                !name.contains('_') || name.contains("C_0"),
-                "{constraint}: {name}"
-            );
-        }
-    }
 }
