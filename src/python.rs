@@ -26,8 +26,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyBool;
 
 use crate::command::{
-    MergeRequest, OptimizeRequest, ProblemRequest, ReportRequest, Shorthands, SimulateRequest,
-    SweepRequest, UncertaintyRequest,
+    MergeRequest, OptimizeRequest, ProblemRequest, ReportRequest, ShardRequest, Shorthands,
+    SimulateRequest, SweepRequest, UncertaintyRequest,
 };
 use crate::problem::ProblemDoc;
 use crate::study::OptimiseOverrides;
@@ -120,8 +120,10 @@ fn sweep(
         problem: problem_of(doc, &[])?,
         results,
         out,
-        shard,
-        shard_count: whole(py, "shard_count", shard_count)?,
+        shard: ShardRequest {
+            shard,
+            shard_count: whole(py, "shard_count", shard_count)?,
+        },
         table: true,
     };
     run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
@@ -197,8 +199,10 @@ fn uncertainty(
         results,
         samples: whole(py, "samples", samples)?,
         out,
-        shard,
-        shard_count: whole(py, "shard_count", shard_count)?,
+        shard: ShardRequest {
+            shard,
+            shard_count: whole(py, "shard_count", shard_count)?,
+        },
     };
     run(py, progress, |observer| request.run(observer)).map(|r| to_json(&r))
 }

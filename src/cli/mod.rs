@@ -10,7 +10,7 @@ use clap::Args;
 use bars::Bars;
 use rotordrop::command::{
     self, printed, MergeRequest, ModesRequest, OptimizeRequest, ProblemRequest, ReportRequest,
-    Shorthands, SimulateRequest, SweepRequest, UncertaintyRequest,
+    ShardRequest, Shorthands, SimulateRequest, SweepRequest, UncertaintyRequest,
 };
 use rotordrop::study::OptimiseOverrides;
 use rotordrop::Result;
@@ -125,6 +125,16 @@ pub struct ShardArgs {
     shard_count: Option<usize>,
 }
 
+impl ShardArgs {
+    /// The shard as the command layer takes it.
+    fn request(&self) -> ShardRequest {
+        ShardRequest {
+            shard: self.shard.clone(),
+            shard_count: self.shard_count,
+        }
+    }
+}
+
 /// `sweep`'s options.
 #[derive(Args)]
 pub struct SweepArgs {
@@ -145,8 +155,7 @@ impl SweepArgs {
             problem: self.problem.request()?,
             results: self.problem.results(),
             out: self.out.clone(),
-            shard: self.shard.shard.clone(),
-            shard_count: self.shard.shard_count,
+            shard: self.shard.request(),
             table: false,
         };
         Ok(printed(&request.run(&Bars::default())?, false))
@@ -274,8 +283,7 @@ impl UncertaintyArgs {
             results: self.problem.results(),
             samples: self.samples,
             out: self.out.clone(),
-            shard: self.shard.shard.clone(),
-            shard_count: self.shard.shard_count,
+            shard: self.shard.request(),
         };
         Ok(printed(&request.run(&Bars::default())?, self.json))
     }

@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use serde::Serialize;
 use serde_json::{json, Value};
 
+use super::shard::{ShardCounts, ShardRequest};
 use super::{Plain, ProblemRequest};
 use crate::problem::ProblemDoc;
 use crate::study::{self, Study, SweepOutcome, SweepRow};
-use crate::sweep::{Shard, ShardEnv};
+use crate::sweep::Shard;
 use crate::Result;
 
 /// Run (or resume) a problem's `[sweep]` grid under every scenario, or one shard of it.
@@ -20,10 +21,8 @@ pub struct SweepRequest {
     pub results: PathBuf,
     /// The results file (CSV); default under `results`.
     pub out: Option<PathBuf>,
-    /// `I/N`: run only shard I of N; default from the batch system's environment.
-    pub shard: Option<String>,
-    /// The number of shards when the index comes from the environment.
-    pub shard_count: Option<usize>,
+    /// Which shard of the cases to run.
+    pub shard: ShardRequest,
     /// Read the whole results file back into the response's [`SweepTable`].
     pub table: bool,
 }
@@ -51,16 +50,11 @@ pub struct SweepTable {
     pub rows: Vec<Vec<Value>>,
 }
 
-/// The shard `flag` and `count` name, falling back on the batch system's environment.
-pub(super) fn shard_of(flag: Option<&str>, count: Option<usize>) -> Result<Shard> {
-    Shard::resolve(flag, count, &ShardEnv::from_process())
-}
-
 impl SweepRequest {
     /// Runs the sweep, telling `observer` of each finished case.
     pub fn run(&self, observer: &dyn crate::progress::Observer) -> Result<SweepResponse> {
         let study = self.problem.study(study::Command::Sweep, &self.results)?;
-        let shard = shard_of(self.shard.as_deref(), self.shard_count)?;
+        let shard = self.shard.resolve()?;
         let outcome = study::sweep(&study, self.out.as_deref(), shard, observer)?;
         let table = self
             .table
@@ -102,15 +96,13 @@ fn sweep_table(study: &Study, outcome: &SweepOutcome) -> Result<SweepTable> {
 impl Plain for SweepResponse {
     fn plain(&self) -> String {
         let o = &self.outcome;
-        format!(
-            "{}: {} of {} cases in shard {}: {} simulated, {} already done\n",
-            o.path.display(),
-            o.shard_cases,
-            o.cases,
-            self.shard,
-            o.evaluated,
-            o.skipped
-        )
+        let counts = ShardCounts {
+            cases: o.cases,
+            shard_cases: o.shard_cases,
+            evaluated: o.evaluated,
+            skipped: o.skipped,
+        };
+        format!("{}\n", counts.line(&o.path, "cases", self.shard))
     }
 }
 

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use serde::{Serialize, Serializer};
 
-use super::sweep::shard_of;
+use super::shard::{ShardCounts, ShardRequest};
 use super::{Plain, ProblemRequest, Shorthands};
 use crate::progress::Observer;
 use crate::report::uncertainty_table;
@@ -25,10 +25,8 @@ pub struct UncertaintyRequest {
     pub samples: Option<usize>,
     /// The results file (CSV); default under `results`.
     pub out: Option<PathBuf>,
-    /// `I/N`: run only shard I of N; default from the batch system's environment.
-    pub shard: Option<String>,
-    /// The number of shards when the index comes from the environment.
-    pub shard_count: Option<usize>,
+    /// Which shard of the drops to run.
+    pub shard: ShardRequest,
 }
 
 /// What the run found: serialised as `uncertainty --json` prints it once every drop is in the
@@ -58,7 +56,7 @@ impl UncertaintyRequest {
         let options = UncertaintyOptions {
             samples: self.samples,
             out: self.out.clone(),
-            shard: shard_of(self.shard.as_deref(), self.shard_count)?,
+            shard: self.shard.resolve()?,
         };
         let outcome = study::uncertainty_at(&study, &shorthands.design(), &options, observer)?;
         Ok(UncertaintyResponse {
@@ -106,17 +104,19 @@ impl Plain for UncertaintyResponse {
                 uncertainty_table(summary),
                 o.path.display()
             ),
-            None => format!(
-                "{}: {} of {} drops in shard {}: {} simulated, {} already done; merge the \
-                 shards (rotordrop merge ... --out FILE.csv) and rerun with --out FILE.csv for \
-                 the summary\n",
-                o.path.display(),
-                o.shard_cases,
-                o.cases,
-                self.shard,
-                o.evaluated,
-                o.skipped
-            ),
+            None => {
+                let counts = ShardCounts {
+                    cases: o.cases,
+                    shard_cases: o.shard_cases,
+                    evaluated: o.evaluated,
+                    skipped: o.skipped,
+                };
+                format!(
+                    "{}; merge the shards (rotordrop merge ... --out FILE.csv) and rerun with \
+                     --out FILE.csv for the summary\n",
+                    counts.line(&o.path, "drops", self.shard)
+                )
+            }
         }
     }
 

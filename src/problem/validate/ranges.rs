@@ -93,24 +93,36 @@ impl Check {
     }
 }
 
+/// The range check of the number the key `section.field` names, read from that field; a key
+/// with a constant of its own in `problem::keys` is checked with [`num`] under that constant.
+macro_rules! field {
+    ($section:ident . $field:ident, $rule:expr) => {
+        num(
+            concat!(stringify!($section), ".", stringify!($field)),
+            |p| p.$section.$field,
+            $rule,
+        )
+    };
+}
+
 /// The ranges, section by section.
 #[rustfmt::skip]
 const RANGES: &[Check] = &[
     // Masses and inertias up to those of the largest turbomachinery on AMBs.
-    num("rotor.mass_kg", |p| p.rotor.mass_kg, Positive(1e5)),
-    num("rotor.polar_inertia_kg_m2", |p| p.rotor.polar_inertia_kg_m2, Positive(1e5)),
-    num("rotor.eccentricity_m", |p| p.rotor.eccentricity_m, NonNegative(1e-2)),
+    field!(rotor.mass_kg, Positive(1e5)),
+    field!(rotor.polar_inertia_kg_m2, Positive(1e5)),
+    field!(rotor.eccentricity_m, NonNegative(1e-2)),
     num(ROTOR_SPEED, |p| p.rotor.speed_rpm, Within(-2e5, 2e5)),
     // Up to the torques of the largest AMB machines' motors.
     num(BRAKE_TORQUE, |p| p.rotor.brake_torque_n_m, NonNegative(1e6)),
-    num("sleeve.mass_kg", |p| p.sleeve.mass_kg, Positive(1e5)),
-    num("sleeve.race_clearance_m", |p| p.sleeve.race_clearance_m, Positive(1.0)),
+    field!(sleeve.mass_kg, Positive(1e5)),
+    field!(sleeve.race_clearance_m, Positive(1.0)),
     num(BUFFER_STIFFNESS, |p| p.buffer.stiffness_n_per_m, Positive(1e12)),
     num(BUFFER_DAMPING, |p| p.buffer.damping_n_s_per_m, NonNegative(1e7)),
-    num("buffer.rotor_clearance_m", |p| p.buffer.rotor_clearance_m, Positive(1.0)),
-    num("amb.stiffness_n_per_m", |p| p.amb.stiffness_n_per_m, Positive(1e10)),
-    num("amb.damping_n_s_per_m", |p| p.amb.damping_n_s_per_m, NonNegative(1e7)),
-    num("amb.air_gap_m", |p| p.amb.air_gap_m, Positive(1.0)),
+    field!(buffer.rotor_clearance_m, Positive(1.0)),
+    field!(amb.stiffness_n_per_m, Positive(1e10)),
+    field!(amb.damping_n_s_per_m, NonNegative(1e7)),
+    field!(amb.air_gap_m, Positive(1.0)),
     num(DROP_PHASE, |p| p.amb.drop_phase_deg, ANGLE),
     Check::Whole {
         key: "catcher_bearing.count",
@@ -126,14 +138,14 @@ const RANGES: &[Check] = &[
         hi: 64,
         allowed: "must be a whole number of balls from 3 to 64",
     },
-    num("catcher_bearing.bore_diameter_m", |p| p.catcher_bearing.bore_diameter_m, Positive(10.0)),
-    num("catcher_bearing.outer_diameter_m", |p| p.catcher_bearing.outer_diameter_m, Positive(10.0)),
-    num("catcher_bearing.pitch_diameter_m", |p| p.catcher_bearing.pitch_diameter_m, Positive(10.0)),
-    num("catcher_bearing.width_m", |p| p.catcher_bearing.width_m, Positive(10.0)),
-    num("catcher_bearing.ball_diameter_m", |p| p.catcher_bearing.ball_diameter_m, Positive(1.0)),
+    field!(catcher_bearing.bore_diameter_m, Positive(10.0)),
+    field!(catcher_bearing.outer_diameter_m, Positive(10.0)),
+    field!(catcher_bearing.pitch_diameter_m, Positive(10.0)),
+    field!(catcher_bearing.width_m, Positive(10.0)),
+    field!(catcher_bearing.ball_diameter_m, Positive(1.0)),
     // Groove radius over ball diameter: above 0.5 (a ball fits its groove, and the Hertz
     // curvature sum stays positive); deep-groove bearings use 0.51 - 0.54.
-    num("catcher_bearing.conformity", |p| p.catcher_bearing.conformity, Above(0.5, 1.0)),
+    field!(catcher_bearing.conformity, Above(0.5, 1.0)),
     num(RADIAL_CLEARANCE, |p| p.catcher_bearing.radial_clearance_m, NonNegative(1e-2)),
     noted(
         "catcher_bearing.youngs_modulus_pa",
@@ -141,29 +153,17 @@ const RANGES: &[Check] = &[
         Within(YOUNGS_MODULUS_PA.0, YOUNGS_MODULUS_PA.1),
         ", engineering polymers to diamond",
     ),
-    num("catcher_bearing.poisson_ratio", |p| p.catcher_bearing.poisson_ratio, Above(0.0, 0.5)),
+    field!(catcher_bearing.poisson_ratio, Above(0.0, 0.5)),
     Check::Given {
         key: "catcher_bearing.ball_stiffness_n_per_m1_5",
         value: |p| p.catcher_bearing.ball_stiffness_n_per_m1_5,
         rule: Positive(1e13),
     },
-    num("catcher_bearing.ball_offset_deg", |p| p.catcher_bearing.ball_offset_deg, ANGLE),
-    num("catcher_bearing.race_mass_kg", |p| p.catcher_bearing.race_mass_kg, Positive(1e4)),
-    num(
-        "catcher_bearing.race_inertia_kg_m2",
-        |p| p.catcher_bearing.race_inertia_kg_m2,
-        Positive(1e4),
-    ),
-    num(
-        "catcher_bearing.damping_n_s_per_m",
-        |p| p.catcher_bearing.damping_n_s_per_m,
-        NonNegative(1e7),
-    ),
-    num(
-        "catcher_bearing.static_load_rating_n",
-        |p| p.catcher_bearing.static_load_rating_n,
-        Positive(1e8),
-    ),
+    field!(catcher_bearing.ball_offset_deg, ANGLE),
+    field!(catcher_bearing.race_mass_kg, Positive(1e4)),
+    field!(catcher_bearing.race_inertia_kg_m2, Positive(1e4)),
+    field!(catcher_bearing.damping_n_s_per_m, NonNegative(1e7)),
+    field!(catcher_bearing.static_load_rating_n, Positive(1e8)),
     Check::Given {
         key: "catcher_bearing.dynamic_load_rating_n",
         value: |p| p.catcher_bearing.dynamic_load_rating_n,
@@ -171,47 +171,35 @@ const RANGES: &[Check] = &[
     },
     // Palmgren's factors: f_l is 0.0003 - 0.003 for ball bearings, f_0 1 - 12 by
     // lubrication; the bounds leave an order of magnitude on top.
-    num("catcher_bearing.palmgren_f_l", |p| p.catcher_bearing.palmgren_f_l, NonNegative(0.1)),
-    num("catcher_bearing.palmgren_f_0", |p| p.catcher_bearing.palmgren_f_0, NonNegative(100.0)),
-    num(
-        "catcher_bearing.oil_viscosity_cst",
-        |p| p.catcher_bearing.oil_viscosity_cst,
-        NonNegative(1e5),
-    ),
-    num(
-        "catcher_bearing.drag_sign_speed_rad_per_s",
-        |p| p.catcher_bearing.drag_sign_speed_rad_per_s,
-        Positive(100.0),
-    ),
-    num("contact.stiffness_n_per_m10_9", |p| p.contact.stiffness_n_per_m10_9, Positive(1e14)),
+    field!(catcher_bearing.palmgren_f_l, NonNegative(0.1)),
+    field!(catcher_bearing.palmgren_f_0, NonNegative(100.0)),
+    field!(catcher_bearing.oil_viscosity_cst, NonNegative(1e5)),
+    field!(catcher_bearing.drag_sign_speed_rad_per_s, Positive(100.0)),
+    field!(contact.stiffness_n_per_m10_9, Positive(1e14)),
     // Hunt-Crossley's alpha is 0.08 - 0.5 s/m for metals; alpha times the impact speed
     // stays below 1 for any speed a drop reaches up to 10 s/m.
-    num("contact.damping_alpha_s_per_m", |p| p.contact.damping_alpha_s_per_m, NonNegative(10.0)),
-    num("contact.friction_dynamic", |p| p.contact.friction_dynamic, NonNegative(FRICTION_MAX)),
-    num("contact.friction_static", |p| p.contact.friction_static, NonNegative(FRICTION_MAX)),
-    num("contact.stick_window_m_per_s", |p| p.contact.stick_window_m_per_s, Positive(1.0)),
-    num(
-        "contact.regularisation_speed_m_per_s",
-        |p| p.contact.regularisation_speed_m_per_s,
-        Positive(10.0),
-    ),
-    num("contact.penetration_limit_m", |p| p.contact.penetration_limit_m, Positive(1e-2)),
+    field!(contact.damping_alpha_s_per_m, NonNegative(10.0)),
+    field!(contact.friction_dynamic, NonNegative(FRICTION_MAX)),
+    field!(contact.friction_static, NonNegative(FRICTION_MAX)),
+    field!(contact.stick_window_m_per_s, Positive(1.0)),
+    field!(contact.regularisation_speed_m_per_s, Positive(10.0)),
+    field!(contact.penetration_limit_m, Positive(1e-2)),
     // Up to 100 g: shock-test rigs and vehicles; 0 is a drop without weight.
-    num("model.gravity_m_per_s2", |p| p.model.gravity_m_per_s2, NonNegative(1000.0)),
+    field!(model.gravity_m_per_s2, NonNegative(1000.0)),
     noted(
         SIMULATION_DURATION,
         |p| p.simulation.duration_s,
         Within(DURATION_MIN_S, 100.0),
         "; a shorter drop does not resolve even one impact",
     ),
-    num("simulation.rtol", |p| p.simulation.rtol, Above(1e-14, 0.1)),
-    num("simulation.atol_position_m", |p| p.simulation.atol_position_m, Positive(1e-3)),
-    num("simulation.atol_angle_rad", |p| p.simulation.atol_angle_rad, Positive(1.0)),
-    num("simulation.atol_velocity_m_per_s", |p| p.simulation.atol_velocity_m_per_s, Positive(1.0)),
-    num("simulation.atol_spin_rad_per_s", |p| p.simulation.atol_spin_rad_per_s, Positive(10.0)),
-    num("simulation.max_step_s", |p| p.simulation.max_step_s, Positive(1.0)),
-    num("simulation.min_step_s", |p| p.simulation.min_step_s, Positive(1.0)),
-    num("simulation.output_interval_s", |p| p.simulation.output_interval_s, Positive(100.0)),
+    field!(simulation.rtol, Above(1e-14, 0.1)),
+    field!(simulation.atol_position_m, Positive(1e-3)),
+    field!(simulation.atol_angle_rad, Positive(1.0)),
+    field!(simulation.atol_velocity_m_per_s, Positive(1.0)),
+    field!(simulation.atol_spin_rad_per_s, Positive(10.0)),
+    field!(simulation.max_step_s, Positive(1.0)),
+    field!(simulation.min_step_s, Positive(1.0)),
+    field!(simulation.output_interval_s, Positive(100.0)),
     Check::Whole {
         key: "simulation.max_steps",
         value: |p| p.simulation.max_steps,
@@ -221,30 +209,18 @@ const RANGES: &[Check] = &[
     },
     Check::Explained(rest_speed),
     // The averaged model needs a check (30 ms of full dynamics) shorter than its interval.
-    num("simulation.check_interval_s", |p| p.simulation.check_interval_s, Within(0.05, 3600.0)),
-    num("metrics.first_impact_window_s", |p| p.metrics.first_impact_window_s, Positive(100.0)),
-    num("metrics.impact_merge_window_s", |p| p.metrics.impact_merge_window_s, NonNegative(100.0)),
-    num("metrics.whirl_window_fraction", |p| p.metrics.whirl_window_fraction, Above(0.0, 1.0)),
+    field!(simulation.check_interval_s, Within(0.05, 3600.0)),
+    field!(metrics.first_impact_window_s, Positive(100.0)),
+    field!(metrics.impact_merge_window_s, NonNegative(100.0)),
+    field!(metrics.whirl_window_fraction, Above(0.0, 1.0)),
     // Heat capacities from a gram of steel to a large machine's bearing; conductances up
     // to a water-cooled housing; expansion up to that of polymers.
-    num(
-        "thermal.race_heat_capacity_j_per_k",
-        |p| p.thermal.race_heat_capacity_j_per_k,
-        Positive(1e7),
-    ),
-    num(
-        "thermal.sleeve_heat_capacity_j_per_k",
-        |p| p.thermal.sleeve_heat_capacity_j_per_k,
-        Positive(1e7),
-    ),
+    field!(thermal.race_heat_capacity_j_per_k, Positive(1e7)),
+    field!(thermal.sleeve_heat_capacity_j_per_k, Positive(1e7)),
     num(RACE_CONDUCTANCE, |p| p.thermal.race_conductance_w_per_k, NonNegative(1e5)),
-    num(
-        "thermal.sleeve_conductance_w_per_k",
-        |p| p.thermal.sleeve_conductance_w_per_k,
-        NonNegative(1e5),
-    ),
-    num("thermal.sleeve_heat_share", |p| p.thermal.sleeve_heat_share, Within(0.0, 1.0)),
-    num("thermal.expansion_per_k", |p| p.thermal.expansion_per_k, NonNegative(2e-4)),
+    field!(thermal.sleeve_conductance_w_per_k, NonNegative(1e5)),
+    field!(thermal.sleeve_heat_share, Within(0.0, 1.0)),
+    field!(thermal.expansion_per_k, NonNegative(2e-4)),
 ];
 
 /// The rest speed a spin-down runs to. The cost of the last revolutions rises steeply: on
