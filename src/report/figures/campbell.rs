@@ -30,7 +30,9 @@ pub fn render_campbell(c: &Campbell) -> crate::Result<String> {
     if !(top_rpm > 0.0 && c.top_frequency_hz > 0.0) {
         return Err(broken(title, "speeds_rpm", top_rpm, "speeds above 0"));
     }
-    let x = Axis::new(AxisMap::Linear, 0.0, top_rpm);
+    // The axis starts a little below standstill, so that the markers of the modes at rest are
+    // drawn whole rather than cut by the plot's edge.
+    let x = Axis::new(AxisMap::Linear, -0.02 * top_rpm, top_rpm);
     let y = Axis::new(AxisMap::Linear, 0.0, c.top_frequency_hz);
     let mut legend = vec![
         LegendEntry {
