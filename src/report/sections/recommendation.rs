@@ -449,7 +449,10 @@ pub(in crate::report) fn recommendation_section(
             .iter()
             .map(|r| label::scenario(&r.scenario, &optimum.best)),
     );
-    header.push(format!("worst of all {}", optimum.per_scenario.len()));
+    header.push(match optimum.per_scenario.len() {
+        1 => "worst".to_string(),
+        n => format!("worst of all {n}"),
+    });
     let margins = Table {
         full: None,
         caption: format!(
@@ -513,6 +516,9 @@ pub(in crate::report) fn recommendation_section(
                         shown.len(),
                         optimum.per_scenario.len()
                     )
+                } else if optimum.per_scenario.len() == 1 {
+                    "The recommended design, built exactly, at the problem's one scenario."
+                        .to_string()
                 } else {
                     format!(
                         "The recommended design, built exactly, at the listed scenarios: the {} \

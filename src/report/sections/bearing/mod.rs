@@ -239,11 +239,16 @@ pub(in crate::report) fn bearing_section(
         .iter()
         .map(|(_, m, _)| m.energy.buffer_damping_j / m.energy.dissipated_j().max(f64::MIN_POSITIVE))
         .fold(0.0, f64::max);
+    // Two decimals would print a share of a few parts per million as "0.00 %".
+    let share_text = if buffer_share < 1e-4 {
+        "less than 0.01 %".to_string()
+    } else {
+        format!("{:.2} %", buffer_share * 100.0)
+    };
     section.paragraphs.push(format!(
         "The spin-down's heat is the rotor's spin energy, taken out by sleeve - race friction \
          and Palmgren drag in the catcher bearing (and by a brake, if the rotor has one): the \
-         buffer's damping takes at most {:.2} % of what a run dissipates.",
-        buffer_share * 100.0
+         buffer's damping takes at most {share_text} of what a run dissipates."
     ));
     if let Some(buffer) = buffer {
         section.paragraphs.push(buffer_decides(study, buffer));
