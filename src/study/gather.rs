@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use rayon::prelude::*;
 use serde::Deserialize;
 
 use super::analyses::campbell::{campbell, Campbell};
@@ -105,6 +106,28 @@ fn alternative(
     })
 }
 
+/// The recommended design's traced drops, each listed design's and (with `no_buffer`) the
+/// recommended machine's without its buffer, in that order, side by side.
+fn shown_designs(
+    study: &Study,
+    recommended: &[(String, f64)],
+    listed: &[(String, Vec<(String, f64)>)],
+    no_buffer: bool,
+) -> Vec<ShownDesign> {
+    let listed = listed
+        .iter()
+        .map(|(label, values)| (label.as_str(), values.as_slice(), false));
+    let without = no_buffer.then_some(("no buffer", recommended, true));
+    let designs: Vec<_> = std::iter::once(("recommended", recommended, false))
+        .chain(listed)
+        .chain(without)
+        .collect();
+    designs
+        .into_par_iter()
+        .map(|(label, design, without)| show(study, label, design, without))
+        .collect()
+}
+
 /// What a report of a study shows, every number computed.
 #[derive(Debug)]
 pub struct StudyResults {
@@ -186,45 +209,88 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     stage("optimisation (replays the existing log)");
     let optimum = optimize(study, &optimise_options(study)?, None, observer)?;
     let recommended = study.design.values_of(&optimum.best);
-    stage("the sweep grid's best designs over the recommendation's drops");
-    let grid_best = grid
-        .as_ref()
-        .and_then(|g| alternative(study, g, &recommended, false));
-    let grid_robust = grid
-        .as_ref()
-        .and_then(|g| alternative(study, g, &recommended, true));
-
-    if study.is_robust() {
-        stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
-    }
-    let robustness = robustness(study, &recommended, observer)?;
-    stage("drops of the designs shown");
-    let mut shown = vec![show(study, "recommended", &recommended, false)];
-    for listed in &spec.design {
-        let values: Vec<(String, f64)> = listed.values.clone().into_iter().collect();
-        shown.push(show(study, &listed.label, &values, false));
-    }
-    if spec.no_buffer {
-        shown.push(show(study, "no buffer", &recommended, true));
-    }
-    stage("spin-down of the recommended design");
-    let bearing = bearing_check(study, &recommended);
-    stage("what the failing spin-down criteria take to pass (whole spin-downs, bisected)");
-    let passing = passing_values(study, &recommended, &bearing, spec.passing_precision);
-    stage("design window, sensitivity and convergence checks");
-    let window = design_window(&study.design.variable, &recommended, |d| study.holds(d));
-    stage("the same spin-down at the design window's corners: does the buffer decide it");
-    let buffer = buffer_comparison(study, &recommended, &bearing, &window);
-    let sensitivity = sensitivity(&recommended, |d| study.probe(d));
-    let convergence = convergence(study, &recommended)?;
-    let uncertainty = match study.doc.table().get("uncertainty") {
-        Some(_) => {
-            stage("uncertainty of the recommendation (resumes from existing results)");
-            let options = UncertaintyOptions::default();
-            Some(uncertainty(study, &recommended, &options, observer)?)
-        }
-        None => None,
-    };
+    // What follows depends on the recommendation alone, and its stages on each other only
+    // where said: the robust evaluations and the uncertainty samples (many short drops) run
+    // beside the spin-downs to rest and the bisections (a few long or serial runs), so that
+    // neither waits on the other's last run. Every drop is deterministic, and a drop two
+    // stages share is the same whichever runs it first: the numbers do not depend on the
+    // order or on the thread count.
+    let (drops, checks) = rayon::join(
+        || -> Result<_> {
+            stage("the sweep grid's best designs over the recommendation's drops");
+            let (grid_best, grid_robust) = rayon::join(
+                || {
+                    grid.as_ref()
+                        .and_then(|g| alternative(study, g, &recommended, false))
+                },
+                || {
+                    grid.as_ref()
+                        .and_then(|g| alternative(study, g, &recommended, true))
+                },
+            );
+            if study.is_robust() {
+                stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
+            }
+            let robustness = robustness(study, &recommended, observer)?;
+            let uncertainty = match study.doc.table().get("uncertainty") {
+                Some(_) => {
+                    stage("uncertainty of the recommendation (resumes from existing results)");
+                    let options = UncertaintyOptions::default();
+                    Some(uncertainty(study, &recommended, &options, observer)?)
+                }
+                None => None,
+            };
+            Ok((grid_best, grid_robust, robustness, uncertainty))
+        },
+        || {
+            stage("drops of the designs shown, spin-down of the recommended design, design window");
+            let listed: Vec<(String, Vec<(String, f64)>)> = spec
+                .design
+                .iter()
+                .map(|d| (d.label.clone(), d.values.clone().into_iter().collect()))
+                .collect();
+            let ((shown, (bearing, window)), (sensitivity, convergence)) = rayon::join(
+                || {
+                    rayon::join(
+                        || shown_designs(study, &recommended, &listed, spec.no_buffer),
+                        || {
+                            rayon::join(
+                                || bearing_check(study, &recommended),
+                                || {
+                                    design_window(&study.design.variable, &recommended, |d| {
+                                        study.holds(d)
+                                    })
+                                },
+                            )
+                        },
+                    )
+                },
+                || {
+                    rayon::join(
+                        || sensitivity(&recommended, |d| study.probe(d)),
+                        || convergence(study, &recommended),
+                    )
+                },
+            );
+            stage("the recommended design's failing spin-down criteria, and the same spin-down at the design window's corners");
+            let (passing, buffer) = rayon::join(
+                || passing_values(study, &recommended, &bearing, spec.passing_precision),
+                || buffer_comparison(study, &recommended, &bearing, &window),
+            );
+            (
+                shown,
+                bearing,
+                window,
+                sensitivity,
+                convergence,
+                passing,
+                buffer,
+            )
+        },
+    );
+    let (grid_best, grid_robust, robustness, uncertainty) = drops?;
+    let (shown, bearing, window, sensitivity, convergence, passing, buffer) = checks;
+    let convergence = convergence?;
     let campbell = campbell(study)?;
     Ok(StudyResults {
         spec,

@@ -66,8 +66,11 @@ pub fn convergence(study: &Study, design: &[(String, f64)]) -> Result<Convergenc
         .par_iter()
         .map(|s| -> Result<ConvergenceRow> {
             let problem = study.problem(design, s)?;
-            let a = simulate(&problem, false)?.metrics;
-            let b = simulate(&tightened(&problem), false)?.metrics;
+            let (a, b) = rayon::join(
+                || simulate(&problem, false),
+                || simulate(&tightened(&problem), false),
+            );
+            let (a, b) = (a?.metrics, b?.metrics);
             Ok(ConvergenceRow {
                 scenario: s.label.clone(),
                 peak_n: a.peak_contact_force_n,

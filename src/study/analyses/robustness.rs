@@ -56,18 +56,34 @@ pub fn robustness(
     if !study.is_robust() {
         return Ok(None);
     }
-    let twin = study.nominal();
-    let nominal = optimize(&twin, &optimise_options(&twin)?, None, observer)?;
-    let nominal_design = study.design.values_of(&nominal.best);
-    let nominal_robust = study.evaluate(&nominal_design);
-    let recommended_robust = study.evaluate(recommended);
-    let curves = [
-        ("robust recommendation", recommended),
-        ("nominal optimum", nominal_design.as_slice()),
-    ]
-    .into_iter()
-    .filter_map(|(label, design)| speed_curve(study, label, design))
-    .collect();
+    // The nominal twin's optimisation (one design at a time in its local search) runs beside
+    // the recommendation's own drops. Each design's speed curve follows its evaluation, whose
+    // drops at the curve's speeds it then reads from the drop cache.
+    let (nominal, (recommended_robust, recommended_curve)) = rayon::join(
+        || -> Result<_> {
+            let twin = study.nominal();
+            let nominal = optimize(&twin, &optimise_options(&twin)?, None, observer)?;
+            let design = study.design.values_of(&nominal.best);
+            let robust = study.evaluate(&design);
+            Ok((
+                nominal,
+                robust,
+                speed_curve(study, "nominal optimum", &design),
+            ))
+        },
+        || {
+            let robust = study.evaluate(recommended);
+            (
+                robust,
+                speed_curve(study, "robust recommendation", recommended),
+            )
+        },
+    );
+    let (nominal, nominal_robust, nominal_curve) = nominal?;
+    let curves = [recommended_curve, nominal_curve]
+        .into_iter()
+        .flatten()
+        .collect();
     Ok(Some(Robustness {
         nominal,
         nominal_robust,

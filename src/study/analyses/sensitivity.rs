@@ -1,6 +1,8 @@
 //! Sensitivity of a design: the worst-case peak force and the requirements when each design
 //! variable moves by a fixed fraction, the others held.
 
+use rayon::prelude::*;
+
 /// Relative change of each design variable.
 pub const SENSITIVITY_STEP: f64 = 0.2;
 
@@ -45,30 +47,35 @@ pub struct Sensitivity {
 /// Probes `design` and each variable moved by ±[`SENSITIVITY_STEP`] with `probe`.
 pub fn sensitivity(
     design: &[(String, f64)],
-    probe: impl Fn(&[(String, f64)]) -> Probe,
+    probe: impl Fn(&[(String, f64)]) -> Probe + Sync,
 ) -> Sensitivity {
-    let rows = design
-        .iter()
-        .map(|(key, value)| {
-            let at = |factor: f64| {
-                let moved: Vec<(String, f64)> = design
-                    .iter()
-                    .map(|(k, v)| (k.clone(), if k == key { v * factor } else { *v }))
-                    .collect();
-                probe(&moved)
-            };
-            SensitivityRow {
-                key: key.clone(),
-                value: *value,
-                down: at(1.0 - SENSITIVITY_STEP),
-                up: at(1.0 + SENSITIVITY_STEP),
-            }
-        })
-        .collect();
-    Sensitivity {
-        base: probe(design),
-        rows,
-    }
+    // Every probe is a design of its own: they run side by side.
+    let (base, rows) = rayon::join(
+        || probe(design),
+        || {
+            design
+                .par_iter()
+                .map(|(key, value)| {
+                    let at = |factor: f64| {
+                        let moved: Vec<(String, f64)> = design
+                            .iter()
+                            .map(|(k, v)| (k.clone(), if k == key { v * factor } else { *v }))
+                            .collect();
+                        probe(&moved)
+                    };
+                    let (down, up) =
+                        rayon::join(|| at(1.0 - SENSITIVITY_STEP), || at(1.0 + SENSITIVITY_STEP));
+                    SensitivityRow {
+                        key: key.clone(),
+                        value: *value,
+                        down,
+                        up,
+                    }
+                })
+                .collect()
+        },
+    );
+    Sensitivity { base, rows }
 }
 
 #[cfg(test)]

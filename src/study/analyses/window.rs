@@ -1,6 +1,8 @@
 //! The design window: along each design variable through a design, with the others held, how
 //! far the design can move before a requirement fails, located by bisection.
 
+use rayon::prelude::*;
+
 use crate::study::design::Variable;
 
 /// Bisection steps when locating an edge of the design window (each halves the bracket:
@@ -31,10 +33,11 @@ pub struct WindowEdge {
 pub fn design_window(
     variables: &[Variable],
     design: &[(String, f64)],
-    holds: impl Fn(&[(String, f64)]) -> bool,
+    holds: impl Fn(&[(String, f64)]) -> bool + Sync,
 ) -> Vec<WindowEdge> {
+    // Each edge is a bisection of its own, one run after another: the edges run side by side.
     variables
-        .iter()
+        .par_iter()
         .zip(design)
         .map(|(var, (_, value))| {
             let at = |u: f64| {
@@ -60,11 +63,12 @@ pub fn design_window(
                 }
                 Some(var.from_unit(inside))
             };
+            let (low, high) = rayon::join(|| edge(0.0), || edge(1.0));
             WindowEdge {
                 key: var.key.clone(),
                 value: *value,
-                low: edge(0.0),
-                high: edge(1.0),
+                low,
+                high,
                 min: var.min,
                 max: var.max,
             }
