@@ -218,16 +218,16 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
     let (drops, checks) = rayon::join(
         || -> Result<_> {
             stage("the sweep grid's best designs over the recommendation's drops");
-            let (grid_best, grid_robust) = rayon::join(
-                || {
-                    grid.as_ref()
-                        .and_then(|g| alternative(study, g, &recommended, false))
-                },
-                || {
-                    grid.as_ref()
-                        .and_then(|g| alternative(study, g, &recommended, true))
-                },
-            );
+            let (grid_best, grid_robust) = grid.as_ref().map_or((None, None), |g| {
+                let best = || alternative(study, g, &recommended, false);
+                let robust = || alternative(study, g, &recommended, true);
+                // The same point twice is evaluated once, the second time from the drop cache.
+                if g.best(false) == g.best(true) {
+                    (best(), robust())
+                } else {
+                    rayon::join(best, robust)
+                }
+            });
             if study.is_robust() {
                 stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
             }
