@@ -151,10 +151,22 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
 
     recommendation_names_every_failing_row(&md);
 
-    // A second report simulates no sweep case and no optimiser design again.
-    let second = build_report(&study, &out, &Quiet).unwrap();
+    // A second report simulates no sweep case and no optimiser design again. It runs on one
+    // thread, its analyses one after another rather than side by side, and says the same.
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let second = one_thread
+        .install(|| build_report(&study, &out, &Quiet))
+        .unwrap();
     assert_eq!((second.sweep_simulated, second.designs_simulated), (0, 0));
     assert_eq!(second.recommended, first.recommended);
+    let again = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        again == md,
+        "the report on one thread differs from the one on all"
+    );
 }
 
 /// The cells of a Markdown table row.
