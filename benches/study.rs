@@ -4,6 +4,9 @@
 //! runs it first, with the drops it runs, the drops ended early, the seconds of drop
 //! simulated and the wall time, printed once; and the robust evaluation of one design over
 //! its whole box and both ranges (what each round's verification costs), timed by criterion.
+//! After it, the rest of what `report` computes (`study::gather`: the sweep, the optimisation
+//! replayed from its log, the analyses of the recommendation), with its drops and wall time,
+//! printed once.
 //! The drop itself is `benches/drop.rs`.
 //!
 //! Run with `cargo bench --bench study`; the figures are in docs/robustness.md.
@@ -58,6 +61,22 @@ fn study_benches(c: &mut Criterion) {
         } else {
             "INFEASIBLE"
         }
+    );
+
+    // The rest of `report` from here: the sweep, the optimisation replayed, and the analyses
+    // of the recommendation. The drop cache counts the robust evaluations' and the speed
+    // curves' drops; the sweep, the spin-downs, the nominal checks and the uncertainty samples
+    // run uncached.
+    let (before, seconds_before) = (study.drops.simulated(), study.drops.simulated_seconds());
+    let start = Instant::now();
+    study::gather(&study, &Quiet).unwrap();
+    eprintln!(
+        "the rest of the report of paper.toml (sweep, analyses): {} drops simulated through \
+         the drop cache, {:.1} s of drop simulated there, {:.1} s wall on {} threads",
+        study.drops.simulated() - before,
+        study.drops.simulated_seconds() - seconds_before,
+        start.elapsed().as_secs_f64(),
+        rayon::current_num_threads(),
     );
 
     c.bench_function("robust_evaluation_of_the_recommendation", |b| {
