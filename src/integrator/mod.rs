@@ -14,6 +14,14 @@ use crate::error::StopCause;
 pub trait OdeSystem<const N: usize> {
     /// The right-hand side at `(t, y)`.
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// The right-hand side at a trial step's end `(t, y)`, its last stage: the state the
+    /// step, once accepted, hands its observer. [`OdeSystem::rhs`] unless the system keeps
+    /// what it computed there for the observer.
+    #[inline]
+    fn rhs_at_step_end(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        self.rhs(t, y)
+    }
 }
 
 /// Step-size limits and the step budget.
@@ -140,7 +148,7 @@ where
     O: FnMut(&Step<'_, N>) -> Result<F, StopCause>,
     F: Into<Flow>,
 {
-    use tableau::{A, B, C, D, E};
+    use tableau::{A, C, D, E};
 
     let mut stats = Stats::default();
     let mut controller = PiController::default();
@@ -164,6 +172,8 @@ where
         if last {
             h = t_end - t;
         }
+        // Row 7 of A is B: the last stage's argument is the new solution.
+        let mut y_new = y;
         for i in 1..7 {
             let mut yi = y;
             for (j, kj) in k.iter().enumerate().take(i) {
@@ -171,16 +181,16 @@ where
                     yi += kj * (h * A[i][j]);
                 }
             }
-            k[i] = system.rhs(t + C[i] * h, &yi);
+            k[i] = if i < 6 {
+                system.rhs(t + C[i] * h, &yi)
+            } else {
+                system.rhs_at_step_end(t + h, &yi)
+            };
+            y_new = yi;
         }
         stats.rhs_evaluations += 6;
-        // Row 7 of A is B: the last stage's argument is the new solution.
-        let mut y_new = y;
         let mut err = SVector::<f64, N>::zeros();
         for i in 0..7 {
-            if B[i] != 0.0 {
-                y_new += k[i] * (h * B[i]);
-            }
             if E[i] != 0.0 {
                 err += k[i] * (h * E[i]);
             }
