@@ -189,9 +189,11 @@ fn checked_against(study: &Study) -> String {
         ));
     }
     parts.push(format!(
-        "the {} listed scenario{} ({})",
-        study.scenarios.len(),
-        if study.scenarios.len() == 1 { "" } else { "s" },
+        "{} ({})",
+        match study.scenarios.len() {
+            1 => "the one listed scenario".to_string(),
+            n => format!("the {n} listed scenarios"),
+        },
         study
             .scenarios
             .iter()
