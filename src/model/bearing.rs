@@ -129,15 +129,20 @@ impl BallSet {
     fn turn(&self, n: Vector2<f64>, theta_b: f64) -> (f64, f64) {
         match self.form {
             BearingForm::PaperLinearised => (n.x, n.y),
-            BearingForm::Hertz => {
-                // Ball 1 sits at the bottom (+X, beta = pi/2) before the race turns; a cage turn in
-                // the spin sense (X towards Y) lowers beta. sin and cos of beta = pi/2 - cage angle
-                // are taken as cos and sin of the cage angle: exactly odd in it, unlike the sine of
-                // the rounded pi/2 - cage angle.
-                let (sin_cage, cos_cage) = (self.cage_ratio * theta_b).sin_cos();
-                (cos_cage, sin_cage)
-            }
+            BearingForm::Hertz => self.cage_turn(theta_b),
         }
+    }
+
+    /// Sine and cosine of the angle the Hertz ball set is turned by at race spin angle
+    /// `theta_b`: the cage angle, whatever the form, since the Hertz ball potential of the
+    /// energy account turns with the cage under the paper-linearised form too.
+    fn cage_turn(&self, theta_b: f64) -> (f64, f64) {
+        // Ball 1 sits at the bottom (+X, beta = pi/2) before the race turns; a cage turn in
+        // the spin sense (X towards Y) lowers beta. sin and cos of beta = pi/2 - cage angle
+        // are taken as cos and sin of the cage angle: exactly odd in it, unlike the sine of
+        // the rounded pi/2 - cage angle.
+        let (sin_cage, cos_cage) = (self.cage_ratio * theta_b).sin_cos();
+        (cos_cage, sin_cage)
     }
 
     /// `(sin, cos)` of ball `i`'s line, `psi_i` turned by `(sin_turn, cos_turn)`.
@@ -204,7 +209,7 @@ impl BallSet {
     /// The Hertz law: ball `i`, on the line at angle `beta_i` from `Y` towards `X`, pushes
     /// with `n_cb K_n zeta_i^(3/2)`; the set turns with the cage.
     fn hertz(&self, p_b: Vector2<f64>, theta_b: f64) -> BallReaction {
-        let (sin_turn, cos_turn) = self.turn(Vector2::zeros(), theta_b);
+        let (sin_turn, cos_turn) = self.cage_turn(theta_b);
         let [k, force] = self.sum_balls(sin_turn, cos_turn, |s, c| {
             let zeta = p_b.x * s + p_b.y * c - self.clearance;
             if zeta > 0.0 {
@@ -374,6 +379,35 @@ mod tests {
             .fold(0.0, f64::max);
         let expected = ball_stiffness(&cb) * largest.powf(1.5);
         assert!((q / expected - 1.0).abs() < 1e-12, "{q} vs {expected}");
+    }
+
+    #[test]
+    fn the_unstored_power_is_held_to_the_hertz_potential_under_either_form() {
+        // The energy account counts the Hertz ball potential V(p_b, theta_b) whatever the
+        // form, so the ball set's unstored power must be what is left once V's own rate is
+        // taken out: with F the reaction (pushing the race back, so the race gains -F . v_b),
+        // `P + F . v_b = dV/dt` along (v_b, omega_b), taken here by central differences.
+        let cb = bundled();
+        let (p_b, v_b) = (Vector2::new(3e-6, -1.2e-6), Vector2::new(0.02, 0.05));
+        let (theta_b, omega_b) = (0.37, 150.0);
+        for form in [BearingForm::PaperLinearised, BearingForm::Hertz] {
+            let balls = BallSet::new(&cb, form);
+            let force = balls.reaction(p_b, Vector2::new(0.6, 0.8), theta_b).force;
+            let v = |p: Vector2<f64>, theta: f64| balls.hertz_potential(p, theta);
+            let dt = 1e-9;
+            let rate = (v(p_b + v_b * dt, theta_b + omega_b * dt)
+                - v(p_b - v_b * dt, theta_b - omega_b * dt))
+                / (2.0 * dt);
+            let power = balls.unstored_power(p_b, v_b, theta_b, omega_b, force) + force.dot(&v_b);
+            assert!(
+                rate.abs() > 1e-3,
+                "{form:?}: the race must load the balls: {rate}"
+            );
+            assert!(
+                (power - rate).abs() < 1e-5 * rate.abs(),
+                "{form:?}: P + F.v = {power} W against dV/dt = {rate} W"
+            );
+        }
     }
 
     #[test]

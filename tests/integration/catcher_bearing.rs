@@ -21,9 +21,12 @@ fn closure(overrides: &[&str]) -> f64 {
 }
 
 #[test]
-fn the_energy_balance_closes_to_a_thousandth_of_what_is_dissipated() {
+fn the_energy_balance_closes_to_within_1e_5_of_what_is_dissipated() {
     // Measured (balance error over dissipated): bundled drop 2.0e-7 (5.4e-6 J of 26.5 J),
-    // Hertz CB 3.4e-7, no buffer 3.2e-5, full-slip regularised friction 2.9e-7.
+    // Hertz CB 3.4e-7, no buffer 7.3e-8, full-slip regularised friction 3.0e-8: Simpson's
+    // rule's error. The paper-linearised ball set once left the Hertz ball potential's turn
+    // with the cage out of its unstored power, and the drop without buffer, whose race rolls
+    // loaded, missed its balance by 3.2e-5.
     for overrides in [
         &[][..],
         &["model.catcher_bearing=\"hertz\""][..],
@@ -35,7 +38,7 @@ fn the_energy_balance_closes_to_a_thousandth_of_what_is_dissipated() {
         ][..],
     ] {
         let error = closure(overrides);
-        assert!(error < 1e-3, "{overrides:?}: {error:e}");
+        assert!(error < 1e-5, "{overrides:?}: {error:e}");
     }
 }
 
