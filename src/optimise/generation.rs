@@ -3,6 +3,7 @@
 //! the verification, and repeat until the verification agrees with the active set
 //! (docs/robustness.md).
 
+use super::{Method, OptimiseOptions};
 use crate::Result;
 
 /// Most rounds of scenario generation: each adds the cases that decided the last
@@ -13,6 +14,26 @@ pub const MAX_ROUNDS: usize = 8;
 /// exceeds its active-set worst by at most this fraction (0.1 %, below the refinement's
 /// 0.3 % of an oscillation's amplitude).
 pub const ACTIVE_SET_TOLERANCE: f64 = 1e-3;
+
+/// The initial simplex of a round after the first, as a fraction of the configured
+/// `initial_step`. The active set describes the full worst only near the designs its cases
+/// were found at: a case's local maximum moves as the design does (on the bundled problem, 8°
+/// of drop phase and 110 rpm for a fifth less damping), so a round that strays far from the
+/// last best optimises an active set that no longer holds the worst, and its verification
+/// costs a round more. Half the configured simplex keeps the later rounds near it.
+pub const LOCAL_STEP_FRACTION: f64 = 0.5;
+
+/// The options of a round after the first: Nelder-Mead from `start`, the last round's best,
+/// with `budget` evaluations and an initial simplex [`LOCAL_STEP_FRACTION`] of `options`'.
+pub fn local_round(options: &OptimiseOptions, start: &[f64], budget: usize) -> OptimiseOptions {
+    OptimiseOptions {
+        method: Method::NelderMead,
+        start: Some(start.to_vec()),
+        max_evals: budget,
+        initial_step: options.initial_step * LOCAL_STEP_FRACTION,
+        ..options.clone()
+    }
+}
 
 /// The best design of one round's optimisation against the active set.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,14 +125,27 @@ pub fn generate<C: Clone + PartialEq, V>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optimise::{optimise, Bounds, Evaluation, Evaluator, Method, OptimiseOptions};
+    use crate::optimise::{optimise, Bounds, Evaluation, Evaluator};
 
     /// The synthetic response at design `x` in [0, 1] and scenario `w` in [0, 1]: a bowl whose
     /// bottom moves with the scenario, so that the worst scenario of a design depends on it
     /// and no single scenario gives the robust optimum.
-    fn response(x: f64, w: f64) -> f64 {
+    fn response(x: &[f64], w: f64) -> f64 {
         let centre = 0.2 + 0.6 * w;
-        (x - centre).powi(2) + 0.1 * (6.0 * w).sin()
+        (x[0] - centre).powi(2) + 0.1 * (6.0 * w).sin()
+    }
+
+    /// A synthetic response at design `x` in [0, 1]^2 with two competing worst cases, as the
+    /// bundled problem has (a corner's drop near 19300 rpm and another's near 30000 rpm): two
+    /// peaks over the scenario, one rising with `x[0]` and one falling, each at a scenario that
+    /// moves with the design, so that a case found at one design underestimates its peak at
+    /// another and the robust optimum lies where the two peaks are equal.
+    fn competing(x: &[f64], w: f64) -> f64 {
+        let a = 0.5 + 0.8 * (x[0] - 0.3) + 0.3 * (x[1] - 0.5).powi(2)
+            - 40.0 * (w - 0.2 - 0.1 * x[1]).powi(2);
+        let b =
+            0.5 - 0.6 * (x[0] - 0.3) + 0.2 * (x[1] - 0.4) - 40.0 * (w - 0.7 + 0.1 * x[0]).powi(2);
+        a.max(b)
     }
 
     /// Scenarios of the full evaluation: 201 points over [0, 1].
@@ -123,37 +157,63 @@ mod tests {
         i as f64 / 200.0
     }
 
-    /// The worst over `cases` at `x`, and the worst case.
-    fn worst(x: f64, cases: &[usize]) -> (f64, usize) {
+    /// The worst of `f` over `cases` at `x`, and the worst case.
+    fn worst(f: fn(&[f64], f64) -> f64, x: &[f64], cases: &[usize]) -> (f64, usize) {
         cases
             .iter()
-            .map(|&c| (response(x, at(c)), c))
+            .map(|&c| (f(x, at(c)), c))
             .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
     }
 
-    #[test]
-    fn scenario_generation_converges_to_the_full_robust_optimum_and_stops() {
+    /// The full robust optimum of `f` over `dim` design variables by a dense scan,
+    /// `1 / steps` apart: its design and worst.
+    fn dense(f: fn(&[f64], f64) -> f64, dim: usize, steps: usize) -> (Vec<f64>, f64) {
+        let full = scenarios();
+        let points = (0..(steps + 1).pow(dim as u32)).map(|mut i| {
+            (0..dim)
+                .map(|_| {
+                    let x = (i % (steps + 1)) as f64 / steps as f64;
+                    i /= steps + 1;
+                    x
+                })
+                .collect::<Vec<f64>>()
+        });
+        points
+            .map(|x| {
+                let value = worst(f, &x, &full).0;
+                (x, value)
+            })
+            .fold(
+                (Vec::new(), f64::INFINITY),
+                |a, b| if b.1 < a.1 { b } else { a },
+            )
+    }
+
+    /// Scenario generation of `f` over `dim` design variables from the scenarios' ends: the
+    /// first round global-local with `max_evals`, the later ones [`local_round`] with
+    /// `local_evals`. Returns what it found and the scenario evaluations it spent.
+    fn generated(
+        f: fn(&[f64], f64) -> f64,
+        dim: usize,
+        max_evals: usize,
+        local_evals: usize,
+    ) -> (Generated<usize, Vec<f64>>, usize) {
         let options = OptimiseOptions {
             method: Method::GlobalThenLocal,
-            seed: 3,
-            max_evals: 120,
+            seed: if dim == 1 { 3 } else { 1 },
+            max_evals,
             ..OptimiseOptions::default()
         };
-        let bounds = Bounds::new(vec![0.0], vec![1.0]).unwrap();
+        let bounds = Bounds::new(vec![0.0; dim], vec![1.0; dim]).unwrap();
         let mut evaluated = 0;
         let generated = generate(
             vec![0, 200],
             |_, cases, start| {
                 let evaluator =
-                    Evaluator::new(|x: &[f64]| Evaluation::success(worst(x[0], cases).0, ()));
+                    Evaluator::new(|x: &[f64]| Evaluation::success(worst(f, x, cases).0, ()));
                 let round = match start {
                     None => options.clone(),
-                    Some(x) => OptimiseOptions {
-                        method: Method::NelderMead,
-                        start: Some(x.to_vec()),
-                        max_evals: 48,
-                        ..options.clone()
-                    },
+                    Some(x) => local_round(&options, x, local_evals),
                 };
                 let outcome = optimise(&evaluator, &bounds, &round)?;
                 evaluated += outcome.evaluations * cases.len();
@@ -163,28 +223,27 @@ mod tests {
                 })
             },
             |found| {
-                let (objective, case) = worst(found.x[0], &scenarios());
+                let (objective, case) = worst(f, &found.x, &scenarios());
                 Ok(Verified {
                     objective,
                     feasible: true,
                     deciding: vec![case],
-                    record: found.x[0],
+                    record: found.x.clone(),
                 })
             },
         )
         .unwrap();
-        // The full robust optimum by a dense scan of the design, 1e-4 apart.
-        let full: Vec<usize> = scenarios();
-        let (x_best, f_best) = (0..=10_000)
-            .map(|i| {
-                let x = i as f64 / 10_000.0;
-                (x, worst(x, &full).0)
-            })
-            .fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
-        let x = generated.best.record;
+        (generated, evaluated)
+    }
+
+    #[test]
+    fn scenario_generation_converges_to_the_full_robust_optimum_and_stops() {
+        let (generated, evaluated) = generated(response, 1, 120, 48);
+        let (x_best, f_best) = dense(response, 1, 10_000);
+        let x = generated.best.record[0];
         eprintln!(
             "{} rounds, cases {:?}, {evaluated} scenario evaluations: {} at x {x}; dense {f_best} \
-             at {x_best}",
+             at {x_best:?}",
             generated.rounds, generated.cases, generated.best.objective
         );
         // Measured: 3 rounds, cases [0, 200, 42, 46], 576 scenario evaluations; worst
@@ -194,13 +253,36 @@ mod tests {
         assert!(generated.rounds <= 4, "{} rounds", generated.rounds);
         assert!(
             (generated.best.objective - f_best).abs() <= 1e-5 * f_best.abs(),
-            "found {} at x {x}, dense {f_best} at {x_best}",
+            "found {} at x {x}, dense {f_best} at {x_best:?}",
             generated.best.objective
         );
-        assert!((x - x_best).abs() < 1e-4, "x {x} vs {x_best}");
+        assert!((x - x_best[0]).abs() < 1e-4, "x {x} vs {x_best:?}");
         // Far fewer scenario evaluations than the full evaluation of every design (120
         // designs x 201 scenarios).
         assert!(generated.cases.len() <= 6, "{:?}", generated.cases);
         assert!(evaluated < 120 * 201 / 10, "{evaluated} evaluations");
+    }
+
+    /// Two competing worst cases that move with the design, the bundled budget's shape (60
+    /// designs, then 24 a round): the later rounds' smaller simplex keeps them near the designs
+    /// the active set was found at. Measured: 6 rounds, ending at 0.48710, 0.24 % above the
+    /// dense optimum 0.48594; with the configured simplex (`LOCAL_STEP_FRACTION` 1) 7 rounds,
+    /// ending at 0.48602.
+    #[test]
+    fn later_rounds_near_the_last_best_follow_competing_worst_cases_in_fewer_rounds() {
+        let (generated, evaluated) = generated(competing, 2, 60, 24);
+        let (x_best, f_best) = dense(competing, 2, 200);
+        eprintln!(
+            "{} rounds, cases {:?}, {evaluated} scenario evaluations: {} at {:?}; dense {f_best} \
+             at {x_best:?}",
+            generated.rounds, generated.cases, generated.best.objective, generated.best.record
+        );
+        assert!(generated.converged, "{generated:?}");
+        assert!(generated.rounds <= 6, "{} rounds", generated.rounds);
+        assert!(
+            generated.best.objective <= f_best * 1.003,
+            "found {}, dense {f_best} at {x_best:?}",
+            generated.best.objective
+        );
     }
 }

@@ -31,7 +31,10 @@ use serde::{Deserialize, Serialize};
 
 pub use evaluation::Evaluation;
 pub use evaluator::{Evaluator, Incumbent, Progress, DEFAULT_PENALTY};
-pub use generation::{generate, Generated, RoundBest, Verified, ACTIVE_SET_TOLERANCE, MAX_ROUNDS};
+pub use generation::{
+    generate, local_round, Generated, RoundBest, Verified, ACTIVE_SET_TOLERANCE,
+    LOCAL_STEP_FRACTION, MAX_ROUNDS,
+};
 
 use crate::{Error, Result};
 

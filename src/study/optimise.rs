@@ -14,7 +14,7 @@ use super::uncertainty::reliability::Reliability;
 use super::Study;
 use crate::hash::content_hash;
 use crate::objective::ObjectiveValue;
-use crate::optimise::{generate, RoundBest, Verified};
+use crate::optimise::{generate, local_round, RoundBest, Verified};
 use crate::optimise::{
     optimise, Bounds, Evaluation, Evaluator, Incumbent, Method, OptimiseOptions,
 };
@@ -438,7 +438,8 @@ fn summary(
 /// optimiser runs against an active set of cases (box point, listed scenario, range point),
 /// first every box point at the ranges' ends; its best design is verified over the full
 /// robust evaluation, whose deciding cases join the set, and later rounds run Nelder-Mead
-/// from the last best with the local share of the budget. The answer is always a fully
+/// from the last best with the local share of the budget and a smaller simplex
+/// ([`local_round`]). The answer is always a fully
 /// verified design. Each round has its own log, named by the study and its active set, so an
 /// interrupted run replays every finished round and resumes.
 fn optimize_robust(
@@ -490,12 +491,7 @@ fn optimize_robust(
             };
             let round_options = match start {
                 None => unit_options.clone(),
-                Some(x) => OptimiseOptions {
-                    method: Method::NelderMead,
-                    start: Some(x.to_vec()),
-                    max_evals: local_budget(options),
-                    ..unit_options.clone()
-                },
+                Some(x) => local_round(unit_options, x, local_budget(options)),
             };
             // A design proven worse than the round's best so far by one drop is not run
             // further: the round's best, which the verification takes, is exact.
