@@ -168,6 +168,42 @@ def initial_state(problem):
 
 
 @njit(cache=True)
+def two_product(a, b):
+    """`a b` and its rounding error, exactly (Dekker's product, without FMA)."""
+    p = a * b
+    t = 134217729.0 * a
+    a_hi = t - (t - a)
+    a_lo = a - a_hi
+    t = 134217729.0 * b
+    b_hi = t - (t - b)
+    b_lo = b - b_hi
+    return p, ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
+
+
+@njit(cache=True)
+def cube_excess(c, x):
+    """`c^3 - x` to about twice double precision, for `c^3` within a few ulps of `x`."""
+    square, square_error = two_product(c, c)
+    cube, cube_error = two_product(square, c)
+    return (cube - x) + (cube_error + square_error * c)
+
+
+@njit(cache=True)
+def cbrt(x):
+    """The correctly rounded cube root of a positive `x`, as Rust's `f64::cbrt` gives it:
+    `np.cbrt` as numba compiles it misses it by an ulp or two in about half the cases,
+    and that alone parts the two codes' step sequences after some 15 ms of a drop."""
+    c = np.cbrt(x)
+    excess = cube_excess(c, x)
+    while True:
+        neighbour = np.nextafter(c, 0.0 if excess > 0.0 else math.inf)
+        closer = cube_excess(neighbour, x)
+        if abs(closer) >= abs(excess):
+            return c
+        c, excess = neighbour, closer
+
+
+@njit(cache=True)
 def contact_force(k_c, alpha, penetration, rate):
     """Eqs. 10 and 12: `K_c delta^(10/9) (1 + 1.5 alpha delta')`, never pulling."""
     if penetration <= 0.0:
@@ -225,7 +261,7 @@ def rhs(y, p, sin_psi, cos_psi, dy):
     omega_b = y[15]
     product = p[NU0] * abs(omega_b) * 30.0 / math.pi
     if product >= VISCOUS_FLOOR_PRODUCT:
-        cb = np.cbrt(product)
+        cb = cbrt(product)
         viscous = p[VISCOUS] * cb * cb
     else:
         viscous = p[VISCOUS] * 160.0
