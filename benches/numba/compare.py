@@ -14,6 +14,7 @@ as its guard's re-runs scale them.
 
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -42,20 +43,21 @@ def overrides(k_f, c_f, rpm):
             "rotor.speed_rpm": rpm}
 
 
-def rotordrop(k_f, c_f, rpm, factor):
+def rotordrop(k_f, c_f, rpm, factor, duration=None):
     """One `rotordrop simulate --json` run: its JSON and the process's CPU time (s)."""
     sim = load_problem(PROBLEM)["simulation"]
     args = [BINARY, "simulate", PROBLEM, "--json", "-j", "1",
             "--set", "simulation.accuracy_guard=\"off\""]
+    if duration is not None:
+        args += ["--duration", repr(duration)]
     for key, value in overrides(k_f, c_f, rpm).items():
         args += ["--set", f"{key}={value!r}"]
     for key in SCALED_KEYS:
         args += ["--set", f"simulation.{key}={sim[key] * factor!r}"]
-    before = os.times()
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
-    after = os.times()
-    cpu = (after.children_user - before.children_user) + (after.children_system -
-                                                           before.children_system)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return json.loads(out), cpu
 
 
@@ -88,43 +90,49 @@ def agree(factor=0.01):
     print(f"\nlargest relative difference: {worst:.1e}")
 
 
-def numba_cpu(drop, factor, repeats):
-    """Median CPU time (s) of one numba drop over `repeats`, after the JIT's warm-up."""
-    drop.run(factor)
-    times = []
-    for _ in range(repeats):
-        start = time.process_time()
-        drop.run(factor)
-        times.append(time.process_time() - start)
-    return statistics.median(times)
-
-
-def work(k_f=1.0e6, c_f=2000.0, rpm=20000.0, repeats=21):
-    """Peak error against a converged reference, counters and CPU time per drop, both codes."""
+def work(k_f=1.0e6, c_f=2000.0, rpm=20000.0, repeats=41):
+    """Peak error against a converged reference, counters and time per drop of both codes,
+    the drops run in turn (rotordrop, numba, numba with the midpoint evaluation, ...) so that
+    the machine's load weighs on all alike."""
     reference, _ = rotordrop(k_f, c_f, rpm, REFERENCE_FACTOR)
     f_ref = reference["peak_contact_force_n"]
     drop = numba_drop(k_f, c_f, rpm)
     ours_ref = drop.run(REFERENCE_FACTOR)["peak_contact_force_n"]
+    # rotordrop's process CPU less that of a drop of 0.1 ms (5 steps): the drop's own.
+    start_cpu = statistics.median(rotordrop(k_f, c_f, rpm, 1.0, 1e-4)[1] for _ in range(repeats))
     print(f"K_f {k_f:g}, C_f {c_f:g}, {rpm:g} rpm; reference (x {REFERENCE_FACTOR:g}): "
-          f"rotordrop {f_ref:.6f} N, numba {ours_ref:.6f} N; load: {os.getloadavg()}\n")
+          f"rotordrop {f_ref:.6f} N, numba {ours_ref:.6f} N; {repeats} drops each in turn; "
+          f"rotordrop's process without the drop: {start_cpu * 1e3:.1f} ms CPU; "
+          f"load average before: {os.getloadavg()[0]:.2f}\n")
     print("| tolerance x | code | peak error | accepted / rejected | RHS evaluations | "
-          "integration (ms) | process CPU (ms) |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+          "integration wall (ms), median | min | numba's wall / rotordrop's (median of the "
+          "turns) | CPU per drop (ms), median | numba's CPU / rotordrop's |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for factor in FACTORS:
-        runs = [rotordrop(k_f, c_f, rpm, factor) for _ in range(repeats)]
-        rust = runs[0][0]
-        wall = statistics.median(r["wall_time_s"] for r, _ in runs)
-        cpu = statistics.median(c for _, c in runs)
-        ours = drop.run(factor)
-        ours_cpu = numba_cpu(drop, factor, repeats)
-        for code, r, integration, process in (("rotordrop", rust, wall, cpu),
-                                              ("numba", ours, ours_cpu, None)):
-            process_ms = f"{process * 1e3:.1f}" if process is not None else ""
+        drop.run(factor)
+        drop.run(factor, midpoint=True)
+        rows = {"rotordrop": [], "numba": [], "numba + midpoint": []}
+        for _ in range(repeats):
+            rust, cpu = rotordrop(k_f, c_f, rpm, factor)
+            rows["rotordrop"].append((rust, rust["wall_time_s"], cpu))
+            for code, midpoint in (("numba", False), ("numba + midpoint", True)):
+                start = time.process_time()
+                ours = drop.run(factor, midpoint=midpoint)
+                rows[code].append((ours, ours["wall_time_s"], time.process_time() - start))
+        rows["rotordrop"] = [(r, w, c - start_cpu) for r, w, c in rows["rotordrop"]]
+        rust_walls = [w for _, w, _ in rows["rotordrop"]]
+        rust_cpu = statistics.median(c for _, _, c in rows["rotordrop"])
+        for code, runs in rows.items():
+            r = runs[0][0]
+            walls = [w for _, w, _ in runs]
+            ratio = statistics.median(w / rw for w, rw in zip(walls, rust_walls))
+            cpu = statistics.median(c for _, _, c in runs)
             print(f"| {factor:g} | {code} | "
                   f"{relative(r['peak_contact_force_n'], f_ref):.2e} | "
                   f"{r['steps_accepted']} / {r['steps_rejected']} | {r['rhs_evaluations']} | "
-                  f"{integration * 1e3:.1f} | {process_ms} |")
-        print(f"| {factor:g} | numba / rotordrop | | | | {ours_cpu / wall:.2f} | |")
+                  f"{statistics.median(walls) * 1e3:.1f} | {min(walls) * 1e3:.1f} | "
+                  f"{ratio:.2f} | {cpu * 1e3:.1f} | {cpu / rust_cpu:.2f} |")
+    print(f"\nload average after: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -19,6 +19,7 @@ sleeve gap.
 
 import cmath
 import math
+import time
 import tomllib
 
 import numpy as np
@@ -64,7 +65,7 @@ VISCOUS_FLOOR_PRODUCT = 2000.0
 
 # Entries of the result vector of `integrate`.
 (R_PEAK, R_PEAK_TIME, R_FIRST_IMPACT_PEAK, R_MAX_ROTOR_RADIUS, R_MAX_BUFFER_PENETRATION,
- R_ACCEPTED, R_REJECTED, R_RHS, R_STATUS, R_END_TIME) = range(10)
+ R_ACCEPTED, R_REJECTED, R_RHS, R_STATUS, R_END_TIME, R_IMPULSE) = range(11)
 STATUS = {0: "ok", 1: "step budget", 2: "step collapsed", 3: "non-finite", 4: "diverged"}
 
 
@@ -383,11 +384,14 @@ def locate_peak(prev, prev_t0, t_mid, here, here_t1, p, sin_psi, cos_psi, y, dy)
 
 @njit(cache=True)
 def integrate(y0, p, sin_psi, cos_psi, rtol, atol, h_initial, h_max, h_min, max_steps, t_end,
-              weight, first_impact_window, diverged_race, diverged_buffer):
+              weight, first_impact_window, diverged_race, diverged_buffer, midpoint):
     """DOPRI5 with PI step control over the drop (src/integrator/mod.rs `integrate`), the
     race-force peaks located between step ends (src/simulation.rs `PeakFinder`) for the
-    metrics of src/metrics/accumulator.rs. Returns the result vector (`R_*` entries)."""
-    out = np.zeros(10)
+    metrics of src/metrics/accumulator.rs. With `midpoint`, also the forces at every accepted
+    step's midpoint, the evaluation rotordrop's energy account spends there, here for the
+    race force's impulse. Returns the result vector (`R_*` entries)."""
+    out = np.zeros(11)
+    impulse = 0.0
     k = np.zeros((7, N))
     y = y0.copy()
     y_new = np.zeros(N)
@@ -490,6 +494,10 @@ def integrate(y0, p, sin_psi, cos_psi, rtol, atol, h_initial, h_max, h_min, max_
                 dense[4, m] = r5
             t_new = t_end if last else t + h
             accepted += 1
+            if midpoint:
+                interpolate(dense, t, t_new, 0.5 * (t + t_new), scratch_y)
+                impulse += rhs(scratch_y, p, sin_psi, cos_psi, scratch_dy)[0] * (t_new - t)
+                rhs_count += 1
 
             # A step end where F_n rose and now falls brackets a peak (src/simulation.rs).
             in_first_impact = first_full_load >= 0.0 and t <= first_full_load + first_impact_window
@@ -548,6 +556,7 @@ def integrate(y0, p, sin_psi, cos_psi, rtol, atol, h_initial, h_max, h_min, max_
     out[R_RHS] = rhs_count
     out[R_STATUS] = status
     out[R_END_TIME] = t
+    out[R_IMPULSE] = impulse
     return out
 
 
@@ -587,19 +596,22 @@ class Drop:
         self.diverged = (DIVERGED_CLEARANCES * sleeve["race_clearance_m"],
                          DIVERGED_CLEARANCES * buffer["rotor_clearance_m"])
 
-    def run(self, scale=1.0):
+    def run(self, scale=1.0, midpoint=False):
         """The drop with every tolerance and the step floor times `scale`, as rotordrop's
-        `Simulation::scaled`: a dict of its figures and counters."""
+        `Simulation::scaled`: a dict of its figures and counters, and the wall time (s) of
+        the integration. `midpoint` adds the energy account's force evaluation per step."""
         sim = self.sim
         atol = np.empty(N)
         atol[0:6] = sim["atol_position_m"] * scale
         atol[6:8] = sim["atol_angle_rad"] * scale
         atol[8:14] = sim["atol_velocity_m_per_s"] * scale
         atol[14:16] = sim["atol_spin_rad_per_s"] * scale
+        started = time.perf_counter()
         out = integrate(self.y0, self.params, self.sin_psi, self.cos_psi, sim["rtol"] * scale,
                         atol, min(sim["max_step_s"], 1e-7), sim["max_step_s"],
                         sim["min_step_s"] * scale, sim["max_steps"], sim["duration_s"],
-                        self.weight, self.first_impact_window, *self.diverged)
+                        self.weight, self.first_impact_window, *self.diverged, midpoint)
+        wall = time.perf_counter() - started
         return {
             "peak_contact_force_n": out[R_PEAK],
             "peak_contact_force_time_s": out[R_PEAK_TIME],
@@ -611,4 +623,6 @@ class Drop:
             "rhs_evaluations": int(out[R_RHS]),
             "status": STATUS[int(out[R_STATUS])],
             "end_time_s": out[R_END_TIME],
+            "race_impulse_n_s": out[R_IMPULSE],
+            "wall_time_s": wall,
         }
