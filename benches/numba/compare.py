@@ -2,7 +2,7 @@
 work and time each takes for it (docs/accuracy.md, "A compiled reference: numba").
 
     python3 benches/numba/compare.py agree     # figures at 100x tighter tolerances, both codes
-    python3 benches/numba/compare.py work      # work-precision and time per drop, 20000 and 30000 rpm
+    python3 benches/numba/compare.py work      # work-precision and time, 20000 and 30000 rpm
     python3 benches/numba/compare.py           # both
 
 Run from the repository root after `cargo build --release`, with numba and numpy installed

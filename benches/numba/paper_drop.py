@@ -32,8 +32,7 @@ N = 16
  WINDOW, K_TOTAL, BALL_CLEARANCE, F_L_D_M, VISCOUS, NU0, SIGN_SPEED, BRAKE) = range(26)
 N_PARAMS = 26
 
-# Dormand-Prince 5(4) (src/integrator/tableau.rs).
-C_STAGE = np.array([0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0])
+# Dormand-Prince 5(4) (src/integrator/tableau.rs); the drop is autonomous, so no stage times.
 A = np.array([
     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -136,7 +135,8 @@ def cdiv(a, b):
 def initial_state(problem):
     """The drop's initial state: the levitated synchronous steady state of eq. 1 at the drop
     instant (src/model/levitated.rs, src/simulation.rs `initial_state`)."""
-    rotor, sleeve, buffer, amb = problem["rotor"], problem["sleeve"], problem["buffer"], problem["amb"]
+    rotor, sleeve = problem["rotor"], problem["sleeve"]
+    buffer, amb = problem["buffer"], problem["amb"]
     g = problem["model"]["gravity_m_per_s2"]
     m_r, m_s = rotor["mass_kg"], sleeve["mass_kg"]
     k_mb, c_mb = amb["stiffness_n_per_m"], amb["damping_n_s_per_m"]
@@ -612,6 +612,9 @@ class Drop:
                         sim["min_step_s"] * scale, sim["max_steps"], sim["duration_s"],
                         self.weight, self.first_impact_window, *self.diverged, midpoint)
         wall = time.perf_counter() - started
+        if out[R_STATUS] != 0:
+            raise RuntimeError(f"the drop stopped at {out[R_END_TIME]} s: "
+                               f"{STATUS[int(out[R_STATUS])]}")
         return {
             "peak_contact_force_n": out[R_PEAK],
             "peak_contact_force_time_s": out[R_PEAK_TIME],
@@ -621,7 +624,6 @@ class Drop:
             "steps_accepted": int(out[R_ACCEPTED]),
             "steps_rejected": int(out[R_REJECTED]),
             "rhs_evaluations": int(out[R_RHS]),
-            "status": STATUS[int(out[R_STATUS])],
             "end_time_s": out[R_END_TIME],
             "race_impulse_n_s": out[R_IMPULSE],
             "wall_time_s": wall,
