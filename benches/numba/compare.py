@@ -29,7 +29,9 @@ PROBLEM = "problems/paper.toml"
 BINARY = "target/release/rotordrop"
 FIGURES = ["peak_contact_force_n", "peak_contact_force_time_s", "max_rotor_radius_m",
            "min_rotor_sleeve_gap_m"]
-DESIGNS = [(1.0e6, 2000.0), (9.1e5, 720.0), (3.0e6, 5000.0)]
+# The bundled design, two others rolling on the race, and one bouncing with rotor - sleeve
+# collisions (the buffer's contact law at work).
+DESIGNS = [(1.0e6, 2000.0), (9.1e5, 720.0), (3.0e6, 5000.0), (2.0e5, 500.0)]
 SPEEDS = [20000.0, 30000.0]
 SCALED_KEYS = ["rtol", "atol_position_m", "atol_angle_rad", "atol_velocity_m_per_s",
                "atol_spin_rad_per_s", "min_step_s"]
