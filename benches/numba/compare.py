@@ -3,6 +3,7 @@ work and time each takes for it (docs/accuracy.md, "A compiled reference: numba"
 
     python3 benches/numba/compare.py agree     # figures at 100x tighter tolerances, both codes
     python3 benches/numba/compare.py work      # work-precision and time, 20000 and 30000 rpm
+    python3 benches/numba/compare.py instructions   # instructions per drop, under valgrind
     python3 benches/numba/compare.py           # both
 
 Run from the repository root after `cargo build --release`, with numba and numpy installed
@@ -15,9 +16,11 @@ as its guard's re-runs scale them.
 import json
 import os
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
@@ -45,8 +48,8 @@ def overrides(k_f, c_f, rpm):
             "rotor.speed_rpm": rpm}
 
 
-def rotordrop(k_f, c_f, rpm, factor, duration=None):
-    """One `rotordrop simulate --json` run: its JSON and the process's CPU time (s)."""
+def simulate_args(k_f, c_f, rpm, factor, duration=None):
+    """The `rotordrop simulate --json` command of one drop, tolerances times `factor`."""
     sim = load_problem(PROBLEM)["simulation"]
     args = [BINARY, "simulate", PROBLEM, "--json", "-j", "1",
             "--set", "simulation.accuracy_guard=\"off\""]
@@ -56,6 +59,12 @@ def rotordrop(k_f, c_f, rpm, factor, duration=None):
         args += ["--set", f"{key}={value!r}"]
     for key in SCALED_KEYS:
         args += ["--set", f"simulation.{key}={sim[key] * factor!r}"]
+    return args
+
+
+def rotordrop(k_f, c_f, rpm, factor, duration=None):
+    """One `rotordrop simulate --json` run: its JSON and the process's CPU time (s)."""
+    args = simulate_args(k_f, c_f, rpm, factor, duration)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -137,6 +146,72 @@ def work(k_f=1.0e6, c_f=2000.0, rpm=20000.0, repeats=41):
     print(f"\nload average after: {os.getloadavg()[0]:.2f}")
 
 
+def callgrind_total(path):
+    """The instructions counted in one callgrind output file."""
+    with open(path) as f:
+        return next(int(line.split()[1]) for line in f if line.startswith("summary:"))
+
+
+def numba_instructions(repeats):
+    """Under callgrind (started with instrumentation off): after the JIT's warm-up, `repeats`
+    drops of each factor, with and without the midpoint evaluation, each group's counts
+    dumped to its own file."""
+    drop = numba_drop(1.0e6, 2000.0, 20000.0)
+    configs = [(f, m) for f in FACTORS for m in (False, True)]
+    for factor, midpoint in configs:
+        drop.run(factor, midpoint=midpoint)
+    pid = str(os.getpid())
+    for args in (["-i", "on"], ["-z"]):
+        subprocess.run(["callgrind_control", *args, pid], check=True, capture_output=True)
+    for factor, midpoint in configs:
+        for _ in range(repeats):
+            drop.run(factor, midpoint=midpoint)
+        # The dump's name begins with a letter: callgrind_control takes one that begins with
+        # a digit for a process id.
+        subprocess.run(["callgrind_control", "-d", f"x{factor!r}_{int(midpoint)}", pid],
+                       check=True, capture_output=True)
+
+
+def instructions(repeats=3):
+    """Instructions per drop of both codes (callgrind: exact counts, whatever the load):
+    rotordrop's process less that of a 0.1 ms drop, numba's integration alone."""
+    out_dir = tempfile.mkdtemp(prefix="rotordrop-callgrind-")
+
+    def rust(factor, duration=None):
+        path = os.path.join(out_dir, f"rotordrop.{factor!r}.{duration!r}")
+        subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={path}",
+                        *simulate_args(1.0e6, 2000.0, 20000.0, factor, duration)],
+                       check=True, capture_output=True)
+        return callgrind_total(path)
+
+    start = rust(1.0, 1e-4)
+    rust_counts = {factor: rust(factor) - start for factor in FACTORS}
+    numba_out = os.path.join(out_dir, "numba.%p")
+    subprocess.run(["valgrind", "--tool=callgrind", "--instr-atstart=no",
+                    f"--callgrind-out-file={numba_out}", sys.executable,
+                    os.path.abspath(__file__), "numba-instructions", str(repeats)],
+                   check=True, capture_output=True)
+    counts = {}
+    for name in os.listdir(out_dir):
+        if name.startswith("numba."):
+            with open(os.path.join(out_dir, name)) as f:
+                trigger = next(line for line in f if line.startswith("desc: Trigger"))
+            if "dump " in trigger:
+                factor, midpoint = trigger.split("dump x")[1].strip().split("_")
+                counts[(float(factor), midpoint == "1")] = (
+                    callgrind_total(os.path.join(out_dir, name)) / repeats)
+    shutil.rmtree(out_dir)
+    print("K_f 1e6, C_f 2000, 20000 rpm; instructions per drop (callgrind); rotordrop's "
+          f"process less that of a 0.1 ms drop ({start / 1e6:.1f} M)\n")
+    print("| tolerance x | rotordrop | numba | numba + midpoint | numba / rotordrop | "
+          "numba + midpoint / rotordrop |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for factor in FACTORS:
+        r, n, m = rust_counts[factor], counts[(factor, False)], counts[(factor, True)]
+        print(f"| {factor:g} | {r / 1e6:.1f} M | {n / 1e6:.1f} M | {m / 1e6:.1f} M | "
+              f"{n / r:.3f} | {m / r:.3f} |")
+
+
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "both"
     if what in ("agree", "both"):
@@ -146,3 +221,7 @@ if __name__ == "__main__":
         for rpm in SPEEDS:
             work(rpm=rpm)
             print()
+    if what == "instructions":
+        instructions()
+    if what == "numba-instructions":
+        numba_instructions(int(sys.argv[2]))
