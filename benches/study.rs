@@ -25,14 +25,6 @@ fn paper_study() -> Study {
     Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap()
 }
 
-/// The recommendation of `problems/paper.toml` (docs/robustness.md).
-fn recommended() -> Vec<(String, f64)> {
-    vec![
-        ("buffer.stiffness_n_per_m".to_string(), 9.12e5),
-        ("buffer.damping_n_s_per_m".to_string(), 734.0),
-    ]
-}
-
 fn study_benches(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
     let mut study = paper_study();
@@ -79,11 +71,13 @@ fn study_benches(c: &mut Criterion) {
         rayon::current_num_threads(),
     );
 
+    // The design just recommended, so that the bench times what a verification costs today.
+    let recommended: Vec<(String, f64)> = report.best.into_iter().collect();
     c.bench_function("robust_evaluation_of_the_recommendation", |b| {
         b.iter_batched(
             paper_study,
             |study| {
-                let evaluation = study.evaluate(&recommended());
+                let evaluation = study.evaluate(&recommended);
                 (study, evaluation)
             },
             BatchSize::PerIteration,
