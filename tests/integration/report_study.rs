@@ -1,4 +1,4 @@
-//! The design report built from a real study: every figure the issue asks for, numbers that
+//! The design report built from a real study: every figure the report promises, numbers that
 //! come from the results files, reuse of those files, and a page Chromium draws cleanly.
 
 use crate::common;

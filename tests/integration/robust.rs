@@ -13,7 +13,8 @@ use rotordrop::study::{DesignEvaluation, Study};
 const KF: &str = "buffer.stiffness_n_per_m";
 const CF: &str = "buffer.damping_n_s_per_m";
 
-/// The design of the issue that loses its collision margin between the paper's two speeds.
+/// The design docs/robustness.md measures: it loses its collision margin between the paper's
+/// two speeds.
 fn knife_edge() -> Vec<(String, f64)> {
     vec![(KF.to_string(), 5.1e5), (CF.to_string(), 1118.0)]
 }
@@ -26,7 +27,7 @@ fn design(tolerance: &str) -> String {
     )
 }
 
-/// No margin asked beyond the physical limits: the issue's design then holds everywhere, so
+/// No margin asked beyond the physical limits: that design then holds everywhere, so
 /// its evaluation is carried through the refinement (an infeasible design stops before it).
 const FEASIBLE: &str = "[objective]\nrequired_margin = 0.0\n";
 
@@ -71,7 +72,7 @@ fn dense(study: &Study, design: &[(String, f64)], n: usize) -> (f64, f64) {
     (peak, margin)
 }
 
-/// Checks that the worst peak force and collision margin of the issue's design over the one
+/// Checks that the worst peak force and collision margin of that design over the one
 /// range of the study `body` makes lie within 1 % of a 201-point dense scan of that range (a
 /// margin may also come out below it), in fewer drops than the scan.
 fn assert_within_a_percent_of_a_dense_scan(body: &str, what: &str) {
@@ -95,7 +96,7 @@ fn assert_within_a_percent_of_a_dense_scan(body: &str, what: &str) {
     );
 }
 
-/// The issue's requirement: the worst over 10000-30000 rpm lies within 1 % of a 201-point
+/// What a robust evaluation must find: the worst over 10000-30000 rpm lies within 1 % of a 201-point
 /// dense scan (every 100 rpm), for the peak force and for the collision margin. Measured:
 /// 444.11 N against 444.00 N, margin 0.0908 against 0.0905, in 25 drops.
 #[test]
@@ -107,7 +108,7 @@ fn the_worst_over_the_speed_range_is_within_a_percent_of_a_dense_scan() {
     assert_within_a_percent_of_a_dense_scan(&body, "speed range");
 }
 
-/// The same over the drop phase, a periodic range, at 27000 rpm where the issue's design is
+/// The same over the drop phase, a periodic range, at 27000 rpm where that design is
 /// worst. Measured: 441.5 N against 443.7 N, margin 0.0961 against 0.0958, in 14 drops.
 #[test]
 fn the_worst_over_the_drop_phase_is_within_a_percent_of_a_dense_scan() {
@@ -118,7 +119,7 @@ fn the_worst_over_the_drop_phase_is_within_a_percent_of_a_dense_scan() {
     assert_within_a_percent_of_a_dense_scan(&body, "phase range");
 }
 
-/// The issue's soft corner: K_f 5.1e5, C_f 1118 keeps clear of the sleeve at 27000 rpm built
+/// The soft corner: K_f 5.1e5, C_f 1118 keeps clear of the sleeve at 27000 rpm built
 /// exactly, but built 20 % soft on both it hits the sleeve. The box is infeasible, and the
 /// collision that decides it is at that corner.
 #[test]

@@ -488,8 +488,8 @@ fn drop_phase_can_be_a_scenario() {
     assert_ne!(peaks[0], peaks[1], "the drop phase changes the drop");
 }
 
-/// The requirement: the optimiser, with the paper's own options, matches or beats the
-/// best feasible point of the paper's own 13 x 9 sweep grid (worst case over both speeds).
+/// What the optimiser must do: with the paper's own options, it matches or beats the best
+/// feasible point of the paper's own 13 x 9 sweep grid (worst case over both speeds).
 #[test]
 fn paper_optimisation_beats_the_best_feasible_grid_point() {
     let dir = tempfile::tempdir().unwrap();

@@ -76,7 +76,7 @@ fn severity(class: &Value) -> usize {
 #[test]
 fn symmetric_rotor_carries_half_the_planar_peak_force_on_each_bearing_with_its_whirl() {
     // Measured (two-plane vs planar / 2): -7.44e-5 at 20000 rpm, +2.29e-5 at 30000 rpm, both
-    // drops rocking at the bottom; bearings A and B agree to 4e-15. The issue asks 0.5 %; the
+    // drops rocking at the bottom; bearings A and B agree to 4e-15. The requirement is 0.5 %; the
     // bound, tighter, is 4 times the larger measured error.
     for rpm in ["20000", "30000"] {
         let speed = format!("rotor.speed_rpm={rpm}");

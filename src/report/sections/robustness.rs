@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::objective::constraint_in_words;
 use crate::problem::label;
 use crate::report::figures::draw::format_number;
 use crate::report::figures::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
@@ -192,7 +193,7 @@ fn speed_figure(study: &Study, curves: &[SpeedCurve]) -> Result<Figure> {
             y: vec![study.objective.required_margin; curves[0].speeds_rpm.len()],
         });
         panels.push(TimePanel {
-            y_label: format!("{} margin", name.replace('_', " ")),
+            y_label: format!("{} margin", constraint_in_words(name)),
             series,
         });
     }
