@@ -190,17 +190,17 @@ mod tests {
     }
 
     /// Scenario generation of `f` over `dim` design variables from the scenarios' ends: the
-    /// first round global-local with `max_evals`, the later ones [`local_round`] with
-    /// `local_evals`. Returns what it found and the scenario evaluations it spent.
+    /// first round global-local with `max_evals` and `seed`, the later ones [`local_round`]
+    /// with `local_evals`. Returns what it found and the scenario evaluations it spent.
     fn generated(
         f: fn(&[f64], f64) -> f64,
-        dim: usize,
+        (dim, seed): (usize, u64),
         max_evals: usize,
         local_evals: usize,
     ) -> (Generated<usize, Vec<f64>>, usize) {
         let options = OptimiseOptions {
             method: Method::GlobalThenLocal,
-            seed: if dim == 1 { 3 } else { 1 },
+            seed,
             max_evals,
             ..OptimiseOptions::default()
         };
@@ -238,7 +238,7 @@ mod tests {
 
     #[test]
     fn scenario_generation_converges_to_the_full_robust_optimum_and_stops() {
-        let (generated, evaluated) = generated(response, 1, 120, 48);
+        let (generated, evaluated) = generated(response, (1, 3), 120, 48);
         let (x_best, f_best) = dense(response, 1, 10_000);
         let x = generated.best.record[0];
         eprintln!(
@@ -270,7 +270,7 @@ mod tests {
     /// ending at 0.48602.
     #[test]
     fn later_rounds_near_the_last_best_follow_competing_worst_cases_in_fewer_rounds() {
-        let (generated, evaluated) = generated(competing, 2, 60, 24);
+        let (generated, evaluated) = generated(competing, (2, 1), 60, 24);
         let (x_best, f_best) = dense(competing, 2, 200);
         eprintln!(
             "{} rounds, cases {:?}, {evaluated} scenario evaluations: {} at {:?}; dense {f_best} \
