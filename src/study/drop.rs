@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use super::command::{refuse_unread_overrides, Command};
+use super::setup::create_parent;
 use crate::measure::{check_levitation, simulate};
 use crate::metrics::Metrics;
 use crate::problem::{Problem, ProblemDoc};
@@ -25,8 +26,11 @@ pub fn single_drop(doc: &ProblemDoc, trace: Option<&Path>) -> Result<SingleDrop>
     let problem = doc.resolve()?;
     doc.refuse_idle_overrides(&problem)?;
     check_levitation(&problem, doc)?;
-    // Before the drop, so that a trace that may not be written is refused at once.
-    let trace = trace.map(begin_trace).transpose()?;
+    // Before the drop, so that a trace that may not be written is refused at once; its
+    // directory is made as a results file's is.
+    let trace = trace
+        .map(|path| create_parent(path).and_then(|()| begin_trace(path)))
+        .transpose()?;
     let result = simulate(&problem, trace.is_some())?;
     if let Some(out) = trace {
         let planes: Vec<(&str, &[Sample])> = result

@@ -284,7 +284,8 @@ fn json_output_has_the_contract_keys() {
 #[test]
 fn trace_is_sampled_at_the_output_interval_with_units_in_the_header() {
     let dir = tempfile::tempdir().unwrap();
-    let trace = dir.path().join("trace.csv");
+    // Into directories not made yet, as a results file's are made.
+    let trace = dir.path().join("traces/run 1/trace.csv");
     let out = rotordrop(&[
         "simulate",
         "problems/paper.toml",
