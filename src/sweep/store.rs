@@ -110,14 +110,41 @@ impl TableHeader {
                 self.problem_hash, other.problem_hash
             ));
         }
-        if self.csv_fields() != other.csv_fields() {
+        let (mine, theirs) = (self.csv_fields(), other.csv_fields());
+        if mine != theirs {
             return Some(format!(
-                "columns `{}` of {name} differ from columns `{}` of {other_name}",
-                self.csv_fields().join(","),
-                other.csv_fields().join(",")
+                "the columns of {name} differ from those of {other_name}: {} (a file written by \
+                 another version of rotordrop, or for another problem)",
+                column_difference(&mine, &theirs, name, other_name)
             ));
         }
         None
+    }
+}
+
+/// The columns one header lacks against another, in words: what a reader needs to see in a
+/// header of some 70 columns.
+fn column_difference(mine: &[&str], theirs: &[&str], name: &str, other_name: &str) -> String {
+    let missing: Vec<&str> = theirs
+        .iter()
+        .filter(|c| !mine.contains(c))
+        .copied()
+        .collect();
+    let extra: Vec<&str> = mine
+        .iter()
+        .filter(|c| !theirs.contains(c))
+        .copied()
+        .collect();
+    let list = |cs: &[&str]| format!("`{}`", cs.join("`, `"));
+    match (missing.is_empty(), extra.is_empty()) {
+        (true, true) => format!("the same {} columns in another order", mine.len()),
+        (false, true) => format!("{name} lacks {}", list(&missing)),
+        (true, false) => format!("{name} has {} that {other_name} lacks", list(&extra)),
+        (false, false) => format!(
+            "{name} lacks {} and has {} that {other_name} lacks",
+            list(&missing),
+            list(&extra)
+        ),
     }
 }
 
