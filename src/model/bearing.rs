@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector2;
 
+use super::cube_root::cube_root;
 use super::hertz_stress::RaceContact;
 use crate::problem::{BearingForm, CatcherBearing};
 
@@ -311,7 +312,7 @@ impl Drag {
         let product = self.nu0 * omega_b.abs() * 30.0 / PI;
         let viscous = if product >= VISCOUS_FLOOR_PRODUCT {
             // (nu_0 n)^(2/3) by a cube root: cheaper than powf and as exact.
-            let c = product.cbrt();
+            let c = cube_root(product);
             self.viscous * c * c
         } else {
             // 160e-7 = 1e-7 x 160 (docs/model.md "Catcher bearing"; the paper's 320e-7 already holds n_cb = 2).

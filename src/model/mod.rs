@@ -4,6 +4,7 @@
 pub mod bearing;
 pub mod brake;
 pub mod contact;
+mod cube_root;
 mod drop;
 pub mod energy;
 pub mod fatigue;
