@@ -77,16 +77,22 @@ impl ContactLaw {
         (elastic * (1.0 + 1.5 * self.alpha * penetration_rate)).max(0.0)
     }
 
-    /// Power (W) the contact's damping dissipates: the force beyond its elastic part times
-    /// the penetration rate. Never negative: `1.5 alpha F_el delta'^2` while the force is
-    /// positive, `-F_el delta'` (with `delta' < 0`) where the clamp holds it at zero.
-    pub fn damping_power(&self, gap: &Gap) -> f64 {
+    /// Power (W) the contact's damping dissipates, given `force`, what [`ContactLaw::force`]
+    /// gave for `gap`: the force beyond its elastic part times the penetration rate. Never
+    /// negative: `1.5 alpha F_el delta'^2` while the force is positive, `-F_el delta'` (with
+    /// `delta' < 0`) where the clamp holds it at zero.
+    pub fn damping_power(&self, gap: &Gap, force: f64) -> f64 {
         if gap.penetration <= 0.0 {
             return 0.0;
         }
-        // One power of the penetration for both parts: it is the costly one.
-        let elastic = self.elastic(gap.penetration);
-        (self.damped(elastic, gap.penetration_rate) - elastic) * gap.penetration_rate
+        // The elastic part from the force where it is not clamped: the energy account takes
+        // this power twice a step, and the power of the penetration is the costly part.
+        let elastic = if force > 0.0 {
+            force / (1.0 + 1.5 * self.alpha * gap.penetration_rate)
+        } else {
+            self.elastic(gap.penetration)
+        };
+        (force - elastic) * gap.penetration_rate
     }
 
     /// Elastic energy stored at penetration `delta` (J): the integral of the undamped force.
@@ -135,19 +141,22 @@ mod tests {
         };
         let elastic = 5e8 * 1e-6f64.powf(10.0 / 9.0);
         for rate in [0.5, -0.5] {
-            let p = law.damping_power(&gap(rate));
+            let p = law.damping_power(&gap(rate), law.force(&gap(rate)));
             let expected = 1.5 * 0.08 * elastic * rate * rate;
             assert!((p - expected).abs() < 1e-12 * expected, "{p} vs {expected}");
         }
         // Separating faster than 1 / (1.5 alpha): the force is clamped at zero and the whole
         // elastic force's power is lost.
-        let p = law.damping_power(&gap(-20.0));
+        let p = law.damping_power(&gap(-20.0), law.force(&gap(-20.0)));
         assert!((p - elastic * 20.0).abs() < 1e-12 * p, "{p}");
         assert_eq!(
-            law.damping_power(&Gap {
-                penetration: -1e-6,
-                ..gap(1.0)
-            }),
+            law.damping_power(
+                &Gap {
+                    penetration: -1e-6,
+                    ..gap(1.0)
+                },
+                0.0
+            ),
             0.0
         );
     }

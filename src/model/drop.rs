@@ -247,14 +247,15 @@ impl DropModel {
         let (buffer_damping, buffer_contact, carrier) = match (self.buffer, obs.buffer_gap) {
             (BufferKind::Elastic, Some(gap)) => (
                 self.c_f * (v_r - v_s).norm_squared(),
-                self.contact.damping_power(&gap),
+                self.contact.damping_power(&gap, obs.buffer_contact_force),
                 v_r,
             ),
             _ => (0.0, 0.0, v_s),
         };
         Powers {
             friction: obs.friction_force * full_slip,
-            contact_damping: self.contact.damping_power(&obs.race_gap) + buffer_contact,
+            contact_damping: self.contact.damping_power(&obs.race_gap, obs.race_force)
+                + buffer_contact,
             buffer_damping,
             drag: obs.drag_torque * omega_b,
             support_damping: self.c_b * v_b.norm_squared(),

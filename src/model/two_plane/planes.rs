@@ -416,13 +416,14 @@ impl Planes {
             let (buffer_damping, buffer_contact) = match o.buffer_gap {
                 Some(gap) => (
                     plane.c_f * (v_r - v_s).norm_squared(),
-                    plane.contact.damping_power(&gap),
+                    plane.contact.damping_power(&gap, o.buffer_contact_force),
                 ),
                 None => (0.0, 0.0),
             };
             Powers {
                 friction: o.friction_force * full_slip,
-                contact_damping: plane.contact.damping_power(&o.race_gap) + buffer_contact,
+                contact_damping: plane.contact.damping_power(&o.race_gap, o.race_force)
+                    + buffer_contact,
                 buffer_damping,
                 drag: o.drag_torque * omega_b,
                 support_damping: plane.c_b * v_b.norm_squared(),
