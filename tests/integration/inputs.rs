@@ -659,7 +659,10 @@ fn second_writer_by_another_name_is_refused(
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while !std::fs::read_to_string(&lock).is_ok_and(|t| t.contains("pid")) {
+    // A hard link needs the file itself, which the sweep makes just after its lock.
+    while !std::fs::read_to_string(&lock).is_ok_and(|t| t.contains("pid"))
+        || (link.is_some() && !out.exists())
+    {
         assert!(start.elapsed() < Duration::from_secs(20), "no lock taken");
         std::thread::sleep(Duration::from_millis(2));
     }

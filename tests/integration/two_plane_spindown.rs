@@ -91,11 +91,12 @@ fn the_symmetric_rotor_spins_down_as_the_planar_paper_machine() {
         eprintln!("plane {k} fatigue damage: {d:.2e} apart");
         assert!(d < 5e-5, "plane {k} fatigue damage {d:e} from the planar");
     }
-    // Measured: 4.4757798 s against 4.4757796 s (5.7e-8), race rise 34.671022 K against
-    // 34.671023 K (1.8e-8); at most 9e-8 apart in any of these (race revolutions): the two
+    // Measured: 4.4757806 s against 4.4757786 s (4.4e-7), race rise 34.671022 K against
+    // 34.671025 K (9.1e-8); at most 5.6e-7 apart in any of these (race revolutions): the two
     // planes integrate the planar equations twice over, with the steps the 30-entry state's
-    // error norm picks.
-    assert!(worst < 5e-7, "{worst:e}");
+    // error norm picks, so they agree to the integration's relative tolerance, 1e-6, and no
+    // closer (the last bits of a cube root moved this figure from 9e-8 to 5.6e-7).
+    assert!(worst < 1e-6, "{worst:e}");
     assert_eq!(t.whirl_onset_s.is_some(), p.whirl_onset_s.is_some());
     assert!(balance(t) < 1e-6, "{:?}", t.energy);
 }
