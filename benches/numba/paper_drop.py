@@ -168,40 +168,43 @@ def initial_state(problem):
     return y
 
 
-@njit(cache=True)
-def two_product(a, b):
-    """`a b` and its rounding error, exactly (Dekker's product, without FMA)."""
-    p = a * b
-    t = 134217729.0 * a
-    a_hi = t - (t - a)
-    a_lo = a - a_hi
-    t = 134217729.0 * b
-    b_hi = t - (t - b)
-    b_lo = b - b_hi
-    return p, ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
+# Evans's cube root (src/model/cube_root.rs): the biased exponent's third less the estimate's
+# mean error, in the high word's units, and the inverse cube root's correction polynomial.
+CUBE_ROOT_BIAS = np.uint64(715_094_163)
+P0 = 1.875_951_824_271_77
+P1 = -1.884_979_795_433_771_7
+P2 = 1.621_429_720_105_354_5
+P3 = -0.758_397_934_778_766
+P4 = 0.145_996_192_886_612_45
 
 
 @njit(cache=True)
-def cube_excess(c, x):
-    """`c^3 - x` to about twice double precision, for `c^3` within a few ulps of `x`."""
-    square, square_error = two_product(c, c)
-    cube, cube_error = two_product(square, c)
-    return (cube - x) + (cube_error + square_error * c)
+def to_bits(x):
+    """The bits of the float `x`, as Rust's `f64::to_bits`."""
+    return np.float64(x).view(np.uint64)
 
 
 @njit(cache=True)
-def cbrt(x):
-    """The correctly rounded cube root of a positive `x`, as Rust's `f64::cbrt` gives it:
-    `np.cbrt` as numba compiles it misses it by an ulp or two in about half the cases,
-    and that alone parts the two codes' step sequences after some 15 ms of a drop."""
-    c = np.cbrt(x)
-    excess = cube_excess(c, x)
-    while True:
-        neighbour = np.nextafter(c, 0.0 if excess > 0.0 else math.inf)
-        closer = cube_excess(neighbour, x)
-        if abs(closer) >= abs(excess):
-            return c
-        c, excess = neighbour, closer
+def from_bits(b):
+    """The float of the bits `b`, as Rust's `f64::from_bits`."""
+    return np.uint64(b).view(np.float64)
+
+
+@njit(cache=True)
+def cube_root(x):
+    """`x^(1/3)` within one ulp, operation for operation as rotordrop's `cube_root`: a bit
+    estimate, a polynomial to 23 bits, rounding to 23 bits, one Newton step. Zero, subnormal,
+    infinite and NaN inputs, which rotordrop hands to the library's `cbrt`, take `np.cbrt`
+    here; the drag never passes one (its `nu_0 n` is at least the viscous floor's)."""
+    high = (to_bits(x) >> np.uint64(32)) & np.uint64(0x7FFF_FFFF)
+    if high < np.uint64(0x0010_0000) or high >= np.uint64(0x7FF0_0000):
+        return np.cbrt(x)
+    t = math.copysign(from_bits((high // np.uint64(3) + CUBE_ROOT_BIAS) << np.uint64(32)), x)
+    r = (t * t) * (t / x)
+    t *= (P0 + r * (P1 + r * P2)) + ((r * r) * r) * (P3 + r * P4)
+    t = from_bits((to_bits(t) + np.uint64(0x8000_0000)) & np.uint64(0xFFFF_FFFF_C000_0000))
+    q = x / (t * t)
+    return t + t * ((q - t) / (t + t + q))
 
 
 @njit(cache=True)
@@ -262,7 +265,7 @@ def rhs(y, p, sin_psi, cos_psi, dy):
     omega_b = y[15]
     product = p[NU0] * abs(omega_b) * 30.0 / math.pi
     if product >= VISCOUS_FLOOR_PRODUCT:
-        cb = cbrt(product)
+        cb = cube_root(product)
         viscous = p[VISCOUS] * cb * cb
     else:
         viscous = p[VISCOUS] * 160.0
