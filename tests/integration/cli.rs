@@ -502,6 +502,33 @@ fn results_files_that_cannot_be_used_are_bad_input() {
         &["not a rotordrop sweep results file"],
     );
     assert_eq!(std::fs::read_to_string(&notes).unwrap(), "my notes\n");
+    // A results file of an older version, one column short: the message names that column,
+    // not two headers of some 70 columns, and the file is left as it was.
+    let text = std::fs::read_to_string(&shard).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let at = lines[1]
+        .split(',')
+        .position(|c| c == "rhs_evaluations")
+        .unwrap();
+    for line in &mut lines[1..] {
+        let mut cells: Vec<&str> = line.split(',').collect();
+        cells.remove(at);
+        *line = cells.join(",");
+    }
+    let old = lines.join("\n") + "\n";
+    std::fs::write(&shard, &old).unwrap();
+    let stderr = common::assert_input_failure(
+        &rotordrop(&[
+            "sweep",
+            small.to_str().unwrap(),
+            "--out",
+            shard.to_str().unwrap(),
+        ]),
+        "a results file one column short",
+        &["lacks `rhs_evaluations`", "another version of rotordrop"],
+    );
+    assert!(stderr.len() < 600, "{stderr}");
+    assert_eq!(std::fs::read_to_string(&shard).unwrap(), old);
 }
 
 #[test]
