@@ -79,7 +79,7 @@ fn comparison(study: &Study, r: &Robustness) -> Table {
     );
     for name in r.recommended_robust.value.constraints.keys() {
         row(
-            format!("smallest {name} margin"),
+            format!("smallest {} margin", constraint_in_words(name)),
             cell(&|e| {
                 e.value
                     .constraints
