@@ -82,7 +82,10 @@ def test_a_two_plane_drop_traces_each_plane_and_lists_each_bearing():
     for plane in "ab":
         assert trace[f"{plane}_stick"].dtype == np.bool_
         assert trace[f"{plane}_race_force_n"].shape == trace["t_s"].shape
-    np.testing.assert_allclose(trace["a_race_force_n"], trace["b_race_force_n"], rtol=1e-9, atol=1e-9)
+    # To the trace's 10 digits, or to 2e-9 of the peak where the force is small (as the sleeve
+    # leaves the race the planes' rounding differs in the last bits: measured 4.8e-8 N).
+    atol = 2e-9 * trace["a_race_force_n"].max()
+    np.testing.assert_allclose(trace["a_race_force_n"], trace["b_race_force_n"], rtol=1e-9, atol=atol)
     peaks = [b["peak_contact_force_n"] for b in metrics["bearings"]]
     assert metrics["peak_contact_force_n"] == max(peaks)
     assert peaks[0] == pytest.approx(peaks[1], rel=1e-9)
