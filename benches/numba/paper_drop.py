@@ -208,6 +208,19 @@ def cube_root(x):
 
 
 @njit(cache=True)
+def gap(ix, iy, ivx, ivy, ox, oy, ovx, ovy, clearance):
+    """An inner body at (ix, iy) in an outer one at (ox, oy) (src/model/contact.rs
+    `Gap::between`): the unit normal, the penetration `|d| - clearance` (m) and its rate."""
+    dx, dy = ix - ox, iy - oy
+    dist = math.sqrt(dx * dx + dy * dy)
+    if dist > 1e-300:
+        nx, ny = dx / dist, dy / dist
+    else:
+        nx, ny = 1.0, 0.0
+    return nx, ny, dist - clearance, (ivx - ovx) * nx + (ivy - ovy) * ny
+
+
+@njit(cache=True)
 def contact_force(k_c, alpha, penetration, rate):
     """Eqs. 10 and 12: `K_c delta^(10/9) (1 + 1.5 alpha delta')`, never pulling."""
     if penetration <= 0.0:
@@ -234,14 +247,7 @@ def rhs(y, p, sin_psi, cos_psi, dy):
     force `F_n` (N), the sleeve - race and the rotor - sleeve penetrations (m)."""
     g = p[G]
     # Sleeve - inner race contact, eqs. 10-11.
-    dx, dyy = y[2] - y[4], y[3] - y[5]
-    dist = math.sqrt(dx * dx + dyy * dyy)
-    if dist > 1e-300:
-        nx, ny = dx / dist, dyy / dist
-    else:
-        nx, ny = 1.0, 0.0
-    pen = dist - p[C]
-    rate = (y[10] - y[12]) * nx + (y[11] - y[13]) * ny
+    nx, ny, pen, rate = gap(y[2], y[3], y[10], y[11], y[4], y[5], y[12], y[13], p[C])
     f_n = contact_force(p[K_C], p[ALPHA], pen, rate)
     tx, ty = -ny, nx
 
@@ -281,14 +287,8 @@ def rhs(y, p, sin_psi, cos_psi, dy):
     armx, army = sin_r * arm, -cos_r * arm
 
     # Rotor - sleeve contact (eqs. 12-13) and the buffer's spring and damper.
+    mx, my, b_pen, b_rate = gap(y[0], y[1], y[8], y[9], y[2], y[3], y[10], y[11], p[S])
     ex, ey = y[0] - y[2], y[1] - y[3]
-    e_dist = math.sqrt(ex * ex + ey * ey)
-    if e_dist > 1e-300:
-        mx, my = ex / e_dist, ey / e_dist
-    else:
-        mx, my = 1.0, 0.0
-    b_pen = e_dist - p[S]
-    b_rate = (y[8] - y[10]) * mx + (y[9] - y[11]) * my
     f_nr = contact_force(p[K_C], p[ALPHA], b_pen, b_rate)
     spx = -ex * p[K_F] - (y[8] - y[10]) * p[C_F]
     spy = -ey * p[K_F] - (y[9] - y[11]) * p[C_F]
