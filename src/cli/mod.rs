@@ -209,7 +209,7 @@ pub struct OptimizeArgs {
     /// Evaluation log (JSON Lines); default `results/<problem>-<hash>.evals.jsonl`. An
     /// existing log of the same problem is replayed, so an interrupted run resumes. A robust
     /// study's later rounds of scenario generation log beside it, to `FILE.roundN.jsonl`, and
-    /// its verifications to `FILE.verified.jsonl`.
+    /// its verifications and screens to `FILE.verified.jsonl` and `FILE.screened.jsonl`.
     #[arg(short = 'l', long, value_name = "FILE.jsonl")]
     log: Option<PathBuf>,
     /// Print one JSON object instead of the summary.

@@ -78,12 +78,20 @@ pub struct Generated<C, V> {
 /// [`ACTIVE_SET_TOLERANCE`], when the verification brings no new case, or after
 /// [`MAX_ROUNDS`].
 ///
+/// `screen`, when it returns a result, is a cheaper stand-in for the verification over the
+/// same cases: a round whose screen disagrees with its active set and brings new cases adds
+/// them and goes on without the full verification, which a round spends only once its screen
+/// agrees (or brings nothing new, or in the last round). A screen never decides the answer:
+/// the answer and the stop are always those of a full verification, and a screen that misses
+/// a worst case costs a round, not a wrong answer.
+///
 /// The active set's worst never exceeds the full worst of the same design, and its feasible
 /// set holds the full one: a feasible verified design whose full worst equals its active-set
 /// worst is then the full problem's optimum as far as the search found the active set's.
-pub fn generate<C: Clone + PartialEq, V>(
+pub fn generate<C: Clone + PartialEq, V, S>(
     mut cases: Vec<C>,
     mut search: impl FnMut(usize, &[C], Option<&[f64]>) -> Result<RoundBest>,
+    mut screen: impl FnMut(&RoundBest) -> Result<Option<Verified<C, S>>>,
     mut verify: impl FnMut(&RoundBest) -> Result<Verified<C, V>>,
 ) -> Result<Generated<C, V>> {
     let mut best: Option<Verified<C, V>> = None;
@@ -93,15 +101,19 @@ pub fn generate<C: Clone + PartialEq, V>(
     while rounds < MAX_ROUNDS {
         rounds += 1;
         let found = search(rounds, &cases, start.as_deref())?;
+        if rounds < MAX_ROUNDS {
+            if let Some(screened) = screen(&found)? {
+                let added = new_cases(&screened, &cases);
+                if !agrees(&screened, &found) && !added.is_empty() {
+                    cases.extend(added);
+                    start = Some(found.x);
+                    continue;
+                }
+            }
+        }
         let verified = verify(&found)?;
-        converged = verified.feasible
-            && verified.objective <= found.objective + ACTIVE_SET_TOLERANCE * found.objective.abs();
-        let added: Vec<C> = verified
-            .deciding
-            .iter()
-            .filter(|c| !cases.contains(c))
-            .cloned()
-            .collect();
+        converged = agrees(&verified, &found);
+        let added = new_cases(&verified, &cases);
         let better = best
             .as_ref()
             .is_none_or(|b| (verified.feasible, -verified.objective) > (b.feasible, -b.objective));
@@ -115,11 +127,28 @@ pub fn generate<C: Clone + PartialEq, V>(
         start = Some(found.x);
     }
     Ok(Generated {
-        best: best.expect("at least one round runs"),
+        best: best.expect("the last round verifies in full"),
         rounds,
         cases,
         converged,
     })
+}
+
+/// Whether the evaluation `over_all` of the round's best design over every case agrees with
+/// the round's active-set worst: feasible, and above it by at most [`ACTIVE_SET_TOLERANCE`].
+fn agrees<C, V>(over_all: &Verified<C, V>, found: &RoundBest) -> bool {
+    over_all.feasible
+        && over_all.objective <= found.objective + ACTIVE_SET_TOLERANCE * found.objective.abs()
+}
+
+/// The deciding cases of `over_all` that the active set `cases` lacks.
+fn new_cases<C: Clone + PartialEq, V>(over_all: &Verified<C, V>, cases: &[C]) -> Vec<C> {
+    over_all
+        .deciding
+        .iter()
+        .filter(|c| !cases.contains(c))
+        .cloned()
+        .collect()
 }
 
 #[cfg(test)]
@@ -198,6 +227,19 @@ mod tests {
         max_evals: usize,
         local_evals: usize,
     ) -> (Generated<usize, Vec<f64>>, usize) {
+        let (generated, evaluated, _) = screened(f, None, (dim, seed), max_evals, local_evals);
+        (generated, evaluated)
+    }
+
+    /// [`generated`] with `screen`, when given, as the screen of every round: the worst of it
+    /// over every scenario. Also returns the full verifications run.
+    fn screened(
+        f: fn(&[f64], f64) -> f64,
+        screen: Option<fn(&[f64], f64) -> f64>,
+        (dim, seed): (usize, u64),
+        max_evals: usize,
+        local_evals: usize,
+    ) -> (Generated<usize, Vec<f64>>, usize, usize) {
         let options = OptimiseOptions {
             method: Method::GlobalThenLocal,
             seed,
@@ -206,6 +248,7 @@ mod tests {
         };
         let bounds = Bounds::new(vec![0.0; dim], vec![1.0; dim]).unwrap();
         let mut evaluated = 0;
+        let mut verifications = 0;
         let generated = generate(
             vec![0, 200],
             |_, cases, start| {
@@ -223,6 +266,18 @@ mod tests {
                 })
             },
             |found| {
+                Ok(screen.map(|g| {
+                    let (objective, case) = worst(g, &found.x, &scenarios());
+                    Verified {
+                        objective,
+                        feasible: true,
+                        deciding: vec![case],
+                        record: (),
+                    }
+                }))
+            },
+            |found| {
+                verifications += 1;
                 let (objective, case) = worst(f, &found.x, &scenarios());
                 Ok(Verified {
                     objective,
@@ -233,7 +288,7 @@ mod tests {
             },
         )
         .unwrap();
-        (generated, evaluated)
+        (generated, evaluated, verifications)
     }
 
     #[test]
@@ -284,5 +339,54 @@ mod tests {
             "found {}, dense {f_best} at {x_best:?}",
             generated.best.objective
         );
+    }
+
+    /// [`competing`] with its second peak missed, as a short drop misses a late peak.
+    fn blind(x: &[f64], w: f64) -> f64 {
+        let full = competing(x, w);
+        if w > 0.5 {
+            full - 0.05
+        } else {
+            full
+        }
+    }
+
+    /// A screen that agrees with the verification spares every round's full verification but
+    /// the last; one blind to a worst case still ends at the full optimum, the full
+    /// verifications catching what it misses. Measured: 6 rounds and 6 verifications without
+    /// a screen; 6 and 1 with an exact one; 6 and 2 with the blind one, ending at 0.48636
+    /// against the dense optimum 0.48594.
+    #[test]
+    fn screened_rounds_verify_in_full_only_where_the_screen_agrees() {
+        let (plain, _, plain_verifications) = screened(competing, None, (2, 1), 60, 24);
+        let (exact, _, exact_verifications) = screened(competing, Some(competing), (2, 1), 60, 24);
+        let (_, f_best) = dense(competing, 2, 200);
+        eprintln!(
+            "without a screen {} rounds, {plain_verifications} verifications; with an exact \
+             one {} rounds, {exact_verifications}",
+            plain.rounds, exact.rounds
+        );
+        assert_eq!(plain_verifications, plain.rounds);
+        // The same rounds, the same answer, one full verification.
+        assert_eq!(exact.rounds, plain.rounds);
+        assert_eq!(exact.best, plain.best);
+        assert_eq!(exact_verifications, 1);
+
+        let (missed, _, missed_verifications) = screened(competing, Some(blind), (2, 1), 60, 24);
+        eprintln!(
+            "with a blind screen {} rounds, {missed_verifications} verifications, {} against \
+             dense {f_best}",
+            missed.rounds, missed.best.objective
+        );
+        assert!(missed.converged, "{missed:?}");
+        assert!(missed_verifications >= 2, "{missed_verifications}");
+        assert!(
+            missed.best.objective <= f_best * 1.003,
+            "found {}, dense {f_best}",
+            missed.best.objective
+        );
+        // The answer is its design's worst over every scenario, not the screen's.
+        let x = &missed.best.record;
+        assert_eq!(missed.best.objective, worst(competing, x, &scenarios()).0);
     }
 }

@@ -57,6 +57,7 @@ pub use gather::{gather, GridAlternative, ListedDesign, ReportSpec, StudyResults
 pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
 pub use records::SweepRow;
+pub use robust::cases::SCREEN_FRACTION;
 pub use robust::cases::{Case, DropCache, Quantity};
 pub use robust::range::{
     coarse_grid, impact_time_bound_s, min_samples, refine, RangeAxis, RangeSpec, Varied,

@@ -55,6 +55,15 @@ pub struct OptimiseReport {
     pub cases_skipped: usize,
     /// Optimiser runs: a robust study's rounds of scenario generation, 1 otherwise.
     pub rounds: usize,
+    /// Drops behind a robust study's screens: a round's best dropped over its box and ranges
+    /// for a fraction ([`crate::study::robust::cases::SCREEN_FRACTION`]) of the duration,
+    /// the worst samples refined in full; counted in `simulations` too.
+    #[serde(default)]
+    pub screen_simulations: usize,
+    /// A robust study's rounds whose best was verified in full (the rest were screened
+    /// only, their screens finding new cases).
+    #[serde(default)]
+    pub verified_rounds: usize,
     /// Cases in a robust study's last active set (0 for another study).
     pub active_cases: usize,
     /// Best objective after each evaluation; a robust study's rounds one after the other,
@@ -270,7 +279,7 @@ pub fn optimize(
             drops_ended_early: search.drops_ended_early,
             cases_skipped: search.cases_skipped,
             rounds: 1,
-            active_cases: 0,
+            ..Tally::default()
         },
         (search.outcome.history, Vec::new()),
         options,
@@ -300,6 +309,8 @@ struct Tally {
     drops_ended_early: usize,
     cases_skipped: usize,
     rounds: usize,
+    screen_simulations: usize,
+    verified_rounds: usize,
     active_cases: usize,
 }
 
@@ -426,6 +437,8 @@ fn summary(
         drops_ended_early: tally.drops_ended_early,
         cases_skipped: tally.cases_skipped,
         rounds: tally.rounds,
+        screen_simulations: tally.screen_simulations,
+        verified_rounds: tally.verified_rounds,
         active_cases: tally.active_cases,
         history,
         round_starts,
@@ -436,12 +449,14 @@ fn summary(
 
 /// Robust optimisation by scenario generation ([`generate`], docs/robustness.md): the
 /// optimiser runs against an active set of cases (box point, listed scenario, range point),
-/// first every box point at the ranges' ends; its best design is verified over the full
-/// robust evaluation, whose deciding cases join the set, and later rounds run Nelder-Mead
-/// from the last best with the local share of the budget and a smaller simplex
-/// ([`local_round`]). The answer is always a fully
-/// verified design. Each round has its own log, named by the study and its active set, so an
-/// interrupted run replays every finished round and resumes.
+/// first every box point at the ranges' ends; its best design is screened over the full
+/// robust evaluation with short drops ([`Study::screening`]), the worst samples refined in
+/// full, and verified in full only once the screen brings no case that changes its verdict;
+/// the deciding cases join the set, and later rounds run Nelder-Mead from the last best with
+/// the local share of the budget and a smaller simplex ([`local_round`]). The answer is
+/// always a fully verified design. Each round has its own log, named by the study and its
+/// active set, so an interrupted run replays every finished round and resumes (its screens,
+/// which are not logged, run again).
 fn optimize_robust(
     study: &Study,
     options: &OptimiseOptions,
@@ -454,32 +469,18 @@ fn optimize_robust(
     let mut history = Vec::new();
     let mut round_starts = Vec::new();
     let mut tally = Tally::default();
-    // Both closures count drops; the verifications' go through a cell.
+    // The three closures count drops; the screens' and the verifications' go through cells.
+    let screening_drops = std::cell::Cell::new(0);
     let verifying = std::cell::Cell::new(0);
-    // The verifications are logged too, so that a resumed or repeated run replays them.
-    let identity = content_hash(&(study.design_hash(), "verified"));
-    let verified_log = match log {
-        Some(path) => path.with_extension("verified.jsonl"),
-        None => study.results_path(&identity, "verified.jsonl"),
+    let verified_rounds = std::cell::Cell::new(0);
+    // The verifications and the screens are logged too, so that a resumed or repeated run
+    // replays them.
+    let verifier = robust_evaluator(study, study, log, "verified")?;
+    let screening = study.screening();
+    let screener = match &screening {
+        Some(twin) => Some(robust_evaluator(study, twin, log, "screened")?),
+        None => None,
     };
-    create_parent(&verified_log)?;
-    let verifier = Evaluator::new(|x: &[f64]| {
-        let design = study.design.point(x);
-        let drops = study.robust_drops(&design);
-        let evaluation = study.summarise(&design, &drops);
-        let objective = evaluation.value.objective;
-        let deciding = study.deciding_cases(&drops);
-        Evaluation::success(
-            objective,
-            Verification {
-                evaluation,
-                deciding,
-            },
-        )
-    })
-    .with_penalty(study.objective.failure_penalty)?
-    .with_least_objective(0.0)
-    .with_log(&verified_log, &identity)?;
     let generated = generate(
         study.starting_cases(),
         |round, cases: &[Case], start| {
@@ -520,12 +521,30 @@ fn optimize_robust(
             })
         },
         |found| {
+            let Some(screener) = &screener else {
+                return Ok(None);
+            };
+            let mut done = screener.evaluate_batch(std::slice::from_ref(&found.x))?;
+            let Verification {
+                evaluation,
+                deciding,
+            } = done.remove(0).record;
+            screening_drops.set(screening_drops.get() + evaluation.simulations);
+            Ok(Some(Verified {
+                objective: evaluation.value.objective,
+                feasible: evaluation.value.feasible,
+                deciding,
+                record: (),
+            }))
+        },
+        |found| {
             let mut done = verifier.evaluate_batch(std::slice::from_ref(&found.x))?;
             let Verification {
                 evaluation: full,
                 deciding,
             } = done.remove(0).record;
             verifying.set(verifying.get() + full.simulations);
+            verified_rounds.set(verified_rounds.get() + 1);
             Ok(Verified {
                 objective: full.value.objective,
                 feasible: full.value.feasible,
@@ -537,7 +556,9 @@ fn optimize_robust(
     observer.observe(&Event::Finished);
     let generated = generated?;
     tally.rounds = generated.rounds;
-    tally.simulations += verifying.get();
+    tally.simulations += verifying.get() + screening_drops.get();
+    tally.screen_simulations = screening_drops.get();
+    tally.verified_rounds = verified_rounds.get();
     tally.drops_simulated = study.drops.simulated() - drops_before;
     Ok(summary(
         generated.best.record,
@@ -546,6 +567,46 @@ fn optimize_robust(
         options,
         logs.swap_remove(0),
     ))
+}
+
+/// The function of a [`robust_evaluator`]: a design's evaluation over the full robust set.
+type RobustFunction<'a> = Box<dyn Fn(&[f64]) -> Evaluation<Verification> + Sync + 'a>;
+
+/// The logged evaluator of designs over the full robust set of `study`, its coarse samples
+/// dropped by `coarse_from` (`study` itself, or its screening twin), named `kind` (the log
+/// beside `log`, or in the results directory, by the study and `kind`): each design's
+/// evaluation and the cases that decided it.
+fn robust_evaluator<'a>(
+    study: &'a Study,
+    coarse_from: &'a Study,
+    log: Option<&Path>,
+    kind: &str,
+) -> Result<Evaluator<'a, RobustFunction<'a>, Verification>> {
+    // The screen's drops are its twin's, whose hash holds their cut duration.
+    let identity = content_hash(&(coarse_from.design_hash(), kind));
+    let extension = format!("{kind}.jsonl");
+    let path = match log {
+        Some(path) => path.with_extension(&extension),
+        None => study.results_path(&identity, &extension),
+    };
+    create_parent(&path)?;
+    Evaluator::new(Box::new(move |x: &[f64]| {
+        let design = study.design.point(x);
+        let drops = study.robust_drops_with(&design, coarse_from);
+        let evaluation = study.summarise(&design, &drops);
+        let objective = evaluation.value.objective;
+        let deciding = study.deciding_cases(&drops);
+        Evaluation::success(
+            objective,
+            Verification {
+                evaluation,
+                deciding,
+            },
+        )
+    }) as RobustFunction<'a>)
+    .with_penalty(study.objective.failure_penalty)?
+    .with_least_objective(0.0)
+    .with_log(&path, &identity)
 }
 
 /// A design's full robust evaluation and the cases that decided it, as the verification log

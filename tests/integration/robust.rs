@@ -183,8 +183,10 @@ fn a_robust_evaluation_is_identical_on_one_and_two_threads() {
 /// Scenario generation bounds each round's designs by the best before their batch and ends
 /// drops and designs that lost: the bound is fixed per batch and the cases run in fixed
 /// groups, so the optimisation, its counts and its early stops do not depend on the thread
-/// count; and the recommendation's verification has no drop ended early. Over the speed range
-/// alone, built exactly, on 0.02 s drops, to be quick.
+/// count; and the recommendation's verification has no drop ended early. The rounds' screens
+/// (short drops) are the same on either count too, and the answer is a full verification's:
+/// its drops run the whole duration. Over the speed range alone, built exactly, on 0.02 s
+/// drops, to be quick.
 #[test]
 fn a_bounded_robust_optimisation_is_identical_on_one_and_two_threads() {
     let body = format!(
@@ -218,6 +220,12 @@ fn a_bounded_robust_optimisation_is_identical_on_one_and_two_threads() {
         (two.simulations, two.drops_ended_early, two.cases_skipped)
     );
     assert!(one.drops_ended_early > 0, "no drop was ended early");
+    assert_eq!(
+        (one.screen_simulations, one.verified_rounds),
+        (two.screen_simulations, two.verified_rounds)
+    );
+    assert!(one.screen_simulations > 0, "no round was screened");
+    assert!(one.verified_rounds >= 1);
     for r in &one.per_scenario {
         let m = r.metrics.as_ref().unwrap();
         assert_eq!(
@@ -225,6 +233,7 @@ fn a_bounded_robust_optimisation_is_identical_on_one_and_two_threads() {
             "{}: the verification ended a drop",
             r.scenario
         );
+        assert_eq!(m.duration_s, 0.02, "{}: not a whole drop", r.scenario);
     }
 }
 

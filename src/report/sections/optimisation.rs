@@ -3,7 +3,7 @@
 use crate::report::{
     format_number, render_convergence, ConvergenceFigure, ConvergenceTrace, Figure, Section, Table,
 };
-use crate::study::{GridAlternative, OptimiseReport};
+use crate::study::{GridAlternative, OptimiseReport, SCREEN_FRACTION};
 use crate::Result;
 
 pub(in crate::report) fn optimisation_section(
@@ -60,7 +60,17 @@ pub(in crate::report) fn optimisation_section(
             format!("{}, {}", optimum.options.method, optimum.options.seed),
         ],
         vec!["designs evaluated".into(), optimum.evaluations.to_string()],
-        vec!["drops simulated".into(), optimum.simulations.to_string()],
+        vec![
+            "drops simulated".into(),
+            if optimum.screen_simulations > 0 {
+                format!(
+                    "{} ({} of them the screens')",
+                    optimum.simulations, optimum.screen_simulations
+                )
+            } else {
+                optimum.simulations.to_string()
+            },
+        ],
         vec!["best objective".into(), format_number(optimum.objective)],
     ];
     if optimum.active_cases > 0 {
@@ -69,9 +79,16 @@ pub(in crate::report) fn optimisation_section(
             vec![
                 "rounds of scenario generation".into(),
                 format!(
-                    "{} ({} cases in the last active set; each round's best evaluated over \
-                     its whole box and ranges)",
-                    optimum.rounds, optimum.active_cases
+                    "{} ({} cases in the last active set; each round's best screened over its \
+                     whole box and ranges with drops cut to {} % of their duration, the worst \
+                     samples refined in full; {} in full)",
+                    optimum.rounds,
+                    optimum.active_cases,
+                    SCREEN_FRACTION * 100.0,
+                    match optimum.verified_rounds {
+                        1 => "the last round's best verified".to_string(),
+                        n => format!("{n} rounds' bests verified"),
+                    }
                 ),
             ],
         );

@@ -14,10 +14,19 @@ use super::range::{coarse_grid, refine, REFINE_PASSES, REFINE_TOLERANCE};
 use super::tolerance::{box_points, point_text};
 use crate::hash::content_hash;
 use crate::objective::{Mode, ObjectiveValue};
+use crate::problem::keys::SIMULATION_DURATION;
 use crate::problem::{compact_number, Scenario};
 use crate::study::evaluate::{DesignEvaluation, ScenarioResult};
 use crate::study::scenarios::{aggregate, Aggregate};
 use crate::study::Study;
+
+/// The share of a drop's duration that the screen of scenario generation runs
+/// ([`Study::screening`]). The peaks and the closest approaches that decide a robust study come
+/// at the first impacts, within 3-8 ms of the bundled 0.1 s drop; over the recommendation and
+/// the three designs before it on the bundled problem (1200 drops, docs/robustness.md) the
+/// first 20 ms found the same worst case of the force and of the collision margin as the whole
+/// drop, at a sixth of its cost.
+pub const SCREEN_FRACTION: f64 = 0.2;
 
 /// Drops already simulated, keyed by the hash of their exact problem: a box point two
 /// designs share, or a sample a later analysis asks for again, is simulated once.
@@ -99,6 +108,29 @@ impl Study {
             .filter(|(_, mode, _)| *mode != Mode::Off)
             .map(|(name, _, _)| Quantity::Margin(name));
         std::iter::once(Quantity::Force).chain(margins).collect()
+    }
+
+    /// This study with every drop cut to [`SCREEN_FRACTION`] of its duration, and no
+    /// spin-down: the screen of scenario generation's rounds, which finds the cases a round's
+    /// best design loses at for a fraction of a full verification's cost. Its drops are other
+    /// problems than the study's, kept apart in the shared drop cache. `None` when the
+    /// problem refuses so short a drop: its rounds are then verified in full.
+    pub fn screening(&self) -> Option<Study> {
+        let mut twin = self.clone();
+        let origin = "the screen of scenario generation";
+        let duration = self.base.simulation.duration_s * SCREEN_FRACTION;
+        twin.doc
+            .set_f64(SIMULATION_DURATION, duration, origin)
+            .ok()?;
+        twin.doc
+            .set(
+                "simulation.until",
+                toml::Value::String("duration".into()),
+                origin,
+            )
+            .ok()?;
+        twin.base = twin.doc.resolve().ok()?;
+        Some(twin)
     }
 
     /// The same study with no tolerance and no range: the ranged keys at the values the
@@ -367,6 +399,19 @@ impl Study {
         &self,
         design: &[(String, f64)],
     ) -> Vec<(Case, ScenarioResult)> {
+        self.robust_drops_with(design, self)
+    }
+
+    /// [`Study::robust_drops`] with the coarse samples dropped by `coarse` (this study or its
+    /// [`Study::screening`] twin) and the refinement by this study, from the full drop of each
+    /// worst coarse sample: where the screen finds the same worst samples as the full drops,
+    /// it refines to the same cases.
+    pub(in crate::study) fn robust_drops_with(
+        &self,
+        design: &[(String, f64)],
+        coarse_from: &Study,
+    ) -> Vec<(Case, ScenarioResult)> {
+        let screened = !std::ptr::eq(coarse_from, self);
         let points = self.box_of(design);
         let grid = coarse_grid(&self.ranges);
         let (boxes, samples) = (points.len(), grid.len());
@@ -393,7 +438,7 @@ impl Study {
             cases
                 .into_par_iter()
                 .map(|case| {
-                    let result = self.case_run(design, &points, &case);
+                    let result = coarse_from.case_run(design, &points, &case);
                     (case, result)
                 })
                 .collect()
@@ -427,15 +472,21 @@ impl Study {
                 };
                 let best = values.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
                 if bad.is_finite() && best < bad && self.may_bind(q, bad, bad - best) {
-                    jobs.push((worst.clone(), q, bad));
+                    jobs.push((worst.clone(), q));
                 }
             }
         }
         let refined: Vec<Vec<(Case, ScenarioResult)>> = jobs
             .par_iter()
-            .map(|(start, q, bad)| {
+            .map(|(start, q)| {
                 let mut drops = Vec::new();
-                refine(&self.ranges, &start.range, *bad, |p| {
+                // From the cache unless the coarse sample was a screen's.
+                let from = self.case_run(design, &points, start);
+                let bad = q.badness(&from);
+                if screened {
+                    drops.push((start.clone(), from));
+                }
+                refine(&self.ranges, &start.range, bad, |p| {
                     let case = Case {
                         range: p.to_vec(),
                         ..start.clone()
