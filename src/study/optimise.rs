@@ -455,8 +455,8 @@ fn summary(
 /// the deciding cases join the set, and later rounds run Nelder-Mead from the last best with
 /// the local share of the budget and a smaller simplex ([`local_round`]). The answer is
 /// always a fully verified design. Each round has its own log, named by the study and its
-/// active set, so an interrupted run replays every finished round and resumes (its screens,
-/// which are not logged, run again).
+/// active set, and the screens and verifications theirs, so an interrupted run replays every
+/// finished round and resumes.
 fn optimize_robust(
     study: &Study,
     options: &OptimiseOptions,
