@@ -136,6 +136,12 @@ pub fn render_campbell(c: &Campbell) -> crate::Result<String> {
     })
 }
 
+/// Stations closer than this share of the shaft's length are drawn as one position.
+const SAME_STATION: f64 = 0.005;
+
+/// Pixels between the lines of stations at one position.
+const STATION_GAP_PX: f64 = 4.0;
+
 /// Renders the mode shapes of `c`: each mode's lateral deflection along the shaft, with the
 /// catcher bearings, AMBs and discs as vertical lines.
 pub fn render_mode_shapes(c: &Campbell) -> crate::Result<String> {
@@ -210,15 +216,29 @@ pub fn render_mode_shapes(c: &Campbell) -> crate::Result<String> {
             ("position along the shaft (m)", "lateral deflection (-)"),
             Mesh::Grid,
         )?;
+        // Stations at one position (a catcher bearing inside its AMB, as ROSS's rotors place
+        // them) are drawn side by side, so that no line hides another.
+        let mut groups: Vec<(f64, Vec<StationKind>)> = Vec::new();
         for s in &c.stations {
-            let (colour, _, width) = station(s.kind);
-            draw_path(
-                &mut chart,
-                vec![(s.position_m, -1.1), (s.position_m, 1.1)],
-                colour,
-                true,
-                width,
-            )?;
+            let near = groups
+                .iter_mut()
+                .find(|(z, _)| (z - s.position_m).abs() <= SAME_STATION * (z1 - z0));
+            match near {
+                Some((_, kinds)) if kinds.contains(&s.kind) => {}
+                Some((_, kinds)) => kinds.push(s.kind),
+                None => groups.push((s.position_m, vec![s.kind])),
+            }
+        }
+        let (left, _) = chart.backend_coord(&(z0, 0.0));
+        let (right, _) = chart.backend_coord(&(z1, 0.0));
+        let per_pixel = (z1 - z0) / f64::from((right - left).max(1));
+        for (z, kinds) in &groups {
+            let middle = (kinds.len() as f64 - 1.0) / 2.0;
+            for (i, kind) in kinds.iter().enumerate() {
+                let at = z + (i as f64 - middle) * STATION_GAP_PX * per_pixel;
+                let (colour, _, width) = station(*kind);
+                draw_path(&mut chart, vec![(at, -1.1), (at, 1.1)], colour, true, width)?;
+            }
         }
         draw_path(&mut chart, vec![(z0, 0.0), (z1, 0.0)], OTHER, false, 1)?;
         for (i, s) in c.shapes.iter().enumerate() {
@@ -237,4 +257,80 @@ pub fn render_mode_shapes(c: &Campbell) -> crate::Result<String> {
         }
         draw_legend(&legend_area, &legend)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::{ModeShape, Station};
+
+    /// The x pixel columns of the vertical lines drawn in `colour` (`#RRGGBB`) in `svg` (the
+    /// legend's swatches are horizontal).
+    fn columns(svg: &str, colour: &str) -> Vec<i32> {
+        let mut xs: Vec<i32> = svg
+            .lines()
+            .filter(|l| l.contains(&format!("stroke=\"{colour}\"")))
+            .filter_map(|l| l.split("points=\"").nth(1)?.split('"').next())
+            .filter_map(|p| {
+                let xy: Vec<i32> = p.split([',', ' ']).filter_map(|v| v.parse().ok()).collect();
+                match xy[..] {
+                    [x0, y0, x1, y1] if x0 == x1 && y0 != y1 => Some(x0),
+                    _ => None,
+                }
+            })
+            .collect();
+        xs.sort_unstable();
+        xs.dedup();
+        xs
+    }
+
+    /// A catcher bearing inside its AMB at each shaft end, as ROSS's rotors place them: both
+    /// lines are drawn, side by side, neither under the other.
+    #[test]
+    fn stations_at_one_position_are_drawn_side_by_side() {
+        let at = |position_m, kind| Station { position_m, kind };
+        let campbell = Campbell {
+            speeds_rpm: vec![0.0, 1000.0],
+            forward_hz: Vec::new(),
+            backward_hz: Vec::new(),
+            other: Vec::new(),
+            top_frequency_hz: 100.0,
+            critical: Vec::new(),
+            running_rpm: 1000.0,
+            drop_rpm: (500.0, 1000.0),
+            positions_m: vec![0.0, 0.5, 1.0],
+            stations: vec![
+                at(0.0, StationKind::CatcherBearing),
+                at(0.0, StationKind::Amb),
+                at(0.5, StationKind::Disc),
+                at(1.0, StationKind::Amb),
+                at(1.0, StationKind::CatcherBearing),
+            ],
+            shapes: vec![ModeShape {
+                number: 1,
+                frequency_hz: 20.0,
+                whirl: "forward",
+                deflection: vec![0.5, 1.0, 0.5],
+            }],
+        };
+        let svg = render_mode_shapes(&campbell).unwrap();
+        let bearings = columns(&svg, "#202020");
+        let ambs = columns(&svg, "#9A5A00");
+        let discs = columns(&svg, "#2A8A4A");
+        assert_eq!(
+            (bearings.len(), ambs.len(), discs.len()),
+            (2, 2, 1),
+            "{svg}"
+        );
+        for (b, a) in bearings.iter().zip(&ambs) {
+            assert!((b - a).abs() >= 3, "bearing at x {b}, AMB at x {a}");
+            assert!((b - a).abs() <= 5, "bearing at x {b}, AMB at x {a}");
+        }
+        // The disc alone sits on its position, midway between the ends.
+        let middle = f64::from(bearings[0] + ambs[0] + bearings[1] + ambs[1]) / 4.0;
+        assert!(
+            (f64::from(discs[0]) - middle).abs() <= 1.0,
+            "{discs:?} vs {middle}"
+        );
+    }
 }
