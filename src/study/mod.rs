@@ -39,7 +39,9 @@ pub use analyses::convergence::{
 };
 pub use analyses::grid::{GridPoint, SweepGrid};
 pub use analyses::planes::{planes, PlaneView};
-pub use analyses::robustness::{robustness, speed_curve, Robustness, SpeedCurve, DENSE_SPEEDS};
+pub use analyses::robustness::{
+    dense_speeds, robustness, speed_curve, Robustness, SpeedCurve, DENSE_SPEEDS,
+};
 pub use analyses::sensitivity::{
     sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP,
 };

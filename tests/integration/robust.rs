@@ -526,3 +526,40 @@ fn every_drop_of_the_paper_grid_ended_once_lost_keeps_its_verdict() {
     let damping: Vec<f64> = (0..21).map(|i| 500.0 * i as f64).collect();
     assert_bounded_drops_keep_their_verdicts(&stiffness, &damping);
 }
+
+/// A design's speed curve passes through the design check's coarse samples: after the design's
+/// robust evaluation only the curve's speeds between them are dropped, the coarse ones read
+/// from the drop cache, and every coarse speed is on the curve to the bit. On 0.01 s drops,
+/// to be quick.
+#[test]
+fn a_speed_curve_reads_the_robust_evaluations_coarse_drops_from_the_cache() {
+    let body = format!("{}[simulation]\nduration_s = 0.01\n{FEASIBLE}", design(""));
+    let dir = tempfile::tempdir().unwrap();
+    let study = study(dir.path(), &body);
+    let design = knife_edge();
+    study.evaluate(&design);
+    let before = study.drops.simulated();
+    let curve = rotordrop::study::speed_curve(&study, "design", &design).unwrap();
+    let speed_key = "rotor.speed_rpm";
+    let speed = study.ranges.iter().find(|a| a.key == speed_key).unwrap();
+    let others: usize = study
+        .ranges
+        .iter()
+        .filter(|a| a.key != speed_key)
+        .map(|a| a.samples)
+        .product();
+    let coarse = speed.coarse();
+    for v in &coarse {
+        assert!(
+            curve.speeds_rpm.iter().any(|s| s.to_bits() == v.to_bits()),
+            "coarse speed {v} not on the curve {:?}",
+            curve.speeds_rpm
+        );
+    }
+    assert!(curve.speeds_rpm.len() >= rotordrop::study::DENSE_SPEEDS);
+    assert!(curve.speeds_rpm.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(
+        study.drops.simulated() - before,
+        (curve.speeds_rpm.len() - coarse.len()) * others
+    );
+}

@@ -8,7 +8,7 @@ use crate::problem::label;
 use crate::report::figures::draw::format_number;
 use crate::report::figures::time::{render_lines, TimeFigure, TimePanel, TimeSeries};
 use crate::report::page::{Figure, Section, Table};
-use crate::study::{DesignEvaluation, Quantity, Robustness, SpeedCurve, Study, DENSE_SPEEDS};
+use crate::study::{DesignEvaluation, Quantity, Robustness, SpeedCurve, Study};
 use crate::Result;
 
 /// The design values in the order of the design variables.
@@ -204,9 +204,11 @@ fn speed_figure(study: &Study, curves: &[SpeedCurve]) -> Result<Figure> {
     Ok(Figure {
         id: "robustness-speed".into(),
         caption: format!(
-            "Peak CB contact force and each constraint's margin at {DENSE_SPEEDS} drop speeds, \
-             each the worst over the coarse samples of the other ranges, for the designs as \
-             given (box centre), against the required margin."
+            "Peak CB contact force and each constraint's margin at {} drop speeds (among them \
+             the design check's coarse samples), each the worst over the coarse samples of \
+             the other ranges, for the designs as given (box centre), against the required \
+             margin.",
+            curves[0].speeds_rpm.len()
         ),
         svg: render_lines(&fig, "drop speed (rpm)", 1.0, None)?,
     })

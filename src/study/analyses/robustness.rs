@@ -10,16 +10,32 @@ use crate::progress::Observer;
 use crate::study::evaluate::DesignEvaluation;
 use crate::study::optimise::{optimise_options, optimize, OptimiseReport};
 use crate::study::robust::cases::Quantity;
-use crate::study::robust::range::{coarse_grid, SPEED_KEY};
+use crate::study::robust::range::{coarse_grid, RangeAxis, SPEED_KEY};
 use crate::study::Study;
 use crate::Result;
 
-/// Speeds of a dense curve: 250 rpm apart over the bundled 10000-30000 rpm, some 28 to the
+/// Fewest speeds of a dense curve: over the bundled 10000-30000 rpm some 20 to the
 /// oscillation period of the peak force (about 7000 rpm).
-pub const DENSE_SPEEDS: usize = 81;
+pub const DENSE_SPEEDS: usize = 57;
 
-/// One design's worst peak force and margins at each of [`DENSE_SPEEDS`] drop speeds, each
-/// the worst over the coarse samples of the other ranges, at the design as given.
+/// The speeds of a dense curve over `axis`: every coarse sample of the robust evaluation, and
+/// between each two the same number of evenly spaced ones, as few as give at least
+/// [`DENSE_SPEEDS`] in all (57 over the bundled 15 samples: three between each two). The
+/// coarse samples' drops at the box centre are then the robust evaluation's, read from the
+/// drop cache, and the curve passes through the samples the design check judged.
+pub fn dense_speeds(axis: &RangeAxis) -> Vec<f64> {
+    let coarse = axis.coarse();
+    let parts = (DENSE_SPEEDS - 1).div_ceil(coarse.len().saturating_sub(1).max(1));
+    let mut speeds: Vec<f64> = coarse
+        .windows(2)
+        .flat_map(|w| (0..parts).map(move |m| w[0] + (w[1] - w[0]) * m as f64 / parts as f64))
+        .collect();
+    speeds.extend(coarse.last());
+    speeds
+}
+
+/// One design's worst peak force and margins at each of its [`dense_speeds`], each the worst
+/// over the coarse samples of the other ranges, at the design as given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedCurve {
     /// The design's name.
@@ -95,10 +111,7 @@ pub fn robustness(
 /// The dense speed curve of `design`, or `None` when `study` has no speed range.
 pub fn speed_curve(study: &Study, label: &str, design: &[(String, f64)]) -> Option<SpeedCurve> {
     let axis = study.ranges.iter().position(|a| a.key == SPEED_KEY)?;
-    let speed = &study.ranges[axis];
-    let speeds: Vec<f64> = (0..DENSE_SPEEDS)
-        .map(|i| speed.min + (speed.max - speed.min) * i as f64 / (DENSE_SPEEDS - 1) as f64)
-        .collect();
+    let speeds = dense_speeds(&study.ranges[axis]);
     let others: Vec<_> = study
         .ranges
         .iter()
