@@ -34,13 +34,16 @@ fn study_benches(c: &mut Criterion) {
     let report = study::optimize(&study, &options, None, &Quiet).unwrap();
     let wall = start.elapsed().as_secs_f64();
     eprintln!(
-        "robust optimisation of paper.toml: {} rounds, {} designs, {} drops simulated ({} behind \
-         the evaluations, {} of the rounds' ended early, {} cases skipped), {:.1} s of drop \
-         simulated, {wall:.1} s wall on {} threads; worst peak force {:.1} N ({})",
+        "robust optimisation of paper.toml: {} rounds ({} verified in full), {} designs, {} \
+         drops simulated ({} behind the evaluations, {} of them the screens', {} of the rounds' \
+         ended early, {} cases skipped), {:.1} s of drop simulated, {wall:.1} s wall on {} \
+         threads; worst peak force {:.1} N ({})",
         report.rounds,
+        report.verified_rounds,
         report.evaluations,
         report.drops_simulated,
         report.simulations,
+        report.screen_simulations,
         report.drops_ended_early,
         report.cases_skipped,
         study.drops.simulated_seconds(),
