@@ -64,7 +64,7 @@ pub(in crate::report) fn optimisation_section(
             "drops simulated".into(),
             if optimum.screen_simulations > 0 {
                 format!(
-                    "{} ({} of them the screens')",
+                    "{}, {} of them the screens'",
                     optimum.simulations, optimum.screen_simulations
                 )
             } else {
@@ -74,24 +74,30 @@ pub(in crate::report) fn optimisation_section(
         vec!["best objective".into(), format_number(optimum.objective)],
     ];
     if optimum.active_cases > 0 {
-        rows.insert(
-            2,
+        let mut generation = vec![
             vec![
                 "rounds of scenario generation".into(),
-                format!(
-                    "{} ({} cases in the last active set; each round's best screened over its \
-                     whole box and ranges with drops cut to {} % of their duration, the worst \
-                     samples refined in full; {} in full)",
-                    optimum.rounds,
-                    optimum.active_cases,
-                    SCREEN_FRACTION * 100.0,
-                    match optimum.verified_rounds {
-                        1 => "the last round's best verified".to_string(),
-                        n => format!("{n} rounds' bests verified"),
-                    }
-                ),
+                match optimum.verified_rounds {
+                    1 => format!("{}, the last verified in full", optimum.rounds),
+                    n => format!("{}, {n} of them verified in full", optimum.rounds),
+                },
             ],
-        );
+            vec![
+                "cases in the last active set".into(),
+                optimum.active_cases.to_string(),
+            ],
+        ];
+        if optimum.screen_simulations > 0 {
+            generation.push(vec![
+                "screen of each round's best".into(),
+                format!(
+                    "over its whole box and ranges with drops cut to {} % of their duration, \
+                     the worst samples refined with whole drops",
+                    SCREEN_FRACTION * 100.0
+                ),
+            ]);
+        }
+        rows.splice(2..2, generation);
     }
     if let Some(a) = grid_best {
         let b = &a.point;
