@@ -21,11 +21,10 @@ use crate::study::scenarios::{aggregate, Aggregate};
 use crate::study::Study;
 
 /// The share of a drop's duration that the screen of scenario generation runs
-/// ([`Study::screening`]). The peaks and the closest approaches that decide a robust study come
-/// at the first impacts, within 3-8 ms of the bundled 0.1 s drop; over the recommendation and
-/// the three designs before it on the bundled problem (1200 drops, docs/robustness.md) the
-/// first 20 ms found the same worst case of the force and of the collision margin as the whole
-/// drop, at a sixth of its cost.
+/// ([`Study::screening`]). The peaks that decide a robust study come at the first impacts,
+/// 3-8 ms into the bundled 0.1 s drop; over the recommendation and the three designs before it
+/// on the bundled problem (1200 drops, docs/robustness.md) the first 20 ms found the same worst
+/// case of the force and of the collision margin as the whole drop, at a sixth of its cost.
 pub const SCREEN_FRACTION: f64 = 0.2;
 
 /// Drops already simulated, keyed by the hash of their exact problem: a box point two
