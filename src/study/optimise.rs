@@ -56,7 +56,7 @@ pub struct OptimiseReport {
     /// Optimiser runs: a robust study's rounds of scenario generation, 1 otherwise.
     pub rounds: usize,
     /// Drops behind a robust study's screens: a round's best dropped over its box and ranges
-    /// for a fraction ([`crate::study::robust::cases::SCREEN_FRACTION`]) of the duration,
+    /// for a fraction ([`crate::study::SCREEN_FRACTION`]) of the duration,
     /// the worst samples refined in full; counted in `simulations` too.
     #[serde(default)]
     pub screen_simulations: usize,
@@ -524,33 +524,11 @@ fn optimize_robust(
             let Some(screener) = &screener else {
                 return Ok(None);
             };
-            let mut done = screener.evaluate_batch(std::slice::from_ref(&found.x))?;
-            let Verification {
-                evaluation,
-                deciding,
-            } = done.remove(0).record;
-            screening_drops.set(screening_drops.get() + evaluation.simulations);
-            Ok(Some(Verified {
-                objective: evaluation.value.objective,
-                feasible: evaluation.value.feasible,
-                deciding,
-                record: (),
-            }))
+            evaluate_over_all(screener, &found.x, &screening_drops).map(Some)
         },
         |found| {
-            let mut done = verifier.evaluate_batch(std::slice::from_ref(&found.x))?;
-            let Verification {
-                evaluation: full,
-                deciding,
-            } = done.remove(0).record;
-            verifying.set(verifying.get() + full.simulations);
             verified_rounds.set(verified_rounds.get() + 1);
-            Ok(Verified {
-                objective: full.value.objective,
-                feasible: full.value.feasible,
-                deciding,
-                record: full,
-            })
+            evaluate_over_all(&verifier, &found.x, &verifying)
         },
     );
     observer.observe(&Event::Finished);
@@ -567,6 +545,27 @@ fn optimize_robust(
         options,
         logs.swap_remove(0),
     ))
+}
+
+/// The design `x` evaluated over the full robust set by `evaluator` (a screen's or a
+/// verification's), its drops added to `drops`: its verdict, deciding cases and evaluation.
+fn evaluate_over_all(
+    evaluator: &Evaluator<'_, RobustFunction<'_>, Verification>,
+    x: &[f64],
+    drops: &std::cell::Cell<usize>,
+) -> Result<Verified<Case, DesignEvaluation>> {
+    let mut done = evaluator.evaluate_batch(&[x.to_vec()])?;
+    let Verification {
+        evaluation,
+        deciding,
+    } = done.remove(0).record;
+    drops.set(drops.get() + evaluation.simulations);
+    Ok(Verified {
+        objective: evaluation.value.objective,
+        feasible: evaluation.value.feasible,
+        deciding,
+        record: evaluation,
+    })
 }
 
 /// The function of a [`robust_evaluator`]: a design's evaluation over the full robust set.
