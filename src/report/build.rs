@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::sections::bearing::{bearing_section, compliance};
-use super::sections::campbell::campbell_section;
+use super::sections::campbell::{campbell_section, sharp_critical_warning};
 use super::sections::collision::collision_section;
 use super::sections::convergence::convergence_section;
 use super::sections::optimisation::optimisation_section;
@@ -61,6 +61,20 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
              the design window): hold its tolerance tighter, or pick a design deeper inside the window",
             crate::problem::label::symbol(&row.key),
             SENSITIVITY_STEP * 100.0
+        ));
+    }
+    let speed_range = study
+        .ranges
+        .iter()
+        .find(|r| r.key == crate::problem::keys::ROTOR_SPEED);
+    if let (Some(c), Some(range)) = (&results.campbell, speed_range) {
+        warnings.extend(sharp_critical_warning(
+            c,
+            (
+                range.min.abs().min(range.max.abs()),
+                range.min.abs().max(range.max.abs()),
+            ),
+            range.spacing(),
         ));
     }
     let verdicts = compliance(study, &results.bearing, &results.passing);

@@ -121,19 +121,53 @@ pub fn render_campbell(c: &Campbell) -> crate::Result<String> {
             1,
         )?;
         let font = (FONT, LABEL_SIZE).into_font().color(&BLACK);
-        for (i, critical) in c.critical.iter().enumerate() {
-            let at = (critical.speed_rpm, critical.speed_rpm / 60.0);
-            let (px, py) = chart.backend_coord(&at);
-            draw_star(root, (px, py))?;
-            // The number sits left of and above the star, inside the plot whatever the speed.
+        let stars: Vec<(i32, i32)> = c
+            .critical
+            .iter()
+            .map(|k| chart.backend_coord(&(k.speed_rpm, k.speed_rpm / 60.0)))
+            .collect();
+        for &star in &stars {
+            draw_star(root, star)?;
+        }
+        // The number sits left of and above its star, inside the plot whatever the speed;
+        // stars too close for a number each share one, "1, 2", at the first of them.
+        for (first, numbers) in label_groups(&stars) {
+            let (px, py) = stars[first];
             root.draw(&Text::new(
-                format!("{}", i + 1),
+                numbers,
                 (px - 10, py - 10),
                 font.clone().pos(Pos::new(HPos::Right, VPos::Bottom)),
             ))?;
         }
         draw_legend(&legend_area, &legend)
     })
+}
+
+/// Stars of critical speeds closer than this (pixels) share one label.
+const STAR_LABEL_PX: i32 = 24;
+
+/// The labels of the critical speeds' `stars` (pixel positions, in the table's order): each
+/// run of stars within [`STAR_LABEL_PX`] of the one before shares a label, placed at the
+/// run's first star, `(that star's index, "1, 2")`.
+fn label_groups(stars: &[(i32, i32)]) -> Vec<(usize, String)> {
+    let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
+    for (i, &(x, y)) in stars.iter().enumerate() {
+        let near = i > 0 && {
+            let (px, py) = stars[i - 1];
+            (x - px).abs().max((y - py).abs()) < STAR_LABEL_PX
+        };
+        match groups.last_mut() {
+            Some((_, members)) if near => members.push(i),
+            _ => groups.push((i, vec![i])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(first, members)| {
+            let numbers: Vec<String> = members.iter().map(|m| (m + 1).to_string()).collect();
+            (first, numbers.join(", "))
+        })
+        .collect()
 }
 
 /// Stations closer than this share of the shaft's length are drawn as one position.
@@ -284,6 +318,21 @@ mod tests {
         xs
     }
 
+    #[test]
+    fn stars_too_close_for_a_number_each_share_one_label() {
+        let groups = label_groups(&[(100, 300), (110, 296), (300, 200), (330, 190), (600, 50)]);
+        assert_eq!(
+            groups,
+            vec![
+                (0, "1, 2".to_string()),
+                (2, "3".to_string()),
+                (3, "4".to_string()),
+                (4, "5".to_string())
+            ]
+        );
+        assert!(label_groups(&[]).is_empty());
+    }
+
     /// A catcher bearing inside its AMB at each shaft end, as ROSS's rotors place them: both
     /// lines are drawn, side by side, neither under the other.
     #[test]
@@ -296,6 +345,7 @@ mod tests {
             other: Vec::new(),
             top_frequency_hz: 100.0,
             critical: Vec::new(),
+            unequal_supports: false,
             running_rpm: 1000.0,
             drop_rpm: (500.0, 1000.0),
             positions_m: vec![0.0, 0.5, 1.0],

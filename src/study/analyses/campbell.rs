@@ -1,7 +1,8 @@
 //! The Campbell diagram of a flexible rotor (docs/model.md, "Flexible rotor", "Modes"): the
 //! damped natural frequencies of the levitated rotor on its AMBs (the `modes` of the `modes`
 //! command, without sleeves and buffers) against spin speed, the critical speeds where the
-//! running-speed line crosses a forward mode, and the first mode shapes at the running speed.
+//! running-speed line crosses a mode of a whirl the unbalance drives (forward, and backward
+//! on unequal supports), and the first mode shapes at the running speed.
 
 use super::super::Study;
 use crate::model::flexible::{
@@ -20,17 +21,25 @@ const TOP_FREQUENCY: f64 = 1.5;
 const SHAPES: usize = 4;
 /// A critical speed is bisected until its bracket is this share of it.
 const CRITICAL_PRECISION: f64 = 1e-7;
+/// A damping ratio this small is the eigensolver's rounding of an undamped mode's (some
+/// 1e-16 on ROSS's undamped example), and is reported as 0.
+const ROUNDING_ZETA: f64 = 1e-9;
 
 /// The key a study varies the drop speed by.
 const SPEED_KEY: &str = "rotor.speed_rpm";
 
-/// A speed where the once-per-revolution line crosses a forward mode.
+/// A speed where the once-per-revolution line crosses a mode of a whirl the unbalance drives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CriticalSpeed {
-    /// The forward mode crossed, counted from the lowest (1-based).
-    pub forward_mode: usize,
+    /// The sense of the mode crossed: forward, or backward on unequal supports.
+    pub whirl: Whirl,
+    /// The mode crossed, counted from the lowest of its whirl (1-based).
+    pub mode: usize,
     /// The crossing speed (rpm), equal to 60 times the mode's frequency there.
     pub speed_rpm: f64,
+    /// The crossed mode's damping ratio there: its resonance's half-power band is about
+    /// `2 zeta` times the speed wide.
+    pub damping_ratio: f64,
 }
 
 /// What a point of the rotor is, for the mode-shape figure.
@@ -84,6 +93,9 @@ pub struct Campbell {
     pub top_frequency_hz: f64,
     /// Critical speeds within the diagram, ascending.
     pub critical: Vec<CriticalSpeed>,
+    /// Whether an AMB's stiffness or damping differs between X and Y: the unbalance then
+    /// drives backward modes too, and their crossings are critical speeds.
+    pub unequal_supports: bool,
     /// The running speed (rpm).
     pub running_rpm: f64,
     /// The lowest and highest speed the study drops from (rpm).
@@ -187,15 +199,36 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
     };
     let forward_hz = curves(&forward);
     let backward_hz = curves(&backward);
+    // On equal supports the unbalance's rotating force is a pure forward whirl and drives
+    // forward modes alone. Unequal ones split the response into forward and backward parts,
+    // and a backward mode crossed by 1x resonates too (docs/model.md, "Critical speeds").
+    let unequal_supports = machine.rotor.ambs.iter().any(|amb| {
+        amb.stiffness_xx_n_per_m != amb.stiffness_yy_n_per_m
+            || amb.damping_xx_n_s_per_m != amb.damping_yy_n_s_per_m
+    });
+    let driven: &[(Whirl, &Vec<Vec<f64>>)] = if unequal_supports {
+        &[
+            (Whirl::Forward, &forward_hz),
+            (Whirl::Backward, &backward_hz),
+        ]
+    } else {
+        &[(Whirl::Forward, &forward_hz)]
+    };
     let mut critical = Vec::new();
-    for (k, curve) in forward_hz.iter().enumerate() {
-        for i in 1..SPEEDS {
-            let excess = |j: usize| curve[j] - speeds_rpm[j] / 60.0;
-            if excess(i - 1) > 0.0 && excess(i) <= 0.0 {
-                critical.push(CriticalSpeed {
-                    forward_mode: k + 1,
-                    speed_rpm: crossing(system, (speeds_rpm[i - 1], speeds_rpm[i]), curve[i])?,
-                });
+    for &(whirl, curves) in driven {
+        for (k, curve) in curves.iter().enumerate() {
+            for i in 1..SPEEDS {
+                let excess = |j: usize| curve[j] - speeds_rpm[j] / 60.0;
+                if excess(i - 1) > 0.0 && excess(i) <= 0.0 {
+                    let bracket = (speeds_rpm[i - 1], speeds_rpm[i]);
+                    let (speed_rpm, damping_ratio) = crossing(system, bracket, whirl, curve[i])?;
+                    critical.push(CriticalSpeed {
+                        whirl,
+                        mode: k + 1,
+                        speed_rpm,
+                        damping_ratio,
+                    });
+                }
             }
         }
     }
@@ -242,6 +275,7 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
         other,
         top_frequency_hz,
         critical,
+        unequal_supports,
         running_rpm,
         drop_rpm,
         positions_m: assembly.node_positions_m,
@@ -250,62 +284,168 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
     }))
 }
 
-/// The speed (rpm) in `bracket` where the forward mode near `near_hz` equals the spin
-/// frequency, bisected: the forward mode followed is, at each probe, the one nearest the
-/// last found.
-fn crossing(system: &LinearSystem, (mut lo, mut hi): (f64, f64), near_hz: f64) -> Result<f64> {
+/// The speed (rpm) in `bracket` where the mode of `whirl` near `near_hz` equals the spin
+/// frequency, bisected, and that mode's damping ratio there: the mode followed is, at each
+/// probe, the one of that whirl nearest the last found.
+fn crossing(
+    system: &LinearSystem,
+    (mut lo, mut hi): (f64, f64),
+    whirl: Whirl,
+    near_hz: f64,
+) -> Result<(f64, f64)> {
     let mut followed = near_hz;
+    let mut damping_ratio = f64::NAN;
     while hi - lo > CRITICAL_PRECISION * hi {
         let mid = 0.5 * (lo + hi);
         let modes: Vec<Mode> = shaped_modes(system, rad_per_s(mid))?
             .into_iter()
             .map(|(mode, _)| mode)
             .collect();
-        let Some(f) = of_whirl(&modes, Whirl::Forward)
-            .into_iter()
-            .min_by(|p, q| (p - followed).abs().total_cmp(&(q - followed).abs()))
-        else {
+        let Some(mode) = modes.iter().filter(|m| m.whirl == whirl).min_by(|p, q| {
+            (p.frequency_hz - followed)
+                .abs()
+                .total_cmp(&(q.frequency_hz - followed).abs())
+        }) else {
             break;
         };
-        followed = f;
-        if f > mid / 60.0 {
+        followed = mode.frequency_hz;
+        damping_ratio = if mode.damping_ratio.abs() < ROUNDING_ZETA {
+            0.0
+        } else {
+            mode.damping_ratio
+        };
+        if followed > mid / 60.0 {
             lo = mid;
         } else {
             hi = mid;
         }
     }
-    Ok(0.5 * (lo + hi))
+    Ok((0.5 * (lo + hi), damping_ratio))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::flexible::problem_modes;
+    use crate::model::flexible::{problem_modes, LevitatedFlexible};
     use crate::problem::ProblemDoc;
 
-    #[test]
-    fn critical_speeds_are_where_the_forward_mode_equals_the_spin() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/problems/ross-rotor.toml");
-        let problem = ProblemDoc::load(std::path::Path::new(path))
+    /// The problem at `path` (from the repository's root).
+    fn load(path: &str) -> Problem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+        ProblemDoc::load(&path)
             .and_then(|doc| doc.resolve())
-            .expect("ross-rotor loads");
+            .expect("problem loads")
+    }
+
+    /// The largest entry of the rotor's synchronous unbalance response on its AMBs alone (no
+    /// sleeves, as the diagram), per unit of the unbalance force's `omega^2`, at `rpm`.
+    fn response(problem: &Problem, rpm: f64) -> f64 {
+        let rotor = &problem.flexible.as_ref().expect("a flexible rotor").rotor;
+        let omega = rad_per_s(rpm);
+        let steady = LevitatedFlexible::new(rotor, &[], 0.0, omega)
+            .steady_state()
+            .expect("a steady state");
+        steady.orbit.iter().map(|z| z.norm()).fold(0.0, f64::max) / (omega * omega)
+    }
+
+    #[test]
+    fn unequal_supports_make_the_backward_crossings_resonate_and_equal_ones_do_not() {
+        // ROSS's rotor_example on its undamped bearings of 1e6 and 8e5 N/m: the unbalance
+        // drives backward whirl, and the response peaks where 1x crosses a backward mode:
+        // the lowest such crossing (below the first forward critical) and the highest (just
+        // above the running speed).
+        let unequal = load("problems/ross-rotor.toml");
+        let campbell = rotor_campbell(&unequal, (600.0, 6000.0))
+            .expect("campbell")
+            .expect("a flexible rotor");
+        assert!(campbell.unequal_supports);
+        let backward: Vec<&CriticalSpeed> = campbell
+            .critical
+            .iter()
+            .filter(|c| c.whirl == Whirl::Backward)
+            .collect();
+        assert!(backward.len() >= 2, "{:?}", campbell.critical);
+        let peak = |problem: &Problem, rpm: f64| {
+            let at = |share: f64| response(problem, rpm * share);
+            at(0.999).max(at(1.001)) / at(0.98).max(at(1.02))
+        };
+        for critical in [backward[0], backward[backward.len() - 1]] {
+            let ratio = peak(&unequal, critical.speed_rpm);
+            assert!(ratio > 10.0, "{critical:?}: {ratio}");
+        }
+        // The same rotor with both bearings at 1e6 N/m, still undamped: a pure forward
+        // unbalance force leaves its backward modes alone, so none is critical, and 1x
+        // crossing the highest of them excites nothing.
+        let mut equal = unequal.clone();
+        for amb in &mut equal.flexible.as_mut().expect("flexible").rotor.ambs {
+            amb.stiffness_yy_n_per_m = amb.stiffness_xx_n_per_m;
+        }
+        let campbell = rotor_campbell(&equal, (600.0, 6000.0))
+            .expect("campbell")
+            .expect("a flexible rotor");
+        assert!(!campbell.unequal_supports);
+        assert!(campbell.critical.iter().all(|c| c.whirl == Whirl::Forward));
+        let system = &Assembly::new(&equal.flexible.as_ref().expect("flexible").rotor).system;
+        let speeds = &campbell.speeds_rpm;
+        let crossed = campbell
+            .backward_hz
+            .iter()
+            .filter_map(|curve| {
+                let i = (1..SPEEDS).find(|&i| curve[i] <= speeds[i] / 60.0)?;
+                let bracket = (speeds[i - 1], speeds[i]);
+                Some(crossing(system, bracket, Whirl::Backward, curve[i]).map(|(rpm, _)| rpm))
+            })
+            .collect::<Result<Vec<f64>>>()
+            .expect("crossings");
+        let highest = crossed.iter().copied().fold(0.0, f64::max);
+        assert!(highest > 5000.0, "{crossed:?}");
+        let ratio = peak(&equal, highest);
+        assert!(ratio < 1.2, "{highest} rpm: {ratio}");
+    }
+
+    #[test]
+    fn critical_speeds_are_where_the_mode_equals_the_spin() {
+        // ROSS's undamped rotor, and problems/flexible.toml on damped AMBs: each critical
+        // speed's mode, found afresh at that speed, has 1x's frequency and the damping given.
+        for (path, undamped) in [
+            ("problems/flexible.toml", false),
+            ("problems/ross-rotor.toml", true),
+        ] {
+            let problem = load(path);
+            let campbell = rotor_campbell(&problem, (3000.0, 6000.0))
+                .expect("campbell")
+                .expect("a flexible rotor");
+            assert!(!campbell.critical.is_empty(), "{campbell:?}");
+            for critical in &campbell.critical {
+                let mut at = problem.clone();
+                at.rotor.speed_rpm = critical.speed_rpm;
+                let modes = problem_modes(&at).expect("modes");
+                let spin_hz = critical.speed_rpm / 60.0;
+                let nearest = modes
+                    .modes
+                    .iter()
+                    .filter(|m| m.whirl == critical.whirl)
+                    .min_by(|p, q| {
+                        (p.frequency_hz - spin_hz)
+                            .abs()
+                            .total_cmp(&(q.frequency_hz - spin_hz).abs())
+                    })
+                    .expect("a mode of its whirl");
+                let off = (nearest.frequency_hz - spin_hz).abs() / spin_hz;
+                assert!(off < 5e-3, "{path}: {critical:?}: {off}");
+                let zeta = (nearest.damping_ratio - critical.damping_ratio).abs();
+                assert!(zeta < 1e-3, "{path}: {critical:?}: {nearest:?}");
+                assert_eq!(
+                    critical.damping_ratio == 0.0,
+                    undamped,
+                    "{path}: {critical:?}"
+                );
+            }
+        }
+        let problem = load("problems/ross-rotor.toml");
         let campbell = rotor_campbell(&problem, (3000.0, 6000.0))
             .expect("campbell")
             .expect("a flexible rotor");
-        assert!(!campbell.critical.is_empty(), "{campbell:?}");
-        for critical in &campbell.critical {
-            let mut at = problem.clone();
-            at.rotor.speed_rpm = critical.speed_rpm;
-            let modes = problem_modes(&at).expect("modes");
-            let spin_hz = critical.speed_rpm / 60.0;
-            let nearest = modes
-                .modes
-                .iter()
-                .filter(|m| m.whirl == Whirl::Forward)
-                .map(|m| (m.frequency_hz - spin_hz).abs() / spin_hz)
-                .fold(f64::INFINITY, f64::min);
-            assert!(nearest < 5e-3, "{critical:?}: {nearest}");
-        }
         assert_eq!(campbell.shapes.len(), SHAPES);
         for shape in &campbell.shapes {
             let peak = shape.deflection.iter().map(|d| d.abs()).fold(0.0, f64::max);
