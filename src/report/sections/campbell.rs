@@ -10,8 +10,8 @@ use crate::study::Campbell;
 /// levitated orbit grows towards resonance there, without bound for an undamped mode.
 const SEPARATION: f64 = 0.05;
 
-/// The warning for the critical speeds inside a drop-speed range sampled `spacing_rpm`
-/// apart (its `(min, max)` in `range_rpm`) whose resonance is narrower than the spacing: its
+/// The warning for the critical speeds inside a drop-speed range from `min` to `max` (rpm),
+/// sampled `spacing_rpm` apart, whose resonance is narrower than the spacing: its
 /// half-power band, about `2 zeta` times the speed, fits between two samples, so the robust
 /// check may not see its peak. `None` when there is none.
 pub(in crate::report) fn sharp_critical_warning(
@@ -36,16 +36,16 @@ pub(in crate::report) fn sharp_critical_warning(
             )
         })
         .collect();
-    let (speeds, lie, resonances) = match sharp.len() {
+    let (speeds, lie, resonances, them, modes) = match sharp.len() {
         0 => return None,
-        1 => ("speed", "lies", "a resonance"),
-        _ => ("speeds", "lie", "resonances"),
+        1 => ("speed", "lies", "a resonance", "it", "the mode"),
+        _ => ("speeds", "lie", "resonances", "them", "the modes"),
     };
     Some(format!(
         "critical {speeds} {} {lie} inside the drop-speed range with {resonances} narrower than \
          the {} rpm between the speeds the design was checked at (a half-power band of 2 zeta \
-         times the speed): drops near them may peak above what the check saw, without bound \
-         where a mode is undamped. Damp the modes, or keep the running range clear of them \
+         times the speed): drops near {them} may peak above what the check saw, without bound \
+         where a mode is undamped. Damp {modes}, or keep the running range clear of {them} \
          (see Natural frequencies)",
         sharp.join(", "),
         format_number(spacing_rpm)
@@ -105,6 +105,10 @@ pub(in crate::report) fn campbell_section(c: &Campbell) -> crate::Result<Section
         (f, 0) => format!(
             "The spin frequency crosses {} in this range.",
             modes(f, Whirl::Forward)
+        ),
+        (0, b) => format!(
+            "The spin frequency crosses {} in this range.",
+            modes(b, Whirl::Backward)
         ),
         (f, b) => format!(
             "The spin frequency crosses {} and {} in this range.",
