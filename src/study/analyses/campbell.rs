@@ -352,8 +352,8 @@ mod tests {
     fn unequal_supports_make_the_backward_crossings_resonate_and_equal_ones_do_not() {
         // ROSS's rotor_example on its undamped bearings of 1e6 and 8e5 N/m: the unbalance
         // drives backward whirl, and the response peaks where 1x crosses a backward mode:
-        // the lowest such crossing (below the first forward critical) and the highest (just
-        // above the running speed).
+        // the lowest such crossing (below the first forward critical) and the highest (above
+        // the running speed, 21 % up).
         let unequal = load("problems/ross-rotor.toml");
         let campbell = rotor_campbell(&unequal, (600.0, 6000.0))
             .expect("campbell")
