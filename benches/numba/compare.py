@@ -4,10 +4,13 @@ work and time each takes for it (docs/accuracy.md, "A compiled reference: numba"
     python3 benches/numba/compare.py agree     # figures at 100x tighter tolerances, both codes
     python3 benches/numba/compare.py work      # work-precision and time, 20000 and 30000 rpm
     python3 benches/numba/compare.py instructions   # instructions per drop, under valgrind
-    python3 benches/numba/compare.py           # both
+    python3 benches/numba/compare.py pairs     # other Runge-Kutta pairs on the same model
+    python3 benches/numba/compare.py race      # the race velocity's tolerance loosened alone
+    python3 benches/numba/compare.py           # agree and work
 
-Run from the repository root after `cargo build --release`, with numba and numpy installed
-in a virtual environment of their own (neither is a dependency of rotordrop). Prints
+Run from the repository root after `cargo build --release`, with numba and numpy (and scipy,
+for `pairs`) installed in a virtual environment of their own (none is a dependency of
+rotordrop). Prints
 Markdown tables. rotordrop runs as `target/release/rotordrop simulate problems/paper.toml
 --json` with the accuracy guard off and every tolerance and the step floor times the factor,
 as its guard's re-runs scale them.
@@ -23,10 +26,12 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from paper_drop import Drop, load_problem  # noqa: E402
+from paper_drop import N, Drop, load_problem, rhs  # noqa: E402
 
 PROBLEM = "problems/paper.toml"
 BINARY = "target/release/rotordrop"
@@ -41,6 +46,12 @@ SCALED_KEYS = ["rtol", "atol_position_m", "atol_angle_rad", "atol_velocity_m_per
 # Tolerance factors of the work-precision table, and that of the converged reference.
 FACTORS = [1.0, 0.1, 0.01]
 REFERENCE_FACTOR = 1e-4
+# scipy's explicit pairs of order 3(2), 5(4) (Dormand-Prince, as rotordrop's) and 8(5,3).
+PAIRS = ["RK23", "RK45", "DOP853"]
+# Drops of the race table: the bundled design, and the recommendation of problems/paper.toml
+# at two speeds and drop phases of its robust set.
+RACE_DROPS = [(1.0e6, 2000.0, 20000.0, 0.0), (1.0e6, 2000.0, 30000.0, 0.0),
+              (9.47e5, 679.0, 30000.0, 180.0), (9.47e5, 679.0, 10000.0, 90.0)]
 
 
 def overrides(k_f, c_f, rpm):
@@ -146,6 +157,79 @@ def work(k_f=1.0e6, c_f=2000.0, rpm=20000.0, repeats=41):
     print(f"\nload average after: {os.getloadavg()[0]:.2f}")
 
 
+def scipy_peak(drop, method, factor):
+    """The peak race force of `drop` integrated by scipy's `method` with rotordrop's tolerances
+    (the same error norm) times `factor`, located on the pair's dense output around the five
+    largest step ends, and the RHS evaluations it took."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import minimize_scalar
+
+    p, sin_psi, cos_psi = drop.params, drop.sin_psi, drop.cos_psi
+    scratch = np.zeros(N)
+    calls = [0]
+
+    def f(_t, y):
+        calls[0] += 1
+        dy = np.zeros(N)
+        rhs(y, p, sin_psi, cos_psi, dy)
+        return dy
+
+    def force(y):
+        return rhs(y, p, sin_psi, cos_psi, scratch)[0]
+
+    sim = drop.sim
+    sol = solve_ivp(f, (0.0, sim["duration_s"]), drop.y0, method=method,
+                    rtol=sim["rtol"] * factor, atol=drop.atol(factor),
+                    max_step=sim["max_step_s"], first_step=1e-7, dense_output=True)
+    evaluations = calls[0]
+    ends = np.array([force(sol.y[:, i]) for i in range(sol.t.size)])
+    peak = ends.max()
+    for i in np.argsort(ends)[-5:]:
+        lo, hi = sol.t[max(i - 1, 0)], sol.t[min(i + 1, sol.t.size - 1)]
+        found = minimize_scalar(lambda t: -force(sol.sol(t)), bounds=(lo, hi),
+                                method="bounded", options={"xatol": 1e-12})
+        peak = max(peak, -found.fun)
+    return peak, evaluations, sol.t.size - 1
+
+
+def pairs(k_f=1.0e6, c_f=2000.0):
+    """Peak error against the converged reference and RHS evaluations of scipy's explicit
+    pairs on the reference's model (the same error norm, scipy's step controller), at the
+    work-precision table's factors and at 10x looser, near the bundled tolerance's error."""
+    print(f"K_f {k_f:g}, C_f {c_f:g}; scipy's pairs on the numba model's RHS, rotordrop's "
+          "tolerances and norm\n")
+    print("| rpm | tolerance x | pair | peak error | RHS evaluations | accepted steps |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for rpm in SPEEDS:
+        drop = numba_drop(k_f, c_f, rpm)
+        reference = drop.run(REFERENCE_FACTOR)["peak_contact_force_n"]
+        for factor in [10.0, *FACTORS]:
+            for method in PAIRS:
+                peak, evaluations, steps = scipy_peak(drop, method, factor)
+                print(f"| {rpm:g} | {factor:g} | {method} | {relative(peak, reference):.2e} | "
+                      f"{evaluations} | {steps} |")
+
+
+def race(factors=(1.0, 0.3, 0.1), loosened=10.0):
+    """The reference's own DOPRI5 with the race velocity's tolerance alone `loosened`, at
+    every tolerance times each of `factors`, against the bundled tolerances: peak error
+    against the converged reference and RHS evaluations."""
+    print(f"The race velocity's tolerance {loosened:g}x looser, the rest times the factor\n")
+    print("| K_f (N/m) | C_f (N s/m) | rpm | phase (deg) | bundled: peak error / RHS | " +
+          " | ".join(f"race loosened, x {f:g}" for f in factors) + " |")
+    print("| --- | --- | --- | --- | --- | " + " | ".join("---" for _ in factors) + " |")
+    for k_f, c_f, rpm, phase in RACE_DROPS:
+        problem = load_problem(PROBLEM, {**overrides(k_f, c_f, rpm),
+                                         "amb.drop_phase_deg": phase})
+        drop = Drop(problem)
+        reference = drop.run(REFERENCE_FACTOR, midpoint=True)["peak_contact_force_n"]
+        runs = [drop.run(1.0, midpoint=True)] + [
+            drop.run(f, midpoint=True, race_velocity_factor=loosened) for f in factors]
+        cells = [f"{relative(r['peak_contact_force_n'], reference):.1e} / "
+                 f"{r['rhs_evaluations']}" for r in runs]
+        print(f"| {k_f:.3g} | {c_f:g} | {rpm:g} | {phase:g} | " + " | ".join(cells) + " |")
+
+
 def callgrind_total(path):
     """The instructions counted in one callgrind output file."""
     with open(path) as f:
@@ -223,5 +307,9 @@ if __name__ == "__main__":
             print()
     if what == "instructions":
         instructions()
+    if what == "pairs":
+        pairs()
+    if what == "race":
+        race()
     if what == "numba-instructions":
         numba_instructions(int(sys.argv[2]))

@@ -26,6 +26,8 @@ import numpy as np
 from numba import njit
 
 N = 16
+# The race centre's velocity in the state (`initial_state`'s layout).
+RACE_VELOCITY = slice(12, 14)
 
 # Parameter vector entries (`Drop.params`).
 (M_R, M_S, M_B, J_R, J_B, R_S, R_B, E_R, K_F, C_F, C_B, C, S, G, K_C, ALPHA, MU_D, MU_S,
@@ -599,16 +601,24 @@ class Drop:
         self.diverged = (DIVERGED_CLEARANCES * sleeve["race_clearance_m"],
                          DIVERGED_CLEARANCES * buffer["rotor_clearance_m"])
 
-    def run(self, scale=1.0, midpoint=False):
-        """The drop with every tolerance and the step floor times `scale`, as rotordrop's
-        `Simulation::scaled`: a dict of its figures and counters, and the wall time (s) of
-        the integration. `midpoint` adds the energy account's force evaluation per step."""
+    def atol(self, scale=1.0):
+        """The absolute tolerance of each state component, times `scale`."""
         sim = self.sim
         atol = np.empty(N)
         atol[0:6] = sim["atol_position_m"] * scale
         atol[6:8] = sim["atol_angle_rad"] * scale
         atol[8:14] = sim["atol_velocity_m_per_s"] * scale
         atol[14:16] = sim["atol_spin_rad_per_s"] * scale
+        return atol
+
+    def run(self, scale=1.0, midpoint=False, race_velocity_factor=1.0):
+        """The drop with every tolerance and the step floor times `scale`, as rotordrop's
+        `Simulation::scaled`: a dict of its figures and counters, and the wall time (s) of
+        the integration. `midpoint` adds the energy account's force evaluation per step;
+        `race_velocity_factor` loosens the race velocity's tolerance alone."""
+        sim = self.sim
+        atol = self.atol(scale)
+        atol[RACE_VELOCITY] *= race_velocity_factor
         started = time.perf_counter()
         out = integrate(self.y0, self.params, self.sin_psi, self.cos_psi, sim["rtol"] * scale,
                         atol, min(sim["max_step_s"], 1e-7), sim["max_step_s"],
