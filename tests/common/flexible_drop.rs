@@ -119,6 +119,13 @@ pub const ROSS_ISOTROPIC: RossRotor = RossRotor {
     speeds: &["0.0", "500.0", "1000.0", "2000.0"],
 };
 
+/// ROSS's `rotor_example()` file with its bearings replaced by the problem file's AMBs, those
+/// of [`ROSS_ISOTROPIC`]: ROSS's modes of that rotor.
+pub const ROSS_OWN_AMBS: RossRotor = RossRotor {
+    problem: "rotor-example-own-ambs.problem.toml",
+    ..ROSS_ISOTROPIC
+};
+
 /// rotordrop's modes of a ROSS rotor at one speed beside ROSS's.
 pub struct RossComparison {
     /// The speed (rad/s).

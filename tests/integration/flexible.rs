@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::common::flexible_drop::{
     cutoff_convergence, data, energy_account, modes_at, ross_comparison, ross_whirl,
-    stiff_shaft_limit, ROSS_ISOTROPIC, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
+    stiff_shaft_limit, RossRotor, ROSS_ISOTROPIC, ROSS_OWN_AMBS, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
 };
 use rotordrop::model::flexible::{problem_modes, Mode, Whirl};
 use rotordrop::problem::ProblemDoc;
@@ -44,7 +44,19 @@ fn ross_rotor_example_on_unequal_bearings_has_ross_frequencies_and_whirls() {
 
 #[test]
 fn ross_rotor_example_on_isotropic_damped_bearings_has_ross_frequencies_and_whirls() {
-    for at in ross_comparison(&ROSS_ISOTROPIC) {
+    isotropic_like_ross(&ROSS_ISOTROPIC);
+}
+
+#[test]
+fn amb_listed_in_the_problem_replace_the_bearings_of_a_ross_file() {
+    // rotor_example.toml's own bearings are unequal and undamped; the problem lists ROSS's
+    // isotropic damped ones instead, and the modes are those ROSS computed on them.
+    isotropic_like_ross(&ROSS_OWN_AMBS);
+}
+
+/// `rotor`'s modes against ROSS's `rotor_example()` on isotropic damped bearings.
+fn isotropic_like_ross(rotor: &RossRotor) {
+    for at in ross_comparison(rotor) {
         let (speed, ours, ross) = (at.speed, &at.ours, &at.ross);
         assert!(
             at.error < 1e-4,
@@ -113,6 +125,72 @@ fn frequency_dependent_cross_coupled_bearings_and_seals_are_refused_naming_file_
     assert!(key.starts_with("BearingElement_"), "{key}");
     assert!(value.contains("entries"), "{value}");
     assert!(allowed.contains("frequency"), "{allowed}");
+    // With AMBs of its own the problem no longer reads the file's bearings, so their
+    // coefficients pass; its seals, not bearings and not modelled, are still refused.
+    let own = extending(
+        "compressor-example.problem.toml",
+        "[[flexible.amb]]\nnode = 0\nstiffness_xx_n_per_m = 1e7\ndamping_xx_n_s_per_m = 1e3\n",
+    );
+    match own.resolve() {
+        Err(Error::Invalid { origin, key, .. }) => {
+            assert!(origin.ends_with("compressor_example.toml"), "{origin}");
+            assert!(key.starts_with("SealElement_"), "{key}");
+        }
+        other => panic!("expected the seals refused, got {other:?}"),
+    }
+}
+
+/// A problem file in a scratch directory that extends the test data's `base` with `text`.
+fn extending(base: &str, text: &str) -> ProblemDoc {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("extended.toml");
+    let body = format!("extends = {:?}\n{text}", data(base).display().to_string());
+    std::fs::write(&path, body).unwrap();
+    ProblemDoc::load(&path).unwrap()
+}
+
+#[test]
+fn a_ross_file_is_read_beside_the_file_that_names_it() {
+    // A problem in another directory extending one that names a ROSS file by a relative
+    // path: the path is the extended file's, and the rotor its ROSS file's.
+    let problem = extending("rotor-example.problem.toml", "")
+        .resolve()
+        .expect("the extended file's ROSS rotor");
+    let rotor = &problem.flexible.expect("a flexible rotor").rotor;
+    let supports: Vec<(usize, f64, f64)> = rotor
+        .ambs
+        .iter()
+        .map(|a| (a.node, a.stiffness_xx_n_per_m, a.stiffness_yy_n_per_m))
+        .collect();
+    assert_eq!(supports, [(0, 1e6, 8e5), (6, 1e6, 8e5)]);
+}
+
+#[test]
+fn amb_replacing_a_ross_files_bearings_are_checked_with_their_keys() {
+    let amb = |text: &str| match extending(
+        "rotor-example.problem.toml",
+        &format!("[[flexible.amb]]\n{text}\n"),
+    )
+    .resolve()
+    {
+        Err(Error::Invalid {
+            origin, key, value, ..
+        }) => (origin, key, value),
+        other => panic!("expected an invalid-input error, got {other:?}"),
+    };
+    let (origin, key, value) =
+        amb("node = 7\nstiffness_xx_n_per_m = 1e6\ndamping_xx_n_s_per_m = 200.0");
+    assert!(origin.contains("extended.toml, line"), "{origin}");
+    assert_eq!(
+        (key.as_str(), value.as_str()),
+        ("flexible.amb[0].node", "7")
+    );
+    let (_, key, value) =
+        amb("node = 0\nstiffness_xx_n_per_m = -1e6\ndamping_xx_n_s_per_m = 200.0");
+    assert_eq!(
+        (key.as_str(), value.as_str()),
+        ("flexible.amb[0].stiffness_xx_n_per_m", "-1000000")
+    );
 }
 
 #[test]

@@ -33,7 +33,7 @@ const PLANE_SECTIONS: [&str; 4] = ["sleeve", "buffer", "catcher_bearing", "conta
 #[serde(deny_unknown_fields)]
 struct Section {
     /// A rotor saved by ROSS (`Rotor.save`), relative to the problem file; it replaces the
-    /// inline shaft, discs and AMBs.
+    /// inline shaft and discs, and its bearing elements are the AMBs unless `amb` lists them.
     #[serde(default)]
     ross_file: Option<String>,
     /// The drop's reduction cutoff (Hz): the fixed-interface modes below it are retained
@@ -228,7 +228,6 @@ impl ProblemDoc {
                 for (key, written) in [
                     ("shaft", !section.shaft.is_empty()),
                     ("disc", !section.disc.is_empty()),
-                    ("amb", !section.amb.is_empty()),
                     ("material", section.material.is_some()),
                 ] {
                     if written {
@@ -236,14 +235,29 @@ impl ProblemDoc {
                             &format!("{SECTION}.{key}"),
                             format!(
                                 "the rotor is read from `{SECTION}.ross_file` = {file:?}: its \
-                                 shaft, discs and bearings come from there, so remove the \
-                                 inline `{key}`"
+                                 shaft and discs come from there, so remove the inline `{key}`"
                             ),
                         ));
                     }
                 }
-                let path = self.directory().join(file);
-                let mut rotor = ross::read(&path, &self.named_file(&path)?)?;
+                let key = format!("{SECTION}.ross_file");
+                let path = self.directory_of(&key).join(file);
+                // A ROSS model's bearing elements often stand in for supports it was not
+                // built to study; AMBs listed here are the machine's own and replace them all.
+                let replaced = !section.amb.is_empty();
+                let text = self.named_file(&path).map_err(|e| {
+                    self.invalid(
+                        &key,
+                        format!(
+                            "a ROSS rotor file (`Rotor.save`), relative to the file that names \
+                             it: {e}"
+                        ),
+                    )
+                })?;
+                let mut rotor = ross::read(&path, &text, replaced)?;
+                if replaced {
+                    rotor.ambs = self.ambs(&section)?;
+                }
                 rotor.unbalances = self.unbalances(&section)?;
                 rotor
             }
@@ -454,6 +468,16 @@ impl ProblemDoc {
                 ],
             )?;
         }
+        Ok(FlexibleRotor {
+            elements,
+            discs: section.disc.clone(),
+            ambs: self.ambs(section)?,
+            unbalances: self.unbalances(section)?,
+        })
+    }
+
+    /// The `[[flexible.amb]]` AMBs, each coefficient checked.
+    fn ambs(&self, section: &Section) -> Result<Vec<NodeAmb>> {
         let mut ambs = Vec::new();
         for (i, amb) in section.amb.iter().enumerate() {
             let key = format!("{SECTION}.amb[{i}]");
@@ -475,12 +499,7 @@ impl ProblemDoc {
             )?;
             ambs.push(resolved);
         }
-        Ok(FlexibleRotor {
-            elements,
-            discs: section.disc.clone(),
-            ambs,
-            unbalances: self.unbalances(section)?,
-        })
+        Ok(ambs)
     }
 
     /// Every node named must be on the shaft, and the two planes at different nodes.
@@ -495,14 +514,14 @@ impl ProblemDoc {
                     .enumerate()
                     .map(|(i, d)| (format!("disc[{i}]"), d.node)),
             );
-            named.extend(
-                section
-                    .amb
-                    .iter()
-                    .enumerate()
-                    .map(|(i, a)| (format!("amb[{i}]"), a.node)),
-            );
         }
+        named.extend(
+            section
+                .amb
+                .iter()
+                .enumerate()
+                .map(|(i, a)| (format!("amb[{i}]"), a.node)),
+        );
         named.extend(
             section
                 .unbalance

@@ -14,8 +14,10 @@ use crate::{Error, Result};
 /// The coefficients of a bearing element that must be zero: cross-coupling and added mass.
 const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", "mxy", "myx"];
 
-/// The rotor in ROSS file `path`, whose text is `text`, without unbalances.
-pub(super) fn read(path: &Path, text: &str) -> Result<FlexibleRotor> {
+/// The rotor in ROSS file `path`, whose text is `text`, without unbalances; with
+/// `replaced_bearings`, without its bearing elements of any kind (the problem file lists the
+/// AMBs that replace them), which are then neither read nor checked.
+pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<FlexibleRotor> {
     let origin = path.display().to_string();
     let table: Table = text.parse().map_err(|e: toml::de::Error| {
         Error::invalid(
@@ -41,6 +43,8 @@ pub(super) fn read(path: &Path, text: &str) -> Result<FlexibleRotor> {
                 diametral_inertia_kg_m2: file.number(name, element, "Id")?,
                 polar_inertia_kg_m2: file.number(name, element, "Ip")?,
             }),
+            (Some((kind, _)), Value::Table(_))
+                if replaced_bearings && kind.ends_with("BearingElement") => {}
             (Some(("BearingElement", _)), Value::Table(element)) => {
                 ambs.push(file.bearing(name, element)?);
             }

@@ -415,6 +415,25 @@ impl ProblemDoc {
             .unwrap_or_default()
     }
 
+    /// The directory a path written at `key` is relative to: that of the file that writes
+    /// it, which may be one the problem extends (so that a problem extending
+    /// `problems/ross-rotor.toml` from elsewhere finds its ROSS file), or the problem's own
+    /// for a path given as an override.
+    pub(super) fn directory_of(&self, key: &str) -> PathBuf {
+        let overridden = self.overrides.iter().any(|(k, _)| k == key);
+        let writer = self
+            .sources
+            .iter()
+            .find(|(_, text)| locate_key(text, key).is_some());
+        match writer {
+            Some((origin, _)) if !overridden => Path::new(origin)
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default(),
+            _ => self.directory(),
+        }
+    }
+
     /// An [`Error::Invalid`] for `key`, naming where it came from and its value.
     pub fn invalid(&self, key: &str, allowed: impl Into<String>) -> Error {
         let written = self
