@@ -149,6 +149,16 @@ fn extending(base: &str, text: &str) -> ProblemDoc {
     ProblemDoc::load(&path).unwrap()
 }
 
+/// The AMBs of `problem`'s flexible rotor as (node, k_xx, k_yy).
+fn supports(problem: rotordrop::problem::Problem) -> Vec<(usize, f64, f64)> {
+    let rotor = &problem.flexible.expect("a flexible rotor").rotor;
+    rotor
+        .ambs
+        .iter()
+        .map(|a| (a.node, a.stiffness_xx_n_per_m, a.stiffness_yy_n_per_m))
+        .collect()
+}
+
 #[test]
 fn a_ross_file_is_read_beside_the_file_that_names_it() {
     // A problem in another directory extending one that names a ROSS file by a relative
@@ -156,13 +166,84 @@ fn a_ross_file_is_read_beside_the_file_that_names_it() {
     let problem = extending("rotor-example.problem.toml", "")
         .resolve()
         .expect("the extended file's ROSS rotor");
-    let rotor = &problem.flexible.expect("a flexible rotor").rotor;
-    let supports: Vec<(usize, f64, f64)> = rotor
-        .ambs
-        .iter()
-        .map(|a| (a.node, a.stiffness_xx_n_per_m, a.stiffness_yy_n_per_m))
-        .collect();
-    assert_eq!(supports, [(0, 1e6, 8e5), (6, 1e6, 8e5)]);
+    assert_eq!(supports(problem), [(0, 1e6, 8e5), (6, 1e6, 8e5)]);
+    // The same through a middle file in a directory of its own, beside a ROSS file whose
+    // bearings differ, however that file writes the key; the top file's directory holds a
+    // decoy of the same name that must not be read.
+    let dir = tempfile::tempdir().unwrap();
+    let middle = dir.path().join("middle");
+    std::fs::create_dir(&middle).unwrap();
+    let ross = std::fs::read_to_string(data("rotor_example.toml")).unwrap();
+    std::fs::write(
+        middle.join("rotor.toml"),
+        ross.replace("kyy = [ 800000.0,]", "kyy = [ 900000.0,]"),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("rotor.toml"), &ross).unwrap();
+    let base = data("rotor-example.problem.toml").display().to_string();
+    for written in [
+        "[flexible]   # the rotor beside this file\nross_file = \"rotor.toml\"",
+        "flexible.ross_file = \"rotor.toml\"",
+        "[ flexible ]\n\"ross_file\" = \"rotor.toml\"",
+    ] {
+        std::fs::write(
+            middle.join("middle.toml"),
+            format!("extends = {base:?}\n{written}\n"),
+        )
+        .unwrap();
+        let top = dir.path().join("top.toml");
+        std::fs::write(&top, "extends = \"middle/middle.toml\"\n").unwrap();
+        let problem = ProblemDoc::load(&top).unwrap().resolve().expect(written);
+        assert_eq!(
+            supports(problem),
+            [(0, 1e6, 9e5), (6, 1e6, 9e5)],
+            "{written}"
+        );
+        // A file that is not there is blamed on the file that names it.
+        let gone = format!("extends = {base:?}\n{written}\n").replace("rotor.toml", "gone.toml");
+        std::fs::write(middle.join("missing.toml"), gone).unwrap();
+        std::fs::write(&top, "extends = \"middle/missing.toml\"\n").unwrap();
+        match ProblemDoc::load(&top).unwrap().resolve() {
+            Err(Error::Invalid { origin, key, .. }) => {
+                assert!(origin.contains("missing.toml"), "{written}: {origin}");
+                assert_eq!(key, "flexible.ross_file");
+            }
+            other => panic!("{written}: expected the missing file refused, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn amb_of_the_problem_replace_any_of_ross_s_bearing_classes() {
+    // ROSS saves each element under its class name: its fluid-film and other bearings are
+    // left out with AMBs of the problem's own, and refused without them.
+    let dir = tempfile::tempdir().unwrap();
+    let ross = std::fs::read_to_string(data("rotor_example.toml")).unwrap();
+    let base = data("rotor-example.problem.toml").display().to_string();
+    let own = "[[flexible.amb]]\nnode = 1\nstiffness_xx_n_per_m = 2e6\ndamping_xx_n_s_per_m = 300.0\n\
+               [[flexible.amb]]\nnode = 5\nstiffness_xx_n_per_m = 2e6\ndamping_xx_n_s_per_m = 300.0\n";
+    for class in [
+        "PlainJournal",
+        "TiltingPad",
+        "BearingFluidFlow",
+        "MagneticBearingElement",
+    ] {
+        std::fs::write(
+            dir.path().join("rotor.toml"),
+            ross.replace("BearingElement_", &format!("{class}_")),
+        )
+        .unwrap();
+        let path = dir.path().join("problem.toml");
+        let head = format!("extends = {base:?}\n[flexible]\nross_file = \"rotor.toml\"\n");
+        std::fs::write(&path, format!("{head}{own}")).unwrap();
+        let problem = ProblemDoc::load(&path).unwrap().resolve().expect(class);
+        assert_eq!(supports(problem), [(1, 2e6, 2e6), (5, 2e6, 2e6)], "{class}");
+        std::fs::write(&path, head).unwrap();
+        match ProblemDoc::load(&path).unwrap().resolve() {
+            Err(Error::Invalid { key, .. }) => assert!(key.starts_with(class), "{key}"),
+            other => panic!("{class}: expected the element refused, got {other:?}"),
+        }
+    }
 }
 
 #[test]
@@ -191,6 +272,23 @@ fn amb_replacing_a_ross_files_bearings_are_checked_with_their_keys() {
         (key.as_str(), value.as_str()),
         ("flexible.amb[0].stiffness_xx_n_per_m", "-1000000")
     );
+    // One AMB alone, or two at one node, cannot hold the rotor up: no levitated state.
+    let (_, key, value) = amb("node = 3\nstiffness_xx_n_per_m = 1e6\ndamping_xx_n_s_per_m = 200.0");
+    assert_eq!(key, "flexible.amb");
+    assert!(value.contains("1 AMB"), "{value}");
+    let (_, key, value) = amb(
+        "node = 0\nstiffness_xx_n_per_m = 1e6\ndamping_xx_n_s_per_m = 0.0\n\
+         [[flexible.amb]]\nnode = 0\nstiffness_xx_n_per_m = 1e6\ndamping_xx_n_s_per_m = 0.0",
+    );
+    assert_eq!(key, "flexible.amb");
+    assert!(value.contains("node 0"), "{value}");
+    let (_, key, value) = amb(
+        "node = 0\nstiffness_xx_n_per_m = 1e6\nstiffness_yy_n_per_m = 0.0\n\
+         damping_xx_n_s_per_m = 0.0\n[[flexible.amb]]\nnode = 6\nstiffness_xx_n_per_m = 1e6\n\
+         damping_xx_n_s_per_m = 0.0",
+    );
+    assert_eq!(key, "flexible.amb");
+    assert!(value.contains("in Y"), "{value}");
 }
 
 #[test]

@@ -32,8 +32,9 @@ const PLANE_SECTIONS: [&str; 4] = ["sleeve", "buffer", "catcher_bearing", "conta
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Section {
-    /// A rotor saved by ROSS (`Rotor.save`), relative to the problem file; it replaces the
-    /// inline shaft and discs, and its bearing elements are the AMBs unless `amb` lists them.
+    /// A rotor saved by ROSS (`Rotor.save`), relative to the file that writes the key; it
+    /// replaces the inline shaft and discs, and its bearing elements are the AMBs unless `amb`
+    /// lists them.
     #[serde(default)]
     ross_file: Option<String>,
     /// The drop's reduction cutoff (Hz): the fixed-interface modes below it are retained
@@ -223,7 +224,7 @@ impl ProblemDoc {
             (true, true) => {}
         }
         let section: Section = self.deserialize_part(SECTION)?;
-        let rotor = match &section.ross_file {
+        let (rotor, ross_path) = match &section.ross_file {
             Some(file) => {
                 for (key, written) in [
                     ("shaft", !section.shaft.is_empty()),
@@ -241,16 +242,22 @@ impl ProblemDoc {
                     }
                 }
                 let key = format!("{SECTION}.ross_file");
+                if file.trim().is_empty() {
+                    return Err(self.invalid(&key, "a path to a ROSS rotor file (`Rotor.save`)"));
+                }
                 let path = self.directory_of(&key).join(file);
                 // A ROSS model's bearing elements often stand in for supports it was not
                 // built to study; AMBs listed here are the machine's own and replace them all.
                 let replaced = !section.amb.is_empty();
                 let text = self.named_file(&path).map_err(|e| {
-                    self.invalid(
+                    Error::invalid(
+                        self.path_origin(&key),
                         &key,
+                        format!("{file:?}"),
                         format!(
-                            "a ROSS rotor file (`Rotor.save`), relative to the file that names \
-                             it: {e}"
+                            "a ROSS rotor file (`Rotor.save`) that can be read; a relative path \
+                             is taken from the directory of the file that writes it (of the \
+                             problem file, for --set): {e}"
                         ),
                     )
                 })?;
@@ -259,11 +266,12 @@ impl ProblemDoc {
                     rotor.ambs = self.ambs(&section)?;
                 }
                 rotor.unbalances = self.unbalances(&section)?;
-                rotor
+                (rotor, (!replaced).then(|| path.display().to_string()))
             }
-            None => self.inline_rotor(&section)?,
+            None => (self.inline_rotor(&section)?, None),
         };
         self.check_nodes(&rotor, &section)?;
+        self.check_supports(&rotor, ross_path)?;
         let mut planes = Vec::with_capacity(2);
         for (name, plane) in [("a", &section.a), ("b", &section.b)] {
             let prefix = format!("{SECTION}.{name}");
@@ -500,6 +508,63 @@ impl ProblemDoc {
             ambs.push(resolved);
         }
         Ok(ambs)
+    }
+
+    /// The AMBs must hold the levitated rotor: one per node, and stiff in X and in Y at two
+    /// nodes each, or a rigid-body mode of the free rotor (a fall or a pivot) has no
+    /// stiffness against it and no levitated state exists. `ross_file` is the ROSS file the
+    /// AMBs were read from, if they were.
+    fn check_supports(&self, rotor: &FlexibleRotor, ross_file: Option<String>) -> Result<()> {
+        let (origin, key) = match ross_file {
+            Some(file) => (file, "BearingElement".to_string()),
+            None => (
+                self.origin_of(&format!("{SECTION}.amb")),
+                format!("{SECTION}.amb"),
+            ),
+        };
+        let nodes: Vec<usize> = rotor.ambs.iter().map(|a| a.node).collect();
+        if let Some(node) = nodes
+            .iter()
+            .find(|n| nodes.iter().filter(|m| m == n).count() > 1)
+        {
+            return Err(Error::invalid(
+                origin,
+                key,
+                format!("two AMBs at node {node}"),
+                "one AMB per node (write one with the sum of their coefficients)",
+            ));
+        }
+        for (axis, stiff) in [
+            (
+                "X",
+                rotor
+                    .ambs
+                    .iter()
+                    .filter(|a| a.stiffness_xx_n_per_m > 0.0)
+                    .count(),
+            ),
+            (
+                "Y",
+                rotor
+                    .ambs
+                    .iter()
+                    .filter(|a| a.stiffness_yy_n_per_m > 0.0)
+                    .count(),
+            ),
+        ] {
+            if stiff < 2 {
+                return Err(Error::invalid(
+                    origin,
+                    key,
+                    format!("{stiff} AMB(s) with stiffness in {axis}"),
+                    format!(
+                        "AMBs stiff in {axis} at two nodes at least: on fewer the rotor falls or \
+                         pivots freely, with no levitated state"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Every node named must be on the shaft, and the two planes at different nodes.

@@ -11,6 +11,21 @@ use toml::{Table, Value};
 use super::rotor::{BeamEffects, Disc, FlexibleRotor, NodeAmb, ShaftElement};
 use crate::{Error, Result};
 
+/// ROSS's bearing classes (`ross.bearing_seal_element`, `ross.bearings`), saved as
+/// `{class}_{tag}`: every one is left out when the problem lists AMBs of its own. Seals are
+/// not bearings, and stay refused.
+const BEARING_CLASSES: [&str; 9] = [
+    "BearingElement",
+    "BearingElement6DoF",
+    "BallBearingElement",
+    "RollerBearingElement",
+    "MagneticBearingElement",
+    "BearingFluidFlow",
+    "CylindricalBearing",
+    "PlainJournal",
+    "TiltingPad",
+];
+
 /// The coefficients of a bearing element that must be zero: cross-coupling and added mass.
 const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", "mxy", "myx"];
 
@@ -19,13 +34,9 @@ const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", 
 /// AMBs that replace them), which are then neither read nor checked.
 pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<FlexibleRotor> {
     let origin = path.display().to_string();
-    let table: Table = text.parse().map_err(|e: toml::de::Error| {
-        Error::invalid(
-            &origin,
-            "",
-            "(the file)",
-            format!("a ROSS rotor file (TOML): {e}"),
-        )
+    let table: Table = text.parse().map_err(|e: toml::de::Error| Error::Parse {
+        origin: origin.clone(),
+        message: format!("not a ROSS rotor file (`Rotor.save`, TOML): {e}"),
     })?;
     let file = File { origin: &origin };
     let mut shafts: Vec<(usize, ShaftElement)> = Vec::new();
@@ -43,8 +54,8 @@ pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<F
                 diametral_inertia_kg_m2: file.number(name, element, "Id")?,
                 polar_inertia_kg_m2: file.number(name, element, "Ip")?,
             }),
-            (Some((kind, _)), Value::Table(_))
-                if replaced_bearings && kind.ends_with("BearingElement") => {}
+            (Some((class, _)), Value::Table(_))
+                if replaced_bearings && BEARING_CLASSES.contains(&class) => {}
             (Some(("BearingElement", _)), Value::Table(element)) => {
                 ambs.push(file.bearing(name, element)?);
             }
@@ -53,8 +64,9 @@ pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<F
                     origin,
                     name,
                     "(an element)",
-                    "shaft elements, disc elements and bearing elements only: the flexible \
-                     rotor has no model of this element",
+                    "ShaftElement, DiskElement and BearingElement tables only (with AMBs of \
+                     the problem's own, any of ROSS's bearing classes): the flexible rotor has \
+                     no model of this element",
                 ))
             }
         }

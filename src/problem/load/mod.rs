@@ -415,17 +415,50 @@ impl ProblemDoc {
             .unwrap_or_default()
     }
 
+    /// The file (origin, text) whose value of `key` the problem takes: the first of the named
+    /// file and the files it extends that writes it, found by parsing rather than line by
+    /// line, so that a header with a comment or a dotted key still names its file. `None` for
+    /// a key in an array of tables, or one no file writes.
+    fn writer_of(&self, key: &str) -> Option<&(String, String)> {
+        let parts = key_parts(key);
+        self.sources.iter().find(|(origin, text)| {
+            parse_table(text, origin).is_ok_and(|table| {
+                let mut at = Some(&table);
+                for (i, part) in parts.iter().enumerate() {
+                    let Some(value) = at.and_then(|t| t.get(*part)) else {
+                        return false;
+                    };
+                    if i + 1 == parts.len() {
+                        return true;
+                    }
+                    at = value.as_table();
+                }
+                false
+            })
+        })
+    }
+
+    /// Where the value of a path `key` comes from, for messages: the override, or the file
+    /// that writes it ([`ProblemDoc::directory_of`]'s), with its line where it can be found.
+    pub(super) fn path_origin(&self, key: &str) -> String {
+        match self.writer_of(key) {
+            Some((origin, text)) if !self.overrides.iter().any(|(k, _)| k == key) => {
+                match locate_key(text, key) {
+                    Some(line) => format!("{origin}, line {line}"),
+                    None => origin.clone(),
+                }
+            }
+            _ => self.origin_of(key),
+        }
+    }
+
     /// The directory a path written at `key` is relative to: that of the file that writes
     /// it, which may be one the problem extends (so that a problem extending
     /// `problems/ross-rotor.toml` from elsewhere finds its ROSS file), or the problem's own
     /// for a path given as an override.
     pub(super) fn directory_of(&self, key: &str) -> PathBuf {
         let overridden = self.overrides.iter().any(|(k, _)| k == key);
-        let writer = self
-            .sources
-            .iter()
-            .find(|(_, text)| locate_key(text, key).is_some());
-        match writer {
+        match self.writer_of(key) {
             Some((origin, _)) if !overridden => Path::new(origin)
                 .parent()
                 .map(Path::to_path_buf)

@@ -221,6 +221,11 @@ pub(super) fn locate_key(text: &str, key: &str) -> Option<usize> {
         let line = line.trim();
         if let Some(header) = line.strip_prefix('[') {
             let array = header.starts_with('[');
+            // A header may carry a comment after its closing bracket.
+            let header = header
+                .split_once('#')
+                .map_or(header, |(name, _)| name)
+                .trim();
             let name = header.trim_start_matches('[').trim_end_matches(']').trim();
             in_section = name == section && array == entry.is_some();
             if in_section && array {
