@@ -37,3 +37,24 @@ def test_examples_are_listed_and_an_unknown_one_is_refused():
     with pytest.raises(KeyError, match="paper.toml"):
         rotordrop.examples.load("nope.toml")
     assert rotordrop.examples.no_buffer()["model.buffer"] == "none"
+
+
+def test_the_ross_rotor_on_amb_of_its_own_has_ross_modes_of_those_bearings():
+    # ROSS's file carries unequal undamped bearings; AMBs given from Python replace them, and
+    # the modes are ROSS's own of the same rotor on those (isotropic, damped) bearings.
+    import json
+    import math
+
+    amb = [{"node": node, "stiffness_xx_n_per_m": 1e6, "damping_xx_n_s_per_m": 200.0}
+           for node in (0, 6)]
+    rotor = rotordrop.examples.ross_rotor().with_({"flexible.amb": amb})
+    ross = json.loads((REPO / "tests/data/ross/isotropic_modes.json").read_text())
+    for speed in ("0.0", "1000.0"):
+        theirs = sorted(wd for _, wd, whirl in ross[speed] if whirl != "None")[:8]
+        modes = sorted(rotor.modes(rpm=float(speed) * 30.0 / math.pi)["modes"],
+                       key=lambda m: m["frequency_hz"])[:8]
+        ours = [m["frequency_hz"] for m in modes]
+        for a, b in zip(ours, theirs):
+            assert abs(a - b) < 1e-4 * b, (speed, ours, theirs)
+        # The file's bearings are undamped; the AMBs' damping reaches every one of these.
+        assert all(m["damping_ratio"] > 1e-4 for m in modes), modes

@@ -22,6 +22,9 @@ fn ross_rotor_example_on_unequal_bearings_has_ross_frequencies_and_whirls() {
             at.error
         );
         for ((wn, _, whirl), mode) in ross.iter().zip(ours) {
+            // Undamped bearings: no damping at all, the solver's rounding (1e-16 either side)
+            // not passed on as a negative, unstable-looking, ratio.
+            assert_eq!(mode.damping_ratio, 0.0, "{speed} rad/s, {wn} Hz: {mode:?}");
             if speed == 0.0 {
                 // Undamped on kxx != kyy at rest, every mode moves in X or in Y alone: a line
                 // has no whirl sense, and ROSS's label of it is its rounding's.

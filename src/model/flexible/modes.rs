@@ -152,12 +152,22 @@ pub fn shaped_modes(
     Ok(modes)
 }
 
+/// A damping ratio this small is the eigensolver's rounding of an undamped mode's (some
+/// 1e-16 either side of zero on ROSS's undamped example), and is given as 0: a negative one
+/// would read as an unstable mode.
+const ROUNDING_ZETA: f64 = 1e-9;
+
 fn mode(lambda: Complex<f64>, whirl: Whirl) -> Mode {
     let two_pi = std::f64::consts::TAU;
+    let zeta = -lambda.re / lambda.norm();
     Mode {
         frequency_hz: lambda.im / two_pi,
         natural_frequency_hz: lambda.norm() / two_pi,
-        damping_ratio: -lambda.re / lambda.norm(),
+        damping_ratio: if zeta.abs() < ROUNDING_ZETA {
+            0.0
+        } else {
+            zeta
+        },
         whirl,
         shape: Vec::new(),
     }

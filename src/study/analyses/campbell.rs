@@ -21,9 +21,6 @@ const TOP_FREQUENCY: f64 = 1.5;
 const SHAPES: usize = 4;
 /// A critical speed is bisected until its bracket is this share of it.
 const CRITICAL_PRECISION: f64 = 1e-7;
-/// A damping ratio this small is the eigensolver's rounding of an undamped mode's (some
-/// 1e-16 on ROSS's undamped example), and is reported as 0.
-const ROUNDING_ZETA: f64 = 1e-9;
 
 /// The key a study varies the drop speed by.
 const SPEED_KEY: &str = "rotor.speed_rpm";
@@ -309,11 +306,7 @@ fn crossing(
             break;
         };
         followed = mode.frequency_hz;
-        damping_ratio = if mode.damping_ratio.abs() < ROUNDING_ZETA {
-            0.0
-        } else {
-            mode.damping_ratio
-        };
+        damping_ratio = mode.damping_ratio;
         if followed > mid / 60.0 {
             lo = mid;
         } else {
