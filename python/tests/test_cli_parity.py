@@ -155,11 +155,16 @@ def test_uncertainty_gives_the_json_of_uncertainty(run_cli, small, tmp_path):
 
 
 def test_report_writes_the_command_lines_report(run_cli, small, tmp_path):
-    shown = run_cli("report", small, "--results", tmp_path / "cli-results", "--out",
+    # The spin-downs to rest end at 15000 rpm: every section of the report is still written,
+    # in about half the time of spin-downs to 100 rpm.
+    problem = tmp_path / "small-rest.toml"
+    problem.write_text(f"extends = {json.dumps(str(small))}\n[simulation]\n"
+                       "rest_speed_rpm = 15000.0\n", encoding="utf-8")
+    shown = run_cli("report", problem, "--results", tmp_path / "cli-results", "--out",
                     tmp_path / "cli")
     assert shown.returncode == 0, shown.stderr
-    html = rotordrop.load(small).report(tmp_path / "py", results=tmp_path / "py-results",
-                                        progress=False)
+    html = rotordrop.load(problem).report(tmp_path / "py", results=tmp_path / "py-results",
+                                          progress=False)
     assert html == tmp_path / "py" / "index.html"
     assert html.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
     assert html.to_dict()["html"] == str(html) and html.sweep.is_file() and html.log.is_file()
