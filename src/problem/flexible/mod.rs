@@ -534,24 +534,10 @@ impl ProblemDoc {
                 "one AMB per node (write one with the sum of their coefficients)",
             ));
         }
-        for (axis, stiff) in [
-            (
-                "X",
-                rotor
-                    .ambs
-                    .iter()
-                    .filter(|a| a.stiffness_xx_n_per_m > 0.0)
-                    .count(),
-            ),
-            (
-                "Y",
-                rotor
-                    .ambs
-                    .iter()
-                    .filter(|a| a.stiffness_yy_n_per_m > 0.0)
-                    .count(),
-            ),
-        ] {
+        let stiffness_xx: fn(&NodeAmb) -> f64 = |a| a.stiffness_xx_n_per_m;
+        let axes = [("X", stiffness_xx), ("Y", |a| a.stiffness_yy_n_per_m)];
+        for (axis, stiffness) in axes {
+            let stiff = rotor.ambs.iter().filter(|a| stiffness(a) > 0.0).count();
             if stiff < 2 {
                 return Err(Error::invalid(
                     origin,

@@ -100,21 +100,18 @@ pub(in crate::report) fn campbell_section(c: &Campbell) -> crate::Result<Section
     let modes = |n: usize, whirl: Whirl| {
         format!("{n} {} mode{}", whirl.name(), if n == 1 { "" } else { "s" })
     };
-    let crossed = match (count(Whirl::Forward), count(Whirl::Backward)) {
-        (0, 0) => "The spin frequency crosses no mode the unbalance drives in this range.".into(),
-        (f, 0) => format!(
+    let parts: Vec<String> = [Whirl::Forward, Whirl::Backward]
+        .into_iter()
+        .filter(|&w| count(w) > 0)
+        .map(|w| modes(count(w), w))
+        .collect();
+    let crossed = if parts.is_empty() {
+        "The spin frequency crosses no mode the unbalance drives in this range.".to_string()
+    } else {
+        format!(
             "The spin frequency crosses {} in this range.",
-            modes(f, Whirl::Forward)
-        ),
-        (0, b) => format!(
-            "The spin frequency crosses {} in this range.",
-            modes(b, Whirl::Backward)
-        ),
-        (f, b) => format!(
-            "The spin frequency crosses {} and {} in this range.",
-            modes(f, Whirl::Forward),
-            modes(b, Whirl::Backward)
-        ),
+            parts.join(" and ")
+        )
     };
     let warnings = c
         .critical
