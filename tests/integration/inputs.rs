@@ -295,6 +295,33 @@ fn a_bad_value_in_an_extended_file_names_that_file_and_line() {
 }
 
 #[test]
+fn a_bad_value_written_as_a_dotted_key_or_inline_table_names_the_file_that_writes_it() {
+    // The extended file writes the same key in plain form, in its `[rotor]` section: a search
+    // line by line, header by header, found that line and blamed a file whose value is fine.
+    let dir = tempfile::tempdir().unwrap();
+    let base = common::problem_path("paper.toml").display().to_string();
+    for (body, line) in [
+        ("rotor.mass_kg = -5.0\n", 3),
+        ("rotor = { mass_kg = -5.0 }\n", 3),
+        ("[rotor]\n\"mass_kg\" = -5.0\n", 4),
+        ("[amb]\n[rotor] # the shaft\nmass_kg = -5.0\n", 5),
+    ] {
+        let top = dir.path().join("top.toml");
+        std::fs::write(&top, format!("extends = {base:?}\n# dotted\n{body}")).unwrap();
+        let out = rotordrop_in(dir.path(), &["simulate", top.to_str().unwrap()]);
+        let stderr = assert_input_failure(
+            &out,
+            body,
+            &[
+                &format!("{}, line {line}", top.display()),
+                "`rotor.mass_kg` = -5:",
+            ],
+        );
+        assert!(!stderr.contains("paper.toml"), "{body}: {stderr}");
+    }
+}
+
+#[test]
 fn extends_errors_name_the_file_that_refers() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("a-directory")).unwrap();

@@ -198,17 +198,29 @@ fn invalid_scenario_value_names_the_key_value_and_limit() {
 
 #[test]
 fn zip_lists_of_different_lengths_are_rejected() {
-    // paper.toml's two speeds against three friction values.
-    assert_rejected(
-        "optimize",
-        "[scenarios]\ncombine = \"zip\"\n[scenarios.vary]\n\
-         \"contact.friction_dynamic\" = [0.1, 0.2, 0.3]\n",
+    // The extended file's two speeds against three friction values: the list named is the
+    // speeds', so the message names the file and line that write them.
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[scenarios]\ncombine = \"zip\"\n[scenarios.vary]\n\
+                \"contact.friction_dynamic\" = [0.1, 0.2, 0.3]\n";
+    let problem = common::extending_paper(dir.path(), "bad.toml", body);
+    let out = rotordrop_in(dir.path(), &["optimize", problem.to_str().unwrap()]);
+    let base = dir.path().join("two-speeds.toml");
+    let base_text = std::fs::read_to_string(&base).unwrap();
+    let line = 1 + base_text
+        .lines()
+        .position(|l| l.trim_start().starts_with("\"rotor.speed_rpm\""))
+        .expect("the extended file lists the speeds");
+    assert_input_failure(
+        &out,
+        body,
         &[
-            "scenarios.vary.rotor.speed_rpm",
-            "2 values",
+            &format!("{}, line {line}:", base.display()),
+            "`scenarios.vary.rotor.speed_rpm` = 2 values",
             "3 values, as many as the other lists",
         ],
     );
+    assert!(!dir.path().join("results").exists());
 }
 
 #[test]

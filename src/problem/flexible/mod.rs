@@ -251,7 +251,7 @@ impl ProblemDoc {
                 let replaced = !section.amb.is_empty();
                 let text = self.named_file(&path).map_err(|e| {
                     Error::invalid(
-                        self.path_origin(&key),
+                        self.origin_of(&key),
                         &key,
                         format!("{file:?}"),
                         format!(

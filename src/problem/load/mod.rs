@@ -13,7 +13,7 @@ use crate::{Error, Result};
 pub use toml_text::compact_number;
 use toml_text::{
     closest, collect_keys, format_value, key_parts, locate_key, merge_into, nesting, parse_table,
-    plain_type_error, read_table, shortened, split_index, MAX_KEY_PARTS, MAX_VALUE_NESTING,
+    plain_type_error, read_table, shortened, split_index, writes, MAX_KEY_PARTS, MAX_VALUE_NESTING,
 };
 
 /// Top-level sections that describe a study (objective, design space, scenarios, sweep grid,
@@ -289,7 +289,10 @@ impl ProblemDoc {
                 .find(|k| self.aliases.iter().any(|(checked, _)| checked == *k))
         };
         let in_top_file = || match self.sources.as_slice() {
-            [(_, top), _, ..] => keys.iter().find(|k| locate_key(top, k).is_some()),
+            [(origin, top), _, ..] => {
+                let top = parse_table(top, origin).ok()?;
+                keys.iter().find(|k| writes(&top, k))
+            }
             _ => None,
         };
         overridden
@@ -376,9 +379,12 @@ impl ProblemDoc {
         if let Some((_, origin)) = self.overrides.iter().rev().find(|(k, _)| covers(k)) {
             return origin.clone();
         }
-        let written = self.sources.iter().find_map(|(origin, text)| {
-            locate_key(text, key).map(|line| format!("{origin}, line {line}"))
-        });
+        let written = self
+            .writer_of(key)
+            .map(|(origin, text)| match locate_key(text, key) {
+                Some(line) => format!("{origin}, line {line}"),
+                None => origin.clone(),
+            });
         // A key no file writes, inside an override's key, is a table that override created.
         let created = || {
             self.overrides.iter().rev().find_map(|(k, origin)| {
@@ -418,38 +424,11 @@ impl ProblemDoc {
     /// The file (origin, text) whose value of `key` the problem takes: the first of the named
     /// file and the files it extends that writes it, found by parsing rather than line by
     /// line, so that a header with a comment or a dotted key still names its file. `None` for
-    /// a key in an array of tables, or one no file writes.
+    /// a key no file writes.
     fn writer_of(&self, key: &str) -> Option<&(String, String)> {
-        let parts = key_parts(key);
-        self.sources.iter().find(|(origin, text)| {
-            parse_table(text, origin).is_ok_and(|table| {
-                let mut at = Some(&table);
-                for (i, part) in parts.iter().enumerate() {
-                    let Some(value) = at.and_then(|t| t.get(*part)) else {
-                        return false;
-                    };
-                    if i + 1 == parts.len() {
-                        return true;
-                    }
-                    at = value.as_table();
-                }
-                false
-            })
-        })
-    }
-
-    /// Where the value of a path `key` comes from, for messages: the override, or the file
-    /// that writes it ([`ProblemDoc::directory_of`]'s), with its line where it can be found.
-    pub(super) fn path_origin(&self, key: &str) -> String {
-        match self.writer_of(key) {
-            Some((origin, text)) if !self.overrides.iter().any(|(k, _)| k == key) => {
-                match locate_key(text, key) {
-                    Some(line) => format!("{origin}, line {line}"),
-                    None => origin.clone(),
-                }
-            }
-            _ => self.origin_of(key),
-        }
+        self.sources
+            .iter()
+            .find(|(origin, text)| parse_table(text, origin).is_ok_and(|table| writes(&table, key)))
     }
 
     /// The directory a path written at `key` is relative to: that of the file that writes

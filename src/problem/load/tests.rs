@@ -67,6 +67,23 @@ fn keys_are_located_in_their_section() {
 }
 
 #[test]
+fn dotted_quoted_and_inline_keys_are_located_where_written() {
+    let text = "top.x = 1\n[a] # note\n\"q\" = 2\nb . c = 3\nd = { e = 4 }\n[f.g]\n";
+    assert_eq!(locate_key(text, "top.x"), Some(1));
+    assert_eq!(locate_key(text, "a.q"), Some(3));
+    assert_eq!(locate_key(text, "a.b.c"), Some(4));
+    assert_eq!(locate_key(text, "a.d.e"), Some(5));
+    assert_eq!(locate_key(text, "a.d"), Some(5));
+    assert_eq!(locate_key(text, "f.g"), Some(6));
+    assert_eq!(locate_key(text, "a.b"), Some(4));
+    assert_eq!(locate_key(text, "a.bc"), None);
+    let vary = "[scenarios.vary]\n\"rotor.speed_rpm\" = [1, 2]\n";
+    assert_eq!(locate_key(vary, "scenarios.vary.rotor.speed_rpm"), Some(2));
+    let design = "[report]\ndesign = [\n  { label = \"a\" },\n]\n";
+    assert_eq!(locate_key(design, "report.design[0].label"), Some(2));
+}
+
+#[test]
 fn array_of_tables_entries_are_located_and_read() {
     let text = "[s]\n[[s.axis]]\nkey = \"a\"\n[[s.axis]]\nkey = \"b\"\nstep = 3\n";
     assert_eq!(locate_key(text, "s.axis[1].step"), Some(6));

@@ -210,13 +210,22 @@ pub(super) fn parse_table(text: &str, origin: &str) -> Result<Table> {
     })
 }
 
-/// The 1-based line where `section.key` is written in `text`, if it can be found.
-/// Entries of an array of tables, `[[a.b]]`, are found by counting their headers.
+/// The 1-based line where `key` (dotted, `name[i]` for an entry of an array of tables) is
+/// written in `text`, if it can be found: the line of its own `key = value` (a dotted or
+/// quoted key under any header included), or the header naming it as a table, else the first
+/// line that writes into it (a table made by dotted keys or sub-headers) or holds it (an
+/// inline table or array). Entries of an array of tables, `[[a.b]]`, are found by counting
+/// their headers.
 pub(super) fn locate_key(text: &str, key: &str) -> Option<usize> {
-    let (section, field) = key.rsplit_once('.').unwrap_or(("", key));
-    let (section, entry) = split_index(section);
-    let mut in_section = section.is_empty();
-    let mut seen = 0;
+    let inside = |inner: &str, outer: &str| {
+        inner
+            .strip_prefix(outer)
+            .is_some_and(|rest| rest.starts_with(['.', '[']))
+    };
+    let related = |full: &str| inside(key, full) || inside(full, key);
+    let mut table = String::new();
+    let mut entries: Vec<(String, usize)> = Vec::new();
+    let mut near = None;
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
         if let Some(header) = line.strip_prefix('[') {
@@ -226,23 +235,76 @@ pub(super) fn locate_key(text: &str, key: &str) -> Option<usize> {
                 .split_once('#')
                 .map_or(header, |(name, _)| name)
                 .trim();
-            let name = header.trim_start_matches('[').trim_end_matches(']').trim();
-            in_section = name == section && array == entry.is_some();
-            if in_section && array {
-                in_section = Some(seen) == entry;
-                seen += 1;
+            let name = dotted(header.trim_start_matches('[').trim_end_matches(']'));
+            table = if array {
+                let seen = match entries.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, seen)) => seen,
+                    None => {
+                        entries.push((name.clone(), 0));
+                        &mut entries.last_mut().expect("just pushed").1
+                    }
+                };
+                *seen += 1;
+                format!("{name}[{}]", *seen - 1)
+            } else {
+                name
+            };
+            if table == key {
+                return Some(i + 1);
+            }
+            if near.is_none() && inside(&table, key) {
+                near = Some(i + 1);
             }
             continue;
         }
-        if in_section
-            && line
-                .split_once('=')
-                .is_some_and(|(k, _)| k.trim().trim_matches('"') == field)
-        {
+        let Some((written, _)) = line.split_once('=') else {
+            continue;
+        };
+        let written = dotted(written);
+        let full = if table.is_empty() {
+            written
+        } else {
+            format!("{table}.{written}")
+        };
+        if full == key {
             return Some(i + 1);
         }
+        if near.is_none() && related(&full) {
+            near = Some(i + 1);
+        }
     }
-    None
+    near
+}
+
+/// A written key or header name as the dotted key it stands for: its parts trimmed and
+/// unquoted.
+fn dotted(written: &str) -> String {
+    written
+        .split('.')
+        .map(|part| part.trim().trim_matches('"').trim_matches('\''))
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+/// Whether the parsed `table` of one file holds `key` (dotted, `name[i]` for an array entry).
+pub(super) fn writes(table: &Table, key: &str) -> bool {
+    let parts = key_parts(key);
+    let mut at = Some(table);
+    for (i, part) in parts.iter().enumerate() {
+        let (name, index) = split_index(part);
+        let mut value = at.and_then(|t| t.get(name));
+        if let Some(index) = index {
+            value = value.and_then(Value::as_array).and_then(|a| a.get(index));
+        }
+        let Some(value) = value else {
+            return false;
+        };
+        if i + 1 == parts.len() {
+            return true;
+        }
+        at = value.as_table();
+    }
+    false
 }
 
 /// The tables and key that `key` names, outermost first. A `vary` table is keyed by dotted
