@@ -6,10 +6,11 @@ work and time each takes for it (docs/accuracy.md, "A compiled reference: numba"
     python3 benches/numba/compare.py instructions   # instructions per drop, under valgrind
     python3 benches/numba/compare.py pairs     # other Runge-Kutta pairs on the same model
     python3 benches/numba/compare.py race      # the race velocity's tolerance loosened alone
+    python3 benches/numba/compare.py implicit  # scipy's implicit methods on the same model
     python3 benches/numba/compare.py           # agree and work
 
 Run from the repository root after `cargo build --release`, with numba and numpy (and scipy,
-for `pairs`) installed in a virtual environment of their own (none is a dependency of
+for `pairs` and `implicit`) installed in a virtual environment of their own (none is a dependency of
 rotordrop). Prints
 Markdown tables. rotordrop runs as `target/release/rotordrop simulate problems/paper.toml
 --json` with the accuracy guard off and every tolerance and the step floor times the factor,
@@ -48,6 +49,9 @@ FACTORS = [1.0, 0.1, 0.01]
 REFERENCE_FACTOR = 1e-4
 # scipy's explicit pairs of order 3(2), 5(4) (Dormand-Prince, as rotordrop's) and 8(5,3).
 PAIRS = ["RK23", "RK45", "DOP853"]
+# scipy's implicit methods (Radau IIA of order 5, variable-order BDF, LSODA switching between
+# Adams and BDF), beside the explicit pair rotordrop uses.
+IMPLICIT = ["RK45", "Radau", "BDF", "LSODA"]
 # Drops of the race table: the bundled design, and the recommendation of problems/paper.toml
 # at two speeds and drop phases of its robust set.
 RACE_DROPS = [(1.0e6, 2000.0, 20000.0, 0.0), (1.0e6, 2000.0, 30000.0, 0.0),
@@ -159,8 +163,9 @@ def work(k_f=1.0e6, c_f=2000.0, rpm=20000.0, repeats=41):
 
 def scipy_peak(drop, method, factor):
     """The peak race force of `drop` integrated by scipy's `method` with rotordrop's tolerances
-    (the same error norm) times `factor`, located on the pair's dense output around the five
-    largest step ends, and the RHS evaluations it took."""
+    (the same error norm) times `factor`, located on the method's dense output around the five
+    largest step ends, the RHS evaluations it took (a finite-difference Jacobian's columns
+    included), its accepted steps, Jacobians and LU decompositions."""
     from scipy.integrate import solve_ivp
     from scipy.optimize import minimize_scalar
 
@@ -189,25 +194,28 @@ def scipy_peak(drop, method, factor):
         found = minimize_scalar(lambda t: -force(sol.sol(t)), bounds=(lo, hi),
                                 method="bounded", options={"xatol": 1e-12})
         peak = max(peak, -found.fun)
-    return peak, evaluations, sol.t.size - 1
+    return {"peak": peak, "evaluations": evaluations, "steps": sol.t.size - 1,
+            "jacobians": sol.njev, "lu": sol.nlu}
 
 
-def pairs(k_f=1.0e6, c_f=2000.0):
-    """Peak error against the converged reference and RHS evaluations of scipy's explicit
-    pairs on the reference's model (the same error norm, scipy's step controller), at the
-    work-precision table's factors and at 10x looser, near the bundled tolerance's error."""
-    print(f"K_f {k_f:g}, C_f {c_f:g}; scipy's pairs on the numba model's RHS, rotordrop's "
+def methods_table(methods, factors, k_f=1.0e6, c_f=2000.0):
+    """Peak error against the converged reference, RHS evaluations, accepted steps, Jacobians
+    and LU decompositions of scipy's `methods` on the reference's model (the same error norm,
+    scipy's step controller) at each tolerance factor."""
+    print(f"K_f {k_f:g}, C_f {c_f:g}; scipy's methods on the numba model's RHS, rotordrop's "
           "tolerances and norm\n")
-    print("| rpm | tolerance x | pair | peak error | RHS evaluations | accepted steps |")
-    print("| --- | --- | --- | --- | --- | --- |")
+    print("| rpm | tolerance x | method | peak error | RHS evaluations | accepted steps | "
+          "Jacobians | LU decompositions |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for rpm in SPEEDS:
         drop = numba_drop(k_f, c_f, rpm)
         reference = drop.run(REFERENCE_FACTOR)["peak_contact_force_n"]
-        for factor in [10.0, *FACTORS]:
-            for method in PAIRS:
-                peak, evaluations, steps = scipy_peak(drop, method, factor)
-                print(f"| {rpm:g} | {factor:g} | {method} | {relative(peak, reference):.2e} | "
-                      f"{evaluations} | {steps} |")
+        for factor in factors:
+            for method in methods:
+                r = scipy_peak(drop, method, factor)
+                print(f"| {rpm:g} | {factor:g} | {method} | "
+                      f"{relative(r['peak'], reference):.2e} | {r['evaluations']} | "
+                      f"{r['steps']} | {r['jacobians']} | {r['lu']} |", flush=True)
 
 
 def race(factors=(1.0, 0.3, 0.1), loosened=10.0):
@@ -308,7 +316,10 @@ if __name__ == "__main__":
     if what == "instructions":
         instructions()
     if what == "pairs":
-        pairs()
+        # 10x looser too: near the bundled tolerance's error.
+        methods_table(PAIRS, [10.0, *FACTORS])
+    if what == "implicit":
+        methods_table(IMPLICIT, [10.0, 1.0, 0.1])
     if what == "race":
         race()
     if what == "numba-instructions":
