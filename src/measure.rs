@@ -184,11 +184,16 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
             continue;
         };
         // What holds the rotor up, and the clearance: the one changed last is blamed.
-        let mut keys = vec![key.as_str(), "rotor.mass_kg", "amb.stiffness_n_per_m"];
+        let mut keys = vec![key.as_str()];
         match (&problem.two_plane, &problem.flexible) {
+            // A flexible rotor's mass and AMBs are [flexible]'s alone.
             (None, Some(_)) => keys.extend(["flexible.amb", "flexible.ross_file"]),
-            (None, None) => keys.push("sleeve.mass_kg"),
+            (None, None) => {
+                keys.extend(["rotor.mass_kg", "amb.stiffness_n_per_m", "sleeve.mass_kg"])
+            }
             (Some(_), _) => keys.extend([
+                "rotor.mass_kg",
+                "amb.stiffness_n_per_m",
                 "two_plane.a.amb_position_m",
                 "two_plane.b.amb_position_m",
                 "two_plane.a.amb.stiffness_n_per_m",

@@ -702,3 +702,79 @@ fn a_spin_down_takes_the_shaft_figures_of_its_whole_motion() {
         "{spun:?}\n{long:?}"
     );
 }
+
+#[test]
+fn a_flexible_rotor_reads_none_of_the_rigid_rotors_keys() {
+    // problems/flexible.toml leaves them out; written at values far from its rotor's (a tenth
+    // of its mass, ten times its inertia, an eccentricity, a soft undamped planar AMB), they
+    // must change nothing of the drop.
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
+    let mut bundled = ProblemDoc::load(&base).unwrap();
+    bundled
+        .set_assignment("simulation.duration_s=0.01")
+        .unwrap();
+    let problem = bundled.resolve().unwrap();
+    let flexible = problem.flexible.as_ref().unwrap();
+    assert_eq!(problem.rotor.mass_kg, flexible.rotor.mass_kg());
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("written.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "extends = {:?}\n[simulation]\nduration_s = 0.01\n[rotor]\nmass_kg = 5.6\n\
+             polar_inertia_kg_m2 = 1.1\neccentricity_m = 2e-5\n\
+             [amb]\nstiffness_n_per_m = 1e5\ndamping_n_s_per_m = 0.0\n",
+            base.display().to_string()
+        ),
+    )
+    .unwrap();
+    let written = ProblemDoc::load(&path).unwrap().resolve().unwrap();
+    let metrics = |p: &rotordrop::problem::Problem| {
+        let mut value =
+            serde_json::to_value(rotordrop::measure::simulate(p, false).unwrap().metrics).unwrap();
+        // The clock is the one figure that may differ, in the whole and in each plane's.
+        value.as_object_mut().unwrap().remove("wall_time_s");
+        for plane in value["bearings"].as_array_mut().unwrap() {
+            plane.as_object_mut().unwrap().remove("wall_time_s");
+        }
+        value
+    };
+    let left_out = metrics(&problem);
+    assert!(left_out["peak_contact_force_n"].as_f64().unwrap() > 0.0);
+    assert_eq!(left_out, metrics(&written));
+    // Given on the command line, such a key is refused, as it would change nothing.
+    let mut doc = bundled;
+    doc.set_assignment("rotor.eccentricity_m=1e-5").unwrap();
+    let error = doc.refuse_idle_overrides(&problem).unwrap_err().to_string();
+    assert!(
+        error.contains("`rotor.eccentricity_m` = 0.00001: a key a flexible rotor does not read"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_flexible_rotor_that_cannot_levitate_is_blamed_on_its_amb_not_on_rigid_keys() {
+    // Before, a rigid rotor's key written in the same file was the one named.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("weak.toml");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
+    let weak = "{ node = NODE, stiffness_xx_n_per_m = 1e4, damping_xx_n_s_per_m = 10.0 }";
+    std::fs::write(
+        &path,
+        format!(
+            "extends = {:?}\n[rotor]\nmass_kg = 56.0\n[amb]\nstiffness_n_per_m = 1e7\n\
+             [flexible]\namb = [{}, {}]\n",
+            base.display().to_string(),
+            weak.replace("NODE", "2"),
+            weak.replace("NODE", "8"),
+        ),
+    )
+    .unwrap();
+    let doc = ProblemDoc::load(&path).unwrap();
+    let problem = doc.resolve().unwrap();
+    let error = rotordrop::measure::check_levitation(&problem, &doc)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("`flexible.amb` = "), "{error}");
+    assert!(error.contains("cannot levitate the rotor"), "{error}");
+}

@@ -16,6 +16,26 @@ use toml_text::{
     plain_type_error, read_table, shortened, split_index, writes, MAX_KEY_PARTS, MAX_VALUE_NESTING,
 };
 
+/// The rigid rotor's and planar AMB's keys that a flexible rotor does not read (its shaft,
+/// discs, unbalances and AMBs are `[flexible]`'s), and so may leave out.
+pub const UNREAD_BY_FLEXIBLE: [&str; 5] = [
+    "rotor.mass_kg",
+    "rotor.polar_inertia_kg_m2",
+    "rotor.eccentricity_m",
+    "amb.stiffness_n_per_m",
+    "amb.damping_n_s_per_m",
+];
+
+/// Values that pass the planar checks, in the order of [`UNREAD_BY_FLEXIBLE`]: Table 1's.
+const UNREAD_STAND_INS: [f64; 5] = [5.0, 0.005, 0.0, 2e6, 15e3];
+
+/// Why an override of an [`UNREAD_BY_FLEXIBLE`] key is refused.
+const FLEXIBLE_IGNORES: &str = "a key a flexible rotor does not read: its shaft, discs, \
+     unbalances and AMBs are [flexible]'s (docs/model.md, \"Flexible rotor\")";
+
+/// [`ProblemDoc::value_text`] of a key no file or override gives.
+const MISSING: &str = "(missing)";
+
 /// Top-level sections that describe a study (objective, design space, scenarios, sweep grid,
 /// optimiser, report, uncertainty) rather than the machine: read by their own modules.
 pub const STUDY_SECTIONS: [&str; 7] = [
@@ -253,18 +273,29 @@ impl ProblemDoc {
         self.set(key, value, "--set")
     }
 
-    /// Refuses an override that the resolved `problem` would ignore: a buffer key of a machine
-    /// without a buffer, which would change nothing it computes.
+    /// Refuses an override that the resolved `problem` would ignore, which would change
+    /// nothing it computes: a buffer key of a machine without a buffer, or a rigid rotor's
+    /// key ([`UNREAD_BY_FLEXIBLE`]) of a flexible one.
     pub fn refuse_idle_overrides(&self, problem: &Problem) -> Result<()> {
-        if problem.model.buffer != super::BufferKind::None {
-            return Ok(());
-        }
-        match self.overrides.iter().find(|(key, _)| is_buffer_key(key)) {
-            Some((key, origin)) => Err(Error::invalid(
+        let idle = |key: &str| {
+            if problem.model.buffer == super::BufferKind::None && is_buffer_key(key) {
+                Some(NO_BUFFER_IGNORES)
+            } else if problem.flexible.is_some() && UNREAD_BY_FLEXIBLE.contains(&key) {
+                Some(FLEXIBLE_IGNORES)
+            } else {
+                None
+            }
+        };
+        match self
+            .overrides
+            .iter()
+            .find_map(|(key, origin)| idle(key).map(|why| (key, origin, why)))
+        {
+            Some((key, origin, why)) => Err(Error::invalid(
                 origin.clone(),
                 key,
                 self.value_text(key),
-                NO_BUFFER_IGNORES,
+                why,
             )),
             None => Ok(()),
         }
@@ -308,6 +339,27 @@ impl ProblemDoc {
         let mut problem = self.resolve_planar()?;
         problem.two_plane = self.resolve_two_plane(&problem)?;
         problem.flexible = self.resolve_flexible(&problem)?;
+        if let Some(machine) = &problem.flexible {
+            // The rigid rotor's keys a flexible problem leaves out it does not read either:
+            // its mass is the shaft's and discs', the rest is left undefined, so that a
+            // reading of one would show as NaN rather than as a plausible number.
+            let missing = |key: &str| self.value_text(key) == MISSING;
+            let [mass, rest @ ..] = UNREAD_BY_FLEXIBLE;
+            let fields = [
+                &mut problem.rotor.polar_inertia_kg_m2,
+                &mut problem.rotor.eccentricity_m,
+                &mut problem.amb.stiffness_n_per_m,
+                &mut problem.amb.damping_n_s_per_m,
+            ];
+            for (key, value) in rest.into_iter().zip(fields) {
+                if missing(key) {
+                    *value = f64::NAN;
+                }
+            }
+            if missing(mass) {
+                problem.rotor.mass_kg = machine.rotor.mass_kg();
+            }
+        }
         Ok(problem)
     }
 
@@ -319,9 +371,28 @@ impl ProblemDoc {
         }
         machine.remove(super::two_plane::SECTION);
         machine.remove(super::flexible::SECTION);
+        if self.is_flexible() {
+            // Stand-ins that pass the planar checks, for the keys a flexible rotor may leave
+            // out: [`ProblemDoc::resolve`] replaces them once the flexible machine is read.
+            for (key, stand_in) in UNREAD_BY_FLEXIBLE.iter().zip(UNREAD_STAND_INS) {
+                let (section, field) = key.split_once('.').expect("a sectioned key");
+                if let Some(Value::Table(table)) = machine.get_mut(section) {
+                    table.entry(field).or_insert(Value::Float(stand_in));
+                }
+            }
+        }
         let problem: Problem = self.deserialize_value(Value::Table(machine), None)?;
         problem.validate(self)?;
         Ok(problem)
+    }
+
+    /// Whether the problem's rotor is flexible (`model.rotor = "flexible"`), as written.
+    fn is_flexible(&self) -> bool {
+        self.table
+            .get("model")
+            .and_then(|m| m.get("rotor"))
+            .and_then(Value::as_str)
+            == Some("flexible")
     }
 
     /// This problem with `sections` merged over its own (key by key), the keys written in
@@ -410,7 +481,7 @@ impl ProblemDoc {
             }
             table = current.and_then(Value::as_table);
         }
-        current.map_or_else(|| "(missing)".to_string(), format_value)
+        current.map_or_else(|| MISSING.to_string(), format_value)
     }
 
     /// The directory of the problem file, against which the files it names are read.
