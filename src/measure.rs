@@ -103,6 +103,15 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     // (plane, the rotor's static sag, its sag and orbit, its travel to the catcher bearing,
     // the key of that travel's first clearance) at every bearing plane.
     let mut gaps: Vec<(String, f64, f64, f64, String)> = Vec::new();
+    // A plane's own clearance where it gives one, else the shared section's.
+    let clearance_key = |section: &str, name: &str| {
+        let own = format!("{section}.{name}.sleeve.race_clearance_m");
+        if doc.is_given(&own) {
+            own
+        } else {
+            "sleeve.race_clearance_m".to_string()
+        }
+    };
     let travel = |plane: &Problem| match plane.model.buffer {
         BufferKind::Elastic => plane.sleeve.race_clearance_m + plane.buffer.rotor_clearance_m,
         BufferKind::None => plane.sleeve.race_clearance_m,
@@ -124,7 +133,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                     sag,
                     sag + steady.rotor_at(k).radius(),
                     travel(&plane),
-                    format!("flexible.{name}.sleeve.race_clearance_m"),
+                    clearance_key("flexible", name),
                 ));
             }
         }
@@ -148,17 +157,26 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                     sag.abs(),
                     sag.abs() + orbit.norm(),
                     travel(&plane),
-                    format!("two_plane.{name}.sleeve.race_clearance_m"),
+                    clearance_key("two_plane", name),
                 ));
             }
         }
     }
-    let holding = if problem.two_plane.is_some() {
-        "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m"
+    let (holding, driving) = if problem.two_plane.is_some() {
+        (
+            "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m",
+            "rotor.eccentricity_m, rotor.speed_rpm and the AMB's stiffness and damping",
+        )
     } else if problem.flexible.is_some() {
-        "the shaft, discs and AMBs of [flexible]"
+        (
+            "the shaft, discs and AMBs of [flexible]",
+            "flexible.unbalance, rotor.speed_rpm and the AMBs' stiffness and damping",
+        )
     } else {
-        "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m"
+        (
+            "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m",
+            "rotor.eccentricity_m, rotor.speed_rpm and the AMB's stiffness and damping",
+        )
     };
     for (plane, sag, reach, clearance, key) in gaps {
         let limit = (1.0 + DIVERGED_PENETRATION_CLEARANCES) * clearance;
@@ -175,8 +193,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
             format!(
                 "{plane}the levitated orbit (static sag and unbalance response) reaches {} m, \
                  more than {DIVERGED_PENETRATION_CLEARANCES} times beyond its travel to the \
-                 catcher bearing, {} m, so no drop can start from it; check rotor.eccentricity_m, rotor.speed_rpm \
-                 and the AMB's stiffness and damping",
+                 catcher bearing, {} m, so no drop can start from it; check {driving}",
                 compact_number(reach),
                 compact_number(clearance)
             )
@@ -187,7 +204,9 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
         let mut keys = vec![key.as_str()];
         match (&problem.two_plane, &problem.flexible) {
             // A flexible rotor's mass and AMBs are [flexible]'s alone.
-            (None, Some(_)) => keys.extend(["flexible.amb", "flexible.ross_file"]),
+            (None, Some(_)) => {
+                keys.extend(["flexible.amb", "flexible.ross_file", "flexible.unbalance"])
+            }
             (None, None) => {
                 keys.extend(["rotor.mass_kg", "amb.stiffness_n_per_m", "sleeve.mass_kg"])
             }
@@ -460,6 +479,15 @@ impl Cost {
         m.steps_rejected = self.rejected;
         m.rhs_evaluations = self.rhs;
         m.wall_time_s = self.wall;
+    }
+}
+
+/// The polar moment of inertia of `problem`'s rotor (kg m^2): the flexible rotor's shaft and
+/// discs, else `rotor.polar_inertia_kg_m2`.
+pub fn polar_inertia(problem: &Problem) -> f64 {
+    match &problem.flexible {
+        Some(machine) => crate::model::flexible::drop::polar_inertia(&machine.rotor),
+        None => problem.rotor.polar_inertia_kg_m2,
     }
 }
 

@@ -34,6 +34,7 @@ impl ModesRequest {
         let doc = self.problem.resolved_doc()?;
         study::refuse_overrides_modes_ignores(&doc)?;
         let problem = doc.resolve()?;
+        doc.refuse_idle_overrides(&problem)?;
         if problem.flexible.is_none() {
             // Named here, where the file that sets the rotor is known.
             return Err(doc.invalid("model.rotor", flexible::MODES_NEED_FLEXIBLE));

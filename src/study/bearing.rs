@@ -258,7 +258,7 @@ impl DecidingInput {
             }
             DecidingInput::RadialClearance => 1e-4,
             DecidingInput::Brake => {
-                p.rotor.polar_inertia_kg_m2
+                crate::measure::polar_inertia(p)
                     * (p.rotor.speed_rpm * std::f64::consts::PI / 30.0).abs()
             }
         }
@@ -320,7 +320,7 @@ impl HeatHistory {
     /// The history of plane `k` of spin-down `spin` of machine `p` (whose plane is `plane`).
     fn of(p: &Problem, plane: &Problem, spin: &SpinDown, k: usize) -> Option<HeatHistory> {
         let th = &plane.thermal;
-        let j = p.rotor.polar_inertia_kg_m2;
+        let j = crate::measure::polar_inertia(p);
         let brake = p.rotor.brake_torque_n_m;
         let mut history = HeatHistory {
             h: Vec::new(),

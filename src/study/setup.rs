@@ -14,8 +14,7 @@ use crate::hash::content_hash;
 use crate::measure::check_levitation;
 use crate::objective::ObjectiveSpec;
 use crate::problem::{
-    compact_number, is_buffer_key, is_machine_key, BufferKind, Problem, ProblemDoc, Scenario,
-    MACHINE_SECTIONS, NO_BUFFER_IGNORES,
+    compact_number, ignored_by, is_machine_key, Problem, ProblemDoc, Scenario, MACHINE_SECTIONS,
 };
 use crate::sweep::{Case, Scale, SweepSpec};
 use crate::{Error, Result};
@@ -135,12 +134,9 @@ impl Study {
     }
 
     /// Refuses overrides, design variables, sweep axes and scenario keys that change nothing
-    /// of this machine (a buffer key without a buffer).
+    /// of this machine ([`ignored_by`]).
     fn refuse_idle_keys(&self, spec: &ScenarioSpec) -> Result<()> {
         self.doc.refuse_idle_overrides(&self.base)?;
-        if self.base.model.buffer != BufferKind::None {
-            return Ok(());
-        }
         let design = self.design.variable.iter().enumerate();
         let design = design.map(|(i, v)| (format!("design.variable[{i}].key"), v.key.as_str()));
         let axes = self.sweep.iter().flat_map(|s| s.axis.iter().enumerate());
@@ -152,13 +148,13 @@ impl Study {
         match design
             .chain(axes)
             .chain(varied)
-            .find(|(_, key)| is_buffer_key(key))
+            .find_map(|(field, key)| ignored_by(&self.base, key).map(|why| (field, key, why)))
         {
-            Some((field, key)) => Err(Error::invalid(
+            Some((field, key, why)) => Err(Error::invalid(
                 self.doc.origin_of(&field),
                 field,
-                key,
-                NO_BUFFER_IGNORES,
+                key.to_string(),
+                why,
             )),
             None => Ok(()),
         }

@@ -706,8 +706,9 @@ fn a_spin_down_takes_the_shaft_figures_of_its_whole_motion() {
 #[test]
 fn a_flexible_rotor_reads_none_of_the_rigid_rotors_keys() {
     // problems/flexible.toml leaves them out; written at values far from its rotor's (a tenth
-    // of its mass, ten times its inertia, an eccentricity, a soft undamped planar AMB), they
-    // must change nothing of the drop.
+    // of its mass, ten times its inertia, an eccentricity beyond a clearance, which a rigid
+    // rotor could not levitate with, a soft undamped planar AMB), they must change nothing of
+    // the drop, nor be refused.
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
     let mut bundled = ProblemDoc::load(&base).unwrap();
     bundled
@@ -722,7 +723,7 @@ fn a_flexible_rotor_reads_none_of_the_rigid_rotors_keys() {
         &path,
         format!(
             "extends = {:?}\n[simulation]\nduration_s = 0.01\n[rotor]\nmass_kg = 5.6\n\
-             polar_inertia_kg_m2 = 1.1\neccentricity_m = 2e-5\n\
+             polar_inertia_kg_m2 = 1.1\neccentricity_m = 2e-4\n\
              [amb]\nstiffness_n_per_m = 1e5\ndamping_n_s_per_m = 0.0\n",
             base.display().to_string()
         ),
@@ -742,7 +743,8 @@ fn a_flexible_rotor_reads_none_of_the_rigid_rotors_keys() {
     let left_out = metrics(&problem);
     assert!(left_out["peak_contact_force_n"].as_f64().unwrap() > 0.0);
     assert_eq!(left_out, metrics(&written));
-    // Given on the command line, such a key is refused, as it would change nothing.
+    // Given on the command line or as a study's axis, such a key is refused, as it would
+    // change nothing; by `modes` too.
     let mut doc = bundled;
     doc.set_assignment("rotor.eccentricity_m=1e-5").unwrap();
     let error = doc.refuse_idle_overrides(&problem).unwrap_err().to_string();
@@ -750,6 +752,45 @@ fn a_flexible_rotor_reads_none_of_the_rigid_rotors_keys() {
         error.contains("`rotor.eccentricity_m` = 0.00001: a key a flexible rotor does not read"),
         "{error}"
     );
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = crate::common::rotordrop_in(
+        root,
+        &[
+            "modes",
+            "problems/flexible.toml",
+            "--set",
+            "amb.stiffness_n_per_m=1e6",
+        ],
+    );
+    crate::common::assert_input_failure(&out, "modes", &["a key a flexible rotor does not read"]);
+    let axis = dir.path().join("axis.toml");
+    std::fs::write(
+        &axis,
+        format!(
+            "extends = {:?}\n[sweep]\n[[sweep.axis]]\nkey = \"rotor.eccentricity_m\"\n\
+             min = 0.0\nmax = 1e-5\npoints = 2\n",
+            base.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = crate::common::rotordrop_in(dir.path(), &["sweep", axis.to_str().unwrap()]);
+    crate::common::assert_input_failure(
+        &out,
+        "sweep axis",
+        &[
+            &format!("{}, line 4: `sweep.axis[0].key`", axis.display()),
+            "a key a flexible rotor does not read",
+        ],
+    );
+    // A misspelt rotor model is named as such, not as a missing rigid rotor's key.
+    let mut typo = ProblemDoc::load(&base).unwrap();
+    typo.set_assignment("model.rotor=\"flexibel\"").unwrap();
+    let error = typo.resolve().unwrap_err().to_string();
+    assert!(
+        error.contains("`model.rotor`") && error.contains("flexible"),
+        "{error}"
+    );
+    assert!(!error.contains("missing"), "{error}");
 }
 
 #[test]
@@ -777,4 +818,35 @@ fn a_flexible_rotor_that_cannot_levitate_is_blamed_on_its_amb_not_on_rigid_keys(
         .to_string();
     assert!(error.contains("`flexible.amb` = "), "{error}");
     assert!(error.contains("cannot levitate the rotor"), "{error}");
+    // Extended by a file that changes something else, the file that weakened them is named.
+    let top = dir.path().join("top.toml");
+    std::fs::write(
+        &top,
+        "extends = \"weak.toml\"\n[rotor]\nspeed_rpm = 20000.0\n",
+    )
+    .unwrap();
+    let doc = ProblemDoc::load(&top).unwrap();
+    let error = rotordrop::measure::check_levitation(&doc.resolve().unwrap(), &doc)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains(&format!("{}, line 7: `flexible.amb` = ", path.display())),
+        "{error}"
+    );
+    // An unbalance too large to levitate with is the flexible rotor's, not a rigid one's.
+    let mut doc = ProblemDoc::load(&base).unwrap();
+    doc.set_assignment("flexible.unbalance=[{node=5, magnitude_kg_m=0.1, phase_deg=0.0}]")
+        .unwrap();
+    let error = rotordrop::measure::check_levitation(&doc.resolve().unwrap(), &doc)
+        .unwrap_err()
+        .to_string();
+    assert!(error.starts_with("--set: `flexible.unbalance`"), "{error}");
+    assert!(
+        error.contains("check flexible.unbalance, rotor.speed_rpm"),
+        "{error}"
+    );
+    assert!(
+        !error.contains("eccentricity") && !error.contains("(missing)"),
+        "{error}"
+    );
 }

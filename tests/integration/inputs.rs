@@ -1044,3 +1044,59 @@ fn a_logged_line_whose_record_or_point_the_run_cannot_have_written_is_refused_wi
         assert_eq!(std::fs::read_to_string(&edited).unwrap(), body);
     }
 }
+
+#[test]
+fn inconsistent_values_are_blamed_on_the_nearest_file_of_a_chain_that_writes_one() {
+    // paper.toml writes both frictions; a middle file raises the dynamic one above the static,
+    // and the top file changes something else.
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::problem_path("paper.toml").display().to_string();
+    let middle = dir.path().join("middle.toml");
+    std::fs::write(
+        &middle,
+        format!("extends = {paper:?}\n[contact]\nfriction_dynamic = 0.5\n"),
+    )
+    .unwrap();
+    let top = dir.path().join("top.toml");
+    std::fs::write(
+        &top,
+        "extends = \"middle.toml\"\n[rotor]\nspeed_rpm = 20000.0\n",
+    )
+    .unwrap();
+    let out = rotordrop_in(dir.path(), &["simulate", top.to_str().unwrap()]);
+    assert_input_failure(
+        &out,
+        "chain",
+        &[&format!(
+            "{}, line 3: `contact.friction_dynamic` = 0.5",
+            middle.display()
+        )],
+    );
+}
+
+#[test]
+fn a_bad_scenario_range_names_the_file_and_line_that_write_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::problem_path("paper.toml").display().to_string();
+    let middle = dir.path().join("middle.toml");
+    std::fs::write(
+        &middle,
+        format!(
+            "extends = {paper:?}\n[scenarios.vary]\n\
+             \"contact.friction_dynamic\" = {{ min = 0.1, max = 99.0 }}\n"
+        ),
+    )
+    .unwrap();
+    let top = dir.path().join("top.toml");
+    std::fs::write(&top, "extends = \"middle.toml\"\n").unwrap();
+    let out = rotordrop_in(dir.path(), &["sweep", top.to_str().unwrap()]);
+    let stderr = assert_input_failure(
+        &out,
+        "range",
+        &[
+            &format!("{}, line 3", middle.display()),
+            "contact.friction_dynamic",
+        ],
+    );
+    assert!(!stderr.contains(top.to_str().unwrap()), "{stderr}");
+}

@@ -8,7 +8,7 @@ use toml::{Table, Value};
 
 mod toml_text;
 
-use super::Problem;
+use super::{ModelOptions, Problem, RotorKind};
 use crate::{Error, Result};
 pub use toml_text::compact_number;
 use toml_text::{
@@ -29,7 +29,21 @@ pub const UNREAD_BY_FLEXIBLE: [&str; 5] = [
 /// Values that pass the planar checks, in the order of [`UNREAD_BY_FLEXIBLE`]: Table 1's.
 const UNREAD_STAND_INS: [f64; 5] = [5.0, 0.005, 0.0, 2e6, 15e3];
 
-/// Why an override of an [`UNREAD_BY_FLEXIBLE`] key is refused.
+/// Why `problem` ignores `key`, when it does: a buffer key of a machine without a buffer, or
+/// a rigid rotor's key ([`UNREAD_BY_FLEXIBLE`]) of a flexible one. A change of such a key
+/// changes nothing the problem computes, so an override, design variable, sweep axis or
+/// scenario of it is refused with this reason.
+pub fn ignored_by(problem: &Problem, key: &str) -> Option<&'static str> {
+    if problem.model.buffer == super::BufferKind::None && is_buffer_key(key) {
+        Some(NO_BUFFER_IGNORES)
+    } else if problem.flexible.is_some() && UNREAD_BY_FLEXIBLE.contains(&key) {
+        Some(FLEXIBLE_IGNORES)
+    } else {
+        None
+    }
+}
+
+/// Why a key of [`UNREAD_BY_FLEXIBLE`] is refused.
 const FLEXIBLE_IGNORES: &str = "a key a flexible rotor does not read: its shaft, discs, \
      unbalances and AMBs are [flexible]'s (docs/model.md, \"Flexible rotor\")";
 
@@ -277,19 +291,10 @@ impl ProblemDoc {
     /// nothing it computes: a buffer key of a machine without a buffer, or a rigid rotor's
     /// key ([`UNREAD_BY_FLEXIBLE`]) of a flexible one.
     pub fn refuse_idle_overrides(&self, problem: &Problem) -> Result<()> {
-        let idle = |key: &str| {
-            if problem.model.buffer == super::BufferKind::None && is_buffer_key(key) {
-                Some(NO_BUFFER_IGNORES)
-            } else if problem.flexible.is_some() && UNREAD_BY_FLEXIBLE.contains(&key) {
-                Some(FLEXIBLE_IGNORES)
-            } else {
-                None
-            }
-        };
         match self
             .overrides
             .iter()
-            .find_map(|(key, origin)| idle(key).map(|why| (key, origin, why)))
+            .find_map(|(key, origin)| ignored_by(problem, key).map(|why| (key, origin, why)))
         {
             Some((key, origin, why)) => Err(Error::invalid(
                 origin.clone(),
@@ -308,7 +313,7 @@ impl ProblemDoc {
 
     /// Of `keys`, the one to blame when they are inconsistent with each other: the one
     /// changed last, i.e. overridden last, else a bearing plane's own value, else written in
-    /// the file that extends the others, else the first.
+    /// the nearest file to the top of a chain of extending files, else the first.
     pub fn blame<'k>(&self, keys: &[&'k str]) -> &'k str {
         let overridden = self
             .overrides
@@ -319,16 +324,18 @@ impl ProblemDoc {
             keys.iter()
                 .find(|k| self.aliases.iter().any(|(checked, _)| checked == *k))
         };
-        let in_top_file = || match self.sources.as_slice() {
-            [(origin, top), _, ..] => {
-                let top = parse_table(top, origin).ok()?;
-                keys.iter().find(|k| writes(&top, k))
-            }
+        // In a chain of files, the nearest to the top that writes one of them: the files it
+        // extends are the baseline it changes.
+        let nearest_file = || match self.sources.as_slice() {
+            [_, _, ..] => self.sources.iter().find_map(|(origin, text)| {
+                let table = parse_table(text, origin).ok()?;
+                keys.iter().find(|k| writes(&table, k))
+            }),
             _ => None,
         };
         overridden
             .or_else(own_value)
-            .or_else(in_top_file)
+            .or_else(nearest_file)
             .copied()
             .unwrap_or(keys[0])
     }
@@ -340,25 +347,18 @@ impl ProblemDoc {
         problem.two_plane = self.resolve_two_plane(&problem)?;
         problem.flexible = self.resolve_flexible(&problem)?;
         if let Some(machine) = &problem.flexible {
-            // The rigid rotor's keys a flexible problem leaves out it does not read either:
-            // its mass is the shaft's and discs', the rest is left undefined, so that a
-            // reading of one would show as NaN rather than as a plausible number.
-            let missing = |key: &str| self.value_text(key) == MISSING;
-            let [mass, rest @ ..] = UNREAD_BY_FLEXIBLE;
-            let fields = [
+            // The rigid rotor's keys, which a flexible rotor does not read, are left
+            // undefined, so that a reading of one would show as NaN rather than as a
+            // plausible number; its mass is the shaft's and discs'.
+            for value in [
                 &mut problem.rotor.polar_inertia_kg_m2,
                 &mut problem.rotor.eccentricity_m,
                 &mut problem.amb.stiffness_n_per_m,
                 &mut problem.amb.damping_n_s_per_m,
-            ];
-            for (key, value) in rest.into_iter().zip(fields) {
-                if missing(key) {
-                    *value = f64::NAN;
-                }
+            ] {
+                *value = f64::NAN;
             }
-            if missing(mass) {
-                problem.rotor.mass_kg = machine.rotor.mass_kg();
-            }
+            problem.rotor.mass_kg = machine.rotor.mass_kg();
         }
         Ok(problem)
     }
@@ -371,28 +371,21 @@ impl ProblemDoc {
         }
         machine.remove(super::two_plane::SECTION);
         machine.remove(super::flexible::SECTION);
-        if self.is_flexible() {
-            // Stand-ins that pass the planar checks, for the keys a flexible rotor may leave
-            // out: [`ProblemDoc::resolve`] replaces them once the flexible machine is read.
+        let model: ModelOptions = self.deserialize_part("model")?;
+        if model.rotor == RotorKind::Flexible {
+            // Stand-ins that pass the planar checks for the keys a flexible rotor does not
+            // read, written or not (a rigid rotor's eccentricity may exceed a clearance of
+            // the flexible machine's): [`ProblemDoc::resolve`] replaces them.
             for (key, stand_in) in UNREAD_BY_FLEXIBLE.iter().zip(UNREAD_STAND_INS) {
                 let (section, field) = key.split_once('.').expect("a sectioned key");
                 if let Some(Value::Table(table)) = machine.get_mut(section) {
-                    table.entry(field).or_insert(Value::Float(stand_in));
+                    table.insert(field.to_string(), Value::Float(stand_in));
                 }
             }
         }
         let problem: Problem = self.deserialize_value(Value::Table(machine), None)?;
         problem.validate(self)?;
         Ok(problem)
-    }
-
-    /// Whether the problem's rotor is flexible (`model.rotor = "flexible"`), as written.
-    fn is_flexible(&self) -> bool {
-        self.table
-            .get("model")
-            .and_then(|m| m.get("rotor"))
-            .and_then(Value::as_str)
-            == Some("flexible")
     }
 
     /// This problem with `sections` merged over its own (key by key), the keys written in
@@ -467,6 +460,11 @@ impl ProblemDoc {
         written
             .or_else(created)
             .unwrap_or_else(|| self.origin.clone())
+    }
+
+    /// Whether a file or an override gives `key`.
+    pub fn is_given(&self, key: &str) -> bool {
+        self.value_text(key) != MISSING
     }
 
     /// The value at `key` as written, for messages (`(missing)` when absent).

@@ -79,6 +79,14 @@ fn dotted_quoted_and_inline_keys_are_located_where_written() {
     assert_eq!(locate_key(text, "a.bc"), None);
     let vary = "[scenarios.vary]\n\"rotor.speed_rpm\" = [1, 2]\n";
     assert_eq!(locate_key(vary, "scenarios.vary.rotor.speed_rpm"), Some(2));
+    let text = "d = \"\"\"\nx = 1\n[a]\n\"\"\"\nx = 2\n[b]\ns = '''\n'''\nx = 3\n";
+    assert_eq!(
+        locate_key(text, "x"),
+        Some(5),
+        "a multi-line string is text"
+    );
+    assert_eq!(locate_key(text, "b.x"), Some(9));
+    assert_eq!(locate_key(text, "a.x"), None);
     let design = "[report]\ndesign = [\n  { label = \"a\" },\n]\n";
     assert_eq!(locate_key(design, "report.design[0].label"), Some(2));
 }

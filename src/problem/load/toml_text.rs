@@ -226,8 +226,18 @@ pub(super) fn locate_key(text: &str, key: &str) -> Option<usize> {
     let mut table = String::new();
     let mut entries: Vec<(String, usize)> = Vec::new();
     let mut near = None;
+    // The delimiter of a multi-line string the line is inside, whose lines are text.
+    let mut string: Option<&str> = None;
+    let odd = |line: &str, delimiter: &str| line.matches(delimiter).count() % 2 == 1;
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
+        if let Some(delimiter) = string {
+            if odd(line, delimiter) {
+                string = None;
+            }
+            continue;
+        }
+        string = ["\"\"\"", "'''"].into_iter().find(|d| odd(line, d));
         if let Some(header) = line.strip_prefix('[') {
             let array = header.starts_with('[');
             // A header may carry a comment after its closing bracket.

@@ -206,8 +206,9 @@ pub(in crate::study) fn axes(
             continue;
         };
         let field = format!("scenarios.vary.{key}");
+        let origin = doc.origin_of(&field);
         let bad = |what: &str, value: String, allowed: String| {
-            Error::invalid(doc.origin(), format!("{field}{what}"), value, allowed)
+            Error::invalid(&origin, format!("{field}{what}"), value, allowed)
         };
         if !is_machine_key(key) {
             return Err(bad(
@@ -232,7 +233,7 @@ pub(in crate::study) fn axes(
         }
         for end in [range.min, range.max] {
             let mut at = doc.clone();
-            at.set_f64(key, end, &format!("{}, {field}", doc.origin()))?;
+            at.set_f64(key, end, &format!("{origin} ({field})"))?;
             at.resolve()?;
         }
         let one_turn = periodic_by_default(key, range.min, range.max);

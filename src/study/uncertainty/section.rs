@@ -6,10 +6,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::problem::{
-    compact_number, is_buffer_key, is_machine_key, BufferKind, Scenario, MACHINE_SECTIONS,
-    NO_BUFFER_IGNORES,
-};
+use crate::problem::{compact_number, ignored_by, is_machine_key, Scenario, MACHINE_SECTIONS};
 use crate::stats::probability::clopper_pearson;
 use crate::stats::sobol::{MAX_INPUTS, MAX_POINTS};
 use crate::stats::Distribution;
@@ -257,8 +254,8 @@ impl Uncertainty {
                     MACHINE_SECTIONS.join(", ")
                 )));
             }
-            if study.base.model.buffer == BufferKind::None && is_buffer_key(key) {
-                return Err(bad(NO_BUFFER_IGNORES.into()));
+            if let Some(why) = ignored_by(&study.base, key) {
+                return Err(bad(why.into()));
             }
             if let Some(i) = study.design.variable.iter().position(|v| &v.key == key) {
                 return Err(bad(format!(
