@@ -20,8 +20,7 @@ pub use flexible::{
     ShaftElement, DEFAULT_DROP_CUTOFF_HZ,
 };
 pub use load::{
-    compact_number, ignored_by, is_buffer_key, is_machine_key, ProblemDoc, MACHINE_SECTIONS,
-    NO_BUFFER_IGNORES, STUDY_SECTIONS,
+    compact_number, ignored_by, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS,
 };
 pub use scenario::Scenario;
 pub use schema::*;

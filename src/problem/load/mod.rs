@@ -12,8 +12,8 @@ use super::{ModelOptions, Problem, RotorKind};
 use crate::{Error, Result};
 pub use toml_text::compact_number;
 use toml_text::{
-    closest, collect_keys, format_value, key_parts, locate_key, merge_into, nesting, parse_table,
-    plain_type_error, read_table, shortened, split_index, writes, MAX_KEY_PARTS, MAX_VALUE_NESTING,
+    closest, collect_keys, format_value, key_parts, locate_key, lookup, merge_into, nesting,
+    parse_table, plain_type_error, read_table, shortened, MAX_KEY_PARTS, MAX_VALUE_NESTING,
 };
 
 /// The rigid rotor's and planar AMB's keys that a flexible rotor does not read (its shaft,
@@ -46,9 +46,6 @@ pub fn ignored_by(problem: &Problem, key: &str) -> Option<&'static str> {
 /// Why a key of [`UNREAD_BY_FLEXIBLE`] is refused.
 const FLEXIBLE_IGNORES: &str = "a key a flexible rotor does not read: its shaft, discs, \
      unbalances and AMBs are [flexible]'s (docs/model.md, \"Flexible rotor\")";
-
-/// [`ProblemDoc::value_text`] of a key no file or override gives.
-const MISSING: &str = "(missing)";
 
 /// Top-level sections that describe a study (objective, design space, scenarios, sweep grid,
 /// optimiser, report, uncertainty) rather than the machine: read by their own modules.
@@ -329,7 +326,7 @@ impl ProblemDoc {
         let nearest_file = || match self.sources.as_slice() {
             [_, _, ..] => self.sources.iter().find_map(|(origin, text)| {
                 let table = parse_table(text, origin).ok()?;
-                keys.iter().find(|k| writes(&table, k))
+                keys.iter().find(|k| lookup(&table, k).is_some())
             }),
             _ => None,
         };
@@ -464,22 +461,12 @@ impl ProblemDoc {
 
     /// Whether a file or an override gives `key`.
     pub fn is_given(&self, key: &str) -> bool {
-        self.value_text(key) != MISSING
+        lookup(&self.table, key).is_some()
     }
 
     /// The value at `key` as written, for messages (`(missing)` when absent).
     pub fn value_text(&self, key: &str) -> String {
-        let mut current: Option<&Value> = None;
-        let mut table = Some(&self.table);
-        for part in key_parts(key) {
-            let (name, index) = split_index(part);
-            current = table.and_then(|t| t.get(name));
-            if let Some(i) = index {
-                current = current.and_then(Value::as_array).and_then(|a| a.get(i));
-            }
-            table = current.and_then(Value::as_table);
-        }
-        current.map_or_else(|| MISSING.to_string(), format_value)
+        lookup(&self.table, key).map_or_else(|| "(missing)".to_string(), format_value)
     }
 
     /// The directory of the problem file, against which the files it names are read.
@@ -495,9 +482,9 @@ impl ProblemDoc {
     /// line, so that a header with a comment or a dotted key still names its file. `None` for
     /// a key no file writes.
     fn writer_of(&self, key: &str) -> Option<&(String, String)> {
-        self.sources
-            .iter()
-            .find(|(origin, text)| parse_table(text, origin).is_ok_and(|table| writes(&table, key)))
+        self.sources.iter().find(|(origin, text)| {
+            parse_table(text, origin).is_ok_and(|table| lookup(&table, key).is_some())
+        })
     }
 
     /// The directory a path written at `key` is relative to: that of the file that writes
@@ -575,12 +562,12 @@ impl ProblemDoc {
 }
 
 /// Why a buffer key is refused on a machine without a buffer.
-pub const NO_BUFFER_IGNORES: &str = "changes nothing: with model.buffer = \"none\" the machine \
+const NO_BUFFER_IGNORES: &str = "changes nothing: with model.buffer = \"none\" the machine \
      has no buffer; remove it, or set model.buffer = \"elastic\"";
 
 /// Whether `key` is a key of a buffer: `buffer.*`, or a bearing plane's
 /// `two_plane.<p>.buffer.*` or `flexible.<p>.buffer.*`.
-pub fn is_buffer_key(key: &str) -> bool {
+fn is_buffer_key(key: &str) -> bool {
     let parts = key_parts(key);
     parts.first() == Some(&"buffer")
         || (parts.len() > 2

@@ -296,25 +296,19 @@ fn dotted(written: &str) -> String {
         .join(".")
 }
 
-/// Whether the parsed `table` of one file holds `key` (dotted, `name[i]` for an array entry).
-pub(super) fn writes(table: &Table, key: &str) -> bool {
-    let parts = key_parts(key);
+/// The value at `key` (dotted, `name[i]` for an array entry) in `table`, if it holds one.
+pub(super) fn lookup<'t>(table: &'t Table, key: &str) -> Option<&'t Value> {
+    let mut current: Option<&Value> = None;
     let mut at = Some(table);
-    for (i, part) in parts.iter().enumerate() {
+    for part in key_parts(key) {
         let (name, index) = split_index(part);
-        let mut value = at.and_then(|t| t.get(name));
-        if let Some(index) = index {
-            value = value.and_then(Value::as_array).and_then(|a| a.get(index));
+        current = at.and_then(|t| t.get(name));
+        if let Some(i) = index {
+            current = current.and_then(Value::as_array).and_then(|a| a.get(i));
         }
-        let Some(value) = value else {
-            return false;
-        };
-        if i + 1 == parts.len() {
-            return true;
-        }
-        at = value.as_table();
+        at = current.and_then(Value::as_table);
     }
-    false
+    current
 }
 
 /// The tables and key that `key` names, outermost first. A `vary` table is keyed by dotted
