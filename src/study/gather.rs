@@ -22,6 +22,7 @@ use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
 use super::uncertainty::run::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::Study;
+use crate::measure::check_levitation;
 use crate::problem::{compact_number, is_machine_key};
 use crate::progress::{Event, Observer};
 use crate::sweep::Shard;
@@ -179,15 +180,17 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
             "a relative precision above 0 and at most 1 (0.05 is 5 %)",
         ));
     }
-    // A listed design with a bad key or value is an input error, found before any work.
+    // A listed design with a bad key or value, or one whose AMBs cannot hold the rotor, is an
+    // input error, found before any work.
     for (i, listed) in spec.design.iter().enumerate() {
         let values: Vec<(String, f64)> = listed.values.clone().into_iter().collect();
+        let written = |key: &str| format!("report.design[{i}].{key}");
         for (key, value) in &values {
             let scenario_key = study.scenarios[0].overrides.iter().any(|(k, _)| k == key);
             if !is_machine_key(key) || scenario_key {
                 return Err(Error::invalid(
-                    study.doc.origin(),
-                    format!("report.design[{i}].{key}"),
+                    study.doc.origin_of(&written(key)),
+                    written(key),
                     compact_number(*value),
                     "a numeric key of the machine or the run that [scenarios] does not vary: \
                      a listed design is dropped under every scenario",
@@ -195,7 +198,35 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
             }
         }
         for scenario in &study.scenarios {
-            study.problem(&values, scenario)?;
+            let checked = study
+                .doc_at(&values, scenario)
+                .and_then(|doc| check_levitation(&doc.resolve()?, &doc));
+            checked.map_err(|e| match e {
+                // The value is the listed design's own: named where the design writes it.
+                Error::Invalid {
+                    key,
+                    value,
+                    allowed,
+                    ..
+                } if values.iter().any(|(k, _)| *k == key) => Error::Invalid {
+                    origin: study.doc.origin_of(&written(&key)),
+                    key: written(&key),
+                    value,
+                    allowed,
+                },
+                Error::Invalid {
+                    origin,
+                    key,
+                    value,
+                    allowed,
+                } => Error::Invalid {
+                    origin: format!("{origin}, with report.design[{i}] ({:?})", listed.label),
+                    key,
+                    value,
+                    allowed,
+                },
+                other => other,
+            })?;
         }
     }
     let stage = |name: &str| observer.observe(&Event::Stage(name));

@@ -80,6 +80,41 @@ fn wrong_type_names_the_key_and_value() {
 }
 
 #[test]
+fn a_count_that_is_negative_or_fractional_is_named_in_plain_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::problem_path("paper.toml");
+    for (value, words) in [
+        ("-3", "must be a whole number, 0 or more"),
+        (
+            "2.5",
+            "must be a whole number, 0 or more, not a number with a fraction",
+        ),
+    ] {
+        let path = dir.path().join(format!("points{value}.toml"));
+        std::fs::write(
+            &path,
+            format!(
+                "extends = {:?}\n[[sweep.axis]]\nkey = \"buffer.stiffness_n_per_m\"\n\
+                 min = 1e5\nmax = 1e7\npoints = {value}\n",
+                paper.to_str().unwrap()
+            ),
+        )
+        .unwrap();
+        let path = path.to_str().unwrap();
+        let out_dir = dir.path().join("out");
+        let out = rotordrop(&["sweep", path, "--out", out_dir.to_str().unwrap()]);
+        common::assert_input_failure(
+            &out,
+            path,
+            &[path, "line 6", "sweep.axis[0].points", value, words],
+        );
+        // In the words of a problem file, not of the deserialiser.
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("usize"), "{stderr}");
+    }
+}
+
+#[test]
 fn out_of_range_value_says_what_is_allowed() {
     let dir = tempfile::tempdir().unwrap();
     let path = edited_paper(dir.path(), |t| t.replace("mass_kg = 0.5", "mass_kg = -0.5"));

@@ -382,6 +382,14 @@ fn set_refuses_keys_it_cannot_apply() {
             "sweep.axis=1",
             vec!["`sweep.axis`", "[sweep] is read by sweep, report"],
         ),
+        (
+            "simulate",
+            "rotor.mass_kg.x=7",
+            vec![
+                "`rotor.mass_kg.x` = 7:",
+                "`mass_kg` is a value (5), not a section",
+            ],
+        ),
     ] {
         let out = rotordrop_in(root, &[command, "problems/paper.toml", "--set", assignment]);
         assert_input_failure(&out, assignment, &needles);

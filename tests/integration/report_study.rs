@@ -384,6 +384,57 @@ fn a_listed_design_with_a_bad_key_is_refused_before_any_work() {
     );
 }
 
+#[test]
+fn a_listed_design_with_a_bad_value_is_named_where_it_is_written() {
+    // The design is written in a middle file of the chain; each bad value is named at that
+    // file's line, not at the top file, and before any work.
+    let dir = tempfile::tempdir().unwrap();
+    let base = common::two_speed_paper(dir.path());
+    for (entry, key, needles) in [
+        (
+            "\"buffer.stiffness_n_per_m\" = -5e4",
+            "buffer.stiffness_n_per_m",
+            vec!["= -50000", "(N/m)"],
+        ),
+        (
+            "\"contact.friction_static\" = 0.1",
+            "contact.friction_static",
+            vec!["= 0.1", "mu_s >= mu_d"],
+        ),
+        (
+            "\"amb.stiffness_n_per_m\" = 10.0",
+            "amb.stiffness_n_per_m",
+            vec!["= 10", "cannot levitate"],
+        ),
+    ] {
+        let middle = dir.path().join("middle.toml");
+        std::fs::write(
+            &middle,
+            format!(
+                "extends = {:?}\n\n[[report.design]]\nlabel = \"listed\"\n{entry}\n",
+                base.display().to_string()
+            ),
+        )
+        .unwrap();
+        let top = dir.path().join("top.toml");
+        std::fs::write(&top, "extends = \"middle.toml\"\n").unwrap();
+        let mut study = Study::from_doc(ProblemDoc::load(&top).unwrap()).unwrap();
+        study.results_dir = dir.path().join("results");
+        let err = build_report(&study, &dir.path().join("report"), &Quiet).unwrap_err();
+        let message = err.to_string();
+        assert_eq!(err.exit_code(), 2, "{message}");
+        let place = format!("{}, line 5: `report.design[0].{key}`", middle.display());
+        assert!(message.contains(&place), "{entry}: {message}");
+        for needle in needles {
+            assert!(message.contains(needle), "{entry}: {message}");
+        }
+        assert!(
+            !dir.path().join("results").exists(),
+            "work was done before the check"
+        );
+    }
+}
+
 /// The realistic two-plane machine's study, shortened (0.04 s drops at its running speed, the
 /// designs built exactly, a 3 x 2 grid of plane B's buffer, 16 optimiser evaluations, the
 /// catcher-bearing check spun down to 19900 rpm rather than to rest).

@@ -188,8 +188,11 @@ impl ProblemDoc {
                     return Err(Error::invalid(
                         origin,
                         key,
-                        format_value(other),
-                        format!("`{section}` is a value, not a section"),
+                        format_value(&value),
+                        format!(
+                            "`{section}` is a value ({}), not a section",
+                            format_value(other)
+                        ),
                     ))
                 }
             };

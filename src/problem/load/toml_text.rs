@@ -31,16 +31,27 @@ pub(super) const VARY_SECTIONS: [&str; 2] = ["scenarios", "uncertainty"];
 /// Longest chain of `extends` followed before the files are taken to loop.
 pub(super) const MAX_EXTENDS_DEPTH: usize = 8;
 
-/// A type error of the deserialiser in the words of a problem file: `invalid type: string
-/// "fast", expected f64` becomes `must be a number, not a string`.
+/// A type or value error of the deserialiser in the words of a problem file: `invalid type:
+/// string "fast", expected f64` becomes `must be a number, not a string`, and `invalid value:
+/// integer `-3`, expected usize` becomes `must be a whole number, 0 or more` (the value itself
+/// is shown beside the key).
 pub(super) fn plain_type_error(message: &str) -> String {
-    let Some(rest) = message.strip_prefix("invalid type: ") else {
-        return message.to_string();
+    let (rest, value_error) = match (
+        message.strip_prefix("invalid type: "),
+        message.strip_prefix("invalid value: "),
+    ) {
+        (Some(rest), _) => (rest, false),
+        (None, Some(rest)) => (rest, true),
+        (None, None) => return message.to_string(),
     };
     let (found, expected) = rest.split_once(", expected ").unwrap_or((rest, ""));
     let found = match found.split_whitespace().next().unwrap_or(found) {
+        // The value was of the right kind but out of the type's range: it is shown beside
+        // the key, so naming its kind again says nothing.
+        _ if value_error => "",
         "string" => "a string",
-        "integer" | "floating" => "a number",
+        "integer" => "a number",
+        "floating" => "a number with a fraction",
         "boolean" => "a boolean",
         "sequence" => "an array",
         "map" => "a table",
@@ -51,9 +62,8 @@ pub(super) fn plain_type_error(message: &str) -> String {
     };
     let expected = match expected {
         "f64" | "f32" => "must be a number, in the key's unit".to_string(),
-        "u64" | "u32" | "usize" | "u8" | "u16" | "i64" | "i32" => {
-            "must be a whole number".to_string()
-        }
+        "u64" | "u32" | "usize" | "u8" | "u16" => "must be a whole number, 0 or more".to_string(),
+        "i64" | "i32" => "must be a whole number".to_string(),
         "a boolean" => "must be true or false".to_string(),
         "string only" => "must be one of its names, as a quoted string".to_string(),
         other => format!("must be {other}"),
@@ -313,7 +323,9 @@ pub(super) fn lookup<'t>(table: &'t Table, key: &str) -> Option<&'t Value> {
 
 /// The tables and key that `key` names, outermost first. A `vary` table is keyed by dotted
 /// problem keys, so `scenarios.vary.rotor.speed_rpm` is the entry `rotor.speed_rpm` of
-/// `[scenarios.vary]`, and `uncertainty.vary.contact.friction_dynamic.min` its `min`.
+/// `[scenarios.vary]`, and `uncertainty.vary.contact.friction_dynamic.min` its `min`; so is a
+/// listed design, so `report.design[0].buffer.stiffness_n_per_m` is an entry of the first
+/// `[[report.design]]`.
 pub(super) fn key_parts(key: &str) -> Vec<&str> {
     let parts: Vec<&str> = key.split('.').collect();
     match parts[..] {
@@ -326,6 +338,11 @@ pub(super) fn key_parts(key: &str) -> Vec<&str> {
                 }
                 _ => vec![section, "vary", entry],
             }
+        }
+        // A listed design's values are keyed by dotted problem keys too.
+        ["report", design, _, _, ..] if design.starts_with("design[") => {
+            let entry = &key["report.".len() + design.len() + 1..];
+            vec!["report", design, entry]
         }
         _ => parts,
     }
