@@ -10,6 +10,7 @@ use crate::model::levitated::{PreDrop, SteadyState};
 use crate::model::thermal::Thermal;
 use crate::model::two_plane::levitated::LevitatedTwoPlane;
 use crate::model::{idx, DropModel, State, N};
+use crate::problem::label::format_number;
 use crate::problem::{compact_number, AccuracyGuard, BufferKind, Problem, ProblemDoc, Until};
 use crate::simulation::{
     initial_state, integrate_drop, Integration, Sample, DIVERGED_PENETRATION_CLEARANCES,
@@ -103,14 +104,36 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     // (plane, the rotor's static sag, its sag and orbit, its travel to the catcher bearing,
     // the key of that travel's first clearance) at every bearing plane.
     let mut gaps: Vec<(String, f64, f64, f64, String)> = Vec::new();
-    // A plane's own clearance where it gives one, else the shared section's.
-    let clearance_key = |section: &str, name: &str| {
-        let own = format!("{section}.{name}.sleeve.race_clearance_m");
+    // A plane's own key where it gives one, else the shared section's.
+    let plane_key = |section: &str, name: &str, key: &str| {
+        let own = format!("{section}.{name}.{key}");
         if doc.is_given(&own) {
             own
         } else {
-            "sleeve.race_clearance_m".to_string()
+            key.to_string()
         }
+    };
+    let clearance_key =
+        |section: &str, name: &str| plane_key(section, name, "sleeve.race_clearance_m");
+    // (plane, the sleeve's reach from the race centre over the orbit, the race clearance
+    // `c`, the rotor's reach from the sleeve centre, the buffer clearance `s`, the keys of
+    // what carries the sleeve) at every plane with a sleeve on a buffer.
+    let mut sleeves: Vec<(String, f64, f64, f64, f64, Vec<String>)> = Vec::new();
+    let sleeve_keys = |section: Option<&str>| -> Vec<String> {
+        let key = |k: &str| match section {
+            Some(at) => {
+                let (section, name) = at.split_once('.').expect("a plane is section.name");
+                plane_key(section, name, k)
+            }
+            None => k.to_string(),
+        };
+        vec![
+            key("buffer.stiffness_n_per_m"),
+            key("sleeve.mass_kg"),
+            key("sleeve.race_clearance_m"),
+            key("buffer.rotor_clearance_m"),
+            "model.gravity_m_per_s2".to_string(),
+        ]
     };
     let travel = |plane: &Problem| match plane.model.buffer {
         BufferKind::Elastic => plane.sleeve.race_clearance_m + plane.buffer.rotor_clearance_m,
@@ -135,6 +158,18 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                     travel(&plane),
                     clearance_key("flexible", name),
                 ));
+                if plane.model.buffer == BufferKind::Elastic {
+                    let sleeve = steady.sleeve_at(k);
+                    let relative = steady.rotor_at(k).minus(&sleeve);
+                    sleeves.push((
+                        format!("bearing plane {name}: "),
+                        sleeve.sag.norm() + sleeve.radius(),
+                        plane.sleeve.race_clearance_m,
+                        relative.sag.norm() + relative.radius(),
+                        plane.buffer.rotor_clearance_m,
+                        sleeve_keys(Some(&format!("flexible.{name}"))),
+                    ));
+                }
             }
         }
         (None, None) => {
@@ -146,6 +181,16 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                 travel(problem),
                 "sleeve.race_clearance_m".into(),
             ));
+            if problem.model.buffer == BufferKind::Elastic {
+                sleeves.push((
+                    String::new(),
+                    steady.sleeve_reach_m(),
+                    problem.sleeve.race_clearance_m,
+                    steady.rotor_sleeve_reach_m(),
+                    problem.buffer.rotor_clearance_m,
+                    sleeve_keys(None),
+                ));
+            }
         }
         (Some(machine), _) => {
             let steady = LevitatedTwoPlane::new(machine, &problem.model).steady_state();
@@ -159,12 +204,24 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                     travel(&plane),
                     clearance_key("two_plane", name),
                 ));
+                if plane.model.buffer == BufferKind::Elastic {
+                    let (sleeve_sag, sleeve_orbit) = steady.sleeve_at(k);
+                    sleeves.push((
+                        format!("bearing plane {name}: "),
+                        sleeve_sag.abs() + sleeve_orbit.norm(),
+                        plane.sleeve.race_clearance_m,
+                        (sag - sleeve_sag).abs() + (orbit - sleeve_orbit).norm(),
+                        plane.buffer.rotor_clearance_m,
+                        sleeve_keys(Some(&format!("two_plane.{name}"))),
+                    ));
+                }
             }
         }
     }
     let (holding, driving) = if problem.two_plane.is_some() {
         (
-            "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m",
+            "rotor.mass_kg, two_plane.*.amb.stiffness_n_per_m, two_plane.*.amb_position_m, \
+             model.gravity_m_per_s2",
             "rotor.eccentricity_m, rotor.speed_rpm and the AMB's stiffness and damping",
         )
     } else if problem.flexible.is_some() {
@@ -174,7 +231,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
         )
     } else {
         (
-            "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m",
+            "rotor.mass_kg, sleeve.mass_kg, amb.stiffness_n_per_m, model.gravity_m_per_s2",
             "rotor.eccentricity_m, rotor.speed_rpm and the AMB's stiffness and damping",
         )
     };
@@ -207,9 +264,12 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
             (None, Some(_)) => {
                 keys.extend(["flexible.amb", "flexible.ross_file", "flexible.unbalance"])
             }
-            (None, None) => {
-                keys.extend(["rotor.mass_kg", "amb.stiffness_n_per_m", "sleeve.mass_kg"])
-            }
+            (None, None) => keys.extend([
+                "rotor.mass_kg",
+                "amb.stiffness_n_per_m",
+                "sleeve.mass_kg",
+                "model.gravity_m_per_s2",
+            ]),
             (Some(_), _) => keys.extend([
                 "rotor.mass_kg",
                 "amb.stiffness_n_per_m",
@@ -218,8 +278,38 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                 "two_plane.a.amb.stiffness_n_per_m",
                 "two_plane.b.amb.stiffness_n_per_m",
                 "two_plane.mass_centre_m",
+                "model.gravity_m_per_s2",
             ]),
         }
+        return Err(doc.invalid(doc.blame(&keys), why));
+    }
+    // The rotor held, each sleeve must start inside what the drop can integrate: a buffer
+    // too soft for the sleeve's weight lets it sag through the race before any drop.
+    for (plane, in_race, c, in_sleeve, s, keys) in sleeves {
+        let limit = |clearance: f64| (1.0 + DIVERGED_PENETRATION_CLEARANCES) * clearance;
+        let why = |what: &str, reach: f64, clearance: f64, named: &str| {
+            format!(
+                "{plane}the buffer cannot carry the sleeve: the levitated {what} (static sag on \
+                 the buffer and unbalance response) reaches {} mm, more than \
+                 {DIVERGED_PENETRATION_CLEARANCES} times beyond the {named}, {} mm, so no drop \
+                 can start from it; stiffen the buffer, lighten the sleeve or check the units",
+                format_number(reach * 1e3),
+                format_number(clearance * 1e3)
+            )
+        };
+        let why = if !in_race.is_finite() || in_race >= limit(c) {
+            why("sleeve", in_race, c, "sleeve - race clearance")
+        } else if !in_sleeve.is_finite() || in_sleeve >= limit(s) {
+            why(
+                "rotor in its sleeve",
+                in_sleeve,
+                s,
+                "rotor - sleeve clearance",
+            )
+        } else {
+            continue;
+        };
+        let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
         return Err(doc.invalid(doc.blame(&keys), why));
     }
     Ok(())

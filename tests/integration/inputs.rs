@@ -1108,3 +1108,68 @@ fn a_bad_scenario_range_names_the_file_and_line_that_write_it() {
     );
     assert!(!stderr.contains(top.to_str().unwrap()), "{stderr}");
 }
+
+#[test]
+fn a_buffer_too_soft_for_its_sleeve_is_an_input_error_naming_the_buffer() {
+    // The sleeve's weight sags it m_s g / K_f = 1.6 mm on a 3 kN/m buffer, 13 times the
+    // 0.125 mm race clearance: the drop used to stop diverged at its first step (exit 1).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (problem, set, needles) in [
+        (
+            "problems/paper.toml",
+            "buffer.stiffness_n_per_m=3000",
+            vec![
+                "`buffer.stiffness_n_per_m` = 3000:",
+                "the buffer cannot carry the sleeve",
+                "reaches 1.67 mm",
+                "sleeve - race clearance, 0.125 mm",
+            ],
+        ),
+        (
+            "problems/two-plane.toml",
+            "two_plane.a.buffer.stiffness_n_per_m=100",
+            vec![
+                "`two_plane.a.buffer.stiffness_n_per_m` = 100:",
+                "bearing plane a: the buffer cannot carry the sleeve",
+            ],
+        ),
+        (
+            "problems/flexible.toml",
+            "buffer.stiffness_n_per_m=100",
+            vec![
+                "`buffer.stiffness_n_per_m` = 100:",
+                "cannot carry the sleeve",
+            ],
+        ),
+        // Gravity holds the rotor down as its mass does, and is named when it changed.
+        (
+            "problems/paper.toml",
+            "model.gravity_m_per_s2=1000",
+            vec![
+                "`model.gravity_m_per_s2` = 1000:",
+                "cannot levitate the rotor",
+            ],
+        ),
+    ] {
+        let out = rotordrop_in(root, &["simulate", problem, "--set", set]);
+        assert_input_failure(&out, set, &needles);
+    }
+    // A soft buffer whose sleeve only rests in its race is a design's fault, flagged by the
+    // drop (pre-drop contact), not refused.
+    let out = rotordrop_in(
+        root,
+        &[
+            "simulate",
+            "problems/paper.toml",
+            "--set",
+            "buffer.stiffness_n_per_m=1e4",
+            "--duration",
+            "0.002",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -261,7 +261,8 @@ impl PointOrbit {
         forward + backward
     }
 
-    fn minus(&self, other: &PointOrbit) -> PointOrbit {
+    /// This point's motion relative to `other`'s.
+    pub fn minus(&self, other: &PointOrbit) -> PointOrbit {
         PointOrbit {
             sag: self.sag - other.sag,
             amplitude: [
