@@ -45,7 +45,7 @@ pub use analyses::robustness::{
 pub use analyses::sensitivity::{
     sensitivity, Probe, Sensitivity, SensitivityRow, SENSITIVITY_STEP,
 };
-pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS};
+pub use analyses::window::{design_window, WindowEdge, EDGE_STEPS, SCAN_POINTS};
 pub use bearing::{
     bearing_check, buffer_comparison, dissipation, passing_values, replay_plane, BearingRun,
     BufferComparison, DecidingInput, Dissipation, Passing, PassingValue, SpinCriterion,

@@ -149,7 +149,11 @@ impl Ranged for Axis {
         limit.0 + (f * f64::from(limit.1 - limit.0)).round() as i32
     }
 
-    fn key_points<Hint: KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        // A chart that asks for no labels on an axis (rows of bars, not values) gets none.
+        if hint.max_num_points() == 0 {
+            return Vec::new();
+        }
         self.ticks.clone()
     }
 

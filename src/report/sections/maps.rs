@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::problem::label;
+use crate::problem::{label, Scenario};
 use crate::report::{
     format_number, render_map, ColourScale, Figure, MapAxis, MapFigure, MapMarker, MapWindow,
 };
@@ -65,6 +65,41 @@ pub(super) fn drop_label(label: &str) -> String {
     label::scenario(label, &BTreeMap::new())
 }
 
+/// The speed and drop phase `scenario` drops at, with its other settings, as an engineer names
+/// them ("nominal: 20000 rpm, 0°"): the scenario's own values over the problem file's.
+pub(super) fn conditions(study: &Study, scenario: &Scenario) -> String {
+    let value = |key: &str, file: f64| {
+        let v = scenario
+            .overrides
+            .iter()
+            .find(|(k, _)| k == key)
+            .map_or(file, |(_, v)| *v);
+        label::value_of(key, v)
+    };
+    let mut parts = vec![
+        value("rotor.speed_rpm", study.base.rotor.speed_rpm),
+        value("amb.drop_phase_deg", study.base.amb.drop_phase_deg),
+    ];
+    parts.extend(
+        scenario
+            .overrides
+            .iter()
+            .filter(|(k, _)| k != "rotor.speed_rpm" && k != "amb.drop_phase_deg")
+            .map(|(k, v)| label::assignment(k, *v)),
+    );
+    format!("{}: {}", drop_label(&scenario.label), parts.join(", "))
+}
+
+/// [`conditions`] of every listed scenario of `study`, joined.
+pub(super) fn listed_conditions(study: &Study) -> String {
+    study
+        .scenarios
+        .iter()
+        .map(|s| conditions(study, s))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 #[allow(clippy::too_many_arguments)]
 pub(super) fn maps(
     study: &Study,
@@ -99,9 +134,10 @@ pub(super) fn maps(
             Ok(Figure {
                 id: format!("{id}-{}", n + 1),
                 caption: format!(
-                    "{title} over the sweep grid at {}; the outline encloses the designs that meet \
-                     every requirement at this speed, the star is the recommended design. {}",
-                    drop_label(&s.label),
+                    "{title} over the sweep grid at {}, each design built exactly; the outline \
+                     encloses the designs that meet every requirement in this drop, the star is \
+                     the recommended design. {}",
+                    conditions(study, s),
                     validity_text(grid, &s.label)
                 ),
                 svg: render_map(&fig)?,

@@ -2,7 +2,7 @@
 //! what to watch.
 
 use super::bearing::Verdict;
-use super::maps::drop_label;
+use super::maps::{drop_label, listed_conditions};
 use std::collections::BTreeMap;
 
 use crate::metrics::{Metrics, WhirlClass};
@@ -273,8 +273,13 @@ fn verdict(optimum: &OptimiseReport, verdicts: &[Verdict]) -> Vec<String> {
 /// How many drops the first table shows as columns: the rest are in its CSV file.
 const SHOWN_DROPS: usize = 3;
 
-/// The drops the first table shows: the `SHOWN_DROPS` of highest peak CB force, each once.
-fn worst_drops(results: &[ScenarioResult]) -> Vec<&ScenarioResult> {
+/// The drops the first table shows: the `SHOWN_DROPS` of highest peak CB force, each once,
+/// and each under a heading of its own: drops a refinement found a fraction of a degree apart
+/// read the same in a column's heading (`30000 rpm, 179°`), and the first stands for them.
+fn worst_drops<'r>(
+    results: &'r [ScenarioResult],
+    design: &BTreeMap<String, f64>,
+) -> Vec<&'r ScenarioResult> {
     let mut sorted: Vec<&ScenarioResult> = results.iter().collect();
     let peak = |r: &ScenarioResult| {
         r.metrics
@@ -284,7 +289,12 @@ fn worst_drops(results: &[ScenarioResult]) -> Vec<&ScenarioResult> {
     sorted.sort_by(|a, b| peak(b).total_cmp(&peak(a)));
     let mut shown: Vec<&ScenarioResult> = Vec::new();
     for r in sorted {
-        if shown.len() < SHOWN_DROPS && !shown.iter().any(|s| s.scenario == r.scenario) {
+        let heading = label::scenario(&r.scenario, design);
+        if shown.len() < SHOWN_DROPS
+            && !shown.iter().any(|s| {
+                s.scenario == r.scenario || label::scenario(&s.scenario, design) == heading
+            })
+        {
             shown.push(r);
         }
     }
@@ -444,7 +454,7 @@ pub(in crate::report) fn recommendation_section(
             )
         })
         .collect();
-    let shown = worst_drops(&optimum.per_scenario);
+    let shown = worst_drops(&optimum.per_scenario, &optimum.best);
     let mut header = vec!["metric".to_string()];
     header.extend(
         shown
@@ -492,7 +502,10 @@ pub(in crate::report) fn recommendation_section(
     paragraphs.extend(verdict(optimum, verdicts));
     paragraphs.extend([
         format!(
-            "Before a requirement fails at some scenario (each with the others held): {}.",
+            "Built exactly and dropped at the listed scenarios alone ({}), not over the \
+             tolerance box and ranges of the design check, before a requirement fails (each \
+             variable moved with the others held; the design window below): {}.",
+            listed_conditions(study),
             room.join("; ")
         ),
         robust.unwrap_or_else(|| {
@@ -512,9 +525,10 @@ pub(in crate::report) fn recommendation_section(
                     format!(
                         "The drops that decide the design check of the recommended design \
                          (under each listed scenario, the worst drop of each quantity over the \
-                         tolerance box and the ranges): the {} of highest peak CB force, and \
-                         the worst of each metric over all {}, which is the worst over the \
-                         full robust set (box x ranges x scenarios).",
+                         tolerance box and the ranges): the {} of highest peak CB force (drops \
+                         that read the same at the headings' precision shown once), and the \
+                         worst of each metric over all {}, which is the worst over the full \
+                         robust set (box x ranges x scenarios).",
                         shown.len(),
                         optimum.per_scenario.len()
                     )

@@ -96,7 +96,10 @@ fn comparison(study: &Study, r: &Robustness) -> Table {
         full: None,
         caption: "The nominal optimum (optimised with no tolerance, at the problem's own speed \
                   and drop phase) and the robust recommendation, both evaluated over the \
-                  tolerance box and every range"
+                  tolerance box and every range. Every margin is over the drop window, as the \
+                  design check judges it; the temperature rise, the clearances and the drops \
+                  survived to rest are the compliance table's (Catcher bearing), from the \
+                  whole spin-down"
             .into(),
         header: vec![
             "".into(),
@@ -105,6 +108,38 @@ fn comparison(study: &Study, r: &Robustness) -> Table {
         ],
         rows,
     }
+}
+
+/// When the nominal optimum, evaluated over the same box and ranges, meets every requirement
+/// and scores better than the robust recommendation: the search stopped short of a design it
+/// had at hand, and the reader is told which to build.
+pub(in crate::report) fn better_nominal(r: &Robustness) -> Option<String> {
+    let (nominal, robust) = (&r.nominal_robust, &r.recommended_robust);
+    if !(nominal.value.feasible && nominal.value.objective < robust.value.objective) {
+        return None;
+    }
+    let design: Vec<String> = nominal
+        .design
+        .iter()
+        .map(|(k, v)| label::assignment(k, *v))
+        .collect();
+    let peaks = match (worst_peak(nominal), worst_peak(robust)) {
+        (Some((_, f_n)), Some((_, f_r))) => format!(
+            "; worst peak CB force {} N against {} N",
+            format_number(f_n),
+            format_number(f_r)
+        ),
+        _ => String::new(),
+    };
+    Some(format!(
+        "The nominal optimum ({}), evaluated over the same tolerance box and ranges, also meets \
+         every requirement and scores better than the robust recommendation (objective {} \
+         against {}{peaks}): the robust search stopped short of it. Build the nominal optimum, \
+         or raise optimise.max_evals and run again.",
+        design.join(", "),
+        format_number(nominal.value.objective),
+        format_number(robust.value.objective)
+    ))
 }
 
 /// Why the robust design is recommended, in words, from the two evaluations.
@@ -144,7 +179,9 @@ fn why(study: &Study, r: &Robustness) -> String {
         "No design found meets every requirement everywhere: the robust recommendation is the \
          least bad found, not a safe one."
     };
-    if nominal.value.feasible {
+    if let Some(better) = better_nominal(r) {
+        format!("{better} {verdict}")
+    } else if nominal.value.feasible {
         format!(
             "The nominal optimum also holds over the box and the ranges; the robust \
              recommendation is chosen on its worst case, not its nominal value.{peaks} {verdict}"

@@ -180,8 +180,9 @@ pub fn render_sensitivity_bars(fig: &SensitivityBars) -> crate::Result<String> {
 }
 
 /// A distribution as one line: `uniform 0.15 to 0.25`, `normal 1 ± 0.1 (sd)`, ...
-fn distribution_text(d: &Distribution) -> String {
-    let f = |v: f64| format_number(v);
+fn distribution_text(key: &str, d: &Distribution) -> String {
+    // Values in the key's unit; sigma of ln is a pure number.
+    let f = |v: f64| label::value_of(key, v);
     match *d {
         Distribution::Uniform { min, max } => format!("uniform {} to {}", f(min), f(max)),
         Distribution::Normal { mean, sd } => format!("normal, mean {}, sd {}", f(mean), f(sd)),
@@ -196,7 +197,7 @@ fn distribution_text(d: &Distribution) -> String {
             format!(
                 "lognormal, median {}, sigma of ln {}",
                 f(median),
-                f(sigma_log)
+                format_number(sigma_log)
             )
         }
     }
@@ -314,7 +315,7 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
     let drawn: Vec<String> = s
         .distributions
         .iter()
-        .map(|(key, d)| format!("{}: {}", label::name(key), distribution_text(d)))
+        .map(|(key, d)| format!("{}: {}", label::name(key), distribution_text(key, d)))
         .collect();
     let design: Vec<String> = s
         .design
@@ -332,12 +333,15 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
         ),
         format!(
             "The peak force's maximum here may exceed the Recommendation's worst case: these \
-             samples draw machine inputs (among {}) that the design check holds at the problem \
-             file's values, so they are other drops than the check's tolerance box, ranges \
-             and scenarios.",
+             samples draw {} at random and all at once from the distributions above, where the \
+             design check holds each at the problem file's value or samples its range on a \
+             grid (its tolerance box, ranges and scenarios), so they are other drops than the \
+             check's. Every margin here is over the drop window alone, like the design \
+             check's; the spin-down criteria to rest are the compliance table's (Catcher \
+             bearing).",
             s.distributions
                 .keys()
-                .map(|key| key.as_str())
+                .map(|key| label::name(key))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),

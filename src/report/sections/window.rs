@@ -1,11 +1,11 @@
 //! The design-window section: the region of the sweep grid that meets every requirement, and
 //! its edges.
 
-use super::maps::maps;
+use super::maps::{listed_conditions, maps};
 use crate::problem::label;
 
 use crate::report::{format_number, Section, Table};
-use crate::study::{OptimiseReport, Study, SweepGrid, WindowEdge};
+use crate::study::{OptimiseReport, Study, SweepGrid, WindowEdge, EDGE_STEPS, SCAN_POINTS};
 use crate::Result;
 
 pub(in crate::report) fn window_section(
@@ -15,15 +15,16 @@ pub(in crate::report) fn window_section(
     grid: Option<&SweepGrid>,
     paper: bool,
 ) -> Result<Section> {
-    let edge_text = |e: Option<f64>, bound: f64| {
-        e.map_or(format!("≥ bound {}", format_number(bound)), format_number)
-    };
     let rows = window
         .iter()
         .map(|e| {
+            let edge_text = |edge: Option<f64>, bound: f64| match edge {
+                Some(x) => label::value_of(&e.key, x),
+                None => format!("holds to the bound, {}", label::value_of(&e.key, bound)),
+            };
             let margin = |edge: Option<f64>| {
                 edge.map_or("to the bound".into(), |x| {
-                    format!("{} %", format_number((x / e.value - 1.0) * 100.0))
+                    format!("{} %", format_number((x / e.value - 1.0).abs() * 100.0))
                 })
             };
             vec![
@@ -52,11 +53,17 @@ pub(in crate::report) fn window_section(
     };
     let mut paragraphs = vec![format!(
         "The window is where every hard constraint holds with the required margin (at \
-             least {}, the feasibility of the maps' outline) at every listed scenario, the \
-             design built exactly (nominal design), along each design variable through the \
-             recommended design with the others held; its edges were located by bisection \
-             with full simulations.",
-        format_number(study.objective.required_margin)
+             least {}, the feasibility of the maps' outline) at the listed scenarios alone \
+             ({}), the design built exactly, along each design variable through the \
+             recommended design with the others held: it is not checked over the tolerance \
+             box or the ranges, which are the design check's. Each edge is the first failing \
+             design of a scan outward from the recommended design, {SCAN_POINTS} points over \
+             the variable's design range, located by bisection to 1/{} of it, with full \
+             simulations; a failing band narrower than the scan's spacing could lie between \
+             two of its points.",
+        format_number(study.objective.required_margin),
+        listed_conditions(study),
+        SCAN_POINTS << EDGE_STEPS
     )];
     if let Some(g) = grid {
         let all = g.feasible_everywhere();

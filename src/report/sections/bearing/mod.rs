@@ -132,9 +132,9 @@ fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
             let verdict = if done.len() < 2 {
                 "not compared: the window corners' runs could not be finished"
             } else if passes.iter().all(|&p| p) {
-                "the buffer does not decide it: it passes at each buffer compared"
+                "the buffer does not decide it here: it passes at each buffer compared"
             } else if passes.iter().all(|&p| !p) {
-                "the buffer does not decide it: it fails at each buffer compared"
+                "the buffer does not decide it here: it fails at each buffer compared"
             } else {
                 "the buffer decides it: it passes at some of these buffers and fails at others"
             };
@@ -143,8 +143,9 @@ fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
         .collect();
     let mut text = format!(
         "The same drop and spin-down ({}) of the recommended design and of the design window's \
-         corners, every variable at its lower and at its upper edge (the buffers that meet \
-         every requirement). {}",
+         corners, every variable at its lower and at its upper edge together (each edge was \
+         found with the other variables held, so a corner need not meet every requirement \
+         itself). {}",
         drop_label(&buffer.scenario),
         sentences.join(" ")
     );
@@ -200,9 +201,11 @@ pub(in crate::report) fn bearing_section(
     }
     let compliance = Table {
         full: None,
-        caption: "Compliance of the recommended design, worst over every scenario and both \
-                  ends of every range, each run to rest: value (with its scenario where it \
-                  fails), limit, margin (a fraction of the limit; of the cold clearance for the \
+        caption: "Compliance of the recommended design built exactly, the worst of its runs \
+                  to rest under every scenario at both ends of every range (not over the \
+                  tolerance box or between the ends: for the criteria the design check judges, \
+                  its worst over those is in the Recommendation's table of drops, and may be \
+                  higher): value (with its scenario where it fails), limit, margin (a fraction of the limit; of the cold clearance for the \
                   clearances), verdict, how the design loop checks it, and for a failing \
                   spin-down criterion the value of each deciding input at which it passes \
                   (whole spin-downs under the scenario that fails it, bisected)."
