@@ -173,8 +173,9 @@ fn why(study: &Study, r: &Robustness) -> String {
         _ => String::new(),
     };
     let verdict = if robust.value.feasible {
-        "The robust recommendation meets every requirement at every point of its box, over \
-         every range."
+        "The robust recommendation meets every requirement at every point of its box, at \
+         every drop its ranges' sampling checks (a coarse grid, refined around each worst \
+         case)."
     } else {
         "No design found meets every requirement everywhere: the robust recommendation is the \
          least bad found, not a safe one."
