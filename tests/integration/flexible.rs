@@ -850,3 +850,62 @@ fn a_flexible_rotor_that_cannot_levitate_is_blamed_on_its_amb_not_on_rigid_keys(
         "{error}"
     );
 }
+
+#[test]
+fn flexible_inputs_beyond_any_rotor_are_refused_with_their_range() {
+    // Only the sign was checked before: a section 1e-300 m long left the mass matrix
+    // indefinite (an internal error of `modes`), a modulus of 1e300 Pa gave modes of 1e146 Hz.
+    let dir = tempfile::tempdir().unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/flexible.toml");
+    let text = std::fs::read_to_string(&base).unwrap();
+    for (written, bad, key, allowed) in [
+        (
+            "length_m = 0.2",
+            "length_m = 1e-300",
+            "flexible.shaft[0].length_m",
+            "[0.00001, 100] (m)",
+        ),
+        (
+            "youngs_modulus_pa = 205.0e9",
+            "youngs_modulus_pa = 1e300",
+            "flexible.material.youngs_modulus_pa",
+            "[100000, 1e13] (Pa)",
+        ),
+        (
+            "density_kg_per_m3 = 7850.0",
+            "density_kg_per_m3 = 1e-300",
+            "flexible.material.density_kg_per_m3",
+            "[1, 100000] (kg/m^3)",
+        ),
+    ] {
+        assert!(text.contains(written), "{written}");
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, text.replacen(written, bad, 1)).unwrap();
+        let error = ProblemDoc::load(&path).unwrap().resolve().unwrap_err();
+        let message = error.to_string();
+        assert_eq!(error.exit_code(), 2, "{message}");
+        assert!(message.contains(&format!("`{key}` = ")), "{message}");
+        assert!(message.contains(allowed), "{message}");
+    }
+    // The same ranges hold for a ROSS file's elements, named by file, element and key.
+    let ross = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/ross/rotor_example.toml");
+    let ross_text = std::fs::read_to_string(&ross).unwrap();
+    let bad_ross = dir.path().join("rotor.toml");
+    std::fs::write(&bad_ross, ross_text.replacen("L = 0.25", "L = 1e-300", 1)).unwrap();
+    let mut doc =
+        ProblemDoc::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/ross-rotor.toml"))
+            .unwrap();
+    doc.set(
+        "flexible.ross_file",
+        toml::Value::String(bad_ross.display().to_string()),
+        "--set",
+    )
+    .unwrap();
+    let message = doc.resolve().unwrap_err().to_string();
+    assert!(
+        message.contains("rotor.toml")
+            && message.contains(".L` = 1e-300")
+            && message.contains("[0.00001, 100] (m)"),
+        "{message}"
+    );
+}

@@ -14,11 +14,75 @@ use toml::{Table, Value};
 pub use rotor::{BeamEffects, Disc, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement};
 
 use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve};
-use super::{Problem, ProblemDoc};
+use super::{compact_number, Problem, ProblemDoc};
 use crate::{Error, Result};
 
 /// The name of the section that makes a problem flexible.
 pub(super) const SECTION: &str = "flexible";
+
+/// The range a flexible rotor's input may take (SI), written inline or read from a ROSS file:
+/// wide enough for any rotor on AMBs, narrow enough that its beam and bearing matrices stay
+/// far from the floating-point limits (a section 1e-300 m long left the mass matrix
+/// indefinite, a modulus of 1e300 Pa gave natural frequencies of 1e146 Hz).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Physical {
+    /// A shaft section's or element's length (m).
+    Length,
+    /// A shaft's outer diameter (m).
+    Diameter,
+    /// A shaft's inner diameter (m), 0 for a solid shaft.
+    Bore,
+    /// Young's or shear modulus (Pa).
+    Modulus,
+    /// A material's density (kg/m^3).
+    Density,
+    /// A disc's mass (kg).
+    Mass,
+    /// A disc's diametral or polar moment of inertia (kg m^2).
+    Inertia,
+    /// An AMB's stiffness (N/m), the planar `amb.stiffness_n_per_m`'s bound.
+    Stiffness,
+    /// An AMB's damping (N s/m), the planar `amb.damping_n_s_per_m`'s bound.
+    Damping,
+    /// An unbalance (kg m).
+    Unbalance,
+}
+
+impl Physical {
+    /// The lowest and highest value allowed, whether the lowest is itself allowed, and the
+    /// unit.
+    fn bounds(self) -> (f64, f64, bool, &'static str) {
+        match self {
+            Physical::Length => (1e-5, 100.0, true, "m"),
+            Physical::Diameter => (1e-5, 10.0, true, "m"),
+            Physical::Bore => (0.0, 10.0, true, "m"),
+            Physical::Modulus => (1e5, 1e13, true, "Pa"),
+            Physical::Density => (1.0, 1e5, true, "kg/m^3"),
+            Physical::Mass => (0.0, 1e6, true, "kg"),
+            Physical::Inertia => (0.0, 1e6, true, "kg m^2"),
+            Physical::Stiffness => (0.0, 1e10, true, "N/m"),
+            Physical::Damping => (0.0, 1e7, true, "N s/m"),
+            Physical::Unbalance => (0.0, 1.0, true, "kg m"),
+        }
+    }
+
+    /// Whether `value` lies in the range.
+    pub(super) fn holds(self, value: f64) -> bool {
+        let (low, high, closed, _) = self.bounds();
+        value.is_finite() && value <= high && (value > low || (closed && value == low))
+    }
+
+    /// The range in words, for an error message.
+    pub(super) fn allowed(self) -> String {
+        let (low, high, closed, unit) = self.bounds();
+        let open = if closed { '[' } else { '(' };
+        format!(
+            "a finite number in {open}{}, {}] ({unit})",
+            compact_number(low),
+            compact_number(high)
+        )
+    }
+}
 
 /// `flexible.drop_cutoff_hz` when not given (Hz): on `problems/flexible.toml` the
 /// catcher-bearing peaks there are within 1.5 % of a 4000 Hz reduction's (docs/validation.md,
@@ -313,14 +377,14 @@ impl ProblemDoc {
             .enumerate()
             .map(|(i, u)| {
                 let key = format!("{SECTION}.unbalance[{i}].magnitude_kg_m");
+                self.within(&key, u.magnitude_kg_m, Physical::Unbalance)?;
+                let key = format!("{SECTION}.unbalance[{i}].phase_deg");
                 self.check(
                     &key,
-                    u.magnitude_kg_m,
-                    u.magnitude_kg_m >= 0.0,
-                    "a finite number >= 0 (kg m)",
+                    u.phase_deg,
+                    u.phase_deg.abs() <= 360.0,
+                    "a finite angle from -360 to 360 (deg)",
                 )?;
-                let key = format!("{SECTION}.unbalance[{i}].phase_deg");
-                self.check(&key, u.phase_deg, true, "a finite angle (deg)")?;
                 Ok(NodeUnbalance {
                     node: u.node,
                     magnitude_kg_m: u.magnitude_kg_m,
@@ -335,46 +399,36 @@ impl ProblemDoc {
         if value.is_finite() && ok {
             Ok(())
         } else {
-            Err(Error::invalid(self.origin_of(key), key, value, allowed))
+            Err(Error::invalid(
+                self.origin_of(key),
+                key,
+                compact_number(value),
+                allowed,
+            ))
         }
     }
 
-    /// Checks that each named value of the table at `key` is a finite number >= 0.
-    fn non_negative(&self, key: &str, values: &[(&str, f64)]) -> Result<()> {
-        for &(name, value) in values {
-            self.check(
-                &format!("{key}.{name}"),
-                value,
-                value >= 0.0,
-                "a finite number >= 0",
-            )?;
+    /// `value` at `key` must lie in the range of `physical`.
+    fn within(&self, key: &str, value: f64, physical: Physical) -> Result<()> {
+        self.check(key, value, physical.holds(value), &physical.allowed())
+    }
+
+    /// Checks that each named value of the table at `key` lies in its range.
+    fn bounded(&self, key: &str, values: &[(&str, f64, Physical)]) -> Result<()> {
+        for &(name, value, physical) in values {
+            self.within(&format!("{key}.{name}"), value, physical)?;
         }
         Ok(())
     }
 
     fn material(&self, key: &str, material: &Material) -> Result<(f64, f64, f64)> {
         let e = material.youngs_modulus_pa;
-        self.check(
-            &format!("{key}.youngs_modulus_pa"),
-            e,
-            e > 0.0,
-            "a finite number > 0 (Pa)",
-        )?;
+        self.within(&format!("{key}.youngs_modulus_pa"), e, Physical::Modulus)?;
         let rho = material.density_kg_per_m3;
-        self.check(
-            &format!("{key}.density_kg_per_m3"),
-            rho,
-            rho > 0.0,
-            "a finite number > 0 (kg/m^3)",
-        )?;
+        self.within(&format!("{key}.density_kg_per_m3"), rho, Physical::Density)?;
         let g = match (material.shear_modulus_pa, material.poisson_ratio) {
             (Some(g), None) => {
-                self.check(
-                    &format!("{key}.shear_modulus_pa"),
-                    g,
-                    g > 0.0,
-                    "a finite number > 0 (Pa)",
-                )?;
+                self.within(&format!("{key}.shear_modulus_pa"), g, Physical::Modulus)?;
                 g
             }
             (None, Some(nu)) => {
@@ -423,17 +477,11 @@ impl ProblemDoc {
                 }
             };
             let (e, g, rho) = self.material(&material_key, material)?;
-            self.check(
-                &format!("{key}.length_m"),
-                shaft.length_m,
-                shaft.length_m > 0.0,
-                "a finite length > 0 (m)",
-            )?;
-            self.check(
+            self.within(&format!("{key}.length_m"), shaft.length_m, Physical::Length)?;
+            self.within(
                 &format!("{key}.outer_diameter_m"),
                 shaft.outer_diameter_m,
-                shaft.outer_diameter_m > 0.0,
-                "a finite diameter > 0 (m)",
+                Physical::Diameter,
             )?;
             self.check(
                 &format!("{key}.inner_diameter_m"),
@@ -467,12 +515,20 @@ impl ProblemDoc {
         }
         for (i, disc) in section.disc.iter().enumerate() {
             let key = format!("{SECTION}.disc[{i}]");
-            self.non_negative(
+            self.bounded(
                 &key,
                 &[
-                    ("mass_kg", disc.mass_kg),
-                    ("diametral_inertia_kg_m2", disc.diametral_inertia_kg_m2),
-                    ("polar_inertia_kg_m2", disc.polar_inertia_kg_m2),
+                    ("mass_kg", disc.mass_kg, Physical::Mass),
+                    (
+                        "diametral_inertia_kg_m2",
+                        disc.diametral_inertia_kg_m2,
+                        Physical::Inertia,
+                    ),
+                    (
+                        "polar_inertia_kg_m2",
+                        disc.polar_inertia_kg_m2,
+                        Physical::Inertia,
+                    ),
                 ],
             )?;
         }
@@ -496,13 +552,29 @@ impl ProblemDoc {
                 damping_xx_n_s_per_m: amb.damping_xx_n_s_per_m,
                 damping_yy_n_s_per_m: amb.damping_yy_n_s_per_m.unwrap_or(amb.damping_xx_n_s_per_m),
             };
-            self.non_negative(
+            self.bounded(
                 &key,
                 &[
-                    ("stiffness_xx_n_per_m", resolved.stiffness_xx_n_per_m),
-                    ("stiffness_yy_n_per_m", resolved.stiffness_yy_n_per_m),
-                    ("damping_xx_n_s_per_m", resolved.damping_xx_n_s_per_m),
-                    ("damping_yy_n_s_per_m", resolved.damping_yy_n_s_per_m),
+                    (
+                        "stiffness_xx_n_per_m",
+                        resolved.stiffness_xx_n_per_m,
+                        Physical::Stiffness,
+                    ),
+                    (
+                        "stiffness_yy_n_per_m",
+                        resolved.stiffness_yy_n_per_m,
+                        Physical::Stiffness,
+                    ),
+                    (
+                        "damping_xx_n_s_per_m",
+                        resolved.damping_xx_n_s_per_m,
+                        Physical::Damping,
+                    ),
+                    (
+                        "damping_yy_n_s_per_m",
+                        resolved.damping_yy_n_s_per_m,
+                        Physical::Damping,
+                    ),
                 ],
             )?;
             ambs.push(resolved);

@@ -9,6 +9,8 @@ use std::path::Path;
 use toml::{Table, Value};
 
 use super::rotor::{BeamEffects, Disc, FlexibleRotor, NodeAmb, ShaftElement};
+use super::Physical;
+use crate::problem::compact_number;
 use crate::{Error, Result};
 
 /// ROSS's bearing classes (`ross.bearing_seal_element`, `ross.bearings`), saved as
@@ -25,6 +27,23 @@ const BEARING_CLASSES: [&str; 9] = [
     "PlainJournal",
     "TiltingPad",
 ];
+
+/// The range of ROSS's key `key` of a shaft, disc, material or bearing element, where the
+/// flexible rotor reads it as a physical quantity.
+fn physical(key: &str) -> Option<Physical> {
+    Some(match key {
+        "L" => Physical::Length,
+        "odl" | "odr" => Physical::Diameter,
+        "idl" | "idr" => Physical::Bore,
+        "E" | "G_s" => Physical::Modulus,
+        "rho" => Physical::Density,
+        "m" => Physical::Mass,
+        "Id" | "Ip" => Physical::Inertia,
+        "kxx" | "kyy" => Physical::Stiffness,
+        "cxx" | "cyy" => Physical::Damping,
+        _ => return None,
+    })
+}
 
 /// The coefficients of a bearing element that must be zero: cross-coupling and added mass.
 const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", "mxy", "myx"];
@@ -142,10 +161,11 @@ impl File<'_> {
             Value::Integer(i) => *i as f64,
             other => return Err(self.error(element, key, other, "a number")),
         };
-        if value.is_finite() && value >= 0.0 {
-            Ok(value)
-        } else {
-            Err(self.error(element, key, value, "a finite number >= 0"))
+        match physical(key) {
+            Some(p) if p.holds(value) => Ok(value),
+            Some(p) => Err(self.error(element, key, compact_number(value), &p.allowed())),
+            None if value.is_finite() && value >= 0.0 => Ok(value),
+            None => Err(self.error(element, key, value, "a finite number >= 0")),
         }
     }
 
@@ -228,15 +248,7 @@ impl File<'_> {
         let material_name = format!("{element}.material");
         let [e, g, rho] = ["E", "G_s", "rho"].map(|key| self.number(&material_name, material, key));
         let (e, g, rho) = (e?, g?, rho?);
-        for (key, value) in [("E", e), ("G_s", g), ("rho", rho)] {
-            if value <= 0.0 {
-                return Err(self.error(&material_name, key, value, "a number > 0"));
-            }
-        }
         let length = self.number(element, table, "L")?;
-        if length <= 0.0 {
-            return Err(self.error(element, "L", length, "a length > 0 (m)"));
-        }
         Ok((
             self.node(element, table, "n")?,
             ShaftElement {
