@@ -77,10 +77,14 @@ enum Command {
     Modes(ModesArgs),
 }
 
-/// `--threads`: a whole number of 1 or more.
+/// `--threads`: a whole number from 1 to `command::MAX_THREADS`.
 fn threads(text: &str) -> std::result::Result<usize, String> {
     match cli::whole_number(text)? {
         0 => Err("`0` threads: at least 1".to_string()),
+        n if n > rotordrop::command::MAX_THREADS => Err(format!(
+            "`{n}` threads: at most {}",
+            rotordrop::command::MAX_THREADS
+        )),
         n => Ok(n),
     }
 }

@@ -21,7 +21,7 @@ mod uncertainty;
 
 pub use modes::{ModesRequest, ModesResponse};
 pub use optimize::{OptimizeRequest, OptimizeResponse};
-pub use problem::{load, refuse_results, use_threads, ProblemRequest, RESULTS_DIR};
+pub use problem::{load, refuse_results, use_threads, ProblemRequest, MAX_THREADS, RESULTS_DIR};
 pub use report::{ReportRequest, ReportResponse};
 pub use shard::ShardRequest;
 pub use shorthand::{Shorthands, SHORTHANDS};

@@ -79,16 +79,20 @@ pub(super) fn unread(
     )
 }
 
+/// Most worker threads a run takes: far more than any machine's cores, far fewer than would
+/// take seconds to start (each is an operating-system thread, started before the first drop).
+pub const MAX_THREADS: usize = 1024;
+
 /// Runs every parallel loop of this process on `threads` worker threads (`--threads`). The
 /// results do not depend on it: each case and evaluation is computed alone and stored in case
 /// order.
 pub fn use_threads(threads: usize) -> Result<()> {
-    if threads == 0 {
+    if !(1..=MAX_THREADS).contains(&threads) {
         return Err(Error::invalid(
             "--threads",
             "--threads",
-            "0",
-            "a whole number of threads, at least 1",
+            threads.to_string(),
+            format!("a whole number of threads from 1 to {MAX_THREADS}"),
         ));
     }
     rayon::ThreadPoolBuilder::new()

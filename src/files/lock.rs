@@ -48,9 +48,13 @@ impl FileLock {
                     reason: format!("its directory `{}` does not exist", dir.display()),
                 }
             }
-            _ => Error::Io {
-                path: lock.clone(),
-                source,
+            // The results file is what the user named: the lock beside it is rotordrop's.
+            _ => Error::Refused {
+                path: path.to_path_buf(),
+                reason: format!(
+                    "cannot be written: its lock file `{}` beside it cannot be used ({source})",
+                    lock.display()
+                ),
             },
         };
         for _ in 0..RETRIES {

@@ -281,8 +281,11 @@ pub(super) fn weights(doc: &ProblemDoc, spec: &ScenarioSpec, count: usize) -> Re
                     format!("{count} finite weights >= 0 (one per scenario), not all zero"),
                 ));
             }
-            let total: f64 = w.iter().sum();
-            Ok(w.iter().map(|x| x / total).collect())
+            // Weights are relative: scaled by the largest first, so that their sum cannot
+            // overflow (two weights of 1e308 summed to infinity and every weight to 0).
+            let largest = w.iter().copied().fold(0.0, f64::max);
+            let total: f64 = w.iter().map(|x| x / largest).sum();
+            Ok(w.iter().map(|x| x / largest / total).collect())
         }
         (Aggregate::Weighted, None) => Err(doc.invalid(
             "scenarios.weights",

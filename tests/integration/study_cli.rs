@@ -237,6 +237,28 @@ fn weighted_aggregate_needs_weights() {
 }
 
 #[test]
+fn weights_are_relative_even_where_their_sum_would_overflow() {
+    // Two weights of 1e308 summed to infinity, and every normalised weight came out 0: a
+    // weighted study then scored every design 0 and called it feasible.
+    let dir = tempfile::tempdir().unwrap();
+    let base = common::two_speed_paper(dir.path());
+    for (weights, expected) in [("[1e308, 1e308]", [0.5, 0.5]), ("[1.0, 3.0]", [0.25, 0.75])] {
+        let path = dir.path().join("weighted.toml");
+        std::fs::write(
+            &path,
+            format!(
+                "extends = {:?}\n[scenarios]\naggregate = \"weighted\"\nweights = {weights}\n",
+                base.display().to_string()
+            ),
+        )
+        .unwrap();
+        let doc = rotordrop::problem::ProblemDoc::load(&path).unwrap();
+        let study = rotordrop::study::Study::from_doc(doc).unwrap();
+        assert_eq!(study.weights, expected, "{weights}");
+    }
+}
+
+#[test]
 fn unknown_constraint_mode_lists_the_modes() {
     assert_rejected(
         "optimize",
@@ -597,4 +619,8 @@ fn a_sweep_on_one_thread_or_two_stores_the_same_rows_and_short_flags_are_the_lon
     let zero = rotordrop_in(dir.path(), &["-j", "0", "sweep", problem]);
     assert_eq!(zero.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&zero.stderr).contains("at least 1"));
+    // Thousands of threads took seconds to start before any drop.
+    let many = rotordrop_in(dir.path(), &["-j", "5000", "sweep", problem]);
+    assert_eq!(many.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&many.stderr).contains("at most 1024"));
 }
