@@ -869,13 +869,13 @@ fn flexible_inputs_beyond_any_rotor_are_refused_with_their_range() {
             "youngs_modulus_pa = 205.0e9",
             "youngs_modulus_pa = 1e300",
             "flexible.material.youngs_modulus_pa",
-            "[100000, 1e13] (Pa)",
+            "[100000, 1e18] (Pa)",
         ),
         (
             "density_kg_per_m3 = 7850.0",
             "density_kg_per_m3 = 1e-300",
             "flexible.material.density_kg_per_m3",
-            "[1, 100000] (kg/m^3)",
+            "[1e-9, 100000] (kg/m^3)",
         ),
     ] {
         assert!(text.contains(written), "{written}");

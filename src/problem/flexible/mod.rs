@@ -56,8 +56,11 @@ impl Physical {
             Physical::Length => (1e-5, 100.0, true, "m"),
             Physical::Diameter => (1e-5, 10.0, true, "m"),
             Physical::Bore => (0.0, 10.0, true, "m"),
-            Physical::Modulus => (1e5, 1e13, true, "Pa"),
-            Physical::Density => (1.0, 1e5, true, "kg/m^3"),
+            // Up to a million times steel's: a shaft that stiff stands for a rigid one.
+            Physical::Modulus => (1e5, 1e18, true, "Pa"),
+            // Down to a trillionth of steel's: a shaft that light stands for a massless one
+            // between discs.
+            Physical::Density => (1e-9, 1e5, true, "kg/m^3"),
             Physical::Mass => (0.0, 1e6, true, "kg"),
             Physical::Inertia => (0.0, 1e6, true, "kg m^2"),
             Physical::Stiffness => (0.0, 1e10, true, "N/m"),
