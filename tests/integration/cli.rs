@@ -87,8 +87,9 @@ fn a_count_that_is_negative_or_fractional_is_named_in_plain_words() {
         ("-3", "must be a whole number, 0 or more"),
         (
             "2.5",
-            "must be a whole number, 0 or more, not a number with a fraction",
+            "must be a whole number, 0 or more, not a number written with a point or an exponent",
         ),
+        ("2.0", "not a number written with a point or an exponent"),
     ] {
         let path = dir.path().join(format!("points{value}.toml"));
         std::fs::write(

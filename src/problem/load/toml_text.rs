@@ -51,7 +51,8 @@ pub(super) fn plain_type_error(message: &str) -> String {
         _ if value_error => "",
         "string" => "a string",
         "integer" => "a number",
-        "floating" => "a number with a fraction",
+        // `2.0` and `1e6` are whole but written as floats.
+        "floating" => "a number written with a point or an exponent",
         "boolean" => "a boolean",
         "sequence" => "an array",
         "map" => "a table",
