@@ -77,6 +77,21 @@ fn wrong_type_names_the_key_and_value() {
         ],
         &["model.friction", "must be one of its names"],
     );
+    // An unknown name is shown once, shortened, however long it is.
+    let long = format!("model.friction={}", "a".repeat(100_000));
+    let out = rotordrop(&["simulate", paper.to_str().unwrap(), "--set", &long]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        &stderr[..stderr.len().min(400)]
+    );
+    assert!(stderr.len() < 1000, "{} bytes", stderr.len());
+    assert!(
+        stderr.contains("an unknown name; expected `stick_slip`"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -36,6 +36,14 @@ pub(super) const MAX_EXTENDS_DEPTH: usize = 8;
 /// integer `-3`, expected usize` becomes `must be a whole number, 0 or more` (the value itself
 /// is shown beside the key).
 pub(super) fn plain_type_error(message: &str) -> String {
+    // The deserialiser repeats an unknown name in full, however long: it is shown (shortened)
+    // beside the key already.
+    if let Some((_, expected)) = message
+        .strip_prefix("unknown variant `")
+        .and_then(|rest| rest.rsplit_once("`, expected "))
+    {
+        return format!("an unknown name; expected {expected}");
+    }
     let (rest, value_error) = match (
         message.strip_prefix("invalid type: "),
         message.strip_prefix("invalid value: "),
