@@ -119,12 +119,9 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
     // `c`, the rotor's reach from the sleeve centre, the buffer clearance `s`, the keys of
     // what carries the sleeve) at every plane with a sleeve on a buffer.
     let mut sleeves: Vec<(String, f64, f64, f64, f64, Vec<String>)> = Vec::new();
-    let sleeve_keys = |section: Option<&str>| -> Vec<String> {
-        let key = |k: &str| match section {
-            Some(at) => {
-                let (section, name) = at.split_once('.').expect("a plane is section.name");
-                plane_key(section, name, k)
-            }
+    let sleeve_keys = |plane: Option<(&str, &str)>| -> Vec<String> {
+        let key = |k: &str| match plane {
+            Some((section, name)) => plane_key(section, name, k),
             None => k.to_string(),
         };
         vec![
@@ -167,7 +164,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                         plane.sleeve.race_clearance_m,
                         relative.sag.norm() + relative.radius(),
                         plane.buffer.rotor_clearance_m,
-                        sleeve_keys(Some(&format!("flexible.{name}"))),
+                        sleeve_keys(Some(("flexible", name))),
                     ));
                 }
             }
@@ -212,7 +209,7 @@ pub fn check_levitation(problem: &Problem, doc: &ProblemDoc) -> Result<()> {
                         plane.sleeve.race_clearance_m,
                         (sag - sleeve_sag).abs() + (orbit - sleeve_orbit).norm(),
                         plane.buffer.rotor_clearance_m,
-                        sleeve_keys(Some(&format!("two_plane.{name}"))),
+                        sleeve_keys(Some(("two_plane", name))),
                     ));
                 }
             }

@@ -22,7 +22,6 @@ use super::shown::{show, ShownDesign};
 use super::sweep::{read_sweep, sweep, SweepOutcome};
 use super::uncertainty::run::{uncertainty, UncertaintyOptions, UncertaintyOutcome};
 use super::Study;
-use crate::measure::check_levitation;
 use crate::problem::{compact_number, is_machine_key};
 use crate::progress::{Event, Observer};
 use crate::sweep::Shard;
@@ -198,9 +197,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
             }
         }
         for scenario in &study.scenarios {
-            let checked = study
-                .doc_at(&values, scenario)
-                .and_then(|doc| check_levitation(&doc.resolve()?, &doc));
+            let checked = study.check_levitated(&values, scenario, "design point");
             checked.map_err(|e| match e {
                 // The value is the listed design's own: named where the design writes it.
                 Error::Invalid {

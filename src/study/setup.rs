@@ -392,30 +392,29 @@ impl Study {
         what: &str,
         narrow: &str,
     ) -> Result<()> {
-        let doc = self.doc_named(values, scenario, what)?;
-        let checked = doc.resolve().and_then(|p| check_levitation(&p, &doc));
-        checked.map_err(|e| match e {
-            Error::Invalid {
-                origin,
-                key,
-                value,
-                allowed,
-            } => Error::Invalid {
-                // A key the point does not set is blamed on its line in the file.
-                origin: if origin.contains(what) {
-                    origin
-                } else {
-                    format!("{origin}, in {what}")
-                },
-                key,
-                value,
-                allowed: format!(
-                    "{allowed}; narrow the {narrow} or the [scenarios] so that every point is \
+        self.check_levitated(values, scenario, what)
+            .map_err(|e| match e {
+                Error::Invalid {
+                    origin,
+                    key,
+                    value,
+                    allowed,
+                } => Error::Invalid {
+                    // A key the point does not set is blamed on its line in the file.
+                    origin: if origin.contains(what) {
+                        origin
+                    } else {
+                        format!("{origin}, in {what}")
+                    },
+                    key,
+                    value,
+                    allowed: format!(
+                        "{allowed}; narrow the {narrow} or the [scenarios] so that every point is \
                      a valid problem"
-                ),
-            },
-            other => other,
-        })
+                    ),
+                },
+                other => other,
+            })
     }
 
     /// The scenario labelled `label`, which must be one of the study's.
@@ -447,6 +446,18 @@ impl Study {
             &format!("{} ({field})", self.doc.origin_of(field)),
         )?;
         check_levitation(&doc.resolve()?, &doc)
+    }
+
+    /// Whether `values` under `scenario` resolve to a valid problem whose AMBs can levitate
+    /// the rotor; an error names the values as `what`.
+    pub(super) fn check_levitated(
+        &self,
+        values: &[(String, f64)],
+        scenario: &Scenario,
+        what: &str,
+    ) -> Result<()> {
+        let doc = self.doc_named(values, scenario, what)?;
+        doc.resolve().and_then(|p| check_levitation(&p, &doc))
     }
 
     /// The problem with `assignments` (design values) under `scenario`.

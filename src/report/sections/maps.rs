@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::problem::keys::{DROP_PHASE, ROTOR_SPEED};
 use crate::problem::{label, Scenario};
 use crate::report::{
     format_number, render_map, ColourScale, Figure, MapAxis, MapFigure, MapMarker, MapWindow,
@@ -77,14 +78,14 @@ pub(super) fn conditions(study: &Study, scenario: &Scenario) -> String {
         label::value_of(key, v)
     };
     let mut parts = vec![
-        value("rotor.speed_rpm", study.base.rotor.speed_rpm),
-        value("amb.drop_phase_deg", study.base.amb.drop_phase_deg),
+        value(ROTOR_SPEED, study.base.rotor.speed_rpm),
+        value(DROP_PHASE, study.base.amb.drop_phase_deg),
     ];
     parts.extend(
         scenario
             .overrides
             .iter()
-            .filter(|(k, _)| k != "rotor.speed_rpm" && k != "amb.drop_phase_deg")
+            .filter(|(k, _)| k != ROTOR_SPEED && k != DROP_PHASE)
             .map(|(k, v)| label::assignment(k, *v)),
     );
     format!("{}: {}", drop_label(&scenario.label), parts.join(", "))

@@ -287,18 +287,14 @@ fn worst_drops<'r>(
             .map_or(f64::INFINITY, |m| m.peak_contact_force_n)
     };
     sorted.sort_by(|a, b| peak(b).total_cmp(&peak(a)));
-    let mut shown: Vec<&ScenarioResult> = Vec::new();
+    let mut shown: Vec<(String, &ScenarioResult)> = Vec::new();
     for r in sorted {
         let heading = label::scenario(&r.scenario, design);
-        if shown.len() < SHOWN_DROPS
-            && !shown.iter().any(|s| {
-                s.scenario == r.scenario || label::scenario(&s.scenario, design) == heading
-            })
-        {
-            shown.push(r);
+        if shown.len() < SHOWN_DROPS && !shown.iter().any(|(h, _)| *h == heading) {
+            shown.push((heading, r));
         }
     }
-    shown
+    shown.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Every drop of `results` as a row of raw values, under the names of `simulate --json`.

@@ -205,8 +205,8 @@ pub(in crate::report) fn bearing_section(
                   to rest under every scenario at both ends of every range (not over the \
                   tolerance box or between the ends: for the criteria the design check judges, \
                   its worst over those is in the Recommendation's table of drops, and may be \
-                  higher): value (with its scenario where it fails), limit, margin (a fraction of the limit; of the cold clearance for the \
-                  clearances), verdict, how the design loop checks it, and for a failing \
+                  higher): value (with its scenario where it fails), limit, margin (a \
+                  fraction of the limit; of the cold clearance for the clearances), verdict, how the design loop checks it, and for a failing \
                   spin-down criterion the value of each deciding input at which it passes \
                   (whole spin-downs under the scenario that fails it, bisected)."
             .into(),
