@@ -159,6 +159,15 @@ pub fn assignment(key: &str, v: f64) -> String {
     }
 }
 
+/// Design values as their [`assignment`]s, joined: `K_f = 0.947 MN/m, C_f = 679 N s/m`.
+pub fn assignments<'a>(values: impl IntoIterator<Item = (&'a String, &'a f64)>) -> String {
+    values
+        .into_iter()
+        .map(|(k, v)| assignment(k, *v))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// A design value with its tolerance and the range it spans, in one unit:
 /// `K_f = 0.912 MN/m ± 20 % (0.73–1.09 MN/m)`.
 pub fn toleranced(key: &str, v: f64, tolerance: f64) -> String {

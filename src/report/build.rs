@@ -13,7 +13,7 @@ use super::sections::orbit::orbit_section;
 use super::sections::paper::paper_section;
 use super::sections::provenance::provenance_section;
 use super::sections::recommendation::{recommendation_section, recommendation_warnings};
-use super::sections::robustness::{better_nominal, robustness_section};
+use super::sections::robustness::robustness_section;
 use super::sections::sensitivity::sensitivity_section;
 use super::sections::time::time_section;
 use super::sections::uncertainty::uncertainty_section;
@@ -77,7 +77,6 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
             range.spacing(),
         ));
     }
-    warnings.extend(results.robustness.as_ref().and_then(better_nominal));
     let verdicts = compliance(study, &results.bearing, &results.passing);
     let mut sections = vec![recommendation_section(
         study,
@@ -123,6 +122,7 @@ pub fn build_report(study: &Study, dir: &Path, observer: &dyn Observer) -> Resul
         optimisation_section(
             optimum,
             results.grid_best.as_ref(),
+            &study.design,
             study.objective.infeasible_penalty,
         )?,
         convergence_section(&results.convergence),

@@ -259,7 +259,7 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
             if study.is_robust() {
                 stage("robustness: nominal optimum, both designs over the box and ranges, speed curves");
             }
-            let robustness = robustness(study, &recommended, observer)?;
+            let robustness = robustness(study, &optimum, observer)?;
             let uncertainty = match study.doc.table().get("uncertainty") {
                 Some(_) => {
                     stage("uncertainty of the recommendation (resumes from existing results)");

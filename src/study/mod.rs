@@ -56,7 +56,9 @@ pub use design::{DesignSpace, Variable};
 pub use drop::{single_drop, SingleDrop};
 pub use evaluate::{DesignEvaluation, ScenarioResult};
 pub use gather::{gather, GridAlternative, ListedDesign, ReportSpec, StudyResults};
-pub use optimise::{optimise_options, optimize, optimize_with, OptimiseOverrides, OptimiseReport};
+pub use optimise::{
+    optimise_options, optimize, optimize_with, Challenger, OptimiseOverrides, OptimiseReport,
+};
 pub use paper::{BufferWindow, DAMPING_KEY, PAPER_WINDOW, STIFFNESS_KEY};
 pub use records::SweepRow;
 pub use robust::cases::SCREEN_FRACTION;

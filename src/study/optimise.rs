@@ -77,6 +77,37 @@ pub struct OptimiseReport {
     pub options: OptimiseOptions,
     /// The evaluation log (a robust study's first round; the later rounds' beside it).
     pub log: PathBuf,
+    /// A robust study's nominal optimum, tried against the scenario generation's answer
+    /// (absent for another study).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub challenger: Option<Challenger>,
+}
+
+/// A robust study's nominal optimum (its nominal twin, [`Study::nominal`], optimised with the
+/// same options) evaluated over the full robust set, and taken as the answer when it meets
+/// every requirement and scores better than the scenario generation's verified best: a
+/// search on the active set can settle in another basin than the one the nominal optimum
+/// lies in, and a design at hand that holds everywhere and scores better is the one to build.
+#[derive(Debug, Clone, Serialize)]
+pub struct Challenger {
+    /// The nominal optimum, each variable by its key (SI).
+    pub design: BTreeMap<String, f64>,
+    /// Its objective over the full robust set; where it is infeasible, the worst of the drops
+    /// run before one broke a requirement.
+    pub objective: f64,
+    /// It meets every hard constraint at every drop of the full robust set.
+    pub feasible: bool,
+    /// The objective of the scenario generation's verified best.
+    pub searched_objective: f64,
+    /// The scenario generation's verified best, each variable by its key (SI).
+    pub searched: BTreeMap<String, f64>,
+    /// The nominal optimum is the answer (`best`): feasible, and better than the searched best.
+    pub taken: bool,
+    /// Designs the nominal twin's optimisation evaluated.
+    pub evaluations: usize,
+    /// Drops behind the twin's optimisation and the robust evaluation of its optimum (counted
+    /// in the report's `simulations` too).
+    pub simulations: usize,
 }
 
 /// Command-line changes to the `[optimise]` section.
@@ -245,6 +276,20 @@ pub fn optimize(
     if study.is_robust() && reliability.is_none() {
         return optimize_robust(study, options, &unit_options, log, observer);
     }
+    optimize_each(study, (options, &unit_options), reliability, log, observer)
+        .map(|(report, _)| report)
+}
+
+/// The optimisation of a study whose every design is evaluated in full (not robust, or with a
+/// reliability target), with its best design's point in the optimiser's unit cube, by which
+/// a logged evaluation of it replays.
+fn optimize_each(
+    study: &Study,
+    (options, unit_options): (&OptimiseOptions, &OptimiseOptions),
+    reliability: Option<Reliability>,
+    log: Option<&Path>,
+    observer: &dyn Observer,
+) -> Result<(OptimiseReport, Vec<f64>)> {
     let hash = match &reliability {
         Some(r) => content_hash(&(study.design_hash(), r.hash())),
         None => study.design_hash(),
@@ -255,7 +300,7 @@ pub fn optimize(
     );
     let search = search(
         study,
-        &unit_options,
+        unit_options,
         &log,
         &hash,
         (observer, 0),
@@ -269,7 +314,7 @@ pub fn optimize(
     );
     observer.observe(&Event::Finished);
     let search = search?;
-    Ok(summary(
+    let report = summary(
         search.best,
         Tally {
             evaluations: search.outcome.evaluations,
@@ -284,7 +329,9 @@ pub fn optimize(
         (search.outcome.history, Vec::new()),
         options,
         log,
-    ))
+        None,
+    );
+    Ok((report, search.outcome.best_x))
 }
 
 /// What one optimiser run over a study found, with its counts.
@@ -416,6 +463,7 @@ fn summary(
     (history, round_starts): (Vec<f64>, Vec<usize>),
     options: &OptimiseOptions,
     log: PathBuf,
+    challenger: Option<Challenger>,
 ) -> OptimiseReport {
     let ObjectiveValue {
         objective,
@@ -444,6 +492,7 @@ fn summary(
         round_starts,
         options: options.clone(),
         log,
+        challenger,
     }
 }
 
@@ -533,18 +582,54 @@ fn optimize_robust(
     );
     observer.observe(&Event::Finished);
     let generated = generated?;
+    let (best, challenger) = challenge(study, options, &verifier, generated.best.record, observer)?;
     tally.rounds = generated.rounds;
-    tally.simulations += verifying.get() + screening_drops.get();
+    tally.simulations += verifying.get() + screening_drops.get() + challenger.simulations;
     tally.screen_simulations = screening_drops.get();
     tally.verified_rounds = verified_rounds.get();
     tally.drops_simulated = study.drops.simulated() - drops_before;
     Ok(summary(
-        generated.best.record,
+        best,
         tally,
         (history, round_starts),
         options,
         logs.swap_remove(0),
+        Some(challenger),
     ))
+}
+
+/// The answer of a robust study's optimisation: the scenario generation's verified best
+/// `searched`, or the nominal optimum when it does better over the full robust set
+/// ([`Challenger`]). The twin's optimisation has its own log and the nominal optimum's
+/// evaluation goes to the `verifier`'s, so that a later run replays both without a drop.
+fn challenge(
+    study: &Study,
+    options: &OptimiseOptions,
+    verifier: &Evaluator<'_, RobustFunction<'_>, Verification>,
+    searched: DesignEvaluation,
+    observer: &dyn Observer,
+) -> Result<(DesignEvaluation, Challenger)> {
+    let twin = study.nominal();
+    let unit_options = OptimiseOptions {
+        start: unit_start(&twin, options)?,
+        ..options.clone()
+    };
+    let (nominal, x) = optimize_each(&twin, (options, &unit_options), None, None, observer)?;
+    let drops = std::cell::Cell::new(0);
+    let evaluation = evaluate_over_all(verifier, &x, &drops)?.record;
+    // Only a feasible evaluation ran every drop: an infeasible one's objective is a bound.
+    let taken = evaluation.value.feasible && evaluation.value.objective < searched.value.objective;
+    let challenger = Challenger {
+        design: evaluation.design.clone(),
+        objective: evaluation.value.objective,
+        feasible: evaluation.value.feasible,
+        searched_objective: searched.value.objective,
+        searched: searched.design.clone(),
+        taken,
+        evaluations: nominal.evaluations,
+        simulations: nominal.simulations + drops.get(),
+    };
+    Ok((if taken { evaluation } else { searched }, challenger))
 }
 
 /// The design `x` evaluated over the full robust set by `evaluator` (a screen's or a

@@ -226,6 +226,8 @@ fn a_bounded_robust_optimisation_is_identical_on_one_and_two_threads() {
     );
     assert!(one.screen_simulations > 0, "no round was screened");
     assert!(one.verified_rounds >= 1);
+    let dir = tempfile::tempdir().unwrap();
+    assert_challenger_tried(&study(dir.path(), &body), &one);
     for r in &one.per_scenario {
         let m = r.metrics.as_ref().unwrap();
         assert_eq!(
@@ -235,6 +237,69 @@ fn a_bounded_robust_optimisation_is_identical_on_one_and_two_threads() {
         );
         assert_eq!(m.duration_s, 0.02, "{}: not a whole drop", r.scenario);
     }
+}
+
+/// Checks `report`'s challenger against the study: its design is the nominal twin's optimum
+/// (optimised here again), its objective and feasibility that design's robust evaluation, the
+/// searched design's evaluation gives the searched objective, and the answer is the better of
+/// the two feasible designs, the search's when the nominal optimum breaks a requirement.
+fn assert_challenger_tried(study: &Study, report: &rotordrop::study::OptimiseReport) {
+    let c = report
+        .challenger
+        .as_ref()
+        .expect("a robust study's challenger");
+    let twin = study.nominal();
+    let options = rotordrop::study::optimise_options(&twin).unwrap();
+    let nominal =
+        rotordrop::study::optimize(&twin, &options, None, &rotordrop::progress::Quiet).unwrap();
+    assert_eq!(c.design, nominal.best);
+    let evaluate = |d: &std::collections::BTreeMap<String, f64>| {
+        study.evaluate(&d.clone().into_iter().collect::<Vec<_>>())
+    };
+    let (challenger, searched) = (evaluate(&c.design), evaluate(&c.searched));
+    assert_eq!(challenger.value.objective.to_bits(), c.objective.to_bits());
+    assert_eq!(challenger.value.feasible, c.feasible);
+    assert_eq!(
+        searched.value.objective.to_bits(),
+        c.searched_objective.to_bits()
+    );
+    let taken = c.feasible && c.objective < c.searched_objective;
+    assert_eq!(c.taken, taken);
+    let answer = if taken { &challenger } else { &searched };
+    assert_eq!(report.best, answer.design);
+    assert_eq!(report.objective.to_bits(), answer.value.objective.to_bits());
+    assert_eq!(report.feasible, answer.value.feasible);
+}
+
+/// On ROSS's compressor rotor (`problems/ross-rotor.toml`, its drops cut to 0.04 s) the
+/// scenario generation settles on K_f 2.3 MN/m, C_f 1.1 kN s/m while the nominal optimum, near
+/// K_f 4.1 MN/m, C_f 0.5 kN s/m, holds over the whole box and ranges and scores better (0.0485
+/// against 0.0502 measured): the answer is the nominal optimum.
+#[test]
+fn a_nominal_optimum_that_holds_everywhere_and_scores_better_is_the_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("ross.toml");
+    let base = common::problem_path("ross-rotor.toml")
+        .display()
+        .to_string();
+    std::fs::write(
+        &path,
+        format!("extends = {base:?}\n[simulation]\nduration_s = 0.04\n"),
+    )
+    .unwrap();
+    let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
+    study.results_dir = dir.path().join("results");
+    let options = rotordrop::study::optimise_options(&study).unwrap();
+    let report =
+        rotordrop::study::optimize(&study, &options, None, &rotordrop::progress::Quiet).unwrap();
+    let c = report.challenger.as_ref().unwrap();
+    eprintln!(
+        "searched {:?}: {}; nominal optimum {:?}: {} (feasible {})",
+        c.searched, c.searched_objective, c.design, c.objective, c.feasible
+    );
+    assert!(c.taken, "the nominal optimum was not taken");
+    assert!(report.feasible);
+    assert_challenger_tried(&study, &report);
 }
 
 /// Scenario generation on real drops: a robust optimisation whose last round's log is cut

@@ -1,14 +1,16 @@
 //! The Optimisation section: the optimiser's runs, its history figure and its budget.
 
+use crate::problem::label;
 use crate::report::{
     format_number, render_convergence, ConvergenceFigure, ConvergenceTrace, Figure, Section, Table,
 };
-use crate::study::{GridAlternative, OptimiseReport, SCREEN_FRACTION};
+use crate::study::{DesignSpace, GridAlternative, OptimiseReport, SCREEN_FRACTION};
 use crate::Result;
 
 pub(in crate::report) fn optimisation_section(
     optimum: &OptimiseReport,
     grid_best: Option<&GridAlternative>,
+    design: &DesignSpace,
     infeasible_penalty: f64,
 ) -> Result<Section> {
     // A hard constraint that fails adds at least the infeasible penalty, so a best so far
@@ -98,6 +100,36 @@ pub(in crate::report) fn optimisation_section(
             ]);
         }
         rows.splice(2..2, generation);
+    }
+    if let Some(c) = &optimum.challenger {
+        let values = |d| {
+            let values = design.values_of(d);
+            label::assignments(values.iter().map(|(k, v)| (k, v)))
+        };
+        let verdict = if !c.feasible {
+            "breaks a requirement over the box and ranges: not taken".to_string()
+        } else {
+            format!(
+                "holds over the box and ranges with objective {} against {} at the scenario \
+                 generation's best ({}): {}",
+                format_number(c.objective),
+                format_number(c.searched_objective),
+                values(&c.searched),
+                if c.taken {
+                    "taken as the recommendation"
+                } else {
+                    "not taken"
+                }
+            )
+        };
+        rows.push(vec![
+            "nominal optimum as challenger".into(),
+            format!(
+                "{} ({} designs of the nominal study) {verdict}",
+                values(&c.design),
+                c.evaluations
+            ),
+        ]);
     }
     if let Some(a) = grid_best {
         let b = &a.point;

@@ -52,13 +52,23 @@ fn worst_peak(eval: &DesignEvaluation) -> Option<(String, f64)> {
 /// The side-by-side table: one row per design value, worst peak, objective, margin.
 fn comparison(study: &Study, r: &Robustness) -> Table {
     let required = study.objective.required_margin;
-    let evals = [&r.nominal_robust, &r.recommended_robust];
-    let mut rows: Vec<Vec<String>> = Vec::new();
-    let nominal = design_cells(study, &r.nominal_robust.design);
-    let robust = design_cells(study, &r.recommended_robust.design);
-    for (n, rb) in nominal.iter().zip(&robust) {
-        rows.push(vec![rb[0].clone(), n[1].clone(), rb[1].clone()]);
-    }
+    // The nominal optimum that is the recommendation is shown once.
+    let evals = if r.nominal_recommended() {
+        vec![&r.recommended_robust]
+    } else {
+        vec![&r.nominal_robust, &r.recommended_robust]
+    };
+    let cells: Vec<Vec<Vec<String>>> = evals
+        .iter()
+        .map(|e| design_cells(study, &e.design))
+        .collect();
+    let mut rows: Vec<Vec<String>> = (0..cells[0].len())
+        .map(|i| {
+            std::iter::once(cells[0][i][0].clone())
+                .chain(cells.iter().map(|c| c[i][1].clone()))
+                .collect()
+        })
+        .collect();
     let cell = |f: &dyn Fn(&DesignEvaluation) -> String| -> Vec<String> {
         evals.iter().map(|e| f(e)).collect()
     };
@@ -94,52 +104,32 @@ fn comparison(study: &Study, r: &Robustness) -> Table {
     );
     Table {
         full: None,
-        caption: "The nominal optimum (optimised with no tolerance, at the problem's own speed \
-                  and drop phase) and the robust recommendation, both evaluated over the \
-                  tolerance box and every range. Every margin is over the drop window, as the \
-                  design check judges it; the temperature rise, the clearances and the drops \
-                  survived to rest are the compliance table's (Catcher bearing), from the \
-                  whole spin-down"
-            .into(),
-        header: vec![
-            "".into(),
-            "nominal optimum".into(),
-            "robust recommendation".into(),
-        ],
+        caption: format!(
+            "The nominal optimum (optimised with no tolerance, at the problem's own speed and \
+             drop phase) and the robust recommendation, both evaluated over the tolerance box \
+             and every range{}. Every margin is over the drop window, as the design check \
+             judges it; the temperature rise, the clearances and the drops survived to rest \
+             are the compliance table's (Catcher bearing), from the whole spin-down",
+            if r.nominal_recommended() {
+                ": here they are one design"
+            } else {
+                ""
+            }
+        ),
+        header: if r.nominal_recommended() {
+            vec![
+                "".into(),
+                "robust recommendation, the nominal optimum".into(),
+            ]
+        } else {
+            vec![
+                "".into(),
+                "nominal optimum".into(),
+                "robust recommendation".into(),
+            ]
+        },
         rows,
     }
-}
-
-/// When the nominal optimum, evaluated over the same box and ranges, meets every requirement
-/// and scores better than the robust recommendation: the search stopped short of a design it
-/// had at hand, and the reader is told which to build.
-pub(in crate::report) fn better_nominal(r: &Robustness) -> Option<String> {
-    let (nominal, robust) = (&r.nominal_robust, &r.recommended_robust);
-    if !(nominal.value.feasible && nominal.value.objective < robust.value.objective) {
-        return None;
-    }
-    let design: Vec<String> = nominal
-        .design
-        .iter()
-        .map(|(k, v)| label::assignment(k, *v))
-        .collect();
-    let peaks = match (worst_peak(nominal), worst_peak(robust)) {
-        (Some((_, f_n)), Some((_, f_r))) => format!(
-            "; worst peak CB force {} N against {} N",
-            format_number(f_n),
-            format_number(f_r)
-        ),
-        _ => String::new(),
-    };
-    Some(format!(
-        "The nominal optimum ({}), evaluated over the same tolerance box and ranges, also meets \
-         every requirement and scores better than the robust recommendation (objective {} \
-         against {}{peaks}): the robust search stopped short of it. Build the nominal optimum, \
-         or raise optimise.max_evals and run again.",
-        design.join(", "),
-        format_number(nominal.value.objective),
-        format_number(robust.value.objective)
-    ))
 }
 
 /// Why the robust design is recommended, in words, from the two evaluations.
@@ -180,8 +170,28 @@ fn why(study: &Study, r: &Robustness) -> String {
         "No design found meets every requirement everywhere: the robust recommendation is the \
          least bad found, not a safe one."
     };
-    if let Some(better) = better_nominal(r) {
-        format!("{better} {verdict}")
+    if r.nominal_recommended() {
+        let against = match &r.challenger {
+            Some(c) if c.taken => {
+                let searched = study.design.values_of(&c.searched);
+                format!(
+                    ", and it scores better over them than the best design of the robust \
+                     search (objective {} against {}, at {}): the optimisation takes it",
+                    format_number(c.objective),
+                    format_number(c.searched_objective),
+                    label::assignments(searched.iter().map(|(k, v)| (k, v)))
+                )
+            }
+            _ => ": the robust search found the same design".into(),
+        };
+        format!(
+            "The nominal optimum holds over the box and the ranges{against}. It is the \
+             recommendation.{} {verdict}",
+            worst_peak(robust).map_or(String::new(), |(at, f)| format!(
+                " Its worst peak CB force is {} N ({at}).",
+                format_number(f)
+            ))
+        )
     } else if nominal.value.feasible {
         format!(
             "The nominal optimum also holds over the box and the ranges; the robust \
@@ -276,8 +286,7 @@ pub(in crate::report) fn robustness_section(study: &Study, r: &Robustness) -> Re
          between its neighbours (docs/robustness.md). A design is feasible only if every drop \
          meets every hard constraint; its objective is the worst drop's. The optimiser runs \
          against an active set of those drops that grows until the full evaluation of its \
-         best design agrees with it (scenario generation); both designs below are evaluated \
-         in full.",
+         best design agrees with it (scenario generation); {} evaluated in full.",
         crate::study::box_points(
             &study
                 .design
@@ -293,6 +302,11 @@ pub(in crate::report) fn robustness_section(study: &Study, r: &Robustness) -> Re
             "no range".to_string()
         } else {
             ranges.join("; ")
+        },
+        if r.nominal_recommended() {
+            "the design below is"
+        } else {
+            "both designs below are"
         }
     );
     let mut figures = Vec::new();

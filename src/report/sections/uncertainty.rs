@@ -317,15 +317,11 @@ pub(in crate::report) fn uncertainty_section(s: &UncertaintySummary) -> crate::R
         .iter()
         .map(|(key, d)| format!("{}: {}", label::name(key), distribution_text(key, d)))
         .collect();
-    let design: Vec<String> = s
-        .design
-        .iter()
-        .map(|(k, v)| label::assignment(k, *v))
-        .collect();
+    let design = label::assignments(&s.design);
     let mut paragraphs = vec![
         format!(
             "The recommended design ({}) dropped {} times with its uncertain inputs drawn on scrambled Sobol points: {}. Each sample is dropped under every scenario point ({}) and takes their {} aggregate.",
-            design.join(", "),
+            design,
             s.samples,
             drawn.join("; "),
             s.scenarios.join(", "),

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use crate::progress::Observer;
 use crate::study::evaluate::DesignEvaluation;
-use crate::study::optimise::{optimise_options, optimize, OptimiseReport};
+use crate::study::optimise::{optimise_options, optimize, Challenger, OptimiseReport};
 use crate::study::robust::cases::Quantity;
 use crate::study::robust::range::{coarse_grid, RangeAxis, SPEED_KEY};
 use crate::study::Study;
@@ -57,21 +57,31 @@ pub struct Robustness {
     pub nominal_robust: DesignEvaluation,
     /// The recommendation evaluated robustly.
     pub recommended_robust: DesignEvaluation,
-    /// Dense speed curves of the recommendation and of the nominal optimum (empty without a
-    /// speed range).
+    /// Dense speed curves of the recommendation and of the nominal optimum, one curve when
+    /// they are the same design (empty without a speed range).
     pub curves: Vec<SpeedCurve>,
+    /// The optimisation's trial of the nominal optimum against its own search.
+    pub challenger: Option<Challenger>,
 }
 
-/// The robustness analysis of `recommended` in a robust `study`; `None` for a study that is
-/// not robust.
+impl Robustness {
+    /// The nominal optimum is the recommendation.
+    pub fn nominal_recommended(&self) -> bool {
+        self.nominal_robust.design == self.recommended_robust.design
+    }
+}
+
+/// The robustness analysis of the recommendation `optimum` of a robust `study`; `None` for a
+/// study that is not robust.
 pub fn robustness(
     study: &Study,
-    recommended: &[(String, f64)],
+    optimum: &OptimiseReport,
     observer: &dyn Observer,
 ) -> Result<Option<Robustness>> {
     if !study.is_robust() {
         return Ok(None);
     }
+    let recommended = &study.design.values_of(&optimum.best);
     // The nominal twin's optimisation (one design at a time in its local search) runs beside
     // the recommendation's own drops. Each design's speed curve follows its evaluation, whose
     // drops at the curve's speeds it then reads from the drop cache.
@@ -81,11 +91,12 @@ pub fn robustness(
             let nominal = optimize(&twin, &optimise_options(&twin)?, None, observer)?;
             let design = study.design.values_of(&nominal.best);
             let robust = study.evaluate(&design);
-            Ok((
-                nominal,
-                robust,
-                speed_curve(study, "nominal optimum", &design),
-            ))
+            let curve = if design == *recommended {
+                None
+            } else {
+                speed_curve(study, "nominal optimum", &design)
+            };
+            Ok((nominal, robust, curve))
         },
         || {
             let robust = study.evaluate(recommended);
@@ -105,6 +116,7 @@ pub fn robustness(
         nominal_robust,
         recommended_robust,
         curves,
+        challenger: optimum.challenger.clone(),
     }))
 }
 

@@ -90,13 +90,8 @@ fn energy_bars(runs: &[(String, f64, Dissipation)]) -> String {
 /// these buffers and fails at another; where it fails (or passes) at each, no buffer that
 /// meets the requirements changes its verdict.
 fn buffer_decides(study: &Study, buffer: &BufferComparison) -> String {
-    let label_of = |design: &[(String, f64)]| {
-        design
-            .iter()
-            .map(|(key, value)| label::assignment(key, *value))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let label_of =
+        |design: &[(String, f64)]| label::assignments(design.iter().map(|(k, v)| (k, v)));
     let done: Vec<(String, &Metrics)> = buffer
         .runs
         .iter()
