@@ -318,7 +318,7 @@ impl Accumulator {
             warn(
                 WarningKind::OrbitBeyondAirGap,
                 format!(
-                    "rotor orbit {:.1} um reaches {:.2} x the AMB air gap {:.1} um: the rotor \
+                    "rotor orbit {:.1} µm reaches {:.2} x the AMB air gap {:.1} µm: the rotor \
                      would strike the AMB stator, which the model leaves out",
                     um(m.max_rotor_radius_m),
                     m.rotor_radius_over_air_gap,
@@ -330,8 +330,8 @@ impl Accumulator {
             warn(
                 WarningKind::ContactOutOfRange,
                 format!(
-                    "penetration {:.2} um (race) / {:.2} um (buffer) beyond the contact law's \
-                     range {:.2} um (contact.penetration_limit_m): forces there are not Hertzian",
+                    "penetration {:.2} µm (race) / {:.2} µm (buffer) beyond the contact law's \
+                     range {:.2} µm (contact.penetration_limit_m): forces there are not Hertzian",
                     um(m.max_penetration_m),
                     um(m.max_rotor_sleeve_penetration_m),
                     um(self.penetration_limit)

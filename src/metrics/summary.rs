@@ -150,7 +150,7 @@ fn motion_rows(m: &Metrics) -> Vec<Row> {
         (
             "max rotor / sleeve radius".into(),
             format!(
-                "{:.1} / {:.1} um",
+                "{:.1} / {:.1} µm",
                 m.max_rotor_radius_m * 1e6,
                 m.max_sleeve_radius_m * 1e6
             ),
@@ -166,7 +166,7 @@ fn motion_rows(m: &Metrics) -> Vec<Row> {
         (
             "max penetration race / buffer".into(),
             format!(
-                "{:.2} / {:.2} um (out of range: {})",
+                "{:.2} / {:.2} µm (out of range: {})",
                 m.max_penetration_m * 1e6,
                 m.max_rotor_sleeve_penetration_m * 1e6,
                 yes_no(m.contact_out_of_range)
@@ -200,7 +200,7 @@ fn energy_rows(m: &Metrics) -> Vec<Row> {
         (
             "temperature rise race / sleeve".into(),
             format!(
-                "{:.3} / {:.3} K (clearance left c {:.2} um, internal {:.3} um)",
+                "{:.3} / {:.3} K (clearance left c {:.2} µm, internal {:.3} µm)",
                 m.max_race_temperature_rise_k,
                 m.max_sleeve_temperature_rise_k,
                 m.min_race_clearance_m * 1e6,
@@ -253,7 +253,7 @@ fn shaft_rows(m: &Metrics) -> Vec<Row> {
         shaft
             .discs
             .iter()
-            .map(|d| format!("node {} {:.1} um", d.node, d.max_deflection_m * 1e6))
+            .map(|d| format!("node {} {:.1} µm", d.node, d.max_deflection_m * 1e6))
             .collect::<Vec<_>>()
             .join(", ")
     };

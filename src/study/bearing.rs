@@ -91,7 +91,7 @@ impl SpinCriterion {
     }
 
     /// Its value in a run with figures `m`, worst over the bearing planes, and the unit:
-    /// the larger rise (K), or the clearance left (um).
+    /// the larger rise (K), or the clearance left (µm).
     pub fn value(self, m: &Metrics) -> (f64, &'static str) {
         match self {
             SpinCriterion::TemperatureRise => (
@@ -99,8 +99,8 @@ impl SpinCriterion {
                     .max(m.max_sleeve_temperature_rise_k),
                 "K",
             ),
-            SpinCriterion::InternalClearance => (m.min_internal_clearance_m * 1e6, "um"),
-            SpinCriterion::RaceClearance => (m.min_race_clearance_m * 1e6, "um"),
+            SpinCriterion::InternalClearance => (m.min_internal_clearance_m * 1e6, "µm"),
+            SpinCriterion::RaceClearance => (m.min_race_clearance_m * 1e6, "µm"),
         }
     }
 
@@ -234,7 +234,7 @@ impl DecidingInput {
     pub fn unit(self) -> (&'static str, f64) {
         match self {
             DecidingInput::RaceConductance => ("W/K", 1.0),
-            DecidingInput::RadialClearance => ("um", 1e6),
+            DecidingInput::RadialClearance => ("µm", 1e6),
             DecidingInput::Brake => ("N m", 1.0),
         }
     }

@@ -48,9 +48,9 @@ fn metric_rows(shown: &[&ScenarioResult], all: &[ScenarioResult]) -> Vec<Vec<Str
         ("rotor-sleeve collisions", |m| {
             f64::from(m.rotor_sleeve_collisions)
         }),
-        ("max rotor radius (um)", |m| m.max_rotor_radius_m * 1e6),
+        ("max rotor radius (µm)", |m| m.max_rotor_radius_m * 1e6),
         ("rotor radius / AMB gap", |m| m.rotor_radius_over_air_gap),
-        ("max penetration (um)", |m| {
+        ("max penetration (µm)", |m| {
             m.max_penetration_m.max(m.max_rotor_sleeve_penetration_m) * 1e6
         }),
         ("impacts", |m| f64::from(m.impacts)),
@@ -116,7 +116,7 @@ fn metric_rows(shown: &[&ScenarioResult], all: &[ScenarioResult]) -> Vec<Vec<Str
             &|m| bearing(m, plane).map(|b| f64::from(b.rotor_sleeve_collisions)),
         ));
         rows.push(row(
-            format!("bearing {name}: max rotor radius (um)"),
+            format!("bearing {name}: max rotor radius (µm)"),
             &|m| bearing(m, plane).map(|b| b.max_rotor_radius_m * 1e6),
         ));
         rows.push(whirl_row(format!("bearing {name}: whirl class"), &|m| {
@@ -128,7 +128,7 @@ fn metric_rows(shown: &[&ScenarioResult], all: &[ScenarioResult]) -> Vec<Vec<Str
         .iter()
         .any(|r| r.metrics.as_ref().is_some_and(|m| m.shaft.is_some()))
     {
-        rows.push(row("rotor: max disc deflection (um)".into(), &|m| {
+        rows.push(row("rotor: max disc deflection (µm)".into(), &|m| {
             m.shaft.as_ref().map(|s| s.max_disc_deflection_m() * 1e6)
         }));
         rows.push(row("rotor: max shaft bending stress (MPa)".into(), &|m| {
