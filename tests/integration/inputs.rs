@@ -390,6 +390,15 @@ fn set_refuses_keys_it_cannot_apply() {
                 "`mass_kg` is a value (5), not a section",
             ],
         ),
+        (
+            "optimize",
+            "scenarios.vary.\"rotor.speed_rpm\".max=2e4",
+            vec![
+                "joined by `.`",
+                "set with its whole table",
+                "--set 'scenarios.vary={\"rotor.speed_rpm\"={min=10000.0,max=30000.0}}'",
+            ],
+        ),
     ] {
         let out = rotordrop_in(root, &[command, "problems/paper.toml", "--set", assignment]);
         assert_input_failure(&out, assignment, &needles);

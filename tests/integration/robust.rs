@@ -362,6 +362,10 @@ fn bad_ranges_and_tolerances_are_refused_naming_file_key_value_and_rule() {
             vec!["scenarios.vary.rotor.speed_rpm.min", "30000 (max 10000)", "min < max"],
         ),
         (
+            "[scenarios.vary]\n\"rotor.speed_rpm\" = { min = 10000.0, max = inf }\n".into(),
+            vec!["scenarios.vary.rotor.speed_rpm.max", "10000 (max inf)", "finite ends"],
+        ),
+        (
             "[scenarios.vary]\n\"rotor.speed_rpm\" = { min = 10000.0, max = 30000.0, samples = 3 }\n"
                 .into(),
             vec![

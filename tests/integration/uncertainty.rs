@@ -320,6 +320,20 @@ fn reliability_based_optimisation_scores_designs_by_their_p95_and_failure_bound(
 }
 
 #[test]
+fn a_failure_bound_that_is_no_probability_is_rejected_as_such() {
+    for p in ["nan", "0.0", "1.0", "-0.5"] {
+        assert_rejected(
+            &format!("[uncertainty]\nmax_failure_probability = {p}\n"),
+            &[],
+            &[
+                "uncertainty.max_failure_probability",
+                "a probability above 0 and below 1",
+            ],
+        );
+    }
+}
+
+#[test]
 fn a_failure_bound_too_small_for_the_samples_is_rejected() {
     // No failure in 256 samples still leaves an upper bound of 1.43 %.
     assert_rejected(

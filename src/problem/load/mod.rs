@@ -234,12 +234,21 @@ impl ProblemDoc {
                 .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
         };
         if !key.split('.').all(bare) {
+            let quoted = if key.contains('"') {
+                "; an entry whose name holds dots (of [scenarios.vary] or [uncertainty.vary]) \
+                 is set with its whole table, e.g. \
+                 `--set 'scenarios.vary={\"rotor.speed_rpm\"={min=10000.0,max=30000.0}}'`"
+            } else {
+                ""
+            };
             return Err(Error::invalid(
                 "--set",
                 shortened(key),
                 shortened(raw),
-                "a key is parts of letters, digits, `_` and `-` joined by `.`, e.g. \
-                 `buffer.damping_n_s_per_m`",
+                format!(
+                    "a key is parts of letters, digits, `_` and `-` joined by `.`, e.g. \
+                     `buffer.damping_n_s_per_m`{quoted}"
+                ),
             ));
         }
         if nesting(raw) > MAX_VALUE_NESTING {

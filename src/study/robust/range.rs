@@ -221,8 +221,14 @@ pub(in crate::study) fn axes(
             ));
         }
         if !range.min.is_finite() || !range.max.is_finite() || range.min >= range.max {
+            // The end that is not a number is the one to name; ends in the wrong order, `min`.
+            let end = if range.min.is_finite() && !range.max.is_finite() {
+                ".max"
+            } else {
+                ".min"
+            };
             return Err(bad(
-                ".min",
+                end,
                 format!(
                     "{} (max {})",
                     compact_number(range.min),

@@ -203,19 +203,27 @@ impl Uncertainty {
         if let Some(p) = spec.max_failure_probability {
             // With no failure at all the bound is 1 - 0.025^(1/n): it must be able to pass.
             let best = clopper_pearson(0, spec.samples).ci_high;
-            if !(p > 0.0 && p < 1.0) || best > p {
-                return Err(Error::invalid(
+            let refuse = |allowed: String| {
+                Error::invalid(
                     doc.origin_of("uncertainty.max_failure_probability"),
                     "uncertainty.max_failure_probability",
                     compact_number(p),
-                    format!(
-                        "a probability in (0, 1) that {} samples can show: with no failure at \
-                         all the 95 % upper bound is {}, so ask for at least {} samples",
-                        spec.samples,
-                        compact_number(best),
-                        (0.025f64.ln() / (1.0 - p).ln()).ceil()
-                    ),
+                    allowed,
+                )
+            };
+            if !(p > 0.0 && p < 1.0) {
+                return Err(refuse(
+                    "a probability above 0 and below 1 (0.01 is one drop in a hundred)".into(),
                 ));
+            }
+            if best > p {
+                return Err(refuse(format!(
+                    "a probability that {} samples can show: with no failure at all the 95 % \
+                     upper bound is {}, so ask for at least {} samples",
+                    spec.samples,
+                    compact_number(best),
+                    (0.025f64.ln() / (1.0 - p).ln()).ceil()
+                )));
             }
         }
         if spec.bootstrap > MAX_BOOTSTRAP {
