@@ -518,10 +518,11 @@ fn optimize_robust(
     let mut history = Vec::new();
     let mut round_starts = Vec::new();
     let mut tally = Tally::default();
-    // The three closures count drops; the screens' and the verifications' go through cells.
-    let screening_drops = std::cell::Cell::new(0);
-    let verifying = std::cell::Cell::new(0);
-    let verified_rounds = std::cell::Cell::new(0);
+    // The three closures count drops; the screens' and the verifications' go through atomics,
+    // which the nominal twin's optimisation beside them leaves alone.
+    let screening_drops = AtomicUsize::new(0);
+    let verifying = AtomicUsize::new(0);
+    let verified_rounds = AtomicUsize::new(0);
     // The verifications and the screens are logged too, so that a resumed or repeated run
     // replays them.
     let verifier = robust_evaluator(study, study, log, "verified")?;
@@ -530,63 +531,86 @@ fn optimize_robust(
         Some(twin) => Some(robust_evaluator(study, twin, log, "screened")?),
         None => None,
     };
-    let generated = generate(
-        study.starting_cases(),
-        |round, cases: &[Case], start| {
-            let identity = content_hash(&(study.design_hash(), cases));
-            let path = match log {
-                Some(path) if round == 1 => path.to_path_buf(),
-                Some(path) => path.with_extension(format!("round{round}.jsonl")),
-                None => study.results_path(&identity, "evals.jsonl"),
-            };
-            let round_options = match start {
-                None => unit_options.clone(),
-                Some(x) => local_round(unit_options, x, local_budget(options)),
-            };
-            // A design proven worse than the round's best so far by one drop is not run
-            // further: the round's best, which the verification takes, is exact.
-            let search = search(
-                study,
-                &round_options,
-                &path,
-                &identity,
-                (observer, round),
-                |d, best| study.evaluate_cases(d, cases, Some(best)),
-            )?;
-            logs.push(path);
-            tally.active_cases = cases.len();
-            tally.evaluations += search.outcome.evaluations;
-            tally.fresh_evaluations += search.fresh_evaluations;
-            tally.simulations += search.simulations;
-            tally.drops_ended_early += search.drops_ended_early;
-            tally.cases_skipped += search.cases_skipped;
-            if round > 1 {
-                round_starts.push(history.len() + 1);
-            }
-            history.extend(search.outcome.history);
-            Ok(RoundBest {
-                x: search.outcome.best_x,
-                objective: search.outcome.best.objective,
-            })
+    // The nominal twin's optimisation (the challenger's, below) runs beside the scenario
+    // generation, whose verifications and screens leave cores idle; its progress is not shown
+    // over the generation's.
+    let twin = study.nominal();
+    let twin_options = OptimiseOptions {
+        start: unit_start(&twin, options)?,
+        ..options.clone()
+    };
+    let (generated, nominal) = rayon::join(
+        || {
+            let generated = generate(
+                study.starting_cases(),
+                |round, cases: &[Case], start| {
+                    let identity = content_hash(&(study.design_hash(), cases));
+                    let path = match log {
+                        Some(path) if round == 1 => path.to_path_buf(),
+                        Some(path) => path.with_extension(format!("round{round}.jsonl")),
+                        None => study.results_path(&identity, "evals.jsonl"),
+                    };
+                    let round_options = match start {
+                        None => unit_options.clone(),
+                        Some(x) => local_round(unit_options, x, local_budget(options)),
+                    };
+                    // A design proven worse than the round's best so far by one drop is not run
+                    // further: the round's best, which the verification takes, is exact.
+                    let search = search(
+                        study,
+                        &round_options,
+                        &path,
+                        &identity,
+                        (observer, round),
+                        |d, best| study.evaluate_cases(d, cases, Some(best)),
+                    )?;
+                    logs.push(path);
+                    tally.active_cases = cases.len();
+                    tally.evaluations += search.outcome.evaluations;
+                    tally.fresh_evaluations += search.fresh_evaluations;
+                    tally.simulations += search.simulations;
+                    tally.drops_ended_early += search.drops_ended_early;
+                    tally.cases_skipped += search.cases_skipped;
+                    if round > 1 {
+                        round_starts.push(history.len() + 1);
+                    }
+                    history.extend(search.outcome.history);
+                    Ok(RoundBest {
+                        x: search.outcome.best_x,
+                        objective: search.outcome.best.objective,
+                    })
+                },
+                |found| {
+                    let Some(screener) = &screener else {
+                        return Ok(None);
+                    };
+                    evaluate_over_all(screener, &found.x, &screening_drops).map(Some)
+                },
+                |found| {
+                    verified_rounds.fetch_add(1, Ordering::Relaxed);
+                    evaluate_over_all(&verifier, &found.x, &verifying)
+                },
+            );
+            observer.observe(&Event::Finished);
+            generated
         },
-        |found| {
-            let Some(screener) = &screener else {
-                return Ok(None);
-            };
-            evaluate_over_all(screener, &found.x, &screening_drops).map(Some)
-        },
-        |found| {
-            verified_rounds.set(verified_rounds.get() + 1);
-            evaluate_over_all(&verifier, &found.x, &verifying)
+        || {
+            optimize_each(
+                &twin,
+                (options, &twin_options),
+                None,
+                None,
+                &Silenced(observer),
+            )
         },
     );
-    observer.observe(&Event::Finished);
     let generated = generated?;
-    let (best, challenger) = challenge(study, options, &verifier, generated.best.record, observer)?;
+    let (best, challenger) = challenge(&verifier, generated.best.record, nominal?)?;
     tally.rounds = generated.rounds;
-    tally.simulations += verifying.get() + screening_drops.get() + challenger.simulations;
-    tally.screen_simulations = screening_drops.get();
-    tally.verified_rounds = verified_rounds.get();
+    let (screens, verifications) = (screening_drops.into_inner(), verifying.into_inner());
+    tally.simulations += verifications + screens + challenger.simulations;
+    tally.screen_simulations = screens;
+    tally.verified_rounds = verified_rounds.into_inner();
     tally.drops_simulated = study.drops.simulated() - drops_before;
     Ok(summary(
         best,
@@ -598,24 +622,29 @@ fn optimize_robust(
     ))
 }
 
+/// Passes on a caller's request to stop and none of a run's events: for a run beside another
+/// whose progress is shown.
+struct Silenced<'a>(&'a dyn Observer);
+
+impl Observer for Silenced<'_> {
+    fn observe(&self, _: &Event<'_>) {}
+
+    fn should_stop(&self) -> bool {
+        self.0.should_stop()
+    }
+}
+
 /// The answer of a robust study's optimisation: the scenario generation's verified best
-/// `searched`, or the nominal optimum when it does better over the full robust set
-/// ([`Challenger`]). The twin's optimisation has its own log and the nominal optimum's
-/// evaluation goes to the `verifier`'s, so that a later run replays both without a drop.
+/// `searched`, or the nominal optimum (the nominal twin's optimisation `nominal`, with its
+/// point in the unit cube) when it does better over the full robust set ([`Challenger`]).
+/// The twin's optimisation has its own log and the nominal optimum's evaluation goes to the
+/// `verifier`'s, so that a later run replays both without a drop.
 fn challenge(
-    study: &Study,
-    options: &OptimiseOptions,
     verifier: &Evaluator<'_, RobustFunction<'_>, Verification>,
     searched: DesignEvaluation,
-    observer: &dyn Observer,
+    (nominal, x): (OptimiseReport, Vec<f64>),
 ) -> Result<(DesignEvaluation, Challenger)> {
-    let twin = study.nominal();
-    let unit_options = OptimiseOptions {
-        start: unit_start(&twin, options)?,
-        ..options.clone()
-    };
-    let (nominal, x) = optimize_each(&twin, (options, &unit_options), None, None, observer)?;
-    let drops = std::cell::Cell::new(0);
+    let drops = AtomicUsize::new(0);
     let evaluation = evaluate_over_all(verifier, &x, &drops)?.record;
     // Only a feasible evaluation ran every drop: an infeasible one's objective is a bound.
     let taken = evaluation.value.feasible && evaluation.value.objective < searched.value.objective;
@@ -627,7 +656,7 @@ fn challenge(
         searched: searched.design.clone(),
         taken,
         evaluations: nominal.evaluations,
-        simulations: nominal.simulations + drops.get(),
+        simulations: nominal.simulations + drops.into_inner(),
     };
     Ok((if taken { evaluation } else { searched }, challenger))
 }
@@ -637,14 +666,14 @@ fn challenge(
 fn evaluate_over_all(
     evaluator: &Evaluator<'_, RobustFunction<'_>, Verification>,
     x: &[f64],
-    drops: &std::cell::Cell<usize>,
+    drops: &AtomicUsize,
 ) -> Result<Verified<Case, DesignEvaluation>> {
     let mut done = evaluator.evaluate_batch(&[x.to_vec()])?;
     let Verification {
         evaluation,
         deciding,
     } = done.remove(0).record;
-    drops.set(drops.get() + evaluation.simulations);
+    drops.fetch_add(evaluation.simulations, Ordering::Relaxed);
     Ok(Verified {
         objective: evaluation.value.objective,
         feasible: evaluation.value.feasible,
