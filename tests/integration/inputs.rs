@@ -350,6 +350,29 @@ fn extends_errors_name_the_file_that_refers() {
     }
 }
 
+/// A section or a distribution written as a plain value is told what it must be in the file's
+/// terms, not by the type the deserialiser names.
+#[test]
+fn a_section_or_distribution_written_as_a_number_says_what_it_must_be() {
+    assert_simulate_rejected(
+        "rotor = 5\n",
+        &["`rotor` = 5", "must be a table of keys", "not a number"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[uncertainty.vary]\n\"sleeve.mass_kg\" = 5\n";
+    let problem = extending_paper(dir.path(), "bad.toml", body);
+    let out = rotordrop_in(dir.path(), &["uncertainty", &problem.display().to_string()]);
+    let stderr = assert_input_failure(
+        &out,
+        body,
+        &[
+            "`uncertainty.vary.sleeve.mass_kg` = 5",
+            "must be a distribution, e.g. { distribution = \"normal\"",
+        ],
+    );
+    assert!(!stderr.contains("enum"), "{stderr}");
+}
+
 #[test]
 fn set_refuses_keys_it_cannot_apply() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

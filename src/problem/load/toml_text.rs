@@ -75,6 +75,14 @@ pub(super) fn plain_type_error(message: &str) -> String {
         "i64" | "i32" => "must be a whole number".to_string(),
         "a boolean" => "must be true or false".to_string(),
         "string only" => "must be one of its names, as a quoted string".to_string(),
+        // The type's name means nothing in the file: a struct is a section or inline table,
+        // the one internally tagged enum of a problem file a distribution.
+        other if other.starts_with("struct ") => {
+            "must be a table of keys (a [section] or { key = value, ... })".to_string()
+        }
+        "internally tagged enum Distribution" => "must be a distribution, e.g. { distribution \
+                                                  = \"normal\", mean = 0.5, sd = 0.05 }"
+            .to_string(),
         other => format!("must be {other}"),
     };
     if found.is_empty() {
