@@ -415,6 +415,14 @@ fn set_refuses_keys_it_cannot_apply() {
         ),
         (
             "optimize",
+            "scenarios.vary={\"rotor.speed_rpm\"={min=10000.0}}",
+            vec![
+                "--set: `scenarios.vary.rotor.speed_rpm.max` = (missing)",
+                "add it to the table that --set gives",
+            ],
+        ),
+        (
+            "optimize",
             "scenarios.vary.\"rotor.speed_rpm\".max=2e4",
             vec![
                 "joined by `.`",

@@ -320,6 +320,19 @@ fn reliability_based_optimisation_scores_designs_by_their_p95_and_failure_bound(
 }
 
 #[test]
+fn a_missing_parameter_is_named_at_the_line_of_its_distribution() {
+    assert_rejected(
+        "[uncertainty.vary]\n\"sleeve.mass_kg\" = { distribution = \"normal\", mean = 0.5 }\n",
+        &[],
+        &[
+            "bad.toml, line 3:",
+            "`uncertainty.vary.sleeve.mass_kg.sd` = (missing)",
+            "this key is required",
+        ],
+    );
+}
+
+#[test]
 fn a_failure_bound_that_is_no_probability_is_rejected_as_such() {
     for p in ["nan", "0.0", "1.0", "-0.5"] {
         assert_rejected(

@@ -562,12 +562,18 @@ impl ProblemDoc {
             } else {
                 format!("{key}.{field}")
             };
-            return Error::invalid(
-                self.origin.clone(),
-                &full_key,
-                "(missing)",
-                "this key is required: add it to the problem file",
-            );
+            // Named where its table is written: a line of a file, or the `--set` that gave it.
+            let origin = if key.is_empty() || key == "." {
+                self.origin.clone()
+            } else {
+                self.origin_of(key)
+            };
+            let allowed = if origin.starts_with("--") {
+                format!("this key is required: add it to the table that {origin} gives")
+            } else {
+                "this key is required: add it to the problem file".to_string()
+            };
+            return Error::invalid(origin, &full_key, "(missing)", allowed);
         }
         self.invalid(key, plain_type_error(message.trim()))
     }
