@@ -162,6 +162,24 @@ impl Error {
         }
     }
 
+    /// This error with an [`Error::Invalid`]'s origin, key and allowed values amended by
+    /// `amend`, in place; any other error as it is.
+    pub fn amend_invalid(
+        mut self,
+        amend: impl FnOnce(&mut String, &mut String, &mut String),
+    ) -> Self {
+        if let Error::Invalid {
+            origin,
+            key,
+            allowed,
+            ..
+        } = &mut self
+        {
+            amend(origin, key, allowed);
+        }
+        self
+    }
+
     /// Shorthand for an [`Error::Internal`].
     pub fn internal(
         origin: impl Into<String>,

@@ -198,31 +198,16 @@ pub fn gather(study: &Study, observer: &dyn Observer) -> Result<StudyResults> {
         }
         for scenario in &study.scenarios {
             let checked = study.check_levitated(&values, scenario, "design point");
-            checked.map_err(|e| match e {
-                // The value is the listed design's own: named where the design writes it.
-                Error::Invalid {
-                    key,
-                    value,
-                    allowed,
-                    ..
-                } if values.iter().any(|(k, _)| *k == key) => Error::Invalid {
-                    origin: study.doc.origin_of(&written(&key)),
-                    key: written(&key),
-                    value,
-                    allowed,
-                },
-                Error::Invalid {
-                    origin,
-                    key,
-                    value,
-                    allowed,
-                } => Error::Invalid {
-                    origin: format!("{origin}, with report.design[{i}] ({:?})", listed.label),
-                    key,
-                    value,
-                    allowed,
-                },
-                other => other,
+            checked.map_err(|e| {
+                e.amend_invalid(|origin, key, _| {
+                    if values.iter().any(|(k, _)| k == key) {
+                        // The value is the listed design's own: named where the design writes it.
+                        *key = written(key);
+                        *origin = study.doc.origin_of(key);
+                    } else {
+                        *origin = format!("{origin}, with report.design[{i}] ({:?})", listed.label);
+                    }
+                })
             })?;
         }
     }

@@ -392,29 +392,18 @@ impl Study {
         what: &str,
         narrow: &str,
     ) -> Result<()> {
-        self.check_levitated(values, scenario, what)
-            .map_err(|e| match e {
-                Error::Invalid {
-                    origin,
-                    key,
-                    value,
-                    allowed,
-                } => Error::Invalid {
-                    // A key the point does not set is blamed on its line in the file.
-                    origin: if origin.contains(what) {
-                        origin
-                    } else {
-                        format!("{origin}, in {what}")
-                    },
-                    key,
-                    value,
-                    allowed: format!(
-                        "{allowed}; narrow the {narrow} or the [scenarios] so that every point is \
-                     a valid problem"
-                    ),
-                },
-                other => other,
+        self.check_levitated(values, scenario, what).map_err(|e| {
+            e.amend_invalid(|origin, _, allowed| {
+                // A key the point does not set is blamed on its line in the file.
+                if !origin.contains(what) {
+                    *origin = format!("{origin}, in {what}");
+                }
+                *allowed = format!(
+                    "{allowed}; narrow the {narrow} or the [scenarios] so that every point is a \
+                     valid problem"
+                );
             })
+        })
     }
 
     /// The scenario labelled `label`, which must be one of the study's.
