@@ -632,3 +632,32 @@ fn a_speed_curve_reads_the_robust_evaluations_coarse_drops_from_the_cache() {
         (curve.speeds_rpm.len() - coarse.len()) * others
     );
 }
+
+/// A drop that two threads ask for at the same moment (two stages side by side: the nominal
+/// twin's optimisation and the scenario generation, or the report's analyses) is simulated
+/// once, the other thread waiting for it, and every caller is given the same drop. On 0.01 s
+/// drops, to be quick.
+#[test]
+fn a_drop_asked_for_by_threads_at_once_is_simulated_once() {
+    use rayon::prelude::*;
+    let body = format!("{}[simulation]\nduration_s = 0.01\n{FEASIBLE}", design(""));
+    let dir = tempfile::tempdir().unwrap();
+    let study = study(dir.path(), &body);
+    let design = knife_edge();
+    let scenario = &study.scenarios[0];
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    let peaks: Vec<u64> = pool.install(|| {
+        (0..8)
+            .into_par_iter()
+            .map(|_| {
+                let result = study.cached_run(&design, scenario);
+                result.metrics.unwrap().peak_contact_force_n.to_bits()
+            })
+            .collect()
+    });
+    assert_eq!(study.drops.simulated(), 1, "one drop, asked for 8 times");
+    assert!(peaks.iter().all(|p| *p == peaks[0]), "{peaks:?}");
+}

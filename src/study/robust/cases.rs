@@ -3,9 +3,9 @@
 //! the worst sample of the peak force and of each constraint margin (docs/robustness.md).
 //! Every drop is simulated once, whichever design or analysis asks for it.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Condvar, Mutex, MutexGuard};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -28,11 +28,20 @@ use crate::study::Study;
 pub const SCREEN_FRACTION: f64 = 0.2;
 
 /// Drops already simulated, keyed by the hash of their exact problem: a box point two
-/// designs share, or a sample a later analysis asks for again, is simulated once.
+/// designs share, or a sample a later analysis asks for again, is simulated once, even when
+/// two stages running side by side ask for it at the same moment.
 #[derive(Debug, Default)]
 pub struct DropCache {
-    drops: Mutex<HashMap<String, ScenarioResult>>,
+    drops: Mutex<Drops>,
+    finished: Condvar,
     simulated: AtomicUsize,
+}
+
+/// The cache's drops: those finished, and the keys of those being simulated now.
+#[derive(Debug, Default)]
+struct Drops {
+    done: HashMap<String, ScenarioResult>,
+    running: HashSet<String>,
 }
 
 impl DropCache {
@@ -45,15 +54,74 @@ impl DropCache {
     /// early drop's to its stop (the accuracy guard's re-runs not counted).
     pub fn simulated_seconds(&self) -> f64 {
         self.lock()
+            .done
             .values()
             .filter_map(|r| r.metrics.as_ref())
             .map(|m| m.duration_s)
             .sum()
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, ScenarioResult>> {
+    fn lock(&self) -> MutexGuard<'_, Drops> {
         // A panic elsewhere cannot leave a half-written entry: inserts are whole.
         self.drops.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The drop kept under `whole` (its problem) or `bounded` (its problem and bound), or,
+    /// when neither is kept nor being simulated, `None` with `claim` marked as being
+    /// simulated: the caller simulates it and [`Claim::finish`]es it. A drop another thread
+    /// is simulating is waited for, so that no drop is simulated twice.
+    fn get_or_claim(&self, whole: &str, bounded: Option<&str>, claim: &str) -> Lookup<'_> {
+        let mut drops = self.lock();
+        loop {
+            let kept = drops
+                .done
+                .get(whole)
+                .or_else(|| bounded.and_then(|k| drops.done.get(k)));
+            if let Some(kept) = kept {
+                return Lookup::Kept(kept.clone());
+            }
+            let running =
+                drops.running.contains(whole) || bounded.is_some_and(|k| drops.running.contains(k));
+            if !running {
+                drops.running.insert(claim.to_string());
+                return Lookup::Claimed(Claim {
+                    cache: self,
+                    key: claim.to_string(),
+                });
+            }
+            // Drops are simulated without rayon, so the thread being waited for never waits
+            // on this one.
+            drops = self.finished.wait(drops).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+/// What [`DropCache::get_or_claim`] found: the drop kept, or the claim to simulate it.
+enum Lookup<'a> {
+    Kept(ScenarioResult),
+    Claimed(Claim<'a>),
+}
+
+/// A drop being simulated by this thread: released, with or without its result, when
+/// dropped, so that a thread waiting for it never waits for ever.
+struct Claim<'a> {
+    cache: &'a DropCache,
+    key: String,
+}
+
+impl Claim<'_> {
+    /// Keeps `result` under `key` (the claimed key, or the whole problem's when a bounded
+    /// drop ran to its end).
+    fn finish(self, key: String, result: ScenarioResult) {
+        self.cache.simulated.fetch_add(1, Ordering::Relaxed);
+        self.cache.lock().done.insert(key, result);
+    }
+}
+
+impl Drop for Claim<'_> {
+    fn drop(&mut self) {
+        self.cache.lock().running.remove(&self.key);
+        self.cache.finished.notify_all();
     }
 }
 
@@ -307,21 +375,20 @@ impl Study {
         };
         let whole = content_hash(&problem);
         let bounded = bound.map(|b| content_hash(&(&problem, b.to_bits())));
-        let hit = {
-            let drops = self.drops.lock();
-            drops
-                .get(&whole)
-                .or_else(|| bounded.as_ref().and_then(|k| drops.get(k)))
-                .cloned()
+        let claim_key = bounded.clone().unwrap_or_else(|| whole.clone());
+        let claim = match self
+            .drops
+            .get_or_claim(&whole, bounded.as_deref(), &claim_key)
+        {
+            Lookup::Kept(kept) => {
+                return ScenarioResult {
+                    scenario: scenario.label.clone(),
+                    ..kept
+                }
+            }
+            Lookup::Claimed(claim) => claim,
         };
-        if let Some(hit) = hit {
-            return ScenarioResult {
-                scenario: scenario.label.clone(),
-                ..hit
-            };
-        }
         let result = self.run_within(assignments, scenario, bound);
-        self.drops.simulated.fetch_add(1, Ordering::Relaxed);
         let stopped = result
             .metrics
             .as_ref()
@@ -330,7 +397,7 @@ impl Study {
             Some(key) if stopped => key,
             _ => whole,
         };
-        self.drops.lock().insert(key, result.clone());
+        claim.finish(key, result.clone());
         result
     }
 
