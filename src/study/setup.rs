@@ -84,7 +84,10 @@ impl Study {
         let sweep = match doc.table().get("sweep") {
             Some(_) => {
                 let sweep: SweepSpec = doc.deserialize_part("sweep")?;
-                sweep.validate(&doc.origin_of("sweep.axis"))?;
+                // Each refusal is named at its own axis's line, not the first axis's.
+                sweep
+                    .validate(doc.origin())
+                    .map_err(|e| e.amend_invalid(|origin, key, _| *origin = doc.origin_of(key)))?;
                 Some(sweep)
             }
             None => None,
@@ -429,12 +432,23 @@ impl Study {
             ));
         }
         let mut doc = self.doc.clone();
-        doc.set_f64(
-            key,
-            value,
-            &format!("{} ({field})", self.doc.origin_of(field)),
-        )?;
-        check_levitation(&doc.resolve()?, &doc)
+        let at = format!("{} ({field})", self.doc.origin_of(field));
+        let resolved = doc.set_f64(key, value, &at).and_then(|()| doc.resolve());
+        match resolved {
+            // A key the machine does not have is `field`'s value at fault, not the number
+            // tried with it.
+            Err(Error::Invalid {
+                key: named,
+                allowed,
+                ..
+            }) if named == key && allowed.starts_with("unknown key") => Err(Error::invalid(
+                self.doc.origin_of(field),
+                field,
+                key,
+                allowed,
+            )),
+            resolved => check_levitation(&resolved?, &doc),
+        }
     }
 
     /// Whether `values` under `scenario` resolve to a valid problem whose AMBs can levitate

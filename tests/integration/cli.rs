@@ -130,6 +130,60 @@ fn a_count_that_is_negative_or_fractional_is_named_in_plain_words() {
     }
 }
 
+/// A refusal in the second of two sweep axes is named at the line of its own key, not at the
+/// first axis's header; a swept key the machine does not have is the axis's `key` at fault.
+#[test]
+fn a_bad_second_sweep_axis_is_named_at_its_own_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::problem_path("paper.toml");
+    for (second, line, key, words) in [
+        (
+            "points = 0",
+            "line 11",
+            "sweep.axis[1].points",
+            "at least 2",
+        ),
+        (
+            "max = -5.0",
+            "line 9",
+            "sweep.axis[1].min",
+            "less than max = -5",
+        ),
+        (
+            "key = \"rotor.mass\"",
+            "line 8",
+            "sweep.axis[1].key",
+            "did you mean `mass_kg`?",
+        ),
+    ] {
+        let field = second.split(' ').next().unwrap();
+        let axis: String = [
+            "key = \"buffer.damping_n_s_per_m\"",
+            "min = 0.0",
+            "max = 1000.0",
+            "points = 3",
+        ]
+        .iter()
+        .map(|l| if l.starts_with(field) { second } else { l })
+        .map(|l| format!("{l}\n"))
+        .collect();
+        let path = dir.path().join(format!("second-{field}.toml"));
+        std::fs::write(
+            &path,
+            format!(
+                "extends = {:?}\n[[sweep.axis]]\nkey = \"buffer.stiffness_n_per_m\"\n\
+                 min = 1e5\nmax = 1e7\npoints = 3\n[[sweep.axis]]\n{axis}",
+                paper.to_str().unwrap()
+            ),
+        )
+        .unwrap();
+        let path = path.to_str().unwrap();
+        let out_dir = dir.path().join("out");
+        let out = rotordrop(&["sweep", path, "--out", out_dir.to_str().unwrap()]);
+        common::assert_input_failure(&out, path, &[&format!("{path}, {line}: `{key}`"), words]);
+    }
+}
+
 #[test]
 fn out_of_range_value_says_what_is_allowed() {
     let dir = tempfile::tempdir().unwrap();
