@@ -115,6 +115,7 @@ impl Study {
                 for bound in [axis.min, axis.max] {
                     study.check_key(&format!("sweep.axis[{i}].key"), &axis.key, bound)?;
                 }
+                study.check_count_axis(i, axis)?;
             }
         }
         study.check_scenario_keys(&spec)?;
@@ -197,6 +198,8 @@ impl Study {
                     "a key not already a design variable",
                 ));
             }
+            self.doc
+                .check_continuous(&at("key"), &v.key, &v.key, "a design variable")?;
             self.check_key(&at("key"), &v.key, v.min)?;
             self.check_key(&at("key"), &v.key, v.max)?;
         }
@@ -418,6 +421,29 @@ impl Study {
     }
 
     /// Checks that `key` is a numeric problem key and that `value` is valid for it.
+    /// Refuses sweep axis `i` over a count ([`ProblemDoc::is_count`]) unless every point of
+    /// it is a whole number.
+    fn check_count_axis(&self, i: usize, axis: &crate::sweep::Axis) -> Result<()> {
+        let values = axis.values();
+        if values.iter().all(|v| v.fract() == 0.0) || !self.doc.is_count(&axis.key) {
+            return Ok(());
+        }
+        let field = format!("sweep.axis[{i}].points");
+        let shown: Vec<String> = values.iter().map(|v| compact_number(*v)).collect();
+        Err(Error::invalid(
+            self.doc.origin_of(&field),
+            field,
+            axis.points,
+            format!(
+                "points that land on whole numbers: `{}` is a count (whole numbers alone), \
+                 and this axis puts it at {}; on a linear axis choose points so that \
+                 (max - min) / (points - 1) is whole",
+                axis.key,
+                shown.join(", ")
+            ),
+        ))
+    }
+
     pub(super) fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
         if !is_machine_key(key) {
             return Err(Error::invalid(

@@ -432,3 +432,76 @@ fn a_periodic_range_that_is_not_a_whole_turn_is_refused() {
         );
     }
 }
+
+/// A count (a key that takes whole numbers alone, such as `catcher_bearing.ball_count`) takes
+/// whole values alone: listed in `[scenarios.vary]` it is tried at each, and a sweep axis, a
+/// range, a design variable or a distribution that would set it between whole numbers is
+/// refused, naming what to write instead.
+#[test]
+fn a_count_is_varied_by_whole_numbers_alone() {
+    const BALLS: &str = "catcher_bearing.ball_count";
+    let dir = tempfile::tempdir().unwrap();
+    let listed = common::extending_paper(
+        dir.path(),
+        "listed.toml",
+        &format!("[scenarios.vary]\n\"{BALLS}\" = [8, 12]\n"),
+    );
+    let doc = rotordrop::problem::ProblemDoc::load(&listed).unwrap();
+    let study = rotordrop::study::Study::from_doc(doc).unwrap();
+    let counts: Vec<u32> = study
+        .scenarios
+        .iter()
+        .map(|s| study.problem(&[], s).unwrap().catcher_bearing.ball_count)
+        .collect();
+    // Each count at each of the two listed speeds, the count varying slowest.
+    let labels: Vec<&str> = study.scenarios.iter().map(|s| s.label.as_str()).collect();
+    assert_eq!(counts, [8, 8, 12, 12], "{labels:?}");
+
+    // A quantity written without a point is no count: its range stands.
+    let written_whole = common::extending_paper(
+        dir.path(),
+        "whole.toml",
+        "[rotor]\nspeed_rpm = 20000\n[scenarios]\naggregate = \"worst\"\n[scenarios.vary]\n\
+         \"rotor.speed_rpm\" = { min = 10000, max = 30000 }\n",
+    );
+    let doc = rotordrop::problem::ProblemDoc::load(&written_whole).unwrap();
+    let study = rotordrop::study::Study::from_doc(doc).unwrap();
+    assert_eq!(study.ranges.len(), 1);
+
+    let advice = format!("list the counts to try in [scenarios.vary] instead, e.g. \"{BALLS}\"");
+    assert_refused(
+        &["sweep"],
+        &axis(BALLS, "8", "13", 3),
+        &[
+            "sweep.axis[0].points",
+            "= 3",
+            "at 8, 10.5, 13",
+            "is a count",
+        ],
+    );
+    assert_refused(
+        &["optimize"],
+        &format!("[[design.variable]]\nkey = \"{BALLS}\"\nmin = 8\nmax = 12\n"),
+        &[
+            "design.variable[0].key",
+            "a design variable would set",
+            &advice,
+        ],
+    );
+    assert_refused(
+        &["optimize"],
+        &format!("[scenarios.vary]\n\"{BALLS}\" = {{ min = 8, max = 12 }}\n"),
+        &[
+            &format!("scenarios.vary.{BALLS}"),
+            "a range would set",
+            &advice,
+        ],
+    );
+    assert_refused(
+        &["uncertainty"],
+        &format!(
+            "[uncertainty.vary]\n\"{BALLS}\" = {{ distribution = \"uniform\", min = 8.0, max = 12.0 }}\n"
+        ),
+        &[BALLS, "a distribution would set", &advice],
+    );
+}

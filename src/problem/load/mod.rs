@@ -203,9 +203,57 @@ impl ProblemDoc {
         Ok(())
     }
 
-    /// Sets a numeric key: the form design variables, sweeps and scenarios use.
+    /// Sets a numeric key: the form design variables, sweeps and scenarios use. A whole
+    /// number is written as one where the key is a count ([`ProblemDoc::is_count`]), so that
+    /// a listed scenario or a sweep can try `catcher_bearing.ball_count` at 8 and 12.
     pub fn set_f64(&mut self, key: &str, value: f64, origin: &str) -> Result<()> {
-        self.set(key, Value::Float(value), origin)
+        let whole = value.fract() == 0.0 && value.abs() < 2f64.powi(53);
+        // A key written as a number with a point takes one; only a key the file leaves to its
+        // default needs the schema asked.
+        let count = whole
+            && match lookup(&self.table, key) {
+                Some(Value::Integer(_)) => true,
+                Some(_) => false,
+                None => self.is_count(key),
+            };
+        let value = if count {
+            Value::Integer(value as i64)
+        } else {
+            Value::Float(value)
+        };
+        self.set(key, value, origin)
+    }
+
+    /// Whether `key` takes whole numbers alone (a count, such as
+    /// `catcher_bearing.ball_count`): the problem's schema refuses a fraction for it.
+    pub fn is_count(&self, key: &str) -> bool {
+        let mut probe = self.clone();
+        if probe.set(key, Value::Float(0.5), "").is_err() {
+            return false;
+        }
+        matches!(
+            probe.resolve(),
+            Err(Error::Invalid { key: named, allowed, .. })
+                if named == key && allowed.starts_with("must be a whole number")
+        )
+    }
+
+    /// Refuses `key`, given by `field` (as `value`), when it is a count ([`ProblemDoc::is_count`]):
+    /// `what` (a range, a design variable, a distribution) would set it between whole numbers.
+    pub fn check_continuous(&self, field: &str, value: &str, key: &str, what: &str) -> Result<()> {
+        if !self.is_count(key) {
+            return Ok(());
+        }
+        Err(Error::invalid(
+            self.origin_of(field),
+            field,
+            value,
+            format!(
+                "a key with a continuous value: `{key}` is a count (whole numbers alone), \
+                 which {what} would set between whole numbers; list the counts to try in \
+                 [scenarios.vary] instead, e.g. \"{key}\" = [8, 12]"
+            ),
+        ))
     }
 
     /// Applies one `--set section.key=value` option; the value is read as a TOML value, or as

@@ -220,6 +220,7 @@ pub(in crate::study) fn axes(
                 ),
             ));
         }
+        doc.check_continuous(&field, &varied.text(), key, "a range")?;
         if !range.min.is_finite() || !range.max.is_finite() || range.min >= range.max {
             // The end that is not a number is the one to name; ends in the wrong order, `min`.
             let end = if range.min.is_finite() && !range.max.is_finite() {

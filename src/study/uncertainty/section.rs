@@ -291,6 +291,9 @@ impl Uncertainty {
                     allowed,
                 ));
             }
+            study
+                .doc
+                .check_continuous(&field, key, key, "a distribution")?;
             // An unknown key or a median the problem refuses, in the problem's own words.
             study.check_key(&field, key, distribution.median())?;
             if let Distribution::Lognormal { median, .. } = distribution {
