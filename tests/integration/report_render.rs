@@ -500,6 +500,16 @@ fn convergence_uses_a_log_axis_for_positive_objectives() {
             "10000",
         ],
     );
+    assert!(!svg.contains("none feasible"), "every stage has a value");
+    // A last stage in which no design was feasible says so across its span: left blank,
+    // it would read as a stage not run.
+    let mut blank = convergence();
+    blank.traces[0].best[119..]
+        .iter_mut()
+        .for_each(|v| *v = f64::NAN);
+    let svg = render_convergence(&blank).unwrap();
+    assert_well_formed(&svg);
+    assert_eq!(svg.matches("none feasible").count(), 1, "one blank stage");
     let mut none = convergence();
     none.traces
         .iter_mut()

@@ -129,8 +129,8 @@ fn report_holds_every_figure_and_the_recommendation_and_reuses_results() {
     // The bundled bearing is rated, so its fatigue life is estimated, against 10 drops.
     let drops = md
         .lines()
-        .find(|l| l.starts_with("| drops survived"))
-        .expect("the drops row");
+        .find(|l| l.starts_with("| drops survived (fatigue, L10)"))
+        .expect("the compliance table's drops row");
     assert!(
         !drops.contains("not estimated") && drops.contains("| &gt; 10 |"),
         "{drops}"

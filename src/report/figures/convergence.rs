@@ -6,8 +6,11 @@ use super::chart::{chart, draw_path, draw_title, Mesh, TITLE_H};
 use super::colour::series_colour;
 use super::draw::{
     broken, draw_legend, legend_height, padded_range, svg, Axis, AxisMap, LegendEntry, Swatch,
+    FONT, LABEL_SIZE,
 };
 use super::time::{LINE_WIDTH, PANEL_H};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Best objective found against the number of evaluations, for one or more optimisers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -38,8 +41,36 @@ pub struct ConvergenceTrace {
     pub stage_starts: Vec<usize>,
 }
 
+/// What a stage with no shown value says across its span.
+const BLANK_TEXT: &str = "none feasible";
+/// The width below which [`BLANK_TEXT`] is written upwards (px).
+const BLANK_TEXT_PX: i32 = 130;
+
+/// The stages of `trace` (first and last evaluation number) in which no value is drawn: none
+/// finite, or (on a logarithmic axis) none positive.
+fn blank_stages(trace: &ConvergenceTrace, log: bool) -> Vec<(usize, usize)> {
+    let n = trace.best.len();
+    let mut starts: Vec<usize> = std::iter::once(1)
+        .chain(trace.stage_starts.iter().copied())
+        .filter(|s| (1..=n).contains(s))
+        .collect();
+    starts.sort_unstable();
+    starts.dedup();
+    let ends = starts.iter().skip(1).map(|s| s - 1).chain([n]);
+    starts
+        .iter()
+        .zip(ends)
+        .map(|(&from, to)| (from, to))
+        .filter(|&(from, to)| {
+            trace.best[from - 1..to]
+                .iter()
+                .all(|v| !v.is_finite() || (log && *v <= 0.0))
+        })
+        .collect()
+}
+
 /// Renders the best objective against evaluation number, one trace per method, with each
-/// method's stage boundaries; the vertical axis is logarithmic when every value is positive.
+/// method's stage boundaries, and "none feasible" across a stage with no value; the vertical axis is logarithmic when every value is positive.
 pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
     let finite = || {
         fig.traces
@@ -135,6 +166,23 @@ pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
                     steps.push((e, p));
                 }
                 draw_path(&mut chart, steps, c, false, 2)?;
+                for (from, to) in blank_stages(t, log) {
+                    // A whole stage without a line would read as a stage not run.
+                    let at = chart.backend_coord(&(0.5 * (from + to) as f64, 0.5 * (ylo + yhi)));
+                    let (left, _) = chart.backend_coord(&(from as f64, ylo));
+                    let (right, _) = chart.backend_coord(&(to as f64, ylo));
+                    let font = (FONT, LABEL_SIZE).into_font().color(&c);
+                    let font = if right - left < BLANK_TEXT_PX {
+                        font.transform(FontTransform::Rotate270)
+                    } else {
+                        font
+                    };
+                    root.draw(&Text::new(
+                        BLANK_TEXT,
+                        at,
+                        font.pos(Pos::new(HPos::Center, VPos::Center)),
+                    ))?;
+                }
                 for s in &t.stage_starts {
                     draw_path(
                         &mut chart,

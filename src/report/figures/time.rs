@@ -57,6 +57,13 @@ pub(in crate::report) struct Levels {
     pub values: Vec<f64>,
 }
 
+/// The width of the last series drawn in a panel (pixels).
+const LINE_PX: u32 = 2;
+/// How much wider a series is drawn than the next one in its panel (pixels).
+const LINE_STEP: u32 = 2;
+/// The width of a panel's first series at most (pixels), however many follow it.
+const WIDEST_LINE: u32 = 8;
+
 const LEVEL_COLOUR: RGBColor = RGBColor(0x60, 0x60, 0x60);
 
 /// Renders one or more panels of quantities against time (ms), sharing the time axis.
@@ -138,14 +145,25 @@ pub(in crate::report) fn render_lines(
                 let x_desc = if last { x_label } else { "" };
                 let mut chart = chart(&area, (&t_axis, &y), (x_desc, &panel.y_label), Mesh::Grid)?;
                 let scale = pixels_per_unit(&chart, (t1 - t0, hi - lo));
-                for s in &panel.series {
+                // Each series is drawn `LINE_STEP` pixels wider than the one after it (up to
+                // `WIDEST_LINE`), so that a curve lying on a later one still shows as its
+                // border: two designs' whirl angles often coincide.
+                let count = panel.series.len();
+                for (i, s) in panel.series.iter().enumerate() {
+                    let width = (LINE_PX + LINE_STEP * (count - 1 - i) as u32).min(WIDEST_LINE);
                     let pts: Vec<(f64, f64)> = s
                         .t_s
                         .iter()
                         .zip(&s.y)
                         .map(|(t, v)| (t * x_factor, *v))
                         .collect();
-                    draw_path(&mut chart, thin(&pts, scale), colour(&s.label), false, 2)?;
+                    draw_path(
+                        &mut chart,
+                        thin(&pts, scale),
+                        colour(&s.label),
+                        false,
+                        width,
+                    )?;
                 }
                 let font = (FONT, LABEL_SIZE).into_font().color(&LEVEL_COLOUR);
                 for (i, v) in levels

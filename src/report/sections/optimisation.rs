@@ -51,7 +51,8 @@ pub(in crate::report) fn optimisation_section(
             format!(
                 "At {penalised} evaluations no design of the round so far was feasible: a \
                  design that breaks a hard constraint scores its objective plus at least {} \
-                 (objective.infeasible_penalty), and those stretches are left blank.",
+                 (objective.infeasible_penalty), and those stretches have no line; a round \
+                 with no feasible design at all says \"none feasible\".",
                 format_number(infeasible_penalty)
             )
         }

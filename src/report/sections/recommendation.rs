@@ -6,6 +6,7 @@ use super::maps::{drop_label, listed_conditions};
 use std::collections::BTreeMap;
 
 use crate::metrics::{Metrics, WhirlClass};
+use crate::objective::constraint_in_words;
 use crate::problem::{label, Until};
 use crate::report::{format_number, DataFile, Section, Table};
 use crate::study::{
@@ -470,13 +471,19 @@ pub(in crate::report) fn recommendation_section(
              judges the whole spin-down).",
             format_number(study.objective.required_margin)
         ),
-        header: vec!["constraint".into(), "margin".into(), "mode".into()],
+        header: vec![
+            "constraint".into(),
+            "key in [objective]".into(),
+            "margin".into(),
+            "mode".into(),
+        ],
         rows: study
             .objective
             .constraint_modes()
             .iter()
             .map(|(name, mode, _)| {
                 vec![
+                    constraint_in_words(name),
                     name.to_string(),
                     optimum
                         .constraints

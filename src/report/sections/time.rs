@@ -24,7 +24,7 @@ pub(in crate::report) fn time_section(study: &Study, shown: &[ShownDesign]) -> R
                 continue;
             };
             let mut panel = TimePanel {
-                // The design's short name (`Fig. 5(b)`); the legend gives it in full.
+                // The design's short name (`paper Fig. 5(b)`); the legend gives it in full.
                 y_label: format!(
                     "F_n (N), {}",
                     design.label.split(':').next().unwrap_or(&design.label)
