@@ -78,7 +78,7 @@ impl DropCache {
                 .get(whole)
                 .or_else(|| bounded.and_then(|k| drops.done.get(k)));
             if let Some(kept) = kept {
-                return Lookup::Kept(kept.clone());
+                return Lookup::Kept(Box::new(kept.clone()));
             }
             let running =
                 drops.running.contains(whole) || bounded.is_some_and(|k| drops.running.contains(k));
@@ -98,7 +98,7 @@ impl DropCache {
 
 /// What [`DropCache::get_or_claim`] found: the drop kept, or the claim to simulate it.
 enum Lookup<'a> {
-    Kept(ScenarioResult),
+    Kept(Box<ScenarioResult>),
     Claimed(Claim<'a>),
 }
 
@@ -383,7 +383,7 @@ impl Study {
             Lookup::Kept(kept) => {
                 return ScenarioResult {
                     scenario: scenario.label.clone(),
-                    ..kept
+                    ..*kept
                 }
             }
             Lookup::Claimed(claim) => claim,
