@@ -420,7 +420,6 @@ impl Study {
             .expect("labels come from the study's scenarios")
     }
 
-    /// Checks that `key` is a numeric problem key and that `value` is valid for it.
     /// Refuses sweep axis `i` over a count ([`ProblemDoc::is_count`]) unless every point of
     /// it is a whole number.
     fn check_count_axis(&self, i: usize, axis: &crate::sweep::Axis) -> Result<()> {
@@ -444,6 +443,7 @@ impl Study {
         ))
     }
 
+    /// Checks that `key` is a numeric problem key and that `value` is valid for it.
     pub(super) fn check_key(&self, field: &str, key: &str, value: f64) -> Result<()> {
         if !is_machine_key(key) {
             return Err(Error::invalid(

@@ -70,7 +70,8 @@ fn blank_stages(trace: &ConvergenceTrace, log: bool) -> Vec<(usize, usize)> {
 }
 
 /// Renders the best objective against evaluation number, one trace per method, with each
-/// method's stage boundaries, and "none feasible" across a stage with no value; the vertical axis is logarithmic when every value is positive.
+/// method's stage boundaries, and "none feasible" across a stage with no value; the vertical
+/// axis is logarithmic when every value is positive.
 pub fn render_convergence(fig: &ConvergenceFigure) -> crate::Result<String> {
     let finite = || {
         fig.traces

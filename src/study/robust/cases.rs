@@ -67,8 +67,8 @@ impl DropCache {
     }
 
     /// The drop kept under `whole` (its problem) or `bounded` (its problem and bound), or,
-    /// when neither is kept nor being simulated, `None` with `claim` marked as being
-    /// simulated: the caller simulates it and [`Claim::finish`]es it. A drop another thread
+    /// when neither is kept nor being simulated, the claim to simulate it, `claim` marked as
+    /// being simulated: the caller simulates it and [`Claim::finish`]es it. A drop another thread
     /// is simulating is waited for, so that no drop is simulated twice.
     fn get_or_claim(&self, whole: &str, bounded: Option<&str>, claim: &str) -> Lookup<'_> {
         let mut drops = self.lock();
