@@ -596,15 +596,21 @@ fn every_drop_of_the_paper_grid_ended_once_lost_keeps_its_verdict() {
     assert_bounded_drops_keep_their_verdicts(&stiffness, &damping);
 }
 
+/// The robust study of [`study`] without tolerances, on 0.01 s drops and with no margin
+/// asked: quick drops for the tests of the drop cache.
+fn quick_study(dir: &Path) -> Study {
+    let body = format!("{}[simulation]\nduration_s = 0.01\n{FEASIBLE}", design(""));
+    study(dir, &body)
+}
+
 /// A design's speed curve passes through the design check's coarse samples: after the design's
 /// robust evaluation only the curve's speeds between them are dropped, the coarse ones read
 /// from the drop cache, and every coarse speed is on the curve to the bit. On 0.01 s drops,
 /// to be quick.
 #[test]
 fn a_speed_curve_reads_the_robust_evaluations_coarse_drops_from_the_cache() {
-    let body = format!("{}[simulation]\nduration_s = 0.01\n{FEASIBLE}", design(""));
     let dir = tempfile::tempdir().unwrap();
-    let study = study(dir.path(), &body);
+    let study = quick_study(dir.path());
     let design = knife_edge();
     study.evaluate(&design);
     let before = study.drops.simulated();
@@ -640,9 +646,8 @@ fn a_speed_curve_reads_the_robust_evaluations_coarse_drops_from_the_cache() {
 #[test]
 fn a_drop_asked_for_by_threads_at_once_is_simulated_once() {
     use rayon::prelude::*;
-    let body = format!("{}[simulation]\nduration_s = 0.01\n{FEASIBLE}", design(""));
     let dir = tempfile::tempdir().unwrap();
-    let study = study(dir.path(), &body);
+    let study = quick_study(dir.path());
     let design = knife_edge();
     let scenario = &study.scenarios[0];
     let pool = rayon::ThreadPoolBuilder::new()
