@@ -256,8 +256,9 @@ pub(super) fn spin_down<const M: usize, const P: usize, R: Spinning<M, P>>(
     *shaft = run.shaft;
     let e = &mut run.energy;
     e.final_j = rotor.mechanical_energy(&run.y);
-    e.balance_error_j =
-        e.initial_j + e.unbalance_work_j + e.ball_set_work_j - e.final_j - e.dissipated_j();
+    e.balance_error_j = e.initial_j + e.unbalance_work_j + e.ball_set_work_j + e.seal_work_j
+        - e.final_j
+        - e.dissipated_j();
     // The windows' own wall times are inside this.
     let elapsed = wall.elapsed().as_secs_f64();
     for (k, m) in metrics.iter_mut().enumerate() {
@@ -513,6 +514,7 @@ fn add(total: &mut Energy, w: &Energy) {
     total.brake_j += w.brake_j;
     total.unbalance_work_j += w.unbalance_work_j;
     total.ball_set_work_j += w.ball_set_work_j;
+    total.seal_work_j += w.seal_work_j;
     total.final_j = w.final_j;
 }
 

@@ -268,6 +268,7 @@ impl DropModel {
                 omega_b,
                 obs.ball_force,
             ),
+            seals: 0.0,
         }
     }
 

@@ -5,8 +5,8 @@
 use serde::{Deserialize, Serialize};
 
 /// The powers (W) at one instant, or their integrals (J) over a step. Dissipations are
-/// positive when they take energy out; `unbalance` and `ball_set` are the power the unbalance
-/// and the ball set put in.
+/// positive when they take energy out; `unbalance`, `ball_set` and `seals` are the power the
+/// unbalance, the ball set and a flexible rotor's seals put in.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Powers {
     /// `F_t` times the full slip velocity: sleeve - race friction.
@@ -26,6 +26,9 @@ pub struct Powers {
     /// Ball-set power the Hertz ball potential does not store: the paper-linearised force's
     /// excess over the Hertz force, and the cage turning the loaded set.
     pub ball_set: f64,
+    /// `f . u'` over a flexible rotor's seals: the work of forces the mechanical energy has
+    /// no potential for (they depend on the spin and are cross-coupled).
+    pub seals: f64,
 }
 
 impl Powers {
@@ -40,6 +43,7 @@ impl Powers {
             brake: a * self.brake + b * other.brake,
             unbalance: a * self.unbalance + b * other.unbalance,
             ball_set: a * self.ball_set + b * other.ball_set,
+            seals: a * self.seals + b * other.seals,
         }
     }
 
@@ -78,8 +82,11 @@ pub struct Energy {
     pub unbalance_work_j: f64,
     /// Work of the ball set the Hertz potential does not store (may be either sign).
     pub ball_set_work_j: f64,
-    /// `initial + unbalance work + ball-set work - final - dissipated`: zero but for the
-    /// integration and quadrature errors.
+    /// Work of a flexible rotor's seals on the shaft (may be either sign; 0 without seals).
+    #[serde(default)]
+    pub seal_work_j: f64,
+    /// `initial + unbalance work + ball-set work + seal work - final - dissipated`: zero but
+    /// for the integration and quadrature errors.
     pub balance_error_j: f64,
 }
 
@@ -148,7 +155,10 @@ impl Ledger {
             brake_j: w.brake,
             unbalance_work_j: w.unbalance,
             ball_set_work_j: w.ball_set,
-            balance_error_j: self.initial + w.unbalance + w.ball_set - final_j - w.dissipated(),
+            seal_work_j: w.seals,
+            balance_error_j: self.initial + w.unbalance + w.ball_set + w.seals
+                - final_j
+                - w.dissipated(),
         }
     }
 }
@@ -171,6 +181,7 @@ mod tests {
                 brake: p,
                 unbalance: p,
                 ball_set: p,
+                seals: 0.0,
             }
         };
         let mut ledger = Ledger::new(100.0, at(0.0));

@@ -16,8 +16,8 @@ mod two_plane;
 mod validate;
 
 pub use flexible::{
-    BeamEffects, Disc, Flexible, FlexiblePlane, FlexibleRotor, NodeAmb, NodeUnbalance,
-    ShaftElement, DEFAULT_DROP_CUTOFF_HZ,
+    BeamEffects, Disc, Flexible, FlexiblePlane, FlexibleRotor, LinearSupport, NodeAmb,
+    NodeUnbalance, ShaftElement, DEFAULT_DROP_CUTOFF_HZ,
 };
 pub use load::{
     compact_number, ignored_by, is_machine_key, ProblemDoc, MACHINE_SECTIONS, STUDY_SECTIONS,

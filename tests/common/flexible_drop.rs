@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 
 use rotordrop::metrics::{Metrics, WhirlClass};
 use rotordrop::model::energy::Energy;
-use rotordrop::model::flexible::{problem_modes, FlexibleDropModel, Mode, Whirl};
+use rotordrop::model::flexible::{
+    damped_modes, problem_modes, rotor_system, FlexibleDropModel, Mode, Whirl,
+};
 use rotordrop::problem::{Problem, ProblemDoc};
 
 /// A file of `tests/data/ross`: ROSS's saved rotors, their modes by ROSS, and problems on them.
@@ -22,7 +24,8 @@ pub fn data(name: &str) -> PathBuf {
 }
 
 /// The modes of problem file `name` (in `tests/data/ross`) at `speed` (rad/s), with `sets`
-/// applied.
+/// applied: its rotor's on its AMBs and seals, `modes`'s first table (not the second, with the
+/// sleeves, which these comparisons do not read).
 pub fn modes_at(name: &str, speed: f64, sets: &[&str]) -> rotordrop::Result<Vec<Mode>> {
     let mut doc = ProblemDoc::load(&data(name))?;
     doc.set_f64(
@@ -33,7 +36,12 @@ pub fn modes_at(name: &str, speed: f64, sets: &[&str]) -> rotordrop::Result<Vec<
     for set in sets {
         doc.set_assignment(set)?;
     }
-    Ok(problem_modes(&doc.resolve()?)?.modes)
+    let problem = doc.resolve()?;
+    let Some(machine) = &problem.flexible else {
+        return Ok(problem_modes(&problem)?.modes);
+    };
+    let spin = problem.spin_speed_rad_per_s();
+    damped_modes(&rotor_system(&machine.rotor, spin), spin)
 }
 
 /// One of ROSS's modes: `|lambda|` and the damped frequency (Hz), and ROSS's whirl label.
@@ -124,6 +132,32 @@ pub const ROSS_ISOTROPIC: RossRotor = RossRotor {
 pub const ROSS_OWN_AMBS: RossRotor = RossRotor {
     problem: "rotor-example-own-ambs.problem.toml",
     ..ROSS_ISOTROPIC
+};
+
+/// ROSS's `compressor_example()` on isotropic damped bearings (1e8 N/m, 1e5 N s/m) with its
+/// twelve seals, their coefficients given at speeds.
+pub const ROSS_SEALS: RossRotor = RossRotor {
+    modes_file: "compressor_seals_modes.json",
+    entry: Some("seals"),
+    problem: "compressor-seals.problem.toml",
+    speeds: &["500.0", "1000.0"],
+};
+
+/// [`ROSS_SEALS`] with each seal's coefficients fixed at their 1000 rad/s values.
+pub const ROSS_SEALS_FIXED: RossRotor = RossRotor {
+    entry: Some("fixed"),
+    problem: "compressor-seals-fixed.problem.toml",
+    speeds: &["1000.0"],
+    ..ROSS_SEALS
+};
+
+/// ROSS's `compressor_example()` on its own bearings, cross-coupled and given at speeds, with
+/// its seals.
+pub const ROSS_COMPRESSOR: RossRotor = RossRotor {
+    entry: Some("own"),
+    problem: "compressor-example.problem.toml",
+    speeds: &["1000.0"],
+    ..ROSS_SEALS
 };
 
 /// rotordrop's modes of a ROSS rotor at one speed beside ROSS's.

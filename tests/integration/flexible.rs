@@ -4,11 +4,16 @@
 
 use std::path::Path;
 
+use nalgebra::Complex;
+
 use crate::common::flexible_drop::{
     cutoff_convergence, data, energy_account, modes_at, ross_comparison, ross_whirl,
-    stiff_shaft_limit, RossRotor, ROSS_ISOTROPIC, ROSS_OWN_AMBS, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
+    stiff_shaft_limit, RossRotor, ROSS_COMPRESSOR, ROSS_ISOTROPIC, ROSS_OWN_AMBS, ROSS_SEALS,
+    ROSS_SEALS_FIXED, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
 };
-use rotordrop::model::flexible::{problem_modes, Mode, Whirl};
+use rotordrop::metrics::WhirlClass;
+use rotordrop::model::flexible::{damped_modes, problem_modes, rotor_system, Mode, Whirl};
+use rotordrop::model::idx;
 use rotordrop::problem::ProblemDoc;
 use rotordrop::Error;
 
@@ -120,26 +125,225 @@ fn invalid(result: rotordrop::Result<Vec<Mode>>) -> (String, String, String, Str
     }
 }
 
+/// The modes of `rotor` against ROSS's, in order, within `tolerance`, whirl for whirl.
+fn like_ross(rotor: &RossRotor, tolerance: f64) {
+    for at in ross_comparison(rotor) {
+        let (speed, ours, ross) = (at.speed, &at.ours, &at.ross);
+        eprintln!(
+            "{speed} rad/s: {} modes to {:.1} Hz, largest error {:.1e}",
+            at.compared(),
+            ross[at.compared() - 1].1,
+            at.error
+        );
+        assert!(at.compared() >= 16, "{speed} rad/s: {}", at.compared());
+        assert!(
+            at.error < tolerance,
+            "{speed} rad/s: {:.2e}\n{ours:#?}\n{ross:?}",
+            at.error
+        );
+        assert_eq!(at.same_whirl(), at.compared(), "{speed} rad/s");
+    }
+}
+
 #[test]
-fn frequency_dependent_cross_coupled_bearings_and_seals_are_refused_naming_file_element_and_key() {
-    let (origin, key, value, allowed) =
-        invalid(modes_at("compressor-example.problem.toml", 0.0, &[]));
-    assert!(origin.ends_with("compressor_example.toml"), "{origin}");
-    assert!(key.starts_with("BearingElement_"), "{key}");
-    assert!(value.contains("entries"), "{value}");
-    assert!(allowed.contains("frequency"), "{allowed}");
-    // With AMBs of its own the problem no longer reads the file's bearings, so their
-    // coefficients pass; its seals, not bearings and not modelled, are still refused.
-    let own = extending(
-        "compressor-example.problem.toml",
-        "[[flexible.amb]]\nnode = 0\nstiffness_xx_n_per_m = 1e7\ndamping_xx_n_s_per_m = 1e3\n",
-    );
-    match own.resolve() {
-        Err(Error::Invalid { origin, key, .. }) => {
-            assert!(origin.ends_with("compressor_example.toml"), "{origin}");
-            assert!(key.starts_with("SealElement_"), "{key}");
+fn seals_fixed_at_one_speed_give_ross_modes() {
+    // The compressor's twelve seals, cross-coupled (k_xy = -k_yx up to 1.2e6 N/m) and one of
+    // them 1.5e8 N/m stiff, with its hubs laid over the shaft as elements sharing a number:
+    // the seventeen lateral modes ROSS gives (to 2330 Hz) agree to the eigensolvers' rounding.
+    like_ross(&ROSS_SEALS_FIXED, 1e-8);
+}
+
+#[test]
+fn seals_given_at_speeds_give_ross_modes_within_its_smoothing() {
+    // ROSS fits each coefficient with FITPACK's smoothing spline (`UnivariateSpline`, residual
+    // budget one unit per point), rotordrop interpolates the values given; at 500 and 1000
+    // rad/s they part by about 1 N/m and 1 N s/m, and the modes by at most 3.7e-5.
+    like_ross(&ROSS_SEALS, 5e-5);
+}
+
+#[test]
+fn ross_bearings_cross_coupled_and_given_at_speeds_give_ross_modes() {
+    // compressor_example() on its own bearings (k_xx 1.1e8 to 2.2e8 N/m over 419-1152 rad/s,
+    // k_xy and k_yx of their own), read as the AMBs, with its seals: at 1000 rad/s, inside
+    // every table.
+    like_ross(&ROSS_COMPRESSOR, 5e-5);
+}
+
+/// The disc, bearing and seal values of `seal_jeffcott.toml`: the disc's mass (kg), the
+/// bearings' stiffness (N/m), the seal's direct stiffness, cross-coupled stiffness (N/m) and
+/// damping (N s/m).
+const JEFFCOTT: (f64, f64, f64, f64, f64) = (20.0, 1e6, 1e7, 2e6, 1e4);
+
+/// The roots of `m s^2 + c s + k - i q = 0` (a rigid rotor's translation `z = X + i Y` on
+/// isotropic supports `k`, `c` with cross-coupling `q = k_xy = -k_yx`), written as the modes
+/// they are: `(damped frequency (Hz), damping ratio)` of the forward whirl (the root turning
+/// from X to Y) and of the backward one.
+fn cross_coupled_roots(m: f64, c: f64, k: f64, q: f64) -> [(f64, f64); 2] {
+    let root = (Complex::new(c * c - 4.0 * m * k, 4.0 * m * q)).sqrt();
+    let [s1, s2] = [(-c + root) / (2.0 * m), (-c - root) / (2.0 * m)];
+    let (forward, backward) = if s1.im > 0.0 {
+        (s1, s2.conj())
+    } else {
+        (s2, s1.conj())
+    };
+    [forward, backward].map(|s| (s.im / std::f64::consts::TAU, -s.re / s.norm()))
+}
+
+#[test]
+fn a_cross_coupled_seal_moves_the_disc_modes_to_the_closed_form() {
+    // The disc's translation on the seal and, through the massless shaft (bending
+    // `L^3 / 48 E I` and Cowper's shear `L / 4 kappa G A` for a load midway), on both
+    // bearings: forward whirl loses damping to the cross-coupling, backward whirl gains it.
+    // Spun the other way, the seal is its mirror image and the same holds against the spin.
+    let (m, k_b, k_s, q, c_s) = JEFFCOTT;
+    let problem = ProblemDoc::load(&data("seal-jeffcott.problem.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let rotor = &problem.flexible.as_ref().unwrap().rotor;
+    let element = &rotor.elements[0];
+    let (e, g) = (element.youngs_modulus_pa, element.shear_modulus_pa);
+    let (length, nu) = (2.0 * element.length_m, e / (2.0 * g) - 1.0);
+    let kappa = 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu);
+    let shaft = 1.0
+        / (length.powi(3) / (48.0 * e * element.second_moment_m4())
+            + length / (4.0 * kappa * g * element.area_m2()));
+    let k = 1.0 / (1.0 / (2.0 * k_b) + 1.0 / shaft) + k_s;
+    let [forward, backward] = cross_coupled_roots(m, c_s, k, q);
+    assert!(forward.1 < backward.1, "{forward:?} {backward:?}");
+    for spin in [300.0, -300.0] {
+        let modes = damped_modes(&rotor_system(rotor, spin), spin).unwrap();
+        for (whirl, (frequency_hz, ratio)) in
+            [(Whirl::Forward, forward), (Whirl::Backward, backward)]
+        {
+            let mode = modes.iter().find(|mode| mode.whirl == whirl).unwrap();
+            assert!(
+                (mode.frequency_hz - frequency_hz).abs() < 1e-8 * frequency_hz,
+                "{spin} rad/s: {mode:?} against {frequency_hz} Hz"
+            );
+            assert!(
+                (mode.damping_ratio - ratio).abs() < 1e-8,
+                "{spin} rad/s: {mode:?} against damping ratio {ratio}"
+            );
         }
-        other => panic!("expected the seals refused, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_rotor_dropped_onto_a_cross_coupled_seal_comes_to_rest_beside_its_fall() {
+    // AMBs cut and the catcher bearings out of reach, the rotor (seal_drop.toml: the disc on
+    // a shaft a thousand times stiffer than steel) settles where the seal alone holds its
+    // weight W, the disc's, the shaft's and the two sleeves' hanging on their buffers:
+    // K (X, Y) = (W, 0), so X = W k / (k^2 + q^2) down and Y = W q / (k^2 + q^2) aside, at
+    // the seal and, but for the shaft's bending under the sleeves (3e-5 of X), at its ends.
+    // The seal's damping takes out what the fall brought, and its work closes the account.
+    let (_, _, k, q, _) = JEFFCOTT;
+    let problem = ProblemDoc::load(&data("seal-drop.problem.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let rotor = &problem.flexible.as_ref().unwrap().rotor;
+    let weight = (rotor.mass_kg() + 2.0 * problem.sleeve.mass_kg) * problem.model.gravity_m_per_s2;
+    let down = weight * k / (k * k + q * q);
+    let aside = weight * q / (k * k + q * q);
+    assert!(down < 0.5 * problem.sleeve.race_clearance_m);
+    let result = rotordrop::measure::simulate(&problem, true).unwrap();
+    assert_eq!(result.metrics.impacts, 0, "{:?}", result.metrics);
+    assert_eq!(result.traces.len(), 2);
+    for trace in &result.traces {
+        let end = trace.last().unwrap().y;
+        let (x, y) = (end[idx::ROTOR], end[idx::ROTOR + 1]);
+        assert!((x - down).abs() < 1e-4 * down, "{x} m against {down} m");
+        assert!((y - aside).abs() < 1e-4 * down, "{y} m against {aside} m");
+    }
+    let energy = result.metrics.energy;
+    assert!(energy.seal_work_j < 0.0, "{energy:?}");
+    assert!(
+        energy.balance_error_j.abs() < 1e-6 * energy.seal_work_j.abs(),
+        "{energy:?}"
+    );
+}
+
+#[test]
+fn the_compressor_s_labyrinth_seals_feed_its_forward_whirl_in_the_drop() {
+    // compressor_example() whole, its fluid-film bearings read as the AMBs, dropped from 1000
+    // rad/s onto catcher bearings beside them: the seals' cross-coupling does work on the
+    // shaft, the drop whirls forward, and the account closes with the seals' work in it.
+    let mut doc = ProblemDoc::load(&data("compressor-example.problem.toml")).unwrap();
+    for set in [
+        "rotor.speed_rpm = 9549.296585513721",
+        "flexible.a.node = 6",
+        "flexible.b.node = 49",
+    ] {
+        doc.set_assignment(set).unwrap();
+    }
+    let problem = doc.resolve().unwrap();
+    let metrics = rotordrop::measure::simulate(&problem, false)
+        .unwrap()
+        .metrics;
+    let energy = metrics.energy;
+    eprintln!("{:?} {energy:?}", metrics.whirl_class);
+    assert!(energy.seal_work_j > 1.0, "{energy:?}");
+    assert_eq!(metrics.whirl_class, WhirlClass::ForwardWhirl);
+    assert!(
+        energy.balance_error_j.abs() < 1e-6 * energy.seal_work_j,
+        "{energy:?}"
+    );
+}
+
+#[test]
+fn bad_seals_and_bearings_are_refused_naming_file_element_and_key() {
+    let source = std::fs::read_to_string(data("compressor_example.toml")).unwrap();
+    let cases = [
+        (
+            "frequency = [ 209.43951023931953, 418.87902047863906,",
+            "frequency = [ 418.87902047863906, 209.43951023931953,",
+            "SealElement_Seal 1.frequency",
+            "increasing",
+        ),
+        (
+            "mxx = [ 0, 0, 0, 0, 0, 0,]",
+            "mxx = [ 1, 0, 0, 0, 0, 0,]",
+            "SealElement_Seal 1.mxx",
+            "added mass",
+        ),
+        (
+            "kxx = [ 145300000.0, 145440000.0,",
+            "kxx = [ 145300000.0,",
+            "SealElement_Seal 1.kxx",
+            "one entry per frequency",
+        ),
+        (
+            "kxx = [ 114058356.52767764,",
+            "kxx = [ -114058356.52767764,",
+            "BearingElement_Bearing 0.kxx",
+            ">= 0",
+        ),
+    ];
+    for (from, to, key, allowed) in cases {
+        assert!(source.contains(from), "{from}");
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("rotor.toml"), source.replacen(from, to, 1)).unwrap();
+        let problem = dir.path().join("problem.toml");
+        let extends = data("compressor-example.problem.toml");
+        let body = format!(
+            "extends = {:?}\n[flexible]\nross_file = \"rotor.toml\"\n",
+            extends
+        );
+        std::fs::write(&problem, body).unwrap();
+        match ProblemDoc::load(&problem).unwrap().resolve() {
+            Err(Error::Invalid {
+                origin,
+                key: named,
+                allowed: said,
+                ..
+            }) => {
+                assert!(origin.ends_with("rotor.toml"), "{origin}");
+                assert_eq!(named, key);
+                assert!(said.contains(allowed), "{said}");
+            }
+            other => panic!("{key}: expected a refusal, got {other:?}"),
+        }
     }
 }
 
@@ -474,13 +678,13 @@ fn ross_elements_the_rotor_does_not_model_are_refused_naming_the_element_and_key
     let (_, key, allowed) = edited_ross_file("odr = 0.05\n", "odr = 0.06\n");
     assert_eq!(key, "ShaftElement_Shaft Element 0.idr");
     assert!(allowed.contains("tapered"), "{allowed}");
-    let (_, key, allowed) = edited_ross_file("kxy = [ 0,]", "kxy = [ 1000.0,]");
-    assert_eq!(key, "BearingElement_Bearing 0.kxy");
-    assert!(allowed.contains("cross-coupled"), "{allowed}");
+    let (_, key, allowed) = edited_ross_file("mxx = [ 0,]", "mxx = [ 2.0,]");
+    assert_eq!(key, "BearingElement_Bearing 0.mxx");
+    assert!(allowed.contains("added mass"), "{allowed}");
     let (_, key, allowed) =
         edited_ross_file("kxx = [ 1000000.0,]", "kxx = [ 1000000.0, 2000000.0,]");
     assert_eq!(key, "BearingElement_Bearing 0.kxx");
-    assert!(allowed.contains("frequency"), "{allowed}");
+    assert!(allowed.contains("one entry per frequency"), "{allowed}");
     let (_, key, _) = edited_ross_file("[\"DiskElement_Disk 0\"]", "[\"PointMass_Disk 0\"]");
     assert_eq!(key, "PointMass_Disk 0");
     let (_, key, allowed) = edited_ross_file(

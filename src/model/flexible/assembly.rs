@@ -43,14 +43,15 @@ fn plane_entries(i: usize, plane: usize) -> [usize; 4] {
 }
 
 impl Assembly {
-    /// Assembles shaft, discs and AMBs (docs/model.md, "Flexible rotor").
+    /// Assembles shaft (its stacked elements too), discs and AMBs (docs/model.md, "Flexible
+    /// rotor"); the seals, which depend on the spin, are `seal::rotor_system`'s.
     pub fn new(rotor: &FlexibleRotor) -> Assembly {
         let n = NODE_DOF * rotor.node_count();
         let mut mass = DMatrix::zeros(n, n);
         let mut damping = DMatrix::zeros(n, n);
         let mut stiffness = DMatrix::zeros(n, n);
         let mut gyroscopic = DMatrix::zeros(n, n);
-        for (i, element) in rotor.elements.iter().enumerate() {
+        for (i, element) in rotor.all_elements() {
             let m = element.plane_matrices();
             let [x, y] = [plane_entries(i, 0), plane_entries(i, 1)];
             for r in 0..4 {

@@ -1,9 +1,10 @@
 //! The drop of a flexible rotor (docs/model.md, "Flexible rotor", "Drop"): the free rotor
 //! (its AMBs cut) reduced by Craig-Bampton onto its catcher-bearing nodes' displacements and
 //! its fixed-interface modes below `flexible.drop_cutoff_hz`, spinning, falling under gravity
-//! and pulled by its unbalances, on the two catcher-bearing planes of the two-plane rotor
-//! ([`Planes`]). The state is the two-plane state, the catcher-bearing nodes standing for the
-//! rigid rotor's axis points, followed by the retained modes' amplitudes and their rates.
+//! and pulled by its unbalances and its seals, on the two catcher-bearing planes of the
+//! two-plane rotor ([`Planes`]). The state is the two-plane state, the catcher-bearing nodes
+//! standing for the rigid rotor's axis points, followed by the retained modes' amplitudes and
+//! their rates.
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector2};
 
@@ -11,6 +12,7 @@ use super::assembly::{Assembly, NODE_DOF};
 use super::levitated::{with_sleeves, LevitatedFlexible, PlaneSleeve};
 use super::reduction::craig_bampton;
 use super::shaft::{ShaftFigures, ShaftGauge};
+use super::support::{supports_of, Support};
 use crate::model::brake::Brake;
 use crate::model::energy::Powers;
 use crate::model::friction::Friction;
@@ -67,9 +69,8 @@ fn parts(plane: &FlexiblePlane) -> PlaneParts<'_> {
 /// The rotor's polar moment of inertia (kg m^2): shaft (`rho J L` per element) and discs.
 pub fn polar_inertia(rotor: &FlexibleRotor) -> f64 {
     let shaft: f64 = rotor
-        .elements
-        .iter()
-        .map(|e| e.density_kg_per_m3 * 2.0 * e.second_moment_m4() * e.length_m)
+        .all_elements()
+        .map(|(_, e)| e.density_kg_per_m3 * 2.0 * e.second_moment_m4() * e.length_m)
         .sum();
     shaft
         + rotor
@@ -101,6 +102,9 @@ pub struct FlexibleDropModel {
     /// i omega')`, and `M^-1` of them.
     unbalance: [Reduced; 2],
     unbalance_acceleration: [Reduced; 2],
+    /// The seals, each with its node's `(X, Y)` rows of the basis and `M^-1` of their
+    /// transpose, the reduced accelerations per unit force there.
+    seals: Vec<ReducedSeal>,
     /// `n x R`: physical entries of the rotor (four per node) from the reduced coordinates.
     basis: DMatrix<f64>,
     /// The free rotor's full mass matrix, for projecting a shape onto the modes.
@@ -109,6 +113,16 @@ pub struct FlexibleDropModel {
     gauge: ShaftGauge,
     i_p: f64,
     brake: Brake,
+}
+
+/// A seal acting on the reduced rotor.
+#[derive(Debug, Clone)]
+struct ReducedSeal {
+    seal: Support,
+    /// The seal node's `X` and `Y` from the reduced coordinates.
+    rows: SMatrix<f64, 2, R>,
+    /// `M^-1 rows^T`.
+    compliance: SMatrix<f64, R, 2>,
 }
 
 /// The reduced coordinates of state `y` and their rates.
@@ -138,6 +152,7 @@ impl FlexibleDropModel {
         let planes = Planes::new(machine.planes().map(parts), options);
         let mut free = machine.rotor.clone();
         free.ambs.clear();
+        free.coupled_ambs.clear();
         let nodes = machine.planes().map(|p| p.node);
         // Without a buffer the sleeves ride on the shaft at their nodes; on a buffer they are
         // the planes' own bodies.
@@ -158,6 +173,9 @@ impl FlexibleDropModel {
             .flat_map(|&n| [NODE_DOF * n, NODE_DOF * n + 1])
             .collect();
         let cutoff = std::f64::consts::TAU * machine.drop_cutoff_hz;
+        // The seals act as forces at the current spin and stay out of the basis: in it they
+        // would hold the interior still against the boundary, and the rigid rotor's motion
+        // on them would no longer be in its span.
         let cb = craig_bampton(&system, &boundary, cutoff)?;
         let retained = cb.retained_modes;
         if retained > MODES_MAX {
@@ -223,6 +241,18 @@ impl FlexibleDropModel {
         }
         let unbalance = unbalance.map(|u| generalised(&u));
         let gauge = ShaftGauge::new(&machine.rotor, nodes).through(&basis);
+        let seals = supports_of(&machine.rotor.seals)
+            .into_iter()
+            .map(|seal| {
+                let x = NODE_DOF * seal.node;
+                let rows = SMatrix::<f64, 2, R>::from_fn(|j, c| basis[(x + j, c)]);
+                ReducedSeal {
+                    compliance: inverse * rows.transpose(),
+                    rows,
+                    seal,
+                }
+            })
+            .collect();
         Ok(FlexibleDropModel {
             planes,
             retained,
@@ -235,6 +265,7 @@ impl FlexibleDropModel {
             weight_acceleration: inverse * weight,
             unbalance,
             unbalance_acceleration: unbalance.map(|u| inverse * u),
+            seals,
             basis,
             gauge,
             full_mass: system.mass,
@@ -279,8 +310,15 @@ impl FlexibleDropModel {
         )
     }
 
+    /// The force (N) of `seal` on the shaft at its node, `-K u - C u'` at the spin of `y`,
+    /// with `r` and `r_d` the reduced coordinates and their rates.
+    fn seal_force(seal: &ReducedSeal, y: &State, r: &Reduced, r_d: &Reduced) -> Vector2<f64> {
+        let (k, c) = seal.seal.at(y[plane_idx::ROTOR_SPIN]);
+        -(k * (seal.rows * r) + c * (seal.rows * r_d))
+    }
+
     /// Every acceleration for friction forces `f_t` (N), `free` the reduced accelerations
-    /// without the planes' forces and the unbalance.
+    /// without the planes' forces and the unbalance (the seals' forces in them).
     fn accelerations(
         &self,
         y: &State,
@@ -314,10 +352,14 @@ impl FlexibleDropModel {
     fn solve(&self, y: &State) -> (State, [PlaneForces; 2], [Friction; 2]) {
         let view = planes_of(y);
         let (r, r_d) = reduced(y);
-        // M r'' + omega G r' + K r = weight + unbalance + the planes' forces (the AMBs cut).
-        let free = self.weight_acceleration
+        // M r'' + omega G r' + K r = weight + unbalance + seals + the planes' forces (the
+        // AMBs cut).
+        let mut free = self.weight_acceleration
             - self.mass_stiffness * r
             - self.mass_gyroscopic * r_d * y[plane_idx::ROTOR_SPIN];
+        for seal in &self.seals {
+            free += seal.compliance * Self::seal_force(seal, y, &r, &r_d);
+        }
         let forces = self.planes.forces(&view);
         let friction = self
             .planes
@@ -353,18 +395,26 @@ impl FlexibleDropModel {
     }
 
     /// Each plane's dissipations and unstored works (W) in `y`, with `dy` and `obs` what
-    /// [`FlexibleDropModel::evaluate`] gives for it; the unbalance's power goes to plane A.
+    /// [`FlexibleDropModel::evaluate`] gives for it; the unbalance's and the seals' powers go
+    /// to plane A.
     pub fn powers(&self, y: &State, dy: &State, obs: &[Observables; 2]) -> [Powers; 2] {
         let (_, r_d) = reduced(y);
         let (re, im) = Self::turning(y, dy[plane_idx::ROTOR_SPIN]);
         let unbalance = (self.unbalance[0] * re + self.unbalance[1] * im).dot(&r_d);
         let omega = y[plane_idx::ROTOR_SPIN];
-        self.planes.powers(
+        let mut powers = self.planes.powers(
             &planes_of(y),
             obs,
             self.brake.torque(omega) * omega,
             unbalance,
-        )
+        );
+        let (r, _) = reduced(y);
+        powers[0].seals = self
+            .seals
+            .iter()
+            .map(|seal| Self::seal_force(seal, y, &r, &r_d).dot(&(seal.rows * r_d)))
+            .sum();
+        powers
     }
 
     /// Total mechanical energy (J): the rotor's kinetic (lateral and spin), strain and

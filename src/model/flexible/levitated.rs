@@ -5,7 +5,8 @@
 
 use nalgebra::{Complex, DMatrix, DVector, Vector2};
 
-use super::assembly::{Assembly, LinearSystem, NODE_DOF};
+use super::assembly::{LinearSystem, NODE_DOF};
+use super::support::rotor_system;
 use crate::problem::{BufferKind, FlexibleRotor, Problem};
 use crate::{Error, Result};
 
@@ -84,15 +85,15 @@ pub fn problem_sleeves(problem: &Problem) -> Result<Vec<PlaneSleeve>> {
 }
 
 impl LevitatedFlexible {
-    /// The levitated machine of `rotor` with `sleeves`, gravity `gravity_m_per_s2` along X,
-    /// spinning at `spin_rad_per_s`.
+    /// The levitated machine of `rotor` (its seals at the spin) with `sleeves`, gravity
+    /// `gravity_m_per_s2` along X, spinning at `spin_rad_per_s`.
     pub fn new(
         rotor: &FlexibleRotor,
         sleeves: &[PlaneSleeve],
         gravity_m_per_s2: f64,
         spin_rad_per_s: f64,
     ) -> LevitatedFlexible {
-        let levitated = Assembly::new(rotor).system;
+        let levitated = rotor_system(rotor, spin_rad_per_s);
         let system = with_sleeves(&levitated, sleeves);
         let mut next_sleeve = levitated.mass.nrows();
         let planes = sleeves
@@ -421,9 +422,12 @@ mod tests {
         ] {
             let rotor = FlexibleRotor {
                 elements: elements(&[length / count as f64; 20], diameter, (E, G, RHO), effects),
+                stacked: Vec::new(),
                 discs: vec![],
                 ambs: vec![amb(0, k, 0.0), amb(count, k, 0.0)],
                 unbalances: vec![],
+                coupled_ambs: Vec::new(),
+                seals: Vec::new(),
             };
             let steady = LevitatedFlexible::new(&rotor, &[], GRAVITY, 1000.0)
                 .steady_state()
@@ -460,6 +464,7 @@ mod tests {
         };
         let rotor = FlexibleRotor {
             elements: elements(&[length / 2.0; 2], diameter, (E, G, RHO * 1e-9), effects),
+            stacked: Vec::new(),
             discs: vec![Disc {
                 node: 1,
                 mass_kg: m,
@@ -472,6 +477,8 @@ mod tests {
                 magnitude_kg_m: u,
                 phase_deg,
             }],
+            coupled_ambs: Vec::new(),
+            seals: Vec::new(),
         };
         let critical = (1.0 / (1.0 / k_shaft + 1.0 / (2.0 * k_b)) / m).sqrt();
         for omega in [0.5 * critical, critical, 2.0 * critical] {
@@ -526,6 +533,7 @@ mod tests {
                 (E * 1e6, G * 1e6, RHO * 1e-12),
                 BeamEffects::default(),
             ),
+            stacked: Vec::new(),
             discs: vec![Disc {
                 node: 2,
                 mass_kg: rotor.mass_kg,
@@ -546,6 +554,8 @@ mod tests {
                 magnitude_kg_m: rotor.mass_kg * rotor.eccentricity_m,
                 phase_deg: rotor.eccentricity_phase_deg,
             }],
+            coupled_ambs: Vec::new(),
+            seals: Vec::new(),
         };
         let sleeves = [(0, 0), (4, 1)].map(|(node, k)| PlaneSleeve {
             node,

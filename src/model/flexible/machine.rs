@@ -4,9 +4,10 @@
 
 use serde::Serialize;
 
-use super::assembly::{Assembly, LinearSystem};
+use super::assembly::LinearSystem;
 use super::levitated::{problem_sleeves, with_sleeves};
 use super::modes::{lateral_deflection, shaped_modes, Mode};
+use super::support::rotor_system;
 use crate::problem::Problem;
 use crate::{Error, Result};
 
@@ -37,7 +38,7 @@ pub fn problem_modes(problem: &Problem) -> Result<ProblemModes> {
         ));
     };
     let spin = problem.spin_speed_rad_per_s();
-    let levitated = Assembly::new(&machine.rotor).system;
+    let levitated = rotor_system(&machine.rotor, spin);
     let system = with_sleeves(&levitated, &problem_sleeves(problem)?);
     let nodes = machine.rotor.node_count();
     let shaped = |system: &LinearSystem| -> Result<Vec<Mode>> {

@@ -147,6 +147,7 @@ mod tests {
         };
         FlexibleRotor {
             elements: vec![element; NODES - 1],
+            stacked: Vec::new(),
             discs: vec![disc(8), disc(16)],
             ambs: if on_ambs {
                 vec![amb(0), amb(24)]
@@ -154,6 +155,8 @@ mod tests {
                 vec![]
             },
             unbalances: vec![],
+            coupled_ambs: Vec::new(),
+            seals: Vec::new(),
         }
     }
 

@@ -205,6 +205,7 @@ fn a_disc_on_a_massless_shaft_splits_into_the_gyroscopic_closed_form() {
     };
     let rotor = FlexibleRotor {
         elements,
+        stacked: Vec::new(),
         discs: vec![Disc {
             node: 1,
             mass_kg: mass,
@@ -213,6 +214,8 @@ fn a_disc_on_a_massless_shaft_splits_into_the_gyroscopic_closed_form() {
         }],
         ambs: vec![amb(0), amb(2)],
         unbalances: vec![],
+        coupled_ambs: Vec::new(),
+        seals: Vec::new(),
     };
     let system = Assembly::new(&rotor).system;
     // The disc midway: translation on the shaft's 48 E I / L^3 in series with both supports,
@@ -268,6 +271,7 @@ fn sagging_simply_supported_shaft_matches_beam_deflection_and_bending_stress() {
     };
     let rotor = FlexibleRotor {
         elements: elements.clone(),
+        stacked: Vec::new(),
         discs: vec![Disc {
             node: middle,
             mass_kg: 0.0,
@@ -276,6 +280,8 @@ fn sagging_simply_supported_shaft_matches_beam_deflection_and_bending_stress() {
         }],
         ambs: vec![stiff(0), stiff(count)],
         unbalances: Vec::new(),
+        coupled_ambs: Vec::new(),
+        seals: Vec::new(),
     };
     let system = Assembly::new(&rotor).system;
     let g = 9.81;

@@ -436,6 +436,7 @@ impl Planes {
                     omega_b,
                     o.ball_force,
                 ),
+                seals: 0.0,
             }
         })
     }

@@ -11,7 +11,9 @@ mod rotor;
 use serde::{Deserialize, Serialize};
 use toml::{Table, Value};
 
-pub use rotor::{BeamEffects, Disc, FlexibleRotor, NodeAmb, NodeUnbalance, ShaftElement};
+pub use rotor::{
+    BeamEffects, Disc, FlexibleRotor, LinearSupport, NodeAmb, NodeUnbalance, ShaftElement,
+};
 
 use super::schema::{Buffer, CatcherBearing, Contact, RotorKind, Sleeve};
 use super::{compact_number, Problem, ProblemDoc};
@@ -36,6 +38,9 @@ pub(super) enum Physical {
     Modulus,
     /// A material's density (kg/m^3).
     Density,
+    /// The modulus of a shaft element laid over another (Pa): down to a mass without
+    /// stiffness.
+    LayerModulus,
     /// A disc's mass (kg).
     Mass,
     /// A disc's diametral or polar moment of inertia (kg m^2).
@@ -58,6 +63,7 @@ impl Physical {
             Physical::Bore => (0.0, 10.0, true, "m"),
             // Up to a million times steel's: a shaft that stiff stands for a rigid one.
             Physical::Modulus => (1e5, 1e18, true, "Pa"),
+            Physical::LayerModulus => (0.0, 1e18, false, "Pa"),
             // Down to a trillionth of steel's: a shaft that light stands for a massless one
             // between discs.
             Physical::Density => (1e-9, 1e5, true, "kg/m^3"),
@@ -537,9 +543,12 @@ impl ProblemDoc {
         }
         Ok(FlexibleRotor {
             elements,
+            stacked: Vec::new(),
             discs: section.disc.clone(),
             ambs: self.ambs(section)?,
             unbalances: self.unbalances(section)?,
+            coupled_ambs: Vec::new(),
+            seals: Vec::new(),
         })
     }
 
@@ -597,7 +606,12 @@ impl ProblemDoc {
                 format!("{SECTION}.amb"),
             ),
         };
-        let nodes: Vec<usize> = rotor.ambs.iter().map(|a| a.node).collect();
+        let nodes: Vec<usize> = rotor
+            .ambs
+            .iter()
+            .map(|a| a.node)
+            .chain(rotor.coupled_ambs.iter().map(|a| a.node))
+            .collect();
         if let Some(node) = nodes
             .iter()
             .find(|n| nodes.iter().filter(|m| m == n).count() > 1)
@@ -610,9 +624,17 @@ impl ProblemDoc {
             ));
         }
         let stiffness_xx: fn(&NodeAmb) -> f64 = |a| a.stiffness_xx_n_per_m;
-        let axes = [("X", stiffness_xx), ("Y", |a| a.stiffness_yy_n_per_m)];
-        for (axis, stiffness) in axes {
-            let stiff = rotor.ambs.iter().filter(|a| stiffness(a) > 0.0).count();
+        let axes = [
+            ("X", stiffness_xx, 0),
+            ("Y", |a: &NodeAmb| a.stiffness_yy_n_per_m, 3),
+        ];
+        for (axis, stiffness, entry) in axes {
+            // One given at spin speeds must be stiff at every one.
+            let coupled = rotor
+                .coupled_ambs
+                .iter()
+                .filter(|a| a.stiffness_n_per_m[entry].iter().all(|k| *k > 0.0));
+            let stiff = rotor.ambs.iter().filter(|a| stiffness(a) > 0.0).count() + coupled.count();
             if stiff < 2 {
                 return Err(Error::invalid(
                     origin,

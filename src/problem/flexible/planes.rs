@@ -8,7 +8,7 @@ use crate::problem::Problem;
 impl FlexibleRotor {
     /// The rotor's mass (kg): shaft and discs.
     pub fn mass_kg(&self) -> f64 {
-        self.elements.iter().map(|e| e.mass_kg()).sum::<f64>()
+        self.all_elements().map(|(_, e)| e.mass_kg()).sum::<f64>()
             + self.discs.iter().map(|d| d.mass_kg).sum::<f64>()
     }
 
@@ -16,9 +16,7 @@ impl FlexibleRotor {
     pub fn mass_centre_m(&self) -> f64 {
         let z = self.node_positions_m();
         let shaft: f64 = self
-            .elements
-            .iter()
-            .enumerate()
+            .all_elements()
             .map(|(i, e)| e.mass_kg() * 0.5 * (z[i] + z[i + 1]))
             .sum();
         let discs: f64 = self.discs.iter().map(|d| d.mass_kg * z[d.node]).sum();

@@ -1,21 +1,23 @@
-//! A rotor saved by ROSS (`ross.Rotor.save`, ROSS's own TOML): its shaft elements, discs and
-//! bearing elements, the bearings read as AMBs. What the flexible rotor does not model is
-//! refused with the file, the element and the key: tapered, axially loaded or internally
-//! damped elements, cross-coupled, massive or frequency-dependent bearings, and any other
-//! element kind (seals, point masses, ...).
+//! A rotor saved by ROSS (`ross.Rotor.save`, ROSS's own TOML): its shaft elements (those
+//! sharing a number laid over one another), discs, bearing elements and seals, the bearings
+//! read as AMBs. What the flexible rotor does not model is refused with the file, the element
+//! and the key: tapered, axially loaded or internally damped elements, bearings and seals
+//! with added mass or on a support structure, and any other element kind (point masses, ...).
 
 use std::path::Path;
 
 use toml::{Table, Value};
 
-use super::rotor::{BeamEffects, Disc, FlexibleRotor, NodeAmb, ShaftElement};
+use super::rotor::{
+    BeamEffects, Disc, FlexibleRotor, LinearSupport, NodeAmb, ShaftElement, StackedElement,
+};
 use super::Physical;
 use crate::problem::compact_number;
 use crate::{Error, Result};
 
 /// ROSS's bearing classes (`ross.bearing_seal_element`, `ross.bearings`), saved as
 /// `{class}_{tag}`: every one is left out when the problem lists AMBs of its own. Seals are
-/// not bearings, and stay refused.
+/// not bearings: they stay, and act in the drop too.
 const BEARING_CLASSES: [&str; 9] = [
     "BearingElement",
     "BearingElement6DoF",
@@ -28,6 +30,24 @@ const BEARING_CLASSES: [&str; 9] = [
     "TiltingPad",
 ];
 
+/// `support` as an AMB without cross-coupling, if its coefficients are constant and
+/// uncoupled: what the flexible rotor's own `[[flexible.amb]]` is.
+fn constant_uncoupled(support: &LinearSupport) -> Option<NodeAmb> {
+    let [kxx, kxy, kyx, kyy] = &support.stiffness_n_per_m;
+    let [cxx, cxy, cyx, cyy] = &support.damping_n_s_per_m;
+    let coupled = [kxy, kyx, cxy, cyx].iter().any(|c| c[0] != 0.0);
+    if support.frequency_rad_per_s.len() > 1 || coupled {
+        return None;
+    }
+    Some(NodeAmb {
+        node: support.node,
+        stiffness_xx_n_per_m: kxx[0],
+        stiffness_yy_n_per_m: kyy[0],
+        damping_xx_n_s_per_m: cxx[0],
+        damping_yy_n_s_per_m: cyy[0],
+    })
+}
+
 /// The range of ROSS's key `key` of a shaft, disc, material or bearing element, where the
 /// flexible rotor reads it as a physical quantity.
 fn physical(key: &str) -> Option<Physical> {
@@ -35,7 +55,7 @@ fn physical(key: &str) -> Option<Physical> {
         "L" => Physical::Length,
         "odl" | "odr" => Physical::Diameter,
         "idl" | "idr" => Physical::Bore,
-        "E" | "G_s" => Physical::Modulus,
+        "E" | "G_s" => Physical::LayerModulus,
         "rho" => Physical::Density,
         "m" => Physical::Mass,
         "Id" | "Ip" => Physical::Inertia,
@@ -44,9 +64,6 @@ fn physical(key: &str) -> Option<Physical> {
         _ => return None,
     })
 }
-
-/// The coefficients of a bearing element that must be zero: cross-coupling and added mass.
-const ZERO_COEFFICIENTS: [&str; 8] = ["kxy", "kyx", "cxy", "cyx", "mxx", "myy", "mxy", "myx"];
 
 /// The rotor in ROSS file `path`, whose text is `text`, without unbalances; with
 /// `replaced_bearings`, without its bearing elements of any kind (the problem file lists the
@@ -58,14 +75,17 @@ pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<F
         message: format!("not a ROSS rotor file (`Rotor.save`, TOML): {e}"),
     })?;
     let file = File { origin: &origin };
-    let mut shafts: Vec<(usize, ShaftElement)> = Vec::new();
+    let mut shafts: Vec<(usize, &str, ShaftElement)> = Vec::new();
     let mut discs = Vec::new();
     let mut ambs = Vec::new();
+    let mut coupled_ambs = Vec::new();
+    let mut seals = Vec::new();
     for (name, value) in &table {
         match (name.split_once('_'), value) {
             (_, _) if name == "ross_version" || name == "parameters" => {}
             (Some(("ShaftElement", _)), Value::Table(element)) => {
-                shafts.push(file.shaft(name, element)?);
+                let (n, shaft) = file.shaft(name, element)?;
+                shafts.push((n, name, shaft));
             }
             (Some(("DiskElement", _)), Value::Table(element)) => discs.push(Disc {
                 node: file.node(name, element, "n")?,
@@ -73,32 +93,28 @@ pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<F
                 diametral_inertia_kg_m2: file.number(name, element, "Id")?,
                 polar_inertia_kg_m2: file.number(name, element, "Ip")?,
             }),
+            (Some(("SealElement", _)), Value::Table(element)) => {
+                seals.push(file.support(name, element, "seal")?);
+            }
             (Some((class, _)), Value::Table(_))
                 if replaced_bearings && BEARING_CLASSES.contains(&class) => {}
             (Some(("BearingElement", _)), Value::Table(element)) => {
-                ambs.push(file.bearing(name, element)?);
+                let support = file.support(name, element, "bearing")?;
+                match constant_uncoupled(&support) {
+                    Some(amb) => ambs.push(amb),
+                    None => coupled_ambs.push(support),
+                }
             }
             _ => {
                 return Err(Error::invalid(
                     origin,
                     name,
                     "(an element)",
-                    "ShaftElement, DiskElement and BearingElement tables only (with AMBs of \
-                     the problem's own, any of ROSS's bearing classes): the flexible rotor has \
-                     no model of this element",
+                    "ShaftElement, DiskElement, BearingElement and SealElement tables only \
+                     (with AMBs of the problem's own, any of ROSS's bearing classes): the \
+                     flexible rotor has no model of this element",
                 ))
             }
-        }
-    }
-    shafts.sort_by_key(|(n, _)| *n);
-    for (i, (n, _)) in shafts.iter().enumerate() {
-        if *n != i {
-            return Err(Error::invalid(
-                origin,
-                "ShaftElement.n",
-                n,
-                format!("shaft elements numbered 0, 1, 2, ... one after the other (element {i} is missing or repeated)"),
-            ));
         }
     }
     if shafts.is_empty() {
@@ -109,11 +125,15 @@ pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<F
             "at least one shaft element",
         ));
     }
+    let (elements, stacked) = file.stack(shafts)?;
     let rotor = FlexibleRotor {
-        elements: shafts.into_iter().map(|(_, e)| e).collect(),
+        elements,
+        stacked,
         discs,
         ambs,
         unbalances: Vec::new(),
+        coupled_ambs,
+        seals,
     };
     let last = rotor.node_count() - 1;
     for node in rotor
@@ -121,13 +141,15 @@ pub(super) fn read(path: &Path, text: &str, replaced_bearings: bool) -> Result<F
         .iter()
         .map(|d| d.node)
         .chain(rotor.ambs.iter().map(|a| a.node))
+        .chain(rotor.coupled_ambs.iter().map(|a| a.node))
+        .chain(rotor.seals.iter().map(|s| s.node))
     {
         if node > last {
             return Err(Error::invalid(
                 origin,
                 "n",
                 node,
-                format!("a disc's or bearing's node on the shaft, 0 to {last}"),
+                format!("a disc's, bearing's or seal's node on the shaft, 0 to {last}"),
             ));
         }
     }
@@ -192,6 +214,83 @@ impl File<'_> {
             Some(Value::Integer(0)) => Ok(()),
             Some(other) => Err(self.error(element, key, other, why)),
         }
+    }
+
+    /// The shaft elements `(n, name, element)` at their positions: at each number the
+    /// stiffest in bending carries the stress, the others lie over it. Numbers run 0, 1, 2,
+    /// ... without a gap; elements that share one share its length.
+    fn stack(
+        &self,
+        mut shafts: Vec<(usize, &str, ShaftElement)>,
+    ) -> Result<(Vec<ShaftElement>, Vec<StackedElement>)> {
+        shafts.sort_by_key(|(n, _, _)| *n);
+        let mut elements: Vec<(&str, ShaftElement)> = Vec::new();
+        let mut stacked = Vec::new();
+        for (n, name, shaft) in shafts {
+            let bending = |e: &ShaftElement| e.youngs_modulus_pa * e.second_moment_m4();
+            let count = elements.len();
+            match elements.get_mut(n) {
+                Some((first_name, first)) => {
+                    if shaft.length_m != first.length_m {
+                        return Err(self.error(
+                            name,
+                            "L",
+                            shaft.length_m,
+                            &format!(
+                                "{} (m), the length of `{first_name}`: elements that share \
+                                 number {n} lie over one another",
+                                first.length_m
+                            ),
+                        ));
+                    }
+                    let element = if bending(&shaft) > bending(first) {
+                        *first_name = name;
+                        std::mem::replace(first, shaft)
+                    } else {
+                        shaft
+                    };
+                    stacked.push(StackedElement {
+                        position: n,
+                        element,
+                    });
+                }
+                None if n == count => elements.push((name, shaft)),
+                None => {
+                    return Err(self.error(
+                        name,
+                        "n",
+                        n,
+                        &format!(
+                            "shaft elements numbered 0, 1, 2, ... without a gap (no element \
+                             has number {count})"
+                        ),
+                    ))
+                }
+            }
+        }
+        // An element laid over another may be a mass without stiffness (ROSS models a hub so,
+        // at a modulus of 1 psi); the one carrying the stress must be a shaft.
+        for (name, element) in &elements {
+            let material = format!("{name}.material");
+            for (key, value) in [
+                ("E", element.youngs_modulus_pa),
+                ("G_s", element.shear_modulus_pa),
+            ] {
+                if !Physical::Modulus.holds(value) {
+                    return Err(self.error(
+                        &material,
+                        key,
+                        compact_number(value),
+                        &format!(
+                            "{}; only an element laid over a stiffer one at the same number may \
+                             be softer",
+                            Physical::Modulus.allowed()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok((elements.into_iter().map(|(_, e)| e).collect(), stacked))
     }
 
     fn shaft(&self, element: &str, table: &Table) -> Result<(usize, ShaftElement)> {
@@ -267,44 +366,68 @@ impl File<'_> {
         ))
     }
 
-    /// A coefficient of a bearing element: the only entry of its array (a scalar is taken as
-    /// it is); more entries are a frequency-dependent bearing.
-    fn coefficient(&self, element: &str, table: &Table, key: &str) -> Result<f64> {
-        match table.get(key) {
-            None => Ok(0.0),
-            Some(Value::Array(entries)) if entries.len() == 1 => {
-                let mut one = Table::new();
-                one.insert(key.to_string(), entries[0].clone());
-                self.number(element, &one, key)
-            }
-            Some(Value::Array(entries)) => Err(self.error(
+    /// A bearing or seal (`kind`): its coefficients at each of its frequencies (ROSS's spin
+    /// speeds, rad/s), a scalar standing for the same value at every one.
+    fn support(&self, element: &str, table: &Table, kind: &str) -> Result<LinearSupport> {
+        let frequency = match table.get("frequency") {
+            None => vec![0.0],
+            Some(Value::Array(entries)) => entries
+                .iter()
+                .map(|entry| self.entry(element, "frequency", entry))
+                .collect::<Result<Vec<f64>>>()?,
+            Some(scalar) => vec![self.entry(element, "frequency", scalar)?],
+        };
+        let increasing = frequency.windows(2).all(|w| w[0] < w[1]);
+        if frequency.is_empty() || !increasing || frequency.iter().any(|f| *f < 0.0) {
+            return Err(self.error(
                 element,
-                key,
-                format!("{} entries", entries.len()),
-                "one entry: coefficients that depend on frequency are not modelled",
-            )),
-            Some(_) => self.number(element, table, key),
+                "frequency",
+                format!("{frequency:?}"),
+                "spin speeds (rad/s) >= 0, strictly increasing, at least one",
+            ));
         }
-    }
-
-    fn bearing(&self, element: &str, table: &Table) -> Result<NodeAmb> {
-        for key in ZERO_COEFFICIENTS {
-            if self.coefficient(element, table, key)? != 0.0 {
+        let count = frequency.len();
+        let values = |key: &str, bound: f64, unit: &str| -> Result<Vec<f64>> {
+            let values = match table.get(key) {
+                None => vec![0.0; count],
+                Some(Value::Array(entries)) if entries.len() == count => entries
+                    .iter()
+                    .map(|entry| self.entry(element, key, entry))
+                    .collect::<Result<Vec<f64>>>()?,
+                Some(Value::Array(entries)) if entries.len() == 1 => {
+                    vec![self.entry(element, key, &entries[0])?; count]
+                }
+                Some(Value::Array(entries)) => {
+                    return Err(self.error(
+                        element,
+                        key,
+                        format!("{} entries", entries.len()),
+                        &format!("one entry per frequency ({count}), or one for all"),
+                    ))
+                }
+                Some(scalar) => vec![self.entry(element, key, scalar)?; count],
+            };
+            match values.iter().find(|v| v.abs() > bound) {
+                Some(v) => Err(self.error(
+                    element,
+                    key,
+                    compact_number(*v),
+                    &format!(
+                        "a finite number in [-{0}, {0}] ({unit})",
+                        compact_number(bound)
+                    ),
+                )),
+                None => Ok(values),
+            }
+        };
+        for key in ["mxx", "mxy", "myx", "myy"] {
+            let masses = values(key, f64::INFINITY, "kg")?;
+            if masses.iter().any(|m| *m != 0.0) {
                 return Err(self.error(
                     element,
                     key,
-                    self.coefficient(element, table, key)?,
-                    "0: cross-coupled and added-mass bearing coefficients are not modelled",
-                ));
-            }
-        }
-        if let Some(frequency) = table.get("frequency") {
-            if matches!(frequency, Value::Array(a) if a.len() > 1) {
-                return Err(self.error(
-                    element,
-                    "frequency",
-                    frequency,
-                    "one frequency: coefficients that depend on frequency are not modelled",
+                    format!("{masses:?}"),
+                    &format!("0: a {kind}'s added mass is not modelled"),
                 ));
             }
         }
@@ -313,15 +436,42 @@ impl File<'_> {
                 element,
                 "n_link",
                 link,
-                "absent: bearings on a support structure are not modelled",
+                &format!("absent: {kind}s on a support structure are not modelled"),
             ));
         }
-        Ok(NodeAmb {
+        let [k_bound, c_bound] = [Physical::Stiffness, Physical::Damping].map(|p| p.bounds().1);
+        let [kxx, kxy, kyx, kyy] =
+            ["kxx", "kxy", "kyx", "kyy"].map(|key| values(key, k_bound, "N/m"));
+        let [cxx, cxy, cyx, cyy] =
+            ["cxx", "cxy", "cyx", "cyy"].map(|key| values(key, c_bound, "N s/m"));
+        let [kxx, kyy, cxx, cyy] =
+            [(kxx, "kxx"), (kyy, "kyy"), (cxx, "cxx"), (cyy, "cyy")].map(|(direct, key)| {
+                let direct = direct?;
+                match direct.iter().find(|v| **v < 0.0 && kind == "bearing") {
+                    Some(v) => Err(self.error(
+                        element,
+                        key,
+                        compact_number(*v),
+                        "a value >= 0: a bearing read as an AMB pushes the shaft back and \
+                         damps it in each direction",
+                    )),
+                    None => Ok(direct),
+                }
+            });
+        Ok(LinearSupport {
             node: self.node(element, table, "n")?,
-            stiffness_xx_n_per_m: self.coefficient(element, table, "kxx")?,
-            stiffness_yy_n_per_m: self.coefficient(element, table, "kyy")?,
-            damping_xx_n_s_per_m: self.coefficient(element, table, "cxx")?,
-            damping_yy_n_s_per_m: self.coefficient(element, table, "cyy")?,
+            frequency_rad_per_s: frequency,
+            stiffness_n_per_m: [kxx?, kxy?, kyx?, kyy?],
+            damping_n_s_per_m: [cxx?, cxy?, cyx?, cyy?],
         })
+    }
+
+    /// One entry of a coefficient or frequency array: a finite number.
+    fn entry(&self, element: &str, key: &str, entry: &Value) -> Result<f64> {
+        match entry {
+            Value::Float(x) if x.is_finite() => Ok(*x),
+            Value::Integer(i) => Ok(*i as f64),
+            other => Err(self.error(element, key, other, "finite numbers")),
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! The resolved flexible rotor (docs/model.md, "Flexible rotor"): shaft elements between
-//! consecutive nodes, rigid discs, AMBs and unbalances at nodes. Nodes are numbered from 0 at
-//! the left end of the first element; element `i` joins nodes `i` and `i + 1`.
+//! consecutive nodes, rigid discs, AMBs, seals and unbalances at nodes. Nodes are numbered
+//! from 0 at the left end of the first element; element `i` joins nodes `i` and `i + 1`.
 
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +47,17 @@ pub struct ShaftElement {
     pub effects: BeamEffects,
 }
 
+/// A shaft element laid over another, sharing its two nodes: ROSS's elements that share a
+/// number, such as an impeller's hub over the shaft. Its matrices add to the other's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StackedElement {
+    /// The element it lies over: it joins nodes `position` and `position + 1`.
+    pub position: usize,
+    /// The element itself, of the same length.
+    pub element: ShaftElement,
+}
+
 /// A rigid disc fixed to the shaft at a node.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -78,6 +89,22 @@ pub struct NodeAmb {
     pub damping_yy_n_s_per_m: f64,
 }
 
+/// A bearing or seal at a node as ROSS gives it: stiffness and damping, cross-coupled, at spin
+/// speeds (docs/model.md, "Seals and speed-dependent bearings").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearSupport {
+    /// The node it acts at.
+    pub node: usize,
+    /// The spin speeds (rad/s) its coefficients are given at, increasing; one for constant ones.
+    pub frequency_rad_per_s: Vec<f64>,
+    /// `k_xx`, `k_xy`, `k_yx`, `k_yy` (N/m) at each speed: the force on the shaft is
+    /// `-K (X, Y) - C (X', Y')`.
+    pub stiffness_n_per_m: [Vec<f64>; 4],
+    /// `c_xx`, `c_xy`, `c_yx`, `c_yy` (N s/m) at each speed.
+    pub damping_n_s_per_m: [Vec<f64>; 4],
+}
+
 /// A point unbalance at a node.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -94,20 +121,51 @@ pub struct NodeUnbalance {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlexibleRotor {
-    /// The shaft elements, left to right.
+    /// The shaft elements, left to right: at each position the one that carries the bending
+    /// stress.
     pub elements: Vec<ShaftElement>,
+    /// Shaft elements laid over those; none is written as none, so a rotor without them keeps
+    /// its study hash.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stacked: Vec<StackedElement>,
     /// The discs.
     pub discs: Vec<Disc>,
     /// The AMBs.
     pub ambs: Vec<NodeAmb>,
     /// The unbalances.
     pub unbalances: Vec<NodeUnbalance>,
+    /// ROSS's bearings whose coefficients are cross-coupled or given at several speeds, read
+    /// as AMBs: they hold the rotor until the drop, at its spin. None is written as none, so
+    /// a rotor without them keeps its study hash; so are `seals`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub coupled_ambs: Vec<LinearSupport>,
+    /// The seals: they act before and during the drop, at the spin of the moment.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seals: Vec<LinearSupport>,
+}
+
+impl LinearSupport {
+    /// Whether it acts alike in every direction at every speed: equal direct terms and
+    /// cross-coupled ones of opposite signs, so that it drives no backward whirl.
+    pub fn is_isotropic(&self) -> bool {
+        [&self.stiffness_n_per_m, &self.damping_n_s_per_m]
+            .iter()
+            .all(|[xx, xy, yx, yy]| xx == yy && xy.iter().zip(yx).all(|(p, q)| *p == -q))
+    }
 }
 
 impl FlexibleRotor {
     /// Number of nodes: one more than the elements.
     pub fn node_count(&self) -> usize {
         self.elements.len() + 1
+    }
+
+    /// Every shaft element with the position it joins, those laid over others included.
+    pub fn all_elements(&self) -> impl Iterator<Item = (usize, &ShaftElement)> {
+        self.elements
+            .iter()
+            .enumerate()
+            .chain(self.stacked.iter().map(|s| (s.position, &s.element)))
     }
 
     /// Axial position of each node from the left end (m).

@@ -211,6 +211,7 @@ pub fn render_mode_shapes(c: &Campbell) -> crate::Result<String> {
         StationKind::CatcherBearing => (RGBColor(0x20, 0x20, 0x20), "catcher bearing", 2),
         StationKind::Amb => (RGBColor(0x9a, 0x5a, 0x00), "AMB", 1),
         StationKind::Disc => (RGBColor(0x2a, 0x8a, 0x4a), "disc", 1),
+        StationKind::Seal => (RGBColor(0x6a, 0x4a, 0xa0), "seal", 1),
     };
     let mut legend: Vec<LegendEntry> = c
         .shapes
@@ -230,6 +231,7 @@ pub fn render_mode_shapes(c: &Campbell) -> crate::Result<String> {
         StationKind::CatcherBearing,
         StationKind::Amb,
         StationKind::Disc,
+        StationKind::Seal,
     ] {
         if c.stations.iter().any(|s| s.kind == kind) {
             let (colour, label, _) = station(kind);

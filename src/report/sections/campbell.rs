@@ -145,10 +145,11 @@ pub(in crate::report) fn campbell_section(c: &Campbell) -> crate::Result<Section
         figures: vec![
             Figure {
                 id: "campbell".into(),
-                caption: "Campbell diagram of the rotor on its AMBs: each mode's damped natural \
-                          frequency against spin speed, forward whirl solid and backward dashed, \
-                          the spin frequency (1x), the running speed and the speeds dropped \
-                          from; a star marks each critical speed."
+                caption: "Campbell diagram of the rotor on its AMBs (and seals, where it has \
+                          them): each mode's damped natural frequency against spin speed, \
+                          forward whirl solid and backward dashed, the spin frequency (1x), the \
+                          running speed and the speeds dropped from; a star marks each critical \
+                          speed."
                     .into(),
                 svg: render_campbell(c)?,
             },
@@ -157,7 +158,8 @@ pub(in crate::report) fn campbell_section(c: &Campbell) -> crate::Result<Section
                 caption: format!(
                     "The lowest {} modes of the rotor on its AMBs at the running speed: lateral \
                      deflection at each node in the plane that moves most, at its largest \
-                     excursion, scaled to 1; the catcher bearings, AMBs and discs marked.",
+                     excursion, scaled to 1; the catcher bearings, AMBs, discs and seals \
+                     marked.",
                     c.shapes.len()
                 ),
                 svg: render_mode_shapes(c)?,

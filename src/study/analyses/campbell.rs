@@ -4,11 +4,15 @@
 //! running-speed line crosses a mode of a whirl the unbalance drives (forward, and backward
 //! on unequal supports), and the first mode shapes at the running speed.
 
+use nalgebra::{Complex, DVector};
+
 use super::super::Study;
+
 use crate::model::flexible::{
-    lateral_deflection, shaped_modes, Assembly, LinearSystem, Mode, Whirl,
+    lateral_deflection, shaped_modes, spin_supports, with_supports, Assembly, LinearSystem, Mode,
+    Support, Whirl,
 };
-use crate::problem::Problem;
+use crate::problem::{FlexibleRotor, Problem};
 use crate::Result;
 
 /// Spin speeds of the diagram, from rest to [`TOP_SPEED`] times the highest speed shown.
@@ -48,6 +52,8 @@ pub enum StationKind {
     Amb,
     /// A disc.
     Disc,
+    /// A seal.
+    Seal,
 }
 
 /// A marked point along the shaft.
@@ -156,8 +162,8 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
     let Some(machine) = &problem.flexible else {
         return Ok(None);
     };
-    let assembly = Assembly::new(&machine.rotor);
-    let system = &assembly.system;
+    let system = &Speeds::new(&machine.rotor);
+    let positions_m = machine.rotor.node_positions_m();
     let running_rpm = problem.rotor.speed_rpm.abs();
     let top_rpm = TOP_SPEED * running_rpm.max(drop_rpm.1);
     let top_frequency_hz = TOP_FREQUENCY * top_rpm / 60.0;
@@ -168,7 +174,8 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
     let mut backward = Vec::with_capacity(SPEEDS);
     let mut other = Vec::new();
     for &rpm in &speeds_rpm {
-        let modes: Vec<Mode> = shaped_modes(system, rad_per_s(rpm))?
+        let modes: Vec<Mode> = system
+            .shaped_modes(rad_per_s(rpm))?
             .into_iter()
             .map(|(mode, _)| mode)
             .collect();
@@ -202,7 +209,12 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
     let unequal_supports = machine.rotor.ambs.iter().any(|amb| {
         amb.stiffness_xx_n_per_m != amb.stiffness_yy_n_per_m
             || amb.damping_xx_n_s_per_m != amb.damping_yy_n_s_per_m
-    });
+    }) || machine
+        .rotor
+        .coupled_ambs
+        .iter()
+        .chain(&machine.rotor.seals)
+        .any(|support| !support.is_isotropic());
     let driven: &[(Whirl, &Vec<Vec<f64>>)] = if unequal_supports {
         &[
             (Whirl::Forward, &forward_hz),
@@ -230,7 +242,8 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
         }
     }
     critical.sort_by(|p, q| p.speed_rpm.total_cmp(&q.speed_rpm));
-    let shapes = shaped_modes(system, rad_per_s(running_rpm))?
+    let shapes = system
+        .shaped_modes(rad_per_s(running_rpm))?
         .into_iter()
         .take(SHAPES)
         .enumerate()
@@ -250,7 +263,9 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
                 .rotor
                 .ambs
                 .iter()
-                .map(|a| (a.node, StationKind::Amb)),
+                .map(|a| a.node)
+                .chain(machine.rotor.coupled_ambs.iter().map(|a| a.node))
+                .map(|node| (node, StationKind::Amb)),
         )
         .chain(
             machine
@@ -259,8 +274,15 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
                 .iter()
                 .map(|d| (d.node, StationKind::Disc)),
         )
+        .chain(
+            machine
+                .rotor
+                .seals
+                .iter()
+                .map(|seal| (seal.node, StationKind::Seal)),
+        )
         .map(|(node, kind)| Station {
-            position_m: assembly.node_positions_m[node],
+            position_m: positions_m[node],
             kind,
         })
         .collect();
@@ -275,7 +297,7 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
         unequal_supports,
         running_rpm,
         drop_rpm,
-        positions_m: assembly.node_positions_m,
+        positions_m,
         stations,
         shapes,
     }))
@@ -284,8 +306,35 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
 /// The speed (rpm) in `bracket` where the mode of `whirl` near `near_hz` equals the spin
 /// frequency, bisected, and that mode's damping ratio there: the mode followed is, at each
 /// probe, the one of that whirl nearest the last found.
+/// A rotor's linear system at any spin speed: the shaft, discs and constant AMBs assembled
+/// once, the supports that depend on the spin added at each speed.
+struct Speeds {
+    assembled: LinearSystem,
+    supports: Vec<Support>,
+}
+
+impl Speeds {
+    fn new(rotor: &FlexibleRotor) -> Speeds {
+        Speeds {
+            assembled: Assembly::new(rotor).system,
+            supports: spin_supports(rotor),
+        }
+    }
+
+    /// The damped modes and their shapes at spin `spin_rad_per_s`.
+    fn shaped_modes(&self, spin_rad_per_s: f64) -> Result<Vec<(Mode, DVector<Complex<f64>>)>> {
+        if self.supports.is_empty() {
+            return shaped_modes(&self.assembled, spin_rad_per_s);
+        }
+        shaped_modes(
+            &with_supports(&self.assembled, &self.supports, spin_rad_per_s),
+            spin_rad_per_s,
+        )
+    }
+}
+
 fn crossing(
-    system: &LinearSystem,
+    system: &Speeds,
     (mut lo, mut hi): (f64, f64),
     whirl: Whirl,
     near_hz: f64,
@@ -294,7 +343,8 @@ fn crossing(
     let mut damping_ratio = f64::NAN;
     while hi - lo > CRITICAL_PRECISION * hi {
         let mid = 0.5 * (lo + hi);
-        let modes: Vec<Mode> = shaped_modes(system, rad_per_s(mid))?
+        let modes: Vec<Mode> = system
+            .shaped_modes(rad_per_s(mid))?
             .into_iter()
             .map(|(mode, _)| mode)
             .collect();
@@ -378,7 +428,7 @@ mod tests {
             .expect("a flexible rotor");
         assert!(!campbell.unequal_supports);
         assert!(campbell.critical.iter().all(|c| c.whirl == Whirl::Forward));
-        let system = &Assembly::new(&equal.flexible.as_ref().expect("flexible").rotor).system;
+        let system = &Speeds::new(&equal.flexible.as_ref().expect("flexible").rotor);
         let speeds = &campbell.speeds_rpm;
         let crossed = campbell
             .backward_hz
