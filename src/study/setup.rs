@@ -460,21 +460,8 @@ impl Study {
         let mut doc = self.doc.clone();
         let at = format!("{} ({field})", self.doc.origin_of(field));
         let resolved = doc.set_f64(key, value, &at).and_then(|()| doc.resolve());
-        match resolved {
-            // A key the machine does not have is `field`'s value at fault, not the number
-            // tried with it.
-            Err(Error::Invalid {
-                key: named,
-                allowed,
-                ..
-            }) if named == key && allowed.starts_with("unknown key") => Err(Error::invalid(
-                self.doc.origin_of(field),
-                field,
-                key,
-                allowed,
-            )),
-            resolved => check_levitation(&resolved?, &doc),
-        }
+        let resolved = resolved.map_err(|e| self.doc.key_at_fault(e, field, key))?;
+        check_levitation(&resolved, &doc)
     }
 
     /// Whether `values` under `scenario` resolve to a valid problem whose AMBs can levitate

@@ -185,6 +185,23 @@ fn a_bad_second_sweep_axis_is_named_at_its_own_line() {
 }
 
 #[test]
+fn an_unknown_range_key_is_named_as_the_key_not_as_its_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = edited_paper(dir.path(), |t| {
+        t.replace("\"rotor.speed_rpm\" = { min", "\"rotor.speed\" = { min")
+    });
+    let out = rotordrop(&["optimize", &path]);
+    common::assert_input_failure(
+        &out,
+        &path,
+        &[
+            "`scenarios.vary.rotor.speed` = rotor.speed: unknown key",
+            "did you mean `speed_rpm`?",
+        ],
+    );
+}
+
+#[test]
 fn out_of_range_value_says_what_is_allowed() {
     let dir = tempfile::tempdir().unwrap();
     let path = edited_paper(dir.path(), |t| t.replace("mass_kg = 0.5", "mass_kg = -0.5"));

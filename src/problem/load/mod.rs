@@ -490,6 +490,22 @@ impl ProblemDoc {
         })
     }
 
+    /// `error` from setting `key` (written at `field`) to a trial value, reworded when it says
+    /// the machine has no such key: then `field`'s value is at fault, not the number tried
+    /// with it, and the error names `field` and `key`.
+    pub fn key_at_fault(&self, error: Error, field: &str, key: &str) -> Error {
+        match error {
+            Error::Invalid {
+                key: named,
+                allowed,
+                ..
+            } if named == key && allowed.starts_with("unknown key") => {
+                Error::invalid(self.origin_of(field), field, key, allowed)
+            }
+            other => other,
+        }
+    }
+
     /// The origin to name for `key`: the option that overrode it (or a section or list it is
     /// in, as `--set sweep.axis=[...]` overrides `sweep.axis[0].min`), or the file and line.
     pub fn origin_of(&self, key: &str) -> String {

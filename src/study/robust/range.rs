@@ -240,8 +240,9 @@ pub(in crate::study) fn axes(
         }
         for end in [range.min, range.max] {
             let mut at = doc.clone();
-            at.set_f64(key, end, &format!("{origin} ({field})"))?;
-            at.resolve()?;
+            at.set_f64(key, end, &format!("{origin} ({field})"))
+                .and_then(|()| at.resolve())
+                .map_err(|e| doc.key_at_fault(e, &field, key))?;
         }
         let one_turn = periodic_by_default(key, range.min, range.max);
         if range.periodic == Some(true) && !one_turn {
