@@ -12,7 +12,9 @@ use crate::common::flexible_drop::{
     ROSS_SEALS_FIXED, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
 };
 use rotordrop::metrics::WhirlClass;
-use rotordrop::model::flexible::{damped_modes, problem_modes, rotor_system, Mode, Whirl};
+use rotordrop::model::flexible::{
+    damped_modes, problem_modes, rotor_system, LevitatedFlexible, Mode, Whirl,
+};
 use rotordrop::model::idx;
 use rotordrop::problem::ProblemDoc;
 use rotordrop::Error;
@@ -146,6 +148,40 @@ fn like_ross(rotor: &RossRotor, tolerance: f64) {
 }
 
 #[test]
+fn a_ross_rotor_sags_on_the_bearing_stiffness_ross_gives_its_vertical() {
+    // ROSS's gravity acts along its -y, rotordrop's along X: rotor_example() on its bearings
+    // (ROSS's k_xx 1e6, k_yy 8e5 N/m) sags by each bearing's load (ROSS's `run_static`:
+    // 432.3774 N) over k_yy, with the shaft's bending on top (`run_static`'s deformation:
+    // 0.74597 mm midway), at ROSS's g = 9.8065 m/s^2 scaled to the problem's. None of it
+    // goes sideways.
+    let problem = ProblemDoc::load(&data("rotor-example.problem.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let rotor = &problem.flexible.as_ref().unwrap().rotor;
+    let g = problem.model.gravity_m_per_s2;
+    let sag = LevitatedFlexible::new(rotor, &[], g, 0.0)
+        .steady_state()
+        .unwrap()
+        .sag;
+    let scale = g / 9.8065;
+    let at_bearing = 432.377_430_544_314_4 * scale / 8e5;
+    let midway = at_bearing + 7.459_727_467_682_585e-4 * scale;
+    for (node, expected) in [(0, at_bearing), (3, midway), (6, at_bearing)] {
+        let x = sag[4 * node];
+        assert!(
+            (x - expected).abs() < 1e-6 * expected,
+            "node {node}: {x} m against {expected} m"
+        );
+        assert!(
+            sag[4 * node + 1].abs() < 1e-12 * expected,
+            "node {node}: {}",
+            sag[4 * node + 1]
+        );
+    }
+}
+
+#[test]
 fn seals_fixed_at_one_speed_give_ross_modes() {
     // The compressor's twelve seals, cross-coupled (k_xy = -k_yx up to 1.2e6 N/m) and one of
     // them 1.5e8 N/m stiff, with its hubs laid over the shaft as elements sharing a number:
@@ -159,6 +195,27 @@ fn seals_given_at_speeds_give_ross_modes_within_its_smoothing() {
     // budget one unit per point), rotordrop interpolates the values given; at 500 and 1000
     // rad/s they part by about 1 N/m and 1 N s/m, and the modes by at most 3.7e-5.
     like_ross(&ROSS_SEALS, 5e-5);
+}
+
+#[test]
+fn seals_given_at_speeds_are_the_not_a_knot_spline_through_their_values() {
+    // The same seals, once as their tables and once fixed at the values scipy's not-a-knot
+    // spline gives at 1000 rad/s (compressor_seals_fixed.toml, written by ROSS): at 1000 rad/s
+    // the two rotors are one to rounding; any other interpolation between the table's points
+    // (a line, ROSS's smoothing) moves the coefficients by a unit or more, and the modes with
+    // them.
+    let tables = modes_at(ROSS_SEALS.problem, 1000.0, &[]).unwrap();
+    let fixed = modes_at(ROSS_SEALS_FIXED.problem, 1000.0, &[]).unwrap();
+    assert_eq!(tables.len(), fixed.len());
+    for (p, q) in tables.iter().zip(&fixed) {
+        let error =
+            (p.natural_frequency_hz - q.natural_frequency_hz).abs() / q.natural_frequency_hz;
+        assert!(error < 1e-10, "{p:?} {q:?} ({error:.1e})");
+        assert!(
+            (p.damping_ratio - q.damping_ratio).abs() < 1e-10,
+            "{p:?} {q:?}"
+        );
+    }
 }
 
 #[test]
@@ -373,7 +430,8 @@ fn a_ross_file_is_read_beside_the_file_that_names_it() {
     let problem = extending("rotor-example.problem.toml", "")
         .resolve()
         .expect("the extended file's ROSS rotor");
-    assert_eq!(supports(problem), [(0, 1e6, 8e5), (6, 1e6, 8e5)]);
+    // ROSS's kyy (its vertical, 8e5 N/m) is rotordrop's X, its kxx (1e6 N/m) rotordrop's Y.
+    assert_eq!(supports(problem), [(0, 8e5, 1e6), (6, 8e5, 1e6)]);
     // The same through a middle file in a directory of its own, beside a ROSS file whose
     // bearings differ, however that file writes the key; the top file's directory holds a
     // decoy of the same name that must not be read.
@@ -403,7 +461,7 @@ fn a_ross_file_is_read_beside_the_file_that_names_it() {
         let problem = ProblemDoc::load(&top).unwrap().resolve().expect(written);
         assert_eq!(
             supports(problem),
-            [(0, 1e6, 9e5), (6, 1e6, 9e5)],
+            [(0, 9e5, 1e6), (6, 9e5, 1e6)],
             "{written}"
         );
         // A file that is not there is blamed on the file that names it.

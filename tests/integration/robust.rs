@@ -271,22 +271,15 @@ fn assert_challenger_tried(study: &Study, report: &rotordrop::study::OptimiseRep
     assert_eq!(report.feasible, answer.value.feasible);
 }
 
-/// On ROSS's compressor rotor (`problems/ross-rotor.toml`, its drops cut to 0.04 s) the
-/// scenario generation settles on K_f 2.3 MN/m, C_f 1.1 kN s/m while the nominal optimum, near
-/// K_f 4.1 MN/m, C_f 0.5 kN s/m, holds over the whole box and ranges and scores better (0.0485
-/// against 0.0502 measured): the answer is the nominal optimum.
+/// On ROSS's example rotor (`problems/ross-rotor.toml`, its whole drops) the scenario
+/// generation's design after its rounds, near K_f 3.6 MN/m, C_f 0.86 kN s/m, still breaks a
+/// requirement somewhere in the box and ranges (objective 12.1 measured), while the nominal
+/// optimum, near K_f 2.5 MN/m, C_f 0.16 kN s/m, holds over all of them (0.0406): the answer is
+/// the nominal optimum.
 #[test]
 fn a_nominal_optimum_that_holds_everywhere_and_scores_better_is_the_answer() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("ross.toml");
-    let base = common::problem_path("ross-rotor.toml")
-        .display()
-        .to_string();
-    std::fs::write(
-        &path,
-        format!("extends = {base:?}\n[simulation]\nduration_s = 0.04\n"),
-    )
-    .unwrap();
+    let path = common::problem_path("ross-rotor.toml");
     let mut study = Study::from_doc(ProblemDoc::load(&path).unwrap()).unwrap();
     study.results_dir = dir.path().join("results");
     let options = rotordrop::study::optimise_options(&study).unwrap();

@@ -1,7 +1,8 @@
 //! The flexible rotor's supports that depend on the spin, its seals and the AMBs read from
 //! ROSS's cross-coupled or speed-dependent bearings (docs/model.md, "Seals and speed-dependent
 //! bearings"): each coefficient a cubic spline of the spin speed through the values given,
-//! held at its end values beyond them, and mirrored for a negative spin.
+//! held at its end values beyond them (the cross-coupled ones falling to none at rest below
+//! the lowest speed), and mirrored for a negative spin.
 
 use nalgebra::{DMatrix, DVector, Matrix2};
 
@@ -112,10 +113,14 @@ impl Support {
     /// which turns the cross-coupled terms' signs.
     pub fn at(&self, spin_rad_per_s: f64) -> (Matrix2<f64>, Matrix2<f64>) {
         let speed = spin_rad_per_s.abs();
-        let mirror = if spin_rad_per_s < 0.0 { -1.0 } else { 1.0 };
+        // Below the lowest speed given the cross-coupled terms fall in proportion to the
+        // speed, to none at rest: they come from the fluid's swirl, which the spin drives.
+        let lowest = self.curves[0].x[0];
+        let swirl = if speed < lowest { speed / lowest } else { 1.0 };
+        let cross = if spin_rad_per_s < 0.0 { -swirl } else { swirl };
         let matrix = |first: usize| {
             let v = |j: usize| self.curves[first + j].value(speed);
-            Matrix2::new(v(0), mirror * v(1), mirror * v(2), v(3))
+            Matrix2::new(v(0), cross * v(1), cross * v(2), v(3))
         };
         (matrix(0), matrix(4))
     }
@@ -192,7 +197,7 @@ mod tests {
     }
 
     #[test]
-    fn a_negative_spin_mirrors_the_cross_coupled_terms() {
+    fn a_negative_spin_mirrors_the_cross_coupled_terms_which_fall_to_none_at_rest() {
         let seal = Support::new(&LinearSupport {
             node: 0,
             frequency_rad_per_s: vec![100.0, 200.0],
@@ -204,5 +209,10 @@ mod tests {
         assert_eq!(k, Matrix2::new(1.5, 3.0, -3.0, 1.5));
         assert_eq!(k_back, Matrix2::new(1.5, -3.0, 3.0, 1.5));
         assert_eq!((c[(0, 1)], c_back[(0, 1)]), (0.5, -0.5));
+        // Below 100 rad/s the direct terms hold and the cross-coupled ones fall to none.
+        let (k_slow, c_slow) = seal.at(25.0);
+        assert_eq!(k_slow, Matrix2::new(1.0, 0.5, -0.5, 1.0));
+        assert_eq!((c_slow[(0, 0)], c_slow[(0, 1)]), (3.0, 0.125));
+        assert_eq!(seal.at(0.0).0, Matrix2::new(1.0, 0.0, 0.0, 1.0));
     }
 }

@@ -30,6 +30,15 @@ const BEARING_CLASSES: [&str; 9] = [
     "TiltingPad",
 ];
 
+/// A 2x2 coefficient `[xx, xy, yx, yy]` of ROSS's frame in rotordrop's. ROSS's gravity acts
+/// along its `-y` and rotordrop's along `X`, so ROSS's `(x, y)` is rotordrop's `(Y, -X)`
+/// (`X = -y`, `Y = x`: the same right-handed frame about the shaft, the spin's sense kept),
+/// and `K` becomes `R K R^T` with `R = [0 -1; 1 0]`: `[yy, -yx, -xy, xx]`.
+fn in_our_frame([xx, xy, yx, yy]: [Vec<f64>; 4]) -> [Vec<f64>; 4] {
+    let minus = |v: Vec<f64>| v.into_iter().map(|c| -c).collect();
+    [yy, minus(yx), minus(xy), xx]
+}
+
 /// `support` as an AMB without cross-coupling, if its coefficients are constant and
 /// uncoupled: what the flexible rotor's own `[[flexible.amb]]` is.
 fn constant_uncoupled(support: &LinearSupport) -> Option<NodeAmb> {
@@ -439,30 +448,39 @@ impl File<'_> {
                 &format!("absent: {kind}s on a support structure are not modelled"),
             ));
         }
+        for key in ["kxx", "cxx"] {
+            if !table.contains_key(key) {
+                return Err(self.error(element, key, "missing", "a value: ROSS writes it"));
+            }
+        }
         let [k_bound, c_bound] = [Physical::Stiffness, Physical::Damping].map(|p| p.bounds().1);
-        let [kxx, kxy, kyx, kyy] =
-            ["kxx", "kxy", "kyx", "kyy"].map(|key| values(key, k_bound, "N/m"));
-        let [cxx, cxy, cyx, cyy] =
-            ["cxx", "cxy", "cyx", "cyy"].map(|key| values(key, c_bound, "N s/m"));
-        let [kxx, kyy, cxx, cyy] =
-            [(kxx, "kxx"), (kyy, "kyy"), (cxx, "cxx"), (cyy, "cyy")].map(|(direct, key)| {
-                let direct = direct?;
-                match direct.iter().find(|v| **v < 0.0 && kind == "bearing") {
-                    Some(v) => Err(self.error(
+        let read = |keys: [&str; 4], bound: f64, unit: &str| -> Result<[Vec<f64>; 4]> {
+            let [xx, xy, yx, yy] = keys.map(|key| values(key, bound, unit));
+            let xx = xx?;
+            // ROSS's own default: the y coefficient is the x one unless given.
+            let yy = if table.contains_key(keys[3]) {
+                yy?
+            } else {
+                xx.clone()
+            };
+            for (direct, key) in [(&xx, keys[0]), (&yy, keys[3])] {
+                if let Some(v) = direct.iter().find(|v| **v < 0.0 && kind == "bearing") {
+                    return Err(self.error(
                         element,
                         key,
                         compact_number(*v),
                         "a value >= 0: a bearing read as an AMB pushes the shaft back and \
                          damps it in each direction",
-                    )),
-                    None => Ok(direct),
+                    ));
                 }
-            });
+            }
+            Ok(in_our_frame([xx, xy?, yx?, yy]))
+        };
         Ok(LinearSupport {
             node: self.node(element, table, "n")?,
             frequency_rad_per_s: frequency,
-            stiffness_n_per_m: [kxx?, kxy?, kyx?, kyy?],
-            damping_n_s_per_m: [cxx?, cxy?, cyx?, cyy?],
+            stiffness_n_per_m: read(["kxx", "kxy", "kyx", "kyy"], k_bound, "N/m")?,
+            damping_n_s_per_m: read(["cxx", "cxy", "cyx", "cyy"], c_bound, "N s/m")?,
         })
     }
 

@@ -303,9 +303,6 @@ pub fn rotor_campbell(problem: &Problem, drop_rpm: (f64, f64)) -> Result<Option<
     }))
 }
 
-/// The speed (rpm) in `bracket` where the mode of `whirl` near `near_hz` equals the spin
-/// frequency, bisected, and that mode's damping ratio there: the mode followed is, at each
-/// probe, the one of that whirl nearest the last found.
 /// A rotor's linear system at any spin speed: the shaft, discs and constant AMBs assembled
 /// once, the supports that depend on the spin added at each speed.
 struct Speeds {
@@ -333,6 +330,9 @@ impl Speeds {
     }
 }
 
+/// The speed (rpm) in `bracket` where the mode of `whirl` near `near_hz` equals the spin
+/// frequency, bisected, and that mode's damping ratio there: the mode followed is, at each
+/// probe, the one of that whirl nearest the last found.
 fn crossing(
     system: &Speeds,
     (mut lo, mut hi): (f64, f64),
@@ -416,9 +416,9 @@ mod tests {
             let ratio = peak(&unequal, critical.speed_rpm);
             assert!(ratio > 10.0, "{critical:?}: {ratio}");
         }
-        // The same rotor with both bearings at 1e6 N/m, still undamped: a pure forward
-        // unbalance force leaves its backward modes alone, so none is critical, and 1x
-        // crossing the highest of them excites nothing.
+        // The same rotor with both bearings at their vertical 8e5 N/m (ROSS's k_yy, rotordrop's
+        // X), still undamped: a pure forward unbalance force leaves its backward modes alone,
+        // so none is critical, and 1x crossing the highest of them excites nothing.
         let mut equal = unequal.clone();
         for amb in &mut equal.flexible.as_mut().expect("flexible").rotor.ambs {
             amb.stiffness_yy_n_per_m = amb.stiffness_xx_n_per_m;
