@@ -23,6 +23,15 @@ pub fn data(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// Problem file `name` (in `tests/data/ross`) resolved with `sets` applied.
+pub fn resolved(name: &str, sets: &[&str]) -> Problem {
+    let mut doc = ProblemDoc::load(&data(name)).unwrap();
+    for set in sets {
+        doc.set_assignment(set).unwrap();
+    }
+    doc.resolve().unwrap()
+}
+
 /// The modes of problem file `name` (in `tests/data/ross`) at `speed` (rad/s), with `sets`
 /// applied: its rotor's on its AMBs and seals, `modes`'s first table (not the second, with the
 /// sleeves, which these comparisons do not read).

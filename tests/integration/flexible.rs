@@ -7,7 +7,7 @@ use std::path::Path;
 use nalgebra::Complex;
 
 use crate::common::flexible_drop::{
-    cutoff_convergence, data, energy_account, modes_at, ross_comparison, ross_whirl,
+    cutoff_convergence, data, energy_account, modes_at, resolved, ross_comparison, ross_whirl,
     stiff_shaft_limit, RossRotor, ROSS_COMPRESSOR, ROSS_ISOTROPIC, ROSS_OWN_AMBS, ROSS_SEALS,
     ROSS_SEALS_FIXED, ROSS_UNEQUAL, STIFF_SPEEDS_RPM,
 };
@@ -154,10 +154,7 @@ fn a_ross_rotor_sags_on_the_bearing_stiffness_ross_gives_its_vertical() {
     // 432.3774 N) over k_yy, with the shaft's bending on top (`run_static`'s deformation:
     // 0.74597 mm midway), at ROSS's g = 9.8065 m/s^2 scaled to the problem's. None of it
     // goes sideways.
-    let problem = ProblemDoc::load(&data("rotor-example.problem.toml"))
-        .unwrap()
-        .resolve()
-        .unwrap();
+    let problem = resolved("rotor-example.problem.toml", &[]);
     let rotor = &problem.flexible.as_ref().unwrap().rotor;
     let g = problem.model.gravity_m_per_s2;
     let sag = LevitatedFlexible::new(rotor, &[], g, 0.0)
@@ -253,10 +250,7 @@ fn a_cross_coupled_seal_moves_the_disc_modes_to_the_closed_form() {
     // bearings: forward whirl loses damping to the cross-coupling, backward whirl gains it.
     // Spun the other way, the seal is its mirror image and the same holds against the spin.
     let (m, k_b, k_s, q, c_s) = JEFFCOTT;
-    let problem = ProblemDoc::load(&data("seal-jeffcott.problem.toml"))
-        .unwrap()
-        .resolve()
-        .unwrap();
+    let problem = resolved("seal-jeffcott.problem.toml", &[]);
     let rotor = &problem.flexible.as_ref().unwrap().rotor;
     let element = &rotor.elements[0];
     let (e, g) = (element.youngs_modulus_pa, element.shear_modulus_pa);
@@ -295,10 +289,7 @@ fn a_rotor_dropped_onto_a_cross_coupled_seal_comes_to_rest_beside_its_fall() {
     // the seal and, but for the shaft's bending under the sleeves (3e-5 of X), at its ends.
     // The seal's damping takes out what the fall brought, and its work closes the account.
     let (_, _, k, q, _) = JEFFCOTT;
-    let problem = ProblemDoc::load(&data("seal-drop.problem.toml"))
-        .unwrap()
-        .resolve()
-        .unwrap();
+    let problem = resolved("seal-drop.problem.toml", &[]);
     let rotor = &problem.flexible.as_ref().unwrap().rotor;
     let weight = (rotor.mass_kg() + 2.0 * problem.sleeve.mass_kg) * problem.model.gravity_m_per_s2;
     let down = weight * k / (k * k + q * q);
@@ -326,15 +317,14 @@ fn the_compressor_s_labyrinth_seals_feed_its_forward_whirl_in_the_drop() {
     // compressor_example() whole, its fluid-film bearings read as the AMBs, dropped from 1000
     // rad/s onto catcher bearings beside them: the seals' cross-coupling does work on the
     // shaft, the drop whirls forward, and the account closes with the seals' work in it.
-    let mut doc = ProblemDoc::load(&data("compressor-example.problem.toml")).unwrap();
-    for set in [
-        "rotor.speed_rpm = 9549.296585513721",
-        "flexible.a.node = 6",
-        "flexible.b.node = 49",
-    ] {
-        doc.set_assignment(set).unwrap();
-    }
-    let problem = doc.resolve().unwrap();
+    let problem = resolved(
+        "compressor-example.problem.toml",
+        &[
+            "rotor.speed_rpm = 9549.296585513721",
+            "flexible.a.node = 6",
+            "flexible.b.node = 49",
+        ],
+    );
     let metrics = rotordrop::measure::simulate(&problem, false)
         .unwrap()
         .metrics;
